@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+# C is enabled because PCL 1.13's CMake config pulls in VTK, which needs it (perception, later).
+project(tableclear VERSION 0.1.0 LANGUAGES C CXX)
+
+option(TABLECLEAR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TABLECLEAR_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+option(TABLECLEAR_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(CCACHE_PROGRAM ccache)
+  if(CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  endif()
+endif()
+
+include(cmake/Warnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(src/core)
+add_subdirectory(src/symbolic)
+add_subdirectory(src/geometry)
+add_subdirectory(apps/tableclear)
+
+if(TABLECLEAR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(TABLECLEAR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry
+        EXPORT tableclearTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tableclearTargets NAMESPACE tableclear:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tableclear)

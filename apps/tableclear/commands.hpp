@@ -1,0 +1,15 @@
+#pragma once
+// Subcommands of the tableclear CLI. Each registers its options on the app and returns the
+// function that runs it (returning the process exit code).
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace tableclear::cli {
+
+using Command = std::function<int()>;
+
+Command addStateCommand(CLI::App& app);
+
+}  // namespace tableclear::cli

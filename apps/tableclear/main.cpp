@@ -1,0 +1,58 @@
+// tableclear: the command-line interface. Subcommands live in *_command.cpp.
+
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "tableclear/core/error.hpp"
+
+namespace {
+
+constexpr const char* kExitCodes = R"(Exit codes:
+  0   done
+  30  bad command line          31  input file missing or unreadable
+  32  malformed input file      33  invalid content (missing key, bad value)
+  34  cannot write output       40  internal error (a bug: please report it)
+Nothing is written when a command fails.)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using tableclear::ExitCode;
+  CLI::App app{"tableclear: plans pushes and grasps that clear a cluttered table"};
+  app.footer(kExitCodes);
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tableclear 0.1.0");
+  tableclear::cli::Command state = tableclear::cli::addStateCommand(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return static_cast<int>(ExitCode::kUsage);
+  }
+
+  try {
+    if (app.got_subcommand("state")) return state();
+    return static_cast<int>(ExitCode::kUsage);
+  } catch (const tableclear::InputError& e) {
+    fmt::print(stderr, "tableclear: error: {}\n", e.what());
+    return static_cast<int>(e.code());
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "tableclear: error: {}\n", e.what());
+    return static_cast<int>(ExitCode::kUsage);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "tableclear: internal error: {}\n", e.what());
+    return static_cast<int>(ExitCode::kInternal);
+  }
+}

@@ -1,0 +1,149 @@
+// `tableclear state`: the symbolic state of a scene (ground-truth object models).
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "state_json.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/io.hpp"
+#include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/symbolic/pddl.hpp"
+
+namespace tableclear::cli {
+namespace {
+
+struct StateArgs {
+  std::string scene_path;
+  std::string json_out;
+  std::string pddl_dir;
+  double grid_step_m = PerfectPerceptionOptions{}.grid_step_m;
+  bool quiet = false;
+};
+
+std::string joinFacts(const std::vector<std::string>& items) {
+  if (items.empty()) return "  (none)\n";
+  std::string out;
+  std::string line = " ";
+  for (const auto& item : items) {
+    if (line.size() + item.size() + 1 > 96) {
+      out += line + "\n";
+      line = " ";
+    }
+    line += " " + item;
+  }
+  return out + line + "\n";
+}
+
+void printSummary(const std::string& scene_name, const std::vector<ObjectModel>& models,
+                  const geometry::StateResult& r, const std::vector<std::string>& unseen,
+                  double models_ms) {
+  const auto& s = r.state;
+  auto name = [&](int i) { return s.objects[static_cast<size_t>(i)].name; };
+  fmt::print("scene '{}': {} objects modelled, {} unseen\n", scene_name, models.size(),
+             unseen.size());
+  for (const auto& u : unseen) fmt::print("  unseen: {}\n", u);
+  fmt::print("\n{:<20} {:>7} {:>6}  {}\n", "object", "width", "grasp",
+             "push dir1..dir4 (length m / cost, or why infeasible)");
+  for (size_t i = 0; i < models.size(); ++i) {
+    const auto& o = r.objects[i];
+    std::string pushes;
+    for (const auto& p : o.pushes) {
+      pushes += p.feasible() ? fmt::format("{:>5.2f}/{:<4}", p.length_m, p.cost)
+                             : fmt::format("{:<11}", geometry::pushStatusName(p.status));
+      pushes += " ";
+    }
+    fmt::print("{:<20} {:>7.3f} {:>6}  {}\n", models[i].name, o.grasp.width_m,
+               o.grasp.fits ? "fits" : "no", pushes);
+  }
+  std::vector<std::string> on, bg, bp;
+  for (const auto& f : s.on) on.push_back(fmt::format("(on {} {})", name(f.top), name(f.bottom)));
+  for (const auto& f : s.block_grasp) {
+    bg.push_back(fmt::format("(block_grasp {} {})", name(f.blocker), name(f.blocked)));
+  }
+  for (const auto& f : s.block_push) {
+    bp.push_back(fmt::format("(block_push {} {} {})", name(f.blocker), name(f.pushed),
+                             symbolic::directionName(f.dir)));
+  }
+  fmt::print("\non: {} facts\n{}", on.size(), joinFacts(on));
+  fmt::print("block_grasp: {} facts\n{}", bg.size(), joinFacts(bg));
+  fmt::print("block_push: {} facts\n{}", bp.size(), joinFacts(bp));
+  fmt::print("\ntime (ms): models {:.2f}, on {:.2f}, block_grasp {:.2f}, block_push {:.2f}, "
+             "total {:.2f}\n",
+             models_ms, r.timings.on_ms, r.timings.block_grasp_ms, r.timings.block_push_ms,
+             models_ms + r.timings.total_ms);
+}
+
+int runState(const StateArgs& args) {
+  const Scene scene = args.scene_path.empty() ? defaultScene() : readScene(args.scene_path);
+  PerfectPerceptionOptions perception;
+  perception.grid_step_m = args.grid_step_m;
+  try {
+    perception.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(ExitCode::kUsage, std::string("--grid-step: ") + e.what());
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const PerfectPerceptionResult seen = perceiveGroundTruth(scene, perception);
+  const double models_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const geometry::StateResult result = geometry::generateState(seen.models, seen.table);
+
+  // Render every output before writing any, so a failure leaves nothing behind.
+  std::string json_text, domain_text, problem_text;
+  if (!args.json_out.empty()) {
+    json_text = stateToJson(scene.name, seen.models, result, seen.unseen, models_ms).dump(2) + "\n";
+  }
+  if (!args.pddl_dir.empty()) {
+    domain_text = symbolic::writeDomain();
+    problem_text = symbolic::writeProblem(result.state, scene.name);
+    std::error_code ec;
+    std::filesystem::create_directories(args.pddl_dir, ec);
+    if (ec) {
+      throw InputError(ExitCode::kOutputError,
+                       "cannot create --pddl-dir " + args.pddl_dir + ": " + ec.message());
+    }
+  }
+  if (!args.quiet) printSummary(scene.name, seen.models, result, seen.unseen, models_ms);
+  if (!args.json_out.empty()) writeFileAtomically(args.json_out, json_text);
+  if (!args.pddl_dir.empty()) {
+    const std::filesystem::path dir(args.pddl_dir);
+    writeFileAtomically((dir / "domain.pddl").string(), domain_text);
+    writeFileAtomically((dir / "problem.pddl").string(), problem_text);
+  }
+  if (!args.quiet) {
+    if (!args.json_out.empty()) fmt::print("wrote {}\n", args.json_out);
+    if (!args.pddl_dir.empty()) fmt::print("wrote {}/domain.pddl, {}/problem.pddl\n", args.pddl_dir, args.pddl_dir);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addStateCommand(CLI::App& app) {
+  auto args = std::make_shared<StateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "state",
+      "Symbolic state (on, block_grasp, block_push, push lengths and costs) of a scene, from its "
+      "ground truth seen from above");
+  cmd->add_option("scene", args->scene_path,
+                  "tableclear-scene/1 JSON file (default: the embedded 7-object scene)");
+  cmd->add_option("--json", args->json_out, "write the tableclear-state/1 document to this file");
+  cmd->add_option("--pddl-dir", args->pddl_dir,
+                  "write domain.pddl and problem.pddl (Fast Downward input) into this folder");
+  cmd->add_option("--grid-step", args->grid_step_m,
+                  "spacing of the simulated top-down camera rays, m")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  return [args] { return runState(*args); };
+}
+
+}  // namespace tableclear::cli

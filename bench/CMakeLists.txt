@@ -1,0 +1,2 @@
+add_executable(bench_state bench_state.cpp)
+target_link_libraries(bench_state PRIVATE tableclear_geometry benchmark::benchmark tableclear_warnings)

@@ -1,0 +1,35 @@
+#pragma once
+/// \file error.hpp
+/// Errors raised at tableclear's input boundaries, and the process exit codes they map to.
+///
+/// Exit codes follow Fast Downward's ranges: 0 done, 1x no solution / partially cleared,
+/// 2x limits hit, 3x bad input, 4x internal error. The CLI documents the same table.
+
+#include <stdexcept>
+#include <string>
+
+namespace tableclear {
+
+enum class ExitCode : int {
+  kOk = 0,
+  kUsage = 30,           ///< bad command line (unknown option, missing argument, bad value)
+  kFileNotFound = 31,    ///< an input file does not exist or cannot be read
+  kMalformedFile = 32,   ///< an input file is not valid JSON / PDDL / mesh syntax
+  kInvalidContent = 33,  ///< well-formed file with a missing key, wrong type or bad value
+  kOutputError = 34,     ///< an output file or folder cannot be written
+  kInternal = 40,        ///< a bug: an unexpected exception
+};
+
+/// Bad input at an API boundary: carries the exit code and a message naming the file, the
+/// key (or line) and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  InputError(ExitCode code, const std::string& message)
+      : std::runtime_error(message), code_(code) {}
+  ExitCode code() const noexcept { return code_; }
+
+ private:
+  ExitCode code_;
+};
+
+}  // namespace tableclear

@@ -1,0 +1,34 @@
+#pragma once
+/// \file scene_io.hpp
+/// Reading and writing `tableclear-scene/1` JSON files.
+///
+/// Validation is strict on what is present and lenient on what is not: unknown keys are
+/// ignored; missing optional parts (`camera`, `robot`, `bin`, an object's `rpy`, `rgba`, `mass`)
+/// get the defaults documented in scene.hpp; anything wrong raises an InputError whose message
+/// names the file, the key (as a JSON path, e.g. `objects[2].size[1]`) and what was expected.
+
+#include <string>
+
+#include "tableclear/core/scene.hpp"
+
+namespace tableclear {
+
+/// Reads and validates a scene file; mesh paths are resolved relative to the file's folder.
+/// \throws InputError kFileNotFound, kMalformedFile (not JSON), kInvalidContent (schema).
+Scene readScene(const std::string& path);
+
+/// Parses scene JSON text. \param[in] source name used in error messages (a path or "<embedded>")
+/// \param[in] base_dir folder that relative mesh paths are resolved against
+Scene parseScene(const std::string& json_text, const std::string& source,
+                 const std::string& base_dir = ".");
+
+/// Serialises a scene as `tableclear-scene/1` JSON (pretty-printed); parseScene reads it back.
+std::string sceneToJson(const Scene& scene);
+
+/// The scene compiled into the library: 7 cluttered objects on the thesis's table, the default
+/// for the CLI's main job.
+Scene defaultScene();
+/// Its JSON text.
+const std::string& defaultSceneJson();
+
+}  // namespace tableclear

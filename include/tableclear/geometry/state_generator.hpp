@@ -1,0 +1,111 @@
+#pragma once
+/// \file state_generator.hpp
+/// State generation (thesis §4.4, DESIGN.md "Fixed definitions"): from object models and the
+/// table, the symbolic facts on / block_grasp / block_push, grasp and push poses, push lengths
+/// and push costs. Collision and distance queries use FCL on the objects' convex hulls and the
+/// gripper boxes, each culled first by axis-aligned bounds.
+///
+/// Rules where the thesis is silent or ambiguous (all thresholds live in StateOptions):
+///  - on(A, B): with P_X the table projection of X's surface points and C_X its convex hull,
+///    on(A, B) ⇔ |P_A ∩ C_B| ≥ th(A) and |P_B ∩ C_A| < th(B), th(X) = max(on_min_points,
+///    on_min_fraction·|P_X|). A fraction instead of the thesis's 100 points keeps the rule
+///    independent of the sensor's point density.
+///  - block_grasp(B, A): the open gripper at A's grasp pose is closer than grasp_clearance_m to
+///    B's hull (or collides). The support of A (on(A, B)) is exempt: the fingers closing around
+///    A from above may touch what A stands on, and counting it would make every stack unsolvable.
+///  - block_push(B, A, d): per direction, a fresh set BO of known blockers (thesis Algorithm 4
+///    resets it per object, which would hide B blocking a second direction, contradicting its own
+///    Fig. 4.32 example). A is translated by push_step_m along d until graspable ignoring BO; each
+///    step's hull hitting B adds B to BO. Then the closed gripper at the pushing pose hitting B
+///    adds B. The push is infeasible when A's gripper width does not fit, when no graspable
+///    pose comes within push_max_length_m, or when a step leaves the table outline.
+///  - push cost = ceil(exp(k·(n − d_min))), d_min = clearance of the closed gripper at the pushing
+///    pose to the objects not in BO (those must move first, and the state is perceived again
+///    before the push is executed), clamped to [0, ∞): 1 when d_min ≥ n, 149 at contact.
+///  - pushing pose: fingers closed, closing direction across d (thesis Fig. 5.4a), its front face
+///    pushing_offset_m behind A's hull along d, the closing point at A's top minus grasp_depth_m
+///    but at least finger_height/2 + push_table_clearance_m above the table.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tableclear/core/object_model.hpp"
+#include "tableclear/core/pose.hpp"
+#include "tableclear/geometry/gripper.hpp"
+#include "tableclear/symbolic/state.hpp"
+
+namespace tableclear::geometry {
+
+struct StateOptions {
+  GripperParams gripper;
+  double grasp_depth_m = 0.0225;      ///< closing point below the top centroid (half finger height)
+  double grasp_clearance_m = 0.02;    ///< block_grasp when the open gripper is closer than this
+  double push_step_m = 0.03;          ///< ρ: translation step when simulating a push
+  double push_max_length_m = 0.6;     ///< longer pushes are infeasible
+  double pushing_offset_m = 0.05;     ///< gap between the gripper and the object at the pushing pose
+  double push_table_clearance_m = 0.005;  ///< fingertips at least this far above the table
+  double push_cost_gain = 100.0;          ///< k in ceil(exp(k·(n − d_min)))
+  double push_cost_safe_distance_m = 0.05;  ///< n in ceil(exp(k·(n − d_min)))
+  double on_min_fraction = 0.1;       ///< see the on rule above
+  int on_min_points = 5;              ///< see the on rule above
+  double table_margin_m = 0.0;        ///< a pushed object must stay this far inside the table
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+/// Why a push is infeasible.
+enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable };
+const char* pushStatusName(PushStatus status);
+
+struct GraspInfo {
+  Pose pose = Pose::Identity();  ///< gripper frame (gripper.hpp) at the grasp, scene frame
+  double width_m = 0.0;          ///< object width across the fingers (box extent along axis2)
+  bool fits = false;             ///< width in [closing, opening]
+};
+
+struct PushInfo {
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit, on the table
+  PushStatus status = PushStatus::kFeasible;
+  double length_m = 0.0;     ///< translation until graspable (a multiple of push_step_m)
+  int cost = 1;              ///< see the cost rule above
+  double clearance_m = 0.0;  ///< d_min used for the cost
+  Pose pushing_pose = Pose::Identity();  ///< closed gripper where the push starts
+  Pose final_pose = Pose::Identity();    ///< pushing_pose moved by length_m along direction
+  bool feasible() const { return status == PushStatus::kFeasible; }
+};
+
+struct ObjectState {
+  GraspInfo grasp;
+  std::array<PushInfo, symbolic::kNumDirections> pushes;
+};
+
+struct StateTimings {
+  double on_ms = 0.0;
+  double block_grasp_ms = 0.0;
+  double block_push_ms = 0.0;
+  double total_ms = 0.0;  ///< the three above plus setup (hull shapes, poses)
+};
+
+struct StateResult {
+  symbolic::State state;             ///< objects named and ordered as the models
+  std::vector<ObjectState> objects;  ///< per model: poses, lengths, costs
+  StateTimings timings;
+};
+
+/// Unit push direction d (0..3) of a model: dir1 = +axis1, dir2 = −axis1, dir3 = +axis2,
+/// dir4 = −axis2.
+Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d);
+
+/// The grasp of a model (DESIGN.md): approach down the table normal, closing across axis1,
+/// closing point grasp_depth_m below the top centroid.
+GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const StateOptions& options);
+
+/// Computes the full state. Deterministic; no allocation-heavy work beyond the hull shapes.
+/// \throws std::invalid_argument if options are invalid or two models share a name.
+StateResult generateState(const std::vector<ObjectModel>& models, const TablePlane& table,
+                          const StateOptions& options = {});
+
+}  // namespace tableclear::geometry

@@ -1,0 +1,91 @@
+#pragma once
+/// \file state.hpp
+/// The symbolic state of thesis §3.4.2 as plain data: objects, facts and action costs, with no
+/// geometry. Objects are referred to by index into State::objects; directions by index 0..3
+/// (dir1 = +axis1, dir2 = −axis1, dir3 = +axis2, dir4 = −axis2).
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace tableclear::symbolic {
+
+constexpr int kNumDirections = 4;
+using ObjectId = int;
+using DirectionId = int;
+
+/// "dir1" … "dir4" for 0 … 3.
+const char* directionName(DirectionId d);
+/// 0 … 3 for "dir1" … "dir4" (case-insensitive); −1 otherwise.
+DirectionId directionFromName(const std::string& name);
+
+/// Per-object static data: which actions exist at all and what pushes cost.
+struct ObjectInfo {
+  std::string name;
+  /// The gripper fits across the object (width in [closing, opening]); false = no grasp action.
+  bool grasp_feasible = true;
+  /// false = the push is impossible: never graspable within the length limit, or it leaves the
+  /// table. Static: not changed by any action.
+  std::array<bool, kNumDirections> push_feasible{true, true, true, true};
+  /// Cost of push(o, d), ≥ 1: ceil(exp(k·(n − d_min))).
+  std::array<int, kNumDirections> push_cost{1, 1, 1, 1};
+
+  bool operator==(const ObjectInfo& o) const {
+    return name == o.name && grasp_feasible == o.grasp_feasible &&
+           push_feasible == o.push_feasible && push_cost == o.push_cost;
+  }
+};
+
+struct On {  ///< on(top, bottom)
+  ObjectId top, bottom;
+};
+struct BlockGrasp {  ///< block_grasp(blocker, blocked)
+  ObjectId blocker, blocked;
+};
+struct BlockPush {  ///< block_push(blocker, pushed, dir)
+  ObjectId blocker, pushed;
+  DirectionId dir;
+};
+struct IkUnfeasibleDir {  ///< ik_unfeasible_dir(object, dir)
+  ObjectId object;
+  DirectionId dir;
+};
+
+/// A symbolic state. Facts are sets: canonicalize() sorts them and drops duplicates, and
+/// operator== compares canonical forms.
+struct State {
+  std::vector<ObjectInfo> objects;
+  std::vector<On> on;
+  std::vector<BlockGrasp> block_grasp;
+  std::vector<BlockPush> block_push;
+  std::vector<ObjectId> ik_unfeasible_grasp;
+  std::vector<IkUnfeasibleDir> ik_unfeasible_dir;
+  std::vector<ObjectId> removed;
+  /// Objects that must be removed. Empty vector here means: every object (see goalObjects()).
+  std::vector<ObjectId> goal;
+
+  int numObjects() const { return static_cast<int>(objects.size()); }
+  /// The goal as an explicit, sorted list.
+  std::vector<ObjectId> goalObjects() const;
+  /// Sorts every fact list and the goal, drops duplicates; an explicit goal equal to all
+  /// objects becomes empty (= all).
+  void canonicalize();
+  /// Throws std::invalid_argument naming the first fact with an index out of range, a
+  /// reflexive fact (x blocks x) or an empty/duplicate object name.
+  void validate() const;
+};
+
+bool operator==(const State& a, const State& b);
+inline bool operator!=(const State& a, const State& b) { return !(a == b); }
+
+/// Fact comparisons (lexicographic), used by canonicalize().
+bool operator<(const On& a, const On& b);
+bool operator<(const BlockGrasp& a, const BlockGrasp& b);
+bool operator<(const BlockPush& a, const BlockPush& b);
+bool operator<(const IkUnfeasibleDir& a, const IkUnfeasibleDir& b);
+bool operator==(const On& a, const On& b);
+bool operator==(const BlockGrasp& a, const BlockGrasp& b);
+bool operator==(const BlockPush& a, const BlockPush& b);
+bool operator==(const IkUnfeasibleDir& a, const IkUnfeasibleDir& b);
+
+}  // namespace tableclear::symbolic

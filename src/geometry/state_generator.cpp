@@ -1,0 +1,408 @@
+#include "tableclear/geometry/state_generator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <stdexcept>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+namespace tableclear::geometry {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// An FCL shape with its bounds in its own frame (for the cheap cull).
+struct Shape {
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  Eigen::AlignedBox3d local_bounds;
+};
+
+Shape convexShape(const TriangleMesh& hull) {
+  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(hull.triangles.size() * 4);
+  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  Shape s;
+  s.geometry = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
+  s.geometry->computeLocalAABB();
+  s.local_bounds = hull.bounds();
+  return s;
+}
+
+Shape boxShape(const Eigen::Vector3d& size) {
+  Shape s;
+  s.geometry = std::make_shared<fcl::Boxd>(size);
+  s.geometry->computeLocalAABB();
+  s.local_bounds = Eigen::AlignedBox3d(-0.5 * size, 0.5 * size);
+  return s;
+}
+
+/// World bounds of a local box under a pose (all 8 corners).
+Eigen::AlignedBox3d transformBounds(const Eigen::AlignedBox3d& box, const Pose& pose) {
+  Eigen::AlignedBox3d out;
+  for (int i = 0; i < 8; ++i) out.extend(pose * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
+  return out;
+}
+
+bool boundsWithin(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double margin) {
+  return (a.min().array() - margin <= b.max().array()).all() &&
+         (b.min().array() - margin <= a.max().array()).all();
+}
+
+bool collide(const Shape& a, const Pose& ta, const Shape& b, const Pose& tb) {
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  return fcl::collide(a.geometry.get(), ta, b.geometry.get(), tb, request, result) > 0;
+}
+
+/// Separation distance; ≤ 0 when the shapes overlap.
+double distance(const Shape& a, const Pose& ta, const Shape& b, const Pose& tb) {
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  const double d = fcl::distance(a.geometry.get(), ta, b.geometry.get(), tb, request, result);
+  return d < 0 ? 0.0 : d;
+}
+
+/// The gripper as FCL boxes with their poses in the gripper frame.
+struct GripperShapes {
+  std::vector<Shape> parts;
+  std::vector<Pose> part_poses;
+  explicit GripperShapes(const std::vector<GripperPart>& gripper_parts) {
+    for (const auto& p : gripper_parts) {
+      parts.push_back(boxShape(p.size));
+      Pose at = Pose::Identity();
+      at.translation() = p.center;
+      part_poses.push_back(at);
+    }
+  }
+  Eigen::AlignedBox3d bounds(const Pose& gripper_pose) const {
+    Eigen::AlignedBox3d out;
+    for (size_t k = 0; k < parts.size(); ++k) {
+      out.extend(transformBounds(parts[k].local_bounds, gripper_pose * part_poses[k]));
+    }
+    return out;
+  }
+};
+
+/// Everything the fact computations share: hull shapes, bounds, grasps.
+struct Workspace {
+  const std::vector<ObjectModel>& models;
+  const TablePlane& table;
+  const StateOptions& options;
+  std::vector<Shape> hulls;
+  std::vector<Eigen::AlignedBox3d> bounds;  // hull bounds, scene frame
+  std::vector<GraspInfo> grasps;
+  GripperShapes open_gripper, closed_gripper;
+
+  Workspace(const std::vector<ObjectModel>& m, const TablePlane& t, const StateOptions& o)
+      : models(m), table(t), options(o),
+        open_gripper(gripperParts(o.gripper, true)),
+        closed_gripper(gripperParts(o.gripper, false)) {
+    for (const auto& model : models) {
+      hulls.push_back(convexShape(model.hull));
+      bounds.push_back(model.hull.bounds());
+      grasps.push_back(graspFor(model, table, options));
+    }
+  }
+  int size() const { return static_cast<int>(models.size()); }
+
+  /// Clearance from the gripper at `pose` to object b (translated by `offset`), or `cap` if the
+  /// bounds are already farther apart than `cap`.
+  double gripperClearance(const GripperShapes& gripper, const Pose& pose, int b, double cap) const {
+    if (!boundsWithin(gripper.bounds(pose), bounds[static_cast<size_t>(b)], cap)) return cap;
+    double best = cap;
+    for (size_t k = 0; k < gripper.parts.size(); ++k) {
+      const Pose part_pose = pose * gripper.part_poses[k];
+      if (!boundsWithin(transformBounds(gripper.parts[k].local_bounds, part_pose),
+                        bounds[static_cast<size_t>(b)], best)) {
+        continue;
+      }
+      best = std::min(best, distance(gripper.parts[k], part_pose, hulls[static_cast<size_t>(b)],
+                                     Pose::Identity()));
+      if (best <= 0.0) return 0.0;
+    }
+    return best;
+  }
+
+  bool gripperCollides(const GripperShapes& gripper, const Pose& pose, int b) const {
+    if (!boundsWithin(gripper.bounds(pose), bounds[static_cast<size_t>(b)], 0.0)) return false;
+    for (size_t k = 0; k < gripper.parts.size(); ++k) {
+      const Pose part_pose = pose * gripper.part_poses[k];
+      if (boundsWithin(transformBounds(gripper.parts[k].local_bounds, part_pose),
+                       bounds[static_cast<size_t>(b)], 0.0) &&
+          collide(gripper.parts[k], part_pose, hulls[static_cast<size_t>(b)], Pose::Identity())) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  /// Does object a's hull, translated by `offset`, collide with object b's?
+  bool hullsCollide(int a, const Eigen::Vector3d& offset, int b) const {
+    Eigen::AlignedBox3d moved = bounds[static_cast<size_t>(a)];
+    moved.translate(offset);
+    if (!boundsWithin(moved, bounds[static_cast<size_t>(b)], 0.0)) return false;
+    Pose shift = Pose::Identity();
+    shift.translation() = offset;
+    return collide(hulls[static_cast<size_t>(a)], shift, hulls[static_cast<size_t>(b)],
+                   Pose::Identity());
+  }
+};
+
+/// Points of `a`'s table projection inside `b`'s footprint.
+int projectedPointsInside(const ObjectModel& a, const ObjectModel& b, const TablePlane& table) {
+  int count = 0;
+  for (const auto& p : a.projected_points) count += footprintContains(b, table, p) ? 1 : 0;
+  return count;
+}
+
+int pushCost(double clearance, const StateOptions& o) {
+  const double c = std::ceil(std::exp(o.push_cost_gain * (o.push_cost_safe_distance_m - clearance)));
+  return static_cast<int>(std::clamp(c, 1.0, 1e9));
+}
+
+}  // namespace
+
+void StateOptions::validate() const {
+  gripper.validate();
+  auto check = [](bool ok, const char* field, double value, const char* expected) {
+    if (!ok) {
+      throw std::invalid_argument(std::string("StateOptions::") + field + " must be " + expected +
+                                  ", got " + std::to_string(value));
+    }
+  };
+  check(grasp_depth_m >= 0 && grasp_depth_m <= gripper.finger_height_m, "grasp_depth_m",
+        grasp_depth_m, "in [0, gripper.finger_height_m]");
+  check(grasp_clearance_m >= 0 && std::isfinite(grasp_clearance_m), "grasp_clearance_m",
+        grasp_clearance_m, ">= 0");
+  check(push_step_m > 1e-4 && std::isfinite(push_step_m), "push_step_m", push_step_m, "> 1e-4");
+  check(push_max_length_m >= push_step_m && std::isfinite(push_max_length_m), "push_max_length_m",
+        push_max_length_m, ">= push_step_m");
+  check(pushing_offset_m >= 0 && std::isfinite(pushing_offset_m), "pushing_offset_m",
+        pushing_offset_m, ">= 0");
+  check(push_table_clearance_m >= 0, "push_table_clearance_m", push_table_clearance_m, ">= 0");
+  check(push_cost_gain > 0 && std::isfinite(push_cost_gain), "push_cost_gain", push_cost_gain, "> 0");
+  check(push_cost_safe_distance_m >= 0, "push_cost_safe_distance_m", push_cost_safe_distance_m,
+        ">= 0");
+  check(on_min_fraction > 0 && on_min_fraction <= 1, "on_min_fraction", on_min_fraction,
+        "in (0, 1]");
+  check(on_min_points >= 1, "on_min_points", on_min_points, ">= 1");
+  check(table_margin_m >= 0, "table_margin_m", table_margin_m, ">= 0");
+}
+
+const char* pushStatusName(PushStatus status) {
+  switch (status) {
+    case PushStatus::kFeasible: return "feasible";
+    case PushStatus::kGripperDoesNotFit: return "gripper_does_not_fit";
+    case PushStatus::kTooLong: return "too_long";
+    case PushStatus::kLeavesTable: return "leaves_table";
+  }
+  return "?";
+}
+
+Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d) {
+  switch (d) {
+    case 0: return model.axis1;
+    case 1: return -model.axis1;
+    case 2: return model.axis2;
+    case 3: return -model.axis2;
+    default: throw std::invalid_argument("push direction index must be 0..3, got " + std::to_string(d));
+  }
+}
+
+GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const StateOptions& o) {
+  GraspInfo g;
+  const Eigen::Vector3d z = -table.normal;  // approach down the table normal
+  const Eigen::Vector3d y = model.axis2;    // fingers close across the principal axis
+  g.pose = Pose::Identity();
+  g.pose.linear() << y.cross(z), y, z;
+  g.pose.translation() = model.top_centroid + o.grasp_depth_m * z;
+  g.width_m = model.box.size.y();
+  g.fits = g.width_m >= o.gripper.closing_m && g.width_m <= o.gripper.opening_m;
+  return g;
+}
+
+StateResult generateState(const std::vector<ObjectModel>& models, const TablePlane& table,
+                          const StateOptions& options) {
+  options.validate();
+  {
+    std::set<std::string> names;
+    for (const auto& m : models) {
+      if (!names.insert(m.name).second) {
+        throw std::invalid_argument("generateState: two object models are named '" + m.name + "'");
+      }
+    }
+  }
+  const auto t_start = Clock::now();
+  const Workspace ws(models, table, options);
+  const int n = ws.size();
+
+  StateResult result;
+  result.objects.resize(static_cast<size_t>(n));
+  result.state.objects.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    result.state.objects[static_cast<size_t>(i)].name = models[static_cast<size_t>(i)].name;
+    result.state.objects[static_cast<size_t>(i)].grasp_feasible = ws.grasps[static_cast<size_t>(i)].fits;
+    result.objects[static_cast<size_t>(i)].grasp = ws.grasps[static_cast<size_t>(i)];
+  }
+
+  // on(A, B), from the table projections (thesis §4.4.3).
+  auto t0 = Clock::now();
+  std::vector<std::vector<char>> supports(static_cast<size_t>(n), std::vector<char>(static_cast<size_t>(n), 0));
+  auto threshold = [&](int i) {
+    return std::max<double>(options.on_min_points,
+                            options.on_min_fraction *
+                                static_cast<double>(models[static_cast<size_t>(i)].projected_points.size()));
+  };
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const auto& ba = ws.bounds[static_cast<size_t>(a)];
+      const auto& bb = ws.bounds[static_cast<size_t>(b)];
+      if (ba.min().x() > bb.max().x() || bb.min().x() > ba.max().x() ||
+          ba.min().y() > bb.max().y() || bb.min().y() > ba.max().y()) {
+        continue;
+      }
+      const auto& ma = models[static_cast<size_t>(a)];
+      const auto& mb = models[static_cast<size_t>(b)];
+      const int a_in_b = projectedPointsInside(ma, mb, table);
+      const int b_in_a = projectedPointsInside(mb, ma, table);
+      if (a_in_b >= threshold(a) && b_in_a < threshold(b)) {
+        result.state.on.push_back({a, b});
+        supports[static_cast<size_t>(a)][static_cast<size_t>(b)] = 1;
+      } else if (b_in_a >= threshold(b) && a_in_b < threshold(a)) {
+        result.state.on.push_back({b, a});
+        supports[static_cast<size_t>(b)][static_cast<size_t>(a)] = 1;
+      }
+    }
+  }
+  result.timings.on_ms = msSince(t0);
+
+  // block_grasp(B, A): open gripper at A's grasp pose vs every other hull (thesis Algorithm 3).
+  t0 = Clock::now();
+  for (int a = 0; a < n; ++a) {
+    const Pose& grasp = ws.grasps[static_cast<size_t>(a)].pose;
+    for (int b = 0; b < n; ++b) {
+      if (b == a || supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
+      if (ws.gripperClearance(ws.open_gripper, grasp, b, options.grasp_clearance_m) <
+          options.grasp_clearance_m) {
+        result.state.block_grasp.push_back({b, a});
+      }
+    }
+  }
+  result.timings.block_grasp_ms = msSince(t0);
+
+  // block_push(B, A, d), push lengths and costs (thesis Algorithm 4, per-direction BO).
+  t0 = Clock::now();
+  const int max_steps =
+      static_cast<int>(std::floor(options.push_max_length_m / options.push_step_m + 1e-9));
+  const GripperParams& gp = options.gripper;
+  for (int a = 0; a < n; ++a) {
+    const ObjectModel& model = models[static_cast<size_t>(a)];
+    const GraspInfo& grasp = ws.grasps[static_cast<size_t>(a)];
+    auto& info = result.state.objects[static_cast<size_t>(a)];
+    for (int d = 0; d < symbolic::kNumDirections; ++d) {
+      PushInfo& push = result.objects[static_cast<size_t>(a)].pushes[static_cast<size_t>(d)];
+      const Eigen::Vector3d dir = pushDirection(model, d);
+      push.direction = dir;
+      std::vector<char> known(static_cast<size_t>(n), 0);  // BO
+      known[static_cast<size_t>(a)] = 1;
+      auto graspableAt = [&](const Eigen::Vector3d& offset) {
+        Pose pose = grasp.pose;
+        pose.translation() += offset;
+        for (int b = 0; b < n; ++b) {
+          if (known[static_cast<size_t>(b)]) continue;
+          // Bounds are those of b at rest; `pose` already carries the offset.
+          if (ws.gripperClearance(ws.open_gripper, pose, b, options.grasp_clearance_m) <
+              options.grasp_clearance_m) {
+            return false;
+          }
+        }
+        return true;
+      };
+      auto stepLeavesTable = [&](const Eigen::Vector3d& offset) {
+        for (const auto& v : model.footprint) {
+          if (!table.containsProjection(v + offset, options.table_margin_m)) return true;
+        }
+        return false;
+      };
+
+      int steps = 0;
+      if (!grasp.fits) {
+        push.status = PushStatus::kGripperDoesNotFit;
+      } else {
+        bool graspable = graspableAt(Eigen::Vector3d::Zero());
+        while (!graspable) {
+          ++steps;
+          if (steps > max_steps) {
+            push.status = PushStatus::kTooLong;
+            break;
+          }
+          const Eigen::Vector3d offset = (steps * options.push_step_m) * dir;
+          if (stepLeavesTable(offset)) {
+            push.status = PushStatus::kLeavesTable;
+            break;
+          }
+          for (int b = 0; b < n; ++b) {
+            if (!known[static_cast<size_t>(b)] && ws.hullsCollide(a, offset, b)) {
+              known[static_cast<size_t>(b)] = 1;
+              result.state.block_push.push_back({b, a, d});
+            }
+          }
+          graspable = graspableAt(offset);
+        }
+      }
+      push.length_m = push.feasible() ? steps * options.push_step_m : 0.0;
+
+      // Pushing pose: closed gripper behind A, closing direction across the push.
+      double behind = 0.0;  // extent of A's hull behind its centroid along −dir
+      for (const auto& v : model.hull.vertices) behind = std::max(behind, (model.centroid - v).dot(dir));
+      const Eigen::Vector3d z = -table.normal;
+      const Eigen::Vector3d y = table.normal.cross(dir);
+      const double top_height = table.signedDistance(model.top_centroid);
+      const double closing_height = std::max(top_height - options.grasp_depth_m,
+                                             0.5 * gp.finger_height_m + options.push_table_clearance_m);
+      push.pushing_pose = Pose::Identity();
+      push.pushing_pose.linear() << y.cross(z), y, z;
+      push.pushing_pose.translation() = table.project(model.centroid) -
+                                        (behind + options.pushing_offset_m + 0.5 * gp.depth_m) * dir +
+                                        closing_height * table.normal;
+      push.final_pose = push.pushing_pose;
+      push.final_pose.translation() += push.length_m * dir;
+
+      if (push.feasible()) {
+        for (int b = 0; b < n; ++b) {
+          if (!known[static_cast<size_t>(b)] &&
+              ws.gripperCollides(ws.closed_gripper, push.pushing_pose, b)) {
+            known[static_cast<size_t>(b)] = 1;
+            result.state.block_push.push_back({b, a, d});
+          }
+        }
+        double clearance = options.push_cost_safe_distance_m;
+        for (int b = 0; b < n && clearance > 0.0; ++b) {
+          if (known[static_cast<size_t>(b)]) continue;
+          clearance = std::min(clearance, ws.gripperClearance(ws.closed_gripper, push.pushing_pose,
+                                                              b, clearance));
+        }
+        push.clearance_m = clearance;
+        push.cost = pushCost(clearance, options);
+      }
+      info.push_feasible[static_cast<size_t>(d)] = push.feasible();
+      info.push_cost[static_cast<size_t>(d)] = push.cost;
+    }
+  }
+  result.timings.block_push_ms = msSince(t0);
+  result.timings.total_ms = msSince(t_start);
+  result.state.canonicalize();
+  return result;
+}
+
+}  // namespace tableclear::geometry

@@ -1,0 +1,6 @@
+add_library(tableclear_symbolic state.cpp pddl.cpp)
+add_library(tableclear::symbolic ALIAS tableclear_symbolic)
+target_include_directories(tableclear_symbolic PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# symbolic sees no geometry: it depends on core only for errors.
+target_link_libraries(tableclear_symbolic PUBLIC tableclear_core PRIVATE tableclear_warnings)

@@ -1,0 +1,26 @@
+include(GoogleTest)
+# tableclear_test(NAME SOURCES... LIBS ...): one GoogleTest executable, tests discovered by ctest.
+function(tableclear_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main tableclear_warnings)
+  target_compile_definitions(${name} PRIVATE
+    TABLECLEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TABLECLEAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    TABLECLEAR_CLI="$<TARGET_FILE:tableclear>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+tableclear_test(test_core
+  SOURCES core/test_pose.cpp core/test_mesh.cpp core/test_scene_io.cpp core/test_object_model.cpp
+  LIBS tableclear_core nlohmann_json::nlohmann_json)
+tableclear_test(test_symbolic
+  SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp
+  LIBS tableclear_symbolic)
+tableclear_test(test_geometry
+  SOURCES geometry/test_gripper.cpp geometry/test_state_generator.cpp
+  LIBS tableclear_geometry)
+tableclear_test(test_cli
+  SOURCES apps/test_cli.cpp
+  LIBS tableclear_core nlohmann_json::nlohmann_json)
+add_dependencies(test_cli tableclear)
