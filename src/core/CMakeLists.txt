@@ -14,6 +14,7 @@ add_library(tableclear_core
   object_model.cpp
   raycast.cpp
   perfect_perception.cpp
+  random_scene.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene_text.cpp)
 add_library(tableclear::core ALIAS tableclear_core)
 target_include_directories(tableclear_core PUBLIC

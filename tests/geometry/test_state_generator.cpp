@@ -1,1 +1,260 @@
-// placeholder
+// State generation on hand-built scenes whose facts were worked out by hand (see comments).
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "scene_builder.hpp"
+#include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/geometry/state_generator.hpp"
+
+namespace tableclear::geometry {
+namespace {
+
+using test::box;
+using test::sceneOf;
+using Facts2 = std::set<std::pair<std::string, std::string>>;
+using Facts3 = std::set<std::tuple<std::string, std::string, std::string>>;
+
+struct Generated {
+  PerfectPerceptionResult seen;
+  StateResult r;
+  int index(const std::string& name) const {
+    for (int i = 0; i < r.state.numObjects(); ++i) {
+      if (r.state.objects[static_cast<size_t>(i)].name == name) return i;
+    }
+    ADD_FAILURE() << "no object " << name;
+    return 0;
+  }
+  const ObjectState& object(const std::string& name) const {
+    return r.objects[static_cast<size_t>(index(name))];
+  }
+  std::string name(int i) const { return r.state.objects[static_cast<size_t>(i)].name; }
+  Facts2 on() const {
+    Facts2 f;
+    for (const auto& x : r.state.on) f.insert({name(x.top), name(x.bottom)});
+    return f;
+  }
+  Facts2 blockGrasp() const {
+    Facts2 f;
+    for (const auto& x : r.state.block_grasp) f.insert({name(x.blocker), name(x.blocked)});
+    return f;
+  }
+  Facts3 blockPush() const {
+    Facts3 f;
+    for (const auto& x : r.state.block_push) {
+      f.insert({name(x.blocker), name(x.pushed), symbolic::directionName(x.dir)});
+    }
+    return f;
+  }
+};
+
+Generated generate(const Scene& scene, const StateOptions& options = {}) {
+  Generated g;
+  g.seen = perceiveGroundTruth(scene);
+  g.r = generateState(g.seen.models, g.seen.table, options);
+  return g;
+}
+
+TEST(StateGenerator, IsolatedObjectIsGraspableAndInNoFact) {
+  const auto g = generate(sceneOf({box("alone", 0.6, 0.0, {0.05, 0.12, 0.05}, 0.3)}));
+  ASSERT_EQ(g.r.state.numObjects(), 1);
+  EXPECT_TRUE(g.object("alone").grasp.fits);
+  EXPECT_TRUE(g.r.state.objects[0].grasp_feasible);
+  EXPECT_TRUE(g.r.state.on.empty());
+  EXPECT_TRUE(g.r.state.block_grasp.empty());
+  EXPECT_TRUE(g.r.state.block_push.empty());
+  for (const auto& p : g.object("alone").pushes) {
+    EXPECT_TRUE(p.feasible());
+    EXPECT_EQ(p.length_m, 0.0);  // already graspable: nothing to push for
+    EXPECT_EQ(p.cost, 1);        // nothing near the pushing pose
+  }
+}
+
+TEST(StateGenerator, BoxOnAnotherIsOnAndNotTheReverse) {
+  const auto g = generate(sceneOf({box("bottom", 0.6, 0.0, {0.12, 0.16, 0.04}),
+                                   box("top", 0.6, 0.01, {0.05, 0.07, 0.04}, 0.4, 0.04)}));
+  ASSERT_EQ(g.r.state.numObjects(), 2);
+  EXPECT_EQ(g.on(), (Facts2{{"top", "bottom"}}));
+  // The support does not block the grasp of what stands on it (rule in the header).
+  EXPECT_EQ(g.blockGrasp().count({"bottom", "top"}), 0u);
+}
+
+TEST(StateGenerator, HiddenObjectUnderAWiderOneIsUnseen) {
+  const auto g = generate(sceneOf({box("small", 0.6, 0.0, {0.03, 0.03, 0.03}),
+                                   box("lid", 0.6, 0.0, {0.10, 0.10, 0.01}, 0.0, 0.03)}));
+  EXPECT_EQ(g.seen.models.size(), 1u);
+  ASSERT_EQ(g.seen.unseen.size(), 1u);
+  EXPECT_NE(g.seen.unseen[0].find("small"), std::string::npos);
+}
+
+TEST(StateGenerator, BoxesOneCentimetreApartBlockEachOthersGrasp) {
+  // Long axes along x, side by side along y with a 1 cm gap: the open fingers (7 cm apart
+  // across y) reach into the neighbour.
+  const auto g = generate(sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}),
+                                   box("b", 0.6, 0.06, {0.12, 0.05, 0.05})}));
+  EXPECT_EQ(g.blockGrasp(), (Facts2{{"a", "b"}, {"b", "a"}}));
+  EXPECT_TRUE(g.on().empty());
+}
+
+TEST(StateGenerator, BoxesFarApartDoNotBlock) {
+  // 20 cm gap: beyond the pushing pose (5 cm offset + 6 cm gripper depth) and the grasp margin.
+  const auto g = generate(sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}),
+                                   box("b", 0.6, 0.25, {0.12, 0.05, 0.05})}));
+  EXPECT_TRUE(g.blockGrasp().empty());
+  EXPECT_TRUE(g.blockPush().empty());
+}
+
+TEST(StateGenerator, BoxWiderThanTheOpeningIsNotGraspableAndCannotBePushed) {
+  const auto g = generate(sceneOf({box("wide", 0.6, 0.0, {0.09, 0.12, 0.05})}));
+  const auto& o = g.object("wide");
+  EXPECT_FALSE(o.grasp.fits);
+  EXPECT_GT(o.grasp.width_m, GripperParams{}.opening_m);
+  EXPECT_FALSE(g.r.state.objects[0].grasp_feasible);
+  for (int d = 0; d < 4; ++d) {
+    EXPECT_EQ(o.pushes[static_cast<size_t>(d)].status, PushStatus::kGripperDoesNotFit);
+    EXPECT_FALSE(g.r.state.objects[0].push_feasible[static_cast<size_t>(d)]);
+  }
+}
+
+TEST(StateGenerator, ThinBoxNarrowerThanTheClosedGripperIsNotGraspable) {
+  const auto g = generate(sceneOf({box("thin", 0.6, 0.0, {0.15, 0.02, 0.05})}));
+  EXPECT_FALSE(g.object("thin").grasp.fits);
+}
+
+/// Thesis Fig. 4.32: o0 and o1 side by side (long axes along x, 1 cm apart), o2 across their
+/// +x ends (long axis along y), 1 cm away. Worked out by hand with the default options:
+///  o0 dir1 (+x) runs into o2; dir2 (−x) is free but the pushing pose (at +x) hits o2;
+///  dir3 (+y) runs into o1; dir4 (−y) has its pushing pose inside o1. o1 likewise. o2's
+///  dir3 (−x) runs into o0 and o1, its dir4 pushing pose (at −x) hits both; along its long
+///  axis (dir1, dir2) it is free. These are exactly the thesis's twelve block_push facts.
+TEST(StateGenerator, ThesisFigure432Facts) {
+  const auto g = generate(sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}),
+                                   box("o1", 0.55, 0.06, {0.15, 0.05, 0.05}),
+                                   box("o2", 0.66, 0.03, {0.05, 0.15, 0.05})}));
+  ASSERT_EQ(g.r.state.numObjects(), 3);
+  EXPECT_TRUE(g.on().empty());
+  EXPECT_EQ(g.blockGrasp(), (Facts2{{"o1", "o0"}, {"o0", "o1"}, {"o0", "o2"}, {"o1", "o2"}}));
+  EXPECT_EQ(g.blockPush(), (Facts3{{"o2", "o0", "dir1"}, {"o2", "o0", "dir2"},
+                                   {"o1", "o0", "dir3"}, {"o1", "o0", "dir4"},
+                                   {"o2", "o1", "dir1"}, {"o2", "o1", "dir2"},
+                                   {"o0", "o1", "dir3"}, {"o0", "o1", "dir4"},
+                                   {"o0", "o2", "dir3"}, {"o1", "o2", "dir3"},
+                                   {"o0", "o2", "dir4"}, {"o1", "o2", "dir4"}}));
+  // Push lengths (multiples of 3 cm) from the same hand computation.
+  const auto& o0 = g.object("o0").pushes;
+  EXPECT_NEAR(o0[0].length_m, 0.15, 1e-9);  // gripper 2 cm past o1's end
+  EXPECT_NEAR(o0[1].length_m, 0.15, 1e-9);
+  EXPECT_NEAR(o0[2].length_m, 0.03, 1e-9);  // o1 ignored once it blocks
+  EXPECT_NEAR(o0[3].length_m, 0.06, 1e-9);  // fingers 2 cm clear of o1
+  const auto& o2 = g.object("o2").pushes;
+  EXPECT_NEAR(o2[0].length_m, 0.12, 1e-9);
+  EXPECT_NEAR(o2[1].length_m, 0.12, 1e-9);
+  EXPECT_NEAR(o2[3].length_m, 0.06, 1e-9);
+  // Directions follow the sign rule: o2's axis1 is +y, so dir3 = axis2 = z × y = −x.
+  EXPECT_NEAR(o2[0].direction.y(), 1.0, 1e-6);
+  EXPECT_NEAR(o2[2].direction.x(), -1.0, 1e-6);
+}
+
+TEST(StateGenerator, PushThatLeavesTheTableIsInfeasible) {
+  // Near the +x edge (table ends at x = 1.35), grasp blocked by a neighbour along y; pushing
+  // along +x would cross the edge before the gripper is clear.
+  const auto g = generate(sceneOf({box("edge", 1.28, 0.0, {0.12, 0.05, 0.05}),
+                                   box("side", 1.28, 0.06, {0.12, 0.05, 0.05})}));
+  const auto& p = g.object("edge").pushes;
+  EXPECT_EQ(p[0].status, PushStatus::kLeavesTable);
+  EXPECT_FALSE(g.r.state.objects[static_cast<size_t>(g.index("edge"))].push_feasible[0]);
+  EXPECT_TRUE(p[1].feasible());  // away from the edge
+}
+
+TEST(StateGenerator, PushLongerThanTheLimitIsInfeasible) {
+  StateOptions options;
+  options.push_max_length_m = 0.09;  // o0 dir1 needs 0.15 in the Fig. 4.32 scene
+  const auto g = generate(sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}),
+                                   box("o1", 0.55, 0.06, {0.15, 0.05, 0.05})}),
+                          options);
+  EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kTooLong);
+  EXPECT_TRUE(g.object("o0").pushes[2].feasible());
+}
+
+TEST(StateGenerator, PushCostFollowsTheClearanceAtThePushingPose) {
+  // "near" sits 3 cm behind the pushing pose of a's dir1 (−x side of a); nothing else around.
+  // Pushing pose front face: a's back (x = 0.54) − 5 cm = 0.49; gripper depth 6 cm → its back
+  // at 0.43. "near" ends at 0.40: clearance ≈ 3 cm → cost ceil(e^{100·0.02}) = 8.
+  const auto g = generate(sceneOf({box("a", 0.60, 0.0, {0.12, 0.05, 0.05}),
+                                   box("near", 0.37, 0.0, {0.06, 0.05, 0.05})}));
+  const auto& p = g.object("a").pushes[0];
+  ASSERT_TRUE(p.feasible());
+  EXPECT_NEAR(p.clearance_m, 0.03, 0.005);
+  EXPECT_EQ(p.cost, static_cast<int>(std::ceil(std::exp(100 * (0.05 - p.clearance_m)))));
+  EXPECT_GE(p.cost, 5);
+  EXPECT_LE(p.cost, 13);
+  // The other directions have their pushing poses far from "near": cost 1.
+  EXPECT_EQ(g.object("a").pushes[1].cost, 1);
+}
+
+TEST(StateGenerator, GraspPoseFollowsTheDefinitions) {
+  const auto g = generate(sceneOf({box("a", 0.6, 0.1, {0.05, 0.12, 0.06}, 0.0)}));
+  const auto& grasp = g.object("a").grasp;
+  const auto& model = g.seen.models[0];
+  // Approach down the normal; closing across the principal axis (axis1 ≈ ±y here).
+  EXPECT_NEAR(grasp.pose.linear().col(2).z(), -1.0, 1e-12);
+  EXPECT_NEAR(std::abs(model.axis1.y()), 1.0, 1e-6);
+  EXPECT_NEAR(std::abs(grasp.pose.linear().col(1).x()), 1.0, 1e-6);
+  EXPECT_NEAR(grasp.pose.translation().z(), model.top_centroid.z() - 0.0225, 1e-12);
+  EXPECT_NEAR(grasp.width_m, 0.05, 0.005);
+}
+
+TEST(StateGenerator, DeterministicForTheSameInput) {
+  const Scene scene = defaultScene();
+  const auto a = generate(scene);
+  const auto b = generate(scene);
+  EXPECT_EQ(a.r.state, b.r.state);
+  EXPECT_EQ(a.blockPush(), b.blockPush());
+}
+
+TEST(StateGenerator, ThesisScenesGiveFacts) {
+  const std::filesystem::path dir = std::filesystem::path(TABLECLEAR_SHARED_DIR) / "scenes/thesis";
+  int scenes = 0;
+  for (const char* file : {"simple3_1.json", "simple4_1.json", "simple5_1.json", "comparison1.json"}) {
+    SCOPED_TRACE(file);
+    const Scene scene = readScene((dir / file).string());
+    const auto g = generate(scene);
+    EXPECT_EQ(g.r.state.numObjects(), static_cast<int>(scene.objects.size()));
+    EXPECT_TRUE(g.seen.unseen.empty());
+    EXPECT_FALSE(g.r.state.block_push.empty());  // all four are cluttered
+    EXPECT_FALSE(g.r.state.block_grasp.empty());
+    EXPECT_NO_THROW(g.r.state.validate());
+    ++scenes;
+  }
+  EXPECT_EQ(scenes, 4);
+}
+
+TEST(StateGenerator, CylinderOnTheBigBoxInSimple5IsOnIt) {
+  const Scene scene = readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
+  const auto g = generate(scene);
+  EXPECT_EQ(g.on(), (Facts2{{"wood_cylinder_5x2cm", "wood_cube_10cm"}}));
+}
+
+TEST(StateGenerator, RejectsBadOptionsAndDuplicateNames) {
+  const auto seen = perceiveGroundTruth(sceneOf({box("a", 0.6, 0.0, {0.05, 0.1, 0.05})}));
+  StateOptions bad;
+  bad.push_step_m = 0;
+  EXPECT_THROW(generateState(seen.models, seen.table, bad), std::invalid_argument);
+  auto twice = seen.models;
+  twice.push_back(twice[0]);
+  EXPECT_THROW(generateState(twice, seen.table), std::invalid_argument);
+}
+
+TEST(StateGenerator, EmptySceneGivesEmptyState) {
+  const auto g = generate(sceneOf({}));
+  EXPECT_EQ(g.r.state.numObjects(), 0);
+}
+
+}  // namespace
+}  // namespace tableclear::geometry

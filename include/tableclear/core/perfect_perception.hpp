@@ -14,7 +14,7 @@
 namespace tableclear {
 
 struct PerfectPerceptionOptions {
-  double grid_step_m = 0.004;  ///< spacing of the vertical rays (a 640×480 camera 0.7 m up ≈ 1.8 mm)
+  double grid_step_m = 0.002;  ///< spacing of the vertical rays (a 640×480 camera 0.7 m up: ≈ 1.2 mm)
   int min_points = 8;          ///< objects with fewer visible points are unseen
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;

@@ -1,0 +1,41 @@
+#pragma once
+// Hand-built scenes for tests: boxes and cylinders on the default table (x 0.15..1.35,
+// y −0.5..0.5, top at z = 0).
+
+#include <string>
+
+#include "tableclear/core/scene.hpp"
+
+namespace tableclear::test {
+
+/// A box resting on the table (or at `z_bottom`), yaw in rad. \param size full lengths
+inline SceneObject box(const std::string& name, double x, double y, Eigen::Vector3d size,
+                       double yaw = 0.0, double z_bottom = 0.0) {
+  SceneObject o;
+  o.name = name;
+  o.shape = ShapeType::kBox;
+  o.size = size;
+  o.pose = poseFromXyzRpy({x, y, z_bottom + 0.5 * size.z()}, {0, 0, yaw});
+  return o;
+}
+
+/// A cylinder standing on the table (axis up).
+inline SceneObject cylinder(const std::string& name, double x, double y, double radius,
+                            double length, double z_bottom = 0.0) {
+  SceneObject o;
+  o.name = name;
+  o.shape = ShapeType::kCylinder;
+  o.radius = radius;
+  o.length = length;
+  o.pose = poseFromXyzRpy({x, y, z_bottom + 0.5 * length}, {0, 0, 0});
+  return o;
+}
+
+inline Scene sceneOf(std::initializer_list<SceneObject> objects, const std::string& name = "test") {
+  Scene s;
+  s.name = name;
+  s.objects = objects;
+  return s;
+}
+
+}  // namespace tableclear::test
