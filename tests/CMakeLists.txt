@@ -4,6 +4,7 @@ function(tableclear_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main tableclear_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     TABLECLEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TABLECLEAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
@@ -12,7 +13,8 @@ function(tableclear_test name)
 endfunction()
 
 tableclear_test(test_core
-  SOURCES core/test_pose.cpp core/test_mesh.cpp core/test_scene_io.cpp core/test_object_model.cpp
+  SOURCES core/test_pose.cpp core/test_mesh.cpp core/test_mesh_io.cpp core/test_scene_io.cpp
+          core/test_object_model.cpp
   LIBS tableclear_core nlohmann_json::nlohmann_json)
 tableclear_test(test_symbolic
   SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp
@@ -22,5 +24,5 @@ tableclear_test(test_geometry
   LIBS tableclear_geometry)
 tableclear_test(test_cli
   SOURCES apps/test_cli.cpp
-  LIBS tableclear_core nlohmann_json::nlohmann_json)
+  LIBS tableclear_symbolic tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_cli tableclear)

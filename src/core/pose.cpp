@@ -13,17 +13,18 @@ Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {
 }
 
 Eigen::Vector3d rpyFromRotation(const Eigen::Matrix3d& r) {
-  // R = Rz(y) Ry(p) Rx(r): r20 = −sin p, r21 = cos p sin r, r22 = cos p cos r,
-  // r10 = sin y cos p, r00 = cos y cos p. atan2 keeps pitch accurate near ±π/2, where asin
-  // would lose half the digits (objects lying on their side have pitch ≈ ±π/2).
+  // R = Rz(y) Ry(p) Rx(r): r20 = −sin p, r10 = sin y cos p, r00 = cos y cos p. atan2 keeps pitch
+  // accurate near ±π/2 (objects lying on their side), where asin loses half the digits. Roll is
+  // read from Rz(−yaw)·R = Ry(p)·Rx(r) rather than from r21, r22, which carry a factor cos p
+  // that vanishes at gimbal lock.
   const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
   const double pitch = std::atan2(-r(2, 0), cos_pitch);
-  if (cos_pitch < 1e-10) {
-    // Gimbal lock: only yaw ∓ roll is defined; take roll = 0, so R = Rz(yaw)·Ry(pitch) and
-    // r01 = −sin yaw, r11 = cos yaw.
-    return {0.0, pitch, std::atan2(-r(0, 1), r(1, 1))};
-  }
-  return {std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0))};
+  // At gimbal lock only yaw ∓ roll is defined: then R = Rz(yaw)·Ry(pitch) with roll = 0.
+  const double yaw =
+      cos_pitch < 1e-15 ? std::atan2(-r(0, 1), r(1, 1)) : std::atan2(r(1, 0), r(0, 0));
+  const double sy = std::sin(yaw), cy = std::cos(yaw);
+  const double roll = std::atan2(sy * r(0, 2) - cy * r(1, 2), cy * r(1, 1) - sy * r(0, 1));
+  return {roll, pitch, yaw};
 }
 
 Pose poseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {

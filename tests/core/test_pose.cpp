@@ -36,7 +36,7 @@ TEST(Pose, GimbalLockStillReproducesTheRotation) {
   const Eigen::Vector3d rpy(0.4, M_PI / 2, 0.9);
   const Eigen::Vector3d back = rpyFromRotation(rotationFromRpy(rpy));
   EXPECT_TRUE(rotationFromRpy(back).isApprox(rotationFromRpy(rpy), 1e-9));
-  EXPECT_EQ(back.x(), 0.0);
+  EXPECT_NEAR(back.x(), 0.0, 1e-9);  // only yaw − roll is defined: roll is taken as 0
 }
 
 TEST(Pose, PoseFromXyzRpyPlacesPoints) {

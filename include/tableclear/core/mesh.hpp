@@ -40,7 +40,8 @@ std::vector<Eigen::Vector2d> convexHull2d(const std::vector<Eigen::Vector2d>& po
                                           std::string* why = nullptr);
 
 /// Loads a triangle mesh from a Wavefront OBJ or STL (ASCII or binary) file.
-/// \throws InputError (kFileNotFound, kMalformedFile) naming the file and the problem.
+/// \throws InputError naming the file and the problem: kFileNotFound, kMalformedFile (syntax,
+///   truncated, non-finite, no triangles), kInvalidContent (extension not .obj/.stl).
 TriangleMesh loadMesh(const std::string& path);
 
 }  // namespace tableclear
