@@ -29,10 +29,12 @@ struct ObjectInfo {
   std::array<bool, kNumDirections> push_feasible{true, true, true, true};
   /// Cost of push(o, d), ≥ 1: ceil(exp(k·(n − d_min))).
   std::array<int, kNumDirections> push_cost{1, 1, 1, 1};
+  /// The object must be removed for the goal to hold; sub-goals clear it.
+  bool in_goal = true;
 
   bool operator==(const ObjectInfo& o) const {
     return name == o.name && grasp_feasible == o.grasp_feasible &&
-           push_feasible == o.push_feasible && push_cost == o.push_cost;
+           push_feasible == o.push_feasible && push_cost == o.push_cost && in_goal == o.in_goal;
   }
 };
 
@@ -61,17 +63,21 @@ struct State {
   std::vector<ObjectId> ik_unfeasible_grasp;
   std::vector<IkUnfeasibleDir> ik_unfeasible_dir;
   std::vector<ObjectId> removed;
-  /// Objects that must be removed. Empty vector here means: every object (see goalObjects()).
-  std::vector<ObjectId> goal;
+  // The goal is ObjectInfo::in_goal per object, so "remove nothing" (all false) is a goal too.
 
   int numObjects() const { return static_cast<int>(objects.size()); }
-  /// The goal as an explicit, sorted list.
+  /// The goal as an explicit, sorted list: the objects with ObjectInfo::in_goal set (possibly
+  /// none).
   std::vector<ObjectId> goalObjects() const;
-  /// Sorts every fact list and the goal, drops duplicates; an explicit goal equal to all
-  /// objects becomes empty (= all).
+  /// Sorts every fact list and drops duplicates.
   void canonicalize();
-  /// Throws std::invalid_argument naming the first fact with an index out of range, a
-  /// reflexive fact (x blocks x) or an empty/duplicate object name.
+  /// Throws std::invalid_argument (message starting "State: ") for the first problem found:
+  /// - an object with an empty name, or a name repeated (names are case-sensitive);
+  /// - a push_cost below 1;
+  /// - in on, block_grasp, block_push, ik_unfeasible_grasp, ik_unfeasible_dir or removed: an
+  ///   object index outside 0..numObjects()-1 or a direction outside 0..3 (the message names the
+  ///   list, the position and the values);
+  /// - a reflexive fact: on(x, x), block_grasp(x, x) or block_push(x, x, d).
   void validate() const;
 };
 
