@@ -13,6 +13,7 @@
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/core/random_scene.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/symbolic/pddl.hpp"
@@ -24,6 +25,8 @@ struct StateArgs {
   std::string scene_path;
   std::string json_out;
   std::string pddl_dir;
+  int random_count = 0;
+  unsigned seed = 1;
   double grid_step_m = PerfectPerceptionOptions{}.grid_step_m;
   bool quiet = false;
 };
@@ -82,7 +85,12 @@ void printSummary(const std::string& scene_name, const std::vector<ObjectModel>&
 }
 
 int runState(const StateArgs& args) {
-  const Scene scene = args.scene_path.empty() ? defaultScene() : readScene(args.scene_path);
+  if (args.random_count > 0 && !args.scene_path.empty()) {
+    throw InputError(ExitCode::kUsage, "give either a scene file or --random, not both");
+  }
+  const Scene scene = args.random_count > 0     ? randomClutteredScene(args.random_count, args.seed)
+                      : args.scene_path.empty() ? defaultScene()
+                                                : readScene(args.scene_path);
   PerfectPerceptionOptions perception;
   perception.grid_step_m = args.grid_step_m;
   try {
@@ -139,6 +147,10 @@ Command addStateCommand(CLI::App& app) {
   cmd->add_option("--json", args->json_out, "write the tableclear-state/1 document to this file");
   cmd->add_option("--pddl-dir", args->pddl_dir,
                   "write domain.pddl and problem.pddl (Fast Downward input) into this folder");
+  cmd->add_option("--random", args->random_count,
+                  "instead of a scene file, a random cluttered scene of N objects")
+      ->check(CLI::Range(1, 200));
+  cmd->add_option("--seed", args->seed, "seed of --random")->capture_default_str();
   cmd->add_option("--grid-step", args->grid_step_m,
                   "spacing of the simulated top-down camera rays, m")
       ->capture_default_str();

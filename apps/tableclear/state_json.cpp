@@ -3,21 +3,21 @@
 namespace tableclear::cli {
 namespace {
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::ordered_json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
-nlohmann::json stateToJson(const std::string& scene_name, const std::vector<ObjectModel>& models,
+nlohmann::ordered_json stateToJson(const std::string& scene_name, const std::vector<ObjectModel>& models,
                            const geometry::StateResult& result,
                            const std::vector<std::string>& unseen, double models_ms) {
   const symbolic::State& s = result.state;
   auto name = [&](int i) { return s.objects[static_cast<size_t>(i)].name; };
-  nlohmann::json doc;
+  nlohmann::ordered_json doc;
   doc["format"] = "tableclear-state/1";
   doc["scene"] = scene_name;
 
-  nlohmann::json objects = nlohmann::json::array();
-  nlohmann::json pushes = nlohmann::json::array();
+  nlohmann::ordered_json objects = nlohmann::ordered_json::array();
+  nlohmann::ordered_json pushes = nlohmann::ordered_json::array();
   for (size_t i = 0; i < models.size(); ++i) {
     const auto& m = models[i];
     const auto& o = result.objects[i];
@@ -46,8 +46,8 @@ nlohmann::json stateToJson(const std::string& scene_name, const std::vector<Obje
   }
   doc["objects"] = std::move(objects);
 
-  nlohmann::json on = nlohmann::json::array(), bg = nlohmann::json::array(),
-                 bp = nlohmann::json::array();
+  nlohmann::ordered_json on = nlohmann::ordered_json::array(), bg = nlohmann::ordered_json::array(),
+                 bp = nlohmann::ordered_json::array();
   for (const auto& f : s.on) on.push_back({name(f.top), name(f.bottom)});
   for (const auto& f : s.block_grasp) bg.push_back({name(f.blocker), name(f.blocked)});
   for (const auto& f : s.block_push) {

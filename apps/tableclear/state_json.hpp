@@ -13,7 +13,7 @@ namespace tableclear::cli {
 /// \param[in] scene_name name of the scene the state came from
 /// \param[in] unseen objects of the scene without a model, with the reason
 /// \param[in] models_ms time spent building the object models
-nlohmann::json stateToJson(const std::string& scene_name, const std::vector<ObjectModel>& models,
+nlohmann::ordered_json stateToJson(const std::string& scene_name, const std::vector<ObjectModel>& models,
                            const geometry::StateResult& result,
                            const std::vector<std::string>& unseen, double models_ms);
 

@@ -1,1 +1,181 @@
-// placeholder
+// End-to-end tests of the real tableclear binary on real files.
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tableclear/core/io.hpp"
+#include "tableclear/symbolic/pddl.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun runCli(const std::string& args) {
+  const std::string cmd = std::string(TABLECLEAR_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  CliRun r{-1, ""};
+  if (!pipe) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("tableclear_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  fs::path dir_;
+};
+
+const std::string kShared = TABLECLEAR_SHARED_DIR;
+
+TEST_F(Cli, StateWritesJsonAndPddlThatAgree) {
+  const CliRun ok = runCli("state " + kShared + "/scenes/thesis/simple5_1.json --json " + path("s.json") +
+                        " --pddl-dir " + path("pddl"));
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("block_push"), std::string::npos);
+  EXPECT_NE(ok.output.find("time (ms)"), std::string::npos);
+
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("s.json")));
+  EXPECT_EQ(doc["format"], "tableclear-state/1");
+  ASSERT_EQ(doc["objects"].size(), 5u);
+  EXPECT_EQ(doc["objects"][0]["name"], "wood_cube_5cm");
+  EXPECT_TRUE(doc["objects"][0]["graspable"].is_boolean());
+  EXPECT_EQ(doc["pushes"].size(), 20u);
+  for (const char* key : {"models", "on", "block_grasp", "block_push", "total"}) {
+    EXPECT_TRUE(doc["timings_ms"][key].is_number()) << key;
+  }
+  EXPECT_EQ(doc["facts"]["on"], nlohmann::json::parse(R"([["wood_cylinder_5x2cm","wood_cube_10cm"]])"));
+
+  // The PDDL problem carries the same facts as the JSON.
+  ASSERT_TRUE(fs::exists(path("pddl/domain.pddl")));
+  const auto state = tableclear::symbolic::readProblem(tableclear::readTextFile(path("pddl/problem.pddl")),
+                                                       path("pddl/problem.pddl"));
+  auto name = [&](int i) { return state.objects[static_cast<size_t>(i)].name; };
+  std::set<std::string> from_pddl, from_json;
+  for (const auto& f : state.block_push) {
+    from_pddl.insert(name(f.blocker) + " " + name(f.pushed) + " " + tableclear::symbolic::directionName(f.dir));
+  }
+  for (const auto& f : doc["facts"]["block_push"]) {
+    from_json.insert(f[0].get<std::string>() + " " + f[1].get<std::string>() + " " + f[2].get<std::string>());
+  }
+  EXPECT_EQ(from_pddl, from_json);
+  EXPECT_EQ(state.block_grasp.size(), doc["facts"]["block_grasp"].size());
+  for (const auto& p : doc["pushes"]) {
+    const int o = [&] {
+      for (int i = 0; i < state.numObjects(); ++i) if (name(i) == p["object"]) return i;
+      return -1;
+    }();
+    ASSERT_GE(o, 0);
+    const int d = tableclear::symbolic::directionFromName(p["dir"]);
+    EXPECT_EQ(state.objects[static_cast<size_t>(o)].push_cost[static_cast<size_t>(d)], p["cost"].get<int>());
+    EXPECT_EQ(state.objects[static_cast<size_t>(o)].push_feasible[static_cast<size_t>(d)], p["feasible"].get<bool>());
+  }
+}
+
+TEST_F(Cli, DefaultSceneIsTheMainJob) {
+  const CliRun r = runCli("state --json " + path("s.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("s.json")));
+  EXPECT_EQ(doc["objects"].size(), 7u);
+  EXPECT_EQ(doc["scene"], "default7");
+}
+
+TEST_F(Cli, AllThesisScenesRun) {
+  for (const char* s : {"simple3_1", "simple4_1", "simple5_1", "comparison1"}) {
+    const CliRun r = runCli("state -q " + kShared + "/scenes/thesis/" + s + ".json");
+    EXPECT_EQ(r.code, 0) << s << ": " << r.output;
+    EXPECT_TRUE(r.output.empty()) << "--quiet printed: " << r.output;
+  }
+}
+
+TEST_F(Cli, BadSceneFilesFailCleanlyAndLeaveNoOutput) {
+  const std::string good_object =
+      R"({"name":"a","shape":"box","size":[0.05,0.1,0.05],"xyz":[0.6,0,0.025]})";
+  auto scene = [&](const std::string& objects) {
+    return R"({"format":"tableclear-scene/1","name":"t","table":{"center":[0.75,0],"size":[1.2,1]},"objects":[)" +
+           objects + "]}";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"missing key", R"({"format":"tableclear-scene/1","name":"t","objects":[]})"},
+      {"wrong type", scene(R"({"name":"a","shape":"box","size":"big","xyz":[0.6,0,0.025]})")},
+      {"negative size", scene(R"({"name":"a","shape":"box","size":[0.05,-0.1,0.05],"xyz":[0.6,0,0.025]})")},
+      {"unknown shape", scene(R"({"name":"a","shape":"sphere","radius":0.03,"xyz":[0.6,0,0.025]})")},
+      {"NaN", scene(R"({"name":"a","shape":"box","size":[0.05,NaN,0.05],"xyz":[0.6,0,0.025]})")},
+      {"not JSON", scene(good_object).substr(0, 60)},
+  };
+  const std::vector<std::string> mention = {"table", "size", "size", "sphere", "NaN", "JSON"};
+  for (size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE(cases[i].first);
+    const std::string file = write("bad" + std::to_string(i) + ".json", cases[i].second);
+    const CliRun r = runCli("state " + file + " --json " + path("out.json") + " --pddl-dir " + path("pddl"));
+    EXPECT_GE(r.code, 30) << r.output;
+    EXPECT_LE(r.code, 39) << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << "message should name the file: " << r.output;
+    EXPECT_NE(r.output.find(mention[i]), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("out.json")));
+    EXPECT_FALSE(fs::exists(path("pddl")));
+  }
+}
+
+TEST_F(Cli, MissingFileUnknownOptionAndUnwritableOutput) {
+  CliRun r = runCli("state " + path("nope.json"));
+  EXPECT_EQ(r.code, 31) << r.output;
+  EXPECT_NE(r.output.find("nope.json"), std::string::npos);
+
+  r = runCli("state --no-such-option");
+  EXPECT_EQ(r.code, 30) << r.output;
+
+  r = runCli("");
+  EXPECT_EQ(r.code, 30) << r.output;
+
+  r = runCli("state --grid-step -1");
+  EXPECT_EQ(r.code, 30) << r.output;
+
+  r = runCli("state --json " + path("no/such/dir/s.json"));
+  EXPECT_EQ(r.code, 34) << r.output;
+  EXPECT_FALSE(fs::exists(path("no")));
+
+  // A file where the PDDL folder should be: nothing at all is written.
+  write("blocker", "x");
+  r = runCli("state --json " + path("s.json") + " --pddl-dir " + path("blocker"));
+  EXPECT_EQ(r.code, 34) << r.output;
+  EXPECT_FALSE(fs::exists(path("s.json")));
+}
+
+TEST_F(Cli, HelpListsExitCodes) {
+  const CliRun r = runCli("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("Exit codes"), std::string::npos);
+  EXPECT_NE(r.output.find("state"), std::string::npos);
+}
+
+}  // namespace
