@@ -108,7 +108,8 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> principalDirections(
 
 std::optional<ObjectModel> buildObjectModel(const std::string& name,
                                             std::vector<Eigen::Vector3d> top_points,
-                                            const TablePlane& table, std::string* why) {
+                                            const TablePlane& table, std::string* why,
+                                            const std::vector<Eigen::Vector3d>* hull_candidates) {
   auto fail = [&](const std::string& reason) -> std::optional<ObjectModel> {
     if (why) *why = reason;
     return std::nullopt;
@@ -130,9 +131,15 @@ std::optional<ObjectModel> buildObjectModel(const std::string& name,
   // Footprint: 2D hull of the projection, in plane coordinates, lifted back onto the plane.
   const auto [u, v] = planeBasis(table.normal);
   const Eigen::Vector3d origin = -table.d * table.normal;
+  // A midpoint of two points projects to the midpoint of their projections, so the hull
+  // candidates serve the 2D hull as well.
+  const std::vector<Eigen::Vector3d>& outline_input = hull_candidates ? *hull_candidates : m.top_points;
   std::vector<Eigen::Vector2d> flat;
-  flat.reserve(m.projected_points.size());
-  for (const auto& p : m.projected_points) flat.emplace_back((p - origin).dot(u), (p - origin).dot(v));
+  flat.reserve(outline_input.size());
+  for (const auto& top : outline_input) {
+    const Eigen::Vector3d p = table.project(top);
+    flat.emplace_back((p - origin).dot(u), (p - origin).dot(v));
+  }
   std::string hull_why;
   const auto hull2d = convexHull2d(flat, &hull_why);
   if (hull2d.empty()) return fail("table footprint is degenerate: " + hull_why);
@@ -140,7 +147,7 @@ std::optional<ObjectModel> buildObjectModel(const std::string& name,
 
   // 3D hull of the surface and its projection (thesis Fig. 4.29): only the footprint's corners
   // are needed from the projection, which keeps the hull small.
-  std::vector<Eigen::Vector3d> hull_input = m.top_points;
+  std::vector<Eigen::Vector3d> hull_input = hull_candidates ? *hull_candidates : m.top_points;
   hull_input.insert(hull_input.end(), m.footprint.begin(), m.footprint.end());
   m.hull = convexHull(hull_input, &hull_why);
   if (m.hull.empty()) return fail("3D hull is degenerate: " + hull_why);

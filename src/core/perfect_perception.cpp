@@ -1,6 +1,8 @@
 #include "tableclear/core/perfect_perception.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 #include <string>
 #include <stdexcept>
 
@@ -36,6 +38,9 @@ PerfectPerceptionResult perceiveGroundTruth(const Scene& scene,
   constexpr double kMinHeight = 1e-4;
 
   std::vector<std::vector<Eigen::Vector3d>> seen(static_cast<size_t>(n));
+  // Grid cell of each seen point, for the hull pre-filter below.
+  std::vector<std::unordered_map<std::int64_t, double>> heights(static_cast<size_t>(n));
+  auto cellKey = [](long ix, long iy) { return (static_cast<std::int64_t>(ix) << 32) ^ (iy & 0xffffffff); };
   for (int i = 0; i < n; ++i) {
     const auto& b = caster.bounds(i);
     if (b.max().z() < kMinHeight) continue;
@@ -66,7 +71,10 @@ PerfectPerceptionResult perceiveGroundTruth(const Scene& scene,
           const auto other = caster.castObject(j, origin, down);
           occluded = other && *other < *own;
         }
-        if (!occluded) seen[static_cast<size_t>(i)].emplace_back(origin.x(), origin.y(), z);
+        if (!occluded) {
+          seen[static_cast<size_t>(i)].emplace_back(origin.x(), origin.y(), z);
+          heights[static_cast<size_t>(i)].emplace(cellKey(ix, iy), z);
+        }
       }
     }
   }
@@ -79,8 +87,28 @@ PerfectPerceptionResult perceiveGroundTruth(const Scene& scene,
                               " points seen from above (hidden or too small)");
       continue;
     }
+    // A point midway between its two grid neighbours (along x or y, same slope) is no hull
+    // vertex: leaving such points out is exact, and turns the thousands of points of a flat top
+    // into its outline, which makes the hull several times cheaper.
+    const auto& h = heights[static_cast<size_t>(i)];
+    auto heightAt = [&](long ix, long iy, double* z) {
+      const auto it = h.find(cellKey(ix, iy));
+      if (it == h.end()) return false;
+      *z = it->second;
+      return true;
+    };
+    std::vector<Eigen::Vector3d> candidates;
+    for (const auto& p : points) {
+      const long ix = std::lround(p.x() / step - 0.5), iy = std::lround(p.y() / step - 0.5);
+      double a, b;
+      const bool midpoint_x = heightAt(ix - 1, iy, &a) && heightAt(ix + 1, iy, &b) &&
+                              std::abs(a + b - 2 * p.z()) < 1e-12;
+      const bool midpoint_y = heightAt(ix, iy - 1, &a) && heightAt(ix, iy + 1, &b) &&
+                              std::abs(a + b - 2 * p.z()) < 1e-12;
+      if (!midpoint_x && !midpoint_y) candidates.push_back(p);
+    }
     std::string why;
-    auto model = buildObjectModel(name, std::move(points), result.table, &why);
+    auto model = buildObjectModel(name, std::move(points), result.table, &why, &candidates);
     if (!model) {
       result.unseen.push_back(name + ": " + why);
       continue;

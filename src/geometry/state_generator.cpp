@@ -84,12 +84,21 @@ struct GripperShapes {
       part_poses.push_back(at);
     }
   }
-  Eigen::AlignedBox3d bounds(const Pose& gripper_pose) const {
-    Eigen::AlignedBox3d out;
-    for (size_t k = 0; k < parts.size(); ++k) {
-      out.extend(transformBounds(parts[k].local_bounds, gripper_pose * part_poses[k]));
+};
+
+/// A gripper at one pose: each part's pose and bounds, computed once and then tested against
+/// every object.
+struct PlacedGripper {
+  const GripperShapes* shapes;
+  std::vector<Pose> part_poses;
+  std::vector<Eigen::AlignedBox3d> part_bounds;
+  Eigen::AlignedBox3d bounds;
+  PlacedGripper(const GripperShapes& gripper, const Pose& pose) : shapes(&gripper) {
+    for (size_t k = 0; k < gripper.parts.size(); ++k) {
+      part_poses.push_back(pose * gripper.part_poses[k]);
+      part_bounds.push_back(transformBounds(gripper.parts[k].local_bounds, part_poses.back()));
+      bounds.extend(part_bounds.back());
     }
-    return out;
   }
 };
 
@@ -115,31 +124,28 @@ struct Workspace {
   }
   int size() const { return static_cast<int>(models.size()); }
 
-  /// Clearance from the gripper at `pose` to object b (translated by `offset`), or `cap` if the
-  /// bounds are already farther apart than `cap`.
-  double gripperClearance(const GripperShapes& gripper, const Pose& pose, int b, double cap) const {
-    if (!boundsWithin(gripper.bounds(pose), bounds[static_cast<size_t>(b)], cap)) return cap;
+  /// Clearance from the placed gripper to object b, or `cap` if the bounds are already farther
+  /// apart than `cap`.
+  double gripperClearance(const PlacedGripper& gripper, int b, double cap) const {
+    const auto& target = bounds[static_cast<size_t>(b)];
+    if (!boundsWithin(gripper.bounds, target, cap)) return cap;
     double best = cap;
-    for (size_t k = 0; k < gripper.parts.size(); ++k) {
-      const Pose part_pose = pose * gripper.part_poses[k];
-      if (!boundsWithin(transformBounds(gripper.parts[k].local_bounds, part_pose),
-                        bounds[static_cast<size_t>(b)], best)) {
-        continue;
-      }
-      best = std::min(best, distance(gripper.parts[k], part_pose, hulls[static_cast<size_t>(b)],
-                                     Pose::Identity()));
+    for (size_t k = 0; k < gripper.part_poses.size(); ++k) {
+      if (!boundsWithin(gripper.part_bounds[k], target, best)) continue;
+      best = std::min(best, distance(gripper.shapes->parts[k], gripper.part_poses[k],
+                                     hulls[static_cast<size_t>(b)], Pose::Identity()));
       if (best <= 0.0) return 0.0;
     }
     return best;
   }
 
-  bool gripperCollides(const GripperShapes& gripper, const Pose& pose, int b) const {
-    if (!boundsWithin(gripper.bounds(pose), bounds[static_cast<size_t>(b)], 0.0)) return false;
-    for (size_t k = 0; k < gripper.parts.size(); ++k) {
-      const Pose part_pose = pose * gripper.part_poses[k];
-      if (boundsWithin(transformBounds(gripper.parts[k].local_bounds, part_pose),
-                       bounds[static_cast<size_t>(b)], 0.0) &&
-          collide(gripper.parts[k], part_pose, hulls[static_cast<size_t>(b)], Pose::Identity())) {
+  bool gripperCollides(const PlacedGripper& gripper, int b) const {
+    const auto& target = bounds[static_cast<size_t>(b)];
+    if (!boundsWithin(gripper.bounds, target, 0.0)) return false;
+    for (size_t k = 0; k < gripper.part_poses.size(); ++k) {
+      if (boundsWithin(gripper.part_bounds[k], target, 0.0) &&
+          collide(gripper.shapes->parts[k], gripper.part_poses[k], hulls[static_cast<size_t>(b)],
+                  Pose::Identity())) {
         return true;
       }
     }
@@ -289,10 +295,10 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
   // block_grasp(B, A): open gripper at A's grasp pose vs every other hull (thesis Algorithm 3).
   t0 = Clock::now();
   for (int a = 0; a < n; ++a) {
-    const Pose& grasp = ws.grasps[static_cast<size_t>(a)].pose;
+    const PlacedGripper gripper(ws.open_gripper, ws.grasps[static_cast<size_t>(a)].pose);
     for (int b = 0; b < n; ++b) {
       if (b == a || supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
-      if (ws.gripperClearance(ws.open_gripper, grasp, b, options.grasp_clearance_m) <
+      if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) <
           options.grasp_clearance_m) {
         result.state.block_grasp.push_back({b, a});
       }
@@ -318,10 +324,10 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
       auto graspableAt = [&](const Eigen::Vector3d& offset) {
         Pose pose = grasp.pose;
         pose.translation() += offset;
+        const PlacedGripper gripper(ws.open_gripper, pose);
         for (int b = 0; b < n; ++b) {
           if (known[static_cast<size_t>(b)]) continue;
-          // Bounds are those of b at rest; `pose` already carries the offset.
-          if (ws.gripperClearance(ws.open_gripper, pose, b, options.grasp_clearance_m) <
+          if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) <
               options.grasp_clearance_m) {
             return false;
           }
@@ -379,9 +385,9 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
       push.final_pose.translation() += push.length_m * dir;
 
       if (push.feasible()) {
+        const PlacedGripper gripper(ws.closed_gripper, push.pushing_pose);
         for (int b = 0; b < n; ++b) {
-          if (!known[static_cast<size_t>(b)] &&
-              ws.gripperCollides(ws.closed_gripper, push.pushing_pose, b)) {
+          if (!known[static_cast<size_t>(b)] && ws.gripperCollides(gripper, b)) {
             known[static_cast<size_t>(b)] = 1;
             result.state.block_push.push_back({b, a, d});
           }
@@ -389,8 +395,7 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
         double clearance = options.push_cost_safe_distance_m;
         for (int b = 0; b < n && clearance > 0.0; ++b) {
           if (known[static_cast<size_t>(b)]) continue;
-          clearance = std::min(clearance, ws.gripperClearance(ws.closed_gripper, push.pushing_pose,
-                                                              b, clearance));
+          clearance = std::min(clearance, ws.gripperClearance(gripper, b, clearance));
         }
         push.clearance_m = clearance;
         push.cost = pushCost(clearance, options);

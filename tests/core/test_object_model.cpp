@@ -126,3 +126,24 @@ TEST(RandomScene, DeterministicAndWithinTheTable) {
 
 }  // namespace
 }  // namespace tableclear
+
+namespace tableclear {
+namespace {
+
+TEST(PerfectPerception, HullPrefilterIsExact) {
+  // The grid pre-filter must not change any hull: rebuild every model from all its points.
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    const Scene scene = randomClutteredScene(12, seed);
+    const auto seen = perceiveGroundTruth(scene);
+    for (const auto& m : seen.models) {
+      const auto full = buildObjectModel(m.name, m.top_points, seen.table);
+      ASSERT_TRUE(full);
+      EXPECT_NEAR(full->hull.volume(), m.hull.volume(), 1e-12) << m.name;
+      EXPECT_EQ(full->hull.vertices.size(), m.hull.vertices.size()) << m.name;
+      EXPECT_TRUE(full->box.size.isApprox(m.box.size, 1e-12)) << m.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tableclear

@@ -69,10 +69,13 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> principalDirections(
 
 /// Builds an ObjectModel from an object's visible surface points (thesis §4.4.1): project them
 /// on the table, hull both sets, PCA on the projection for the principal directions.
+/// \param[in] hull_candidates optional subset of top_points known to contain every vertex of
+///   their convex hull (points that are midpoints of two others can be left out); it only makes
+///   the hull cheaper: nullptr = all top_points.
 /// \return nullopt when the points are degenerate (fewer than 3, all collinear in the table
 ///   projection, or all on the table); `why` then says which.
-std::optional<ObjectModel> buildObjectModel(const std::string& name,
-                                            std::vector<Eigen::Vector3d> top_points,
-                                            const TablePlane& table, std::string* why = nullptr);
+std::optional<ObjectModel> buildObjectModel(
+    const std::string& name, std::vector<Eigen::Vector3d> top_points, const TablePlane& table,
+    std::string* why = nullptr, const std::vector<Eigen::Vector3d>* hull_candidates = nullptr);
 
 }  // namespace tableclear
