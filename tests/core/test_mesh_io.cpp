@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "temp_dir.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/mesh.hpp"
 
@@ -21,25 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("tableclear_mesh_io_" + std::string(info->name()) + "_" +
-                                         std::to_string(std::random_device{}()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using test::TempDir;
 
 std::string writeFile(const TempDir& dir, const std::string& name, const std::string& data) {
   const std::string path = dir.file(name);
