@@ -45,9 +45,21 @@ if(TABLECLEAR_BUILD_BENCHMARKS)
 endif()
 
 include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+foreach(module core symbolic geometry)
+  set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
+endforeach()
 install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT tableclearTargets NAMESPACE tableclear:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tableclear)
+set(TABLECLEAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tableclear)
+install(EXPORT tableclearTargets NAMESPACE tableclear:: DESTINATION ${TABLECLEAR_CMAKE_DIR})
+configure_package_config_file(cmake/tableclearConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tableclearConfig.cmake INSTALL_DESTINATION ${TABLECLEAR_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tableclearConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tableclearConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/tableclearConfigVersion.cmake
+        DESTINATION ${TABLECLEAR_CMAKE_DIR})
