@@ -1,2 +1,4 @@
 add_executable(bench_state bench_state.cpp)
 target_link_libraries(bench_state PRIVATE tableclear_geometry benchmark::benchmark tableclear_warnings)
+add_executable(bench_plan bench_plan.cpp)
+target_link_libraries(bench_plan PRIVATE tableclear_geometry tableclear_symbolic benchmark::benchmark tableclear_warnings)

@@ -17,7 +17,9 @@ tableclear_test(test_core
           core/test_object_model.cpp
   LIBS tableclear_core nlohmann_json::nlohmann_json)
 tableclear_test(test_symbolic
-  SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp
+  SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp symbolic/test_planner.cpp
+          symbolic/test_backtracking.cpp symbolic/test_pddl_thesis.cpp
+          symbolic/test_fast_downward.cpp
   LIBS tableclear_symbolic)
 tableclear_test(test_geometry
   SOURCES geometry/test_gripper.cpp geometry/test_state_generator.cpp

@@ -11,5 +11,6 @@ namespace tableclear::cli {
 using Command = std::function<int()>;
 
 Command addStateCommand(CLI::App& app);
+Command addPlanCommand(CLI::App& app);
 
 }  // namespace tableclear::cli

@@ -13,7 +13,8 @@
 namespace {
 
 constexpr const char* kExitCodes = R"(Exit codes:
-  0   done
+  0   done                      10  no plan exists
+  20  deadline or limit reached
   30  bad command line          31  input file missing or unreadable
   32  malformed input file      33  invalid content (missing key, bad value)
   34  cannot write output       40  internal error (a bug: please report it)
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "tableclear 0.1.0");
   tableclear::cli::Command state = tableclear::cli::addStateCommand(app);
+  tableclear::cli::Command plan = tableclear::cli::addPlanCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
 
   try {
     if (app.got_subcommand("state")) return state();
+    if (app.got_subcommand("plan")) return plan();
     return static_cast<int>(ExitCode::kUsage);
   } catch (const tableclear::InputError& e) {
     fmt::print(stderr, "tableclear: error: {}\n", e.what());

@@ -17,4 +17,9 @@ nlohmann::ordered_json stateToJson(const std::string& scene_name, const std::vec
                            const geometry::StateResult& result,
                            const std::vector<std::string>& unseen, double models_ms);
 
+/// Reads a `tableclear-state/1` document back into the symbolic state (objects, facts, push
+/// feasibility and costs; every object in the goal).
+/// \throws InputError kMalformedFile (not JSON), kInvalidContent naming the key.
+symbolic::State stateFromJson(const std::string& text, const std::string& source);
+
 }  // namespace tableclear::cli

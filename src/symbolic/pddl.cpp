@@ -156,6 +156,16 @@ std::string quoteName(const std::string& name) {
 // ---------------------------------------------------------------------------------------------
 // Reading: tokenizer -> s-expression tree -> State.
 
+// Costs are plain decimal integers in 1 ... INT_MAX ("1.5", "+3", "-2", "0" are not).
+std::optional<int> parsePositiveInt(const std::string& s) {
+  if (s.empty() || s.size() > 10 || !std::all_of(s.begin(), s.end(), isAsciiDigit)) {
+    return std::nullopt;
+  }
+  const long long v = std::stoll(s);
+  if (v < 1 || v > std::numeric_limits<int>::max()) return std::nullopt;
+  return static_cast<int>(v);
+}
+
 struct Node {
   bool is_list = false;
   std::string atom;  ///< original spelling, for atoms
@@ -173,32 +183,15 @@ struct Comment {
 // limit on hostile input such as a file of a million '('.
 constexpr int kMaxDepth = 32;
 
-class ProblemReader {
+// The tokenizer, the s-expression tree and the error helpers, shared by the problem and the
+// domain reader so that both report "SOURCE:LINE: ..." the same way. `kind` ("problem" or
+// "domain") only words the messages.
+class SexpReader {
  public:
-  ProblemReader(const std::string& text, const std::string& source)
-      : text_(text), source_(source) {}
+  SexpReader(const std::string& text, const std::string& source, const char* kind)
+      : text_(text), source_(source), kind_(kind) {}
 
-  State read() {
-    const Node root = parseTree();
-    readDefine(root);
-    state_.canonicalize();
-    try {
-      state_.validate();
-    } catch (const std::invalid_argument& e) {
-      // Everything validate() checks is caught above with a line; this is the safety net.
-      throw InputError(ExitCode::kInvalidContent,
-                       source_ + ":" + std::to_string(root.line) + ": " + e.what());
-    }
-    return state_;
-  }
-
- private:
-  enum class Kind { kObj, kDir };
-  struct Symbol {
-    Kind kind;
-    int index;  ///< ObjectId or DirectionId
-  };
-
+ protected:
   [[noreturn]] void malformed(int line, const std::string& what) const {
     throw InputError(ExitCode::kMalformedFile, source_ + ":" + std::to_string(line) + ": " + what);
   }
@@ -219,7 +212,8 @@ class ProblemReader {
       if (!stack.empty()) {
         stack.back().items.push_back(std::move(node));
       } else if (root) {
-        malformed(node.line, "unexpected " + describe(node) + " after the end of the problem");
+        malformed(node.line,
+                  "unexpected " + describe(node) + " after the end of the " + std::string(kind_));
       } else if (!node.is_list) {
         malformed(node.line, "unexpected token '" + node.atom + "', expected '(define'");
       } else {
@@ -240,7 +234,9 @@ class ProblemReader {
       } else if (std::isspace(static_cast<unsigned char>(c))) {
         ++i;
       } else if (c == '(') {
-        if (root && stack.empty()) malformed(line, "unexpected '(' after the end of the problem");
+        if (root && stack.empty()) {
+          malformed(line, "unexpected '(' after the end of the " + std::string(kind_));
+        }
         if (static_cast<int>(stack.size()) >= kMaxDepth) {
           malformed(line, "lists nested deeper than " + std::to_string(kMaxDepth));
         }
@@ -274,7 +270,8 @@ class ProblemReader {
                                std::to_string(stack.back().line) + " is not closed");
     }
     if (!root)
-      malformed(last_line, "unexpected end of file: expected '(define (problem NAME) ...)'");
+      malformed(last_line, "unexpected end of file: expected '(define (" + std::string(kind_) +
+                               " NAME) ...)'");
     return std::move(*root);
   }
 
@@ -316,6 +313,39 @@ class ProblemReader {
     }
   }
 
+  const std::string& text_;
+  const std::string& source_;
+  const char* kind_;
+  std::vector<Comment> comments_;
+};
+
+class ProblemReader : private SexpReader {
+ public:
+  ProblemReader(const std::string& text, const std::string& source)
+      : SexpReader(text, source, "problem") {}
+
+  State read(ProblemInfo* info) {
+    const Node root = parseTree();
+    readDefine(root);
+    state_.canonicalize();
+    try {
+      state_.validate();
+    } catch (const std::invalid_argument& e) {
+      // Everything validate() checks is caught above with a line; this is the safety net.
+      throw InputError(ExitCode::kInvalidContent,
+                       source_ + ":" + std::to_string(root.line) + ": " + e.what());
+    }
+    if (info != nullptr) *info = info_;
+    return state_;
+  }
+
+ private:
+  enum class Kind { kObj, kDir };
+  struct Symbol {
+    Kind kind;
+    int index;  ///< ObjectId or DirectionId
+  };
+
   // --- problem structure ------------------------------------------------------------------
 
   void readDefine(const Node& root) {
@@ -328,7 +358,7 @@ class ProblemReader {
       malformed(name.items[0].line,
                 "unexpected token '" + name.items[0].atom + "', expected 'problem'");
     }
-    atomAt(name, 1, "a problem name");
+    info_.problem_name = atomAt(name, 1, "a problem name").atom;
     expectEnd(name, 2, "the problem name");
 
     std::map<std::string, const Node*> sections;
@@ -361,12 +391,13 @@ class ProblemReader {
     applyNameComments();
   }
 
+  // Any domain name is accepted: the thesis names its domain per run (Listing 3.2 even names one
+  // that differs from Listing 3.1's), and tableclear's semantics do not depend on it. The name is
+  // reported in ProblemInfo for callers that want to check it.
   void readDomain(const Node& section) {
     const Node& name = atomAt(section, 1, "the domain name");
     expectEnd(section, 2, "the domain name");
-    if (toLower(name.atom) != kDomainName) {
-      invalid(name.line, "domain '" + name.atom + "', expected '" + kDomainName + "'");
-    }
+    info_.domain_name = name.atom;
   }
 
   void readObjects(const Node& section) {
@@ -433,8 +464,15 @@ class ProblemReader {
         readFact(fact, pred);
       }
     }
-    // Fast Downward rejects an action whose cost is undefined, so a file without every cost is
-    // not one writeProblem produced.
+    // No push-cost at all is the thesis's style (Listing 3.2: costs live in its grounded domain):
+    // every push costs 1 until applyGroundedDomain says otherwise, and info says so. Some but
+    // not all is an error: Fast Downward rejects an action whose cost is undefined, so such a
+    // file is neither writeProblem's nor the thesis's.
+    const bool any_cost = std::any_of(cost_line_.begin(), cost_line_.end(), [](const auto& lines) {
+      return std::any_of(lines.begin(), lines.end(), [](int l) { return l != 0; });
+    });
+    info_.had_push_costs = any_cost || state_.objects.empty();
+    if (!any_cost) return;
     for (ObjectId o = 0; o < state_.numObjects(); ++o) {
       for (DirectionId d = 0; d < kNumDirections; ++d) {
         if (cost_line_[static_cast<size_t>(o)][static_cast<size_t>(d)] == 0) {
@@ -525,22 +563,22 @@ class ProblemReader {
   }
 
   int parseCost(const Node& value) const {
-    const std::string& s = value.atom;
-    long long v = 0;
-    bool ok = !s.empty() && s.size() <= 10;
-    for (char c : s) ok = ok && isAsciiDigit(c);
-    if (ok) v = std::stoll(s);
-    if (!ok || v < 1 || v > std::numeric_limits<int>::max()) {
-      invalid(value.line, "push-cost '" + s + "', expected an integer in 1 ... " +
+    const std::optional<int> cost = parsePositiveInt(value.atom);
+    if (!cost) {
+      invalid(value.line, "push-cost '" + value.atom + "', expected an integer in 1 ... " +
                               std::to_string(std::numeric_limits<int>::max()));
     }
-    return static_cast<int>(v);
+    return *cost;
   }
 
   void readGoal(const Node& section) {
     const Node& goal = listAt(section, 1, "a goal '(and (removed o) ...)'");
     expectEnd(section, 2, "the goal");
     const std::string key = head(goal, "'and' or 'removed'");
+    if (key == "not" || key == "forall") {
+      readQuantifiedGoal(goal, key);
+      return;
+    }
     std::vector<const Node*> atoms;
     if (key == "and") {
       for (size_t k = 1; k < goal.items.size(); ++k) {
@@ -560,6 +598,46 @@ class ProblemReader {
       const ObjectId o = resolve(atom->items[1], Kind::kObj);
       state_.objects[static_cast<size_t>(o)].in_goal = true;
     }
+  }
+
+  // The thesis's goal (Listing 3.2) `(not (exists (?x - obj) (not (removed ?x))))`, or its
+  // equivalent `(forall (?x - obj) (removed ?x))`: every object is in the goal. Only these exact
+  // shapes are read; anything else quantified is not a goal tableclear can represent.
+  void readQuantifiedGoal(const Node& goal, const std::string& key) {
+    const auto unsupported = [&](const Node& at) {
+      invalid(at.line,
+              "unsupported goal, expected (and (removed o) ...), "
+              "(not (exists (?x - obj) (not (removed ?x)))) or (forall (?x - obj) (removed ?x))");
+    };
+    const Node* quantified = &goal;
+    if (key == "not") {
+      if (goal.items.size() != 2 || !goal.items[1].is_list) unsupported(goal);
+      quantified = &goal.items[1];
+      if (quantified->items.empty() || !isAtom(quantified->items[0], "exists")) {
+        unsupported(*quantified);
+      }
+    }
+    // quantified = (exists|forall (?x - obj) BODY)
+    const Node& q = *quantified;
+    if (q.items.size() != 3 || !q.items[1].is_list || !q.items[2].is_list) unsupported(q);
+    const Node& vars = q.items[1];
+    const bool typed_var = vars.items.size() == 3 && !vars.items[0].is_list &&
+                           vars.items[0].atom.size() > 1 && vars.items[0].atom[0] == '?' &&
+                           isAtom(vars.items[1], "-") && isAtom(vars.items[2], "obj");
+    if (!typed_var) unsupported(vars);
+    const std::string var = toLower(vars.items[0].atom);
+    const Node* body = &q.items[2];
+    if (key == "not") {  // (not (removed ?x))
+      if (body->items.size() != 2 || !isAtom(body->items[0], "not") || !body->items[1].is_list) {
+        unsupported(*body);
+      }
+      body = &body->items[1];
+    }
+    if (body->items.size() != 2 || !isAtom(body->items[0], "removed") ||
+        !isAtom(body->items[1], var.c_str())) {
+      unsupported(*body);
+    }
+    for (ObjectInfo& info : state_.objects) info.in_goal = true;
   }
 
   void readMetric(const Node& section) {
@@ -642,12 +720,209 @@ class ProblemReader {
     return out;
   }
 
-  const std::string& text_;
-  const std::string& source_;
-  std::vector<Comment> comments_;
   std::map<std::string, Symbol> symbols_;  // lower-cased PDDL name -> object or direction
   std::vector<std::array<int, kNumDirections>> cost_line_;  // 0 = not defined yet
   State state_;
+  ProblemInfo info_;
+};
+
+// Reads a domain file only for what tableclear takes from it: which grounded actions exist and
+// what they cost. Preconditions and effects are checked for syntax only; their meaning is
+// DESIGN.md's, whatever the file says.
+class DomainReader : private SexpReader {
+ public:
+  DomainReader(const std::string& text, const std::string& source)
+      : SexpReader(text, source, "domain") {}
+
+  struct ActionDef {
+    const Node* name = nullptr;
+    const Node* parameters = nullptr;  ///< the list after :parameters; null when absent
+    const Node* effect = nullptr;      ///< null when absent
+    bool lifted() const { return parameters != nullptr && !parameters->items.empty(); }
+  };
+
+  /// Parses the structure; throws kMalformedFile on syntax errors.
+  void parse() {
+    root_ = parseTree();
+    if (head(root_, "'define'") != "define") {
+      malformed(root_.items[0].line,
+                "unexpected token '" + root_.items[0].atom + "', expected 'define'");
+    }
+    const Node& name = listAt(root_, 1, "'(domain NAME)'");
+    if (head(name, "'domain'") != "domain") {
+      malformed(name.items[0].line,
+                "unexpected token '" + name.items[0].atom + "', expected 'domain'");
+    }
+    name_ = atomAt(name, 1, "a domain name").atom;
+    expectEnd(name, 2, "the domain name");
+    std::set<std::string> seen;
+    for (size_t k = 2; k < root_.items.size(); ++k) {
+      const Node& section = listAt(root_, k, "a section such as '(:action'");
+      const std::string key = head(section, "a section keyword");
+      if (key == ":action") {
+        actions_.push_back(readAction(section));
+        continue;
+      }
+      static const std::set<std::string> kKnown = {":requirements", ":types", ":constants",
+                                                   ":predicates", ":functions"};
+      if (kKnown.count(key) == 0) {
+        malformed(section.items[0].line,
+                  "unexpected section '" + section.items[0].atom +
+                      "', expected :requirements, :types, :constants, :predicates, :functions "
+                      "or :action");
+      }
+      if (!seen.insert(key).second) malformed(section.line, "a second (" + key + " ...) section");
+    }
+  }
+
+  /// tableclear's own lifted domain (writeDomain): named table-clearing, with exactly the
+  /// actions grasp and push, both with parameters.
+  bool isOwnLiftedDomain() const {
+    if (toLower(name_) != kDomainName || actions_.size() != 2) return false;
+    std::set<std::string> names;
+    for (const ActionDef& a : actions_) {
+      if (!a.lifted()) return false;
+      names.insert(toLower(a.name->atom));
+    }
+    return names == std::set<std::string>{"grasp", "push"};
+  }
+
+  bool isGrounded() const {
+    return !actions_.empty() && std::none_of(actions_.begin(), actions_.end(),
+                                             [](const ActionDef& a) { return a.lifted(); });
+  }
+
+  /// Applies the grounded actions to `state` (see pddl.hpp). Strong guarantee: `state` is
+  /// unchanged when this throws.
+  void apply(State& state) const {
+    if (isOwnLiftedDomain()) return;
+    std::map<std::string, ObjectId> objects;  // lower-cased PDDL name -> object
+    const std::vector<std::string> names = pddlObjectNames(state);
+    for (size_t i = 0; i < names.size(); ++i) {
+      objects[toLower(names[i])] = static_cast<ObjectId>(i);
+    }
+    State out = state;
+    std::vector<int> grasp_line(names.size(), 0);  // 0 = no action seen yet
+    std::vector<std::array<int, kNumDirections>> push_line(names.size(), {0, 0, 0, 0});
+    for (const ActionDef& a : actions_) {
+      const Node& name = *a.name;
+      if (a.lifted()) {
+        invalid(name.line, "action '" + name.atom +
+                               "' has parameters; expected a grounded domain (grasp-OBJ, "
+                               "push-OBJ-dirK with ':parameters ()') or tableclear's own domain");
+      }
+      const std::string lower = toLower(name.atom);
+      const bool is_grasp = lower.rfind("grasp-", 0) == 0;
+      const bool is_push = lower.rfind("push-", 0) == 0;
+      if (!is_grasp && !is_push) {
+        invalid(name.line, "action '" + name.atom + "', expected grasp-OBJ or push-OBJ-dirK");
+      }
+      // Object names may contain '-', so the direction is what follows the last '-'.
+      std::string object = lower.substr(is_grasp ? 6 : 5);
+      DirectionId dir = 0;
+      if (is_push) {
+        const size_t dash = object.rfind('-');
+        dir = dash == std::string::npos ? -1 : directionFromName(object.substr(dash + 1));
+        if (dir < 0) {
+          invalid(name.line, "action '" + name.atom + "' names no direction dir1 ... dir4");
+        }
+        object.resize(dash);
+      }
+      const auto it = objects.find(object);
+      if (it == objects.end()) {
+        invalid(name.line, "action '" + name.atom + "' names unknown object '" +
+                               name.atom.substr(is_grasp ? 6 : 5, object.size()) + "'");
+      }
+      const auto o = static_cast<size_t>(it->second);
+      int& line = is_grasp ? grasp_line[o] : push_line[o][static_cast<size_t>(dir)];
+      if (line != 0) {
+        invalid(name.line, "action '" + name.atom + "' is defined twice (first on line " +
+                               std::to_string(line) + ")");
+      }
+      line = name.line;
+      const int cost = constantCost(a);
+      if (is_grasp && cost != 1) {
+        // State has no grasp cost: tableclear's grasps cost 1, as the thesis's do.
+        invalid(name.line, "action '" + name.atom + "' costs " + std::to_string(cost) +
+                               "; grasps cost 1 in tableclear");
+      }
+      if (is_push) out.objects[o].push_cost[static_cast<size_t>(dir)] = cost;
+    }
+    // The thesis writes no action that cannot be executed, so a missing one is infeasible. Flags
+    // are only ever cleared: a problem's own grasp_infeasible/push_infeasible facts stay.
+    for (size_t o = 0; o < names.size(); ++o) {
+      if (grasp_line[o] == 0) out.objects[o].grasp_feasible = false;
+      for (size_t d = 0; d < kNumDirections; ++d) {
+        if (push_line[o][d] == 0) out.objects[o].push_feasible[d] = false;
+      }
+    }
+    state = std::move(out);
+  }
+
+ private:
+  ActionDef readAction(const Node& section) {
+    ActionDef a;
+    a.name = &atomAt(section, 1, "an action name");
+    std::set<std::string> keys;
+    for (size_t k = 2; k < section.items.size(); k += 2) {
+      const Node& key = atomAt(section, k, "':parameters', ':precondition' or ':effect'");
+      const std::string lower = toLower(key.atom);
+      if (lower != ":parameters" && lower != ":precondition" && lower != ":effect") {
+        malformed(key.line, "unexpected token '" + key.atom +
+                                "', expected ':parameters', ':precondition' or ':effect'");
+      }
+      if (!keys.insert(lower).second) malformed(key.line, "a second '" + key.atom + "'");
+      const Node& value = listAt(section, k + 1, "a '(' after " + key.atom);
+      if (lower == ":parameters") a.parameters = &value;
+      if (lower == ":effect") a.effect = &value;
+    }
+    return a;
+  }
+
+  // The constant N of the action's one `(increase (total-cost) N)`, at the top of its effect or
+  // directly under the effect's `and` (a cost inside `when`/`forall` would not be constant).
+  int constantCost(const ActionDef& a) const {
+    const Node& name = *a.name;
+    std::vector<const Node*> candidates;
+    if (a.effect != nullptr && !a.effect->items.empty()) {
+      if (isAtom(a.effect->items[0], "and")) {
+        for (size_t k = 1; k < a.effect->items.size(); ++k) {
+          candidates.push_back(&a.effect->items[k]);
+        }
+      } else {
+        candidates.push_back(a.effect);
+      }
+    }
+    const Node* value = nullptr;
+    for (const Node* c : candidates) {
+      if (!c->is_list || c->items.size() < 2 || !isAtom(c->items[0], "increase")) continue;
+      const Node& fn = c->items[1];
+      if (!fn.is_list || fn.items.size() != 1 || !isAtom(fn.items[0], "total-cost")) continue;
+      if (c->items.size() != 3) {
+        malformed(c->line,
+                  "'increase' takes 2 arguments, got " + std::to_string(c->items.size() - 1));
+      }
+      if (value != nullptr) {
+        invalid(c->line, "action '" + name.atom + "' increases total-cost twice (first on line " +
+                             std::to_string(value->line) + ")");
+      }
+      value = &c->items[2];
+    }
+    if (value == nullptr) {
+      invalid(name.line, "action '" + name.atom + "' has no (increase (total-cost) N) effect");
+    }
+    const std::optional<int> cost = value->is_list ? std::nullopt : parsePositiveInt(value->atom);
+    if (!cost) {
+      invalid(value->line, "cost '" + (value->is_list ? std::string("(...)") : value->atom) +
+                               "' of action '" + name.atom + "', expected an integer in 1 ... " +
+                               std::to_string(std::numeric_limits<int>::max()));
+    }
+    return *cost;
+  }
+
+  Node root_;
+  std::string name_;
+  std::vector<ActionDef> actions_;  // point into root_
 };
 
 }  // namespace
@@ -735,7 +1010,27 @@ std::string writeProblem(const State& input, const std::string& problem_name) {
 }
 
 State readProblem(const std::string& text, const std::string& source) {
-  return ProblemReader(text, source).read();
+  return ProblemReader(text, source).read(nullptr);
+}
+
+State readProblem(const std::string& text, const std::string& source, ProblemInfo* info) {
+  return ProblemReader(text, source).read(info);
+}
+
+void applyGroundedDomain(const std::string& domain_text, const std::string& source, State& state) {
+  DomainReader reader(domain_text, source);
+  reader.parse();
+  reader.apply(state);
+}
+
+bool isGroundedDomain(const std::string& text) {
+  DomainReader reader(text, "<pddl>");
+  try {
+    reader.parse();
+  } catch (const InputError&) {
+    return false;
+  }
+  return reader.isGrounded();
 }
 
 }  // namespace tableclear::symbolic

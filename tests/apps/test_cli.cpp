@@ -165,6 +165,93 @@ TEST_F(Cli, MissingFileUnknownOptionAndUnwritableOutput) {
   EXPECT_FALSE(fs::exists(path("s.json")));
 }
 
+const std::string kSource = TABLECLEAR_SOURCE_DIR;
+
+TEST_F(Cli, PlanThesisListingWithItsGroundedDomain) {
+  const CliRun r = runCli("plan " + kSource + "/tests/data/thesis/listing_3_2_problem.pddl --domain " +
+                          kSource + "/tests/data/thesis/listing_3_1_domain_cost2.pddl --json " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("plan.json")));
+  EXPECT_EQ(doc["format"], "tableclear-plan/1");
+  EXPECT_EQ(doc["status"], "solved");
+  EXPECT_EQ(doc["cost"], 9);
+  EXPECT_EQ(doc["plan"].size(), 7u);
+  EXPECT_TRUE(doc["expanded"].is_number_integer());
+  EXPECT_TRUE(doc["time_ms"].is_number());
+  EXPECT_EQ(doc["plan"][0].get<std::string>().front(), '(');
+}
+
+TEST_F(Cli, PlanWithoutCostsWarnsAndUsesOne) {
+  const CliRun r = runCli("plan " + kSource + "/tests/data/thesis/listing_3_2_problem.pddl --json " + path("p.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("every push costs 1"), std::string::npos) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(tableclear::readTextFile(path("p.json")))["cost"], 7);
+}
+
+TEST_F(Cli, StateThenPlanFromPddlAndFromJsonAgree) {
+  ASSERT_EQ(runCli("state -q " + kShared + "/scenes/thesis/simple3_1.json --json " + path("s.json") +
+                   " --pddl-dir " + path("pddl")).code, 0);
+  const CliRun a = runCli("plan -q " + path("pddl/problem.pddl") + " --domain " + path("pddl/domain.pddl") +
+                          " --json " + path("a.json"));
+  const CliRun b = runCli("plan -q --state " + path("s.json") + " --json " + path("b.json"));
+  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_EQ(b.code, 0) << b.output;
+  const auto ja = nlohmann::json::parse(tableclear::readTextFile(path("a.json")));
+  const auto jb = nlohmann::json::parse(tableclear::readTextFile(path("b.json")));
+  EXPECT_EQ(ja["cost"], jb["cost"]);
+  EXPECT_EQ(ja["plan"], jb["plan"]);
+  EXPECT_GT(ja["plan"].size(), 3u);
+  EXPECT_NE(ja["plan"].dump().find("wood_cube_8cm"), std::string::npos);  // the scene's names
+}
+
+TEST_F(Cli, PlanExitCodes) {
+  // Unsolvable: two objects blocking each other's grasp and every push.
+  std::string init;
+  for (const char* d : {"dir1", "dir2", "dir3", "dir4"}) {
+    init += std::string("(block_push a b ") + d + ") (block_push b a " + d + ")\n";
+  }
+  const std::string problem =
+      "(define (problem t) (:domain table-clearing)\n(:objects a b - obj dir1 dir2 dir3 dir4 - direction)\n"
+      "(:init (block_grasp a b) (block_grasp b a)\n" + init + ")\n(:goal (and (removed a) (removed b))))\n";
+  const std::string file = write("stuck.pddl", problem);
+  CliRun r = runCli("plan " + file + " --json " + path("out.json"));
+  EXPECT_EQ(r.code, 10) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(tableclear::readTextFile(path("out.json")))["status"], "unsolvable");
+
+  // Malformed PDDL: a clear message with the line number, code 32, nothing written.
+  const std::string bad = write("bad.pddl", "(define (problem t)\n(:domain table-clearing)\n(:objects a - obj\n");
+  r = runCli("plan " + bad + " --json " + path("bad.json"));
+  EXPECT_EQ(r.code, 32) << r.output;
+  EXPECT_NE(r.output.find("bad.pddl:"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("bad.json")));
+
+  r = runCli("plan");
+  EXPECT_EQ(r.code, 30) << r.output;
+  r = runCli("plan " + file + " --planner fast-downward");
+  EXPECT_EQ(r.code, 30) << r.output;
+  r = runCli("plan " + file + " --planner fast-downward --fd " + path("no-such-fd.py"));
+  EXPECT_EQ(r.code, 31) << r.output;
+  r = runCli("plan --state " + write("x.json", "{\"format\":\"tableclear-state/1\",\"objects\":[{\"name\":1}]}"));
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("objects[0].name"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, PlanWithAFakeFastDownward) {
+  // A stand-in for fast-downward.py: writes a recorded sas_plan where Fast Downward would.
+  const std::string fd = write("fake-fd.sh",
+                               "#!/bin/sh\nprintf '(grasp a)\\n(grasp b)\\n; cost = 2 (general cost)\\n' > sas_plan\n");
+  fs::permissions(fd, fs::perms::owner_all);
+  const std::string file = write("p.pddl",
+                                 "(define (problem t) (:domain table-clearing)\n(:objects a b - obj dir1 dir2 dir3 dir4 - direction)\n"
+                                 "(:init)\n(:goal (and (removed a) (removed b))))\n");
+  const CliRun r = runCli("plan " + file + " --planner fast-downward --fd " + fd + " --json " + path("fd.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("fd.json")));
+  EXPECT_EQ(doc["cost"], 2);
+  EXPECT_EQ(doc["planner"], "fast-downward");
+  EXPECT_EQ(doc["plan"], nlohmann::json::parse(R"j(["(grasp a)","(grasp b)"])j"));
+}
+
 TEST_F(Cli, HelpListsExitCodes) {
   const CliRun r = runCli("--help");
   EXPECT_EQ(r.code, 0);

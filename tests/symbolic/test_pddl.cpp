@@ -704,8 +704,6 @@ TEST(PddlErrors, CodeAndLine) {
       {"(define (domain table-clearing))", kM, 1, "expected 'problem'"},
       {"(define (problem t)\n(:domain table-clearing)\n(:objects)\n(:init)\n)", kM, 5,
        "missing (:goal"},
-      {"(define (problem t)\n(:domain blocks)\n(:objects)\n(:init)\n(:goal (and)))", kI, 2,
-       "domain 'blocks'"},
       {"(define (problem t)\n(:domain table-clearing)\n(:objects)\n(:init)\n(:goal (and))\n"
        "(:metric maximize (total-cost)))",
        kI, 6, "unsupported metric"},
@@ -772,6 +770,16 @@ TEST(PddlFastDownward, SolvesListing32) {
   content << in.rdbuf();
   // Five objects must all be grasped.
   EXPECT_EQ(countOccurrences(content.str(), "(grasp "), 5) << content.str();
+}
+
+TEST(PddlRead, AnyDomainNameIsAcceptedAndReported) {
+  // The thesis's problems name another domain than its domain file (Listings 3.1, 3.2).
+  ProblemInfo info;
+  const State s = readProblem("(define (problem t)\n(:domain blocks)\n(:objects)\n(:init)\n(:goal (and)))",
+                              "case.pddl", &info);
+  EXPECT_EQ(s.numObjects(), 0);
+  EXPECT_EQ(info.domain_name, "blocks");
+  EXPECT_EQ(info.problem_name, "t");
 }
 
 }  // namespace

@@ -12,6 +12,8 @@ namespace tableclear {
 
 enum class ExitCode : int {
   kOk = 0,
+  kNoSolution = 10,      ///< no plan exists (or the table could not be cleared)
+  kLimitReached = 20,    ///< a deadline or other limit stopped the work
   kUsage = 30,           ///< bad command line (unknown option, missing argument, bad value)
   kFileNotFound = 31,    ///< an input file does not exist or cannot be read
   kMalformedFile = 32,   ///< an input file is not valid JSON / PDDL / mesh syntax

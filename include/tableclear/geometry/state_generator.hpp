@@ -24,7 +24,9 @@
 ///    before the push is executed), clamped to [0, ∞): 1 when d_min ≥ n, 149 at contact.
 ///  - pushing pose: fingers closed, closing direction across d (thesis Fig. 5.4a), its front face
 ///    pushing_offset_m behind A's hull along d, the closing point at A's top minus grasp_depth_m
-///    but at least finger_height/2 + push_table_clearance_m above the table.
+///    but at least finger_height/2 + push_table_clearance_m above the table. (Reading the 5 cm
+///    as the distance of the closing point instead, the fingers come 2 cm from A: on the thesis
+///    scenes that made comparison1 unsolvable as well as simple5_1, and raised push costs.)
 
 #include <array>
 #include <string>

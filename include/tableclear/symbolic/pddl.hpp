@@ -41,12 +41,61 @@ std::string writeProblem(const State& state, const std::string& problem_name = "
 /// The PDDL name each object gets in writeProblem (see the naming rule above).
 std::vector<std::string> pddlObjectNames(const State& state);
 
-/// Parses a problem written by writeProblem back into a State (canonical). ObjectInfo::in_goal
-/// is set exactly for the objects named by `(removed o)` in the goal; an empty goal
-/// `(:goal (and))` is accepted and leaves every object out of the goal.
+/// What readProblem saw besides the state.
+struct ProblemInfo {
+  /// false when the problem gave no `(= (push-cost o d) N)` at all (the thesis's style, whose
+  /// costs live in its grounded domain): every push cost was then set to 1. True when it gave
+  /// every one, or has no objects.
+  bool had_push_costs = true;
+  std::string domain_name;   ///< as written in (:domain NAME); any name is accepted
+  std::string problem_name;  ///< as written in (problem NAME)
+};
+
+/// Parses a problem back into a State (canonical). Reads what writeProblem writes, and also the
+/// thesis's problems (Listing 3.2):
+///  - any domain name in `(:domain NAME)` (reported in ProblemInfo, not checked);
+///  - objects and directions declared in any grouping (`o0 - obj`, `dir1 - direction`, one a
+///    line, or several before one type);
+///  - no push-cost at all: every push costs 1 and ProblemInfo::had_push_costs is false (some but
+///    not all costs is an error); `(= (total-cost) 0)` is optional;
+///  - the goal `(not (exists (?x - obj) (not (removed ?x))))` or `(forall (?x - obj) (removed
+///    ?x))`: every object is in the goal.
+/// ObjectInfo::in_goal is otherwise set exactly for the objects named by `(removed o)` in the
+/// goal; an empty goal `(:goal (and))` is accepted and leaves every object out of the goal.
 /// \param[in] source name for error messages (a path)
+/// \param[out] info when not null, what the file said besides the state
 /// \throws InputError kMalformedFile with "SOURCE:LINE: what was expected" for syntax errors,
 ///   kInvalidContent for unknown objects/predicates or a wrong number of arguments.
 State readProblem(const std::string& text, const std::string& source = "<pddl>");
+State readProblem(const std::string& text, const std::string& source, ProblemInfo* info);
+
+/// Takes from a thesis-style grounded domain (Listing 3.1: one action `grasp-OBJ` per object and
+/// `push-OBJ-dirK` per object and direction, each with `:parameters ()` and a constant
+/// `(increase (total-cost) N)` in its effect) what the problem file does not carry:
+///  - each push's cost, ObjectInfo::push_cost, from its action;
+///  - ObjectInfo::grasp_feasible = false for an object with no grasp action, and
+///    push_feasible = false for a pair with no push action (the thesis only writes actions that
+///    can be executed). Flags are only cleared, never set.
+/// Preconditions and effects are checked for syntax only and NOT read: tableclear's actions
+/// always mean DESIGN.md's fixed semantics (which differ from Listing 3.1 in small ways, e.g.
+/// the thesis's grasp clears every object's ik flags, ours only its own object's).
+/// Action names are matched case-insensitively against pddlObjectNames(state); an object name
+/// may contain '-' (the direction is what follows the last '-'). The domain name is not compared
+/// with the problem's (Listing 3.2 names another domain than Listing 3.1).
+/// tableclear's own lifted domain (writeDomain: domain table-clearing, actions grasp and push
+/// with parameters) is accepted and changes nothing, since its problems carry the costs.
+/// \param[in] source name for error messages (a path)
+/// \param[in,out] state the problem's state; unchanged when this throws
+/// \throws InputError "SOURCE:LINE: ..." with kMalformedFile for syntax errors (unbalanced
+///   parentheses, not `(define (domain NAME) ...)`, an unknown section or action keyword),
+///   kInvalidContent for an action name that is not grasp-OBJ/push-OBJ-dirK, names an unknown
+///   object or direction, or is defined twice; a lifted action in another domain; an action
+///   without a total-cost increase, with two, or with a cost that is not an integer ≥ 1; a grasp
+///   that does not cost 1 (tableclear's grasps cost 1).
+void applyGroundedDomain(const std::string& domain_text, const std::string& source, State& state);
+
+/// True when `text` is a syntactically valid domain with at least one action and no action
+/// with parameters (the thesis's grounded style). Never throws; false for anything unreadable.
+bool isGroundedDomain(const std::string& text);
 
 }  // namespace tableclear::symbolic

@@ -1,0 +1,145 @@
+// `tableclear plan`: the cheapest plan for a symbolic state, from PDDL or a state document.
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "state_json.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/io.hpp"
+#include "tableclear/symbolic/fast_downward.hpp"
+#include "tableclear/symbolic/pddl.hpp"
+#include "tableclear/symbolic/planner.hpp"
+
+namespace tableclear::cli {
+namespace {
+
+struct PlanArgs {
+  std::string problem_path;
+  std::string domain_path;
+  std::string state_path;
+  std::string json_out;
+  std::string planner = "tableclear";
+  std::string fd_path;
+  std::string fd_search = symbolic::FastDownwardOptions{}.search;
+  double deadline_s = 10.0;
+  bool quiet = false;
+};
+
+symbolic::State loadState(const PlanArgs& args) {
+  if (!args.state_path.empty()) {
+    if (!args.problem_path.empty() || !args.domain_path.empty()) {
+      throw InputError(ExitCode::kUsage, "give either a PDDL problem or --state, not both");
+    }
+    return stateFromJson(readTextFile(args.state_path), args.state_path);
+  }
+  if (args.problem_path.empty()) {
+    throw InputError(ExitCode::kUsage, "give a PDDL problem file or --state STATE.json");
+  }
+  symbolic::ProblemInfo info;
+  symbolic::State state =
+      symbolic::readProblem(readTextFile(args.problem_path), args.problem_path, &info);
+  if (!args.domain_path.empty()) {
+    symbolic::applyGroundedDomain(readTextFile(args.domain_path), args.domain_path, state);
+  } else if (!info.had_push_costs) {
+    fmt::print(stderr,
+               "tableclear: warning: {} gives no push costs and no --domain was given: every "
+               "push costs 1\n",
+               args.problem_path);
+  }
+  return state;
+}
+
+int exitCodeOf(symbolic::PlanStatus status) {
+  switch (status) {
+    case symbolic::PlanStatus::kSolved: return static_cast<int>(ExitCode::kOk);
+    case symbolic::PlanStatus::kUnsolvable: return static_cast<int>(ExitCode::kNoSolution);
+    case symbolic::PlanStatus::kTimeout: return static_cast<int>(ExitCode::kLimitReached);
+  }
+  return static_cast<int>(ExitCode::kInternal);
+}
+
+int runPlan(const PlanArgs& args) {
+  const symbolic::State state = loadState(args);
+  const auto deadline = std::chrono::milliseconds(static_cast<long long>(args.deadline_s * 1000.0));
+  symbolic::PlanResult result;
+  if (args.planner == "fast-downward") {
+    if (args.fd_path.empty()) {
+      throw InputError(ExitCode::kUsage, "--planner fast-downward needs --fd PATH (fast-downward.py)");
+    }
+    symbolic::FastDownwardOptions fd;
+    fd.executable = args.fd_path;
+    fd.search = args.fd_search;
+    fd.timeout = deadline;
+    result = symbolic::planWithFastDownward(state, fd);
+  } else {
+    symbolic::PlannerOptions options;
+    options.deadline = deadline;
+    result = symbolic::plan(state, options);
+  }
+
+  std::string json_text;
+  if (!args.json_out.empty()) {
+    nlohmann::ordered_json doc;
+    doc["format"] = "tableclear-plan/1";
+    doc["status"] = symbolic::planStatusName(result.status);
+    doc["cost"] = result.cost;
+    nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+    for (const auto& a : result.plan) steps.push_back(symbolic::toString(a, state));
+    doc["plan"] = steps;
+    doc["expanded"] = result.expanded;
+    doc["time_ms"] = result.time_ms;
+    doc["planner"] = args.planner;
+    if (!result.message.empty()) doc["message"] = result.message;
+    json_text = doc.dump(2) + "\n";
+  }
+  if (!args.quiet) {
+    fmt::print("{} objects, {} in the goal; planner {}\n", state.numObjects(),
+               state.goalObjects().size(), args.planner);
+    if (result.status == symbolic::PlanStatus::kSolved) {
+      fmt::print("solved: cost {}, {} actions\n", result.cost, result.plan.size());
+      for (size_t i = 0; i < result.plan.size(); ++i) {
+        fmt::print("  {:>3}. {}  (cost {})\n", i + 1, symbolic::toString(result.plan[i], state),
+                   symbolic::actionCost(result.plan[i], state));
+      }
+    } else {
+      fmt::print("{}: {}\n", symbolic::planStatusName(result.status), result.message);
+    }
+    fmt::print("expanded {} states, generated {}, {:.3f} ms\n", result.expanded, result.generated,
+               result.time_ms);
+  }
+  if (!args.json_out.empty()) {
+    writeFileAtomically(args.json_out, json_text);
+    if (!args.quiet) fmt::print("wrote {}\n", args.json_out);
+  }
+  return exitCodeOf(result.status);
+}
+
+}  // namespace
+
+Command addPlanCommand(CLI::App& app) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "Cheapest sequence of pushes and grasps that removes every object (optimal)");
+  cmd->add_option("problem", args->problem_path,
+                  "PDDL problem (as `tableclear state --pddl-dir` writes it, or the thesis's style)");
+  cmd->add_option("--domain", args->domain_path,
+                  "PDDL domain; a thesis-style grounded domain supplies the push costs");
+  cmd->add_option("--state", args->state_path, "a tableclear-state/1 JSON file instead of PDDL");
+  cmd->add_option("--json", args->json_out, "write the tableclear-plan/1 document to this file");
+  cmd->add_option("--planner", args->planner, "tableclear (default) or fast-downward")
+      ->check(CLI::IsMember({"tableclear", "fast-downward"}));
+  cmd->add_option("--fd", args->fd_path, "path of fast-downward.py (with --planner fast-downward)");
+  cmd->add_option("--search", args->fd_search, "Fast Downward search")->capture_default_str();
+  cmd->add_option("--deadline", args->deadline_s, "planning time limit, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 86400.0));
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  return [args] { return runPlan(*args); };
+}
+
+}  // namespace tableclear::cli
