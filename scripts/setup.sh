@@ -8,6 +8,7 @@ PACKAGES=(
   build-essential cmake ccache pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libfcl-dev libccd-dev liboctomap-dev libqhull-dev
+  liburdfdom-dev liburdfdom-headers-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
