@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-# C is enabled because PCL 1.13's CMake config pulls in VTK, which needs it (perception, later).
+# C is enabled because PCL 1.13's CMake config pulls in VTK, which needs it (perception).
 project(tableclear VERSION 0.1.0 LANGUAGES C CXX)
 
 option(TABLECLEAR_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -28,10 +28,13 @@ find_package(Qhull REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(urdfdom REQUIRED)
 
 add_subdirectory(src/core)
 add_subdirectory(src/symbolic)
 add_subdirectory(src/geometry)
+add_subdirectory(src/kinematics)
+add_subdirectory(src/pipeline)
 add_subdirectory(apps/tableclear)
 
 if(TABLECLEAR_BUILD_TESTS)
@@ -46,10 +49,10 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(module core symbolic geometry)
+foreach(module core symbolic geometry kinematics pipeline)
   set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
 endforeach()
-install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry
+install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_pipeline
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,8 +1,10 @@
 # tableclear_warnings: an INTERFACE target carrying the project's warning flags.
+# No -Wnull-dereference: GCC 12 at -O2 reports false positives inside nlohmann-json's inlined
+# accessors (json.hpp is_string() via value()), which would bury real warnings.
 add_library(tableclear_warnings INTERFACE)
 target_compile_options(tableclear_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference>)
+  -Wold-style-cast -Wcast-align -Woverloaded-virtual>)
 if(TABLECLEAR_SANITIZE)
   target_compile_options(tableclear_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(tableclear_warnings INTERFACE -fsanitize=address,undefined)

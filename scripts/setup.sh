@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libfcl-dev libccd-dev liboctomap-dev libqhull-dev
   liburdfdom-dev liburdfdom-headers-dev
+  libpcl-dev libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

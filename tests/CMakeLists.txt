@@ -28,3 +28,9 @@ tableclear_test(test_cli
   SOURCES apps/test_cli.cpp
   LIBS tableclear_symbolic tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_cli tableclear)
+tableclear_test(test_kinematics
+  SOURCES kinematics/test_kinematics.cpp
+  LIBS tableclear_kinematics)
+tableclear_test(test_pipeline
+  SOURCES pipeline/test_reachability.cpp
+  LIBS tableclear_pipeline)

@@ -12,5 +12,6 @@ using Command = std::function<int()>;
 
 Command addStateCommand(CLI::App& app);
 Command addPlanCommand(CLI::App& app);
+Command addReachCommand(CLI::App& app);
 
 }  // namespace tableclear::cli

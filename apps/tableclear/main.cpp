@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "tableclear 0.1.0");
   tableclear::cli::Command state = tableclear::cli::addStateCommand(app);
   tableclear::cli::Command plan = tableclear::cli::addPlanCommand(app);
+  tableclear::cli::Command reach = tableclear::cli::addReachCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("state")) return state();
     if (app.got_subcommand("plan")) return plan();
+    if (app.got_subcommand("reach")) return reach();
     return static_cast<int>(ExitCode::kUsage);
   } catch (const tableclear::InputError& e) {
     fmt::print(stderr, "tableclear: error: {}\n", e.what());

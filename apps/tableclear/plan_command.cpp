@@ -2,15 +2,19 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "scene_state.hpp"
 #include "state_json.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/pipeline/reachability.hpp"
+#include "tableclear/symbolic/backtracking.hpp"
 #include "tableclear/symbolic/fast_downward.hpp"
 #include "tableclear/symbolic/pddl.hpp"
 #include "tableclear/symbolic/planner.hpp"
@@ -22,12 +26,14 @@ struct PlanArgs {
   std::string problem_path;
   std::string domain_path;
   std::string state_path;
+  std::string scene_path;
   std::string json_out;
   std::string planner = "tableclear";
   std::string fd_path;
   std::string fd_search = symbolic::FastDownwardOptions{}.search;
   double deadline_s = 10.0;
   bool quiet = false;
+  RobotArgs robot;
 };
 
 symbolic::State loadState(const PlanArgs& args) {
@@ -64,10 +70,42 @@ int exitCodeOf(symbolic::PlanStatus status) {
 }
 
 int runPlan(const PlanArgs& args) {
-  const symbolic::State state = loadState(args);
   const auto deadline = std::chrono::milliseconds(static_cast<long long>(args.deadline_s * 1000.0));
   symbolic::PlanResult result;
-  if (args.planner == "fast-downward") {
+  symbolic::State state;
+  std::optional<symbolic::BacktrackingResult> backtracking;
+  if (!args.scene_path.empty()) {
+    if (!args.problem_path.empty() || !args.state_path.empty() || args.planner != "tableclear") {
+      throw InputError(ExitCode::kUsage, "--scene plans with tableclear's planner from the scene alone");
+    }
+    // Backtracking on the arm's real reachability (thesis Algorithm 2).
+    const SceneState ss = sceneState(args.scene_path);
+    const kinematics::RobotModel robot = sceneRobot(ss.scene, args.robot);
+    pipeline::ArmOracle oracle(robot, ss.result, ss.seen.table);
+    symbolic::BacktrackingOptions options;
+    options.planner.deadline = deadline;
+    backtracking = symbolic::planWithBacktracking(ss.result.state, oracle, options);
+    result = backtracking->result;
+    state = backtracking->state;
+    if (!args.quiet) {
+      fmt::print("scene '{}': {} reachability queries, IK {:.2f} ms\n", ss.scene.name, oracle.queries(),
+                 oracle.ikTimeMs());
+      for (const auto& b : backtracking->backtracks) {
+        fmt::print("  backtrack: {} — {}\n", symbolic::toString(b.action, state), b.reason);
+      }
+      for (symbolic::ObjectId o : backtracking->unactionable) {
+        fmt::print("  dropped from the goal (no reachable action): {}\n", state.objects[static_cast<size_t>(o)].name);
+      }
+      for (symbolic::ObjectId o : backtracking->uncleared) {
+        fmt::print("  dropped from the goal (cannot be cleared): {}\n", state.objects[static_cast<size_t>(o)].name);
+      }
+    }
+  } else {
+    state = loadState(args);
+  }
+  if (backtracking) {
+    // planned above
+  } else if (args.planner == "fast-downward") {
     if (args.fd_path.empty()) {
       throw InputError(ExitCode::kUsage, "--planner fast-downward needs --fd PATH (fast-downward.py)");
     }
@@ -95,6 +133,20 @@ int runPlan(const PlanArgs& args) {
     doc["time_ms"] = result.time_ms;
     doc["planner"] = args.planner;
     if (!result.message.empty()) doc["message"] = result.message;
+    if (backtracking) {
+      nlohmann::ordered_json b = nlohmann::ordered_json::array();
+      for (const auto& x : backtracking->backtracks) {
+        b.push_back({{"action", symbolic::toString(x.action, state)}, {"why", x.reason}});
+      }
+      doc["backtracks"] = b;
+      auto names = [&](const std::vector<symbolic::ObjectId>& ids) {
+        nlohmann::ordered_json out = nlohmann::ordered_json::array();
+        for (auto o : ids) out.push_back(state.objects[static_cast<size_t>(o)].name);
+        return out;
+      };
+      doc["unactionable"] = names(backtracking->unactionable);
+      doc["uncleared"] = names(backtracking->uncleared);
+    }
     json_text = doc.dump(2) + "\n";
   }
   if (!args.quiet) {
@@ -130,6 +182,8 @@ Command addPlanCommand(CLI::App& app) {
   cmd->add_option("--domain", args->domain_path,
                   "PDDL domain; a thesis-style grounded domain supplies the push costs");
   cmd->add_option("--state", args->state_path, "a tableclear-state/1 JSON file instead of PDDL");
+  cmd->add_option("--scene", args->scene_path,
+                  "a scene: its state, then planning with backtracking on the arm's reachability");
   cmd->add_option("--json", args->json_out, "write the tableclear-plan/1 document to this file");
   cmd->add_option("--planner", args->planner, "tableclear (default) or fast-downward")
       ->check(CLI::IsMember({"tableclear", "fast-downward"}));
@@ -139,6 +193,7 @@ Command addPlanCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.001, 86400.0));
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  addRobotOptions(cmd, args->robot);
   return [args] { return runPlan(*args); };
 }
 

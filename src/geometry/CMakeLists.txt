@@ -1,4 +1,4 @@
-add_library(tableclear_geometry gripper.cpp state_generator.cpp)
+add_library(tableclear_geometry gripper.cpp state_generator.cpp waypoints.cpp)
 add_library(tableclear::geometry ALIAS tableclear_geometry)
 target_include_directories(tableclear_geometry PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -252,6 +252,103 @@ TEST_F(Cli, PlanWithAFakeFastDownward) {
   EXPECT_EQ(doc["plan"], nlohmann::json::parse(R"j(["(grasp a)","(grasp b)"])j"));
 }
 
+TEST_F(Cli, ReachReportsEveryActionOfTheDefaultScene) {
+  const CliRun r = runCli("reach --json " + path("r.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("r.json")));
+  EXPECT_EQ(doc["format"], "tableclear-reach/1");
+  ASSERT_EQ(doc["objects"].size(), 7u);
+  int reachable = 0;
+  for (const auto& o : doc["objects"]) {
+    ASSERT_EQ(o["pushes"].size(), 4u);
+    if (o["grasp"]["exists"] == true) reachable += o["grasp"]["reachable"] == true;
+    for (const auto& p : o["pushes"]) {
+      if (p["exists"] == true) reachable += p["reachable"] == true;
+    }
+  }
+  // Every object of the default scene lies well inside the WAM's workspace.
+  EXPECT_GE(reachable, 7);
+}
+
+TEST_F(Cli, ReachWithTheShippedUrdfFileAgreesWithTheEmbeddedArm) {
+  ASSERT_EQ(runCli("reach -q --json " + path("a.json")).code, 0);
+  const CliRun r = runCli("reach -q --json " + path("b.json") + " --urdf " + kSource +
+                          "/data/robots/wam7.urdf --base-link wam_base --tip-link wam_tool_plate");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto strip = [](nlohmann::json doc) {
+    for (auto& o : doc["objects"]) {
+      o["grasp"].erase("ik_ms");
+      for (auto& p : o["pushes"]) p.erase("ik_ms");
+    }
+    doc.erase("ik_ms_total");
+    return doc;
+  };
+  // Same reachable set; the home pose differs (a URDF model's home is its zero pose) so the
+  // chosen turn of the gripper may too.
+  auto reachableSet = [](const nlohmann::json& doc) {
+    std::set<std::string> out;
+    for (const auto& o : doc["objects"]) {
+      if (o["grasp"].value("reachable", false)) out.insert(o["name"].get<std::string>() + " grasp");
+      for (const auto& p : o["pushes"]) {
+        if (p.value("reachable", false)) out.insert(o["name"].get<std::string>() + " " + p["dir"].get<std::string>());
+      }
+    }
+    return out;
+  };
+  const auto a = strip(nlohmann::json::parse(tableclear::readTextFile(path("a.json"))));
+  const auto b = strip(nlohmann::json::parse(tableclear::readTextFile(path("b.json"))));
+  EXPECT_EQ(reachableSet(a), reachableSet(b));
+  EXPECT_FALSE(reachableSet(a).empty());
+}
+
+TEST_F(Cli, ReachBadRobotArguments) {
+  CliRun r = runCli("reach --urdf " + kSource + "/data/robots/wam7.urdf --json " + path("x.json"));
+  EXPECT_EQ(r.code, 30) << r.output;
+  EXPECT_NE(r.output.find("--base-link"), std::string::npos) << r.output;
+  r = runCli("reach --urdf " + path("none.urdf") + " --base-link a --tip-link b --json " + path("x.json"));
+  EXPECT_EQ(r.code, 31) << r.output;
+  r = runCli("reach --urdf " + write("bad.urdf", "<robot name='x'><link name='a'>") +
+             " --base-link a --tip-link b --json " + path("x.json"));
+  EXPECT_EQ(r.code, 32) << r.output;
+  EXPECT_NE(r.output.find("bad.urdf"), std::string::npos) << r.output;
+  r = runCli("reach --urdf " + kSource + "/data/robots/wam7.urdf --base-link wam_base --tip-link nowhere --json " +
+             path("x.json"));
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("nowhere"), std::string::npos) << r.output;
+  r = runCli("reach --tcp 0 0 0.1 --json " + path("x.json"));
+  EXPECT_EQ(r.code, 30) << r.output;
+  EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
+TEST_F(Cli, ReachBenchmarkIsSeededAndSolvesNearlyEveryPose) {
+  const CliRun a = runCli("reach -q --benchmark 300 --seed 4 --json " + path("a.json"));
+  ASSERT_EQ(a.code, 0) << a.output;
+  const CliRun b = runCli("reach -q --benchmark 300 --seed 4 --json " + path("b.json"));
+  ASSERT_EQ(b.code, 0) << b.output;
+  const auto da = nlohmann::json::parse(tableclear::readTextFile(path("a.json")));
+  const auto db = nlohmann::json::parse(tableclear::readTextFile(path("b.json")));
+  for (const char* key : {"samples", "success_rate", "median_ms", "p95_ms", "max_position_error_m"}) {
+    EXPECT_TRUE(da.contains(key)) << key;
+  }
+  EXPECT_EQ(da["samples"], 300);
+  EXPECT_GE(da["success_rate"].get<double>(), 0.99);
+  EXPECT_LT(da["max_position_error_m"].get<double>(), 1e-5);
+  EXPECT_EQ(da["success_rate"], db["success_rate"]);
+  EXPECT_EQ(da["max_position_error_m"], db["max_position_error_m"]);
+  EXPECT_EQ(runCli("reach --benchmark 10 " + kShared + "/scenes/thesis/simple3_1.json").code, 30);
+}
+
+TEST_F(Cli, PlanOnASceneReportsBacktracksAndDroppedObjects) {
+  const CliRun r = runCli("plan --scene " + kShared + "/scenes/thesis/simple3_1.json --json " + path("p.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("p.json")));
+  EXPECT_EQ(doc["status"], "solved");
+  EXPECT_TRUE(doc["backtracks"].is_array());
+  EXPECT_TRUE(doc["unactionable"].empty());
+  EXPECT_EQ(doc["plan"].size(), 5u);
+  EXPECT_EQ(runCli("plan --scene " + path("none.json")).code, 31);
+}
+
 TEST_F(Cli, HelpListsExitCodes) {
   const CliRun r = runCli("--help");
   EXPECT_EQ(r.code, 0);

@@ -1,0 +1,330 @@
+#include "tableclear/kinematics/robot_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+#if __has_include(<tinyxml.h>)
+#include <tinyxml.h>
+#define TABLECLEAR_HAVE_TINYXML 1
+#endif
+
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/io.hpp"
+
+namespace tableclear {
+namespace detail {
+extern const char* const kWam7UrdfText;  // generated from data/robots/wam7.urdf
+}  // namespace detail
+
+namespace kinematics {
+namespace {
+
+constexpr const char* kWamSource = "<embedded wam7.urdf>";
+
+[[noreturn]] void fail(ExitCode code, const std::string& source, const std::string& what) {
+  throw InputError(code, source + ": " + what);
+}
+
+bool isRigid(const Pose& pose) {
+  const Eigen::Matrix3d& r = pose.linear();
+  return pose.matrix().allFinite() &&
+         (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
+         r.determinant() > 0.0;
+}
+
+void requireRigid(const Pose& pose, const char* what) {
+  if (!isRigid(pose)) {
+    std::ostringstream text;
+    text << "RobotModel: " << what << " must be a rigid transform (orthonormal rotation, finite), "
+         << "got\n"
+         << pose.matrix();
+    throw std::invalid_argument(text.str());
+  }
+}
+
+Pose toPose(const urdf::Pose& p) {
+  Pose pose = Pose::Identity();
+  pose.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  pose.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                      .normalized()
+                      .toRotationMatrix();
+  return pose;
+}
+
+const char* jointTypeName(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
+  }
+}
+
+/// urdfdom reports why it rejected a file only through console_bridge's log. This collects
+/// those lines while one parse runs (and keeps them off stderr); the mutex serialises parses
+/// because console_bridge's handler is process-global.
+class LogCapture : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
+           int /*line*/) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    if (!text_.empty()) text_ += "; ";
+    text_ += text;
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source) {
+#ifdef TABLECLEAR_HAVE_TINYXML
+  // Check well-formedness ourselves first: urdfdom would only say "failed", without the line.
+  {
+    TiXmlDocument document;
+    document.Parse(xml.c_str());
+    if (document.Error()) {
+      // TinyXML gives no position for errors at the end of the input (row 0).
+      const std::string where = document.ErrorRow() > 0
+                                    ? " at line " + std::to_string(document.ErrorRow()) +
+                                          ", column " + std::to_string(document.ErrorCol())
+                                    : "";
+      fail(ExitCode::kMalformedFile, source,
+           "not well-formed XML" + where + ": " + document.ErrorDesc());
+    }
+  }
+#endif
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  LogCapture capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (...) {
+    console_bridge::restorePreviousOutputHandler();
+    throw;
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!model) {
+    fail(ExitCode::kInvalidContent, source,
+         "not a valid URDF: " +
+             (capture.text().empty() ? std::string("urdfdom refused it") : capture.text()));
+  }
+  return model;
+}
+
+std::string linkNames(const urdf::ModelInterface& model) {
+  std::vector<urdf::LinkSharedPtr> links;
+  model.getLinks(links);
+  std::string names;
+  const std::size_t shown = std::min<std::size_t>(links.size(), 12);
+  for (std::size_t i = 0; i < shown; ++i) names += (i ? ", " : "") + links[i]->name;
+  if (links.size() > shown) names += ", …";
+  return names;
+}
+
+}  // namespace
+
+RobotModel RobotModel::fromUrdfFile(const std::string& path, const std::string& base_link,
+                                    const std::string& tip_link, const Pose& tool,
+                                    const Pose& mount) {
+  return fromUrdfString(readTextFile(path), path, base_link, tip_link, tool, mount);
+}
+
+RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string& source,
+                                      const std::string& base_link, const std::string& tip_link,
+                                      const Pose& tool, const Pose& mount) {
+  requireRigid(tool, "tool");
+  requireRigid(mount, "mount");
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseUrdf(xml, source);
+
+  for (const auto* name : {&base_link, &tip_link}) {
+    if (!urdf_model->getLink(*name)) {
+      fail(ExitCode::kInvalidContent, source,
+           "no link named '" + *name + "' (" + (name == &base_link ? "base" : "tip") +
+               " link); links are: " + linkNames(*urdf_model));
+    }
+  }
+
+  // Walk up from the tip; the base must be met on the way.
+  std::vector<urdf::JointConstSharedPtr> chain;
+  for (urdf::LinkConstSharedPtr link = urdf_model->getLink(tip_link); link->name != base_link;) {
+    if (!link->parent_joint) {
+      fail(ExitCode::kInvalidContent, source,
+           "no chain from base link '" + base_link + "' to tip link '" + tip_link + "': '" +
+               tip_link + "' does not descend from '" + base_link + "'");
+    }
+    chain.push_back(link->parent_joint);
+    link = urdf_model->getLink(link->parent_joint->parent_link_name);
+  }
+
+  RobotModel model;
+  model.source_ = source;
+  model.base_link_ = base_link;
+  model.tip_link_ = tip_link;
+  model.tool_ = tool;
+  model.mount_ = mount;
+  Pose pending = Pose::Identity();  // fixed joints since the last movable one
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    const urdf::Joint& joint = **it;
+    const std::string where = "joint '" + joint.name + "'";
+    const Pose origin = pending * toPose(joint.parent_to_joint_origin_transform);
+    if (joint.type == urdf::Joint::FIXED) {
+      pending = origin;
+      continue;
+    }
+    if (joint.type != urdf::Joint::REVOLUTE) {
+      fail(ExitCode::kInvalidContent, source,
+           where + " is " + jointTypeName(joint.type) +
+               ": only revolute (and fixed) joints are supported in the chain" +
+               (joint.type == urdf::Joint::CONTINUOUS
+                    ? " (IK needs finite limits: declare it revolute with <limit lower upper>)"
+                    : ""));
+    }
+    if (joint.mimic) {
+      fail(ExitCode::kInvalidContent, source,
+           where + " mimics '" + joint.mimic->joint_name + "': mimic joints are not supported");
+    }
+    if (!joint.limits) {
+      fail(ExitCode::kInvalidContent, source, where + " has no <limit>");
+    }
+    const double lower = joint.limits->lower;
+    const double upper = joint.limits->upper;
+    if (!std::isfinite(lower) || !std::isfinite(upper) || !(lower < upper)) {
+      fail(ExitCode::kInvalidContent, source,
+           where + " has limits [" + std::to_string(lower) + ", " + std::to_string(upper) +
+               "]: need finite lower < upper (are <limit lower=… upper=…> missing?)");
+    }
+    const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+    if (!axis.allFinite() || axis.norm() < 1e-9) {
+      fail(ExitCode::kInvalidContent, source, where + " has a zero <axis>");
+    }
+    if (static_cast<int>(model.joints_.size()) == kMaxDof) {
+      fail(ExitCode::kInvalidContent, source,
+           "the chain from '" + base_link + "' to '" + tip_link + "' has more than " +
+               std::to_string(kMaxDof) + " revolute joints");
+    }
+    model.joints_.push_back({joint.name, origin, axis.normalized(), {lower, upper}});
+    pending = Pose::Identity();
+  }
+  if (model.joints_.empty()) {
+    fail(ExitCode::kInvalidContent, source,
+         "the chain from '" + base_link + "' to '" + tip_link + "' has no revolute joint");
+  }
+  model.tip_offset_ = pending;
+  model.finish();
+  model.home_.resize(model.dof());
+  for (int i = 0; i < model.dof(); ++i) {
+    const JointLimits& l = model.limits_[static_cast<std::size_t>(i)];
+    model.home_[i] = (l.lower <= 0.0 && 0.0 <= l.upper) ? 0.0 : 0.5 * (l.lower + l.upper);
+  }
+  return model;
+}
+
+const char* RobotModel::wamUrdfText() { return ::tableclear::detail::kWam7UrdfText; }
+
+Eigen::VectorXd RobotModel::wamHome() {
+  Eigen::VectorXd home(7);
+  home << 0.0, -1.9, 0.0, 2.9, 0.0, 0.0, 0.0;
+  return home;
+}
+
+RobotModel RobotModel::barrettWam(const Pose& mount) {
+  // Parsing the embedded text once per process keeps barrettWam() cheap to call anywhere.
+  static const RobotModel wam = [] {
+    Pose tool = Pose::Identity();
+    tool.translation().z() = kWamTcpOffsetM;
+    return fromUrdfString(::tableclear::detail::kWam7UrdfText, kWamSource, "wam_base",
+                          "wam_tool_plate", tool)
+        .withHome(wamHome());
+  }();
+  return wam.withMount(mount);
+}
+
+RobotModel RobotModel::withMount(const Pose& mount) const {
+  requireRigid(mount, "mount");
+  RobotModel copy = *this;
+  copy.mount_ = mount;
+  return copy;
+}
+
+RobotModel RobotModel::withHome(const Eigen::VectorXd& home) const {
+  if (!withinLimits(home)) {
+    std::ostringstream text;
+    text << "RobotModel::withHome: home (" << home.transpose() << ") must have " << dof()
+         << " finite entries within the joint limits";
+    throw std::invalid_argument(text.str());
+  }
+  RobotModel copy = *this;
+  copy.home_ = home;
+  return copy;
+}
+
+bool RobotModel::withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (q.size() != dof()) return false;
+  for (int i = 0; i < dof(); ++i) {
+    const JointLimits& l = limits_[static_cast<std::size_t>(i)];
+    if (!(l.lower <= q[i] && q[i] <= l.upper)) return false;  // also false for NaN
+  }
+  return true;
+}
+
+void RobotModel::finish() {
+  limits_.clear();
+  for (const ChainJoint& joint : joints_) limits_.push_back(joint.limits);
+  tip_to_tcp_ = tip_offset_ * tool_;
+
+  // Reach bound. The TCP is the shoulder plus the link vectors t_1 … t_n (t_i: the origin of
+  // joint i+1, or the TCP for i = n, in joint i's rotated frame), each turned by the joints
+  // before it, so |TCP − shoulder| ≤ Σ|t_i|. A link vector that lies along the axes of all the
+  // joints back to the start of the previous link cannot be swung relative to it, so the two are
+  // one rigid link and are measured together (|t_a + R t_b| ≤ |t_a| + |t_b|): for the WAM that
+  // folds the 0.045 m elbow offset into the forearm.
+  const int n = dof();
+  auto link = [&](int i) -> const Eigen::Vector3d {  // t_i, 0-based
+    return i + 1 < n ? joints_[static_cast<std::size_t>(i + 1)].origin.translation()
+                     : tip_to_tcp_.translation();
+  };
+  double reach = 0.0;
+  int start = 0;  // the current rigid link begins in joint `start`'s rotated frame
+  Eigen::Vector3d group = link(0);
+  for (int k = 1; k < n; ++k) {
+    Eigen::Vector3d v = link(k);
+    bool rigid = true;
+    for (int j = k; j > start && rigid; --j) {
+      const ChainJoint& joint = joints_[static_cast<std::size_t>(j)];
+      rigid = v.cross(joint.axis).norm() <= 1e-12 * (1.0 + v.norm());
+      v = joint.origin.linear() * v;
+    }
+    if (rigid) {
+      group += v;
+    } else {
+      reach += group.norm();
+      start = k;
+      group = link(k);
+    }
+  }
+  reach += group.norm();
+  reach_radius_m_ = reach;
+}
+
+}  // namespace kinematics
+}  // namespace tableclear
