@@ -10,6 +10,7 @@ PACKAGES=(
   libfcl-dev libccd-dev liboctomap-dev libqhull-dev
   liburdfdom-dev liburdfdom-headers-dev
   libpcl-dev libopencv-dev
+  libmujoco-dev libosmesa6-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

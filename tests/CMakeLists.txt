@@ -32,5 +32,12 @@ tableclear_test(test_kinematics
   SOURCES kinematics/test_kinematics.cpp
   LIBS tableclear_kinematics)
 tableclear_test(test_pipeline
-  SOURCES pipeline/test_reachability.cpp
+  SOURCES pipeline/test_reachability.cpp pipeline/test_loop.cpp
   LIBS tableclear_pipeline)
+tableclear_test(test_perception
+  SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp
+  LIBS tableclear_perception tableclear_geometry tableclear_core nlohmann_json::nlohmann_json)
+add_dependencies(test_perception tableclear)
+tableclear_test(test_sim
+  SOURCES sim/test_world.cpp
+  LIBS tableclear_sim tableclear_geometry tableclear_core)

@@ -1,4 +1,5 @@
-add_executable(tableclear main.cpp state_command.cpp plan_command.cpp reach_command.cpp scene_state.cpp state_json.cpp)
-target_link_libraries(tableclear PRIVATE tableclear_pipeline tableclear_geometry tableclear_symbolic tableclear_core
+add_executable(tableclear main.cpp state_command.cpp plan_command.cpp reach_command.cpp run_command.cpp run_environment.cpp scene_state.cpp state_json.cpp
+  perceive_command.cpp objects_json.cpp)
+target_link_libraries(tableclear PRIVATE tableclear_perception tableclear_pipeline tableclear_geometry tableclear_symbolic tableclear_core
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt tableclear_warnings)
 install(TARGETS tableclear RUNTIME DESTINATION bin)

@@ -13,5 +13,7 @@ using Command = std::function<int()>;
 Command addStateCommand(CLI::App& app);
 Command addPlanCommand(CLI::App& app);
 Command addReachCommand(CLI::App& app);
+Command addRunCommand(CLI::App& app);
+Command addPerceiveCommand(CLI::App& app);
 
 }  // namespace tableclear::cli

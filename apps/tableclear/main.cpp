@@ -13,7 +13,8 @@
 namespace {
 
 constexpr const char* kExitCodes = R"(Exit codes:
-  0   done                      10  no plan exists
+  0   done                      10  no plan exists / nothing actionable left
+  11  run: no progress          12  run: iteration limit    13  run: no table seen
   20  deadline or limit reached
   30  bad command line          31  input file missing or unreadable
   32  malformed input file      33  invalid content (missing key, bad value)
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   tableclear::cli::Command state = tableclear::cli::addStateCommand(app);
   tableclear::cli::Command plan = tableclear::cli::addPlanCommand(app);
   tableclear::cli::Command reach = tableclear::cli::addReachCommand(app);
+  tableclear::cli::Command run = tableclear::cli::addRunCommand(app);
+  tableclear::cli::Command perceive = tableclear::cli::addPerceiveCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -49,6 +52,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("state")) return state();
     if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("reach")) return reach();
+    if (app.got_subcommand("run")) return run();
+    if (app.got_subcommand("perceive")) return perceive();
     return static_cast<int>(ExitCode::kUsage);
   } catch (const tableclear::InputError& e) {
     fmt::print(stderr, "tableclear: error: {}\n", e.what());

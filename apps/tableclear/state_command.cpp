@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "objects_json.hpp"
 #include "state_json.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
@@ -23,6 +24,7 @@ namespace {
 
 struct StateArgs {
   std::string scene_path;
+  std::string objects_path;  // tableclear-objects/1 (perceived) instead of a scene
   std::string json_out;
   std::string pddl_dir;
   int random_count = 0;
@@ -88,7 +90,11 @@ int runState(const StateArgs& args) {
   if (args.random_count > 0 && !args.scene_path.empty()) {
     throw InputError(ExitCode::kUsage, "give either a scene file or --random, not both");
   }
-  const Scene scene = args.random_count > 0     ? randomClutteredScene(args.random_count, args.seed)
+  if (!args.objects_path.empty() && (args.random_count > 0 || !args.scene_path.empty())) {
+    throw InputError(ExitCode::kUsage, "give either a scene (file or --random) or --objects, not both");
+  }
+  const Scene scene = !args.objects_path.empty() ? Scene{}
+                      : args.random_count > 0   ? randomClutteredScene(args.random_count, args.seed)
                       : args.scene_path.empty() ? defaultScene()
                                                 : readScene(args.scene_path);
   PerfectPerceptionOptions perception;
@@ -100,7 +106,18 @@ int runState(const StateArgs& args) {
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const PerfectPerceptionResult seen = perceiveGroundTruth(scene, perception);
+  PerfectPerceptionResult seen;
+  std::string scene_name = scene.name;
+  if (!args.objects_path.empty()) {
+    // Perceived objects: rebuild their models from the surface points the document carries.
+    PerceivedObjects perceived = objectsFromJson(readTextFile(args.objects_path), args.objects_path);
+    seen.table = std::move(perceived.table);
+    seen.models = std::move(perceived.models);
+    seen.unseen = std::move(perceived.unseen);
+    scene_name = std::filesystem::path(args.objects_path).stem().string();
+  } else {
+    seen = perceiveGroundTruth(scene, perception);
+  }
   const double models_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const geometry::StateResult result = geometry::generateState(seen.models, seen.table);
@@ -108,11 +125,11 @@ int runState(const StateArgs& args) {
   // Render every output before writing any, so a failure leaves nothing behind.
   std::string json_text, domain_text, problem_text;
   if (!args.json_out.empty()) {
-    json_text = stateToJson(scene.name, seen.models, result, seen.unseen, models_ms).dump(2) + "\n";
+    json_text = stateToJson(scene_name, seen.models, result, seen.unseen, models_ms).dump(2) + "\n";
   }
   if (!args.pddl_dir.empty()) {
     domain_text = symbolic::writeDomain();
-    problem_text = symbolic::writeProblem(result.state, scene.name);
+    problem_text = symbolic::writeProblem(result.state, scene_name);
     std::error_code ec;
     std::filesystem::create_directories(args.pddl_dir, ec);
     if (ec) {
@@ -120,7 +137,7 @@ int runState(const StateArgs& args) {
                        "cannot create --pddl-dir " + args.pddl_dir + ": " + ec.message());
     }
   }
-  if (!args.quiet) printSummary(scene.name, seen.models, result, seen.unseen, models_ms);
+  if (!args.quiet) printSummary(scene_name, seen.models, result, seen.unseen, models_ms);
   if (!args.json_out.empty()) writeFileAtomically(args.json_out, json_text);
   if (!args.pddl_dir.empty()) {
     const std::filesystem::path dir(args.pddl_dir);
@@ -147,6 +164,9 @@ Command addStateCommand(CLI::App& app) {
   cmd->add_option("--json", args->json_out, "write the tableclear-state/1 document to this file");
   cmd->add_option("--pddl-dir", args->pddl_dir,
                   "write domain.pddl and problem.pddl (Fast Downward input) into this folder");
+  cmd->add_option("--objects", args->objects_path,
+                  "instead of a scene, the perceived objects of `tableclear perceive --json` "
+                  "(tableclear-objects/1)");
   cmd->add_option("--random", args->random_count,
                   "instead of a scene file, a random cluttered scene of N objects")
       ->check(CLI::Range(1, 200));

@@ -13,6 +13,7 @@ add_library(tableclear_core
   io.cpp
   object_model.cpp
   raycast.cpp
+  depth_camera.cpp
   perfect_perception.cpp
   random_scene.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene_text.cpp)

@@ -360,7 +360,7 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
           for (int b = 0; b < n; ++b) {
             if (!known[static_cast<size_t>(b)] && ws.hullsCollide(a, offset, b)) {
               known[static_cast<size_t>(b)] = 1;
-              result.state.block_push.push_back({b, a, d});
+              if (options.path_blocks_push) result.state.block_push.push_back({b, a, d});
             }
           }
           graspable = graspableAt(offset);
@@ -381,8 +381,9 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
       push.pushing_pose.translation() = table.project(model.centroid) -
                                         (behind + options.pushing_offset_m + 0.5 * gp.depth_m) * dir +
                                         closing_height * table.normal;
+      // The gripper starts pushing_offset_m short of A, so it travels that much further than A.
       push.final_pose = push.pushing_pose;
-      push.final_pose.translation() += push.length_m * dir;
+      push.final_pose.translation() += (push.length_m + options.pushing_offset_m) * dir;
 
       if (push.feasible()) {
         const PlacedGripper gripper(ws.closed_gripper, push.pushing_pose);
@@ -390,6 +391,21 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
           if (!known[static_cast<size_t>(b)] && ws.gripperCollides(gripper, b)) {
             known[static_cast<size_t>(b)] = 1;
             result.state.block_push.push_back({b, a, d});
+          }
+        }
+        if (options.gripper_path_blocks_push) {
+          // The closed gripper swept along its travel, in push_step_m steps, to the final pose.
+          const double travel = push.length_m + options.pushing_offset_m;
+          for (double s = options.push_step_m; s < travel + 0.5 * options.push_step_m; s += options.push_step_m) {
+            Pose at = push.pushing_pose;
+            at.translation() += std::min(s, travel) * dir;
+            const PlacedGripper moved(ws.closed_gripper, at);
+            for (int b = 0; b < n; ++b) {
+              if (b != a && !known[static_cast<size_t>(b)] && ws.gripperCollides(moved, b)) {
+                known[static_cast<size_t>(b)] = 1;
+                result.state.block_push.push_back({b, a, d});
+              }
+            }
           }
         }
         double clearance = options.push_cost_safe_distance_m;

@@ -12,7 +12,10 @@ namespace tableclear {
 
 enum class ExitCode : int {
   kOk = 0,
-  kNoSolution = 10,      ///< no plan exists (or the table could not be cleared)
+  kNoSolution = 10,      ///< no plan exists (run: nothing actionable is left on the table)
+  kNoProgress = 11,      ///< run: the last actions moved nothing
+  kIterationLimit = 12,  ///< run: the iteration limit came before a clear table
+  kPerceptionFailed = 13,  ///< run: no table in the observation
   kLimitReached = 20,    ///< a deadline or other limit stopped the work
   kUsage = 30,           ///< bad command line (unknown option, missing argument, bad value)
   kFileNotFound = 31,    ///< an input file does not exist or cannot be read

@@ -45,11 +45,13 @@ struct Table {
   bool contains(const Eigen::Vector2d& xy, double margin = 0.0) const;
 };
 
-/// Pinhole camera looking from `xyz` at `look_at`. Default: 0.7 m above the table centre,
-/// looking straight down (as in the thesis).
+/// Pinhole camera looking from `xyz` at `look_at`. Default: 0.7 m above the table, looking
+/// straight down (as in the thesis) at (0.6, 0): the middle of the arm's workspace rather than
+/// of the table: the wider image axis runs along x, so it sees x 0.21–0.99 m, y ±0.29 m,
+/// where the WAM can act.
 struct Camera {
-  Eigen::Vector3d xyz{0.75, 0.0, 0.7};
-  Eigen::Vector3d look_at{0.75, 0.0, 0.0};
+  Eigen::Vector3d xyz{0.6, 0.0, 0.7};
+  Eigen::Vector3d look_at{0.6, 0.0, 0.0};
   int width = 640;
   int height = 480;
   double fovy_deg = 45.0;

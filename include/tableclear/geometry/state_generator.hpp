@@ -54,6 +54,15 @@ struct StateOptions {
   double on_min_fraction = 0.1;       ///< see the on rule above
   int on_min_points = 5;              ///< see the on rule above
   double table_margin_m = 0.0;        ///< a pushed object must stay this far inside the table
+  /// An object in the path of a pushed object blocks the push (DESIGN.md block_push). false:
+  /// only the gripper at the pushing pose can block a push; the pushed object may then shove
+  /// others along (the loop's last relaxation rung, for deadlocked clutter).
+  bool path_blocks_push = true;
+  /// Also the closed gripper swept along its travel blocks a push. The thesis (and DESIGN.md)
+  /// check the gripper at the pushing pose only, to stay permissive; in simulation the gripper's
+  /// path then often shoves neighbours along. Off by default (DESIGN.md); the loop turns it on
+  /// for its strictest rungs.
+  bool gripper_path_blocks_push = false;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -75,7 +84,9 @@ struct PushInfo {
   int cost = 1;              ///< see the cost rule above
   double clearance_m = 0.0;  ///< d_min used for the cost
   Pose pushing_pose = Pose::Identity();  ///< closed gripper where the push starts
-  Pose final_pose = Pose::Identity();    ///< pushing_pose moved by length_m along direction
+  /// Where the push ends: pushing_pose moved by length_m + pushing_offset_m along direction
+  /// (the gripper starts pushing_offset_m short of the object, which then travels length_m).
+  Pose final_pose = Pose::Identity();
   bool feasible() const { return status == PushStatus::kFeasible; }
 };
 

@@ -1,0 +1,166 @@
+// `tableclear run`: the closed loop (observe, perceive, state, plan, reach, execute, repeat) on
+// a simulated table — the main job.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "run_environment.hpp"
+#include "scene_state.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/io.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/trace.hpp"
+
+namespace tableclear::cli {
+namespace {
+
+struct RunArgs {
+  std::string scene_path;
+  std::string out_dir = "out/run";
+  unsigned seed = 1;
+  int max_iterations = pipeline::LoopOptions{}.max_iterations;
+  int no_progress = pipeline::LoopOptions{}.no_progress_limit;
+  std::string strategy = "planner";
+  std::string perception = "point-cloud";
+  std::string physics = "mujoco";
+  bool no_noise = false;
+  bool quiet = false;
+  RobotArgs robot;
+};
+
+int exitCodeOf(const pipeline::RunResult& run) {
+  switch (run.stop) {
+    case pipeline::StopReason::kCleared: return static_cast<int>(ExitCode::kOk);
+    case pipeline::StopReason::kNothingActionable: return static_cast<int>(ExitCode::kNoSolution);
+    case pipeline::StopReason::kNoProgress: return static_cast<int>(ExitCode::kNoProgress);
+    case pipeline::StopReason::kMaxIterations: return static_cast<int>(ExitCode::kIterationLimit);
+    case pipeline::StopReason::kPerceptionFailed: return static_cast<int>(ExitCode::kPerceptionFailed);
+  }
+  return static_cast<int>(ExitCode::kInternal);
+}
+
+int runRun(const RunArgs& args) {
+  const Scene scene = args.scene_path.empty() ? defaultScene() : readScene(args.scene_path);
+  const kinematics::RobotModel robot = sceneRobot(scene, args.robot);
+  // Fail on an unwritable output folder before spending minutes in simulation.
+  std::filesystem::path out(args.out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out)) {
+    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + args.out_dir);
+  }
+
+  DepthNoiseOptions noise;
+  noise.enabled = !args.no_noise;
+  noise.seed = args.seed;
+  std::unique_ptr<pipeline::Environment> env = makeEnvironment(args.physics, scene, noise, args.quiet);
+
+  pipeline::LoopOptions options;
+  options.perception_source = args.perception == "ground-truth" ? pipeline::PerceptionSource::kGroundTruth
+                                                                : pipeline::PerceptionSource::kPointCloud;
+  options.allow_pushes = args.strategy != "grasp-only";
+  options.max_iterations = args.max_iterations;
+  options.no_progress_limit = args.no_progress;
+  options.reach.ik.seed = args.seed;
+  std::string trace;
+  options.on_iteration = [&](const pipeline::IterationRecord& r) {
+    trace += pipeline::traceLine(r) + "\n";
+    if (args.quiet) return;
+    std::string what = r.action ? r.action_text : std::string("(nothing to do)");
+    std::string outcome;
+    if (r.action) {
+      if (!r.outcome.removed.empty()) outcome += " removed " + r.outcome.removed.front();
+      if (r.action->kind == symbolic::Action::Kind::kGrasp && !r.outcome.grasp_succeeded) outcome += " GRASP FAILED";
+      if (!r.outcome.fell_off_table.empty()) outcome += " — fell off the table: " + r.outcome.fell_off_table.front();
+      if (outcome.empty()) outcome = r.outcome.moved.empty() ? " nothing moved" : " moved " + std::to_string(r.outcome.moved.size());
+    }
+    fmt::print("[{:>2}] {} objects seen, rung {}, plan {} actions (cost {}), {} backtracks → {}{}  "
+               "| decide {:.0f} ms, act {:.1f} s sim\n",
+               r.iteration, r.objects.size(), r.rung, r.plan.plan.size(), r.plan.cost,
+               r.backtracks.size(), what, outcome, r.times.decisionMs(), r.times.execution_sim_s);
+    std::fflush(stdout);
+  };
+
+  if (!args.quiet) {
+    fmt::print("scene '{}': {} objects; physics {}, perception {}, strategy {}, seed {}\n", scene.name,
+               scene.objects.size(), args.physics, args.perception, args.strategy, args.seed);
+  }
+  const pipeline::RunResult run = pipeline::runLoop(*env, robot, options);
+
+  pipeline::RunInfo info;
+  info.scene = scene.name;
+  info.objects_total = static_cast<int>(scene.objects.size());
+  info.strategy = args.strategy;
+  info.perception = args.perception == "ground-truth" ? "ground_truth" : "point_cloud";
+  info.seed = args.seed;
+  const std::string summary = pipeline::summaryJson(run, info);
+  writeFileAtomically((out / "trace.jsonl").string(), trace);
+  writeFileAtomically((out / "summary.json").string(), summary);
+
+  if (!args.quiet) {
+    fmt::print("\n{}: {} of {} objects removed in {} actions ({} pushes, {} grasps, {} failed), {} backtracks, "
+               "{} iterations\n",
+               run.cleared ? "CLEARED" : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
+               run.removed.size(), scene.objects.size(), run.actions, run.pushes, run.grasps, run.failed_grasps,
+               run.backtracks, run.iterations);
+    if (!run.fell_off_table.empty()) {
+      std::string names;
+      for (const auto& n : run.fell_off_table) names += " " + n;
+      fmt::print("fell off the table:{}\n", names);
+    }
+    if (!run.dropped_from_goal.empty()) {
+      std::string names;
+      for (const auto& n : run.dropped_from_goal) names += " " + n;
+      fmt::print("dropped from the goal (last plan):{}\n", names);
+    }
+    const double n = std::max<std::size_t>(1, run.records.size());
+    fmt::print("time per iteration: perception {:.0f} ms, state {:.1f} ms, planning {:.2f} ms, reachability {:.1f} ms "
+               "(decision {:.0f} ms); simulated {:.1f} s in {:.1f} s wall\n",
+               run.times.perception_ms / n, run.times.state_ms / n, run.times.planning_ms / n,
+               run.times.reachability_ms / n, run.times.decisionMs() / n, run.times.execution_sim_s,
+               run.times.execution_ms / 1000.0);
+    fmt::print("wrote {} and {}\n", (out / "summary.json").string(), (out / "trace.jsonl").string());
+  }
+  return exitCodeOf(run);
+}
+
+}  // namespace
+
+Command addRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Clear a simulated table: observe, perceive, plan, check reach, act, repeat (the main job)");
+  cmd->add_option("scene", args->scene_path, "tableclear-scene/1 file (default: the embedded 7-object scene)");
+  cmd->add_option("--out", args->out_dir, "folder for summary.json and trace.jsonl")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seeds the camera noise and the IK restarts")->capture_default_str();
+  cmd->add_option("--max-iterations", args->max_iterations, "stop after this many iterations")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--no-progress", args->no_progress,
+                  "stop after this many consecutive actions that moved nothing")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--strategy", args->strategy, "planner (pushes and grasps) or grasp-only")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"planner", "grasp-only"}));
+  cmd->add_option("--perception", args->perception,
+                  "point-cloud (segment the depth image) or ground-truth (perfect object models)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"point-cloud", "ground-truth"}));
+  cmd->add_option("--physics", args->physics,
+                  "mujoco (contacts, slips, collateral pushes) or kinematic (objects moved by decree, fast)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(environmentKinds()));
+  cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  addRobotOptions(cmd, args->robot);
+  return [args] { return runRun(*args); };
+}
+
+}  // namespace tableclear::cli

@@ -1,0 +1,51 @@
+#pragma once
+/// \file cloud.hpp
+/// Point clouds as perception's public face speaks them (no PCL here), and their readers: PCD
+/// and PLY files, 16-bit depth PNGs, and the virtual depth camera's frames.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tableclear/core/depth_camera.hpp"
+
+namespace tableclear::perception {
+
+/// A point cloud, organised (an image of `height` rows of `width` points) or not (height 1).
+/// Points with no return are NaN; they are kept so an organised cloud stays an image.
+struct Cloud {
+  int width = 0;
+  int height = 0;
+  std::vector<Eigen::Vector3f> points;  ///< metres, in the frame of whoever captured it
+  /// Colour of each point (r, g, b), or empty when the source had none.
+  std::vector<std::array<std::uint8_t, 3>> rgb;
+
+  bool organised() const { return height > 1; }
+  std::size_t size() const { return points.size(); }
+  /// Number of points whose coordinates are all finite.
+  std::size_t finiteCount() const;
+};
+
+/// Reads a PCD or PLY file (by extension, case-insensitive), with or without colour (fields
+/// rgb or rgba), organised or not.
+/// \throws InputError kFileNotFound when the file is missing or unreadable, kMalformedFile when
+///   its header or data is broken, kInvalidContent when it has no x, y, z fields.
+/// PCL's own console messages are silenced unless `verbose`.
+Cloud readCloud(const std::string& path, bool verbose = false);
+
+/// Reads a 16-bit single-channel depth PNG and back-projects it with `intrinsics` into an
+/// organised cloud in the camera optical frame (z forward, x right, y down). Zero pixels are
+/// "no return" (NaN).
+/// \param[in] depth_scale_m metres per depth unit (0.001: millimetres)
+/// intrinsics.width/height are taken from the image.
+/// \throws InputError kFileNotFound, kMalformedFile (not a readable PNG), kInvalidContent (not
+///   16-bit single channel), kUsage (bad intrinsics or scale).
+Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics, double depth_scale_m = 0.001);
+
+/// The virtual camera's frame as an organised cloud in the camera optical frame.
+Cloud cloudFromDepthFrame(const DepthFrame& frame);
+
+}  // namespace tableclear::perception

@@ -1,0 +1,39 @@
+#pragma once
+/// \file sim_environment.hpp
+/// The loop's Environment on the MuJoCo world (sim/world.hpp): observations are rendered
+/// depth images with the Kinect-like noise of core/depth_camera.hpp (seeded, a new seed per
+/// observation), actions are executed with real contacts, and the outcome is what physics
+/// says: slips, collateral pushes, objects falling.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/pipeline/loop.hpp"
+#include "tableclear/sim/world.hpp"
+
+namespace tableclear::pipeline {
+
+class SimEnvironment : public Environment {
+ public:
+  /// \param[in] noise camera noise (replaces options.camera.noise); the k-th observation uses
+  ///   seed + k
+  /// \throws as sim::World's constructor
+  SimEnvironment(const Scene& scene, const sim::SimOptions& options, DepthNoiseOptions noise);
+
+  DepthFrame observe() override;
+  std::optional<Scene> groundTruth() const override { return world_.currentScene(); }
+  ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
+                          const std::vector<geometry::Waypoint>& waypoints,
+                          const std::vector<Eigen::VectorXd>& joints) override;
+
+  const sim::World& world() const { return world_; }
+
+ private:
+  sim::World world_;
+  std::vector<sim::Placement> placements_;  ///< per scene object, after the last action
+};
+
+}  // namespace tableclear::pipeline

@@ -1,0 +1,38 @@
+#pragma once
+/// \file trace.hpp
+/// The loop's records as JSON documents: one `trace.jsonl` line per iteration and the run's
+/// `summary.json` (format `tableclear-run/1`). Timings live only under keys named `times_ms`
+/// and `timings_s`, so two runs with the same seed give documents that are identical once
+/// those keys are removed (timingFreeJson does that, for tests and diffs).
+
+#include <string>
+
+#include "tableclear/pipeline/loop.hpp"
+
+namespace tableclear::pipeline {
+
+/// One line of trace.jsonl (no trailing newline): observation summary, perceived objects,
+/// facts, the rung of the clearance ladder, plan, backtracks, dropped objects, the executed
+/// action with its waypoints and joint configurations, its outcome and the time of each stage.
+std::string traceLine(const IterationRecord& record);
+
+struct RunInfo {
+  std::string scene;        ///< scene name
+  int objects_total = 0;    ///< objects in the scene at the start
+  std::string strategy;     ///< "planner", "grasp-only", …
+  std::string perception;   ///< "point_cloud" or "ground_truth"
+  unsigned seed = 0;
+};
+
+/// summary.json: {"format":"tableclear-run/1","scene":…,"cleared":…,"stop":…,
+/// "objects_total":N,"objects_removed":N,"actions":N,"pushes":N,"grasps":N,"failed_grasps":N,
+/// "backtracks":N,"iterations":N,"dropped_from_goal":[…],"fell_off_table":[…],"removed":[…],
+/// "timings_s":{"observation":…,"perception":…,"state":…,"planning":…,"reachability":…,
+/// "execution_sim":…,"execution_wall":…,"decision_per_iteration":…}}, pretty-printed.
+std::string summaryJson(const RunResult& run, const RunInfo& info);
+
+/// `json_text` (one document or JSON lines) with every `times_ms` and `timings_s` member
+/// removed, re-serialised compactly, one document per line.
+std::string timingFreeJson(const std::string& json_text);
+
+}  // namespace tableclear::pipeline

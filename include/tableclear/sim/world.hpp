@@ -1,0 +1,237 @@
+#pragma once
+/// \file world.hpp
+/// The MuJoCo stand-in for the robot, the table and the depth sensor (DESIGN.md module `sim`).
+///
+/// A World is built from a Scene: the table (a static box, its top at z = 0), every object as a
+/// free body with its shape, pose, colour and mass, the bin (Scene::bin) beside the table, and a
+/// two-finger gripper shaped as geometry::gripperParts() (gripper frame: origin at the closing
+/// point, +z approach, +y closing). The gripper is a free body held by a weld constraint to a
+/// mocap target that is moved along straight Cartesian lines; its two fingers are slide joints
+/// driven by force actuators. Everything an action does to the objects is what MuJoCo's contact
+/// physics says.
+///
+/// Frames and units: the scene frame (table top at z = 0, z up); metres, seconds, kilograms,
+/// newtons. Object poses are Scene poses (box/cylinder: centre; mesh: mesh origin).
+///
+/// Physical parameters (documented here because they decide outcomes):
+///  - time step 2 ms, Euler integrator, elliptic friction cones, impratio 10 (stiff tangential
+///    contacts, so grasped objects do not creep out of the fingers);
+///  - sliding friction: objects and table μ = 0.5 (cardboard / wood on wood), bin 0.5, fingers
+///    μ = 1.0 (rubber pads; MuJoCo takes the larger of the two geoms' coefficients); torsional
+///    0.005 m and rolling 0.0001 m (MuJoCo defaults), finger contacts with torsional friction
+///    (condim 4) so a held object does not spin about the closing axis;
+///  - MuJoCo 2.2.2 rejects meshes with inconsistently oriented faces, so a mesh object is given
+///    to MuJoCo as its convex hull's vertices only and simulated (and rendered) by that hull;
+///    notes() says so for each such object;
+///  - MuJoCo 2.2.2 collides cylinders and meshes with boxes (the table, the fingers) by MPR: one
+///    contact point per pair, so an upright cylinder rocks and a flat-bottomed mesh sinks ≈ 7 mm
+///    into the table. Each cylinder therefore also carries 16 massless 1 mm contact spheres
+///    just inside each rim, and each mesh one inside each hull vertex (up to 256): exact
+///    multi-point support, never rendered;
+///  - the gripper's weight is cancelled by an applied force (a real arm holds its tool up), so
+///    it follows its target without sagging; the target is kept within
+///    SimOptions::max_tracking_error_m of the gripper, which bounds how hard a blocked gripper
+///    presses (a guarded move: ≈ 10 N with the defaults) instead of crushing what blocks it.
+///
+/// The gripper is never seen by the camera: its geoms are in a geom group the renderer hides,
+/// and between actions it is parked at SimOptions::home_xyz.
+///
+/// Determinism: MuJoCo is single-threaded and the model text is written with round-trip
+/// precision, so the same Scene, options and calls give bit-identical poses and times.
+///
+/// Thread-safety: one World per thread; distinct Worlds may be used from distinct threads.
+/// Only the headers of this library are seen by users: MuJoCo and OSMesa stay in src/sim.
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/pose.hpp"
+#include "tableclear/core/scene.hpp"
+#include "tableclear/geometry/gripper.hpp"
+#include "tableclear/geometry/waypoints.hpp"
+
+namespace tableclear::sim {
+
+/// The offscreen OpenGL context (OSMesa) could not be created or MuJoCo's renderer could not
+/// start in it. Thrown by the first render call (the context is created lazily, so a World
+/// used only for physics never needs OpenGL).
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The virtual camera. Pose, image size and field of view come from Scene::camera.
+struct CameraOptions {
+  /// Depth noise model for renderDepth() (core/depth_camera.hpp, applyDepthNoise). The k-th
+  /// depth frame of a World (from 0) uses seed + k, so frames differ but runs repeat. Set
+  /// `enabled = false` for exact depths.
+  DepthNoiseOptions noise;
+  double znear_m = 0.05;  ///< near clip plane (nearer surfaces are not seen)
+  double zfar_m = 10.0;   ///< far clip plane; nothing is farther in a table scene
+  int cylinder_slices = 64;  ///< polygon sides of rendered cylinders (radial error ≤ 0.12 % r)
+  void validate() const;
+};
+
+/// Physical and motion parameters; every field has a documented default.
+struct SimOptions {
+  geometry::GripperParams gripper;  ///< finger and palm dimensions (gripper.hpp)
+  CameraOptions camera;
+
+  double timestep_s = 0.002;        ///< physics step
+  int settle_steps = 500;           ///< steps simulated at construction so objects come to rest
+  double object_friction = 0.5;     ///< sliding μ of objects, table and bin
+  double finger_friction = 1.0;     ///< sliding μ of the finger pads
+  double grip_force_n = 10.0;       ///< force of each finger when closing (its force limit)
+  double palm_mass_kg = 0.3;        ///< gripper body without fingers
+  double finger_mass_kg = 0.05;     ///< each finger
+  double table_thickness_m = 0.04;  ///< the table top slab; its top is at z = 0
+  double table_height_m = 0.75;     ///< floor (hidden from the camera) at z = −table_height_m
+  double bin_wall_m = 0.03;         ///< bin wall and floor thickness (inside Scene::bin.size); thick so a dropped flat object cannot tunnel through
+
+  /// Peak Cartesian speed between an action's waypoints (pushing, approaching, lifting).
+  double speed_mps = 0.15;
+  /// Peak speed of the free-space transfers: home → first waypoint, post-grasp → over the bin,
+  /// last pose → home.
+  double transfer_speed_mps = 0.25;
+  double accel_mps2 = 1.0;           ///< trapezoidal velocity profile's acceleration
+  double angular_speed_radps = 1.0;  ///< peak rotation speed (moves last long enough for both)
+  double angular_accel_radps2 = 4.0;
+  double dwell_s = 0.2;         ///< pause at each waypoint so the gripper catches its target
+  double finger_time_s = 0.5;   ///< time given to opening or closing the fingers
+  double settle_after_s = 1.0;  ///< simulated after an action before the outcome is measured
+  /// The weld target is kept within this distance of the gripper (see the file comment).
+  double max_tracking_error_m = 0.01;
+  /// Parking pose of the gripper's closing point, relative to Scene::robot.base_xyz, scene axes;
+  /// approach pointing down. Default: above the robot, outside the default camera's view.
+  Eigen::Vector3d home_xyz{0.25, 0.0, 0.5};
+  /// Drop pose over the bin: this high above the bin's rim (or the post-grasp height if higher).
+  double drop_clearance_m = 0.15;
+
+  double moved_threshold_m = 0.01;  ///< ActionOutcome::moved: translation beyond this
+  /// An action whose motion would take longer than this (simulated seconds) is not executed
+  /// and ends with ActionStatus::kTimeLimit.
+  double max_action_sim_s = 300.0;
+
+  /// Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+};
+
+/// RGB image, row-major, top row first, 3 bytes per pixel: rgb[3·(v·width + u) + c].
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+/// Where an object is, judged from its centre of mass.
+enum class Placement {
+  kOnTable,  ///< above the table top level, inside the table rectangle
+  kInBin,    ///< inside the bin's walls, below its rim or on the pile up to 0.15 m above it
+  kFell,     ///< anywhere else: below the table top level or outside the table, not in the bin
+};
+const char* placementName(Placement placement);
+
+/// Ground truth of one object now.
+struct ObjectPose {
+  std::string name;
+  Pose pose = Pose::Identity();  ///< as Scene poses: box/cylinder centre, mesh origin
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< centre of mass, scene frame
+  Placement placement = Placement::kOnTable;
+};
+
+enum class ActionStatus {
+  kDone,          ///< push: executed; grasp: the grasped object ended in the bin
+  kNotInBin,      ///< grasp executed, but the object it aimed at is not in the bin
+  kUnstable,      ///< the simulation diverged (MuJoCo reset its state); poses are not physical
+  kTimeLimit,     ///< not executed: the motion would exceed SimOptions::max_action_sim_s
+};
+const char* actionStatusName(ActionStatus status);
+
+/// What an action did, per object and in total. Indices are Scene::objects indices.
+struct ActionOutcome {
+  ActionStatus status = ActionStatus::kDone;
+  std::string message;  ///< why, for any status but kDone
+  struct Object {
+    std::string name;
+    Pose before = Pose::Identity();
+    Pose after = Pose::Identity();
+    double moved_m = 0.0;  ///< translation of the pose between before and after
+    Placement placement_before = Placement::kOnTable;
+    Placement placement_after = Placement::kOnTable;
+  };
+  std::vector<Object> objects;
+  std::vector<int> moved;   ///< translated more than SimOptions::moved_threshold_m
+  std::vector<int> fell;    ///< Placement::kFell now (whether or not this action caused it)
+  std::vector<int> in_bin;  ///< Placement::kInBin now
+  /// Grasp: the object aimed at (centre of mass nearest the "grasp" waypoint's closing point,
+  /// among those not yet in the bin or fallen); −1 for a push or when there is none.
+  int target = -1;
+  double sim_seconds = 0.0;   ///< simulated time the action took
+  double wall_seconds = 0.0;  ///< real time it took (not deterministic, unlike the rest)
+  bool succeeded() const { return status == ActionStatus::kDone; }
+};
+
+/// A simulated table scene. Not copyable (it owns MuJoCo's model, data and a GL context).
+class World {
+ public:
+  /// Builds and settles the world (SimOptions::settle_steps).
+  /// \throws InputError for a bad scene: a mesh object whose mesh is empty and whose file
+  ///   cannot be loaded (the mesh reader's code: kFileNotFound / kMalformedFile), a shape with
+  ///   a non-positive or non-finite size or mass (kInvalidContent), or a model MuJoCo rejects
+  ///   (kInvalidContent, with MuJoCo's message).
+  /// \throws std::invalid_argument for invalid options.
+  explicit World(const Scene& scene, const SimOptions& options = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  /// Depth image of the scene's camera (Scene::camera): optical-z depth in metres, NaN where
+  /// the pixel sees nothing (beyond the table). Intrinsics: CameraIntrinsics::fromFovy of the
+  /// camera; camera_to_scene: cameraPose(camera). The gripper is not rendered.
+  /// \throws RenderError when no offscreen OpenGL context can be made (first call).
+  DepthFrame renderDepth();
+  /// Colour image of the same camera, same pixels.
+  RgbImage renderRgb();
+  /// Both from one render pass (half the cost of calling the two).
+  void render(DepthFrame* depth, RgbImage* rgb);
+
+  /// Executes a push: home → pre-push → pushing → midway → final → post-push → home, fingers
+  /// closed, straight lines between the poses (SimOptions speeds).
+  /// \param[in] waypoints exactly the 5 push waypoints of geometry::pushWaypoints (gripper
+  ///   frame poses, scene frame); names are not checked.
+  /// \throws std::invalid_argument for a wrong count or a non-finite / far-away pose.
+  ActionOutcome push(const std::vector<geometry::Waypoint>& waypoints);
+
+  /// Executes a grasp (DESIGN.md): home → post-grasp pose, open, approach, grasp, close (force
+  /// SimOptions::grip_force_n), post-grasp, over the bin (Scene::bin, SimOptions::
+  /// drop_clearance_m), open, home; then reports whether the target object is in the bin.
+  /// \param[in] waypoints exactly the 3 grasp waypoints of geometry::graspWaypoints: approach,
+  ///   grasp, post-grasp.
+  /// \throws std::invalid_argument as push().
+  ActionOutcome grasp(const std::vector<geometry::Waypoint>& waypoints);
+
+  /// Every object of the scene, in Scene::objects order, including those in the bin or fallen.
+  std::vector<ObjectPose> objects() const;
+  /// The input scene with each object at its current pose, without those in the bin or fallen
+  /// (ground truth for perfect-perception baselines and tests).
+  Scene currentScene() const;
+  /// Simulated seconds since construction (settling included).
+  double simTime() const;
+  /// Remarks on how the scene was modelled (e.g. a mesh object simulated by its convex hull).
+  const std::vector<std::string>& notes() const;
+  const SimOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tableclear::sim

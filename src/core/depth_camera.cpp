@@ -1,0 +1,195 @@
+#include "tableclear/core/depth_camera.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "tableclear/core/raycast.hpp"
+
+namespace tableclear {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+void require(bool ok, const std::string& what, double value) {
+  if (!ok) throw std::invalid_argument(what + ", got " + std::to_string(value));
+}
+
+}  // namespace
+
+CameraIntrinsics CameraIntrinsics::fromFovy(int width, int height, double fovy_deg) {
+  require(width > 0 && height > 0, "CameraIntrinsics: width and height must be > 0", width * 1.0 * height);
+  require(fovy_deg > 0 && fovy_deg < 180, "CameraIntrinsics: fovy_deg must be in (0, 180)", fovy_deg);
+  CameraIntrinsics k;
+  k.width = width;
+  k.height = height;
+  k.fy = 0.5 * height / std::tan(0.5 * fovy_deg * M_PI / 180.0);
+  k.fx = k.fy;
+  k.cx = 0.5 * (width - 1);
+  k.cy = 0.5 * (height - 1);
+  return k;
+}
+
+void CameraIntrinsics::validate() const {
+  require(width > 0 && width <= 100000, "CameraIntrinsics::width must be in [1, 100000]", width);
+  require(height > 0 && height <= 100000, "CameraIntrinsics::height must be in [1, 100000]", height);
+  require(std::isfinite(fx) && fx > 0, "CameraIntrinsics::fx must be > 0", fx);
+  require(std::isfinite(fy) && fy > 0, "CameraIntrinsics::fy must be > 0", fy);
+  require(std::isfinite(cx), "CameraIntrinsics::cx must be finite", cx);
+  require(std::isfinite(cy), "CameraIntrinsics::cy must be finite", cy);
+}
+
+void DepthNoiseOptions::validate() const {
+  require(sigma_base_m >= 0 && sigma_base_m < 0.1, "DepthNoiseOptions::sigma_base_m must be in [0, 0.1)", sigma_base_m);
+  require(sigma_quadratic >= 0 && sigma_quadratic < 1, "DepthNoiseOptions::sigma_quadratic must be in [0, 1)",
+          sigma_quadratic);
+  require(std::isfinite(sigma_z0_m), "DepthNoiseOptions::sigma_z0_m must be finite", sigma_z0_m);
+  require(baseline_m > 0 && baseline_m < 10, "DepthNoiseOptions::baseline_m must be in (0, 10)", baseline_m);
+  require(disparity_step_px >= 0 && disparity_step_px < 10,
+          "DepthNoiseOptions::disparity_step_px must be in [0, 10)", disparity_step_px);
+  require(edge_jump_m > 0, "DepthNoiseOptions::edge_jump_m must be > 0", edge_jump_m);
+  require(edge_dropout >= 0 && edge_dropout <= 1, "DepthNoiseOptions::edge_dropout must be in [0, 1]", edge_dropout);
+  require(random_dropout >= 0 && random_dropout <= 1, "DepthNoiseOptions::random_dropout must be in [0, 1]",
+          random_dropout);
+  require(min_range_m >= 0 && min_range_m < max_range_m,
+          "DepthNoiseOptions::min_range_m must be in [0, max_range_m)", min_range_m);
+}
+
+Pose cameraPose(const Camera& camera) {
+  const Eigen::Vector3d view = camera.look_at - camera.xyz;
+  if (!(view.norm() > 1e-9)) {
+    throw std::invalid_argument("camera: xyz and look_at must differ");
+  }
+  const Eigen::Vector3d z = view.normalized();
+  // Image up is scene +z where the camera looks across the scene; looking (nearly) straight
+  // down it is +y, so the wider image axis covers x, the table's depth away from the robot.
+  Eigen::Vector3d up_ref = Eigen::Vector3d::UnitZ();
+  if (std::abs(z.dot(up_ref)) > 0.99) up_ref = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d up = (up_ref - up_ref.dot(z) * z).normalized();
+  const Eigen::Vector3d y = -up;  // image rows grow downwards
+  const Eigen::Vector3d x = y.cross(z);
+  Pose pose = Pose::Identity();
+  pose.linear().col(0) = x;
+  pose.linear().col(1) = y;
+  pose.linear().col(2) = z;
+  pose.translation() = camera.xyz;
+  return pose;
+}
+
+Eigen::Vector3f DepthFrame::pointInCamera(int u, int v) const {
+  const float z = depth_m[static_cast<size_t>(v) * static_cast<size_t>(intrinsics.width) + static_cast<size_t>(u)];
+  if (!std::isfinite(z)) return Eigen::Vector3f::Constant(kNaN);
+  return {static_cast<float>((u - intrinsics.cx) / intrinsics.fx) * z,
+          static_cast<float>((v - intrinsics.cy) / intrinsics.fy) * z, z};
+}
+
+std::vector<Eigen::Vector3f> DepthFrame::points(bool scene_frame) const {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(depth_m.size());
+  const Eigen::Matrix3f r = camera_to_scene.linear().cast<float>();
+  const Eigen::Vector3f t = camera_to_scene.translation().cast<float>();
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      const Eigen::Vector3f p = pointInCamera(u, v);
+      out.push_back(scene_frame && std::isfinite(p.z()) ? Eigen::Vector3f(r * p + t) : p);
+    }
+  }
+  return out;
+}
+
+void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise) {
+  noise.validate();
+  if (!noise.enabled) return;
+  const CameraIntrinsics& intrinsics = frame.intrinsics;
+  const int w = intrinsics.width, h = intrinsics.height;
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  if (frame.depth_m.size() != n) {
+    throw std::invalid_argument("applyDepthNoise: depth image has " + std::to_string(frame.depth_m.size()) +
+                                " pixels, intrinsics say " + std::to_string(n));
+  }
+  const std::vector<float> exact = frame.depth_m;
+  std::mt19937 rng(noise.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double fb = noise.baseline_m * intrinsics.fx;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u);
+      double z = exact[i];
+      frame.depth_m[i] = kNaN;
+      if (!std::isfinite(z)) continue;
+      // Draw every random number for every pixel, so one pixel's fate does not shift the
+      // others' (a change in the scene changes the noise only where the scene changed).
+      const double g = gauss(rng);
+      const double drop = uniform(rng);
+      bool edge = false;
+      const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
+      for (int k = 0; k < 4 && !edge; ++k) {
+        const int uu = u + du[k], vv = v + dv[k];
+        if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
+        const double zn = exact[static_cast<size_t>(vv) * static_cast<size_t>(w) + static_cast<size_t>(uu)];
+        edge = !std::isfinite(zn) || std::abs(zn - z) > noise.edge_jump_m;
+      }
+      if (drop < (edge ? noise.edge_dropout : noise.random_dropout)) continue;
+      if (z < noise.min_range_m || z > noise.max_range_m) continue;
+      const double dz = z - noise.sigma_z0_m;
+      z += g * (noise.sigma_base_m + noise.sigma_quadratic * dz * dz);
+      if (noise.disparity_step_px > 0 && z > 0) {
+        const double disparity = std::round(fb / z / noise.disparity_step_px) * noise.disparity_step_px;
+        if (disparity <= 0) continue;
+        z = fb / disparity;
+      }
+      frame.depth_m[i] = static_cast<float>(z);
+    }
+  }
+}
+
+DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraIntrinsics& intrinsics,
+                       const DepthNoiseOptions& noise) {
+  intrinsics.validate();
+  noise.validate();
+  DepthFrame frame;
+  frame.intrinsics = intrinsics;
+  frame.camera_to_scene = cameraPose(camera);
+  const int w = intrinsics.width, h = intrinsics.height;
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  frame.depth_m.assign(n, kNaN);
+
+  const SceneRaycaster caster(scene);
+  const Eigen::Matrix3d r = frame.camera_to_scene.linear();
+  const Eigen::Vector3d origin = frame.camera_to_scene.translation();
+  std::vector<double> exact(n, std::numeric_limits<double>::quiet_NaN());
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector3d ray_cam((u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy, 1.0);
+      const double norm = ray_cam.norm();
+      const Eigen::Vector3d dir = r * (ray_cam / norm);
+      double t = std::numeric_limits<double>::infinity();
+      // The table top: the plane z = 0 inside the table rectangle, seen from above.
+      if (dir.z() < -1e-12 && origin.z() > 0) {
+        const double tt = -origin.z() / dir.z();
+        const Eigen::Vector3d p = origin + tt * dir;
+        if (scene.table.contains(p.head<2>())) t = tt;
+      }
+      const double max_t = std::isfinite(t) ? t : 1e9;
+      if (const auto hit = caster.cast(origin, dir, max_t)) t = std::min(t, hit->distance);
+      if (std::isfinite(t)) exact[static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u)] = t / norm;
+    }
+  }
+
+  for (size_t i = 0; i < n; ++i) {
+    if (std::isfinite(exact[i])) frame.depth_m[i] = static_cast<float>(exact[i]);
+  }
+  applyDepthNoise(frame, noise);
+  return frame;
+}
+
+DepthFrame renderDepth(const Scene& scene, const DepthNoiseOptions& noise) {
+  return renderDepth(scene, scene.camera,
+                     CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg),
+                     noise);
+}
+
+}  // namespace tableclear

@@ -1,0 +1,10 @@
+add_library(tableclear_perception cloud.cpp perceive.cpp options.cpp views.cpp)
+add_library(tableclear::perception ALIAS tableclear_perception)
+target_include_directories(tableclear_perception PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# PCL and OpenCV stay inside this module's .cpp files: public headers speak Eigen and our types.
+target_include_directories(tableclear_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(tableclear_perception PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(tableclear_perception
+  PUBLIC tableclear_core
+  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json tableclear_warnings)

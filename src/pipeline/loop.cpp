@@ -1,0 +1,242 @@
+#include "tableclear/pipeline/loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "tableclear/core/perfect_perception.hpp"
+
+namespace tableclear::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// The grasp-only strategy: no push exists.
+void removePushes(symbolic::State& state) {
+  for (auto& o : state.objects) o.push_feasible.fill(false);
+  state.block_push.clear();
+}
+
+struct Perceived {
+  perception::PerceptionStatus status = perception::PerceptionStatus::kOk;
+  std::string message;
+  TablePlane table;
+  std::vector<ObjectModel> objects;
+  std::size_t points = 0;
+};
+
+Perceived perceiveObservation(Environment& env, const LoopOptions& options, const DepthFrame& frame) {
+  Perceived out;
+  out.points = static_cast<std::size_t>(std::count_if(frame.depth_m.begin(), frame.depth_m.end(),
+                                                      [](float d) { return std::isfinite(d); }));
+  if (options.perception_source == PerceptionSource::kGroundTruth) {
+    const std::optional<Scene> truth = env.groundTruth();
+    if (!truth) {
+      throw std::invalid_argument("perception source ground_truth needs an environment with ground truth");
+    }
+    PerfectPerceptionResult seen = perceiveGroundTruth(*truth, options.ground_truth_perception);
+    out.table = std::move(seen.table);
+    out.objects = std::move(seen.models);
+    return out;
+  }
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
+  perception::PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = perception::FrameSource::kCameraPose;
+  input.camera_to_scene = frame.camera_to_scene;
+  perception::PerceptionResult r = perception::perceive(input, options.perception);
+  out.status = r.status;
+  out.message = r.message;
+  out.table = std::move(r.table);
+  out.objects = std::move(r.objects);
+  return out;
+}
+
+}  // namespace
+
+const char* stopReasonName(StopReason reason) {
+  switch (reason) {
+    case StopReason::kCleared: return "cleared";
+    case StopReason::kMaxIterations: return "max_iterations";
+    case StopReason::kNoProgress: return "no_progress";
+    case StopReason::kNothingActionable: return "nothing_actionable";
+    case StopReason::kPerceptionFailed: return "perception_failed";
+  }
+  return "?";
+}
+
+void LoopOptions::validate() const {
+  if (ladder.empty()) throw std::invalid_argument("LoopOptions::ladder is empty");
+  for (std::size_t i = 0; i < ladder.size(); ++i) {
+    const double c = ladder[i].grasp_clearance_m;
+    if (!std::isfinite(c) || c < 0.0) throw std::invalid_argument("LoopOptions::ladder: clearance must be finite and >= 0");
+    if (i == 0) continue;
+    const Rung& p = ladder[i - 1];
+    const Rung& r = ladder[i];
+    const bool no_stricter = c <= p.grasp_clearance_m && (!r.path_blocks_push || p.path_blocks_push) &&
+                             (!r.gripper_path_blocks_push || p.gripper_path_blocks_push);
+    const bool same = c == p.grasp_clearance_m && r.path_blocks_push == p.path_blocks_push &&
+                      r.gripper_path_blocks_push == p.gripper_path_blocks_push;
+    if (!no_stricter || same) {
+      throw std::invalid_argument("LoopOptions::ladder: each rung must be more relaxed than the one before");
+    }
+  }
+  if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
+  if (no_progress_limit < 1) throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
+  if (perception_source == PerceptionSource::kPointCloud) perception.validate();
+  ground_truth_perception.validate();
+  reach.ik.validate();
+}
+
+StageTimes& StageTimes::operator+=(const StageTimes& o) {
+  observe_ms += o.observe_ms;
+  perception_ms += o.perception_ms;
+  state_ms += o.state_ms;
+  planning_ms += o.planning_ms;
+  reachability_ms += o.reachability_ms;
+  execution_ms += o.execution_ms;
+  execution_sim_s += o.execution_sim_s;
+  return *this;
+}
+
+RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const LoopOptions& options) {
+  options.validate();
+  RunResult run;
+  int idle_actions = 0;  // consecutive executed actions that changed nothing
+
+  for (int iteration = 1;; ++iteration) {
+    IterationRecord rec;
+    rec.iteration = iteration;
+
+    // --- observe, perceive
+    auto t0 = Clock::now();
+    const DepthFrame frame = env.observe();
+    rec.times.observe_ms = msSince(t0);
+    t0 = Clock::now();
+    Perceived seen = perceiveObservation(env, options, frame);
+    rec.times.perception_ms = msSince(t0);
+    rec.observed_points = seen.points;
+    rec.perception_status = seen.status;
+    rec.objects = seen.objects;
+
+    // --- stop rule, part 1
+    const std::optional<Scene> truth = env.groundTruth();
+    const bool table_clear = truth ? truth->objects.empty()
+                                   : (seen.status == perception::PerceptionStatus::kOk && seen.objects.empty());
+    std::optional<StopReason> stop;
+    if (table_clear) {
+      stop = StopReason::kCleared;
+    } else if (iteration > options.max_iterations) {
+      stop = StopReason::kMaxIterations;
+    } else if (idle_actions >= options.no_progress_limit) {
+      stop = StopReason::kNoProgress;
+    } else if (seen.status != perception::PerceptionStatus::kOk) {
+      stop = StopReason::kPerceptionFailed;
+    } else if (seen.objects.empty()) {
+      // Ground truth has objects the camera cannot separate from the table (or hidden ones).
+      stop = StopReason::kNothingActionable;
+    }
+    if (stop) {
+      run.stop = *stop;
+      run.cleared = *stop == StopReason::kCleared;
+      break;
+    }
+
+    // --- state and plan, down the clearance ladder until there is something to do
+    symbolic::BacktrackingResult planned;
+    geometry::StateResult state_result;
+    double ik_ms = 0.0;
+    double planning_ms = 0.0;
+    for (std::size_t rung = 0; rung < options.ladder.size(); ++rung) {
+      geometry::StateOptions state_options = options.state;
+      state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
+      state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
+      state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+      t0 = Clock::now();
+      state_result = geometry::generateState(seen.objects, seen.table, state_options);
+      if (!options.allow_pushes) removePushes(state_result.state);
+      rec.times.state_ms += msSince(t0);
+
+      ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
+      t0 = Clock::now();
+      planned = symbolic::planWithBacktracking(state_result.state, rung_oracle, options.planning);
+      const double total_ms = msSince(t0);
+      ik_ms += rung_oracle.ikTimeMs();
+      planning_ms += total_ms - rung_oracle.ikTimeMs();
+      rec.rung = static_cast<int>(rung);
+      rec.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
+      rec.path_blocks_push = options.ladder[rung].path_blocks_push;
+      rec.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+      for (const auto& b : planned.backtracks) rec.backtracks.push_back(b);
+      const bool has_action = planned.result.status == symbolic::PlanStatus::kSolved && !planned.result.plan.empty();
+      if (has_action) {
+        rec.joints = rung_oracle.last().joints;
+        break;
+      }
+      if (planned.result.status == symbolic::PlanStatus::kTimeout) break;
+    }
+    rec.times.planning_ms = planning_ms;
+    rec.times.reachability_ms = ik_ms;
+    rec.state = planned.state;
+    rec.plan = planned.result;
+    for (auto o : planned.unactionable) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
+    for (auto o : planned.uncleared) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
+    std::sort(rec.dropped_from_goal.begin(), rec.dropped_from_goal.end());
+    run.dropped_from_goal = rec.dropped_from_goal;
+    run.backtracks += static_cast<int>(rec.backtracks.size());
+
+    if (planned.result.status != symbolic::PlanStatus::kSolved || planned.result.plan.empty()) {
+      run.records.push_back(rec);
+      run.times += rec.times;
+      if (options.on_iteration) options.on_iteration(run.records.back());
+      run.iterations = iteration;
+      run.stop = StopReason::kNothingActionable;
+      break;
+    }
+
+    // --- execute the first action
+    const symbolic::Action action = planned.result.plan.front();
+    rec.action = action;
+    rec.action_text = symbolic::toString(action, planned.state);
+    std::vector<geometry::Waypoint> waypoints =
+        geometry::actionWaypoints(state_result, action, seen.table, options.reach.waypoints);
+    std::vector<Eigen::VectorXd> joints = rec.joints;
+    if (action.kind == symbolic::Action::Kind::kPush) {
+      // actionWaypoints appends the grasp at the pushed pose (checked, not executed now).
+      const auto& push = state_result.objects[static_cast<std::size_t>(action.object)]
+                             .pushes[static_cast<std::size_t>(action.dir)];
+      const std::size_t push_waypoints = geometry::pushWaypoints(push, seen.table, options.reach.waypoints).size();
+      waypoints.resize(std::min(waypoints.size(), push_waypoints));
+      if (joints.size() > push_waypoints) joints.resize(push_waypoints);
+    }
+    rec.waypoints = waypoints;
+    t0 = Clock::now();
+    rec.outcome = env.execute(action, seen.objects[static_cast<std::size_t>(action.object)], waypoints, joints);
+    rec.times.execution_ms = msSince(t0);
+    rec.times.execution_sim_s = rec.outcome.sim_s;
+
+    ++run.actions;
+    if (action.kind == symbolic::Action::Kind::kGrasp) {
+      ++run.grasps;
+      if (!rec.outcome.grasp_succeeded) ++run.failed_grasps;
+    } else {
+      ++run.pushes;
+    }
+    for (const auto& n : rec.outcome.removed) run.removed.push_back(n);
+    for (const auto& n : rec.outcome.fell_off_table) run.fell_off_table.push_back(n);
+    idle_actions = rec.outcome.progress() ? 0 : idle_actions + 1;
+
+    run.records.push_back(rec);
+    run.times += rec.times;
+    run.iterations = iteration;
+    if (options.on_iteration) options.on_iteration(run.records.back());
+  }
+  return run;
+}
+
+}  // namespace tableclear::pipeline

@@ -1,0 +1,137 @@
+#include "tableclear/pipeline/trace.hpp"
+
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace tableclear::pipeline {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+Json facts(const symbolic::State& s) {
+  auto name = [&](symbolic::ObjectId o) { return s.objects[static_cast<std::size_t>(o)].name; };
+  Json on = Json::array(), grasp = Json::array(), push = Json::array(), ikg = Json::array(), ikd = Json::array();
+  for (const auto& f : s.on) on.push_back({name(f.top), name(f.bottom)});
+  for (const auto& f : s.block_grasp) grasp.push_back({name(f.blocker), name(f.blocked)});
+  for (const auto& f : s.block_push) push.push_back({name(f.blocker), name(f.pushed), symbolic::directionName(f.dir)});
+  for (auto o : s.ik_unfeasible_grasp) ikg.push_back(name(o));
+  for (const auto& f : s.ik_unfeasible_dir) ikd.push_back({name(f.object), symbolic::directionName(f.dir)});
+  return Json{{"on", on}, {"block_grasp", grasp}, {"block_push", push},
+              {"ik_unfeasible_grasp", ikg}, {"ik_unfeasible_dir", ikd}};
+}
+
+Json names(const std::vector<std::string>& v) { return Json(v); }
+
+void strip(nlohmann::json& j) {
+  if (j.is_object()) {
+    j.erase("times_ms");
+    j.erase("timings_s");
+    for (auto& [key, value] : j.items()) strip(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) strip(value);
+  }
+}
+
+}  // namespace
+
+std::string traceLine(const IterationRecord& r) {
+  Json j;
+  j["iteration"] = r.iteration;
+  j["observation"] = {{"points", r.observed_points},
+                      {"perception", perception::perceptionStatusName(r.perception_status)}};
+  Json objects = Json::array();
+  for (const auto& o : r.objects) {
+    objects.push_back({{"name", o.name}, {"centroid", vec(o.centroid)}, {"size", vec(o.box.size)},
+                       {"points", o.top_points.size()}});
+  }
+  j["objects"] = objects;
+  j["rung"] = {{"index", r.rung}, {"grasp_clearance_m", r.grasp_clearance_m}, {"path_blocks_push", r.path_blocks_push},
+               {"gripper_path_blocks_push", r.gripper_path_blocks_push}};
+  j["facts"] = facts(r.state);
+  Json plan = Json::array();
+  for (const auto& a : r.plan.plan) plan.push_back(symbolic::toString(a, r.state));
+  j["plan"] = {{"status", symbolic::planStatusName(r.plan.status)}, {"cost", r.plan.cost}, {"actions", plan},
+               {"expanded", r.plan.expanded}};
+  Json backtracks = Json::array();
+  for (const auto& b : r.backtracks) backtracks.push_back({{"action", symbolic::toString(b.action, r.state)}, {"why", b.reason}});
+  j["backtracks"] = backtracks;
+  j["dropped_from_goal"] = names(r.dropped_from_goal);
+  if (r.action) {
+    Json waypoints = Json::array();
+    for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
+      Json w{{"name", r.waypoints[i].name}, {"xyz", vec(r.waypoints[i].pose.translation())}};
+      if (i < r.joints.size()) w["q"] = std::vector<double>(r.joints[i].data(), r.joints[i].data() + r.joints[i].size());
+      waypoints.push_back(w);
+    }
+    j["action"] = {{"text", r.action_text}, {"waypoints", waypoints}};
+    j["outcome"] = {{"completed", r.outcome.completed},
+                    {"grasp_succeeded", r.outcome.grasp_succeeded},
+                    {"moved", names(r.outcome.moved)},
+                    {"removed", names(r.outcome.removed)},
+                    {"fell_off_table", names(r.outcome.fell_off_table)},
+                    {"sim_s", r.outcome.sim_s},
+                    {"message", r.outcome.message}};
+  } else {
+    j["action"] = nullptr;
+  }
+  j["times_ms"] = {{"observe", r.times.observe_ms},     {"perception", r.times.perception_ms},
+                   {"state", r.times.state_ms},         {"planning", r.times.planning_ms},
+                   {"reachability", r.times.reachability_ms}, {"execution", r.times.execution_ms},
+                   {"decision", r.times.decisionMs()}};
+  return j.dump();
+}
+
+std::string summaryJson(const RunResult& run, const RunInfo& info) {
+  Json j;
+  j["format"] = "tableclear-run/1";
+  j["scene"] = info.scene;
+  j["strategy"] = info.strategy;
+  j["perception"] = info.perception;
+  j["seed"] = info.seed;
+  j["cleared"] = run.cleared;
+  j["stop"] = stopReasonName(run.stop);
+  j["objects_total"] = info.objects_total;
+  j["objects_removed"] = run.removed.size();
+  j["actions"] = run.actions;
+  j["pushes"] = run.pushes;
+  j["grasps"] = run.grasps;
+  j["failed_grasps"] = run.failed_grasps;
+  j["backtracks"] = run.backtracks;
+  j["iterations"] = run.iterations;
+  j["dropped_from_goal"] = names(run.dropped_from_goal);
+  j["fell_off_table"] = names(run.fell_off_table);
+  j["removed"] = names(run.removed);
+  const double n = std::max(1, static_cast<int>(run.records.size()));
+  j["timings_s"] = {{"observation", run.times.observe_ms / 1000.0},
+                    {"perception", run.times.perception_ms / 1000.0},
+                    {"state", run.times.state_ms / 1000.0},
+                    {"planning", run.times.planning_ms / 1000.0},
+                    {"reachability", run.times.reachability_ms / 1000.0},
+                    {"execution_sim", run.times.execution_sim_s},
+                    {"execution_wall", run.times.execution_ms / 1000.0},
+                    {"decision_per_iteration", run.times.decisionMs() / 1000.0 / n}};
+  return j.dump(2) + "\n";
+}
+
+std::string timingFreeJson(const std::string& text) {
+  std::istringstream in(text);
+  std::string out;
+  // A document per line (JSON lines), or one pretty-printed document.
+  nlohmann::json whole = nlohmann::json::parse(text, nullptr, false);
+  if (!whole.is_discarded()) {
+    strip(whole);
+    return whole.dump() + "\n";
+  }
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    nlohmann::json j = nlohmann::json::parse(line);
+    strip(j);
+    out += j.dump() + "\n";
+  }
+  return out;
+}
+
+}  // namespace tableclear::pipeline

@@ -1,0 +1,341 @@
+#include "model_builder.hpp"
+
+#include <cmath>
+#include <locale>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/mesh.hpp"
+
+namespace tableclear::sim::detail {
+namespace {
+
+/// An MJCF writer with round-trip number formatting (%.17g), independent of the global locale,
+/// so that the same Scene always compiles to the same model.
+class Xml {
+ public:
+  Xml() {
+    out_.imbue(std::locale::classic());
+    out_.precision(17);
+  }
+  Xml& operator<<(const std::string& s) {
+    out_ << s;
+    return *this;
+  }
+  Xml& operator<<(const char* s) {
+    out_ << s;
+    return *this;
+  }
+  Xml& operator<<(double v) {
+    out_ << v;
+    return *this;
+  }
+  Xml& operator<<(char c) {
+    out_ << c;
+    return *this;
+  }
+  Xml& operator<<(int v) {
+    out_ << v;
+    return *this;
+  }
+  /// ` name="x y z"`
+  Xml& attr(const char* name, const Eigen::Vector3d& v) {
+    out_ << ' ' << name << "=\"" << v.x() << ' ' << v.y() << ' ' << v.z() << '"';
+    return *this;
+  }
+  Xml& attr(const char* name, const Eigen::Vector4d& v) {
+    out_ << ' ' << name << "=\"" << v[0] << ' ' << v[1] << ' ' << v[2] << ' ' << v[3] << '"';
+    return *this;
+  }
+  Xml& attr(const char* name, double v) {
+    out_ << ' ' << name << "=\"" << v << '"';
+    return *this;
+  }
+  Xml& attr(const char* name, const std::string& v) {
+    out_ << ' ' << name << "=\"" << v << '"';
+    return *this;
+  }
+  /// ` pos="…" quat="w x y z"`
+  Xml& pose(const Pose& p) {
+    attr("pos", Eigen::Vector3d(p.translation()));
+    const Eigen::Quaterniond q(p.linear());
+    return attr("quat", Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()));
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+};
+
+void requirePositive(double value, const std::string& what) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    std::ostringstream s;
+    s.imbue(std::locale::classic());
+    s << "sim: " << what << " must be a finite number > 0, got " << value;
+    throw InputError(ExitCode::kInvalidContent, s.str());
+  }
+}
+
+std::string objectLabel(const SceneObject& o, int i) {
+  return "object " + std::to_string(i) + " ('" + o.name + "')";
+}
+
+/// Friction triple: sliding, torsional, rolling (MuJoCo's defaults for the last two).
+std::string friction(double sliding) {
+  Xml x;
+  x << sliding << " 0.005 0.0001";
+  return x.str();
+}
+
+}  // namespace
+
+std::string objectBodyName(int index) { return "obj" + std::to_string(index); }
+
+Pose homePose(const Scene& scene, const SimOptions& options) {
+  Pose home = Pose::Identity();
+  home.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  home.translation() = scene.robot.base_xyz + options.home_xyz;
+  return home;
+}
+
+BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
+  BuiltModel built;
+  const auto& g = opt.gripper;
+  const Camera& cam = scene.camera;
+  const Pose cam_pose = cameraPose(cam);  // optical: z forward, y down → MuJoCo: −z forward, y up
+  const Eigen::Vector3d cam_x = cam_pose.linear().col(0);
+  const Eigen::Vector3d cam_up = -cam_pose.linear().col(1);
+
+  Xml x;
+  x << "<mujoco model=\"tableclear\">\n";
+  x << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
+  x << "  <option" ;
+  x.attr("timestep", opt.timestep_s);
+  x << " integrator=\"Euler\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 -9.81\"/>\n";
+  x << "  <size njmax=\"4000\" nconmax=\"1000\"/>\n";
+  // extent = 1 makes visual.map.znear / zfar metres (MuJoCo scales them by the extent).
+  x << "  <statistic extent=\"1\"";
+  x.attr("center", Eigen::Vector3d(scene.table.center.x(), scene.table.center.y(), 0.0));
+  x << "/>\n";
+  x << "  <visual>\n    <global";
+  x.attr("offwidth", cam.width).attr("offheight", cam.height);
+  x << "/>\n    <map";
+  x.attr("znear", opt.camera.znear_m).attr("zfar", opt.camera.zfar_m);
+  x << "/>\n    <quality shadowsize=\"0\"";
+  x.attr("numslices", opt.camera.cylinder_slices);
+  x << "/>\n    <headlight ambient=\"0.3 0.3 0.3\" diffuse=\"0.3 0.3 0.3\" specular=\"0 0 0\"/>\n";
+  x << "  </visual>\n";
+
+  // Mesh objects: their convex hull's vertices only, so MuJoCo simulates the hull (MuJoCo 2.2.2
+  // rejects meshes whose faces are not consistently oriented, which many real meshes are not).
+  // The hull is computed here as well, to reject a flat mesh with a clear message.
+  std::vector<std::vector<Eigen::Vector3d>> hull_vertices(scene.objects.size());
+  x << "  <asset>\n";
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    const SceneObject& o = scene.objects[static_cast<size_t>(i)];
+    if (o.shape != ShapeType::kMesh) continue;
+    for (const auto& v : o.mesh.vertices) {
+      if (!v.allFinite()) {
+        throw InputError(ExitCode::kInvalidContent,
+                         "sim: " + objectLabel(o, i) + ": mesh '" + o.mesh_file + "' has a non-finite vertex");
+      }
+    }
+    std::string why;
+    const TriangleMesh hull = convexHull(o.mesh.vertices, &why);
+    if (hull.empty()) {
+      throw InputError(ExitCode::kInvalidContent, "sim: " + objectLabel(o, i) + ": mesh '" +
+                                                      o.mesh_file + "' encloses no volume (" + why + ")");
+    }
+    std::vector<Eigen::Vector3d>& hv = hull_vertices[static_cast<size_t>(i)];
+    std::vector<bool> used(hull.vertices.size(), false);
+    for (const auto& t : hull.triangles)
+      for (int k = 0; k < 3; ++k) used[static_cast<size_t>(t[k])] = true;
+    for (size_t k = 0; k < hull.vertices.size(); ++k)
+      if (used[k]) hv.push_back(hull.vertices[k]);
+    x << "    <mesh name=\"mesh" << i << "\" vertex=\"";
+    for (const auto& v : hv) x << v.x() << ' ' << v.y() << ' ' << v.z() << ' ';
+    x << "\"/>\n";
+    built.notes.push_back(objectLabel(o, i) + " is a mesh: simulated and rendered by its convex hull (" +
+                          std::to_string(hv.size()) + " vertices)");
+  }
+  x << "  </asset>\n";
+
+  x << "  <worldbody>\n";
+  x << "    <light directional=\"true\" castshadow=\"false\" diffuse=\"0.6 0.6 0.6\"";
+  x.attr("pos", Eigen::Vector3d(scene.table.center.x(), scene.table.center.y(), 3.0));
+  x << " dir=\"0 0 -1\"/>\n";
+  x << "    <camera";
+  x.attr("name", std::string(kCamera)).attr("pos", cam.xyz);
+  x << " xyaxes=\"" << cam_x.x() << ' ' << cam_x.y() << ' ' << cam_x.z() << ' ' << cam_up.x() << ' '
+    << cam_up.y() << ' ' << cam_up.z() << '"';
+  x.attr("fovy", cam.fovy_deg);
+  x << "/>\n";
+
+  // Floor, hidden from the camera (pixels beyond the table see nothing), catches what falls.
+  x << "    <geom name=\"floor\" type=\"plane\" size=\"10 10 0.1\"";
+  x.attr("pos", Eigen::Vector3d(0.0, 0.0, -opt.table_height_m));
+  x << " group=\"" << kGroupFloor << "\"";
+  x.attr("friction", friction(opt.object_friction));
+  x << "/>\n";
+
+  // Table: a static slab, its top at z = 0.
+  requirePositive(scene.table.size.x(), "table.size[0]");
+  requirePositive(scene.table.size.y(), "table.size[1]");
+  x << "    <geom name=\"table\" type=\"box\" rgba=\"0.75 0.65 0.5 1\"";
+  x.attr("size", Eigen::Vector3d(0.5 * scene.table.size.x(), 0.5 * scene.table.size.y(),
+                                 0.5 * opt.table_thickness_m));
+  x.attr("pos", Eigen::Vector3d(scene.table.center.x(), scene.table.center.y(),
+                                -0.5 * opt.table_thickness_m));
+  x.attr("friction", friction(opt.object_friction));
+  x << "/>\n";
+
+  // Bin: Scene::bin.xyz is the centre of its floor's underside, size its outer extent; open top.
+  {
+    const Eigen::Vector3d c = scene.bin.xyz;
+    const Eigen::Vector3d s = scene.bin.size;
+    requirePositive(s.x(), "bin.size[0]");
+    requirePositive(s.y(), "bin.size[1]");
+    requirePositive(s.z(), "bin.size[2]");
+    const double w = opt.bin_wall_m;
+    if (!(s.x() > 4 * w && s.y() > 4 * w && s.z() > 2 * w)) {
+      throw InputError(ExitCode::kInvalidContent,
+                       "sim: bin.size is too small for walls of " + std::to_string(w) + " m");
+    }
+    auto wall = [&](const char* name, const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
+      x << "    <geom name=\"" << name << "\" type=\"box\" rgba=\"0.3 0.3 0.35 1\"";
+      x.attr("size", half).attr("pos", centre).attr("friction", friction(opt.object_friction));
+      x << "/>\n";
+    };
+    wall("bin_floor", c + Eigen::Vector3d(0, 0, 0.5 * w), Eigen::Vector3d(0.5 * s.x(), 0.5 * s.y(), 0.5 * w));
+    for (int sign : {-1, 1}) {
+      wall(sign < 0 ? "bin_wall_xn" : "bin_wall_xp",
+           c + Eigen::Vector3d(sign * 0.5 * (s.x() - w), 0, 0.5 * s.z()),
+           Eigen::Vector3d(0.5 * w, 0.5 * s.y(), 0.5 * s.z()));
+      wall(sign < 0 ? "bin_wall_yn" : "bin_wall_yp",
+           c + Eigen::Vector3d(0, sign * 0.5 * (s.y() - w), 0.5 * s.z()),
+           Eigen::Vector3d(0.5 * s.x() - w, 0.5 * w, 0.5 * s.z()));
+    }
+  }
+
+  // Gripper: a free body welded to a mocap target (both start at home), fingers on slide joints.
+  g.validate();
+  const Pose home = homePose(scene, opt);
+  const double travel = 0.5 * (g.opening_m - g.closing_m);
+  const double finger_y = 0.5 * (g.opening_m + g.finger_width_m);
+  const double palm_h = g.height_m - g.finger_height_m;
+  x << "    <body name=\"" << kGripperTarget << "\" mocap=\"true\"";
+  x.pose(home);
+  x << "/>\n";
+  x << "    <body name=\"" << kGripperBody << "\"";
+  x.pose(home);
+  x << ">\n      <joint name=\"gripper_free\" type=\"free\"/>\n";
+  x << "      <geom name=\"palm\" type=\"box\" rgba=\"0.2 0.2 0.2 1\" group=\"" << kGroupGripper << "\"";
+  x.attr("size", Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.opening_m + g.finger_width_m, 0.5 * palm_h));
+  x.attr("pos", Eigen::Vector3d(0, 0, -0.5 * (g.finger_height_m + palm_h)));
+  x.attr("mass", opt.palm_mass_kg).attr("friction", friction(opt.finger_friction));
+  x << "/>\n";
+  for (int side : {1, -1}) {
+    const std::string name = side > 0 ? kFingerLeft : kFingerRight;
+    x << "      <body name=\"" << name << "\"";
+    x.attr("pos", Eigen::Vector3d(0, side * finger_y, 0));
+    x << ">\n        <joint name=\"" << name << "\" type=\"slide\" limited=\"true\" damping=\"50\"";
+    x.attr("axis", Eigen::Vector3d(0, -side, 0));  // positive joint motion closes
+    x << " range=\"0 " << travel << "\"/>\n";
+    x << "        <geom name=\"" << name << "\" type=\"box\" rgba=\"0.3 0.3 0.3 1\" condim=\"4\" group=\""
+      << kGroupGripper << "\"";
+    x.attr("size", Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.finger_width_m, 0.5 * g.finger_height_m));
+    x.attr("mass", opt.finger_mass_kg).attr("friction", friction(opt.finger_friction));
+    x << "/>\n      </body>\n";
+  }
+  x << "    </body>\n";
+
+  // Objects: free bodies at their scene poses.
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    const SceneObject& o = scene.objects[static_cast<size_t>(i)];
+    const std::string label = objectLabel(o, i);
+    requirePositive(o.mass, label + ": mass");
+    if (!o.pose.matrix().allFinite()) {
+      throw InputError(ExitCode::kInvalidContent, "sim: " + label + ": pose is not finite");
+    }
+    x << "    <body name=\"" << objectBodyName(i) << "\"";
+    x.pose(o.pose);
+    x << ">\n      <joint type=\"free\"/>\n      <geom";
+    switch (o.shape) {
+      case ShapeType::kBox:
+        requirePositive(o.size.x(), label + ": size[0]");
+        requirePositive(o.size.y(), label + ": size[1]");
+        requirePositive(o.size.z(), label + ": size[2]");
+        x << " type=\"box\"";
+        x.attr("size", Eigen::Vector3d(0.5 * o.size));
+        break;
+      case ShapeType::kCylinder:
+        requirePositive(o.radius, label + ": radius");
+        requirePositive(o.length, label + ": length");
+        x << " type=\"cylinder\" size=\"" << o.radius << ' ' << 0.5 * o.length << '"';
+        break;
+      case ShapeType::kMesh:
+        x << " type=\"mesh\" mesh=\"mesh" << i << '"';
+        break;
+    }
+    Eigen::Vector4d rgba = o.rgba;
+    if (!rgba.allFinite()) rgba = Eigen::Vector4d(0.6, 0.6, 0.6, 1.0);
+    x.attr("rgba", Eigen::Vector4d(rgba.cwiseMax(0.0).cwiseMin(1.0)));
+    x.attr("mass", o.mass).attr("friction", friction(opt.object_friction));
+    x << "/>\n";
+    // Contact spheres (see the file comment of world.hpp): MuJoCo 2.2.2 collides cylinders and
+    // meshes with boxes by MPR, one contact point per pair, so they rock and a flat-bottomed
+    // mesh sinks ~7 mm into the table. Small massless spheres inside the surface at the rims /
+    // hull vertices give exact multi-point support; they are not rendered (group 4 is hidden).
+    std::vector<Eigen::Vector3d> spheres;
+    const double r = kContactSphereRadius;
+    if (o.shape == ShapeType::kCylinder && o.radius > 2 * r && o.length > 2 * r) {
+      for (int k = 0; k < kCylinderRimSpheres; ++k) {
+        const double a = 2.0 * M_PI * k / kCylinderRimSpheres;
+        for (double z : {-0.5 * o.length + r, 0.5 * o.length - r}) {
+          spheres.emplace_back((o.radius - r) * std::cos(a), (o.radius - r) * std::sin(a), z);
+        }
+      }
+    } else if (o.shape == ShapeType::kMesh) {
+      const auto& hv = hull_vertices[static_cast<size_t>(i)];
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (const auto& v : hv) centre += v;
+      centre /= static_cast<double>(hv.size());
+      if (hv.size() <= static_cast<size_t>(kMaxMeshSpheres)) {
+        for (const auto& v : hv) {
+          const Eigen::Vector3d in = centre - v;
+          if (in.norm() > 2 * r) spheres.push_back(v + r * in.normalized());
+        }
+      } else {
+        built.notes.push_back(objectLabel(o, i) + ": hull has more than " +
+                              std::to_string(kMaxMeshSpheres) +
+                              " vertices, so no contact spheres: it may rest a few mm into the table");
+      }
+    }
+    for (const auto& c : spheres) {
+      x << "      <geom type=\"sphere\" mass=\"0\" group=\"" << kGroupContact << "\"";
+      x.attr("size", r).attr("pos", c).attr("friction", friction(opt.object_friction));
+      x << "/>\n";
+    }
+    x << "    </body>\n";
+  }
+  x << "  </worldbody>\n";
+
+  x << "  <equality>\n    <weld name=\"gripper_weld\" body1=\"" << kGripperBody << "\" body2=\""
+    << kGripperTarget << "\" solref=\"0.02 1\"/>\n  </equality>\n";
+  x << "  <actuator>\n";
+  for (const char* name : {kActuatorLeft, kActuatorRight}) {
+    x << "    <motor name=\"" << name << "\" joint=\""
+      << (std::string(name) == kActuatorLeft ? kFingerLeft : kFingerRight)
+      << "\" ctrllimited=\"true\" ctrlrange=\"" << -opt.grip_force_n << ' ' << opt.grip_force_n
+      << "\"/>\n";
+  }
+  x << "  </actuator>\n</mujoco>\n";
+  built.xml = x.str();
+  return built;
+}
+
+}  // namespace tableclear::sim::detail

@@ -1,0 +1,653 @@
+#include "tableclear/sim/world.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "model_builder.hpp"
+#include "mujoco_errors.hpp"
+#include "offscreen.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/mesh.hpp"
+
+namespace tableclear::sim {
+namespace {
+
+constexpr const char* kModelFile = "tableclear_world.xml";
+
+void require(bool ok, const std::string& what, double value) {
+  if (!ok) {
+    std::ostringstream s;
+    s << what << ", got " << value;
+    throw std::invalid_argument(s.str());
+  }
+}
+
+std::string vec3(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << '(' << v.x() << ", " << v.y() << ", " << v.z() << ')';
+  return s.str();
+}
+
+/// Time a trapezoidal velocity profile needs for `distance` (triangular when it never reaches
+/// `speed`).
+double trapezoidTime(double distance, double speed, double accel) {
+  if (distance <= 0.0) return 0.0;
+  if (distance <= speed * speed / accel) return 2.0 * std::sqrt(distance / accel);
+  return distance / speed + speed / accel;
+}
+
+/// Distance covered at time t (0 ≤ t ≤ T) by that profile.
+double trapezoidPosition(double t, double distance, double speed, double accel) {
+  const double total = trapezoidTime(distance, speed, accel);
+  if (t >= total) return distance;
+  const double ramp = distance <= speed * speed / accel ? 0.5 * total : speed / accel;
+  const double peak = accel * ramp;
+  if (t < ramp) return 0.5 * accel * t * t;
+  if (t > total - ramp) {
+    const double left = total - t;
+    return distance - 0.5 * accel * left * left;
+  }
+  return 0.5 * peak * ramp + peak * (t - ramp);
+}
+
+/// One straight-line move of the gripper: translation and rotation interpolated by the same
+/// fraction, timed by whichever of the two needs longer.
+struct Move {
+  Pose from;
+  Pose to;
+  double duration = 0.0;
+  double distance = 0.0;  ///< of the dominant (linear m or angular rad)
+  double speed = 0.0;
+  double accel = 0.0;
+
+  Move(const Pose& a, const Pose& b, double linear_speed, const SimOptions& o) : from(a), to(b) {
+    const double length = (b.translation() - a.translation()).norm();
+    const double angle =
+        Eigen::Quaterniond(a.linear()).angularDistance(Eigen::Quaterniond(b.linear()));
+    const double t_lin = trapezoidTime(length, linear_speed, o.accel_mps2);
+    const double t_ang = trapezoidTime(angle, o.angular_speed_radps, o.angular_accel_radps2);
+    const bool linear = t_lin >= t_ang;
+    duration = linear ? t_lin : t_ang;
+    distance = linear ? length : angle;
+    speed = linear ? linear_speed : o.angular_speed_radps;
+    accel = linear ? o.accel_mps2 : o.angular_accel_radps2;
+  }
+
+  Pose at(double t) const {
+    const double f = distance > 0.0 ? trapezoidPosition(t, distance, speed, accel) / distance : 1.0;
+    Pose p = Pose::Identity();
+    p.translation() = (1.0 - f) * from.translation() + f * to.translation();
+    p.linear() = Eigen::Quaterniond(from.linear())
+                     .slerp(f, Eigen::Quaterniond(to.linear()))
+                     .normalized()
+                     .toRotationMatrix();
+    return p;
+  }
+};
+
+/// A step of an action's script.
+struct Op {
+  enum Kind { kMove, kHold, kFingers } kind = kHold;
+  Pose to = Pose::Identity();  ///< kMove
+  double speed = 0.0;          ///< kMove
+  double seconds = 0.0;        ///< kHold, kFingers
+  bool close = true;           ///< kFingers
+};
+
+Op moveOp(const Pose& to, double speed) {
+  Op op;
+  op.kind = Op::kMove;
+  op.to = to;
+  op.speed = speed;
+  return op;
+}
+Op holdOp(double seconds) {
+  Op op;
+  op.kind = Op::kHold;
+  op.seconds = seconds;
+  return op;
+}
+Op fingersOp(bool close, double seconds) {
+  Op op;
+  op.kind = Op::kFingers;
+  op.close = close;
+  op.seconds = seconds;
+  return op;
+}
+
+void checkWaypoints(const std::vector<geometry::Waypoint>& waypoints, size_t expected,
+                    const char* action) {
+  if (waypoints.size() != expected) {
+    throw std::invalid_argument(std::string("World::") + action + ": expected " +
+                                std::to_string(expected) + " waypoints, got " +
+                                std::to_string(waypoints.size()));
+  }
+  for (const auto& w : waypoints) {
+    const Eigen::Matrix3d r = w.pose.linear();
+    if (!w.pose.matrix().allFinite()) {
+      throw std::invalid_argument(std::string("World::") + action + ": waypoint '" + w.name +
+                                  "' has a non-finite pose");
+    }
+    if (w.pose.translation().norm() > 10.0) {
+      throw std::invalid_argument(std::string("World::") + action + ": waypoint '" + w.name +
+                                  "' at " + vec3(w.pose.translation()) +
+                                  " is more than 10 m from the scene origin");
+    }
+    if (!((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && r.determinant() > 0)) {
+      throw std::invalid_argument(std::string("World::") + action + ": waypoint '" + w.name +
+                                  "' has a rotation that is not orthonormal and right-handed");
+    }
+  }
+}
+
+}  // namespace
+
+const char* placementName(Placement placement) {
+  switch (placement) {
+    case Placement::kOnTable: return "on_table";
+    case Placement::kInBin: return "in_bin";
+    case Placement::kFell: return "fell";
+  }
+  return "?";
+}
+
+const char* actionStatusName(ActionStatus status) {
+  switch (status) {
+    case ActionStatus::kDone: return "done";
+    case ActionStatus::kNotInBin: return "not_in_bin";
+    case ActionStatus::kUnstable: return "unstable";
+    case ActionStatus::kTimeLimit: return "time_limit";
+  }
+  return "?";
+}
+
+void CameraOptions::validate() const {
+  noise.validate();
+  require(std::isfinite(znear_m) && znear_m > 0, "CameraOptions::znear_m must be > 0", znear_m);
+  require(std::isfinite(zfar_m) && zfar_m > znear_m, "CameraOptions::zfar_m must exceed znear_m", zfar_m);
+  require(cylinder_slices >= 8 && cylinder_slices <= 1000,
+          "CameraOptions::cylinder_slices must be in [8, 1000]", cylinder_slices);
+}
+
+void SimOptions::validate() const {
+  gripper.validate();
+  camera.validate();
+  auto positive = [](double v, const char* name) {
+    require(std::isfinite(v) && v > 0, std::string("SimOptions::") + name + " must be > 0", v);
+  };
+  auto non_negative = [](double v, const char* name) {
+    require(std::isfinite(v) && v >= 0, std::string("SimOptions::") + name + " must be >= 0", v);
+  };
+  require(std::isfinite(timestep_s) && timestep_s > 0 && timestep_s <= 0.01,
+          "SimOptions::timestep_s must be in (0, 0.01]", timestep_s);
+  require(settle_steps >= 0, "SimOptions::settle_steps must be >= 0", settle_steps);
+  positive(object_friction, "object_friction");
+  positive(finger_friction, "finger_friction");
+  positive(grip_force_n, "grip_force_n");
+  positive(palm_mass_kg, "palm_mass_kg");
+  positive(finger_mass_kg, "finger_mass_kg");
+  positive(table_thickness_m, "table_thickness_m");
+  positive(table_height_m, "table_height_m");
+  positive(bin_wall_m, "bin_wall_m");
+  positive(speed_mps, "speed_mps");
+  positive(transfer_speed_mps, "transfer_speed_mps");
+  positive(accel_mps2, "accel_mps2");
+  positive(angular_speed_radps, "angular_speed_radps");
+  positive(angular_accel_radps2, "angular_accel_radps2");
+  non_negative(dwell_s, "dwell_s");
+  non_negative(finger_time_s, "finger_time_s");
+  non_negative(settle_after_s, "settle_after_s");
+  positive(max_tracking_error_m, "max_tracking_error_m");
+  require(home_xyz.allFinite(), "SimOptions::home_xyz must be finite", home_xyz.norm());
+  non_negative(drop_clearance_m, "drop_clearance_m");
+  positive(moved_threshold_m, "moved_threshold_m");
+  positive(max_action_sim_s, "max_action_sim_s");
+}
+
+struct World::Impl {
+  Scene scene;
+  SimOptions options;
+  // Owners first, so that a constructor that throws frees what it made.
+  std::unique_ptr<mjModel, void (*)(mjModel*)> model_owner{nullptr, mj_deleteModel};
+  std::unique_ptr<mjData, void (*)(mjData*)> data_owner{nullptr, mj_deleteData};
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  std::vector<int> object_body;
+  std::vector<int> object_qpos;
+  int gripper_body = -1;
+  int gripper_qpos = -1;
+  int target_mocap = -1;
+  int act_left = -1;
+  int act_right = -1;
+  int camera = -1;
+  Pose home = Pose::Identity();
+  Pose commanded = Pose::Identity();  ///< where the gripper is told to be (before clamping)
+  bool unstable = false;
+  std::uint32_t depth_renders = 0;  ///< advances the noise seed: each frame gets its own noise
+  std::vector<std::string> notes;
+  std::unique_ptr<mjData, void (*)(mjData*)> render_data{nullptr, mj_deleteData};
+  std::unique_ptr<detail::Offscreen> gl;
+
+  Impl(const Scene& input, const SimOptions& opt);
+  ~Impl() { gl.reset(); }  // the GL context goes before the model it renders
+
+  int id(mjtObj type, const char* name) const {
+    const int i = mj_name2id(model, type, name);
+    if (i < 0) throw std::logic_error(std::string("sim: model has no '") + name + "'");
+    return i;
+  }
+
+  void setFingers(bool close) {
+    const double u = close ? options.grip_force_n : -options.grip_force_n;
+    data->ctrl[act_left] = u;
+    data->ctrl[act_right] = u;
+  }
+
+  /// One physics step with the gripper target at `desired`, kept within max_tracking_error_m
+  /// of the gripper (a guarded move).
+  void step(const Pose& desired) {
+    const Eigen::Map<const Eigen::Vector3d> gripper(data->qpos + gripper_qpos);
+    Eigen::Vector3d target = desired.translation();
+    const Eigen::Vector3d error = target - gripper;
+    const double limit = options.max_tracking_error_m;
+    if (error.norm() > limit) target = gripper + error * (limit / error.norm());
+    const Eigen::Quaterniond q(desired.linear());
+    double* pos = data->mocap_pos + 3 * target_mocap;
+    double* quat = data->mocap_quat + 4 * target_mocap;
+    pos[0] = target.x(), pos[1] = target.y(), pos[2] = target.z();
+    quat[0] = q.w(), quat[1] = q.x(), quat[2] = q.y(), quat[3] = q.z();
+    const int bad = data->warning[mjWARN_BADQACC].number + data->warning[mjWARN_BADQVEL].number +
+                    data->warning[mjWARN_BADQPOS].number;
+    mj_step(model, data);
+    if (data->warning[mjWARN_BADQACC].number + data->warning[mjWARN_BADQVEL].number +
+            data->warning[mjWARN_BADQPOS].number !=
+        bad) {
+      unstable = true;
+    }
+  }
+
+  void hold(double seconds) {
+    const long n = std::lround(seconds / options.timestep_s);
+    for (long k = 0; k < n; ++k) step(commanded);
+  }
+
+  void move(const Pose& to, double speed) {
+    const Move m(commanded, to, speed, options);
+    const double dt = options.timestep_s;
+    const long n = static_cast<long>(std::ceil(m.duration / dt - 1e-9));
+    for (long k = 1; k <= n; ++k) step(m.at(std::min(static_cast<double>(k) * dt, m.duration)));
+    commanded = to;
+  }
+
+  /// Simulated duration of a script started from the commanded pose.
+  double duration(const std::vector<Op>& ops) const {
+    double total = 0.0;
+    Pose at = commanded;
+    for (const Op& op : ops) {
+      if (op.kind == Op::kMove) {
+        total += Move(at, op.to, op.speed, options).duration;
+        at = op.to;
+      } else {
+        total += op.seconds;
+      }
+    }
+    return total;
+  }
+
+  void run(const std::vector<Op>& ops) {
+    for (const Op& op : ops) {
+      switch (op.kind) {
+        case Op::kMove: move(op.to, op.speed); break;
+        case Op::kHold: hold(op.seconds); break;
+        case Op::kFingers:
+          setFingers(op.close);
+          hold(op.seconds);
+          break;
+      }
+    }
+  }
+
+  ObjectPose objectPose(int i) const {
+    ObjectPose o;
+    o.name = scene.objects[static_cast<size_t>(i)].name;
+    const double* q = data->qpos + object_qpos[static_cast<size_t>(i)];
+    o.pose = Pose::Identity();
+    o.pose.translation() = Eigen::Vector3d(q[0], q[1], q[2]);
+    o.pose.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
+    const double* ipos = model->body_ipos + 3 * object_body[static_cast<size_t>(i)];
+    o.com = o.pose * Eigen::Vector3d(ipos[0], ipos[1], ipos[2]);
+    o.placement = placement(o.com);
+    return o;
+  }
+
+  /// An object resting on a pile of others may stick out above the rim and is still in the bin.
+  static constexpr double kBinPileAboveRimM = 0.15;
+
+  Placement placement(const Eigen::Vector3d& com) const {
+    const Bin& bin = scene.bin;
+    const double w = options.bin_wall_m;
+    if (std::abs(com.x() - bin.xyz.x()) < 0.5 * bin.size.x() - w &&
+        std::abs(com.y() - bin.xyz.y()) < 0.5 * bin.size.y() - w && com.z() >= bin.xyz.z() &&
+        com.z() <= bin.xyz.z() + bin.size.z() + kBinPileAboveRimM) {
+      return Placement::kInBin;
+    }
+    if (com.z() > 0.0 && scene.table.contains(com.head<2>())) return Placement::kOnTable;
+    return Placement::kFell;
+  }
+
+  std::vector<ObjectPose> objects() const {
+    std::vector<ObjectPose> out;
+    out.reserve(scene.objects.size());
+    for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) out.push_back(objectPose(i));
+    return out;
+  }
+
+  void collectWarnings() {
+    for (auto& w : detail::takeMujocoWarnings()) {
+      if (notes.size() < 50) notes.push_back("MuJoCo warning: " + w);
+    }
+  }
+
+  ActionOutcome execute(const std::vector<Op>& ops, int target);
+};
+
+World::Impl::Impl(const Scene& input, const SimOptions& opt) : scene(input), options(opt) {
+  options.validate();
+  detail::installMujocoHandlers();
+  // Mesh objects built in code may carry only a path: load it as readScene would have.
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    SceneObject& o = scene.objects[i];
+    if (o.shape != ShapeType::kMesh || !o.mesh.vertices.empty()) continue;
+    const std::string label = "sim: object " + std::to_string(i) + " ('" + o.name + "')";
+    if (o.mesh_file.empty()) {
+      throw InputError(ExitCode::kInvalidContent, label + ": a mesh object with neither mesh data nor a mesh file");
+    }
+    try {
+      o.mesh = loadMesh(o.mesh_file);
+    } catch (const InputError& e) {
+      throw InputError(e.code(), label + ": " + e.what());
+    }
+    for (auto& v : o.mesh.vertices) v = v.cwiseProduct(o.mesh_scale);
+  }
+
+  detail::BuiltModel built = detail::buildModel(scene, options);
+  notes = std::move(built.notes);
+
+  {
+    auto vfs = std::make_unique<mjVFS>();  // ≈ 2 MB: not on the stack
+    mj_defaultVFS(vfs.get());
+    const int size = static_cast<int>(built.xml.size());
+    if (mj_makeEmptyFileVFS(vfs.get(), kModelFile, size) != 0) {
+      throw std::runtime_error("sim: could not create MuJoCo's virtual model file");
+    }
+    const int index = mj_findFileVFS(vfs.get(), kModelFile);
+    std::memcpy(vfs->filedata[index], built.xml.data(), built.xml.size());
+    char error[1024] = "";
+    try {
+      const std::lock_guard<std::mutex> lock(detail::mujocoLoadMutex());
+      model = mj_loadXML(kModelFile, vfs.get(), error, sizeof(error));
+    } catch (const detail::MujocoError& e) {
+      mj_deleteVFS(vfs.get());
+      throw InputError(ExitCode::kInvalidContent,
+                       "sim: MuJoCo rejected the model of scene '" + scene.name + "': " + e.what());
+    }
+    mj_deleteVFS(vfs.get());
+    if (!model) {
+      throw InputError(ExitCode::kInvalidContent,
+                       "sim: MuJoCo rejected the model of scene '" + scene.name + "': " + error);
+    }
+    model_owner.reset(model);
+  }
+  data = mj_makeData(model);
+  data_owner.reset(data);
+  if (!data) throw std::runtime_error("sim: MuJoCo could not allocate its data");
+
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    const int body = id(mjOBJ_BODY, detail::objectBodyName(i).c_str());
+    object_body.push_back(body);
+    object_qpos.push_back(model->jnt_qposadr[model->body_jntadr[body]]);
+  }
+  gripper_body = id(mjOBJ_BODY, detail::kGripperBody);
+  gripper_qpos = model->jnt_qposadr[model->body_jntadr[gripper_body]];
+  target_mocap = model->body_mocapid[id(mjOBJ_BODY, detail::kGripperTarget)];
+  act_left = id(mjOBJ_ACTUATOR, detail::kActuatorLeft);
+  act_right = id(mjOBJ_ACTUATOR, detail::kActuatorRight);
+  camera = id(mjOBJ_CAMERA, detail::kCamera);
+
+  // The arm holds its tool up: cancel the weight of the gripper's bodies (applied at their
+  // centres of mass), so the weld only has to follow the target.
+  for (const char* name : {detail::kGripperBody, detail::kFingerLeft, detail::kFingerRight}) {
+    const int b = id(mjOBJ_BODY, name);
+    data->xfrc_applied[6 * b + 2] = -model->opt.gravity[2] * model->body_mass[b];
+  }
+
+  home = detail::homePose(scene, options);
+  commanded = home;
+  setFingers(true);  // parked closed, as a push needs them
+  try {
+    mj_forward(model, data);
+    for (int k = 0; k < options.settle_steps; ++k) step(commanded);
+  } catch (const detail::MujocoError& e) {
+    throw InputError(ExitCode::kInvalidContent,
+                     "sim: MuJoCo failed while settling scene '" + scene.name + "': " + e.what());
+  }
+  if (unstable) notes.push_back("the simulation diverged while the objects settled");
+  collectWarnings();
+}
+
+ActionOutcome World::Impl::execute(const std::vector<Op>& ops, int target) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double sim0 = data->time;
+  ActionOutcome out;
+  out.target = target;
+  const std::vector<ObjectPose> before = objects();
+  const double planned = duration(ops);
+  if (planned > options.max_action_sim_s) {
+    out.status = ActionStatus::kTimeLimit;
+    out.message = "the motion would take " + std::to_string(planned) +
+                  " s, more than max_action_sim_s = " + std::to_string(options.max_action_sim_s);
+  } else {
+    unstable = false;
+    run(ops);
+    if (unstable) {
+      out.status = ActionStatus::kUnstable;
+      out.message = "the simulation diverged (MuJoCo reset its state): poses are not physical";
+    }
+  }
+  collectWarnings();
+  const std::vector<ObjectPose> after = objects();
+  for (size_t i = 0; i < after.size(); ++i) {
+    ActionOutcome::Object o;
+    o.name = after[i].name;
+    o.before = before[i].pose;
+    o.after = after[i].pose;
+    o.moved_m = (o.after.translation() - o.before.translation()).norm();
+    o.placement_before = before[i].placement;
+    o.placement_after = after[i].placement;
+    const int index = static_cast<int>(i);
+    if (o.moved_m > options.moved_threshold_m) out.moved.push_back(index);
+    if (o.placement_after == Placement::kFell) out.fell.push_back(index);
+    if (o.placement_after == Placement::kInBin) out.in_bin.push_back(index);
+    out.objects.push_back(std::move(o));
+  }
+  out.sim_seconds = data->time - sim0;
+  out.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+World::World(const Scene& scene, const SimOptions& options)
+    : impl_(std::make_unique<Impl>(scene, options)) {}
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+ActionOutcome World::push(const std::vector<geometry::Waypoint>& waypoints) {
+  checkWaypoints(waypoints, 5, "push");
+  const SimOptions& o = impl_->options;
+  std::vector<Op> ops;
+  ops.push_back(fingersOp(true, 0.0));
+  ops.push_back(moveOp(waypoints[0].pose, o.transfer_speed_mps));  // home → pre-push
+  ops.push_back(holdOp(o.dwell_s));
+  for (size_t i = 1; i < 5; ++i) {  // pushing, midway, final, post-push
+    ops.push_back(moveOp(waypoints[i].pose, o.speed_mps));
+    ops.push_back(holdOp(o.dwell_s));
+  }
+  ops.push_back(moveOp(impl_->home, o.transfer_speed_mps));
+  ops.push_back(holdOp(o.settle_after_s));
+  return impl_->execute(ops, -1);
+}
+
+ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {
+  checkWaypoints(waypoints, 3, "grasp");
+  const SimOptions& o = impl_->options;
+  const Pose& approach = waypoints[0].pose;
+  const Pose& grasp_pose = waypoints[1].pose;
+  const Pose& post = waypoints[2].pose;
+
+  // The object aimed at: centre of mass nearest the closing point, among those still in play.
+  int target = -1;
+  double best = std::numeric_limits<double>::infinity();
+  const std::vector<ObjectPose> now = impl_->objects();
+  for (size_t i = 0; i < now.size(); ++i) {
+    if (now[i].placement != Placement::kOnTable) continue;
+    const double d = (now[i].com - grasp_pose.translation()).norm();
+    if (d < best) best = d, target = static_cast<int>(i);
+  }
+
+  const Bin& bin = impl_->scene.bin;
+  Pose drop = post;
+  drop.translation() = Eigen::Vector3d(
+      bin.xyz.x(), bin.xyz.y(),
+      std::max(post.translation().z(), bin.xyz.z() + bin.size.z() + o.drop_clearance_m));
+
+  std::vector<Op> ops;
+  ops.push_back(moveOp(post, o.transfer_speed_mps));  // home → above the object
+  ops.push_back(fingersOp(false, o.finger_time_s));
+  ops.push_back(moveOp(approach, o.speed_mps));
+  ops.push_back(holdOp(o.dwell_s));
+  ops.push_back(moveOp(grasp_pose, o.speed_mps));
+  ops.push_back(holdOp(o.dwell_s));
+  ops.push_back(fingersOp(true, o.finger_time_s));
+  ops.push_back(moveOp(post, o.speed_mps));
+  ops.push_back(holdOp(o.dwell_s));
+  ops.push_back(moveOp(drop, o.transfer_speed_mps));
+  ops.push_back(holdOp(o.dwell_s));
+  ops.push_back(fingersOp(false, o.finger_time_s));
+  ops.push_back(moveOp(impl_->home, o.transfer_speed_mps));
+  ops.push_back(fingersOp(true, 0.0));
+  ops.push_back(holdOp(o.settle_after_s));
+  ActionOutcome out = impl_->execute(ops, target);
+  if (out.status == ActionStatus::kDone) {
+    if (target < 0) {
+      out.status = ActionStatus::kNotInBin;
+      out.message = "no object on the table to grasp";
+    } else if (out.objects[static_cast<size_t>(target)].placement_after != Placement::kInBin) {
+      out.status = ActionStatus::kNotInBin;
+      out.message = "object '" + out.objects[static_cast<size_t>(target)].name + "' ended " +
+                    placementName(out.objects[static_cast<size_t>(target)].placement_after) +
+                    ", not in the bin";
+    }
+  }
+  return out;
+}
+
+void World::render(DepthFrame* depth, RgbImage* rgb) {
+  Impl& w = *impl_;
+  const Camera& cam = w.scene.camera;
+  if (!w.gl) {
+    w.gl = std::make_unique<detail::Offscreen>(w.model, cam.width, cam.height, w.camera);
+  }
+  // Geometry at the current state (mj_step leaves the positions it started from). Computed in
+  // a copy: running mj_kinematics on the live data was seen to change later steps' results in
+  // their last bits, and rendering must leave the physics bit-identical.
+  if (!w.render_data) w.render_data.reset(mj_makeData(w.model));
+  mj_copyData(w.render_data.get(), w.model, w.data);
+  mj_kinematics(w.model, w.render_data.get());
+  mj_camlight(w.model, w.render_data.get());
+  const int width = cam.width;
+  const int height = cam.height;
+  const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+  std::vector<unsigned char> gl_rgb(rgb ? 3 * pixels : 0);
+  std::vector<float> gl_depth(depth ? pixels : 0);
+  w.gl->render(w.model, w.render_data.get(), rgb ? gl_rgb.data() : nullptr, depth ? gl_depth.data() : nullptr);
+
+  // OpenGL rows start at the bottom of the image; ours at the top.
+  if (rgb) {
+    rgb->width = width;
+    rgb->height = height;
+    rgb->rgb.resize(3 * pixels);
+    const size_t row = 3 * static_cast<size_t>(width);
+    for (int v = 0; v < height; ++v) {
+      std::memcpy(rgb->rgb.data() + static_cast<size_t>(v) * row,
+                  gl_rgb.data() + static_cast<size_t>(height - 1 - v) * row, row);
+    }
+  }
+  if (depth) {
+    // Window depth d ∈ [0, 1] of a perspective projection → eye-space (optical) z:
+    // z = n / (1 − d·(1 − n/f)); d = 1 is the cleared background: no return.
+    const double n = w.model->vis.map.znear * w.model->stat.extent;
+    const double f = w.model->vis.map.zfar * w.model->stat.extent;
+    depth->intrinsics = CameraIntrinsics::fromFovy(width, height, cam.fovy_deg);
+    depth->camera_to_scene = cameraPose(cam);
+    depth->depth_m.resize(pixels);
+    for (int v = 0; v < height; ++v) {
+      const float* src = gl_depth.data() + static_cast<size_t>(height - 1 - v) * static_cast<size_t>(width);
+      float* dst = depth->depth_m.data() + static_cast<size_t>(v) * static_cast<size_t>(width);
+      for (int u = 0; u < width; ++u) {
+        const double d = src[u];
+        dst[u] = d >= 1.0 ? std::numeric_limits<float>::quiet_NaN()
+                          : static_cast<float>(n / (1.0 - d * (1.0 - n / f)));
+      }
+    }
+    // Sensor noise: the one place it is applied to simulated depth; frame k uses seed + k.
+    if (w.options.camera.noise.enabled) {
+      DepthNoiseOptions noise = w.options.camera.noise;
+      noise.seed += w.depth_renders;
+      applyDepthNoise(*depth, noise);
+    }
+    ++w.depth_renders;
+  }
+}
+
+DepthFrame World::renderDepth() {
+  DepthFrame frame;
+  render(&frame, nullptr);
+  return frame;
+}
+
+RgbImage World::renderRgb() {
+  RgbImage image;
+  render(nullptr, &image);
+  return image;
+}
+
+std::vector<ObjectPose> World::objects() const { return impl_->objects(); }
+
+Scene World::currentScene() const {
+  Scene out = impl_->scene;
+  out.objects.clear();
+  const std::vector<ObjectPose> now = impl_->objects();
+  for (size_t i = 0; i < now.size(); ++i) {
+    if (now[i].placement != Placement::kOnTable) continue;
+    SceneObject o = impl_->scene.objects[i];
+    o.pose = now[i].pose;
+    out.objects.push_back(std::move(o));
+  }
+  return out;
+}
+
+double World::simTime() const { return impl_->data->time; }
+const std::vector<std::string>& World::notes() const { return impl_->notes; }
+const SimOptions& World::options() const { return impl_->options; }
+
+}  // namespace tableclear::sim

@@ -1,0 +1,377 @@
+// Perception: the virtual depth camera, the pipeline on the thesis scenes seen by it (objects,
+// centroids, footprints, and the facts state generation derives from them), and real captures.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/perception/cloud.hpp"
+#include "tableclear/perception/perceive.hpp"
+#include "scene_builder.hpp"
+
+namespace {
+
+using namespace tableclear;
+using perception::FrameSource;
+using perception::PerceptionInput;
+using perception::PerceptionResult;
+using perception::PerceptionStatus;
+
+const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::vector<std::string> kThesisScenes = {"simple3_1", "simple4_1", "simple5_1", "comparison1"};
+
+bool insideConvex(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
+  if (poly.size() < 3) return false;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector3d& a = poly[i];
+    const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
+    if ((b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x()) < 0) return false;
+  }
+  return true;
+}
+
+/// Intersection over union of two footprints (convex, CCW seen from above), on a 1 mm raster.
+double footprintIoU(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (const auto* poly : {&a, &b}) {
+    for (const auto& p : *poly) {
+      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+    }
+  }
+  const double step = 0.001;
+  long inter = 0, uni = 0;
+  for (double x = x0 + step / 2; x < x1; x += step) {
+    for (double y = y0 + step / 2; y < y1; y += step) {
+      const bool in_a = insideConvex(a, x, y), in_b = insideConvex(b, x, y);
+      inter += in_a && in_b;
+      uni += in_a || in_b;
+    }
+  }
+  return uni == 0 ? 0.0 : static_cast<double>(inter) / static_cast<double>(uni);
+}
+
+struct ThesisRun {
+  Scene scene;
+  PerfectPerceptionResult truth;
+  PerceptionResult seen;
+  /// truth model i ↔ perceived object match[i] (−1: none), by the best footprint overlap.
+  std::vector<int> match;
+  std::vector<double> iou;
+};
+
+/// The scene seen by the virtual camera from its own camera, then perceived (cached: each scene
+/// is perceived once for all tests).
+const ThesisRun& thesisRun(const std::string& name) {
+  static std::map<std::string, ThesisRun> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  ThesisRun run;
+  run.scene = readScene(kShared + "/scenes/thesis/" + name + ".json");
+  run.truth = perceiveGroundTruth(run.scene);
+  DepthNoiseOptions noise;
+  noise.seed = 7;
+  const DepthFrame frame = renderDepth(run.scene, noise);
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
+  PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = FrameSource::kCameraPose;
+  input.camera_to_scene = frame.camera_to_scene;
+  run.seen = perception::perceive(input);
+  // For a look at what went wrong: TABLECLEAR_PERCEPTION_DEBUG_DIR=/some/dir writes each scene's
+  // top-down picture and labelled cloud there.
+  if (const char* dir = std::getenv("TABLECLEAR_PERCEPTION_DEBUG_DIR")) {
+    const auto png = perception::renderTopViewPng(run.seen);
+    std::ofstream(std::string(dir) + "/" + name + ".png", std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    perception::writeLabelledCloud(std::string(dir) + "/" + name + ".pcd", run.seen);
+  }
+  for (const auto& t : run.truth.models) {
+    int best = -1;
+    double best_iou = 0.0;
+    for (size_t j = 0; j < run.seen.objects.size(); ++j) {
+      const double iou = footprintIoU(t.footprint, run.seen.objects[j].footprint);
+      if (iou > best_iou) best_iou = iou, best = static_cast<int>(j);
+    }
+    run.match.push_back(best);
+    run.iou.push_back(best_iou);
+  }
+  return cache.emplace(name, std::move(run)).first->second;
+}
+
+// ---------------------------------------------------------------- virtual depth camera
+
+TEST(DepthCamera, DefaultCameraLooksDownAndSeesTheTableAtItsDistance) {
+  const Scene scene = test::sceneOf({});
+  DepthNoiseOptions exact;
+  exact.enabled = false;
+  const DepthFrame f = renderDepth(scene, exact);
+  ASSERT_EQ(f.depth_m.size(), 640u * 480u);
+  // Optical axis straight down: every pixel on the table has depth = camera height.
+  for (float z : f.depth_m) ASSERT_NEAR(z, 0.7, 1e-5);
+  const auto pts = f.points(true);
+  for (const auto& p : pts) ASSERT_NEAR(p.z(), 0.0, 1e-5);
+  // The wider image axis runs along scene x.
+  EXPECT_NEAR(f.camera_to_scene.linear().col(0).x(), 1.0, 1e-9);
+}
+
+TEST(DepthCamera, RaysOffTheTableSeeNothingAndObjectsOccludeTheTable) {
+  Scene scene = test::sceneOf({test::box("b", 0.75, 0.0, {0.1, 0.1, 0.05})});
+  scene.table.size = {0.4, 0.4};  // smaller than the view: the corners see no table
+  scene.camera.xyz = {0.75, 0.0, 0.7};
+  scene.camera.look_at = {0.75, 0.0, 0.0};
+  DepthNoiseOptions exact;
+  exact.enabled = false;
+  const DepthFrame f = renderDepth(scene, exact);
+  const int w = f.intrinsics.width, h = f.intrinsics.height;
+  EXPECT_TRUE(std::isnan(f.depth_m[0]));
+  EXPECT_NEAR(f.depth_m[static_cast<size_t>(h / 2 * w + w / 2)], 0.65, 1e-4);  // box top
+}
+
+TEST(DepthCamera, NoiseIsSeededDepthDependentAndDropsEdges) {
+  const Scene scene = test::sceneOf({test::box("b", 0.75, 0.0, {0.1, 0.1, 0.05})});
+  DepthNoiseOptions noise;
+  noise.seed = 3;
+  const DepthFrame a = renderDepth(scene, noise), b = renderDepth(scene, noise);
+  noise.seed = 4;
+  const DepthFrame c = renderDepth(scene, noise);
+  size_t same = 0, differ = 0, missing = 0;
+  double sq = 0;
+  size_t table_pixels = 0;
+  for (size_t i = 0; i < a.depth_m.size(); ++i) {
+    const bool na = std::isnan(a.depth_m[i]), nb = std::isnan(b.depth_m[i]);
+    ASSERT_EQ(na, nb);
+    if (!na) {
+      ASSERT_EQ(a.depth_m[i], b.depth_m[i]);
+    }
+    if (na) ++missing;
+    if (!na && !std::isnan(c.depth_m[i])) (a.depth_m[i] == c.depth_m[i] ? same : differ)++;
+    if (!na && a.depth_m[i] > 0.68) sq += (a.depth_m[i] - 0.7) * (a.depth_m[i] - 0.7), ++table_pixels;
+  }
+  EXPECT_GT(differ, same / 10);  // a different seed gives different noise
+  EXPECT_GT(missing, 300u);      // the box's outline (≈ 1300 edge pixels) is mostly dropped
+  EXPECT_LT(missing, 5000u);
+  // σ at 0.7 m: 1.2 mm + 1.9·0.09 mm ≈ 1.37 mm, plus quantisation (step ≈ 1.4 mm).
+  const double rms = std::sqrt(sq / static_cast<double>(table_pixels));
+  EXPECT_GT(rms, 0.0008);
+  EXPECT_LT(rms, 0.0025);
+}
+
+// ---------------------------------------------------------------- pipeline on thesis scenes
+
+TEST(Perception, ThesisScenesGiveOneSegmentPerObject) {
+  std::printf("%-12s %-20s %8s %6s\n", "scene", "object", "err_mm", "IoU");
+  for (const auto& name : kThesisScenes) {
+    const ThesisRun& run = thesisRun(name);
+    ASSERT_EQ(run.seen.status, PerceptionStatus::kOk) << name << ": " << run.seen.message;
+    EXPECT_EQ(run.seen.objects.size(), run.truth.models.size()) << name << ": " << run.seen.message;
+    EXPECT_NEAR(run.seen.table.normal.z(), 1.0, 1e-3) << name;
+    EXPECT_NEAR(run.seen.table.d, 0.0, 0.003) << name;
+    std::set<int> used;
+    for (size_t i = 0; i < run.truth.models.size(); ++i) {
+      const ObjectModel& t = run.truth.models[i];
+      ASSERT_GE(run.match[i], 0) << name << ": " << t.name << " matched by no segment";
+      EXPECT_TRUE(used.insert(run.match[i]).second) << name << ": two objects share one segment";
+      const ObjectModel& p = run.seen.objects[static_cast<size_t>(run.match[i])];
+      const double err = (p.centroid - t.centroid).norm();
+      std::printf("%-12s %-20s %8.2f %6.3f\n", name.c_str(), t.name.c_str(), 1000 * err, run.iou[i]);
+      EXPECT_LT(err, 0.01) << name << ": " << t.name;
+      EXPECT_GE(run.iou[i], 0.7) << name << ": " << t.name;
+    }
+  }
+}
+
+/// Facts as strings in ground-truth names; push directions of a perceived object are mapped to
+/// the ground-truth direction closest to them (the principal axes may come out in another order
+/// or sense from noisy points).
+std::set<std::string> factSet(const std::vector<ObjectModel>& models, const geometry::StateResult& r,
+                              const std::vector<std::string>& names, const std::vector<ObjectModel>* truth_models) {
+  std::set<std::string> facts;
+  const auto& s = r.state;
+  auto nm = [&](int i) { return names[static_cast<size_t>(i)]; };
+  for (const auto& f : s.on) facts.insert("on " + nm(f.top) + " " + nm(f.bottom));
+  for (const auto& f : s.block_grasp) facts.insert("block_grasp " + nm(f.blocker) + " " + nm(f.blocked));
+  for (const auto& f : s.block_push) {
+    int dir = f.dir;
+    if (truth_models != nullptr) {
+      const Eigen::Vector3d v = geometry::pushDirection(models[static_cast<size_t>(f.pushed)], f.dir);
+      double best = -2;
+      for (int d = 0; d < symbolic::kNumDirections; ++d) {
+        const double c = v.dot(geometry::pushDirection((*truth_models)[static_cast<size_t>(f.pushed)], d));
+        if (c > best) best = c, dir = d;
+      }
+    }
+    facts.insert("block_push " + nm(f.blocker) + " " + nm(f.pushed) + " " + std::to_string(dir));
+  }
+  return facts;
+}
+
+TEST(Perception, FactsFromPerceivedObjectsAgreeWithGroundTruth) {
+  size_t agree = 0, total = 0;
+  for (const auto& name : kThesisScenes) {
+    const ThesisRun& run = thesisRun(name);
+    ASSERT_EQ(run.seen.status, PerceptionStatus::kOk) << name;
+    // Perceived models in ground-truth order and names; unmatched truth objects are left out
+    // of both sides (the previous test already fails for them).
+    std::vector<ObjectModel> truth, seen;
+    std::vector<std::string> names;
+    for (size_t i = 0; i < run.truth.models.size(); ++i) {
+      if (run.match[i] < 0) continue;
+      truth.push_back(run.truth.models[i]);
+      ObjectModel p = run.seen.objects[static_cast<size_t>(run.match[i])];
+      p.name = truth.back().name;
+      seen.push_back(std::move(p));
+      names.push_back(truth.back().name);
+    }
+    const auto r_truth = geometry::generateState(truth, run.truth.table);
+    const auto r_seen = geometry::generateState(seen, run.seen.table);
+    const auto f_truth = factSet(truth, r_truth, names, nullptr);
+    const auto f_seen = factSet(seen, r_seen, names, &truth);
+    std::set<std::string> all = f_truth;
+    all.insert(f_seen.begin(), f_seen.end());
+    size_t scene_agree = 0;
+    for (const auto& f : all) {
+      const bool same = f_truth.count(f) == f_seen.count(f);
+      scene_agree += same;
+      if (!same) std::printf("  %s: %s only %s\n", name.c_str(), f.c_str(), f_truth.count(f) ? "in truth" : "perceived");
+    }
+    std::printf("%-12s facts: %zu truth, %zu perceived, %zu of %zu agree\n", name.c_str(), f_truth.size(),
+                f_seen.size(), scene_agree, all.size());
+    agree += scene_agree;
+    total += all.size();
+  }
+  const double rate = total == 0 ? 1.0 : static_cast<double>(agree) / static_cast<double>(total);
+  std::printf("fact agreement over the thesis scenes: %.1f %% (%zu of %zu facts true on either side)\n",
+              100 * rate, agree, total);
+  EXPECT_GE(rate, 0.9);
+}
+
+// ---------------------------------------------------------------- real captures
+
+PerceptionResult perceiveFile(const std::string& file) {
+  const perception::Cloud cloud = perception::readCloud(kShared + "/data/pcl/" + file);
+  PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = FrameSource::kTable;
+  auto r = perception::perceive(input);
+  if (const char* dir = std::getenv("TABLECLEAR_PERCEPTION_DEBUG_DIR")) {
+    const auto png = perception::renderTopViewPng(r);
+    std::ofstream(std::string(dir) + "/" + file + ".png", std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  }
+  return r;
+}
+
+TEST(Perception, RealMugSceneGivesItsTableAndOneMug) {
+  const PerceptionResult r = perceiveFile("table_scene_mug_stereo_textured.pcd");
+  ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
+  for (const auto& m : r.objects) {
+    std::printf("%s: centroid (%.3f %.3f %.3f) size %.3f x %.3f x %.3f m, %zu points\n", m.name.c_str(),
+                m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(), m.box.size.y(), m.box.size.z(),
+                m.top_points.size());
+  }
+  // Known weakness: PCL 1.13's supervoxel expansion visits voxels in the order of their heap
+  // addresses (std::set of leaf pointers), so whether LCCP cuts the handle side off the body
+  // depends on the process's memory layout: one object in some processes, two in others. The
+  // test asserts what holds either way: at most two segments, together the size of one mug.
+  ASSERT_GE(r.objects.size(), 1u) << r.message;
+  ASSERT_LE(r.objects.size(), 2u) << r.message;
+  if (r.objects.size() == 2) {
+    std::printf("KNOWN WEAKNESS: the mug came out as 2 segments in this process\n");
+    const double gap = (r.objects[0].centroid - r.objects[1].centroid).head<2>().norm();
+    EXPECT_LT(gap, 0.09);  // two parts of one mug, side by side
+  }
+  Eigen::AlignedBox3d all;
+  for (const auto& o : r.objects) {
+    for (const auto& p : o.top_points) all.extend(p);
+    for (const auto& p : o.projected_points) all.extend(p);
+  }
+  const ObjectModel& mug = r.objects[0];
+  const Eigen::Vector3d size = all.sizes();
+  std::printf("mug: size %.3f x %.3f x %.3f m, %zu points; table hull of %zu points\n", size.x(), size.y(), size.z(),
+              mug.top_points.size(), r.table.outline.size());
+  // A mug: 6–14 cm across (handle included), 6–14 cm tall.
+  EXPECT_GT(size.x(), 0.06);
+  EXPECT_LT(size.x(), 0.16);
+  EXPECT_GT(size.y(), 0.05);
+  EXPECT_LT(size.y(), 0.14);
+  EXPECT_GT(size.z(), 0.06);
+  EXPECT_LT(size.z(), 0.14);
+  EXPECT_TRUE(r.table.containsProjection(mug.centroid));
+}
+
+TEST(Perception, RealLaptopAndBoxSceneGivesTheFloorAndTwoObjects) {
+  const PerceptionResult r = perceiveFile("frame_20121214T142255.814212.pcd");
+  ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
+  for (const auto& m : r.objects) {
+    std::printf("%s: centroid (%.3f %.3f %.3f) size %.3f x %.3f x %.3f m, %zu points\n", m.name.c_str(),
+                m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(), m.box.size.y(), m.box.size.z(),
+                m.top_points.size());
+  }
+  EXPECT_EQ(r.objects.size(), 2u) << r.message;
+}
+
+// ---------------------------------------------------------------- bad input
+
+TEST(Perception, EmptyAndAllNaNCloudsAndNoPlaneAreStatuses) {
+  perception::Cloud empty;
+  PerceptionInput input;
+  input.cloud = &empty;
+  EXPECT_EQ(perception::perceive(input).status, PerceptionStatus::kEmptyCloud);
+
+  perception::Cloud nans;
+  nans.width = 64, nans.height = 48;
+  nans.points.assign(64 * 48, Eigen::Vector3f::Constant(std::nanf("")));
+  input.cloud = &nans;
+  const auto r = perception::perceive(input);
+  EXPECT_EQ(r.status, PerceptionStatus::kEmptyCloud);
+  EXPECT_NE(r.message.find("finite"), std::string::npos) << r.message;
+
+  // A ball of points: no plane of 500 points within 1 cm.
+  perception::Cloud ball;
+  for (int i = 0; i < 4000; ++i) {
+    const double a = i * 2.399963, b = std::acos(1 - 2 * (i + 0.5) / 4000.0);
+    ball.points.emplace_back(static_cast<float>(0.3 * std::sin(b) * std::cos(a)),
+                             static_cast<float>(0.3 * std::sin(b) * std::sin(a)), static_cast<float>(0.3 * std::cos(b)));
+  }
+  ball.width = 4000, ball.height = 1;
+  input.cloud = &ball;
+  EXPECT_EQ(perception::perceive(input).status, PerceptionStatus::kNoTable);
+
+  EXPECT_THROW(perception::perceive(PerceptionInput{}), std::invalid_argument);
+  perception::PerceptionOptions bad;
+  bad.seed_resolution_m = 0.001;
+  input.cloud = &ball;
+  EXPECT_THROW(perception::perceive(input, bad), std::invalid_argument);
+}
+
+TEST(Perception, OptionsFromJsonNameTheBadKey) {
+  const auto o = perception::perceptionOptionsFromJson(R"({"plane_threshold_m": 0.02, "crop_min": [0, -1, -1]})", "cfg");
+  EXPECT_EQ(o.plane_threshold_m, 0.02);
+  EXPECT_EQ(o.crop_min.y(), -1.0);
+  try {
+    perception::perceptionOptionsFromJson(R"({"plane_treshold_m": 0.02})", "cfg.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kInvalidContent);
+    EXPECT_NE(std::string(e.what()).find("plane_treshold_m"), std::string::npos);
+  }
+  EXPECT_THROW(perception::perceptionOptionsFromJson(R"({"outlier_neighbours": 1.5})", "c"), InputError);
+  EXPECT_THROW(perception::perceptionOptionsFromJson(R"({"seed_resolution_m": 0.001})", "c"), InputError);
+  EXPECT_THROW(perception::perceptionOptionsFromJson("{", "c"), InputError);
+}
+
+}  // namespace

@@ -1,0 +1,174 @@
+// The closed loop's logic on the kinematic environment (objects moved by decree, ray-cast
+// camera): stop rules, pushes where grasps are blocked, stacks, reach limits, the clearance
+// ladder and determinism. Physics is tested with the MuJoCo environment in tests/sim.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "scene_builder.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/pipeline/kinematic_environment.hpp"
+#include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/trace.hpp"
+
+namespace tableclear::pipeline {
+namespace {
+
+using test::box;
+using test::cylinder;
+using test::sceneOf;
+
+const std::string kShared = TABLECLEAR_SHARED_DIR;
+
+struct LoopRun {
+  RunResult result;
+  std::vector<std::string> actions;  // executed, as text
+  std::string trace;                 // trace.jsonl, for failure messages
+};
+
+LoopRun runOn(const Scene& scene, PerceptionSource source, bool allow_pushes = true) {
+  KinematicEnvironment env(scene);
+  LoopOptions options;
+  options.perception_source = source;
+  options.allow_pushes = allow_pushes;
+  options.max_iterations = 20;
+  LoopRun run;
+  const auto robot = kinematics::RobotModel::barrettWam(poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  run.result = runLoop(env, robot, options);
+  for (const auto& r : run.result.records) {
+    if (r.action) run.actions.push_back(r.action_text);
+    run.trace += traceLine(r) + "\n";
+  }
+  return run;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += s + " ";
+  return out;
+}
+
+class Loop : public ::testing::TestWithParam<PerceptionSource> {};
+
+TEST_P(Loop, SeparatedObjectsAreClearedWithOneGraspEach) {
+  const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}), box("b", 0.6, -0.2, {0.04, 0.12, 0.05}, 0.4),
+                               cylinder("c", 0.7, 0.05, 0.025, 0.08)});
+  const LoopRun run = runOn(scene, GetParam());
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  EXPECT_EQ(run.result.stop, StopReason::kCleared);
+  EXPECT_EQ(run.result.grasps, 3);
+  EXPECT_EQ(run.result.pushes, 0);
+  EXPECT_EQ(run.result.removed.size(), 3u);
+  EXPECT_EQ(run.result.iterations, 3);
+}
+
+// Two boxes side by side, 5 mm apart, each to be grasped across y: a finger would have to go
+// into the gap, so each blocks the other's grasp even at plain collision and one must be
+// pushed away first; without pushes the table cannot be cleared. Different heights keep them
+// apart for the segmentation (two flat tops at one height 5 mm apart merge into one).
+Scene touchingPair() {
+  return sceneOf({box("left", 0.55, 0.0325, {0.07, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.07, 0.06, 0.07})});
+}
+
+TEST_P(Loop, TouchingBoxesNeedAPush) {
+  const LoopRun run = runOn(touchingPair(), GetParam());
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  EXPECT_GE(run.result.pushes, 1) << joined(run.actions);
+  EXPECT_EQ(run.result.grasps, 2);
+  ASSERT_FALSE(run.actions.empty());
+  EXPECT_EQ(run.actions.front().rfind("(push", 0), 0u) << joined(run.actions);
+}
+
+TEST_P(Loop, WithoutPushesTheTouchingBoxesStay) {
+  const LoopRun run = runOn(touchingPair(), GetParam(), /*allow_pushes=*/false);
+  EXPECT_FALSE(run.result.cleared) << run.trace;
+  EXPECT_EQ(run.result.pushes, 0);
+  // Not even the last rungs of the ladder (5 mm) let a finger into a 5 mm gap.
+  EXPECT_EQ(run.result.stop, StopReason::kNothingActionable);
+  EXPECT_EQ(run.result.grasps, 0);
+}
+
+TEST_P(Loop, AStackIsClearedTopFirst) {
+  const Scene scene = sceneOf({box("bottom", 0.6, 0.0, {0.06, 0.06, 0.05}),
+                               box("top", 0.6, 0.0, {0.04, 0.04, 0.04}, 0.0, 0.05)});
+  const LoopRun run = runOn(scene, GetParam());
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  ASSERT_EQ(run.result.removed.size(), 2u);
+  EXPECT_EQ(run.result.removed.front(), "top");
+}
+
+TEST_P(Loop, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
+  // The arm mounted 0.2 m behind the scene origin: "far" is in the camera's view, but a
+  // downward grasp needs the wrist 1.0 m from the shoulder, beyond the WAM's 0.86 m.
+  Scene scene = sceneOf({box("near", 0.4, 0.1, {0.05, 0.12, 0.05}), box("far", 0.8, 0.1, {0.05, 0.12, 0.05}),
+                         box("mid", 0.5, -0.15, {0.05, 0.10, 0.05}, 0.5)});
+  scene.robot.base_xyz = Eigen::Vector3d(-0.2, 0.0, 0.0);
+  const LoopRun run = runOn(scene, GetParam());
+  EXPECT_FALSE(run.result.cleared) << run.trace;
+  EXPECT_EQ(run.result.stop, StopReason::kNothingActionable);
+  EXPECT_EQ(run.result.removed, (std::vector<std::string>{"near", "mid"})) << run.trace;
+  EXPECT_EQ(run.result.dropped_from_goal.size(), 1u) << run.trace;
+  EXPECT_GE(run.result.backtracks, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothPerceptions, Loop,
+                         ::testing::Values(PerceptionSource::kGroundTruth, PerceptionSource::kPointCloud),
+                         [](const auto& param_info) {
+                           return param_info.param == PerceptionSource::kGroundTruth ? "GroundTruth" : "PointCloud";
+                         });
+
+TEST(LoopLadder, DeadlockedThesisSceneIsClearedByRelaxingTheClearance) {
+  // simple5_1: at 2 cm every object blocks another and no plan exists at all.
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple5_1.json");
+  const LoopRun run = runOn(scene, PerceptionSource::kGroundTruth);
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  ASSERT_FALSE(run.result.records.empty());
+  EXPECT_GT(run.result.records.front().rung, 0);
+  EXPECT_LT(run.result.records.front().grasp_clearance_m, 0.02);
+}
+
+TEST(LoopTrace, SameSeedSameTrace) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple4_1.json");
+  auto trace = [&] {
+    KinematicEnvironment env(scene);
+    LoopOptions options;
+    std::string lines;
+    options.on_iteration = [&](const IterationRecord& r) { lines += traceLine(r) + "\n"; };
+    const RunResult run = runLoop(env, kinematics::RobotModel::barrettWam(), options);
+    return timingFreeJson(lines) + timingFreeJson(summaryJson(run, RunInfo{scene.name, 4, "planner", "point_cloud", 1}));
+  };
+  const std::string a = trace();
+  EXPECT_EQ(a, trace());
+  EXPECT_NE(a.find("\"iteration\":1"), std::string::npos);
+  EXPECT_EQ(a.find("times_ms"), std::string::npos);
+}
+
+TEST(LoopOptionsTest, BadOptionsThrow) {
+  LoopOptions options;
+  options.ladder = {{0.01, true, false}, {0.02, true, false}};
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+  options.ladder = {{0.01, false, false}, {0.01, true, false}};
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+  options.ladder = {};
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+  options = LoopOptions{};
+  options.max_iterations = 0;
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+}
+
+TEST(LoopStop, MaxIterations) {
+  KinematicEnvironment env(touchingPair());
+  LoopOptions options;
+  options.perception_source = PerceptionSource::kGroundTruth;
+  options.max_iterations = 1;
+  const RunResult run = runLoop(env, kinematics::RobotModel::barrettWam(), options);
+  EXPECT_EQ(run.stop, StopReason::kMaxIterations);
+  EXPECT_EQ(run.iterations, 1);
+  EXPECT_EQ(run.actions, 1);
+}
+
+}  // namespace
+}  // namespace tableclear::pipeline
