@@ -32,7 +32,7 @@ tableclear_test(test_kinematics
   SOURCES kinematics/test_kinematics.cpp
   LIBS tableclear_kinematics)
 tableclear_test(test_pipeline
-  SOURCES pipeline/test_reachability.cpp pipeline/test_loop.cpp
+  SOURCES pipeline/test_reachability.cpp pipeline/test_loop.cpp pipeline/test_run_sim.cpp
   LIBS tableclear_pipeline)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp

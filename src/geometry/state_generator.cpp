@@ -1,6 +1,7 @@
 #include "tableclear/geometry/state_generator.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -190,6 +191,9 @@ void StateOptions::validate() const {
         grasp_depth_m, "in [0, gripper.finger_height_m]");
   check(grasp_clearance_m >= 0 && std::isfinite(grasp_clearance_m), "grasp_clearance_m",
         grasp_clearance_m, ">= 0");
+  check(workspace_radius_m > 0, "workspace_radius_m", workspace_radius_m, "> 0");
+  check(support_clearance_m >= 0 && std::isfinite(support_clearance_m), "support_clearance_m",
+        support_clearance_m, ">= 0");
   check(push_step_m > 1e-4 && std::isfinite(push_step_m), "push_step_m", push_step_m, "> 1e-4");
   check(push_max_length_m >= push_step_m && std::isfinite(push_max_length_m), "push_max_length_m",
         push_max_length_m, ">= push_step_m");
@@ -211,6 +215,7 @@ const char* pushStatusName(PushStatus status) {
     case PushStatus::kGripperDoesNotFit: return "gripper_does_not_fit";
     case PushStatus::kTooLong: return "too_long";
     case PushStatus::kLeavesTable: return "leaves_table";
+    case PushStatus::kLeavesWorkspace: return "leaves_workspace";
   }
   return "?";
 }
@@ -249,7 +254,7 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
     }
   }
   const auto t_start = Clock::now();
-  const Workspace ws(models, table, options);
+  Workspace ws(models, table, options);  // grasps of stacked objects are raised below
   const int n = ws.size();
 
   StateResult result;
@@ -289,6 +294,24 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
         supports[static_cast<size_t>(b)][static_cast<size_t>(a)] = 1;
       }
     }
+  }
+  // A stacked object is grasped high enough that the fingertips stay support_clearance_m above
+  // what it stands on (a 2.25 cm grasp depth would otherwise pinch the support too).
+  for (int a = 0; a < n; ++a) {
+    double support_top = -std::numeric_limits<double>::infinity();
+    for (int b = 0; b < n; ++b) {
+      if (!supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
+      for (const auto& v : models[static_cast<size_t>(b)].hull.vertices) {
+        support_top = std::max(support_top, table.signedDistance(v));
+      }
+    }
+    if (!std::isfinite(support_top)) continue;
+    GraspInfo& grasp = ws.grasps[static_cast<size_t>(a)];
+    const double top = table.signedDistance(models[static_cast<size_t>(a)].top_centroid);
+    const double lowest = support_top + options.support_clearance_m + 0.5 * options.gripper.finger_height_m;
+    const double closing = std::min(std::max(top - options.grasp_depth_m, lowest), top);
+    grasp.pose.translation() += (table.signedDistance(grasp.pose.translation()) - closing) * -table.normal;
+    result.objects[static_cast<size_t>(a)].grasp = grasp;
   }
   result.timings.on_ms = msSince(t0);
 
@@ -334,6 +357,14 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
         }
         return true;
       };
+      auto stepLeavesWorkspace = [&](const Eigen::Vector3d& offset) {
+        if (!std::isfinite(options.workspace_radius_m)) return false;
+        const Eigen::Vector3d center = table.project(options.workspace_center);
+        for (const auto& v : model.footprint) {
+          if ((table.project(v + offset) - center).norm() > options.workspace_radius_m) return true;
+        }
+        return false;
+      };
       auto stepLeavesTable = [&](const Eigen::Vector3d& offset) {
         for (const auto& v : model.footprint) {
           if (!table.containsProjection(v + offset, options.table_margin_m)) return true;
@@ -355,6 +386,10 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
           const Eigen::Vector3d offset = (steps * options.push_step_m) * dir;
           if (stepLeavesTable(offset)) {
             push.status = PushStatus::kLeavesTable;
+            break;
+          }
+          if (stepLeavesWorkspace(offset)) {
+            push.status = PushStatus::kLeavesWorkspace;
             break;
           }
           for (int b = 0; b < n; ++b) {

@@ -86,6 +86,7 @@ void LoopOptions::validate() const {
       throw std::invalid_argument("LoopOptions::ladder: each rung must be more relaxed than the one before");
     }
   }
+  if (!(push_workspace_radius_m >= 0)) throw std::invalid_argument("LoopOptions::push_workspace_radius_m must be >= 0");
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
   if (no_progress_limit < 1) throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
   if (perception_source == PerceptionSource::kPointCloud) perception.validate();
@@ -157,6 +158,10 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
       state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
       state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+      if (options.push_workspace_radius_m > 0) {
+        state_options.workspace_center = robot.shoulder();
+        state_options.workspace_radius_m = options.push_workspace_radius_m;
+      }
       t0 = Clock::now();
       state_result = geometry::generateState(seen.objects, seen.table, state_options);
       if (!options.allow_pushes) removePushes(state_result.state);

@@ -29,6 +29,7 @@
 ///    scenes that made comparison1 unsolvable as well as simple5_1, and raised push costs.)
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ namespace tableclear::geometry {
 struct StateOptions {
   GripperParams gripper;
   double grasp_depth_m = 0.0225;      ///< closing point below the top centroid (half finger height)
+  /// An object standing on another is grasped higher where needed, so that the fingertips stay
+  /// this far above the top of its support (else the fingers pinch both).
+  double support_clearance_m = 0.005;
   double grasp_clearance_m = 0.02;    ///< block_grasp when the open gripper is closer than this
   double push_step_m = 0.03;          ///< ρ: translation step when simulating a push
   double push_max_length_m = 0.6;     ///< longer pushes are infeasible
@@ -54,6 +58,13 @@ struct StateOptions {
   double on_min_fraction = 0.1;       ///< see the on rule above
   int on_min_points = 5;              ///< see the on rule above
   double table_margin_m = 0.0;        ///< a pushed object must stay this far inside the table
+  /// The arm's workspace for pushes (DESIGN.md: "a push that would leave the table or the
+  /// workspace is infeasible"): no footprint point of a pushed object may end farther than
+  /// workspace_radius_m from workspace_center, measured in the table plane. Default: unbounded.
+  /// The loop sets it from the arm (pipeline/loop.hpp), because an object pushed to the edge of
+  /// the reach takes its neighbours beyond it.
+  Eigen::Vector3d workspace_center = Eigen::Vector3d::Zero();
+  double workspace_radius_m = std::numeric_limits<double>::infinity();
   /// An object in the path of a pushed object blocks the push (DESIGN.md block_push). false:
   /// only the gripper at the pushing pose can block a push; the pushed object may then shove
   /// others along (the loop's last relaxation rung, for deadlocked clutter).
@@ -68,7 +79,7 @@ struct StateOptions {
 };
 
 /// Why a push is infeasible.
-enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable };
+enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable, kLeavesWorkspace };
 const char* pushStatusName(PushStatus status);
 
 struct GraspInfo {

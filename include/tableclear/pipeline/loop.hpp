@@ -109,6 +109,11 @@ struct LoopOptions {
   symbolic::BacktrackingOptions planning;
   ReachOptions reach;
   bool allow_pushes = true;  ///< false: the grasp-only strategy (every push marked infeasible)
+  /// Pushes must keep the pushed object within this distance of the arm's first joint axis, in
+  /// the table plane (StateOptions::workspace_radius_m); 0 = unbounded. 0.75 m keeps pushed
+  /// objects — and the neighbours they shove — where the WAM can still grasp them from above
+  /// (its wrist reaches about 0.85 m from the shoulder).
+  double push_workspace_radius_m = 0.75;
   int max_iterations = 40;
   int no_progress_limit = 3;
   /// Called after every iteration (progress lines, trace files). May be empty.

@@ -1,0 +1,122 @@
+// The closed loop in MuJoCo (no mocks): rendered depth with noise → perception → state → plan →
+// IK → physical execution, until the table is clear.
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "scene_builder.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/trace.hpp"
+
+namespace tableclear::pipeline {
+namespace {
+
+using test::box;
+using test::sceneOf;
+
+const std::string kShared = TABLECLEAR_SHARED_DIR;
+
+struct SimRun {
+  RunResult result;
+  std::string trace;    // trace.jsonl
+  std::string summary;  // summary.json
+};
+
+SimRun runSim(const Scene& scene, bool allow_pushes = true, unsigned seed = 1) {
+  DepthNoiseOptions noise;
+  noise.seed = seed;
+  SimEnvironment env(scene, sim::SimOptions{}, noise);
+  LoopOptions options;
+  options.allow_pushes = allow_pushes;
+  options.max_iterations = 25;
+  options.reach.ik.seed = seed;
+  SimRun run;
+  options.on_iteration = [&](const IterationRecord& r) { run.trace += traceLine(r) + "\n"; };
+  const auto robot = kinematics::RobotModel::barrettWam(poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  run.result = runLoop(env, robot, options);
+  run.summary = summaryJson(run.result, RunInfo{scene.name, static_cast<int>(scene.objects.size()),
+                                               allow_pushes ? "planner" : "grasp-only", "point_cloud", seed});
+  return run;
+}
+
+TEST(RunSim, SeparatedObjectsAreClearedWithThreeGrasps) {
+  const Scene scene = sceneOf({box("a", 0.45, 0.15, {0.05, 0.10, 0.06}), box("b", 0.6, -0.15, {0.04, 0.12, 0.05}, 0.4),
+                               box("c", 0.7, 0.1, {0.05, 0.05, 0.05})});
+  const SimRun run = runSim(scene);
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  EXPECT_EQ(run.result.grasps, 3) << run.trace;
+  EXPECT_EQ(run.result.pushes, 0);
+  EXPECT_EQ(run.result.removed.size(), 3u);
+  EXPECT_TRUE(run.result.fell_off_table.empty());
+}
+
+// Side by side, 5 mm apart, each grasped across y: a finger would have to enter the gap.
+Scene touchingPair() {
+  return sceneOf({box("left", 0.55, 0.0325, {0.07, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.07, 0.06, 0.07})},
+                 "touching");
+}
+
+TEST(RunSim, TouchingBoxesAreClearedWithAPush) {
+  const SimRun run = runSim(touchingPair());
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  EXPECT_GE(run.result.pushes, 1) << run.trace;
+  EXPECT_EQ(run.result.removed.size(), 2u) << run.trace;
+}
+
+TEST(RunSim, TouchingBoxesWithoutPushesAreNotCleared) {
+  const SimRun run = runSim(touchingPair(), /*allow_pushes=*/false);
+  EXPECT_FALSE(run.result.cleared) << run.trace;
+  EXPECT_EQ(run.result.pushes, 0);
+  EXPECT_EQ(run.result.stop, StopReason::kNothingActionable);
+  EXPECT_TRUE(run.result.removed.empty()) << run.trace;
+}
+
+TEST(RunSim, AStackedPairIsClearedTopFirst) {
+  const Scene scene = sceneOf({box("bottom", 0.6, 0.0, {0.06, 0.06, 0.05}), box("top", 0.6, 0.0, {0.04, 0.04, 0.04}, 0.0, 0.05)});
+  const SimRun run = runSim(scene);
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  ASSERT_EQ(run.result.removed.size(), 2u) << run.trace;
+  EXPECT_EQ(run.result.removed.front(), "top") << run.trace;
+}
+
+TEST(RunSim, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
+  Scene scene = sceneOf({box("near", 0.4, 0.1, {0.05, 0.12, 0.05}), box("far", 0.8, 0.1, {0.05, 0.12, 0.05}),
+                         box("mid", 0.5, -0.15, {0.05, 0.10, 0.05}, 0.5)});
+  scene.robot.base_xyz = Eigen::Vector3d(-0.2, 0.0, 0.0);  // "far" is out of the arm's reach
+  const SimRun run = runSim(scene);
+  EXPECT_FALSE(run.result.cleared);
+  EXPECT_EQ(run.result.stop, StopReason::kNothingActionable) << run.trace;
+  EXPECT_EQ(run.result.removed.size(), 2u) << run.trace;
+  EXPECT_EQ(run.result.dropped_from_goal.size(), 1u) << run.trace;
+}
+
+TEST(RunSim, SameSeedSameSummaryAndTrace) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const SimRun a = runSim(scene, true, 5);
+  const SimRun b = runSim(scene, true, 5);
+  EXPECT_EQ(timingFreeJson(a.summary), timingFreeJson(b.summary));
+  EXPECT_EQ(timingFreeJson(a.trace), timingFreeJson(b.trace));
+  EXPECT_FALSE(a.trace.empty());
+}
+
+class ThesisScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ThesisScene, IsCleared) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/" + GetParam() + ".json");
+  const SimRun run = runSim(scene);
+  std::printf("[ figures ] %s: cleared %d, %zu of %zu removed, %d actions (%d pushes, %d grasps, %d failed), "
+              "%zu fell, %d iterations, decision %.0f ms per iteration\n",
+              GetParam(), run.result.cleared, run.result.removed.size(), scene.objects.size(), run.result.actions,
+              run.result.pushes, run.result.grasps, run.result.failed_grasps, run.result.fell_off_table.size(),
+              run.result.iterations, run.result.times.decisionMs() / std::max<std::size_t>(1, run.result.records.size()));
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+}
+
+INSTANTIATE_TEST_SUITE_P(All, ThesisScene, ::testing::Values("simple3_1", "simple4_1", "simple5_1", "comparison1"));
+
+}  // namespace
+}  // namespace tableclear::pipeline
