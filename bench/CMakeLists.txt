@@ -10,3 +10,5 @@ target_compile_definitions(bench_sim PRIVATE TABLECLEAR_BENCH_SHARED_DIR="${PROJ
 add_executable(bench_perceive bench_perceive.cpp)
 target_link_libraries(bench_perceive PRIVATE tableclear_perception tableclear_core benchmark::benchmark tableclear_warnings)
 target_compile_definitions(bench_perceive PRIVATE TABLECLEAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+add_executable(bench_loop bench_loop.cpp)
+target_link_libraries(bench_loop PRIVATE tableclear_pipeline benchmark::benchmark tableclear_warnings)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The main job: build, then compute the symbolic state of the embedded default scene.
-# Writes out/state.json and out/pddl/{domain,problem}.pddl. Extra arguments go to `tableclear state`.
+# The main job: build, then clear the embedded 7-object scene in the MuJoCo simulation — observe,
+# perceive, plan, check reach, act, repeat — writing out/run/summary.json and out/run/trace.jsonl.
+# Extra arguments go to `tableclear run` (e.g. a scene file, --seed N, --out DIR).
+# Exit code: 0 when the table was cleared, 10–13 when not (see the README).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-mkdir -p out
-./build/apps/tableclear/tableclear state --json out/state.json --pddl-dir out/pddl "$@"
+./build/apps/tableclear/tableclear run --out out/run "$@"
