@@ -349,6 +349,57 @@ TEST_F(Cli, PlanOnASceneReportsBacktracksAndDroppedObjects) {
   EXPECT_EQ(runCli("plan --scene " + path("none.json")).code, 31);
 }
 
+TEST_F(Cli, RunClearsTheDefaultSceneAndWritesItsReport) {
+  const CliRun r = runCli("run --out " + path("run"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("CLEARED"), std::string::npos) << r.output;
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("run/summary.json")));
+  EXPECT_EQ(doc["format"], "tableclear-run/1");
+  EXPECT_EQ(doc["cleared"], true);
+  EXPECT_EQ(doc["objects_total"], 7);
+  EXPECT_EQ(doc["objects_removed"].get<int>() + static_cast<int>(doc["fell_off_table"].size()), 7);
+  EXPECT_EQ(doc["actions"].get<int>(), doc["pushes"].get<int>() + doc["grasps"].get<int>());
+  for (const char* k : {"failed_grasps", "backtracks", "iterations", "dropped_from_goal"}) EXPECT_TRUE(doc.contains(k)) << k;
+  for (const char* k : {"perception", "state", "planning", "reachability", "execution_sim"}) {
+    EXPECT_TRUE(doc["timings_s"][k].is_number()) << k;
+  }
+  std::ifstream trace(path("run/trace.jsonl"));
+  int lines = 0;
+  for (std::string line; std::getline(trace, line);) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["iteration"], ++lines);
+  }
+  EXPECT_EQ(lines, doc["iterations"].get<int>());
+}
+
+TEST_F(Cli, RunGraspOnlyOnTheKinematicTableIsNotClearedAndSaysWhy) {
+  // Two boxes 5 mm apart: neither can be grasped, and the grasp-only strategy may not push.
+  const std::string scene = write("pair.json", R"({"format":"tableclear-scene/1","name":"pair","table":{"center":[0.75,0],"size":[1.2,1.0]},"objects":[
+      {"name":"left","shape":"box","size":[0.07,0.06,0.05],"xyz":[0.55,0.0325,0.025]},
+      {"name":"right","shape":"box","size":[0.07,0.06,0.07],"xyz":[0.55,-0.0325,0.035]}]})");
+  const CliRun r = runCli("run " + scene + " --physics kinematic --strategy grasp-only --out " + path("g"));
+  EXPECT_EQ(r.code, 10) << r.output;
+  const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("g/summary.json")));
+  EXPECT_EQ(doc["cleared"], false);
+  EXPECT_EQ(doc["stop"], "nothing_actionable");
+  const CliRun p = runCli("run " + scene + " --physics kinematic --out " + path("p"));
+  EXPECT_EQ(p.code, 0) << p.output;
+}
+
+TEST_F(Cli, RunBadInputFailsCleanly) {
+  CliRun r = runCli("run " + path("none.json") + " --out " + path("a"));
+  EXPECT_EQ(r.code, 31) << r.output;
+  EXPECT_FALSE(fs::exists(path("a")));
+  r = runCli("run " + write("bad.json", "{not json") + " --out " + path("b"));
+  EXPECT_EQ(r.code, 32) << r.output;
+  EXPECT_FALSE(fs::exists(path("b")));
+  r = runCli("run --strategy magic --out " + path("c"));
+  EXPECT_EQ(r.code, 30) << r.output;
+  write("file", "x");
+  r = runCli("run --physics kinematic --out " + path("file"));
+  EXPECT_EQ(r.code, 34) << r.output;
+}
+
 TEST_F(Cli, HelpListsExitCodes) {
   const CliRun r = runCli("--help");
   EXPECT_EQ(r.code, 0);
