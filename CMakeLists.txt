@@ -43,6 +43,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/kinematics)
 add_subdirectory(src/perception)
 add_subdirectory(src/pipeline)
+add_subdirectory(src/report)
 add_subdirectory(apps/tableclear)
 
 if(TABLECLEAR_BUILD_TESTS)
@@ -57,10 +58,10 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(module core symbolic geometry kinematics perception pipeline sim)
+foreach(module core symbolic geometry kinematics perception pipeline sim report)
   set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
 endforeach()
-install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_perception tableclear_pipeline tableclear_sim
+install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_perception tableclear_pipeline tableclear_sim tableclear_report
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

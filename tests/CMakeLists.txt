@@ -14,7 +14,7 @@ endfunction()
 
 tableclear_test(test_core
   SOURCES core/test_pose.cpp core/test_mesh.cpp core/test_mesh_io.cpp core/test_scene_io.cpp
-          core/test_object_model.cpp
+          core/test_object_model.cpp core/test_random_scene.cpp
   LIBS tableclear_core nlohmann_json::nlohmann_json)
 tableclear_test(test_symbolic
   SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp symbolic/test_planner.cpp
@@ -28,11 +28,15 @@ tableclear_test(test_cli
   SOURCES apps/test_cli.cpp
   LIBS tableclear_symbolic tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_cli tableclear)
+tableclear_test(test_bench_cli
+  SOURCES apps/test_bench_cli.cpp
+  LIBS tableclear_core nlohmann_json::nlohmann_json)
+add_dependencies(test_bench_cli tableclear)
 tableclear_test(test_kinematics
   SOURCES kinematics/test_kinematics.cpp
   LIBS tableclear_kinematics)
 tableclear_test(test_pipeline
-  SOURCES pipeline/test_reachability.cpp pipeline/test_loop.cpp pipeline/test_run_sim.cpp
+  SOURCES pipeline/test_reachability.cpp pipeline/test_loop.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
   LIBS tableclear_pipeline)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp
@@ -41,3 +45,7 @@ add_dependencies(test_perception tableclear)
 tableclear_test(test_sim
   SOURCES sim/test_world.cpp
   LIBS tableclear_sim tableclear_geometry tableclear_core)
+tableclear_test(test_report
+  SOURCES report/test_report.cpp report/test_render_cli.cpp
+  LIBS tableclear_report nlohmann_json::nlohmann_json)
+add_dependencies(test_report tableclear)

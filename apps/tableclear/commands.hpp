@@ -15,5 +15,8 @@ Command addPlanCommand(CLI::App& app);
 Command addReachCommand(CLI::App& app);
 Command addRunCommand(CLI::App& app);
 Command addPerceiveCommand(CLI::App& app);
+Command addSceneCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
+Command addRenderCommand(CLI::App& app);
 
 }  // namespace tableclear::cli

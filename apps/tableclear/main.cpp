@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   tableclear::cli::Command reach = tableclear::cli::addReachCommand(app);
   tableclear::cli::Command run = tableclear::cli::addRunCommand(app);
   tableclear::cli::Command perceive = tableclear::cli::addPerceiveCommand(app);
+  tableclear::cli::Command scene = tableclear::cli::addSceneCommand(app);
+  tableclear::cli::Command bench = tableclear::cli::addBenchCommand(app);
+  tableclear::cli::Command render = tableclear::cli::addRenderCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -54,6 +57,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("reach")) return reach();
     if (app.got_subcommand("run")) return run();
     if (app.got_subcommand("perceive")) return perceive();
+    if (app.got_subcommand("scene")) return scene();
+    if (app.got_subcommand("bench")) return bench();
+    if (app.got_subcommand("render")) return render();
     return static_cast<int>(ExitCode::kUsage);
   } catch (const tableclear::InputError& e) {
     fmt::print(stderr, "tableclear: error: {}\n", e.what());

@@ -15,7 +15,9 @@
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/sim_environment.hpp"
 #include "tableclear/pipeline/trace.hpp"
+#include "tableclear/report/run_report.hpp"
 
 namespace tableclear::cli {
 namespace {
@@ -30,6 +32,7 @@ struct RunArgs {
   std::string perception = "point-cloud";
   std::string physics = "mujoco";
   bool no_noise = false;
+  bool report = false;  // also DIR/report.html
   bool quiet = false;
   RobotArgs robot;
 };
@@ -64,7 +67,8 @@ int runRun(const RunArgs& args) {
   pipeline::LoopOptions options;
   options.perception_source = args.perception == "ground-truth" ? pipeline::PerceptionSource::kGroundTruth
                                                                 : pipeline::PerceptionSource::kPointCloud;
-  options.allow_pushes = args.strategy != "grasp-only";
+  options.strategy = pipeline::strategyFromName(args.strategy);
+  options.seed = args.seed;
   options.max_iterations = args.max_iterations;
   options.no_progress_limit = args.no_progress;
   options.reach.ik.seed = args.seed;
@@ -91,6 +95,22 @@ int runRun(const RunArgs& args) {
     fmt::print("scene '{}': {} objects; physics {}, perception {}, strategy {}, seed {}\n", scene.name,
                scene.objects.size(), args.physics, args.perception, args.strategy, args.seed);
   }
+  // --report: the camera's view before each observation, collected with every iteration.
+  std::optional<report::RunReport> run_report;
+  if (args.report) {
+    run_report.emplace(scene);
+    auto* sim_env = dynamic_cast<pipeline::SimEnvironment*>(env.get());
+    auto capture = [&run_report, sim_env] {
+      // Rendering colour changes neither the physics nor the depth noise sequence (sim/world.cpp).
+      if (sim_env) run_report->addCameraImage(sim_env->world().renderRgb());
+    };
+    capture();
+    options.on_iteration = [&run_report, capture, print = options.on_iteration](const pipeline::IterationRecord& r) {
+      if (print) print(r);
+      run_report->addIteration(r);
+      capture();
+    };
+  }
   const pipeline::RunResult run = pipeline::runLoop(*env, robot, options);
 
   pipeline::RunInfo info;
@@ -102,6 +122,11 @@ int runRun(const RunArgs& args) {
   const std::string summary = pipeline::summaryJson(run, info);
   writeFileAtomically((out / "trace.jsonl").string(), trace);
   writeFileAtomically((out / "summary.json").string(), summary);
+  if (run_report) {
+    run_report->setResult(run, info);
+    run_report->writeHtml((out / "report.html").string());
+    if (!args.quiet) fmt::print("wrote {}\n", (out / "report.html").string());
+  }
 
   if (!args.quiet) {
     fmt::print("\n{}: {} of {} objects removed in {} actions ({} pushes, {} grasps, {} failed), {} backtracks, "
@@ -138,7 +163,8 @@ Command addRunCommand(CLI::App& app) {
       "run", "Clear a simulated table: observe, perceive, plan, check reach, act, repeat (the main job)");
   cmd->add_option("scene", args->scene_path, "tableclear-scene/1 file (default: the embedded 7-object scene)");
   cmd->add_option("--out", args->out_dir, "folder for summary.json and trace.jsonl")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seeds the camera noise and the IK restarts")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seeds the camera noise, the IK restarts and the reactive tie-breaking")
+      ->capture_default_str();
   cmd->add_option("--max-iterations", args->max_iterations, "stop after this many iterations")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
@@ -146,9 +172,10 @@ Command addRunCommand(CLI::App& app) {
                   "stop after this many consecutive actions that moved nothing")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
-  cmd->add_option("--strategy", args->strategy, "planner (pushes and grasps) or grasp-only")
+  cmd->add_option("--strategy", args->strategy,
+                  "planner (pushes and grasps), grasp-only, or reactive (one target at a time, the thesis's baseline)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"planner", "grasp-only"}));
+      ->check(CLI::IsMember({"planner", "grasp-only", "reactive"}));
   cmd->add_option("--perception", args->perception,
                   "point-cloud (segment the depth image) or ground-truth (perfect object models)")
       ->capture_default_str()
@@ -158,6 +185,8 @@ Command addRunCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember(environmentKinds()));
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
+  cmd->add_flag("--report", args->report,
+                "also write DIR/report.html: camera images, states, plans and timings in one self-contained page");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   addRobotOptions(cmd, args->robot);
   return [args] { return runRun(*args); };

@@ -1,4 +1,4 @@
-add_library(tableclear_pipeline reachability.cpp loop.cpp trace.cpp kinematic_environment.cpp sim_environment.cpp)
+add_library(tableclear_pipeline reachability.cpp loop.cpp reactive.cpp trace.cpp kinematic_environment.cpp sim_environment.cpp)
 add_library(tableclear::pipeline ALIAS tableclear_pipeline)
 target_include_directories(tableclear_pipeline PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

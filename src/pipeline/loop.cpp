@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/pipeline/reactive.hpp"
 
 namespace tableclear::pipeline {
 namespace {
@@ -58,6 +59,22 @@ Perceived perceiveObservation(Environment& env, const LoopOptions& options, cons
 }
 
 }  // namespace
+
+const char* strategyName(Strategy strategy) {
+  switch (strategy) {
+    case Strategy::kPlanner: return "planner";
+    case Strategy::kGraspOnly: return "grasp-only";
+    case Strategy::kReactive: return "reactive";
+  }
+  return "?";
+}
+
+Strategy strategyFromName(const std::string& name) {
+  for (Strategy s : {Strategy::kPlanner, Strategy::kGraspOnly, Strategy::kReactive}) {
+    if (name == strategyName(s)) return s;
+  }
+  throw std::invalid_argument("unknown strategy '" + name + "' (expected planner, grasp-only or reactive)");
+}
 
 const char* stopReasonName(StopReason reason) {
   switch (reason) {
@@ -164,12 +181,19 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       }
       t0 = Clock::now();
       state_result = geometry::generateState(seen.objects, seen.table, state_options);
-      if (!options.allow_pushes) removePushes(state_result.state);
+      if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) removePushes(state_result.state);
       rec.times.state_ms += msSince(t0);
 
       ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
       t0 = Clock::now();
-      planned = symbolic::planWithBacktracking(state_result.state, rung_oracle, options.planning);
+      if (options.strategy == Strategy::kReactive) {
+        ReactiveOptions reactive;
+        reactive.seed = options.seed * 2654435761u + static_cast<std::uint32_t>(iteration);
+        reactive.max_backtracks = options.planning.max_backtracks;
+        planned = reactiveDecision(state_result.state, rung_oracle, reactive);
+      } else {
+        planned = symbolic::planWithBacktracking(state_result.state, rung_oracle, options.planning);
+      }
       const double total_ms = msSince(t0);
       ik_ms += rung_oracle.ikTimeMs();
       planning_ms += total_ms - rung_oracle.ikTimeMs();

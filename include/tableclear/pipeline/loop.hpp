@@ -30,6 +30,7 @@
 /// unsolvable"); physics then tells whether the relaxed action worked, and the next
 /// observation absorbs the outcome.
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -86,6 +87,16 @@ enum class PerceptionSource {
   kGroundTruth,  ///< model the environment's ground truth from above (perfect perception)
 };
 
+/// How the loop chooses its action (thesis §7): the optimal planner with backtracking (ours);
+/// the same planner with every push removed; or the reactive baseline of pipeline/reactive.hpp
+/// (one target at a time, after Dogar & Srinivasa). All three share perception, state
+/// generation, the relaxation ladder, the reachability oracle and execution.
+enum class Strategy { kPlanner, kGraspOnly, kReactive };
+/// "planner", "grasp-only", "reactive".
+const char* strategyName(Strategy strategy);
+/// The strategy named `name` (as strategyName writes it). 	hrows std::invalid_argument otherwise.
+Strategy strategyFromName(const std::string& name);
+
 enum class StopReason { kCleared, kMaxIterations, kNoProgress, kNothingActionable, kPerceptionFailed };
 /// "cleared", "max_iterations", "no_progress", "nothing_actionable", "perception_failed".
 const char* stopReasonName(StopReason reason);
@@ -108,7 +119,13 @@ struct LoopOptions {
                               {0.005, true, false}, {0.005, false, false}};
   symbolic::BacktrackingOptions planning;
   ReachOptions reach;
-  bool allow_pushes = true;  ///< false: the grasp-only strategy (every push marked infeasible)
+  Strategy strategy = Strategy::kPlanner;
+  /// false: no push exists (every push marked infeasible), whatever the strategy; with kPlanner
+  /// that is kGraspOnly. Kept for callers that predate `strategy`.
+  bool allow_pushes = true;
+  /// Seeds the reactive strategy's tie-breaking; iteration k uses a seed derived from (seed, k),
+  /// so runs repeat for a seed. The other strategies are deterministic without it.
+  std::uint32_t seed = 1;
   /// Pushes must keep the pushed object within this distance of the arm's first joint axis, in
   /// the table plane (StateOptions::workspace_radius_m); 0 = unbounded. 0.75 m keeps pushed
   /// objects — and the neighbours they shove — where the WAM can still grasp them from above

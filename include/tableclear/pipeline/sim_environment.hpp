@@ -30,6 +30,9 @@ class SimEnvironment : public Environment {
                           const std::vector<Eigen::VectorXd>& joints) override;
 
   const sim::World& world() const { return world_; }
+  /// For rendering extra views (RGB for reports): rendering changes neither the physics nor
+  /// the depth noise sequence.
+  sim::World& world() { return world_; }
 
  private:
   sim::World world_;
