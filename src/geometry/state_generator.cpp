@@ -192,6 +192,8 @@ void StateOptions::validate() const {
   check(grasp_clearance_m >= 0 && std::isfinite(grasp_clearance_m), "grasp_clearance_m",
         grasp_clearance_m, ">= 0");
   check(workspace_radius_m > 0, "workspace_radius_m", workspace_radius_m, "> 0");
+  check(width_tolerance_m >= 0 && width_tolerance_m < gripper.closing_m, "width_tolerance_m", width_tolerance_m,
+        "in [0, gripper.closing_m)");
   check(support_clearance_m >= 0 && std::isfinite(support_clearance_m), "support_clearance_m",
         support_clearance_m, ">= 0");
   check(push_step_m > 1e-4 && std::isfinite(push_step_m), "push_step_m", push_step_m, "> 1e-4");
@@ -238,7 +240,7 @@ GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const Stat
   g.pose.linear() << y.cross(z), y, z;
   g.pose.translation() = model.top_centroid + o.grasp_depth_m * z;
   g.width_m = model.box.size.y();
-  g.fits = g.width_m >= o.gripper.closing_m && g.width_m <= o.gripper.opening_m;
+  g.fits = g.width_m >= o.gripper.closing_m - o.width_tolerance_m && g.width_m <= o.gripper.opening_m;
   return g;
 }
 

@@ -103,6 +103,8 @@ void LoopOptions::validate() const {
       throw std::invalid_argument("LoopOptions::ladder: each rung must be more relaxed than the one before");
     }
   }
+  if (!(push_view_margin_m >= 0)) throw std::invalid_argument("LoopOptions::push_view_margin_m must be >= 0");
+  if (!(grasp_width_tolerance_m >= 0)) throw std::invalid_argument("LoopOptions::grasp_width_tolerance_m must be >= 0");
   if (!(push_workspace_radius_m >= 0)) throw std::invalid_argument("LoopOptions::push_workspace_radius_m must be >= 0");
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
   if (no_progress_limit < 1) throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
@@ -175,6 +177,8 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
       state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
       state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+      state_options.table_margin_m = std::max(state_options.table_margin_m, options.push_view_margin_m);
+      state_options.width_tolerance_m = std::max(state_options.width_tolerance_m, options.grasp_width_tolerance_m);
       if (options.push_workspace_radius_m > 0) {
         state_options.workspace_center = robot.shoulder();
         state_options.workspace_radius_m = options.push_workspace_radius_m;

@@ -49,6 +49,10 @@ struct StateOptions {
   /// this far above the top of its support (else the fingers pinch both).
   double support_clearance_m = 0.005;
   double grasp_clearance_m = 0.02;    ///< block_grasp when the open gripper is closer than this
+  /// An object is taken to fit the gripper down to closing_m − width_tolerance_m wide. 0 here
+  /// (DESIGN.md); the loop allows for perception measuring objects a few mm narrower than they
+  /// are (pipeline/loop.hpp).
+  double width_tolerance_m = 0.0;
   double push_step_m = 0.03;          ///< ρ: translation step when simulating a push
   double push_max_length_m = 0.6;     ///< longer pushes are infeasible
   double pushing_offset_m = 0.05;     ///< gap between the gripper and the object at the pushing pose
