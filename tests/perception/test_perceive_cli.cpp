@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 #include "tableclear/core/io.hpp"
 
@@ -18,23 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string output;
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string cmd = std::string(TABLECLEAR_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  CliRun r{-1, ""};
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using tableclear::test::CliRun;
+using tableclear::test::runCli;
 
 const std::string kMug = std::string(TABLECLEAR_SHARED_DIR) + "/data/pcl/table_scene_mug_stereo_textured.pcd";
 

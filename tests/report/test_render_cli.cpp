@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/pipeline/trace.hpp"
@@ -21,24 +22,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun runShell(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  CliRun r{-1, ""};
-  if (!pipe) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-CliRun runCli(const std::string& args) { return runShell(std::string(TABLECLEAR_CLI) + " " + args); }
+using tableclear::test::CliRun;
+using tableclear::test::runCli;
+using tableclear::test::runShell;
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
