@@ -7,6 +7,8 @@
 
 #include <fmt/core.h>
 
+#include "tableclear/report/xml.hpp"
+
 namespace tableclear::cli {
 namespace {
 
@@ -88,19 +90,7 @@ std::string csvField(const std::string& s) {
   return out + "\"";
 }
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+using report::xmlEscape;
 
 /// The thesis's Table 7.1 "n° actions" (its own system on its 15 real trials), for reference.
 const std::map<int, std::string> kThesisActions = {

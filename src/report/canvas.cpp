@@ -80,21 +80,6 @@ void strokePolyline(cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, bool 
 
 std::string Colour::hex() const { return fmt::format("#{:02x}{:02x}{:02x}", r, g, b); }
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 void Canvas::beginGroup(const std::string& id, const std::string& cls) {
   Item it;
@@ -263,3 +248,23 @@ std::vector<std::uint8_t> toPng(const Canvas& canvas) {
 }
 
 }  // namespace tableclear::report::detail
+
+namespace tableclear::report {
+
+std::string xmlEscape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace tableclear::report

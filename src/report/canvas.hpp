@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/report/xml.hpp"
+
 namespace tableclear::report::detail {
 
 struct Colour {
@@ -58,8 +60,7 @@ class Canvas {
   std::vector<Item> items_;
 };
 
-/// XML-escaped text (&, <, >, ", ').
-std::string xmlEscape(const std::string& s);
+using report::xmlEscape;  // tableclear/report/xml.hpp
 
 std::string toSvg(const Canvas& canvas);
 std::vector<std::uint8_t> toPng(const Canvas& canvas);
