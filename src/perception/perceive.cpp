@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <set>
 #include <unordered_map>
 #include <stdexcept>
 #include <string>
@@ -186,6 +187,76 @@ SegmentShape shapeOf(const CloudT& cloud, const Segment& s, const TablePlane& ta
   return shape;
 }
 
+/// Groups supervoxels into segments from LCCP's classified adjacency graph: supervoxels joined
+/// by a valid (convex, sane, smooth) edge are one segment; then every segment of at most
+/// min_segment_size supervoxels joins its largest neighbour, smallest segments first.
+///
+/// Why not LCCP's own doGrouping/mergeSmallSegments: PCL 1.13 keeps its graph in a boost
+/// adjacency_list<setS, setS>, whose vertices iterate in the order of their heap addresses, and
+/// its small-segment merge is order-dependent, so the same cloud gave one mug in one process and
+/// the mug cut in two or three in another. Here every choice is made in supervoxel-label order.
+/// Returns supervoxel label → segment label (one of the segment's supervoxel labels).
+std::map<std::uint32_t, std::uint32_t> groupSupervoxels(
+    const pcl::LCCPSegmentation<PointT>::SupervoxelAdjacencyList& graph, std::uint32_t min_segment_size) {
+  // Union-find over supervoxel labels: valid edges join.
+  std::map<std::uint32_t, std::uint32_t> parent;
+  for (const auto v : boost::make_iterator_range(boost::vertices(graph))) parent.emplace(graph[v], graph[v]);
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const auto e : boost::make_iterator_range(boost::edges(graph))) {
+    const std::uint32_t a = graph[boost::source(e, graph)], b = graph[boost::target(e, graph)];
+    edges.emplace_back(a, b);
+    const std::uint32_t ra = find(a), rb = find(b);
+    if (graph[e].is_valid && ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);  // order-free result
+  }
+
+  if (min_segment_size > 0) {
+    // Segment sizes and the segment adjacency, then merges: the smallest segment of at most
+    // min_segment_size supervoxels (ties: the lowest label) joins its largest neighbour (ties:
+    // the lowest label), until none is left that has a neighbour.
+    std::map<std::uint32_t, std::uint32_t> size;
+    for (const auto& [label, unused] : parent) ++size[find(label)];
+    std::map<std::uint32_t, std::set<std::uint32_t>> neighbours;
+    for (const auto& [a, b] : edges) {
+      const std::uint32_t sa = find(a), sb = find(b);
+      if (sa == sb) continue;
+      neighbours[sa].insert(sb);
+      neighbours[sb].insert(sa);
+    }
+    std::set<std::pair<std::uint32_t, std::uint32_t>> small;  // (size, segment), smallest first
+    for (const auto& [seg, n] : size) {
+      if (n <= min_segment_size && !neighbours[seg].empty()) small.emplace(n, seg);
+    }
+    while (!small.empty()) {
+      const std::uint32_t seg = small.begin()->second;
+      small.erase(small.begin());
+      std::uint32_t into = 0, into_size = 0;
+      for (const auto other : neighbours[seg]) {
+        if (size[other] > into_size) into = other, into_size = size[other];
+      }
+      // seg's neighbours become into's; into grows (and may stop being small).
+      small.erase({size[into], into});
+      for (const auto other : neighbours[seg]) {
+        neighbours[other].erase(seg);
+        if (other == into) continue;
+        neighbours[other].insert(into);
+        neighbours[into].insert(other);
+      }
+      neighbours.erase(seg);
+      size[into] += size[seg];
+      size.erase(seg);
+      parent[seg] = into;  // both are roots: the merged segment keeps into's label
+      if (size[into] <= min_segment_size && !neighbours[into].empty()) small.emplace(size[into], into);
+    }
+  }
+  std::map<std::uint32_t, std::uint32_t> segment;
+  for (const auto& [label, unused] : parent) segment[label] = find(label);
+  return segment;
+}
+
 /// LCCP cuts an object at its concave parts: a mug's inner wall from its outer wall, its handle
 /// from its body. Two segments whose footprints overlap by at least merge_overlap_fraction of
 /// the smaller one are one object, unless one stands on the other (its lowest point at most
@@ -260,16 +331,34 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
   const Eigen::Isometry3f to_scene =
       input.frame == FrameSource::kCameraPose ? input.camera_to_scene.cast<float>() : Eigen::Isometry3f::Identity();
   const bool box_now = input.frame != FrameSource::kTable;
+  // An organised input stays organised (decimated, NaN where a point is dropped): the outlier
+  // removal's neighbour search then walks the image (pcl::search::OrganizedNeighbor) instead of
+  // building a k-d tree — the same neighbours, found several times faster.
+  const bool has_rgb = in.rgb.size() == in.points.size();
+  const bool organised = in.organised() && in.width > 0 &&
+                         in.points.size() == static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height);
+  const bool decimate = organised && o.decimation > 1;
+  const auto width = static_cast<std::size_t>(std::max(in.width, 1));
+  const auto step = decimate ? static_cast<std::size_t>(o.decimation) : std::size_t{1};
+  const std::size_t out_width = organised ? (width + step - 1) / step : 0;
+  const std::size_t out_height = organised ? (static_cast<std::size_t>(in.height) + step - 1) / step : 0;
   CloudT::Ptr cloud(new CloudT);
-  cloud->reserve(in.points.size());
   // Index in the input of every point of `cloud` (for the image-border test), while known.
   std::vector<std::size_t> pixel;
-  pixel.reserve(in.points.size());
-  const bool has_rgb = in.rgb.size() == in.points.size();
-  const bool decimate = in.organised() && o.decimation > 1 && in.width > 0 &&
-                        in.points.size() == static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height);
-  const auto width = static_cast<std::size_t>(std::max(in.width, 1));
-  const auto step = static_cast<std::size_t>(o.decimation);
+  PointT nan_point;
+  nan_point.x = nan_point.y = nan_point.z = std::numeric_limits<float>::quiet_NaN();
+  if (organised) {
+    cloud->resize(out_width * out_height, nan_point);
+    cloud->width = static_cast<std::uint32_t>(out_width);
+    cloud->height = static_cast<std::uint32_t>(out_height);
+    cloud->is_dense = false;
+    pixel.assign(cloud->size(), 0);
+  } else {
+    cloud->reserve(in.points.size());
+    pixel.reserve(in.points.size());
+  }
+  pcl::Indices finite_points;  // the points of `cloud` that are not NaN
+  finite_points.reserve(organised ? cloud->size() : in.points.size());
   // The part of the image with depth (sensors have dead bands at the edges).
   int u_lo = std::numeric_limits<int>::max(), u_hi = -1, v_lo = std::numeric_limits<int>::max(), v_hi = -1;
   for (std::size_t i = 0; i < in.points.size(); ++i) {
@@ -295,8 +384,31 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
       pt.r = pt.g = pt.b = 128;
     }
     pt.a = 255;
-    cloud->push_back(pt);
-    pixel.push_back(i);
+    if (organised) {
+      const std::size_t k = ((i / width) / step) * out_width + (i % width) / step;
+      (*cloud)[k] = pt;
+      pixel[k] = i;
+      finite_points.push_back(static_cast<pcl::index_t>(k));
+    } else {
+      finite_points.push_back(static_cast<pcl::index_t>(cloud->size()));
+      cloud->push_back(pt);
+      pixel.push_back(i);
+    }
+  }
+  if (organised && (o.downsample_leaf_m > 0 || finite_points.size() <= static_cast<std::size_t>(o.outlier_neighbours))) {
+    // Compact: the voxel grid and the small-cloud path want the points only.
+    CloudT::Ptr compact(new CloudT);
+    std::vector<std::size_t> compact_pixel;
+    compact->reserve(finite_points.size());
+    compact_pixel.reserve(finite_points.size());
+    for (std::size_t j = 0; j < finite_points.size(); ++j) {
+      const auto k = static_cast<std::size_t>(finite_points[j]);
+      compact->push_back((*cloud)[k]);
+      compact_pixel.push_back(pixel[k]);
+      finite_points[j] = static_cast<pcl::index_t>(j);
+    }
+    cloud = compact;
+    pixel = std::move(compact_pixel);
   }
   if (o.downsample_leaf_m > 0 && !cloud->empty()) {
     CloudT::Ptr thinned(new CloudT);
@@ -307,11 +419,14 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
     grid.filter(*thinned);
     pixel.clear();  // a voxel's centroid is no pixel
     cloud = thinned;
+    finite_points.resize(cloud->size());
+    for (std::size_t j = 0; j < cloud->size(); ++j) finite_points[j] = static_cast<pcl::index_t>(j);
   }
-  if (cloud->size() > static_cast<std::size_t>(o.outlier_neighbours)) {
+  if (finite_points.size() > static_cast<std::size_t>(o.outlier_neighbours)) {
     CloudT::Ptr kept(new CloudT);
     pcl::StatisticalOutlierRemoval<PointT> sor;
     sor.setInputCloud(cloud);
+    sor.setIndices(pcl::make_shared<pcl::Indices>(std::move(finite_points)));
     sor.setMeanK(o.outlier_neighbours);
     sor.setStddevMulThresh(o.outlier_stddev);
     pcl::Indices kept_indices;
@@ -442,13 +557,20 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
       lccp.setSmoothnessCheck(true, static_cast<float>(o.voxel_resolution_m), static_cast<float>(o.seed_resolution_m),
                               static_cast<float>(o.smoothness_threshold));
       lccp.setKFactor(o.use_extended_convexity ? 1 : 0);
-      lccp.setMinSegmentSize(static_cast<std::uint32_t>(o.min_segment_supervoxels));
+      lccp.setMinSegmentSize(0);  // groupSupervoxels merges small segments
       lccp.setInputSupervoxels(clusters, adjacency);
       lccp.segment();
+      // LCCP classifies the edges; the grouping is ours (groupSupervoxels says why).
+      pcl::LCCPSegmentation<PointT>::SupervoxelAdjacencyList graph;
+      lccp.getSVAdjacencyList(graph);
+      const auto segment_of = groupSupervoxels(graph, static_cast<std::uint32_t>(o.min_segment_supervoxels));
       pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = super.getLabeledCloud();
-      lccp.relabelCloud(*labelled);
       if (labelled->size() == candidates->size()) {
-        for (std::size_t i = 0; i < labelled->size(); ++i) candidate_label[i] = (*labelled)[i].label;
+        for (std::size_t i = 0; i < labelled->size(); ++i) {
+          const auto it = segment_of.find((*labelled)[i].label);
+          // Label 0: a point no supervoxel took. Segment labels start at 1 like supervoxel labels.
+          candidate_label[i] = it == segment_of.end() ? 0 : it->second;
+        }
       }
     }
   }

@@ -46,9 +46,7 @@ TEST_F(PerceiveCli, MugSceneWritesObjectsLabelsAndPictureAndStateReadsThem) {
   EXPECT_NE(r.output.find("time (ms)"), std::string::npos) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("o.json")));
   EXPECT_EQ(doc["format"], "tableclear-objects/1");
-  // One mug; two segments in some processes (see Perception.RealMugSceneGivesItsTableAndOneMug).
-  ASSERT_GE(doc["objects"].size(), 1u);
-  ASSERT_LE(doc["objects"].size(), 2u);
+  ASSERT_EQ(doc["objects"].size(), 1u);  // the mug
   EXPECT_EQ(doc["objects"][0]["name"], "o0");
   EXPECT_EQ(doc["objects"][0]["centroid"].size(), 3u);
   EXPECT_EQ(doc["objects"][0]["size"].size(), 3u);

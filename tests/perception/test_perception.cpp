@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -283,22 +284,10 @@ TEST(Perception, RealMugSceneGivesItsTableAndOneMug) {
                 m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(), m.box.size.y(), m.box.size.z(),
                 m.top_points.size());
   }
-  // Known weakness: PCL 1.13's supervoxel expansion visits voxels in the order of their heap
-  // addresses (std::set of leaf pointers), so whether LCCP cuts the handle side off the body
-  // depends on the process's memory layout: one object in some processes, two in others. The
-  // test asserts what holds either way: at most two segments, together the size of one mug.
-  ASSERT_GE(r.objects.size(), 1u) << r.message;
-  ASSERT_LE(r.objects.size(), 2u) << r.message;
-  if (r.objects.size() == 2) {
-    std::printf("KNOWN WEAKNESS: the mug came out as 2 segments in this process\n");
-    const double gap = (r.objects[0].centroid - r.objects[1].centroid).head<2>().norm();
-    EXPECT_LT(gap, 0.09);  // two parts of one mug, side by side
-  }
+  ASSERT_EQ(r.objects.size(), 1u) << r.message;
   Eigen::AlignedBox3d all;
-  for (const auto& o : r.objects) {
-    for (const auto& p : o.top_points) all.extend(p);
-    for (const auto& p : o.projected_points) all.extend(p);
-  }
+  for (const auto& p : r.objects[0].top_points) all.extend(p);
+  for (const auto& p : r.objects[0].projected_points) all.extend(p);
   const ObjectModel& mug = r.objects[0];
   const Eigen::Vector3d size = all.sizes();
   std::printf("mug: size %.3f x %.3f x %.3f m, %zu points; table hull of %zu points\n", size.x(), size.y(), size.z(),
@@ -311,6 +300,36 @@ TEST(Perception, RealMugSceneGivesItsTableAndOneMug) {
   EXPECT_GT(size.z(), 0.06);
   EXPECT_LT(size.z(), 0.14);
   EXPECT_TRUE(r.table.containsProjection(mug.centroid));
+}
+
+// PCL's LCCP grouping visited supervoxels in heap-address order, so the same cloud gave one mug
+// in one process and two or three segments in another (groupSupervoxels in perceive.cpp). The
+// segmentation must not depend on where the allocator puts things: perceive the mug again after
+// scattering the heap and demand the very same objects.
+TEST(Perception, SegmentationDoesNotDependOnTheHeapLayout) {
+  const perception::Cloud cloud =
+      perception::readCloud(kShared + "/data/pcl/table_scene_mug_stereo_textured.pcd");
+  PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = FrameSource::kTable;
+  // The thesis's 5 mm voxels: many small LCCP segments, where the order of merging them showed.
+  perception::PerceptionOptions options;
+  options.voxel_resolution_m = 0.005;
+  const PerceptionResult first = perception::perceive(input, options);
+  for (int pattern = 1; pattern <= 4; ++pattern) {
+    std::vector<std::unique_ptr<char[]>> scatter;
+    for (int i = 0; i < 3000 * pattern; ++i) {
+      scatter.emplace_back(new char[static_cast<std::size_t>(16 + (i * 37 * pattern) % 900)]);
+    }
+    for (std::size_t i = 0; i < scatter.size(); i += 1 + static_cast<std::size_t>(pattern % 3)) scatter[i].reset();
+    const PerceptionResult again = perception::perceive(input, options);
+    ASSERT_EQ(first.objects.size(), again.objects.size()) << "heap pattern " << pattern;
+    for (std::size_t k = 0; k < first.objects.size(); ++k) {
+      EXPECT_EQ(first.objects[k].centroid, again.objects[k].centroid) << "pattern " << pattern << ", object " << k;
+      EXPECT_EQ(first.objects[k].top_points.size(), again.objects[k].top_points.size())
+          << "pattern " << pattern << ", object " << k;
+    }
+  }
 }
 
 TEST(Perception, RealLaptopAndBoxSceneGivesTheFloorAndTwoObjects) {
