@@ -218,6 +218,7 @@ const char* pushStatusName(PushStatus status) {
     case PushStatus::kTooLong: return "too_long";
     case PushStatus::kLeavesTable: return "leaves_table";
     case PushStatus::kLeavesWorkspace: return "leaves_workspace";
+    case PushStatus::kLeavesView: return "leaves_view";
   }
   return "?";
 }
@@ -367,6 +368,13 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
         }
         return false;
       };
+      auto stepLeavesView = [&](const Eigen::Vector3d& offset) {
+        if (!options.in_view) return false;
+        for (const auto& v : model.hull.vertices) {
+          if (!options.in_view(v + offset)) return true;
+        }
+        return false;
+      };
       auto stepLeavesTable = [&](const Eigen::Vector3d& offset) {
         for (const auto& v : model.footprint) {
           if (!table.containsProjection(v + offset, options.table_margin_m)) return true;
@@ -392,6 +400,10 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
           }
           if (stepLeavesWorkspace(offset)) {
             push.status = PushStatus::kLeavesWorkspace;
+            break;
+          }
+          if (stepLeavesView(offset)) {
+            push.status = PushStatus::kLeavesView;
             break;
           }
           for (int b = 0; b < n; ++b) {

@@ -169,6 +169,12 @@ Cloud cloudFromDepthFrame(const DepthFrame& frame) {
   cloud.width = frame.intrinsics.width;
   cloud.height = frame.intrinsics.height;
   cloud.points = frame.points(false);
+  if (frame.rgb.size() == 3 * cloud.points.size()) {
+    cloud.rgb.resize(cloud.points.size());
+    for (std::size_t i = 0; i < cloud.rgb.size(); ++i) {
+      cloud.rgb[i] = {frame.rgb[3 * i], frame.rgb[3 * i + 1], frame.rgb[3 * i + 2]};
+    }
+  }
   return cloud;
 }
 

@@ -53,6 +53,8 @@ const std::vector<NamedField>& fields() {
       {"min_segment_supervoxels", &O::min_segment_supervoxels},
       {"use_extended_convexity", &O::use_extended_convexity},
       {"use_sanity_criterion", &O::use_sanity_criterion},
+      {"color_split_width_m", &O::color_split_width_m},
+      {"color_split_distance", &O::color_split_distance},
       {"min_object_points", &O::min_object_points},
       {"top_cell_m", &O::top_cell_m},
       {"min_object_width_m", &O::min_object_width_m},
@@ -136,6 +138,8 @@ void PerceptionOptions::validate() const {
   require(concavity_tolerance_deg >= 0 && concavity_tolerance_deg <= 180, "concavity_tolerance_deg must be in [0, 180]",
           concavity_tolerance_deg);
   require(smoothness_threshold > 0, "smoothness_threshold must be > 0", smoothness_threshold);
+  require(color_split_width_m >= 0, "color_split_width_m must be >= 0", color_split_width_m);
+  require(color_split_distance >= 0, "color_split_distance must be >= 0", color_split_distance);
   require(min_segment_supervoxels >= 0, "min_segment_supervoxels must be >= 0", min_segment_supervoxels);
   require(min_object_points >= 3, "min_object_points must be >= 3", min_object_points);
   require(top_cell_m == 0 || (top_cell_m >= 1e-4 && top_cell_m <= 0.05), "top_cell_m must be 0 (off) or in [1e-4, 0.05] m",

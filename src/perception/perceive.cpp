@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include <opencv2/core.hpp>
@@ -187,48 +188,41 @@ SegmentShape shapeOf(const CloudT& cloud, const Segment& s, const TablePlane& ta
   return shape;
 }
 
-/// Groups supervoxels into segments from LCCP's classified adjacency graph: supervoxels joined
-/// by a valid (convex, sane, smooth) edge are one segment; then every segment of at most
-/// min_segment_size supervoxels joins its largest neighbour, smallest segments first.
-///
-/// Why not LCCP's own doGrouping/mergeSmallSegments: PCL 1.13 keeps its graph in a boost
-/// adjacency_list<setS, setS>, whose vertices iterate in the order of their heap addresses, and
-/// its small-segment merge is order-dependent, so the same cloud gave one mug in one process and
-/// the mug cut in two or three in another. Here every choice is made in supervoxel-label order.
-/// Returns supervoxel label → segment label (one of the segment's supervoxel labels).
-std::map<std::uint32_t, std::uint32_t> groupSupervoxels(
-    const pcl::LCCPSegmentation<PointT>::SupervoxelAdjacencyList& graph, std::uint32_t min_segment_size) {
-  // Union-find over supervoxel labels: valid edges join.
+/// An adjacency between two supervoxels (labels) and whether it joins them.
+struct LabelEdge {
+  std::uint32_t a = 0, b = 0;
+  bool joins = false;
+};
+
+/// Connected components of `labels` over the joining edges; then every component of at most
+/// min_size labels joins its largest neighbour over any edge, smallest components first (ties:
+/// the lowest label), until none is left that has a neighbour. Returns label → component (one
+/// of its labels). Every choice is made in label order, never in an order that memory decides.
+std::map<std::uint32_t, std::uint32_t> groupLabels(const std::vector<std::uint32_t>& labels,
+                                                   const std::vector<LabelEdge>& edges, std::uint32_t min_size) {
   std::map<std::uint32_t, std::uint32_t> parent;
-  for (const auto v : boost::make_iterator_range(boost::vertices(graph))) parent.emplace(graph[v], graph[v]);
+  for (const auto l : labels) parent.emplace(l, l);
   auto find = [&](std::uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-  for (const auto e : boost::make_iterator_range(boost::edges(graph))) {
-    const std::uint32_t a = graph[boost::source(e, graph)], b = graph[boost::target(e, graph)];
-    edges.emplace_back(a, b);
-    const std::uint32_t ra = find(a), rb = find(b);
-    if (graph[e].is_valid && ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);  // order-free result
+  for (const auto& e : edges) {
+    const std::uint32_t ra = find(e.a), rb = find(e.b);
+    if (e.joins && ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);  // order-free result
   }
-
-  if (min_segment_size > 0) {
-    // Segment sizes and the segment adjacency, then merges: the smallest segment of at most
-    // min_segment_size supervoxels (ties: the lowest label) joins its largest neighbour (ties:
-    // the lowest label), until none is left that has a neighbour.
+  if (min_size > 0) {
     std::map<std::uint32_t, std::uint32_t> size;
     for (const auto& [label, unused] : parent) ++size[find(label)];
     std::map<std::uint32_t, std::set<std::uint32_t>> neighbours;
-    for (const auto& [a, b] : edges) {
-      const std::uint32_t sa = find(a), sb = find(b);
+    for (const auto& e : edges) {
+      const std::uint32_t sa = find(e.a), sb = find(e.b);
       if (sa == sb) continue;
       neighbours[sa].insert(sb);
       neighbours[sb].insert(sa);
     }
-    std::set<std::pair<std::uint32_t, std::uint32_t>> small;  // (size, segment), smallest first
+    std::set<std::pair<std::uint32_t, std::uint32_t>> small;  // (size, component), smallest first
     for (const auto& [seg, n] : size) {
-      if (n <= min_segment_size && !neighbours[seg].empty()) small.emplace(n, seg);
+      if (n <= min_size && !neighbours[seg].empty()) small.emplace(n, seg);
     }
     while (!small.empty()) {
       const std::uint32_t seg = small.begin()->second;
@@ -248,13 +242,82 @@ std::map<std::uint32_t, std::uint32_t> groupSupervoxels(
       neighbours.erase(seg);
       size[into] += size[seg];
       size.erase(seg);
-      parent[seg] = into;  // both are roots: the merged segment keeps into's label
-      if (size[into] <= min_segment_size && !neighbours[into].empty()) small.emplace(size[into], into);
+      parent[seg] = into;  // both are roots: the merged component keeps into's label
+      if (size[into] <= min_size && !neighbours[into].empty()) small.emplace(size[into], into);
     }
   }
-  std::map<std::uint32_t, std::uint32_t> segment;
-  for (const auto& [label, unused] : parent) segment[label] = find(label);
-  return segment;
+  std::map<std::uint32_t, std::uint32_t> component;
+  for (const auto& [label, unused] : parent) component[label] = find(label);
+  return component;
+}
+
+/// Groups supervoxels into segments from LCCP's classified adjacency graph: supervoxels joined
+/// by a valid (convex, sane, smooth) edge are one segment, segments of at most
+/// min_segment_size supervoxels join their largest neighbour (groupLabels).
+///
+/// Why not LCCP's own doGrouping/mergeSmallSegments: PCL 1.13 keeps its graph in a boost
+/// adjacency_list<setS, setS>, whose vertices iterate in the order of their heap addresses, and
+/// its small-segment merge is order-dependent, so the same cloud gave one mug in one process and
+/// the mug cut in two or three in another.
+std::map<std::uint32_t, std::uint32_t> groupSupervoxels(
+    const pcl::LCCPSegmentation<PointT>::SupervoxelAdjacencyList& graph, std::uint32_t min_segment_size,
+    std::vector<std::uint32_t>* labels, std::vector<LabelEdge>* edges) {
+  for (const auto v : boost::make_iterator_range(boost::vertices(graph))) labels->push_back(graph[v]);
+  std::sort(labels->begin(), labels->end());
+  for (const auto e : boost::make_iterator_range(boost::edges(graph))) {
+    const std::uint32_t a = graph[boost::source(e, graph)], b = graph[boost::target(e, graph)];
+    edges->push_back({std::min(a, b), std::max(a, b), graph[e].is_valid});
+  }
+  std::sort(edges->begin(), edges->end(),
+            [](const LabelEdge& x, const LabelEdge& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  return groupLabels(*labels, *edges, min_segment_size);
+}
+
+/// Touching objects of one height have coplanar tops, which LCCP cannot cut: they come out as
+/// one segment too wide for any gripper. Colour can: a segment whose footprint is wider than
+/// color_split_width_m across is regrouped with its edges cut where the two supervoxels'
+/// chromaticities (r, g, b divided by their sum — shading changes brightness, not
+/// chromaticity) differ by more than color_split_distance. Narrower segments, and clouds
+/// without colour, are left alone.
+void splitWideSegmentsByColour(const std::map<std::uint32_t, pcl::Supervoxel<PointT>::Ptr>& clusters,
+                               const pcl::PointCloud<pcl::PointXYZL>& labelled, const std::vector<LabelEdge>& edges,
+                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, const PerceptionOptions& o,
+                               std::map<std::uint32_t, std::uint32_t>* segment_of) {
+  if (!(o.color_split_width_m > 0)) return;
+  std::map<std::uint32_t, std::vector<cv::Point2f>> footprint;
+  for (const auto& p : labelled) {
+    const auto it = segment_of->find(p.label);
+    if (it == segment_of->end()) continue;
+    const Eigen::Vector3d q = p.getVector3fMap().cast<double>();
+    footprint[it->second].emplace_back(static_cast<float>(q.dot(e1)), static_cast<float>(q.dot(e2)));
+  }
+  std::set<std::uint32_t> wide;
+  for (const auto& [seg, pts] : footprint) {
+    if (pts.size() < 3) continue;
+    const cv::RotatedRect r = cv::minAreaRect(pts);
+    if (std::min(r.size.width, r.size.height) > o.color_split_width_m) wide.insert(seg);
+  }
+  if (wide.empty()) return;
+  auto chroma = [&](std::uint32_t label) {
+    const auto it = clusters.find(label);
+    if (it == clusters.end()) return Eigen::Vector2f(1.0f / 3, 1.0f / 3);
+    const PointT& c = it->second->centroid_;
+    const float sum = static_cast<float>(c.r) + static_cast<float>(c.g) + static_cast<float>(c.b) + 1.0f;
+    return Eigen::Vector2f(static_cast<float>(c.r) / sum, static_cast<float>(c.g) / sum);
+  };
+  std::vector<std::uint32_t> labels;
+  for (const auto& [label, seg] : *segment_of) {
+    if (wide.count(seg) != 0) labels.push_back(label);
+  }
+  std::vector<LabelEdge> within;
+  for (const auto& e : edges) {
+    const std::uint32_t sa = segment_of->at(e.a), sb = segment_of->at(e.b);
+    if (sa != sb || wide.count(sa) == 0) continue;
+    const bool same_colour = (chroma(e.a) - chroma(e.b)).norm() <= o.color_split_distance;
+    within.push_back({e.a, e.b, e.joins && same_colour});
+  }
+  const auto parts = groupLabels(labels, within, static_cast<std::uint32_t>(o.min_segment_supervoxels));
+  for (const auto& [label, part] : parts) (*segment_of)[label] = part;
 }
 
 /// LCCP cuts an object at its concave parts: a mug's inner wall from its outer wall, its handle
@@ -512,6 +575,13 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
   }
   result.timings.table_ms = msSince(t0);
 
+  // In-plane axes of the table, for footprints.
+  const Eigen::Vector3d n_table = result.table.normal;
+  Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - n_table.x() * n_table;
+  if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitY() - n_table.y() * n_table;
+  e1.normalize();
+  const Eigen::Vector3d e2 = n_table.cross(e1);
+
   // --- segment: prism, supervoxels, LCCP
   t0 = Clock::now();
   pcl::PointIndices prism_indices;
@@ -563,8 +633,12 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
       // LCCP classifies the edges; the grouping is ours (groupSupervoxels says why).
       pcl::LCCPSegmentation<PointT>::SupervoxelAdjacencyList graph;
       lccp.getSVAdjacencyList(graph);
-      const auto segment_of = groupSupervoxels(graph, static_cast<std::uint32_t>(o.min_segment_supervoxels));
+      std::vector<std::uint32_t> sv_labels;
+      std::vector<LabelEdge> sv_edges;
+      auto segment_of =
+          groupSupervoxels(graph, static_cast<std::uint32_t>(o.min_segment_supervoxels), &sv_labels, &sv_edges);
       pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = super.getLabeledCloud();
+      splitWideSegmentsByColour(clusters, *labelled, sv_edges, e1, e2, o, &segment_of);
       if (labelled->size() == candidates->size()) {
         for (std::size_t i = 0; i < labelled->size(); ++i) {
           const auto it = segment_of.find((*labelled)[i].label);
@@ -605,11 +679,6 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
     const int b = o.image_border_px;
     return u < u_lo + b || v < v_lo + b || u > u_hi - b || v > v_hi - b;
   };
-  const Eigen::Vector3d n_table = result.table.normal;
-  Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - n_table.x() * n_table;
-  if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitY() - n_table.y() * n_table;
-  e1.normalize();
-  const Eigen::Vector3d e2 = n_table.cross(e1);
   const int merged = mergeOverlappingSegments(*candidates, result.table, e1, e2, o, &kept);
   for (const auto& s : kept) {
     if (border_known &&

@@ -58,6 +58,15 @@ Perceived perceiveObservation(Environment& env, const LoopOptions& options, cons
   return out;
 }
 
+/// True if the point (camera optical frame) is in front of the camera and projects at least
+/// `border` pixels inside the image.
+bool inImage(const CameraIntrinsics& k, const Eigen::Vector3d& p, int border) {
+  if (!(p.z() > 1e-6)) return false;
+  const double u = k.fx * p.x() / p.z() + k.cx;
+  const double v = k.fy * p.y() / p.z() + k.cy;
+  return u >= border && v >= border && u <= k.width - 1 - border && v <= k.height - 1 - border;
+}
+
 }  // namespace
 
 const char* strategyName(Strategy strategy) {
@@ -103,7 +112,7 @@ void LoopOptions::validate() const {
       throw std::invalid_argument("LoopOptions::ladder: each rung must be more relaxed than the one before");
     }
   }
-  if (!(push_view_margin_m >= 0)) throw std::invalid_argument("LoopOptions::push_view_margin_m must be >= 0");
+  if (push_view_border_px < 0) throw std::invalid_argument("LoopOptions::push_view_border_px must be >= 0");
   if (!(grasp_width_tolerance_m >= 0)) throw std::invalid_argument("LoopOptions::grasp_width_tolerance_m must be >= 0");
   if (!(push_workspace_radius_m >= 0)) throw std::invalid_argument("LoopOptions::push_workspace_radius_m must be >= 0");
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
@@ -177,7 +186,12 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
       state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
       state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
-      state_options.table_margin_m = std::max(state_options.table_margin_m, options.push_view_margin_m);
+      if (options.push_view_border_px > 0 && options.perception_source == PerceptionSource::kPointCloud) {
+        state_options.in_view = [&frame, border = options.push_view_border_px,
+                                 to_camera = frame.camera_to_scene.inverse()](const Eigen::Vector3d& p) {
+          return inImage(frame.intrinsics, to_camera * p, border);
+        };
+      }
       state_options.width_tolerance_m = std::max(state_options.width_tolerance_m, options.grasp_width_tolerance_m);
       if (options.push_workspace_radius_m > 0) {
         state_options.workspace_center = robot.shoulder();

@@ -17,7 +17,14 @@ SimEnvironment::SimEnvironment(const Scene& scene, const sim::SimOptions& option
   for (const auto& o : world_.objects()) placements_.push_back(o.placement);
 }
 
-DepthFrame SimEnvironment::observe() { return world_.renderDepth(); }
+DepthFrame SimEnvironment::observe() {
+  // An RGB-D camera: depth and registered colour from one render.
+  DepthFrame frame;
+  sim::RgbImage rgb;
+  world_.render(&frame, &rgb);
+  frame.rgb = std::move(rgb.rgb);
+  return frame;
+}
 
 ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const ObjectModel& /*target*/,
                                         const std::vector<geometry::Waypoint>& waypoints,

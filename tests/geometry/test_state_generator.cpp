@@ -182,6 +182,21 @@ TEST(StateGenerator, PushLongerThanTheLimitIsInfeasible) {
   EXPECT_TRUE(g.object("o0").pushes[2].feasible());
 }
 
+TEST(StateGenerator, PushThatLeavesTheCameraViewIsInfeasible) {
+  // The pair of PushLongerThanTheLimitIsInfeasible: o0 dir1 (+x) needs 0.15 m, which carries
+  // its far end from x = 0.625 to 0.775, out of a view that ends at x = 0.7.
+  StateOptions options;
+  options.in_view = [](const Eigen::Vector3d& p) { return p.x() < 0.7; };
+  const Scene scene =
+      sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}), box("o1", 0.55, 0.06, {0.15, 0.05, 0.05})});
+  const auto g = generate(scene, options);
+  EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kLeavesView);
+  EXPECT_FALSE(g.r.state.objects[static_cast<size_t>(g.index("o0"))].push_feasible[0]);
+  EXPECT_TRUE(g.object("o0").pushes[2].feasible());  // −x: stays in view
+  EXPECT_TRUE(generate(scene).object("o0").pushes[0].feasible());  // no view given: no constraint
+  EXPECT_STREQ(pushStatusName(PushStatus::kLeavesView), "leaves_view");
+}
+
 TEST(StateGenerator, PushCostFollowsTheClearanceAtThePushingPose) {
   // "near" sits 3 cm behind the pushing pose of a's dir1 (−x side of a); nothing else around.
   // Pushing pose front face: a's back (x = 0.54) − 5 cm = 0.49; gripper depth 6 cm → its back

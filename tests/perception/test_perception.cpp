@@ -2,6 +2,7 @@
 // centroids, footprints, and the facts state generation derives from them), and real captures.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

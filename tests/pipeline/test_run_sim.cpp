@@ -1,6 +1,11 @@
 // The closed loop in MuJoCo (no mocks): rendered depth with noise → perception → state → plan →
 // IK → physical execution, until the table is clear.
 
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -8,6 +13,8 @@
 
 #include "scene_builder.hpp"
 #include "tableclear/core/scene_io.hpp"
+#include "tableclear/perception/cloud.hpp"
+#include "tableclear/perception/perceive.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
 #include "tableclear/pipeline/trace.hpp"
@@ -41,6 +48,46 @@ SimRun runSim(const Scene& scene, bool allow_pushes = true, unsigned seed = 1) {
   run.summary = summaryJson(run.result, RunInfo{scene.name, static_cast<int>(scene.objects.size()),
                                                allow_pushes ? "planner" : "grasp-only", "point_cloud", seed});
   return run;
+}
+
+TEST(RunSim, TheSimulatedCameraGivesDepthAndRegisteredColour) {
+  const Scene scene = sceneOf({box("a", 0.55, 0.0, {0.05, 0.10, 0.06})});
+  SimEnvironment env(scene, sim::SimOptions{}, DepthNoiseOptions{});
+  const DepthFrame frame = env.observe();
+  const std::size_t pixels = static_cast<std::size_t>(frame.intrinsics.width) * frame.intrinsics.height;
+  ASSERT_EQ(frame.depth_m.size(), pixels);
+  ASSERT_EQ(frame.rgb.size(), 3 * pixels);
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
+  ASSERT_EQ(cloud.rgb.size(), pixels);
+  std::set<std::array<std::uint8_t, 3>> colours(cloud.rgb.begin(), cloud.rgb.end());
+  EXPECT_GT(colours.size(), 2u);  // the table, the box, shading: not a blank image
+}
+
+// Two boxes of one height side by side, touching: their tops are one plane, which LCCP keeps
+// as one segment 12 cm across — no gripper takes it. Their colours tell them apart.
+TEST(RunSim, TouchingBoxesOfOneHeightAreToldApartByColour) {
+  Scene scene = sceneOf({box("red", 0.55, 0.03, {0.10, 0.06, 0.04}), box("blue", 0.55, -0.03, {0.10, 0.06, 0.04})});
+  scene.objects[0].rgba = {0.9, 0.15, 0.1, 1.0};
+  scene.objects[1].rgba = {0.15, 0.3, 0.9, 1.0};
+  SimEnvironment env(scene, sim::SimOptions{}, DepthNoiseOptions{});
+  const DepthFrame frame = env.observe();
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
+  perception::PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = perception::FrameSource::kCameraPose;
+  input.camera_to_scene = frame.camera_to_scene;
+  const perception::PerceptionResult two = perception::perceive(input);
+  ASSERT_EQ(two.objects.size(), 2u) << two.message;
+  for (const auto& o : two.objects) {
+    std::printf("%s: centroid (%.3f %.3f) size %.3f x %.3f\n", o.name.c_str(), o.centroid.x(), o.centroid.y(),
+                o.box.size.x(), o.box.size.y());
+    EXPECT_NEAR(std::abs(o.centroid.y()), 0.03, 0.015) << o.name;  // one box each, either side of y = 0
+    EXPECT_NEAR(o.centroid.x(), 0.55, 0.015) << o.name;
+  }
+  EXPECT_LT(two.objects[0].centroid.y() * two.objects[1].centroid.y(), 0.0);
+  perception::PerceptionOptions off;
+  off.color_split_width_m = 0.0;
+  EXPECT_EQ(perception::perceive(input, off).objects.size(), 1u);  // what LCCP alone sees
 }
 
 TEST(RunSim, SeparatedObjectsAreClearedWithThreeGrasps) {

@@ -71,6 +71,9 @@ struct DepthFrame {
   CameraIntrinsics intrinsics;
   Pose camera_to_scene = Pose::Identity();
   std::vector<float> depth_m;
+  /// Colour registered to the depth image, 3 bytes (r, g, b) per pixel in the same order, or
+  /// empty when the sensor gives none (an RGB-D camera gives both; the ray caster only depth).
+  std::vector<std::uint8_t> rgb;
 
   /// The point of pixel (u, v) in the camera optical frame (NaNs when there is no return).
   Eigen::Vector3f pointInCamera(int u, int v) const;

@@ -29,6 +29,7 @@
 ///    scenes that made comparison1 unsolvable as well as simple5_1, and raised push costs.)
 
 #include <array>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -69,6 +70,11 @@ struct StateOptions {
   /// the reach takes its neighbours beyond it.
   Eigen::Vector3d workspace_center = Eigen::Vector3d::Zero();
   double workspace_radius_m = std::numeric_limits<double>::infinity();
+  /// Where the sensor sees: a push is infeasible when a vertex of the pushed object's 3D hull
+  /// (its top as well as its base) would end where this returns false. An object pushed out of
+  /// the view, or to its edge where perception drops it as seen in part, would be lost to every
+  /// later observation. Empty (the default): no constraint. The loop sets it from the camera.
+  std::function<bool(const Eigen::Vector3d&)> in_view;
   /// An object in the path of a pushed object blocks the push (DESIGN.md block_push). false:
   /// only the gripper at the pushing pose can block a push; the pushed object may then shove
   /// others along (the loop's last relaxation rung, for deadlocked clutter).
@@ -83,7 +89,7 @@ struct StateOptions {
 };
 
 /// Why a push is infeasible.
-enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable, kLeavesWorkspace };
+enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable, kLeavesWorkspace, kLeavesView };
 const char* pushStatusName(PushStatus status);
 
 struct GraspInfo {

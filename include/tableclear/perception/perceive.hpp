@@ -96,6 +96,12 @@ struct PerceptionOptions {
   /// (the 1 cm of visible face between their tops is smoothed away by 2 cm supervoxels).
   bool use_extended_convexity = true;
   bool use_sanity_criterion = true;
+  /// Touching objects of one height have coplanar tops that LCCP cannot cut; colour can. A
+  /// segment wider than this across (wider than any object the gripper could take: its 7 cm
+  /// opening) is cut where neighbouring supervoxels' chromaticities differ by more than
+  /// color_split_distance. 0 = never; clouds without colour are never cut.
+  double color_split_width_m = 0.075;
+  double color_split_distance = 0.02;  ///< chromaticity (r, g) / (r + g + b) difference
   // --- objects
   int min_object_points = 40;  ///< smaller segments are noise, not objects
   /// Objects are modelled from their top-surface points: the highest point of each cell of this

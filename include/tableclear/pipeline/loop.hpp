@@ -131,12 +131,12 @@ struct LoopOptions {
   /// objects — and the neighbours they shove — where the WAM can still grasp them from above
   /// (its wrist reaches about 0.85 m from the shoulder).
   double push_workspace_radius_m = 0.75;
-  /// Pushed objects must stay this far inside the perceived table outline — the part of the
-  /// table the camera sees — so that a tall object's top does not leave the image
-  /// (StateOptions::table_margin_m, the larger of the two is used). Off by default: at 5 cm it
-  /// made pushes near the outline infeasible and left the default scene uncleared; pushes that
-  /// carry tall objects out of view remain a known failure (README, experiments).
-  double push_view_margin_m = 0.0;
+  /// Pushes must leave the pushed object whole in the camera's image, at least this many pixels
+  /// inside its border (StateOptions::in_view, checked at every vertex of the object's hull, top
+  /// and base): perception drops an object cut by the image border (PerceptionOptions::
+  /// image_border_px, 8 px), and one that is not seen is never cleared. The 12 px beyond that
+  /// allow for objects sliding past the planned push. Point-cloud perception only; 0 = off.
+  int push_view_border_px = 20;
   /// Perceived objects come out 3–5 mm narrower than they are (edge pixels are dropped or
   /// noisy), so the gripper is taken to fit objects down to closing − this
   /// (StateOptions::width_tolerance_m, the larger of the two is used).
