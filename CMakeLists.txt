@@ -30,7 +30,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation surface search kdtree features octree)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # sim: Debian's libmujoco-dev ships a CMake config (mujoco::mujoco); OSMesa has none.
 find_package(mujoco 2.2 REQUIRED)
 find_library(TABLECLEAR_OSMESA_LIBRARY OSMesa REQUIRED)
@@ -42,6 +42,7 @@ add_subdirectory(src/geometry)
 add_subdirectory(src/sim)
 add_subdirectory(src/kinematics)
 add_subdirectory(src/perception)
+add_subdirectory(src/stereo)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/report)
 add_subdirectory(apps/tableclear)
@@ -58,10 +59,10 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(module core symbolic geometry kinematics perception pipeline sim report)
+foreach(module core symbolic geometry kinematics perception stereo pipeline sim report)
   set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
 endforeach()
-install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_perception tableclear_pipeline tableclear_sim tableclear_report
+install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_perception tableclear_stereo tableclear_pipeline tableclear_sim tableclear_report
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -12,3 +12,6 @@ target_link_libraries(bench_perceive PRIVATE tableclear_perception tableclear_co
 target_compile_definitions(bench_perceive PRIVATE TABLECLEAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 add_executable(bench_loop bench_loop.cpp)
 target_link_libraries(bench_loop PRIVATE tableclear_pipeline benchmark::benchmark tableclear_warnings)
+add_executable(bench_stereo bench_stereo.cpp)
+target_link_libraries(bench_stereo PRIVATE tableclear_pipeline tableclear_stereo benchmark::benchmark tableclear_warnings)
+target_compile_definitions(bench_stereo PRIVATE TABLECLEAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

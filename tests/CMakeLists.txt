@@ -49,3 +49,7 @@ tableclear_test(test_report
   SOURCES report/test_report.cpp report/test_render_cli.cpp
   LIBS tableclear_report nlohmann_json::nlohmann_json)
 add_dependencies(test_report tableclear)
+tableclear_test(test_stereo
+  SOURCES stereo/test_stereo.cpp stereo/test_stereo_cli.cpp
+  LIBS tableclear_pipeline tableclear_stereo tableclear_perception tableclear_sim tableclear_core)
+add_dependencies(test_stereo tableclear)

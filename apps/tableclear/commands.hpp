@@ -18,5 +18,6 @@ Command addPerceiveCommand(CLI::App& app);
 Command addSceneCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
+Command addStereoCommand(CLI::App& app);
 
 }  // namespace tableclear::cli

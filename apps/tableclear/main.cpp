@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   tableclear::cli::Command scene = tableclear::cli::addSceneCommand(app);
   tableclear::cli::Command bench = tableclear::cli::addBenchCommand(app);
   tableclear::cli::Command render = tableclear::cli::addRenderCommand(app);
+  tableclear::cli::Command stereo = tableclear::cli::addStereoCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("scene")) return scene();
     if (app.got_subcommand("bench")) return bench();
     if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("stereo")) return stereo();
     return static_cast<int>(ExitCode::kUsage);
   } catch (const tableclear::InputError& e) {
     fmt::print(stderr, "tableclear: error: {}\n", e.what());

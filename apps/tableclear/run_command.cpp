@@ -32,6 +32,8 @@ struct RunArgs {
   std::string perception = "point-cloud";
   std::string physics = "mujoco";
   bool no_noise = false;
+  std::string sensor = "depth";  // depth (Kinect-like camera) or stereo (the thesis's rig)
+  StereoSensorArgs stereo;
   bool report = false;  // also DIR/report.html
   bool quiet = false;
   RobotArgs robot;
@@ -62,7 +64,12 @@ int runRun(const RunArgs& args) {
   DepthNoiseOptions noise;
   noise.enabled = !args.no_noise;
   noise.seed = args.seed;
-  std::unique_ptr<pipeline::Environment> env = makeEnvironment(args.physics, scene, noise, args.quiet);
+  if (args.sensor == "stereo" && args.physics != "mujoco") {
+    throw InputError(ExitCode::kUsage, "--sensor stereo needs --physics mujoco (the rig's images are rendered)");
+  }
+  std::unique_ptr<pipeline::Environment> env =
+      args.sensor == "stereo" ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet)
+                              : makeEnvironment(args.physics, scene, noise, args.quiet);
 
   pipeline::LoopOptions options;
   options.perception_source = args.perception == "ground-truth" ? pipeline::PerceptionSource::kGroundTruth
@@ -92,8 +99,8 @@ int runRun(const RunArgs& args) {
   };
 
   if (!args.quiet) {
-    fmt::print("scene '{}': {} objects; physics {}, perception {}, strategy {}, seed {}\n", scene.name,
-               scene.objects.size(), args.physics, args.perception, args.strategy, args.seed);
+    fmt::print("scene '{}': {} objects; physics {}, sensor {}, perception {}, strategy {}, seed {}\n", scene.name,
+               scene.objects.size(), args.physics, args.sensor, args.perception, args.strategy, args.seed);
   }
   // --report: the camera's view before each observation, collected with every iteration.
   std::optional<report::RunReport> run_report;
@@ -185,6 +192,18 @@ Command addRunCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember(environmentKinds()));
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
+  cmd->add_option("--sensor", args->sensor,
+                  "depth (the Kinect-like camera) or stereo (two cameras 0.13 m apart, matched; docs/stereo.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"depth", "stereo"}));
+  cmd->add_option("--calib", args->stereo.calib_dir,
+                  "with --sensor stereo: calibration folder (default: calibrate from rendered chessboard views)");
+  cmd->add_option("--stereo-algo", args->stereo.algo, "with --sensor stereo: sgbm or bm")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sgbm", "bm"}));
+  cmd->add_option("--downscale", args->stereo.downscale, "with --sensor stereo: match images shrunk by this factor")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
   cmd->add_flag("--report", args->report,
                 "also write DIR/report.html: camera images, states, plans and timings in one self-contained page");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");

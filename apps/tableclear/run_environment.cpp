@@ -5,6 +5,8 @@
 #include "tableclear/core/error.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/stereo_sim_environment.hpp"
+#include "tableclear/stereo/stereo.hpp"
 
 namespace tableclear::cli {
 
@@ -21,6 +23,36 @@ std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, 
     return env;
   }
   throw InputError(ExitCode::kUsage, "physics '" + kind + "' is not available in this build");
+}
+
+std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene, const DepthNoiseOptions& noise,
+                                                             const StereoSensorArgs& args, unsigned seed, bool quiet) {
+  const pipeline::StereoRigOptions rig;
+  stereo::StereoCalibration calibration;
+  if (!args.calib_dir.empty()) {
+    calibration = stereo::loadCalibration(args.calib_dir);
+    // The rig stands where the scene's camera is (camera 1 = Scene::camera).
+    calibration.camera1_to_scene = cameraPose(scene.camera);
+  } else {
+    const stereo::CalibrationResult r = pipeline::calibrateSimRig(scene, rig, stereo::ChessboardOptions{}, args.views, seed);
+    if (!r.ok()) throw InputError(ExitCode::kInvalidContent, "stereo: calibration of the simulated rig failed: " + r.message);
+    calibration = r.calibration;
+  }
+  if (!quiet) {
+    std::printf("stereo: %s rig, baseline %.4f m, %d chessboard views, reprojection error %.3f px%s\n",
+                calibration.vertical() ? "vertical" : "horizontal", calibration.baselineM(), calibration.views,
+                calibration.rms_px, args.calib_dir.empty() ? " (calibrated from rendered views)" : "");
+  }
+  stereo::MatchOptions match;
+  match.algorithm = stereo::algorithmFromName(args.algo);
+  match.downscale = args.downscale;
+  sim::SimOptions options;
+  options.camera.noise = noise;
+  auto env = std::make_unique<pipeline::StereoSimEnvironment>(scene, options, rig, calibration, match);
+  if (!quiet) {
+    for (const auto& note : env->world().notes()) std::printf("sim: %s\n", note.c_str());
+  }
+  return env;
 }
 
 }  // namespace tableclear::cli

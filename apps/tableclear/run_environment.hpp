@@ -18,4 +18,17 @@ std::vector<std::string> environmentKinds();
 std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, const Scene& scene,
                                                        const DepthNoiseOptions& noise, bool quiet);
 
+/// `run --sensor stereo`: the rig of pipeline/stereo_sim_environment.hpp on the MuJoCo world.
+struct StereoSensorArgs {
+  std::string calib_dir;  ///< empty: calibrate from rendered chessboard views first
+  std::string algo = "sgbm";
+  int downscale = 2;
+  int views = 12;  ///< rendered chessboard views when calibrating
+};
+
+/// \param[in] seed seeds the chessboard poses (and, through noise, nothing else: stereo depth
+///   has no noise model, its errors are the matcher's)
+std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene, const DepthNoiseOptions& noise,
+                                                             const StereoSensorArgs& args, unsigned seed, bool quiet);
+
 }  // namespace tableclear::cli

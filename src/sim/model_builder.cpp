@@ -94,6 +94,7 @@ std::string friction(double sliding) {
 }  // namespace
 
 std::string objectBodyName(int index) { return "obj" + std::to_string(index); }
+std::string objectTextureName(int index) { return "tex_obj" + std::to_string(index); }
 
 Pose homePose(const Scene& scene, const SimOptions& options) {
   Pose home = Pose::Identity();
@@ -162,6 +163,23 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
     built.notes.push_back(objectLabel(o, i) + " is a mesh: simulated and rendered by its convex hull (" +
                           std::to_string(hv.size()) + " vertices)");
   }
+  // Textures for stereo (SimOptions::textured): declared flat here, their texels are written by
+  // World from texture_seed after compiling (MuJoCo 2.2.2's own random marks are not seeded by
+  // us). 2d textures on boxes/cylinders are mapped by the geom's local x, y: top faces (what
+  // the camera sees of a table scene) get the full pattern; texuniform makes texrepeat a count
+  // per metre, so 1024 texels per metre on the table, 256 per 0.25 m on objects (≈ 1 mm).
+  if (opt.textured) {
+    x << "    <texture name=\"" << kTableTexture
+      << "\" type=\"2d\" builtin=\"flat\" width=\"1024\" height=\"1024\" rgb1=\"1 1 1\"/>\n";
+    x << "    <material name=\"mat_table\" texture=\"" << kTableTexture
+      << "\" texuniform=\"true\" texrepeat=\"1 1\" specular=\"0\" shininess=\"0\"/>\n";
+    for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+      x << "    <texture name=\"" << objectTextureName(i)
+        << "\" type=\"2d\" builtin=\"flat\" width=\"256\" height=\"256\" rgb1=\"1 1 1\"/>\n";
+      x << "    <material name=\"mat_obj" << i << "\" texture=\"" << objectTextureName(i)
+        << "\" texuniform=\"true\" texrepeat=\"4 4\" specular=\"0\" shininess=\"0\"/>\n";
+    }
+  }
   x << "  </asset>\n";
 
   x << "  <worldbody>\n";
@@ -186,6 +204,7 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
   requirePositive(scene.table.size.x(), "table.size[0]");
   requirePositive(scene.table.size.y(), "table.size[1]");
   x << "    <geom name=\"table\" type=\"box\" rgba=\"0.75 0.65 0.5 1\"";
+  if (opt.textured) x << " material=\"mat_table\"";
   x.attr("size", Eigen::Vector3d(0.5 * scene.table.size.x(), 0.5 * scene.table.size.y(),
                                  0.5 * opt.table_thickness_m));
   x.attr("pos", Eigen::Vector3d(scene.table.center.x(), scene.table.center.y(),
@@ -284,6 +303,7 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
     Eigen::Vector4d rgba = o.rgba;
     if (!rgba.allFinite()) rgba = Eigen::Vector4d(0.6, 0.6, 0.6, 1.0);
     x.attr("rgba", Eigen::Vector4d(rgba.cwiseMax(0.0).cwiseMin(1.0)));
+    if (opt.textured) x << " material=\"mat_obj" << i << '"';
     x.attr("mass", o.mass).attr("friction", friction(opt.object_friction));
     x << "/>\n";
     // Contact spheres (see the file comment of world.hpp): MuJoCo 2.2.2 collides cylinders and
@@ -319,6 +339,34 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
       x << "      <geom type=\"sphere\" mass=\"0\" group=\"" << kGroupContact << "\"";
       x.attr("size", r).attr("pos", c).attr("friction", friction(opt.object_friction));
       x << "/>\n";
+    }
+    x << "    </body>\n";
+  }
+  // Chessboard target (SimOptions::chessboard): a mocap body that collides with nothing, parked
+  // out of sight; World::renderView moves it (in a copy of the state) for calibration views.
+  if (opt.chessboard.enabled) {
+    const ChessboardTarget& b = opt.chessboard;
+    const double sq = b.square_m;
+    const int nx = b.cols + 1;  // squares
+    const int ny = b.rows + 1;
+    x << "    <body name=\"" << kChessboardBody << "\" mocap=\"true\"";
+    x.attr("pos", Eigen::Vector3d(0, 0, kChessboardParkedZ));
+    x << ">\n";
+    // White plate, one square of border all round; its top at z = 0.002, the black squares'
+    // top 0.1 mm above (kChessboardFaceZ), far more than the depth buffer resolves.
+    // (MuJoCo needs a body mass even for a mocap body; it never moves by physics.)
+    x << "      <geom type=\"box\" contype=\"0\" conaffinity=\"0\" rgba=\"0.95 0.95 0.95 1\" mass=\"0.5\"";
+    x.attr("size", Eigen::Vector3d(0.5 * (nx + 2) * sq, 0.5 * (ny + 2) * sq, 0.002));
+    x << "/>\n";
+    for (int a = 0; a < nx; ++a) {
+      for (int c = 0; c < ny; ++c) {
+        if ((a + c) % 2 != 0) continue;
+        x << "      <geom type=\"box\" contype=\"0\" conaffinity=\"0\" rgba=\"0.05 0.05 0.05 1\" mass=\"0\"";
+        x.attr("size", Eigen::Vector3d(0.5 * sq, 0.5 * sq, 0.5 * (kChessboardFaceZ - 0.0015)));
+        x.attr("pos", Eigen::Vector3d((a - 0.5 * (nx - 1)) * sq, (c - 0.5 * (ny - 1)) * sq,
+                                      0.5 * (kChessboardFaceZ + 0.0015)));
+        x << "/>\n";
+      }
     }
     x << "    </body>\n";
   }

@@ -20,6 +20,12 @@ inline constexpr const char* kFingerRight = "finger_r";  ///< on the gripper's â
 inline constexpr const char* kActuatorLeft = "act_l";
 inline constexpr const char* kActuatorRight = "act_r";
 inline constexpr const char* kCamera = "scene_camera";
+inline constexpr const char* kChessboardBody = "chessboard";  ///< mocap body (SimOptions::chessboard)
+inline constexpr const char* kTableTexture = "tex_table";      ///< SimOptions::textured
+/// Texture of object i (SimOptions::textured): "tex_obj<i>".
+std::string objectTextureName(int index);
+/// Where the chessboard waits when not shown: far below the floor, beyond the far clip plane.
+inline constexpr double kChessboardParkedZ = -100.0;
 /// Geom groups: 0 scene (rendered), 1 gripper (hidden from the camera), 3 floor (hidden).
 inline constexpr int kGroupGripper = 1;
 inline constexpr int kGroupFloor = 3;

@@ -80,7 +80,8 @@ Offscreen::Offscreen(const mjModel* model, int width, int height, int camera_id)
 
 Offscreen::~Offscreen() = default;
 
-void Offscreen::render(const mjModel* model, mjData* data, unsigned char* rgb, float* depth) {
+void Offscreen::render(const mjModel* model, mjData* data, unsigned char* rgb, float* depth, int width,
+                       int height) {
   gl_->makeCurrent(width_, height_);
   mjv_updateScene(model, data, &gl_->option, nullptr, &gl_->camera, mjCAT_ALL, &gl_->scene);
   gl_->scene.flags[mjRND_SHADOW] = 0;
@@ -89,7 +90,7 @@ void Offscreen::render(const mjModel* model, mjData* data, unsigned char* rgb, f
   gl_->scene.flags[mjRND_FOG] = 0;
   gl_->scene.flags[mjRND_HAZE] = 0;
   mjr_setBuffer(mjFB_OFFSCREEN, &gl_->render);
-  const mjrRect viewport{0, 0, width_, height_};
+  const mjrRect viewport{0, 0, width > 0 ? width : width_, height > 0 ? height : height_};
   mjr_render(viewport, &gl_->scene, &gl_->render);
   mjr_readPixels(rgb, depth, viewport, &gl_->render);
 }

@@ -21,7 +21,9 @@ class Offscreen {
   /// pixels back as OpenGL gives them: rows bottom first; depth is the window z in [0, 1], 1 where
   /// nothing was drawn. Either pointer may be null.
   /// \param[out] rgb 3·width·height bytes \param[out] depth width·height floats
-  void render(const mjModel* model, mjData* data, unsigned char* rgb, float* depth);
+  /// \param[in] width,height the viewport (≤ the buffer's size; the buffer's by default)
+  void render(const mjModel* model, mjData* data, unsigned char* rgb, float* depth, int width = 0,
+              int height = 0);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <random>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -178,9 +180,17 @@ void CameraOptions::validate() const {
           "CameraOptions::cylinder_slices must be in [8, 1000]", cylinder_slices);
 }
 
+void ChessboardTarget::validate() const {
+  require(cols >= 2 && cols <= 40, "ChessboardTarget::cols must be in [2, 40]", cols);
+  require(rows >= 2 && rows <= 40, "ChessboardTarget::rows must be in [2, 40]", rows);
+  require(std::isfinite(square_m) && square_m > 0.002 && square_m <= 1.0,
+          "ChessboardTarget::square_m must be in (0.002, 1] m", square_m);
+}
+
 void SimOptions::validate() const {
   gripper.validate();
   camera.validate();
+  if (chessboard.enabled) chessboard.validate();
   auto positive = [](double v, const char* name) {
     require(std::isfinite(v) && v > 0, std::string("SimOptions::") + name + " must be > 0", v);
   };
@@ -229,6 +239,7 @@ struct World::Impl {
   int act_left = -1;
   int act_right = -1;
   int camera = -1;
+  int chessboard_mocap = -1;  ///< SimOptions::chessboard only
   Pose home = Pose::Identity();
   Pose commanded = Pose::Identity();  ///< where the gripper is told to be (before clamping)
   bool unstable = false;
@@ -244,6 +255,37 @@ struct World::Impl {
     const int i = mj_name2id(model, type, name);
     if (i < 0) throw std::logic_error(std::string("sim: model has no '") + name + "'");
     return i;
+  }
+
+  /// Seeded grey-level noise in texture `tex` (SimOptions::textured): the sum of a coarse
+  /// (8-texel) and a fine (3-texel) block noise and a per-texel one, bilinearly filtered by
+  /// OpenGL; 0.35–1 so it modulates the geom's colour without hiding it. A texture of its own
+  /// per geom (`salt`), so that no two surfaces repeat each other's pattern.
+  void writeTexture(int tex, std::uint32_t salt) {
+    const int w = model->tex_width[tex];
+    const int h = model->tex_height[tex];
+    std::mt19937 rng(options.texture_seed * 7919u + salt);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    auto grid = [&](int cell) {
+      const int gw = w / cell + 2;
+      const int gh = h / cell + 2;
+      std::vector<double> g(static_cast<size_t>(gw) * static_cast<size_t>(gh));
+      for (double& v : g) v = unit(rng);
+      return std::make_pair(gw, g);
+    };
+    const auto coarse = grid(8);
+    const auto fine = grid(3);
+    mjtByte* rgb = model->tex_rgb + model->tex_adr[tex];
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const double value = 0.4 * coarse.second[static_cast<size_t>((v / 8) * coarse.first + u / 8)] +
+                             0.4 * fine.second[static_cast<size_t>((v / 3) * fine.first + u / 3)] +
+                             0.2 * unit(rng);
+        const auto byte = static_cast<mjtByte>(std::lround(255.0 * (0.35 + 0.65 * value)));
+        mjtByte* texel = rgb + 3 * (static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u));
+        texel[0] = texel[1] = texel[2] = byte;
+      }
+    }
   }
 
   void setFingers(bool close) {
@@ -422,6 +464,15 @@ World::Impl::Impl(const Scene& input, const SimOptions& opt) : scene(input), opt
   act_left = id(mjOBJ_ACTUATOR, detail::kActuatorLeft);
   act_right = id(mjOBJ_ACTUATOR, detail::kActuatorRight);
   camera = id(mjOBJ_CAMERA, detail::kCamera);
+  if (options.chessboard.enabled) {
+    chessboard_mocap = model->body_mocapid[id(mjOBJ_BODY, detail::kChessboardBody)];
+  }
+  if (options.textured) {
+    writeTexture(id(mjOBJ_TEXTURE, detail::kTableTexture), 0);
+    for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+      writeTexture(id(mjOBJ_TEXTURE, detail::objectTextureName(i).c_str()), static_cast<std::uint32_t>(i + 1));
+    }
+  }
 
   // The arm holds its tool up: cancel the weight of the gripper's bodies (applied at their
   // centres of mass), so the weld only has to follow the target.
@@ -562,6 +613,36 @@ ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {
 }
 
 void World::render(DepthFrame* depth, RgbImage* rgb) {
+  const Camera& cam = impl_->scene.camera;
+  ViewCamera view;
+  view.optical_to_scene = cameraPose(cam);
+  view.width = cam.width;
+  view.height = cam.height;
+  view.fovy_deg = cam.fovy_deg;
+  renderImpl(view, depth, rgb, /*scene_camera=*/true, nullptr);
+}
+
+void World::renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
+                       const Pose* chessboard_to_scene) {
+  const Camera& cam = impl_->scene.camera;
+  require(view.width >= 1 && view.width <= cam.width, "ViewCamera::width must be in [1, the scene camera's width]",
+          view.width);
+  require(view.height >= 1 && view.height <= cam.height,
+          "ViewCamera::height must be in [1, the scene camera's height]", view.height);
+  require(std::isfinite(view.fovy_deg) && view.fovy_deg > 1 && view.fovy_deg < 170,
+          "ViewCamera::fovy_deg must be in (1, 170)", view.fovy_deg);
+  require(view.optical_to_scene.matrix().allFinite(), "ViewCamera::optical_to_scene must be finite", 0.0);
+  if (chessboard_to_scene) {
+    if (!impl_->options.chessboard.enabled) {
+      throw std::invalid_argument("renderView: a chessboard pose, but SimOptions::chessboard is not enabled");
+    }
+    require(chessboard_to_scene->matrix().allFinite(), "renderView: the chessboard pose must be finite", 0.0);
+  }
+  renderImpl(view, depth, rgb, /*scene_camera=*/false, chessboard_to_scene);
+}
+
+void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb, bool scene_camera,
+                       const Pose* chessboard_to_scene) {
   Impl& w = *impl_;
   const Camera& cam = w.scene.camera;
   if (!w.gl) {
@@ -572,14 +653,41 @@ void World::render(DepthFrame* depth, RgbImage* rgb) {
   // their last bits, and rendering must leave the physics bit-identical.
   if (!w.render_data) w.render_data.reset(mj_makeData(w.model));
   mj_copyData(w.render_data.get(), w.model, w.data);
+  if (w.chessboard_mocap >= 0 && chessboard_to_scene) {
+    Eigen::Map<Eigen::Vector3d>(w.render_data->mocap_pos + 3 * w.chessboard_mocap) = chessboard_to_scene->translation();
+    const Eigen::Quaterniond q(chessboard_to_scene->linear());
+    double* mq = w.render_data->mocap_quat + 4 * w.chessboard_mocap;
+    mq[0] = q.w();
+    mq[1] = q.x();
+    mq[2] = q.y();
+    mq[3] = q.z();
+  }
   mj_kinematics(w.model, w.render_data.get());
   mj_camlight(w.model, w.render_data.get());
-  const int width = cam.width;
-  const int height = cam.height;
+  // Another viewpoint: the scene camera moved (in the copy) to the view's pose. MuJoCo's camera
+  // looks along its −z with +y up; the optical frame looks along +z with +y down.
+  const double saved_fovy = w.model->cam_fovy[w.camera];
+  if (!scene_camera) {
+    Eigen::Matrix3d mj_axes = view.optical_to_scene.linear();
+    mj_axes.col(1) = -mj_axes.col(1);
+    mj_axes.col(2) = -mj_axes.col(2);
+    Eigen::Map<Eigen::Vector3d>(w.render_data->cam_xpos + 3 * w.camera) = view.optical_to_scene.translation();
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(w.render_data->cam_xmat + 9 * w.camera) = mj_axes;
+    w.model->cam_fovy[w.camera] = view.fovy_deg;
+  }
+  const int width = view.width;
+  const int height = view.height;
   const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
   std::vector<unsigned char> gl_rgb(rgb ? 3 * pixels : 0);
   std::vector<float> gl_depth(depth ? pixels : 0);
-  w.gl->render(w.model, w.render_data.get(), rgb ? gl_rgb.data() : nullptr, depth ? gl_depth.data() : nullptr);
+  try {
+    w.gl->render(w.model, w.render_data.get(), rgb ? gl_rgb.data() : nullptr, depth ? gl_depth.data() : nullptr,
+                 width, height);
+  } catch (...) {
+    w.model->cam_fovy[w.camera] = saved_fovy;
+    throw;
+  }
+  w.model->cam_fovy[w.camera] = saved_fovy;
 
   // OpenGL rows start at the bottom of the image; ours at the top.
   if (rgb) {
@@ -597,8 +705,8 @@ void World::render(DepthFrame* depth, RgbImage* rgb) {
     // z = n / (1 − d·(1 − n/f)); d = 1 is the cleared background: no return.
     const double n = w.model->vis.map.znear * w.model->stat.extent;
     const double f = w.model->vis.map.zfar * w.model->stat.extent;
-    depth->intrinsics = CameraIntrinsics::fromFovy(width, height, cam.fovy_deg);
-    depth->camera_to_scene = cameraPose(cam);
+    depth->intrinsics = CameraIntrinsics::fromFovy(width, height, view.fovy_deg);
+    depth->camera_to_scene = view.optical_to_scene;
     depth->depth_m.resize(pixels);
     for (int v = 0; v < height; ++v) {
       const float* src = gl_depth.data() + static_cast<size_t>(height - 1 - v) * static_cast<size_t>(width);
@@ -610,12 +718,15 @@ void World::render(DepthFrame* depth, RgbImage* rgb) {
       }
     }
     // Sensor noise: the one place it is applied to simulated depth; frame k uses seed + k.
-    if (w.options.camera.noise.enabled) {
-      DepthNoiseOptions noise = w.options.camera.noise;
-      noise.seed += w.depth_renders;
-      applyDepthNoise(*depth, noise);
+    // Other views are exact (a stereo rig's depth comes from matching, not from this model).
+    if (scene_camera) {
+      if (w.options.camera.noise.enabled) {
+        DepthNoiseOptions noise = w.options.camera.noise;
+        noise.seed += w.depth_renders;
+        applyDepthNoise(*depth, noise);
+      }
+      ++w.depth_renders;
     }
-    ++w.depth_renders;
   }
 }
 

@@ -78,10 +78,34 @@ struct CameraOptions {
   void validate() const;
 };
 
+/// A chessboard calibration target (for the stereo rig): a white plate with a one-square
+/// border and (cols + 1) × (rows + 1) squares, black where the square's (column + row) is even,
+/// held by a mocap body that never collides. It is out of sight (far below the floor) except
+/// in a renderView() call that places it.
+/// Board frame: origin at the board's centre, x along the columns, y along the rows, z out of
+/// the printed face (the face to show a camera); inner corner (i, j) (i < cols, j < rows) is at
+/// ((i − (cols − 1)/2)·square_m, (j − (rows − 1)/2)·square_m, kChessboardFaceZ).
+struct ChessboardTarget {
+  bool enabled = false;
+  int cols = 7;            ///< inner corners along x
+  int rows = 7;            ///< inner corners along y
+  double square_m = 0.0625;
+  void validate() const;
+};
+/// Height of the printed face above the board frame's origin (the black squares' top), m.
+inline constexpr double kChessboardFaceZ = 0.0021;
+
 /// Physical and motion parameters; every field has a documented default.
 struct SimOptions {
   geometry::GripperParams gripper;  ///< finger and palm dimensions (gripper.hpp)
   CameraOptions camera;
+  /// Stereo matching needs texture, which the plain colours of the default model lack: when
+  /// true, the table and every object get a seeded grey-level noise texture (≈ 1 mm texels,
+  /// features of a few mm) that modulates their colour, and no specular highlights (which
+  /// differ between two viewpoints). Physics is unchanged; the depth camera is unchanged.
+  bool textured = false;
+  std::uint32_t texture_seed = 1;  ///< every texel comes from this seed
+  ChessboardTarget chessboard;     ///< calibration target (off by default)
 
   double timestep_s = 0.002;        ///< physics step
   int settle_steps = 500;           ///< steps simulated at construction so objects come to rest
@@ -127,6 +151,17 @@ struct RgbImage {
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> rgb;
+};
+
+/// A camera other than the scene's, for renderView(): the optical frame (z forward, x right,
+/// y down, as cameraPose()) in the scene frame, square pixels, principal point centred
+/// (CameraIntrinsics::fromFovy). Its image may not be larger than Scene::camera's (the
+/// offscreen buffer is made for that one).
+struct ViewCamera {
+  Pose optical_to_scene = Pose::Identity();
+  int width = 640;
+  int height = 480;
+  double fovy_deg = 45.0;
 };
 
 /// Where an object is, judged from its centre of mass.
@@ -203,6 +238,15 @@ class World {
   /// Both from one render pass (half the cost of calling the two).
   void render(DepthFrame* depth, RgbImage* rgb);
 
+  /// Renders from `view` instead of the scene's camera (e.g. one camera of a stereo rig), with
+  /// exact depth (no noise; the depth noise sequence of renderDepth() does not advance).
+  /// \param[in] chessboard_to_scene where the chessboard target is for this picture (needs
+  ///   SimOptions::chessboard.enabled), or null to keep it out of sight. Physics is unchanged.
+  /// \throws std::invalid_argument for an image larger than Scene::camera's or a bad fovy, or a
+  ///   chessboard pose without the target; RenderError as render().
+  void renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
+                  const Pose* chessboard_to_scene = nullptr);
+
   /// Executes a push: home → pre-push → pushing → midway → final → post-push → home, fingers
   /// closed, straight lines between the poses (SimOptions speeds).
   /// \param[in] waypoints exactly the 5 push waypoints of geometry::pushWaypoints (gripper
@@ -230,6 +274,8 @@ class World {
   const SimOptions& options() const;
 
  private:
+  void renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb, bool scene_camera,
+                  const Pose* chessboard_to_scene);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

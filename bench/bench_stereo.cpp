@@ -1,0 +1,85 @@
+// Time per frame of the stereo depth source (thesis § 4.2: SGBM ≈ 0.25 s and BM ≈ 0.17 s on
+// 4× downscaled 5 Mpx images): matching a rendered 640×480 pair of a thesis scene with BM and
+// SGBM at downscale 1, 2 and 4, and rendering the pair. Exact calibration (the renderer's), so
+// the figures are the matcher's alone.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/pipeline/stereo_sim_environment.hpp"
+#include "tableclear/sim/world.hpp"
+#include "tableclear/stereo/stereo.hpp"
+
+namespace {
+
+using namespace tableclear;
+
+const std::string kScene = std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/comparison1.json";
+
+stereo::StereoCalibration exactCalibration(const Scene& scene, const pipeline::StereoRigOptions& rig) {
+  stereo::StereoCalibration c;
+  const CameraIntrinsics k = CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg);
+  c.camera1.width = c.camera2.width = k.width;
+  c.camera1.height = c.camera2.height = k.height;
+  c.camera1.K << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
+  c.camera2.K = c.camera1.K;
+  const sim::ViewCamera c1 = pipeline::rigCamera1(scene);
+  const sim::ViewCamera c2 = pipeline::rigCamera2(scene, rig);
+  c.T = -(c1.optical_to_scene.inverse() * c2.optical_to_scene.translation());
+  c.camera1_to_scene = c1.optical_to_scene;
+  return c;
+}
+
+struct Fixture {
+  Scene scene = readScene(kScene);
+  pipeline::StereoRigOptions rig;
+  pipeline::StereoPair pair;
+  Fixture() {
+    sim::SimOptions options;
+    options.textured = true;
+    sim::World world(scene, options);
+    pair = pipeline::renderPair(world, scene, rig);
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+void BM_Match(benchmark::State& state, stereo::Algorithm algorithm) {
+  const Fixture& f = fixture();
+  stereo::MatchOptions options;
+  options.algorithm = algorithm;
+  options.block_size = algorithm == stereo::Algorithm::kBm ? 9 : 5;
+  options.downscale = static_cast<int>(state.range(0));
+  const stereo::StereoMatcher matcher(exactCalibration(f.scene, f.rig), options);
+  stereo::MatchTimes times;
+  double match_ms = 0.0;
+  for (auto _ : state) {
+    DepthFrame frame = matcher.match(f.pair.image1, f.pair.image2, &times);
+    benchmark::DoNotOptimize(frame.depth_m.data());
+    match_ms += times.match_ms;
+  }
+  state.counters["match_ms"] = match_ms / static_cast<double>(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_Match, sgbm, stereo::Algorithm::kSgbm)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Match, bm, stereo::Algorithm::kBm)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+
+void BM_RenderPair(benchmark::State& state) {
+  const Fixture& f = fixture();
+  sim::SimOptions options;
+  options.textured = true;
+  sim::World world(f.scene, options);
+  for (auto _ : state) {
+    pipeline::StereoPair pair = pipeline::renderPair(world, f.scene, f.rig);
+    benchmark::DoNotOptimize(pair.image1.data.data());
+  }
+}
+BENCHMARK(BM_RenderPair)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,230 @@
+// The stereo depth source (issue 9): calibration of the simulated vertical rig from rendered
+// chessboard views, depth of a rendered scene against the exact depth, rectification of
+// horizontal and vertical rigs, and the calibration files.
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/pipeline/stereo_sim_environment.hpp"
+#include "tableclear/sim/world.hpp"
+#include "tableclear/stereo/stereo.hpp"
+#include "temp_dir.hpp"
+
+namespace tableclear {
+namespace {
+
+using pipeline::StereoRigOptions;
+
+const std::string kShared = TABLECLEAR_SHARED_DIR;
+
+/// One calibration of the default rig (12 rendered views), shared by the tests that need it.
+const stereo::CalibrationResult& simCalibration() {
+  static const stereo::CalibrationResult result = [] {
+    const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+    return pipeline::calibrateSimRig(scene, StereoRigOptions{}, stereo::ChessboardOptions{}, 12, 1);
+  }();
+  return result;
+}
+
+/// The exact calibration of a simulated rig (what the renderer does, no estimation).
+stereo::StereoCalibration exactCalibration(const Scene& scene, const StereoRigOptions& rig) {
+  stereo::StereoCalibration c;
+  const CameraIntrinsics k = CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg);
+  c.camera1.width = c.camera2.width = k.width;
+  c.camera1.height = c.camera2.height = k.height;
+  c.camera1.K << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
+  c.camera2.K = c.camera1.K;
+  const sim::ViewCamera c1 = pipeline::rigCamera1(scene);
+  const sim::ViewCamera c2 = pipeline::rigCamera2(scene, rig);
+  c.T = -(c1.optical_to_scene.inverse() * c2.optical_to_scene.translation());  // x₂ = x₁ − c₂
+  c.camera1_to_scene = c1.optical_to_scene;
+  return c;
+}
+
+stereo::DepthComparison depthOf(const Scene& scene, const StereoRigOptions& rig, const stereo::StereoCalibration& calib,
+                                const stereo::MatchOptions& match) {
+  sim::SimOptions options;
+  options.textured = true;
+  sim::World world(scene, options);
+  const pipeline::StereoPair pair = pipeline::renderPair(world, scene, rig);
+  const stereo::StereoMatcher matcher(calib, match);
+  const DepthFrame measured = matcher.match(pair.image1, pair.image2);
+  DepthFrame truth;
+  world.renderView(pipeline::rigCamera1(scene), &truth, nullptr);
+  return stereo::compareDepth(measured, truth);
+}
+
+void print(const char* what, const stereo::DepthComparison& c) {
+  std::printf("%s: coverage %.3f (table %.3f), error median %.2f mm p90 %.2f mm, table median %.2f mm p90 %.2f mm\n",
+              what, c.coverage(), c.tableCoverage(), 1000 * c.median_error_m, 1000 * c.p90_error_m,
+              1000 * c.table_median_error_m, 1000 * c.table_p90_error_m);
+}
+
+TEST(StereoCalibration, RecoversTheSimulatedRigFromRenderedChessboards) {
+  const stereo::CalibrationResult& r = simCalibration();
+  ASSERT_TRUE(r.ok()) << r.message;
+  const stereo::StereoCalibration& c = r.calibration;
+  std::printf("views %d (skipped %zu), rms: camera 1 %.3f px, camera 2 %.3f px, stereo %.3f px; baseline %.5f m; "
+              "fx %.2f fy %.2f cx %.2f cy %.2f\n",
+              c.views, r.skipped.size(), c.camera1.rms_px, c.camera2.rms_px, c.rms_px, c.baselineM(), c.camera1.K(0, 0),
+              c.camera1.K(1, 1), c.camera1.K(0, 2), c.camera1.K(1, 2));
+  EXPECT_GE(c.views, 10);
+  EXPECT_NEAR(c.baselineM(), 0.13, 0.02 * 0.13);
+  EXPECT_LT(c.rms_px, 1.0);
+  EXPECT_LT(c.camera1.rms_px, 1.0);
+  EXPECT_LT(c.camera2.rms_px, 1.0);
+  EXPECT_TRUE(c.vertical());
+  // Camera 2 stands above camera 1 in the image (−y): x₂ = x₁ − c₂ gives T ≈ (0, +0.13, 0).
+  EXPECT_GT(c.T.y(), 0.0);
+  // The renderer's pinhole: f = 240 / tan(22.5°), principal point at the centre.
+  EXPECT_NEAR(c.camera1.K(0, 0), 579.41, 0.01 * 579.41);
+  EXPECT_NEAR(c.camera1.K(0, 2), 319.5, 3.0);
+}
+
+TEST(StereoDepth, TablePlaneMedianErrorUnder5mmAt0p7m) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  ASSERT_NEAR((cameraPose(scene.camera).translation()).z(), 0.7, 0.05) << "the check is for a table about 0.7 m away";
+  ASSERT_TRUE(simCalibration().ok());
+  stereo::StereoCalibration calib = simCalibration().calibration;
+  const stereo::DepthComparison c = depthOf(scene, StereoRigOptions{}, calib, stereo::MatchOptions{});
+  print("sgbm /2, calibrated", c);
+  EXPECT_LT(c.table_median_error_m, 0.005);
+  EXPECT_GT(c.tableCoverage(), 0.6);
+}
+
+TEST(StereoDepth, HorizontalAndVerticalRigsBothRectifyAndMatch) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  for (bool vertical : {true, false}) {
+    StereoRigOptions rig;
+    rig.vertical = vertical;
+    const stereo::StereoCalibration calib = exactCalibration(scene, rig);
+    EXPECT_EQ(calib.vertical(), vertical);
+    const stereo::DepthComparison c = depthOf(scene, rig, calib, stereo::MatchOptions{});
+    print(vertical ? "vertical, exact calibration" : "horizontal, exact calibration", c);
+    EXPECT_LT(c.table_median_error_m, 0.005) << (vertical ? "vertical" : "horizontal");
+    EXPECT_GT(c.tableCoverage(), 0.6) << (vertical ? "vertical" : "horizontal");
+  }
+}
+
+TEST(StereoDepth, BlockMatchingAndDownscaleFourAlsoWork) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const StereoRigOptions rig;
+  const stereo::StereoCalibration calib = exactCalibration(scene, rig);
+  stereo::MatchOptions bm;
+  bm.algorithm = stereo::Algorithm::kBm;
+  bm.block_size = 9;
+  const stereo::DepthComparison c_bm = depthOf(scene, rig, calib, bm);
+  print("bm /2", c_bm);
+  EXPECT_LT(c_bm.table_median_error_m, 0.01);
+  stereo::MatchOptions four;
+  four.downscale = 4;
+  const stereo::DepthComparison c4 = depthOf(scene, rig, calib, four);
+  print("sgbm /4", c4);
+  EXPECT_LT(c4.table_median_error_m, 0.01);
+  const stereo::StereoMatcher m(calib, four);
+  EXPECT_EQ(m.intrinsics().width, 160);
+  EXPECT_EQ(m.intrinsics().height, 120);
+}
+
+TEST(StereoDepth, UntexturedSurfacesGiveNoReliableDepth) {
+  // Why the simulated rig is textured (thesis Fig. 6.4): plain colours leave nothing to match,
+  // and what SGBM fills in there is wrong by centimetres.
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const StereoRigOptions rig;
+  sim::World world(scene, sim::SimOptions{});
+  const pipeline::StereoPair pair = pipeline::renderPair(world, scene, rig);
+  const stereo::StereoMatcher matcher(exactCalibration(scene, rig), stereo::MatchOptions{});
+  DepthFrame truth;
+  world.renderView(pipeline::rigCamera1(scene), &truth, nullptr);
+  const stereo::DepthComparison c = stereo::compareDepth(matcher.match(pair.image1, pair.image2), truth);
+  print("untextured", c);
+  EXPECT_TRUE(c.tableCoverage() < 0.3 || c.table_median_error_m > 0.02);
+}
+
+TEST(StereoFiles, CalibrationRoundTripsThroughYaml) {
+  test::TempDir dir;
+  ASSERT_TRUE(simCalibration().ok());
+  const stereo::StereoCalibration& c = simCalibration().calibration;
+  stereo::saveCalibration(c, dir.file("calib"));
+  const stereo::StereoCalibration back = stereo::loadCalibration(dir.file("calib"));
+  EXPECT_TRUE(back.camera1.K.isApprox(c.camera1.K, 1e-12));
+  EXPECT_TRUE(back.camera2.distortion.isApprox(c.camera2.distortion, 1e-12) || c.camera2.distortion.isZero());
+  EXPECT_TRUE(back.R.isApprox(c.R, 1e-12));
+  EXPECT_TRUE(back.T.isApprox(c.T, 1e-12));
+  EXPECT_TRUE(back.camera1_to_scene.matrix().isApprox(c.camera1_to_scene.matrix(), 1e-12));
+  EXPECT_DOUBLE_EQ(back.rms_px, c.rms_px);
+
+  stereo::MatchOptions m;
+  m.algorithm = stereo::Algorithm::kBm;
+  m.downscale = 4;
+  m.block_size = 11;
+  stereo::saveMatchOptions(m, dir.file("matcher.yaml"));
+  const stereo::MatchOptions mb = stereo::loadMatchOptions(dir.file("matcher.yaml"));
+  EXPECT_EQ(mb.algorithm, stereo::Algorithm::kBm);
+  EXPECT_EQ(mb.downscale, 4);
+  EXPECT_EQ(mb.block_size, 11);
+}
+
+ExitCode codeOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    std::printf("  -> %s\n", e.what());
+    return e.code();
+  }
+  return ExitCode::kOk;
+}
+
+TEST(StereoFiles, BadCalibrationFilesAreNamedErrors) {
+  test::TempDir dir;
+  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("none.yaml")); }), ExitCode::kFileNotFound);
+  std::ofstream(dir.file("garbage.yaml")) << "this: [is not: yaml\n";
+  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("garbage.yaml")); }), ExitCode::kMalformedFile);
+  std::ofstream(dir.file("partial.yaml")) << "%YAML:1.0\n---\nimage_width_1: 640\n";
+  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("partial.yaml")); }), ExitCode::kInvalidContent);
+  std::ofstream(dir.file("bad_matcher.yaml")) << "%YAML:1.0\n---\nalgorithm: \"fast\"\n";
+  EXPECT_EQ(codeOf([&] { stereo::loadMatchOptions(dir.file("bad_matcher.yaml")); }), ExitCode::kInvalidContent);
+  EXPECT_EQ(codeOf([&] { stereo::readImage(dir.file("garbage.yaml")); }), ExitCode::kMalformedFile);
+  EXPECT_EQ(codeOf([&] { stereo::readImage(dir.file("missing.png")); }), ExitCode::kFileNotFound);
+}
+
+TEST(StereoCalibration, TooFewBoardViewsIsAStatusNotACrash) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  sim::World world(scene, sim::SimOptions{});
+  const pipeline::StereoPair pair = pipeline::renderPair(world, scene, StereoRigOptions{});
+  const std::vector<stereo::Image> a(3, pair.image1);
+  const std::vector<stereo::Image> b(3, pair.image2);
+  const stereo::CalibrationResult r = stereo::calibrate(a, b, stereo::CalibrationOptions{});
+  EXPECT_EQ(r.status, stereo::CalibrationStatus::kTooFewViews);
+  EXPECT_EQ(r.skipped.size(), 3u);
+  const stereo::CalibrationResult m = stereo::calibrate(a, std::vector<stereo::Image>(2, pair.image2), {});
+  EXPECT_EQ(m.status, stereo::CalibrationStatus::kSizeMismatch);
+}
+
+TEST(StereoMatcher, RejectsBadOptionsAndImages) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const stereo::StereoCalibration calib = exactCalibration(scene, StereoRigOptions{});
+  stereo::MatchOptions bad;
+  bad.downscale = 0;
+  EXPECT_THROW(stereo::StereoMatcher(calib, bad), std::invalid_argument);
+  bad = {};
+  bad.block_size = 4;
+  EXPECT_THROW(stereo::StereoMatcher(calib, bad), std::invalid_argument);
+  stereo::StereoCalibration none = calib;
+  none.T.setZero();
+  EXPECT_THROW(stereo::StereoMatcher(none, {}), std::invalid_argument);
+  const stereo::StereoMatcher m(calib, {});
+  stereo::Image small{10, 10, 3, std::vector<std::uint8_t>(300, 0)};
+  EXPECT_THROW(m.match(small, small), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tableclear
