@@ -73,6 +73,7 @@ void BM_RenderPair(benchmark::State& state) {
   sim::SimOptions options;
   options.textured = true;
   sim::World world(f.scene, options);
+  pipeline::renderPair(world, f.scene, f.rig);  // the GL context and textures are made on the first render
   for (auto _ : state) {
     pipeline::StereoPair pair = pipeline::renderPair(world, f.scene, f.rig);
     benchmark::DoNotOptimize(pair.image1.data.data());

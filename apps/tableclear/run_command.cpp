@@ -16,6 +16,7 @@
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/stereo_sim_environment.hpp"
 #include "tableclear/pipeline/trace.hpp"
 #include "tableclear/report/run_report.hpp"
 
@@ -79,6 +80,11 @@ int runRun(const RunArgs& args) {
   options.max_iterations = args.max_iterations;
   options.no_progress_limit = args.no_progress;
   options.reach.ik.seed = args.seed;
+  // A stereo frame is already downscaled: perception may have to thin it less.
+  if (args.sensor == "stereo") {
+    options.perception.decimation =
+        pipeline::stereoPerceptionDecimation(options.perception.decimation, args.stereo.downscale);
+  }
   std::string trace;
   options.on_iteration = [&](const pipeline::IterationRecord& r) {
     trace += pipeline::traceLine(r) + "\n";

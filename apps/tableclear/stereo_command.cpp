@@ -285,14 +285,17 @@ struct SensorRow {
   std::string status;
 };
 
-void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth, SensorRow* row) {
+void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth, int downscale, SensorRow* row) {
   const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
   perception::PerceptionInput input;
   input.cloud = &cloud;
   input.frame = perception::FrameSource::kCameraPose;
   input.camera_to_scene = frame.camera_to_scene;
   const auto t0 = std::chrono::steady_clock::now();
-  const perception::PerceptionResult seen = perception::perceive(input);
+  // As `run --sensor stereo` (stereoPerceptionDecimation).
+  perception::PerceptionOptions options;
+  if (downscale > 1) options.decimation = pipeline::stereoPerceptionDecimation(options.decimation, downscale);
+  const perception::PerceptionResult seen = perception::perceive(input, options);
   row->perceive_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   row->status = perception::perceptionStatusName(seen.status);
   row->found = static_cast<int>(seen.objects.size());
@@ -358,7 +361,7 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
     const DepthFrame k_frame = world.renderDepth();
     kinect.frame_ms = msSince(t0);
     kinect.depth = stereo::compareDepth(k_frame, exact);
-    segmentation(k_frame, truth, &kinect);
+    segmentation(k_frame, truth, 1, &kinect);
 
     SensorRow st;
     const stereo::StereoMatcher matcher(calib, match);
@@ -369,7 +372,7 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
     st.frame_ms = msSince(t0);
     st.match_ms = times.totalMs();
     st.depth = stereo::compareDepth(s_frame, exact);
-    segmentation(s_frame, truth, &st);
+    segmentation(s_frame, truth, match.downscale, &st);
 
     for (const auto* row : {&kinect, &st}) {
       const bool is_stereo = row == &st;
@@ -381,7 +384,8 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
                     : std::string("Kinect-like"),
           100 * row->depth.coverage(), 100 * row->depth.tableCoverage(), 1000 * row->depth.median_error_m,
           1000 * row->depth.p90_error_m, 1000 * row->depth.table_median_error_m, 1000 * row->depth.table_p90_error_m,
-          row->frame_ms, is_stereo ? fmt::format(" ({:.0f})", row->match_ms) : std::string(), row->found, row->truth,
+          row->frame_ms, is_stereo ? fmt::format(" ({:.0f})", row->match_ms) : std::string(),
+          row->status == "ok" ? std::to_string(row->found) : row->status, row->truth,
           row->matched, 1000 * row->centroid_err_m, row->iou, row->perceive_ms);
     }
   }

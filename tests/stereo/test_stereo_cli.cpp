@@ -138,16 +138,21 @@ TEST_F(StereoCli, BadInputGetsItsExitCodeAndWritesNothing) {
   // 30: stereo needs rendered images
   r = runCli("run " + kThesis + "simple3_1.json --sensor stereo --physics kinematic --out " + tmp.file("run"));
   EXPECT_EQ(r.code, 30) << r.output;
+  // 31: run with a calibration folder that is not there, before any simulation
+  r = runCli("run " + kThesis + "simple3_1.json --sensor stereo --calib " + tmp.file("nothing") + " --out " + tmp.file("run"));
+  EXPECT_EQ(r.code, 31) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.file("run/summary.json")));
 }
 
 TEST_F(StereoCli, ThesisSceneIsClearedWithTheStereoRig) {
   test::TempDir tmp;
   const test::CliRun r =
-      runCli("run " + kThesis + "simple3_1.json --sensor stereo --calib " + calibrationDir() + " --out " + tmp.file("run"));
+      runCli("run " + kThesis + "simple3_1.json --sensor stereo --out " + tmp.file("run"));
   std::printf("%s", r.output.c_str());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("CLEARED"), std::string::npos);
   EXPECT_NE(r.output.find("sensor stereo"), std::string::npos);
+  EXPECT_NE(r.output.find("calibrated from rendered views"), std::string::npos);
   EXPECT_TRUE(fs::exists(tmp.file("run/summary.json")));
 }
 
