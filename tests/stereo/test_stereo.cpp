@@ -228,3 +228,56 @@ TEST(StereoMatcher, RejectsBadOptionsAndImages) {
 
 }  // namespace
 }  // namespace tableclear
+
+namespace tableclear {
+namespace {
+
+TEST(SimRig, RenderViewFromTheSceneCameraIsTheExactDepthOfRender) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  sim::SimOptions options;
+  options.camera.noise.enabled = false;
+  sim::World world(scene, options);
+  const DepthFrame a = world.renderDepth();
+  DepthFrame b;
+  world.renderView(pipeline::rigCamera1(scene), &b, nullptr);
+  ASSERT_EQ(a.depth_m.size(), b.depth_m.size());
+  int differ = 0;
+  for (size_t i = 0; i < a.depth_m.size(); ++i) {
+    const bool both_nan = std::isnan(a.depth_m[i]) && std::isnan(b.depth_m[i]);
+    differ += both_nan || std::abs(a.depth_m[i] - b.depth_m[i]) < 1e-6f ? 0 : 1;
+  }
+  EXPECT_EQ(differ, 0);
+  // Camera 2 of the vertical rig sees the table top 0.7 m away too (same orientation).
+  DepthFrame c;
+  world.renderView(pipeline::rigCamera2(scene, StereoRigOptions{}), &c, nullptr);
+  EXPECT_NEAR(c.camera_to_scene.translation().y() - b.camera_to_scene.translation().y(), 0.13, 1e-9);
+  EXPECT_NEAR(c.depth_m[5 * 640 + 5], 0.7, 1e-4);
+  EXPECT_THROW(world.renderView(sim::ViewCamera{Pose::Identity(), 1280, 960, 45.0}, &c, nullptr), std::invalid_argument);
+  const Pose board = Pose::Identity();
+  EXPECT_THROW(world.renderView(pipeline::rigCamera1(scene), &c, nullptr, &board), std::invalid_argument);
+}
+
+TEST(SimRig, TexturesChangeThePixelsButNotThePhysics) {
+  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  sim::SimOptions plain;
+  sim::SimOptions textured;
+  textured.textured = true;
+  sim::World a(scene, plain);
+  sim::World b(scene, textured);
+  const auto pa = a.objects();
+  const auto pb = b.objects();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(pa[i].pose.matrix() == pb[i].pose.matrix()) << pa[i].name;
+  const sim::RgbImage ia = a.renderRgb();
+  const sim::RgbImage ib = b.renderRgb();
+  EXPECT_NE(ia.rgb, ib.rgb);
+  // Seeded: the same seed gives the same texels, another seed others.
+  sim::World b2(scene, textured);
+  EXPECT_EQ(b2.renderRgb().rgb, ib.rgb);
+  textured.texture_seed = 2;
+  sim::World b3(scene, textured);
+  EXPECT_NE(b3.renderRgb().rgb, ib.rgb);
+}
+
+}  // namespace
+}  // namespace tableclear
