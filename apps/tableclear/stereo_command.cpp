@@ -184,7 +184,14 @@ int runMatch(const StereoArgs& a, bool downscale_given, bool algo_given) {
                                                             im1.width, im1.height, im2.width, im2.height,
                                                             c.camera1.width, c.camera1.height));
   }
-  const stereo::StereoMatcher matcher(c, options);
+  // A calibration that loads but cannot rectify (e.g. two image sizes) is invalid content.
+  std::unique_ptr<stereo::StereoMatcher> made;
+  try {
+    made = std::make_unique<stereo::StereoMatcher>(c, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(ExitCode::kInvalidContent, a.calib + ": " + e.what());
+  }
+  const stereo::StereoMatcher& matcher = *made;
   stereo::MatchTimes times;
   const DepthFrame frame = matcher.match(im1, im2, &times);
   size_t valid = 0;

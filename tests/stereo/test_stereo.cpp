@@ -260,7 +260,8 @@ TEST(SimRig, RenderViewFromTheSceneCameraIsTheExactDepthOfRender) {
 TEST(SimRig, TexturesChangeThePixelsButNotThePhysics) {
   const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
   sim::SimOptions plain;
-  sim::SimOptions textured;
+  plain.settle_steps = 100;  // enough steps for contacts to matter; fewer keep the test quick
+  sim::SimOptions textured = plain;
   textured.textured = true;
   sim::World a(scene, plain);
   sim::World b(scene, textured);

@@ -9,7 +9,7 @@
 /// Frames. "Camera 1" (left in a horizontal rig, the reference) gives the output's viewpoint.
 /// Every camera frame is the optical one of depth_camera.hpp (z forward, x right, y down,
 /// metres). StereoCalibration::R, T map camera-1 coordinates to camera-2 coordinates
-/// (x₂ = R·x₁ + T, OpenCV's convention), so T is minus camera 2's position seen from camera 1.
+/// (x₂ = R·x₁ + T, OpenCV's convention), so camera 2's centre in camera-1 coordinates is −Rᵀ·T.
 /// The rectified camera-1 frame is camera 1 rotated by R1 (x_rect = R1·x₁); the output
 /// DepthFrame is in that frame, with camera_to_scene = camera1_to_scene · R1ᵀ.
 ///
