@@ -12,6 +12,7 @@ add_library(tableclear_core
   scene_io.cpp
   io.cpp
   object_model.cpp
+  footprint.cpp
   raycast.cpp
   depth_camera.cpp
   perfect_perception.cpp

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tableclear/core/footprint.hpp"
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
@@ -36,35 +37,6 @@ using perception::PerceptionStatus;
 const std::string kShared = TABLECLEAR_SHARED_DIR;
 const std::vector<std::string> kThesisScenes = {"simple3_1", "simple4_1", "simple5_1", "comparison1"};
 
-bool insideConvex(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
-  if (poly.size() < 3) return false;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector3d& a = poly[i];
-    const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
-    if ((b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x()) < 0) return false;
-  }
-  return true;
-}
-
-/// Intersection over union of two footprints (convex, CCW seen from above), on a 1 mm raster.
-double footprintIoU(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
-  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
-  for (const auto* poly : {&a, &b}) {
-    for (const auto& p : *poly) {
-      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
-    }
-  }
-  const double step = 0.001;
-  long inter = 0, uni = 0;
-  for (double x = x0 + step / 2; x < x1; x += step) {
-    for (double y = y0 + step / 2; y < y1; y += step) {
-      const bool in_a = insideConvex(a, x, y), in_b = insideConvex(b, x, y);
-      inter += in_a && in_b;
-      uni += in_a || in_b;
-    }
-  }
-  return uni == 0 ? 0.0 : static_cast<double>(inter) / static_cast<double>(uni);
-}
 
 struct ThesisRun {
   Scene scene;
