@@ -18,20 +18,6 @@ using namespace tableclear;
 
 const std::string kScene = std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/comparison1.json";
 
-stereo::StereoCalibration exactCalibration(const Scene& scene, const pipeline::StereoRigOptions& rig) {
-  stereo::StereoCalibration c;
-  const CameraIntrinsics k = CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg);
-  c.camera1.width = c.camera2.width = k.width;
-  c.camera1.height = c.camera2.height = k.height;
-  c.camera1.K << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
-  c.camera2.K = c.camera1.K;
-  const sim::ViewCamera c1 = pipeline::rigCamera1(scene);
-  const sim::ViewCamera c2 = pipeline::rigCamera2(scene, rig);
-  c.T = -(c1.optical_to_scene.inverse() * c2.optical_to_scene.translation());
-  c.camera1_to_scene = c1.optical_to_scene;
-  return c;
-}
-
 struct Fixture {
   Scene scene = readScene(kScene);
   pipeline::StereoRigOptions rig;
@@ -55,7 +41,7 @@ void BM_Match(benchmark::State& state, stereo::Algorithm algorithm) {
   options.algorithm = algorithm;
   options.block_size = algorithm == stereo::Algorithm::kBm ? 9 : 5;
   options.downscale = static_cast<int>(state.range(0));
-  const stereo::StereoMatcher matcher(exactCalibration(f.scene, f.rig), options);
+  const stereo::StereoMatcher matcher(pipeline::exactRigCalibration(f.scene, f.rig), options);
   stereo::MatchTimes times;
   double match_ms = 0.0;
   for (auto _ : state) {

@@ -23,12 +23,14 @@
 namespace tableclear::cli {
 namespace {
 
+const pipeline::LoopOptions kLoopDefaults;  // the loop's defaults are the CLI's
+
 struct RunArgs {
   std::string scene_path;
   std::string out_dir = "out/run";
   unsigned seed = 1;
-  int max_iterations = pipeline::LoopOptions{}.max_iterations;
-  int no_progress = pipeline::LoopOptions{}.no_progress_limit;
+  int max_iterations = kLoopDefaults.max_iterations;
+  int no_progress = kLoopDefaults.no_progress_limit;
   std::string strategy = "planner";
   std::string perception = "point-cloud";
   std::string physics = "mujoco";

@@ -35,6 +35,20 @@ sim::ViewCamera rigCamera2(const Scene& scene, const StereoRigOptions& rig) {
   return view;
 }
 
+stereo::StereoCalibration exactRigCalibration(const Scene& scene, const StereoRigOptions& rig) {
+  stereo::StereoCalibration c;
+  const CameraIntrinsics k = CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg);
+  c.camera1.width = c.camera2.width = k.width;
+  c.camera1.height = c.camera2.height = k.height;
+  c.camera1.K << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
+  c.camera2.K = c.camera1.K;
+  const sim::ViewCamera c1 = rigCamera1(scene);
+  const sim::ViewCamera c2 = rigCamera2(scene, rig);
+  c.T = -(c1.optical_to_scene.inverse() * c2.optical_to_scene.translation());  // x₂ = x₁ − c₂
+  c.camera1_to_scene = c1.optical_to_scene;
+  return c;
+}
+
 stereo::Image toStereoImage(const sim::RgbImage& image) {
   stereo::Image out;
   out.width = image.width;

@@ -34,21 +34,6 @@ const stereo::CalibrationResult& simCalibration() {
   return result;
 }
 
-/// The exact calibration of a simulated rig (what the renderer does, no estimation).
-stereo::StereoCalibration exactCalibration(const Scene& scene, const StereoRigOptions& rig) {
-  stereo::StereoCalibration c;
-  const CameraIntrinsics k = CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg);
-  c.camera1.width = c.camera2.width = k.width;
-  c.camera1.height = c.camera2.height = k.height;
-  c.camera1.K << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
-  c.camera2.K = c.camera1.K;
-  const sim::ViewCamera c1 = pipeline::rigCamera1(scene);
-  const sim::ViewCamera c2 = pipeline::rigCamera2(scene, rig);
-  c.T = -(c1.optical_to_scene.inverse() * c2.optical_to_scene.translation());  // x₂ = x₁ − c₂
-  c.camera1_to_scene = c1.optical_to_scene;
-  return c;
-}
-
 stereo::DepthComparison depthOf(const Scene& scene, const StereoRigOptions& rig, const stereo::StereoCalibration& calib,
                                 const stereo::MatchOptions& match) {
   sim::SimOptions options;
@@ -105,7 +90,7 @@ TEST(StereoDepth, HorizontalAndVerticalRigsBothRectifyAndMatch) {
   for (bool vertical : {true, false}) {
     StereoRigOptions rig;
     rig.vertical = vertical;
-    const stereo::StereoCalibration calib = exactCalibration(scene, rig);
+    const stereo::StereoCalibration calib = pipeline::exactRigCalibration(scene, rig);
     EXPECT_EQ(calib.vertical(), vertical);
     const stereo::DepthComparison c = depthOf(scene, rig, calib, stereo::MatchOptions{});
     print(vertical ? "vertical, exact calibration" : "horizontal, exact calibration", c);
@@ -117,7 +102,7 @@ TEST(StereoDepth, HorizontalAndVerticalRigsBothRectifyAndMatch) {
 TEST(StereoDepth, BlockMatchingAndDownscaleFourAlsoWork) {
   const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
   const StereoRigOptions rig;
-  const stereo::StereoCalibration calib = exactCalibration(scene, rig);
+  const stereo::StereoCalibration calib = pipeline::exactRigCalibration(scene, rig);
   stereo::MatchOptions bm;
   bm.algorithm = stereo::Algorithm::kBm;
   bm.block_size = 9;
@@ -141,7 +126,7 @@ TEST(StereoDepth, UntexturedSurfacesGiveNoReliableDepth) {
   const StereoRigOptions rig;
   sim::World world(scene, sim::SimOptions{});
   const pipeline::StereoPair pair = pipeline::renderPair(world, scene, rig);
-  const stereo::StereoMatcher matcher(exactCalibration(scene, rig), stereo::MatchOptions{});
+  const stereo::StereoMatcher matcher(pipeline::exactRigCalibration(scene, rig), stereo::MatchOptions{});
   DepthFrame truth;
   world.renderView(pipeline::rigCamera1(scene), &truth, nullptr);
   const stereo::DepthComparison c = stereo::compareDepth(matcher.match(pair.image1, pair.image2), truth);
@@ -211,7 +196,7 @@ TEST(StereoCalibration, TooFewBoardViewsIsAStatusNotACrash) {
 
 TEST(StereoMatcher, RejectsBadOptionsAndImages) {
   const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
-  const stereo::StereoCalibration calib = exactCalibration(scene, StereoRigOptions{});
+  const stereo::StereoCalibration calib = pipeline::exactRigCalibration(scene, StereoRigOptions{});
   stereo::MatchOptions bad;
   bad.downscale = 0;
   EXPECT_THROW(stereo::StereoMatcher(calib, bad), std::invalid_argument);

@@ -31,6 +31,10 @@ struct StereoRigOptions {
 sim::ViewCamera rigCamera1(const Scene& scene);
 sim::ViewCamera rigCamera2(const Scene& scene, const StereoRigOptions& rig);
 
+/// The rig's exact calibration: what the renderer does (pinhole of Scene::camera, the two
+/// cameras' poses), no estimation — the reference a chessboard calibration is measured against.
+stereo::StereoCalibration exactRigCalibration(const Scene& scene, const StereoRigOptions& rig);
+
 stereo::Image toStereoImage(const sim::RgbImage& image);
 
 struct StereoPair {
