@@ -44,6 +44,7 @@ struct Cell {
   int grasps = 0;
   int failed_grasps = 0;
   int fell_off = 0;
+  int cleared_into_bin = 0;  ///< cleared with every object in the bin (none fell off the table)
   std::vector<double> actions_cleared, actions_all, pushes, efficiency, perception, state, planning, reach,
       execution, backtracks, wall;
   double completion() const { return runs ? 100.0 * cleared / runs : 0.0; }
@@ -60,6 +61,7 @@ Cells cellsOf(const std::vector<BenchRow>& rows) {
     c.grasps += r.grasps;
     c.failed_grasps += r.failed_grasps;
     c.fell_off += r.fell_off;
+    c.cleared_into_bin += r.cleared && r.fell_off == 0 ? 1 : 0;
     c.actions_all.push_back(r.actions);
     if (r.cleared) {
       c.actions_cleared.push_back(r.actions);
@@ -224,6 +226,11 @@ std::string resultsMarkdown(const std::vector<BenchRow>& rows, const std::vector
   };
   for (const auto& s : strategies) {
     line("completion", s, [](const Cell& c) { return fmt::format("{:.0f} % ({}/{})", c.completion(), c.cleared, c.runs); });
+  }
+  for (const auto& s : strategies) {
+    line("completion, all in the bin", s, [](const Cell& c) {
+      return fmt::format("{:.0f} % ({}/{})", c.runs ? 100.0 * c.cleared_into_bin / c.runs : 0.0, c.cleared_into_bin, c.runs);
+    });
   }
   for (const auto& s : strategies) line("n° actions", s, [](const Cell& c) { return pm(stat(c.actions_cleared)); });
   md += "| n° actions | thesis (Table 7.1) |";

@@ -192,6 +192,8 @@ void StateOptions::validate() const {
   check(grasp_clearance_m >= 0 && std::isfinite(grasp_clearance_m), "grasp_clearance_m",
         grasp_clearance_m, ">= 0");
   check(workspace_radius_m > 0, "workspace_radius_m", workspace_radius_m, "> 0");
+  check(workspace_min_radius_m >= 0 && workspace_min_radius_m < workspace_radius_m, "workspace_min_radius_m",
+        workspace_min_radius_m, "in [0, workspace_radius_m)");
   check(width_tolerance_m >= 0 && width_tolerance_m < gripper.closing_m, "width_tolerance_m", width_tolerance_m,
         "in [0, gripper.closing_m)");
   check(support_clearance_m >= 0 && std::isfinite(support_clearance_m), "support_clearance_m",
@@ -320,15 +322,36 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
 
   // block_grasp(B, A): open gripper at A's grasp pose vs every other hull (thesis Algorithm 3).
   t0 = Clock::now();
-  for (int a = 0; a < n; ++a) {
-    const PlacedGripper gripper(ws.open_gripper, ws.grasps[static_cast<size_t>(a)].pose);
+  auto graspBlockers = [&](int a, const Pose& pose) {
+    const PlacedGripper gripper(ws.open_gripper, pose);
+    std::vector<int> blockers;
     for (int b = 0; b < n; ++b) {
       if (b == a || supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
-      if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) <
-          options.grasp_clearance_m) {
-        result.state.block_grasp.push_back({b, a});
+      if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) < options.grasp_clearance_m) {
+        blockers.push_back(b);
       }
     }
+    return blockers;
+  };
+  for (int a = 0; a < n; ++a) {
+    GraspInfo& grasp = ws.grasps[static_cast<size_t>(a)];
+    std::vector<int> blockers = graspBlockers(a, grasp.pose);
+    const ObjectModel& model = models[static_cast<size_t>(a)];
+    if (options.turned_grasps && grasp.fits && !blockers.empty() && model.box.size.x() <= options.gripper.opening_m) {
+      GraspInfo turned = grasp;
+      const Eigen::Vector3d z = grasp.pose.linear().col(2);
+      const Eigen::Vector3d y = model.axis1;
+      turned.pose.linear() << y.cross(z), y, z;
+      turned.width_m = model.box.size.x();
+      turned.turned = true;
+      std::vector<int> turned_blockers = graspBlockers(a, turned.pose);
+      if (turned_blockers.size() < blockers.size()) {
+        grasp = turned;
+        blockers = std::move(turned_blockers);
+        result.objects[static_cast<size_t>(a)].grasp = grasp;
+      }
+    }
+    for (int b : blockers) result.state.block_grasp.push_back({b, a});
   }
   result.timings.block_grasp_ms = msSince(t0);
 
@@ -360,20 +383,35 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
         }
         return true;
       };
-      auto stepLeavesWorkspace = [&](const Eigen::Vector3d& offset) {
-        if (!std::isfinite(options.workspace_radius_m)) return false;
+      // Distance of the grasp point (the centroid) and of the farthest footprint point from the
+      // workspace centre, in the table plane: the arm must reach down to the one and the
+      // object must not reach beyond the other.
+      auto reachSpan = [&](const Eigen::Vector3d& offset) {
         const Eigen::Vector3d center = table.project(options.workspace_center);
-        for (const auto& v : model.footprint) {
-          if ((table.project(v + offset) - center).norm() > options.workspace_radius_m) return true;
-        }
-        return false;
+        const double nearest = (table.project(model.centroid + offset) - center).norm();
+        double farthest = 0.0;
+        for (const auto& v : model.footprint) farthest = std::max(farthest, (table.project(v + offset) - center).norm());
+        return std::make_pair(nearest, farthest);
       };
+      const auto span_now = reachSpan(Eigen::Vector3d::Zero());
+      // An object already outside the workspace (shoved there by a neighbour) may still be
+      // pushed back: only a step that ends outside it *and* farther out than the object is now
+      // leaves it.
+      auto stepLeavesWorkspace = [&](const Eigen::Vector3d& offset) {
+        const auto [nearest, farthest] = reachSpan(offset);
+        return (farthest > options.workspace_radius_m && farthest > span_now.second + 1e-9) ||
+               (nearest < options.workspace_min_radius_m && nearest < span_now.first - 1e-9);
+      };
+      auto outOfView = [&](const Eigen::Vector3d& offset) {
+        int out = 0;
+        for (const auto& v : model.hull.vertices) out += options.in_view(v + offset) ? 0 : 1;
+        return out;
+      };
+      const int out_of_view_now = options.in_view ? outOfView(Eigen::Vector3d::Zero()) : 0;
+      // Likewise an object already at the edge of the view may be pushed further in.
       auto stepLeavesView = [&](const Eigen::Vector3d& offset) {
         if (!options.in_view) return false;
-        for (const auto& v : model.hull.vertices) {
-          if (!options.in_view(v + offset)) return true;
-        }
-        return false;
+        return outOfView(offset) > out_of_view_now;
       };
       auto stepLeavesTable = [&](const Eigen::Vector3d& offset) {
         for (const auto& v : model.footprint) {

@@ -55,6 +55,7 @@ const std::vector<NamedField>& fields() {
       {"use_sanity_criterion", &O::use_sanity_criterion},
       {"color_split_width_m", &O::color_split_width_m},
       {"color_split_distance", &O::color_split_distance},
+      {"color_split_brightness", &O::color_split_brightness},
       {"min_object_points", &O::min_object_points},
       {"top_cell_m", &O::top_cell_m},
       {"min_object_width_m", &O::min_object_width_m},
@@ -140,6 +141,7 @@ void PerceptionOptions::validate() const {
   require(smoothness_threshold > 0, "smoothness_threshold must be > 0", smoothness_threshold);
   require(color_split_width_m >= 0, "color_split_width_m must be >= 0", color_split_width_m);
   require(color_split_distance >= 0, "color_split_distance must be >= 0", color_split_distance);
+  require(color_split_brightness > 0, "color_split_brightness must be > 0", color_split_brightness);
   require(min_segment_supervoxels >= 0, "min_segment_supervoxels must be >= 0", min_segment_supervoxels);
   require(min_object_points >= 3, "min_object_points must be >= 3", min_object_points);
   require(top_cell_m == 0 || (top_cell_m >= 1e-4 && top_cell_m <= 0.05), "top_cell_m must be 0 (off) or in [1e-4, 0.05] m",

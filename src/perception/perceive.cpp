@@ -277,8 +277,10 @@ std::map<std::uint32_t, std::uint32_t> groupSupervoxels(
 /// one segment too wide for any gripper. Colour can: a segment whose footprint is wider than
 /// color_split_width_m across is regrouped with its edges cut where the two supervoxels'
 /// chromaticities (r, g, b divided by their sum — shading changes brightness, not
-/// chromaticity) differ by more than color_split_distance. Narrower segments, and clouds
-/// without colour, are left alone.
+/// chromaticity) differ by more than color_split_distance, or, between two supervoxels that
+/// both face up (normals within 30° of the table's: one top lit one way), their brightnesses by
+/// more than color_split_brightness of the brighter. Narrower segments, and clouds without
+/// colour, are left alone.
 void splitWideSegmentsByColour(const std::map<std::uint32_t, pcl::Supervoxel<PointT>::Ptr>& clusters,
                                const pcl::PointCloud<pcl::PointXYZL>& labelled, const std::vector<LabelEdge>& edges,
                                const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, const PerceptionOptions& o,
@@ -305,6 +307,19 @@ void splitWideSegmentsByColour(const std::map<std::uint32_t, pcl::Supervoxel<Poi
     const float sum = static_cast<float>(c.r) + static_cast<float>(c.g) + static_cast<float>(c.b) + 1.0f;
     return Eigen::Vector2f(static_cast<float>(c.r) / sum, static_cast<float>(c.g) / sum);
   };
+  auto brightness = [&](std::uint32_t label) {
+    const auto it = clusters.find(label);
+    if (it == clusters.end()) return 0.0f;
+    const PointT& c = it->second->centroid_;
+    return static_cast<float>(c.r) + static_cast<float>(c.g) + static_cast<float>(c.b);
+  };
+  const Eigen::Vector3f up = e1.cross(e2).normalized().cast<float>();
+  auto facesUp = [&](std::uint32_t label) {
+    const auto it = clusters.find(label);
+    if (it == clusters.end()) return false;
+    const Eigen::Vector3f nrm = it->second->normal_.getNormalVector3fMap();
+    return std::isfinite(nrm.squaredNorm()) && std::abs(nrm.dot(up)) >= 0.866f * nrm.norm();
+  };
   std::vector<std::uint32_t> labels;
   for (const auto& [label, seg] : *segment_of) {
     if (wide.count(seg) != 0) labels.push_back(label);
@@ -313,10 +328,103 @@ void splitWideSegmentsByColour(const std::map<std::uint32_t, pcl::Supervoxel<Poi
   for (const auto& e : edges) {
     const std::uint32_t sa = segment_of->at(e.a), sb = segment_of->at(e.b);
     if (sa != sb || wide.count(sa) == 0) continue;
-    const bool same_colour = (chroma(e.a) - chroma(e.b)).norm() <= o.color_split_distance;
+    bool same_colour = (chroma(e.a) - chroma(e.b)).norm() <= o.color_split_distance;
+    if (same_colour && o.color_split_brightness < 1.0 && facesUp(e.a) && facesUp(e.b)) {
+      const float ba = brightness(e.a), bb = brightness(e.b);
+      same_colour = std::abs(ba - bb) <= o.color_split_brightness * std::max({ba, bb, 1.0f});
+    }
     within.push_back({e.a, e.b, e.joins && same_colour});
   }
-  const auto parts = groupLabels(labels, within, static_cast<std::uint32_t>(o.min_segment_supervoxels));
+  // Parts of at most min_segment_supervoxels supervoxels (a 3 cm object's top is one or two)
+  // join their nearest-coloured neighbouring part only when its colour is close (within twice
+  // the thresholds) or is a mix of two neighbours' (a seam): joining the largest neighbour, as
+  // groupLabels does, would put a small object touching a big one of another colour straight
+  // back into it.
+  auto parts = groupLabels(labels, within, 0);
+  struct Part {
+    std::vector<std::uint32_t> labels;
+    Eigen::Vector2f chroma = Eigen::Vector2f::Zero();
+    float brightness = 0.0f;
+    Eigen::Vector3f rgb = Eigen::Vector3f::Zero();  // mean colour, 0–255
+  };
+  auto rgbOf = [&](std::uint32_t label) {
+    const auto it = clusters.find(label);
+    if (it == clusters.end()) return Eigen::Vector3f(0, 0, 0);
+    const PointT& c = it->second->centroid_;
+    return Eigen::Vector3f(static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b));
+  };
+  std::map<std::uint32_t, Part> part_of;
+  for (const auto& [label, part] : parts) {
+    Part& p = part_of[part];
+    const float n = static_cast<float>(p.labels.size());
+    p.chroma = (p.chroma * n + chroma(label)) / (n + 1);
+    p.brightness = (p.brightness * n + brightness(label)) / (n + 1);
+    p.rgb = (p.rgb * n + rgbOf(label)) / (n + 1);
+    p.labels.push_back(label);
+  }
+  // A supervoxel straddling the seam of two touching objects has a mix of their colours: in
+  // RGB, near the segment between them (within 15 of 255).
+  auto isMixOf = [](const Part& x, const Part& a, const Part& b) {
+    const Eigen::Vector3f ab = b.rgb - a.rgb;
+    const float len2 = ab.squaredNorm();
+    const float t = len2 > 0 ? std::clamp((x.rgb - a.rgb).dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
+    return (x.rgb - (a.rgb + t * ab)).norm() <= 15.0f;
+  };
+  auto colourDistance = [&](const Part& x, const Part& y) {
+    const double dc = (x.chroma - y.chroma).norm() / std::max(o.color_split_distance, 1e-9);
+    const double db = std::abs(x.brightness - y.brightness) / std::max({x.brightness, y.brightness, 1.0f}) /
+                      std::max(o.color_split_brightness, 1e-9);
+    return std::max(dc, o.color_split_brightness < 1.0 ? db : 0.0);
+  };
+  const auto min_size = static_cast<std::size_t>(std::max(0, o.min_segment_supervoxels));
+  for (bool merged = true; merged;) {
+    merged = false;
+    std::set<std::pair<std::size_t, std::uint32_t>> small;  // (size, part), smallest first
+    for (const auto& [id, p] : part_of) {
+      if (p.labels.size() <= min_size) small.emplace(p.labels.size(), id);
+    }
+    for (const auto& [size, id] : small) {
+      std::set<std::uint32_t> neighbours;
+      for (const auto& e : within) {
+        const std::uint32_t pa = parts.at(e.a), pb = parts.at(e.b);
+        if (pa == id && pb != id) neighbours.insert(pb);
+        if (pb == id && pa != id) neighbours.insert(pa);
+      }
+      std::uint32_t into = 0;
+      double best = 2.0;  // close: within twice the thresholds
+      for (const auto other : neighbours) {
+        const double d = colourDistance(part_of.at(id), part_of.at(other));
+        if (d <= best) best = d, into = other;
+      }
+      if (into == 0) {  // no close colour: a seam between two others joins the nearer of them
+        bool mix = false;
+        for (auto i = neighbours.begin(); i != neighbours.end() && !mix; ++i) {
+          for (auto j = std::next(i); j != neighbours.end() && !mix; ++j) {
+            mix = isMixOf(part_of.at(id), part_of.at(*i), part_of.at(*j));
+          }
+        }
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const auto other : neighbours) {
+          const double d = colourDistance(part_of.at(id), part_of.at(other));
+          if (mix && d < nearest) nearest = d, into = other;
+        }
+      }
+      if (into == 0) continue;
+      Part& target = part_of.at(into);
+      const Part& gone = part_of.at(id);
+      const float na = static_cast<float>(target.labels.size()), nb = static_cast<float>(gone.labels.size());
+      target.chroma = (target.chroma * na + gone.chroma * nb) / (na + nb);
+      target.brightness = (target.brightness * na + gone.brightness * nb) / (na + nb);
+      target.rgb = (target.rgb * na + gone.rgb * nb) / (na + nb);
+      for (const auto label : gone.labels) {
+        target.labels.push_back(label);
+        parts[label] = into;
+      }
+      part_of.erase(id);
+      merged = true;
+      break;  // sizes and neighbours changed: start again
+    }
+  }
   for (const auto& [label, part] : parts) (*segment_of)[label] = part;
 }
 
@@ -736,6 +844,7 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
     result.object_points.push_back(std::move(pts));
   }
   result.timings.model_ms = msSince(t0);
+  result.dropped_at_image_border = clipped;
 
   // Labels of every filtered point.
   result.labelled_points.reserve(cloud->size());

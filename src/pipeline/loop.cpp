@@ -51,6 +51,16 @@ Perceived perceiveObservation(Environment& env, const LoopOptions& options, cons
   input.frame = perception::FrameSource::kCameraPose;
   input.camera_to_scene = frame.camera_to_scene;
   perception::PerceptionResult r = perception::perceive(input, options.perception);
+  if (options.act_on_clipped_objects && r.status == perception::PerceptionStatus::kOk && r.objects.empty() &&
+      r.dropped_at_image_border > 0) {
+    // Only objects cut by the image border are left (shoved there by a neighbour, or fallen
+    // over and rolled): model them from what is seen rather than stop with them on the table.
+    perception::PerceptionOptions keep_clipped = options.perception;
+    keep_clipped.image_border_px = 0;
+    keep_clipped.table_edge_margin_m = 0.0;  // the table seen ends at the image border too
+    r = perception::perceive(input, keep_clipped);
+    r.message += " (objects at the image's edge kept: nothing else is left)";
+  }
   out.status = r.status;
   out.message = r.message;
   out.table = std::move(r.table);
@@ -115,8 +125,13 @@ void LoopOptions::validate() const {
   if (push_view_border_px < 0) throw std::invalid_argument("LoopOptions::push_view_border_px must be >= 0");
   if (!(grasp_width_tolerance_m >= 0)) throw std::invalid_argument("LoopOptions::grasp_width_tolerance_m must be >= 0");
   if (!(push_workspace_radius_m >= 0)) throw std::invalid_argument("LoopOptions::push_workspace_radius_m must be >= 0");
+  if (!(push_workspace_min_radius_m >= 0) ||
+      (push_workspace_radius_m > 0 && push_workspace_min_radius_m >= push_workspace_radius_m)) {
+    throw std::invalid_argument("LoopOptions::push_workspace_min_radius_m must be >= 0 and below push_workspace_radius_m");
+  }
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
   if (no_progress_limit < 1) throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
+  if (stall_pushes < 0) throw std::invalid_argument("LoopOptions::stall_pushes must be >= 0");
   if (perception_source == PerceptionSource::kPointCloud) perception.validate();
   ground_truth_perception.validate();
   reach.ik.validate();
@@ -137,6 +152,8 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
   options.validate();
   RunResult run;
   int idle_actions = 0;  // consecutive executed actions that changed nothing
+  int stalled_pushes = 0;  // consecutive pushes that removed nothing
+  std::size_t first_rung = 0;  // raised by the stall rule, reset when something is removed
 
   for (int iteration = 1;; ++iteration) {
     IterationRecord rec;
@@ -171,6 +188,7 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       stop = StopReason::kNothingActionable;
     }
     if (stop) {
+      run.final_perception = seen.message;
       run.stop = *stop;
       run.cleared = *stop == StopReason::kCleared;
       break;
@@ -181,7 +199,7 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
     geometry::StateResult state_result;
     double ik_ms = 0.0;
     double planning_ms = 0.0;
-    for (std::size_t rung = 0; rung < options.ladder.size(); ++rung) {
+    for (std::size_t rung = first_rung; rung < options.ladder.size(); ++rung) {
       geometry::StateOptions state_options = options.state;
       state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
       state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
@@ -193,9 +211,14 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
         };
       }
       state_options.width_tolerance_m = std::max(state_options.width_tolerance_m, options.grasp_width_tolerance_m);
+      state_options.turned_grasps = state_options.turned_grasps || options.turned_grasps;
       if (options.push_workspace_radius_m > 0) {
         state_options.workspace_center = robot.shoulder();
         state_options.workspace_radius_m = options.push_workspace_radius_m;
+      }
+      if (options.push_workspace_min_radius_m > 0) {
+        state_options.workspace_center = robot.shoulder();
+        state_options.workspace_min_radius_m = options.push_workspace_min_radius_m;
       }
       t0 = Clock::now();
       state_result = geometry::generateState(seen.objects, seen.table, state_options);
@@ -230,6 +253,7 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
     rec.times.planning_ms = planning_ms;
     rec.times.reachability_ms = ik_ms;
     rec.state = planned.state;
+    rec.geometry = state_result.objects;
     rec.plan = planned.result;
     for (auto o : planned.unactionable) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
     for (auto o : planned.uncleared) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
@@ -242,6 +266,7 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       run.times += rec.times;
       if (options.on_iteration) options.on_iteration(run.records.back());
       run.iterations = iteration;
+      run.final_perception = seen.message;
       run.stop = StopReason::kNothingActionable;
       break;
     }
@@ -277,6 +302,17 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
     for (const auto& n : rec.outcome.removed) run.removed.push_back(n);
     for (const auto& n : rec.outcome.fell_off_table) run.fell_off_table.push_back(n);
     idle_actions = rec.outcome.progress() ? 0 : idle_actions + 1;
+    if (!rec.outcome.removed.empty() || !rec.outcome.fell_off_table.empty()) {
+      stalled_pushes = 0;
+      first_rung = 0;
+    } else if (action.kind == symbolic::Action::Kind::kPush && options.stall_pushes > 0 &&
+               ++stalled_pushes >= options.stall_pushes) {
+      stalled_pushes = 0;
+      // Not into the last rung, whose pushes may shove others along: two objects moving
+      // together are what stalls, and shoving is how they do.
+      const std::size_t cap = options.ladder.size() >= 2 ? options.ladder.size() - 2 : 0;
+      first_rung = std::max(first_rung, std::min(static_cast<std::size_t>(rec.rung) + 1, cap));
+    }
 
     run.records.push_back(rec);
     run.times += rec.times;

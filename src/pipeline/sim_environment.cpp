@@ -1,6 +1,7 @@
 #include "tableclear/pipeline/sim_environment.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace tableclear::pipeline {
@@ -53,6 +54,11 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
       }
     }
     placements_[i] = now;
+    if (now == sim::Placement::kOnTable) {
+      const Pose& after = outcome.objects[i].after;
+      const double cos_tilt = std::clamp(after.linear()(2, 2), -1.0, 1.0);
+      report.on_table_after.push_back({outcome.objects[i].name, after.translation(), std::acos(cos_tilt) * 180.0 / M_PI});
+    }
   }
   report.sim_s = outcome.sim_seconds;
   report.wall_ms = outcome.wall_seconds * 1000.0;

@@ -43,9 +43,20 @@ std::string traceLine(const IterationRecord& r) {
   j["observation"] = {{"points", r.observed_points},
                       {"perception", perception::perceptionStatusName(r.perception_status)}};
   Json objects = Json::array();
-  for (const auto& o : r.objects) {
-    objects.push_back({{"name", o.name}, {"centroid", vec(o.centroid)}, {"size", vec(o.box.size)},
-                       {"points", o.top_points.size()}});
+  for (std::size_t i = 0; i < r.objects.size(); ++i) {
+    const ObjectModel& o = r.objects[i];
+    Json object{{"name", o.name}, {"centroid", vec(o.centroid)}, {"size", vec(o.box.size)},
+                {"points", o.top_points.size()}};
+    if (i < r.geometry.size()) {
+      const geometry::ObjectState& g = r.geometry[i];
+      object["grasp"] = {{"width_m", g.grasp.width_m}, {"fits", g.grasp.fits}};
+      Json pushes = Json::array();
+      for (const auto& p : g.pushes) {
+        pushes.push_back({{"status", geometry::pushStatusName(p.status)}, {"length_m", p.length_m}, {"cost", p.cost}});
+      }
+      object["pushes"] = pushes;
+    }
+    objects.push_back(object);
   }
   j["objects"] = objects;
   j["rung"] = {{"index", r.rung}, {"grasp_clearance_m", r.grasp_clearance_m}, {"path_blocks_push", r.path_blocks_push},
@@ -74,6 +85,13 @@ std::string traceLine(const IterationRecord& r) {
                     {"fell_off_table", names(r.outcome.fell_off_table)},
                     {"sim_s", r.outcome.sim_s},
                     {"message", r.outcome.message}};
+    if (!r.outcome.on_table_after.empty()) {
+      Json truth = Json::array();
+      for (const auto& t : r.outcome.on_table_after) {
+        truth.push_back({{"name", t.name}, {"xyz", vec(t.xyz)}, {"tilt_deg", t.tilt_deg}});
+      }
+      j["outcome"]["on_table_after"] = truth;
+    }
   } else {
     j["action"] = nullptr;
   }
@@ -93,6 +111,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["seed"] = info.seed;
   j["cleared"] = run.cleared;
   j["stop"] = stopReasonName(run.stop);
+  j["final_perception"] = run.final_perception;
   j["objects_total"] = info.objects_total;
   j["objects_removed"] = run.removed.size();
   j["actions"] = run.actions;

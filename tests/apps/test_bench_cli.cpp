@@ -81,8 +81,8 @@ class BenchCli : public ::testing::Test {
     write("scenes/a_separated.json", sceneJson("separated", {{"a", 0.45, 0.2, 0.05, 0.10, 0.06},
                                                              {"b", 0.6, -0.2, 0.04, 0.12, 0.05},
                                                              {"c", 0.7, 0.05, 0.05, 0.05, 0.05}}));
-    write("scenes/b_touching.json", sceneJson("touching", {{"left", 0.55, 0.0325, 0.07, 0.06, 0.05},
-                                                           {"right", 0.55, -0.0325, 0.07, 0.06, 0.07}}));
+    write("scenes/b_touching.json", sceneJson("touching", {{"left", 0.55, 0.0325, 0.08, 0.06, 0.05},
+                                                           {"right", 0.55, -0.0325, 0.08, 0.06, 0.07}}));
     return path("scenes");
   }
   tableclear::test::TempDir dir_;
@@ -134,6 +134,7 @@ TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
   // Columns by object count: the touching pair (2 objects), then the separated boxes (3).
   EXPECT_NE(md.find("| completion | grasp-only | 0 % (0/1) | 100 % (1/1) |"), std::string::npos) << md;
   EXPECT_NE(md.find("| completion | planner | 100 % (1/1) | 100 % (1/1) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| completion, all in the bin | planner | 100 % (1/1) | 100 % (1/1) |"), std::string::npos) << md;
   EXPECT_NE(md.find("| touching | grasp-only | 2 | 0 | 0 | nothing_actionable |"), std::string::npos) << md;
   for (const char* svg : {"completion.svg", "actions.svg"}) {
     const std::string text = tableclear::readTextFile(path(std::string("out/") + svg));
@@ -172,8 +173,8 @@ TEST_F(BenchCli, MujocoRunsAgreeAcrossWorkerCounts) {
   // Two small scenes, two strategies, in MuJoCo: with two worker threads (two Worlds, two OSMesa
   // contexts rendering at once) the rows are the ones one worker gives, timings aside.
   write("scenes/pair.json", sceneJson("pair", {{"a", 0.5, 0.12, 0.05, 0.08, 0.05}, {"b", 0.65, -0.1, 0.05, 0.05, 0.05}}));
-  write("scenes/touching.json", sceneJson("touching", {{"left", 0.55, 0.0325, 0.07, 0.06, 0.05},
-                                                       {"right", 0.55, -0.0325, 0.07, 0.06, 0.07}}));
+  write("scenes/touching.json", sceneJson("touching", {{"left", 0.55, 0.0325, 0.08, 0.06, 0.05},
+                                                       {"right", 0.55, -0.0325, 0.08, 0.06, 0.07}}));
   const std::string common = "bench --scenes " + path("scenes") + " --strategies planner,grasp-only --physics mujoco -q";
   const CliRun two = runCli(common + " --jobs 2 --out " + path("two"));
   ASSERT_EQ(two.code, 0) << two.output;

@@ -361,8 +361,8 @@ TEST_F(Cli, RunClearsTheDefaultSceneAndWritesItsReport) {
 TEST_F(Cli, RunGraspOnlyOnTheKinematicTableIsNotClearedAndSaysWhy) {
   // Two boxes 5 mm apart: neither can be grasped, and the grasp-only strategy may not push.
   const std::string scene = write("pair.json", R"({"format":"tableclear-scene/1","name":"pair","table":{"center":[0.75,0],"size":[1.2,1.0]},"objects":[
-      {"name":"left","shape":"box","size":[0.07,0.06,0.05],"xyz":[0.55,0.0325,0.025]},
-      {"name":"right","shape":"box","size":[0.07,0.06,0.07],"xyz":[0.55,-0.0325,0.035]}]})");
+      {"name":"left","shape":"box","size":[0.08,0.06,0.05],"xyz":[0.55,0.0325,0.025]},
+      {"name":"right","shape":"box","size":[0.08,0.06,0.07],"xyz":[0.55,-0.0325,0.035]}]})");
   const CliRun r = runCli("run " + scene + " --physics kinematic --strategy grasp-only --out " + path("g"));
   EXPECT_EQ(r.code, 10) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("g/summary.json")));

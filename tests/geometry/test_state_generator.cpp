@@ -102,6 +102,35 @@ TEST(StateGenerator, BoxesOneCentimetreApartBlockEachOthersGrasp) {
   EXPECT_TRUE(g.on().empty());
 }
 
+TEST(StateGenerator, TurnedGraspAvoidsTheNeighboursBesideAShortBox) {
+  // Two 6 x 4.5 cm boxes side by side along y with a 3 cm gap: grasped across, the open fingers
+  // (7 cm apart, 3 cm thick, along y) reach into the neighbour and each blocks the other. Both
+  // fit the gripper along x too (6 cm < 7 cm opening): turned a quarter, the fingers close along
+  // x and the gripper is only its 6 cm depth wide along y, leaving 2.25 cm to the neighbour.
+  const Scene scene = sceneOf({box("a", 0.6, 0.0, {0.06, 0.045, 0.05}), box("b", 0.6, 0.075, {0.06, 0.045, 0.05})});
+  const auto across = generate(scene);
+  EXPECT_EQ(across.blockGrasp(), (Facts2{{"a", "b"}, {"b", "a"}}));
+  EXPECT_FALSE(across.object("a").grasp.turned);
+  StateOptions turned_options;
+  turned_options.turned_grasps = true;
+  const auto turned = generate(scene, turned_options);
+  EXPECT_TRUE(turned.blockGrasp().empty());
+  for (const char* name : {"a", "b"}) {
+    const GraspInfo& g = turned.object(name).grasp;
+    EXPECT_TRUE(g.turned) << name;
+    EXPECT_TRUE(g.fits) << name;
+    EXPECT_NEAR(g.width_m, 0.06, 0.003) << name;  // the box's length, now across the fingers
+    // Fingers close along the principal axis (x here), still approaching down the normal.
+    EXPECT_NEAR(std::abs(g.pose.linear().col(1).dot(Eigen::Vector3d::UnitX())), 1.0, 1e-6) << name;
+    EXPECT_NEAR(g.pose.linear().col(2).z(), -1.0, 1e-9) << name;
+  }
+  // A long box cannot be turned: 12 cm does not fit the opening, the blocked grasp stays.
+  const auto long_boxes = generate(sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}), box("b", 0.6, 0.06, {0.12, 0.05, 0.05})}),
+                                   turned_options);
+  EXPECT_EQ(long_boxes.blockGrasp(), (Facts2{{"a", "b"}, {"b", "a"}}));
+  EXPECT_FALSE(long_boxes.object("a").grasp.turned);
+}
+
 TEST(StateGenerator, BoxesFarApartDoNotBlock) {
   // 20 cm gap: beyond the pushing pose (5 cm offset + 6 cm gripper depth) and the grasp margin.
   const auto g = generate(sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}),
@@ -195,6 +224,33 @@ TEST(StateGenerator, PushThatLeavesTheCameraViewIsInfeasible) {
   EXPECT_TRUE(g.object("o0").pushes[2].feasible());  // −x: stays in view
   EXPECT_TRUE(generate(scene).object("o0").pushes[0].feasible());  // no view given: no constraint
   EXPECT_STREQ(pushStatusName(PushStatus::kLeavesView), "leaves_view");
+}
+
+TEST(StateGenerator, ObjectsOutsideTheViewOrWorkspaceMayBePushedBackOnly) {
+  // The pair above, seen by a view that ends at x = 0.6: o0's far end (x = 0.625) is already out.
+  // Pushing it further out (+x) loses more of it; pushing it back in (−x) is allowed.
+  StateOptions options;
+  options.in_view = [](const Eigen::Vector3d& p) { return p.x() < 0.6; };
+  const Scene scene =
+      sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}), box("o1", 0.55, 0.06, {0.15, 0.05, 0.05})});
+  auto g = generate(scene, options);
+  EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kLeavesView);
+  EXPECT_TRUE(g.object("o0").pushes[1].feasible());
+  // Workspace: from the origin, 0.56 to 0.6 m. o0 spans x 0.475–0.625, its centroid at 0.55:
+  // already beyond both bounds, so pushes along x (dir1 out, dir2 in) each take it further out.
+  options = StateOptions{};
+  options.workspace_radius_m = 0.6;
+  options.workspace_min_radius_m = 0.56;
+  g = generate(scene, options);
+  EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kLeavesWorkspace);
+  EXPECT_EQ(g.object("o0").pushes[1].status, PushStatus::kLeavesWorkspace);
+  // Without the inner bound, −x brings its far end back inside: feasible.
+  options.workspace_min_radius_m = 0.0;
+  g = generate(scene, options);
+  EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kLeavesWorkspace);
+  EXPECT_TRUE(g.object("o0").pushes[1].feasible());
+  options.workspace_min_radius_m = 0.7;  // above the outer bound
+  EXPECT_THROW(options.validate(), std::invalid_argument);
 }
 
 TEST(StateGenerator, PushCostFollowsTheClearanceAtThePushingPose) {

@@ -68,9 +68,11 @@ TEST_P(Loop, SeparatedObjectsAreClearedWithOneGraspEach) {
 // Two boxes side by side, 5 mm apart, each to be grasped across y: a finger would have to go
 // into the gap, so each blocks the other's grasp even at plain collision and one must be
 // pushed away first; without pushes the table cannot be cleared. Different heights keep them
-// apart for the segmentation (two flat tops at one height 5 mm apart merge into one).
+// apart for the segmentation (two flat tops at one height 5 mm apart merge into one). 8 cm
+// long: too long for the 7 cm opening, so neither can be grasped turned a quarter either
+// (StateOptions::turned_grasps; at 7 cm the turned grasp takes them at the 5 mm rung).
 Scene touchingPair() {
-  return sceneOf({box("left", 0.55, 0.0325, {0.07, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.07, 0.06, 0.07})});
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
 }
 
 TEST_P(Loop, TouchingBoxesNeedAPush) {
@@ -120,6 +122,29 @@ INSTANTIATE_TEST_SUITE_P(BothPerceptions, Loop,
                            return param_info.param == PerceptionSource::kGroundTruth ? "GroundTruth" : "PointCloud";
                          });
 
+TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
+  // The default camera sees y ±0.27 m at the top of a 4 cm box: a 12 x 4 cm box lying along x
+  // at y = 0.27 reaches past the image's edge by half. Perception drops it as seen in part;
+  // with nothing else on the table the loop perceives again keeping it and grasps it.
+  const Scene scene = sceneOf({box("edge", 0.6, 0.27, {0.12, 0.04, 0.04})});
+  auto run = [&](bool act_on_clipped) {
+    KinematicEnvironment env(scene);
+    LoopOptions options;
+    options.act_on_clipped_objects = act_on_clipped;
+    options.max_iterations = 5;
+    return runLoop(env, kinematics::RobotModel::barrettWam(), options);
+  };
+  const RunResult off = run(false);
+  EXPECT_EQ(off.stop, StopReason::kNothingActionable);
+  EXPECT_EQ(off.actions, 0);
+  EXPECT_NE(off.final_perception.find("image's edge dropped"), std::string::npos) << off.final_perception;
+  const RunResult on = run(true);
+  EXPECT_TRUE(on.cleared) << on.final_perception;
+  EXPECT_EQ(on.removed, (std::vector<std::string>{"edge"}));
+  ASSERT_FALSE(on.records.empty());
+  EXPECT_EQ(on.records.front().objects.size(), 1u);
+}
+
 TEST(LoopLadder, DeadlockedThesisSceneIsClearedByRelaxingTheClearance) {
   // simple5_1: at 2 cm every object blocks another and no plan exists at all.
   const Scene scene = readScene(kShared + "/scenes/thesis/simple5_1.json");
@@ -146,6 +171,53 @@ TEST(LoopTrace, SameSeedSameTrace) {
   EXPECT_EQ(a.find("times_ms"), std::string::npos);
 }
 
+/// Pushes that seem to work but change nothing: the pushed object is reported moved and stays
+/// where it was (two touching objects pushed together, back and forth, in simulation).
+class StuckPushEnvironment : public Environment {
+ public:
+  explicit StuckPushEnvironment(Scene scene) : inner_(std::move(scene)) {}
+  DepthFrame observe() override { return inner_.observe(); }
+  std::optional<Scene> groundTruth() const override { return inner_.groundTruth(); }
+  ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
+                          const std::vector<geometry::Waypoint>& waypoints,
+                          const std::vector<Eigen::VectorXd>& joints) override {
+    if (action.kind == symbolic::Action::Kind::kGrasp) return inner_.execute(action, target, waypoints, joints);
+    ExecutionReport report;
+    report.moved.push_back(target.name);
+    return report;
+  }
+
+ private:
+  KinematicEnvironment inner_;
+};
+
+TEST(LoopStall, PushesThatRemoveNothingRelaxTheLadder) {
+  auto rungsOfPushes = [](int stall_pushes) {
+    StuckPushEnvironment env(touchingPair());
+    LoopOptions options;
+    options.perception_source = PerceptionSource::kGroundTruth;
+    options.turned_grasps = false;
+    options.max_iterations = 9;
+    options.stall_pushes = stall_pushes;
+    std::vector<int> rungs;
+    for (const auto& r : runLoop(env, kinematics::RobotModel::barrettWam(), options).records) {
+      if (r.action && r.action->kind == symbolic::Action::Kind::kPush) rungs.push_back(r.rung);
+    }
+    return rungs;
+  };
+  const std::vector<int> without = rungsOfPushes(0);
+  ASSERT_EQ(without.size(), 9u);
+  EXPECT_TRUE(std::all_of(without.begin(), without.end(), [&](int r) { return r == without[0]; }));
+  const std::vector<int> with = rungsOfPushes(3);
+  ASSERT_GE(with.size(), 7u);
+  // The first rung with a plan (here 1: at rung 0 the gripper's path blocks every push).
+  EXPECT_EQ(with[0], without[0]);
+  EXPECT_EQ(with[2], without[0]);
+  EXPECT_GT(with[3], with[2]);  // three pushes that removed nothing: one rung down
+  EXPECT_GT(with[6], with[3]);  // three more: another
+  EXPECT_TRUE(std::is_sorted(with.begin(), with.end()));
+}
+
 TEST(LoopOptionsTest, BadOptionsThrow) {
   LoopOptions options;
   options.ladder = {{0.01, true, false}, {0.02, true, false}};
@@ -157,6 +229,12 @@ TEST(LoopOptionsTest, BadOptionsThrow) {
   options = LoopOptions{};
   options.max_iterations = 0;
   EXPECT_THROW(options.validate(), std::invalid_argument);
+  LoopOptions stall;
+  stall.stall_pushes = -1;
+  EXPECT_THROW(stall.validate(), std::invalid_argument);
+  LoopOptions inner;
+  inner.push_workspace_min_radius_m = 0.8;  // beyond the outer radius
+  EXPECT_THROW(inner.validate(), std::invalid_argument);
 }
 
 TEST(LoopStop, MaxIterations) {

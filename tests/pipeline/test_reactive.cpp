@@ -194,7 +194,7 @@ LoopRun runWith(const Scene& scene, Strategy strategy, std::uint32_t seed = 1) {
 
 // tests/pipeline/test_loop.cpp's pair: side by side, 5 mm apart, each grasped across y.
 Scene touchingPair() {
-  return sceneOf({box("left", 0.55, 0.0325, {0.07, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.07, 0.06, 0.07})});
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
 }
 
 TEST(ReactiveLoop, ClearsSeparatedObjectsWithOneGraspEach) {

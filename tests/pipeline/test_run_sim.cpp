@@ -103,7 +103,7 @@ TEST(RunSim, SeparatedObjectsAreClearedWithThreeGrasps) {
 
 // Side by side, 5 mm apart, each grasped across y: a finger would have to enter the gap.
 Scene touchingPair() {
-  return sceneOf({box("left", 0.55, 0.0325, {0.07, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.07, 0.06, 0.07})},
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})},
                  "touching");
 }
 

@@ -117,8 +117,8 @@ TEST(TopView, DefaultSceneHasOneElementPerObjectPushGraspAndFact) {
 
 TEST(TopView, TouchingPairBlocksBothGraspsAndNamesAreEscaped) {
   // 5 mm apart: each open gripper hits the other box.
-  const Scene scene = test::sceneOf({test::box("a&b", 0.55, 0.0325, {0.07, 0.06, 0.05}),
-                                     test::box("c", 0.55, -0.0325, {0.07, 0.06, 0.07})});
+  const Scene scene = test::sceneOf({test::box("a&b", 0.55, 0.0325, {0.08, 0.06, 0.05}),
+                                     test::box("c", 0.55, -0.0325, {0.08, 0.06, 0.07})});
   const Generated g = generate(scene);
   const std::string svg = renderSvg(g.view);
   EXPECT_NE(svg.find("id=\"block_grasp-a&amp;b-c\""), std::string::npos) << svg;

@@ -28,7 +28,7 @@ Scene randomClutteredScene(int count, std::uint32_t seed, const RandomSceneOptio
 /// The benchmark scenes (`tableclear scene generate`, `tableclear bench --random`): the thesis's
 /// kinds of objects packed into a cluster in front of the arm, most of them touching or nearly
 /// touching a neighbour. Lengths in metres; the region is in the scene frame (the arm's J1 axis
-/// at the origin), inside the default camera's view (x 0.21–0.99, y ±0.29, see scene.hpp).
+/// at the origin), inside the view of `camera` below.
 ///
 /// Layout. Boxes lie flat (height 3 cm up to their width), cylinders stand; a box's footprint is
 /// `across` × `length` (across ≤ length), a cylinder's diameter is `across` and its height
@@ -56,8 +56,12 @@ struct ClutterSceneOptions {
   double reach_radius_m = 0.75;
   /// Every corner of every object (its top included: a tall object near the edge of the region
   /// can leave the view at its top) projects into this camera's image, at least
-  /// view_margin_px from its border. The scene gets this camera.
-  Camera camera;
+  /// view_margin_px from its border. The scene gets this camera: the default camera of
+  /// scene.hpp raised from 0.7 to 0.85 m, so that the view
+  /// (x 0.13–1.07, y ±0.35 on the table) ends 10 cm beyond the region's sides. At 0.7 m (y ±0.29) it ends 4 cm beyond them, and in
+  /// the 20-scene bench objects shoved there by a pushed neighbour were cut by the image border,
+  /// dropped by perception and never cleared (10 of the planner's 22 failures).
+  Camera camera{Eigen::Vector3d(0.6, 0.0, 0.85), Eigen::Vector3d(0.6, 0.0, 0.0)};
   double view_margin_px = 8.0;
   int max_attempts = 2000;  ///< per object, before the whole layout starts again
   /// Throws std::invalid_argument naming the first bad field.

@@ -70,10 +70,17 @@ struct StateOptions {
   /// the reach takes its neighbours beyond it.
   Eigen::Vector3d workspace_center = Eigen::Vector3d::Zero();
   double workspace_radius_m = std::numeric_limits<double>::infinity();
+  /// ... nor its centroid nearer than this (an arm cannot reach down beside its own base).
+  /// Default 0. An
+  /// object already outside [min, max] (shoved by a neighbour) may be pushed back towards it:
+  /// only a push that takes it further out is infeasible.
+  double workspace_min_radius_m = 0.0;
   /// Where the sensor sees: a push is infeasible when a vertex of the pushed object's 3D hull
   /// (its top as well as its base) would end where this returns false. An object pushed out of
   /// the view, or to its edge where perception drops it as seen in part, would be lost to every
   /// later observation. Empty (the default): no constraint. The loop sets it from the camera.
+  /// An object already partly outside (shoved there) may be pushed so that no more of its
+  /// vertices are outside than now.
   std::function<bool(const Eigen::Vector3d&)> in_view;
   /// An object in the path of a pushed object blocks the push (DESIGN.md block_push). false:
   /// only the gripper at the pushing pose can block a push; the pushed object may then shove
@@ -84,6 +91,12 @@ struct StateOptions {
   /// path then often shoves neighbours along. Off by default (DESIGN.md); the loop turns it on
   /// for its strictest rungs.
   bool gripper_path_blocks_push = false;
+  /// An object that fits the gripper along its principal axis too (a standing cylinder, a short
+  /// box) may also be grasped turned a quarter, fingers closing along axis1; that grasp is used
+  /// when fewer neighbours block it (block_grasp) than the grasp across axis2 DESIGN.md fixes.
+  /// Two touching objects, each blocking the other's grasp across, are often free the other way.
+  /// Off by default (DESIGN.md); the loop turns it on.
+  bool turned_grasps = false;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -95,6 +108,7 @@ const char* pushStatusName(PushStatus status);
 struct GraspInfo {
   Pose pose = Pose::Identity();  ///< gripper frame (gripper.hpp) at the grasp, scene frame
   double width_m = 0.0;          ///< object width across the fingers (box extent along axis2)
+  bool turned = false;           ///< fingers close along axis1 instead (StateOptions::turned_grasps)
   bool fits = false;             ///< width in [closing, opening]
 };
 

@@ -102,6 +102,10 @@ struct PerceptionOptions {
   /// color_split_distance. 0 = never; clouds without colour are never cut.
   double color_split_width_m = 0.075;
   double color_split_distance = 0.02;  ///< chromaticity (r, g) / (r + g + b) difference
+  /// Brightness (r + g + b) difference, as a fraction of the brighter, between two upward-facing
+  /// supervoxels of a wide segment that cuts it (tops of one orientation are lit alike; side
+  /// faces are not compared). >= 1 = never.
+  double color_split_brightness = 0.15;
   // --- objects
   int min_object_points = 40;  ///< smaller segments are noise, not objects
   /// Objects are modelled from their top-surface points: the highest point of each cell of this
@@ -190,6 +194,7 @@ struct PerceptionResult {
   std::size_t input_points = 0;     ///< finite points in the input
   std::size_t filtered_points = 0;  ///< after crop, thinning and outlier removal
   std::size_t prism_points = 0;     ///< above the table, inside the prism
+  int dropped_at_image_border = 0;  ///< segments dropped as cut by the image's edge (image_border_px)
   PerceptionTimings timings;
 };
 

@@ -10,7 +10,8 @@
 ///                           no object is left on the table);
 ///   2. `max_iterations`   — LoopOptions::max_iterations iterations have run;
 ///   3. `no_progress`      — the last LoopOptions::no_progress_limit executed actions moved and
-///                           removed nothing;
+///                           removed nothing (pushes that move but remove nothing escalate the
+///                           relaxation ladder instead: LoopOptions::stall_pushes);
 /// and after planning:
 ///   4. `nothing_actionable` — even at the most relaxed rung of the clearance ladder the plan
 ///                           is empty while objects remain (every one unreachable or deadlocked);
@@ -58,6 +59,14 @@ struct ExecutionReport {
   std::vector<std::string> moved;      ///< objects that moved more than 1 cm
   std::vector<std::string> removed;    ///< objects that ended in the bin during this action
   std::vector<std::string> fell_off_table;  ///< objects that left the table, not into the bin
+  /// Where the objects still on the table are after the action (environments with ground
+  /// truth only; empty otherwise): for reading failures from the trace.
+  struct TruePose {
+    std::string name;
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  ///< scene frame
+    double tilt_deg = 0.0;  ///< between the object's z axis and the table normal (toppled objects)
+  };
+  std::vector<TruePose> on_table_after;
   double sim_s = 0.0;                  ///< simulated time the action took
   double wall_ms = 0.0;                ///< wall time of simulating it
   std::string message;
@@ -131,18 +140,37 @@ struct LoopOptions {
   /// objects — and the neighbours they shove — where the WAM can still grasp them from above
   /// (its wrist reaches about 0.85 m from the shoulder).
   double push_workspace_radius_m = 0.75;
+  /// ... and no nearer than this (StateOptions::workspace_min_radius_m): the WAM cannot grasp
+  /// from above within about 0.3 m of its first joint axis. 0 = unbounded.
+  double push_workspace_min_radius_m = 0.33;
   /// Pushes must leave the pushed object whole in the camera's image, at least this many pixels
   /// inside its border (StateOptions::in_view, checked at every vertex of the object's hull, top
   /// and base): perception drops an object cut by the image border (PerceptionOptions::
   /// image_border_px, 8 px), and one that is not seen is never cleared. The 12 px beyond that
   /// allow for objects sliding past the planned push. Point-cloud perception only; 0 = off.
   int push_view_border_px = 20;
-  /// Perceived objects come out 3–5 mm narrower than they are (edge pixels are dropped or
-  /// noisy), so the gripper is taken to fit objects down to closing − this
-  /// (StateOptions::width_tolerance_m, the larger of the two is used).
-  double grasp_width_tolerance_m = 0.005;
+  /// Perception drops objects cut by the image border (PerceptionOptions::image_border_px):
+  /// seen in part, they are modelled badly. When they are all that is left, true: perceive
+  /// again keeping them and act on their partial models (a grasp from above usually still
+  /// works, a push may bring them back into view); false: stop as nothing_actionable.
+  bool act_on_clipped_objects = true;
+  /// Perceived objects come out 3–8 mm narrower than they are (edge pixels are dropped or
+  /// noisy; the true edge lies up to one sample spacing, 2.4–2.9 mm at decimation 2, beyond
+  /// the outermost point on each side), so the gripper is taken to fit objects down to
+  /// closing − this (StateOptions::width_tolerance_m, the larger of the two is used). 8 mm: in
+  /// the 20-scene bench, 3 cm boxes were seen 2.2–2.5 cm wide and never grasped at 5 mm.
+  double grasp_width_tolerance_m = 0.008;
+  /// Objects that fit the gripper both ways may be grasped turned a quarter when that grasp is
+  /// blocked by fewer neighbours (StateOptions::turned_grasps; either being true turns it on).
+  bool turned_grasps = true;
   int max_iterations = 40;
   int no_progress_limit = 3;
+  /// Stall rule: after this many pushes in a row that removed nothing, planning starts one rung
+  /// below the rung of the last push (more relaxed, but never the last rung, which lets pushes
+  /// shove others), until something is removed. In simulation
+  /// two touching objects pushed at one rung can move together, push after push, and the plan
+  /// from each new view is the same push back and forth (0 = never).
+  int stall_pushes = 3;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
   /// Throws std::invalid_argument naming the bad field.
@@ -169,6 +197,8 @@ struct IterationRecord {
   perception::PerceptionStatus perception_status = perception::PerceptionStatus::kOk;
   std::vector<ObjectModel> objects;  ///< perceived, named o0, o1, … (or ground-truth names)
   symbolic::State state;        ///< facts at the rung used, with the ik flags learned and the goal reduced
+  /// Per object (as `objects`), at the rung used: grasp width and fit, push statuses and lengths.
+  std::vector<geometry::ObjectState> geometry;
   double grasp_clearance_m = 0.0;  ///< the rung used: its grasp clearance
   bool path_blocks_push = true;    ///< and whether objects in a push's path block it
   bool gripper_path_blocks_push = false;  ///< and whether the gripper's swept path does
@@ -197,6 +227,9 @@ struct RunResult {
   std::vector<std::string> fell_off_table;     ///< environment names
   std::vector<std::string> dropped_from_goal;  ///< at the last iteration that planned (perceived names)
   std::vector<IterationRecord> records;
+  /// Perception's one-line summary of the observation that stopped the loop (what it kept and
+  /// what it dropped, and why): the first thing to read when objects remain that it did not see.
+  std::string final_perception;
   StageTimes times;  ///< sums over all iterations
 };
 
