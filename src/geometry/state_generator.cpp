@@ -386,21 +386,25 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
       // Distance of the grasp point (the centroid) and of the farthest footprint point from the
       // workspace centre, in the table plane: the arm must reach down to the one and the
       // object must not reach beyond the other.
-      auto reachSpan = [&](const Eigen::Vector3d& offset) {
-        const Eigen::Vector3d center = table.project(options.workspace_center);
-        const double nearest = (table.project(model.centroid + offset) - center).norm();
+      struct Reach {
+        double centroid = 0.0;
         double farthest = 0.0;
-        for (const auto& v : model.footprint) farthest = std::max(farthest, (table.project(v + offset) - center).norm());
-        return std::make_pair(nearest, farthest);
       };
-      const auto span_now = reachSpan(Eigen::Vector3d::Zero());
+      auto reachAt = [&](const Eigen::Vector3d& offset) {
+        const Eigen::Vector3d center = table.project(options.workspace_center);
+        Reach r;
+        r.centroid = (table.project(model.centroid + offset) - center).norm();
+        for (const auto& v : model.footprint) r.farthest = std::max(r.farthest, (table.project(v + offset) - center).norm());
+        return r;
+      };
+      const Reach reach_now = reachAt(Eigen::Vector3d::Zero());
       // An object already outside the workspace (shoved there by a neighbour) may still be
       // pushed back: only a step that ends outside it *and* farther out than the object is now
       // leaves it.
       auto stepLeavesWorkspace = [&](const Eigen::Vector3d& offset) {
-        const auto [nearest, farthest] = reachSpan(offset);
-        return (farthest > options.workspace_radius_m && farthest > span_now.second + 1e-9) ||
-               (nearest < options.workspace_min_radius_m && nearest < span_now.first - 1e-9);
+        const Reach r = reachAt(offset);
+        return (r.farthest > options.workspace_radius_m && r.farthest > reach_now.farthest + 1e-9) ||
+               (r.centroid < options.workspace_min_radius_m && r.centroid < reach_now.centroid - 1e-9);
       };
       auto outOfView = [&](const Eigen::Vector3d& offset) {
         int out = 0;

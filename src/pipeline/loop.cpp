@@ -212,12 +212,9 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       }
       state_options.width_tolerance_m = std::max(state_options.width_tolerance_m, options.grasp_width_tolerance_m);
       state_options.turned_grasps = state_options.turned_grasps || options.turned_grasps;
-      if (options.push_workspace_radius_m > 0) {
+      if (options.push_workspace_radius_m > 0 || options.push_workspace_min_radius_m > 0) {
         state_options.workspace_center = robot.shoulder();
-        state_options.workspace_radius_m = options.push_workspace_radius_m;
-      }
-      if (options.push_workspace_min_radius_m > 0) {
-        state_options.workspace_center = robot.shoulder();
+        if (options.push_workspace_radius_m > 0) state_options.workspace_radius_m = options.push_workspace_radius_m;
         state_options.workspace_min_radius_m = options.push_workspace_min_radius_m;
       }
       t0 = Clock::now();
