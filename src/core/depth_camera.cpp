@@ -32,6 +32,13 @@ CameraIntrinsics CameraIntrinsics::fromFovy(int width, int height, double fovy_d
   return k;
 }
 
+bool CameraIntrinsics::projectsInside(const Eigen::Vector3d& p, double margin_px) const {
+  if (!(p.z() > 0)) return false;
+  const double u = fx * p.x() / p.z() + cx;
+  const double v = fy * p.y() / p.z() + cy;
+  return u >= margin_px && v >= margin_px && u <= width - 1 - margin_px && v <= height - 1 - margin_px;
+}
+
 void CameraIntrinsics::validate() const {
   require(width > 0 && width <= 100000, "CameraIntrinsics::width must be in [1, 100000]", width);
   require(height > 0 && height <= 100000, "CameraIntrinsics::height must be in [1, 100000]", height);

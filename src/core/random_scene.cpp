@@ -71,12 +71,7 @@ struct View {
       : scene_to_camera(cameraPose(o.camera).inverse()),
         k(CameraIntrinsics::fromFovy(o.camera.width, o.camera.height, o.camera.fovy_deg)),
         margin_px(o.view_margin_px) {}
-  bool sees(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d c = scene_to_camera * p;
-    if (c.z() <= 0) return false;
-    const double u = k.fx * c.x() / c.z() + k.cx, v = k.fy * c.y() / c.z() + k.cy;
-    return u >= margin_px && v >= margin_px && u <= k.width - 1 - margin_px && v <= k.height - 1 - margin_px;
-  }
+  bool sees(const Eigen::Vector3d& p) const { return k.projectsInside(scene_to_camera * p, margin_px); }
 };
 
 /// Inside the region, the reach circle and the view, from `bottom` to `top` (z).

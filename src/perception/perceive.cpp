@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <stdexcept>
@@ -300,19 +301,21 @@ void splitWideSegmentsByColour(const std::map<std::uint32_t, pcl::Supervoxel<Poi
     if (std::min(r.size.width, r.size.height) > o.color_split_width_m) wide.insert(seg);
   }
   if (wide.empty()) return;
+  // A supervoxel's mean colour (0–255), chromaticity and brightness; a label without a
+  // supervoxel counts as black, with the chromaticity of grey.
+  auto rgbOf = [&](std::uint32_t label) -> std::optional<Eigen::Vector3f> {
+    const auto it = clusters.find(label);
+    if (it == clusters.end()) return std::nullopt;
+    const PointT& c = it->second->centroid_;
+    return Eigen::Vector3f(static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b));
+  };
   auto chroma = [&](std::uint32_t label) {
-    const auto it = clusters.find(label);
-    if (it == clusters.end()) return Eigen::Vector2f(1.0f / 3, 1.0f / 3);
-    const PointT& c = it->second->centroid_;
-    const float sum = static_cast<float>(c.r) + static_cast<float>(c.g) + static_cast<float>(c.b) + 1.0f;
-    return Eigen::Vector2f(static_cast<float>(c.r) / sum, static_cast<float>(c.g) / sum);
+    const auto c = rgbOf(label);
+    if (!c) return Eigen::Vector2f(1.0f / 3, 1.0f / 3);
+    const float sum = c->sum() + 1.0f;
+    return Eigen::Vector2f(c->x() / sum, c->y() / sum);
   };
-  auto brightness = [&](std::uint32_t label) {
-    const auto it = clusters.find(label);
-    if (it == clusters.end()) return 0.0f;
-    const PointT& c = it->second->centroid_;
-    return static_cast<float>(c.r) + static_cast<float>(c.g) + static_cast<float>(c.b);
-  };
+  auto brightness = [&](std::uint32_t label) { return rgbOf(label).value_or(Eigen::Vector3f::Zero()).sum(); };
   const Eigen::Vector3f up = e1.cross(e2).normalized().cast<float>();
   auto facesUp = [&](std::uint32_t label) {
     const auto it = clusters.find(label);
@@ -347,19 +350,13 @@ void splitWideSegmentsByColour(const std::map<std::uint32_t, pcl::Supervoxel<Poi
     float brightness = 0.0f;
     Eigen::Vector3f rgb = Eigen::Vector3f::Zero();  // mean colour, 0–255
   };
-  auto rgbOf = [&](std::uint32_t label) {
-    const auto it = clusters.find(label);
-    if (it == clusters.end()) return Eigen::Vector3f(0, 0, 0);
-    const PointT& c = it->second->centroid_;
-    return Eigen::Vector3f(static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b));
-  };
   std::map<std::uint32_t, Part> part_of;
   for (const auto& [label, part] : parts) {
     Part& p = part_of[part];
     const float n = static_cast<float>(p.labels.size());
     p.chroma = (p.chroma * n + chroma(label)) / (n + 1);
     p.brightness = (p.brightness * n + brightness(label)) / (n + 1);
-    p.rgb = (p.rgb * n + rgbOf(label)) / (n + 1);
+    p.rgb = (p.rgb * n + rgbOf(label).value_or(Eigen::Vector3f::Zero())) / (n + 1);
     p.labels.push_back(label);
   }
   // A supervoxel straddling the seam of two touching objects has a mix of their colours: in

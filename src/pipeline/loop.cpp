@@ -68,15 +68,6 @@ Perceived perceiveObservation(Environment& env, const LoopOptions& options, cons
   return out;
 }
 
-/// True if the point (camera optical frame) is in front of the camera and projects at least
-/// `border` pixels inside the image.
-bool inImage(const CameraIntrinsics& k, const Eigen::Vector3d& p, int border) {
-  if (!(p.z() > 1e-6)) return false;
-  const double u = k.fx * p.x() / p.z() + k.cx;
-  const double v = k.fy * p.y() / p.z() + k.cy;
-  return u >= border && v >= border && u <= k.width - 1 - border && v <= k.height - 1 - border;
-}
-
 }  // namespace
 
 const char* strategyName(Strategy strategy) {
@@ -199,24 +190,27 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
     geometry::StateResult state_result;
     double ik_ms = 0.0;
     double planning_ms = 0.0;
+    // What does not change from rung to rung: the view, the width tolerance, turned grasps and
+    // the workspace.
+    geometry::StateOptions base_state = options.state;
+    if (options.push_view_border_px > 0 && options.perception_source == PerceptionSource::kPointCloud) {
+      base_state.in_view = [&frame, border = static_cast<double>(options.push_view_border_px),
+                            to_camera = frame.camera_to_scene.inverse()](const Eigen::Vector3d& p) {
+        return frame.intrinsics.projectsInside(to_camera * p, border);
+      };
+    }
+    base_state.width_tolerance_m = std::max(base_state.width_tolerance_m, options.grasp_width_tolerance_m);
+    base_state.turned_grasps = base_state.turned_grasps || options.turned_grasps;
+    if (options.push_workspace_radius_m > 0 || options.push_workspace_min_radius_m > 0) {
+      base_state.workspace_center = robot.shoulder();
+      if (options.push_workspace_radius_m > 0) base_state.workspace_radius_m = options.push_workspace_radius_m;
+      base_state.workspace_min_radius_m = options.push_workspace_min_radius_m;
+    }
     for (std::size_t rung = first_rung; rung < options.ladder.size(); ++rung) {
-      geometry::StateOptions state_options = options.state;
+      geometry::StateOptions state_options = base_state;
       state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
       state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
       state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
-      if (options.push_view_border_px > 0 && options.perception_source == PerceptionSource::kPointCloud) {
-        state_options.in_view = [&frame, border = options.push_view_border_px,
-                                 to_camera = frame.camera_to_scene.inverse()](const Eigen::Vector3d& p) {
-          return inImage(frame.intrinsics, to_camera * p, border);
-        };
-      }
-      state_options.width_tolerance_m = std::max(state_options.width_tolerance_m, options.grasp_width_tolerance_m);
-      state_options.turned_grasps = state_options.turned_grasps || options.turned_grasps;
-      if (options.push_workspace_radius_m > 0 || options.push_workspace_min_radius_m > 0) {
-        state_options.workspace_center = robot.shoulder();
-        if (options.push_workspace_radius_m > 0) state_options.workspace_radius_m = options.push_workspace_radius_m;
-        state_options.workspace_min_radius_m = options.push_workspace_min_radius_m;
-      }
       t0 = Clock::now();
       state_result = geometry::generateState(seen.objects, seen.table, state_options);
       if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) removePushes(state_result.state);

@@ -30,6 +30,9 @@ struct CameraIntrinsics {
 
   /// Square pixels with the vertical field of view `fovy_deg` and the principal point centred.
   static CameraIntrinsics fromFovy(int width, int height, double fovy_deg);
+  /// True if `p` (camera optical frame) is in front of the camera and projects at least
+  /// `margin_px` pixels inside the image.
+  bool projectsInside(const Eigen::Vector3d& p, double margin_px) const;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
