@@ -57,8 +57,8 @@ struct ClutterSceneOptions {
   /// Every corner of every object (its top included: a tall object near the edge of the region
   /// can leave the view at its top) projects into this camera's image, at least
   /// view_margin_px from its border. The scene gets this camera: the default camera of
-  /// scene.hpp raised from 0.7 to 0.85 m, so that the view
-  /// (x 0.13–1.07, y ±0.35 on the table) ends 10 cm beyond the region's sides. At 0.7 m (y ±0.29) it ends 4 cm beyond them, and in
+  /// scene.hpp raised from 0.7 to 0.85 m, so that the view (x 0.13–1.07, y ±0.35 on the table)
+  /// ends 10 cm beyond the region's sides. At 0.7 m (y ±0.29) it ends 4 cm beyond them, and in
   /// the 20-scene bench objects shoved there by a pushed neighbour were cut by the image border,
   /// dropped by perception and never cleared (10 of the planner's 22 failures).
   Camera camera{Eigen::Vector3d(0.6, 0.0, 0.85), Eigen::Vector3d(0.6, 0.0, 0.0)};
