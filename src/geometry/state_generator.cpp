@@ -221,6 +221,7 @@ const char* pushStatusName(PushStatus status) {
     case PushStatus::kLeavesTable: return "leaves_table";
     case PushStatus::kLeavesWorkspace: return "leaves_workspace";
     case PushStatus::kLeavesView: return "leaves_view";
+    case PushStatus::kRepeatsACycle: return "repeats_a_cycle";
   }
   return "?";
 }
@@ -300,17 +301,21 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
       }
     }
   }
-  // A stacked object is grasped high enough that the fingertips stay support_clearance_m above
-  // what it stands on (a 2.25 cm grasp depth would otherwise pinch the support too).
+  // An object is grasped high enough that the fingertips stay support_clearance_m above what it
+  // stands on: another object (a 2.25 cm grasp depth would otherwise pinch the support too) or
+  // the table. An object under 4.5 cm tall would otherwise have the fingertips aimed below the
+  // table top: the arm stops on the table and the fingers close at its surface, from where a
+  // toppled 3–3.6 cm cylinder was squeezed out (45 % of the grasps of toppled cylinders failed
+  // in the 20-scene bench; 19 such cylinders alone on the table took 62 grasps, 43 failed, and
+  // with the raised grasp 19, none failed).
   for (int a = 0; a < n; ++a) {
-    double support_top = -std::numeric_limits<double>::infinity();
+    double support_top = 0.0;  // the table
     for (int b = 0; b < n; ++b) {
       if (!supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
       for (const auto& v : models[static_cast<size_t>(b)].hull.vertices) {
         support_top = std::max(support_top, table.signedDistance(v));
       }
     }
-    if (!std::isfinite(support_top)) continue;
     GraspInfo& grasp = ws.grasps[static_cast<size_t>(a)];
     const double top = table.signedDistance(models[static_cast<size_t>(a)].top_centroid);
     const double lowest = support_top + options.support_clearance_m + 0.5 * options.gripper.finger_height_m;
@@ -424,12 +429,23 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
         return false;
       };
 
+      // The push ends where A is graspable and, when it lies outside the workspace now, back
+      // inside it: a grasp beside the arm's base or beyond its reach fails however free A is.
+      auto insideWorkspace = [&](const Eigen::Vector3d& offset) {
+        const Reach r = reachAt(offset);
+        return r.centroid >= options.workspace_min_radius_m && r.farthest <= options.workspace_radius_m;
+      };
+      const bool inside_now = insideWorkspace(Eigen::Vector3d::Zero());
+      auto pushDone = [&](const Eigen::Vector3d& offset) {
+        return graspableAt(offset) && (inside_now || insideWorkspace(offset));
+      };
+
       int steps = 0;
       if (!grasp.fits) {
         push.status = PushStatus::kGripperDoesNotFit;
       } else {
-        bool graspable = graspableAt(Eigen::Vector3d::Zero());
-        while (!graspable) {
+        bool done = pushDone(Eigen::Vector3d::Zero());
+        while (!done) {
           ++steps;
           if (steps > max_steps) {
             push.status = PushStatus::kTooLong;
@@ -454,7 +470,7 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
               if (options.path_blocks_push) result.state.block_push.push_back({b, a, d});
             }
           }
-          graspable = graspableAt(offset);
+          done = pushDone(offset);
         }
       }
       push.length_m = push.feasible() ? steps * options.push_step_m : 0.0;

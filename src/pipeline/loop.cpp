@@ -23,6 +23,36 @@ void removePushes(symbolic::State& state) {
   state.block_push.clear();
 }
 
+/// For each object of `now`, the index of the object of `then` within `tolerance_m` of it, one
+/// to one (nearest first); empty unless every object of both views is matched.
+std::vector<std::size_t> matchViews(const std::vector<ObjectModel>& now, const std::vector<ObjectModel>& then,
+                                    double tolerance_m) {
+  if (now.empty() || now.size() != then.size()) return {};
+  std::vector<std::size_t> match(now.size());
+  std::vector<char> used(then.size(), 0);
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    double best = tolerance_m;
+    std::size_t best_j = then.size();
+    for (std::size_t j = 0; j < then.size(); ++j) {
+      const double d = (now[i].centroid - then[j].centroid).norm();
+      if (!used[j] && d <= best) {
+        best = d;
+        best_j = j;
+      }
+    }
+    if (best_j == then.size()) return {};
+    used[best_j] = 1;
+    match[i] = best_j;
+  }
+  return match;
+}
+
+/// A push the cycle rule bars: object `object` of the current view, along `direction`.
+struct BarredPush {
+  std::size_t object;
+  Eigen::Vector3d direction;
+};
+
 struct Perceived {
   perception::PerceptionStatus status = perception::PerceptionStatus::kOk;
   std::string message;
@@ -123,6 +153,7 @@ void LoopOptions::validate() const {
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
   if (no_progress_limit < 1) throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
   if (stall_pushes < 0) throw std::invalid_argument("LoopOptions::stall_pushes must be >= 0");
+  if (!(revisit_tolerance_m >= 0)) throw std::invalid_argument("LoopOptions::revisit_tolerance_m must be >= 0");
   if (perception_source == PerceptionSource::kPointCloud) perception.validate();
   ground_truth_perception.validate();
   reach.ik.validate();
@@ -206,6 +237,41 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       if (options.push_workspace_radius_m > 0) base_state.workspace_radius_m = options.push_workspace_radius_m;
       base_state.workspace_min_radius_m = options.push_workspace_min_radius_m;
     }
+    // Cycle rule: the pushes made from an earlier view that this one repeats.
+    std::vector<BarredPush> barred;
+    if (options.revisit_tolerance_m > 0) {
+      for (const IterationRecord& earlier : run.records) {
+        if (!earlier.action || earlier.action->kind != symbolic::Action::Kind::kPush) continue;
+        const auto match = matchViews(seen.objects, earlier.objects, options.revisit_tolerance_m);
+        if (match.empty()) continue;
+        rec.revisits.push_back(earlier.iteration);
+        const auto pushed = static_cast<std::size_t>(earlier.action->object);
+        const Eigen::Vector3d dir =
+            earlier.geometry[pushed].pushes[static_cast<std::size_t>(earlier.action->dir)].direction;
+        for (std::size_t i = 0; i < match.size(); ++i) {
+          if (match[i] == pushed) barred.push_back({i, dir});
+        }
+      }
+    }
+    auto barPushes = [&barred](geometry::StateResult& s) {
+      const double cos_max = std::cos(25.0 * EIGEN_PI / 180.0);
+      for (const BarredPush& b : barred) {
+        for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
+          geometry::PushInfo& push = s.objects[b.object].pushes[d];
+          if (push.direction.dot(b.direction) < cos_max) continue;
+          push.status = geometry::PushStatus::kRepeatsACycle;
+          push.length_m = 0.0;
+          s.state.objects[b.object].push_feasible[d] = false;
+        }
+      }
+      // A barred push's blockers no longer matter.
+      s.state.block_push.erase(std::remove_if(s.state.block_push.begin(), s.state.block_push.end(),
+                                              [&s](const symbolic::BlockPush& f) {
+                                                return !s.state.objects[static_cast<std::size_t>(f.pushed)]
+                                                            .push_feasible[static_cast<std::size_t>(f.dir)];
+                                              }),
+                               s.state.block_push.end());
+    };
     for (std::size_t rung = first_rung; rung < options.ladder.size(); ++rung) {
       geometry::StateOptions state_options = base_state;
       state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
@@ -214,6 +280,7 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       t0 = Clock::now();
       state_result = geometry::generateState(seen.objects, seen.table, state_options);
       if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) removePushes(state_result.state);
+      barPushes(state_result);
       rec.times.state_ms += msSince(t0);
 
       ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
@@ -249,6 +316,16 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
     for (auto o : planned.unactionable) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
     for (auto o : planned.uncleared) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
     std::sort(rec.dropped_from_goal.begin(), rec.dropped_from_goal.end());
+    for (const BarredPush& b : barred) {
+      for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
+        if (state_result.objects[b.object].pushes[d].status != geometry::PushStatus::kRepeatsACycle) continue;
+        const auto push = symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object),
+                                                 static_cast<symbolic::DirectionId>(d));
+        rec.barred_pushes.push_back(symbolic::toString(push, planned.state));
+      }
+    }
+    std::sort(rec.barred_pushes.begin(), rec.barred_pushes.end());
+    rec.barred_pushes.erase(std::unique(rec.barred_pushes.begin(), rec.barred_pushes.end()), rec.barred_pushes.end());
     run.dropped_from_goal = rec.dropped_from_goal;
     run.backtracks += static_cast<int>(rec.backtracks.size());
 

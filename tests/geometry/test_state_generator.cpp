@@ -253,6 +253,42 @@ TEST(StateGenerator, ObjectsOutsideTheViewOrWorkspaceMayBePushedBackOnly) {
   EXPECT_THROW(options.validate(), std::invalid_argument);
 }
 
+TEST(StateGenerator, AnObjectBesideTheBaseIsPushedUntilBackInTheWorkspace) {
+  // A free box at 0.25 m from the arm's axis, inside the 0.33 m inner bound: graspable as far as
+  // its neighbours go (there are none), but out of reach. Its pushes must carry it out to
+  // 0.33 m: along +x 0.08 m, i.e. 3 steps of 3 cm; sideways sqrt(0.33² − 0.25²) = 0.215 m,
+  // 8 steps; towards the base is infeasible.
+  StateOptions options;
+  options.workspace_min_radius_m = 0.33;
+  const auto g = generate(sceneOf({box("o0", 0.25, 0.0, {0.08, 0.04, 0.05})}), options);
+  int checked = 0;
+  for (const PushInfo& p : g.object("o0").pushes) {
+    SCOPED_TRACE(p.direction.transpose());
+    if (p.direction.x() > 0.9) {
+      ASSERT_TRUE(p.feasible());
+      EXPECT_NEAR(p.length_m, 0.09, 1e-9);
+      ++checked;
+    } else if (p.direction.x() < -0.9) {
+      EXPECT_EQ(p.status, PushStatus::kLeavesWorkspace);
+      ++checked;
+    } else {
+      ASSERT_TRUE(p.feasible());
+      EXPECT_NEAR(p.length_m, 0.24, 1e-9);
+      ++checked;
+    }
+    // The pushed approach, where the grasp is planned after the push, lies inside the bound.
+    const Eigen::Vector3d end = g.seen.models[0].centroid + p.length_m * p.direction;
+    if (p.feasible()) {
+      EXPECT_GE(std::hypot(end.x(), end.y()), 0.33);
+    }
+  }
+  EXPECT_EQ(checked, 4);
+  // Inside the bound already: nothing to push for.
+  options.workspace_min_radius_m = 0.2;
+  const auto inside = generate(sceneOf({box("o0", 0.25, 0.0, {0.08, 0.04, 0.05})}), options);
+  for (const PushInfo& p : inside.object("o0").pushes) EXPECT_EQ(p.length_m, 0.0);
+}
+
 TEST(StateGenerator, PushCostFollowsTheClearanceAtThePushingPose) {
   // "near" sits 3 cm behind the pushing pose of a's dir1 (−x side of a); nothing else around.
   // Pushing pose front face: a's back (x = 0.54) − 5 cm = 0.49; gripper depth 6 cm → its back

@@ -3,6 +3,7 @@
 // ladder and determinism. Physics is tested with the MuJoCo environment in tests/sim.
 
 #include <algorithm>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -199,6 +200,7 @@ TEST(LoopStall, PushesThatRemoveNothingRelaxTheLadder) {
     options.turned_grasps = false;
     options.max_iterations = 9;
     options.stall_pushes = stall_pushes;
+    options.revisit_tolerance_m = 0.0;  // the stall rule alone (the cycle rule is tested below)
     std::vector<int> rungs;
     for (const auto& r : runLoop(env, kinematics::RobotModel::barrettWam(), options).records) {
       if (r.action && r.action->kind == symbolic::Action::Kind::kPush) rungs.push_back(r.rung);
@@ -218,6 +220,48 @@ TEST(LoopStall, PushesThatRemoveNothingRelaxTheLadder) {
   EXPECT_TRUE(std::is_sorted(with.begin(), with.end()));
 }
 
+TEST(LoopCycle, APushThatLedBackToTheSameViewIsNotRepeated) {
+  // Every push changes nothing, so every view repeats the first: without the cycle rule the loop
+  // makes the same push again and again; with it, each push made from this view is barred from
+  // it, and no push is made twice.
+  auto pushesMade = [](double tolerance_m) {
+    StuckPushEnvironment env(touchingPair());
+    LoopOptions options;
+    options.perception_source = PerceptionSource::kGroundTruth;
+    options.turned_grasps = false;
+    options.max_iterations = 6;
+    options.stall_pushes = 0;
+    options.revisit_tolerance_m = tolerance_m;
+    return runLoop(env, kinematics::RobotModel::barrettWam(), options);
+  };
+  const RunResult without = pushesMade(0.0);
+  ASSERT_GE(without.records.size(), 2u);
+  EXPECT_EQ(without.records[1].action_text, without.records[0].action_text);
+  EXPECT_TRUE(without.records[1].revisits.empty());
+
+  const RunResult with = pushesMade(0.02);
+  ASSERT_GE(with.records.size(), 2u);
+  EXPECT_TRUE(with.records[0].revisits.empty());
+  EXPECT_EQ(with.records[1].revisits, (std::vector<int>{1}));
+  const auto& barred = with.records[1].barred_pushes;
+  EXPECT_NE(std::find(barred.begin(), barred.end(), with.records[0].action_text), barred.end());
+  std::set<std::string> made;
+  for (const auto& r : with.records) {
+    if (!r.action || r.action->kind != symbolic::Action::Kind::kPush) continue;
+    EXPECT_TRUE(made.insert(r.action_text).second) << "repeated " << r.action_text;
+    for (const auto& o : r.geometry) {
+      for (const auto& p : o.pushes) {
+        if (p.status == geometry::PushStatus::kRepeatsACycle) {
+          EXPECT_FALSE(p.feasible());
+        }
+      }
+    }
+  }
+  EXPECT_GE(made.size(), 2u);
+  // The trace says so.
+  EXPECT_NE(traceLine(with.records[1]).find("\"repeats_iterations\":[1]"), std::string::npos);
+}
+
 TEST(LoopOptionsTest, BadOptionsThrow) {
   LoopOptions options;
   options.ladder = {{0.01, true, false}, {0.02, true, false}};
@@ -226,12 +270,15 @@ TEST(LoopOptionsTest, BadOptionsThrow) {
   EXPECT_THROW(options.validate(), std::invalid_argument);
   options.ladder = {};
   EXPECT_THROW(options.validate(), std::invalid_argument);
-  options = LoopOptions{};
-  options.max_iterations = 0;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  LoopOptions iterations;
+  iterations.max_iterations = 0;
+  EXPECT_THROW(iterations.validate(), std::invalid_argument);
   LoopOptions stall;
   stall.stall_pushes = -1;
   EXPECT_THROW(stall.validate(), std::invalid_argument);
+  LoopOptions cycle;
+  cycle.revisit_tolerance_m = -0.01;
+  EXPECT_THROW(cycle.validate(), std::invalid_argument);
   LoopOptions inner;
   inner.push_workspace_min_radius_m = 0.8;  // beyond the outer radius
   EXPECT_THROW(inner.validate(), std::invalid_argument);

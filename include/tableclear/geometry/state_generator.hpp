@@ -15,7 +15,8 @@
 ///    A from above may touch what A stands on, and counting it would make every stack unsolvable.
 ///  - block_push(B, A, d): per direction, a fresh set BO of known blockers (thesis Algorithm 4
 ///    resets it per object, which would hide B blocking a second direction, contradicting its own
-///    Fig. 4.32 example). A is translated by push_step_m along d until graspable ignoring BO; each
+///    Fig. 4.32 example). A is translated by push_step_m along d until graspable ignoring BO
+///    (and, for an A outside the workspace bounds below, until back inside them); each
 ///    step's hull hitting B adds B to BO. Then the closed gripper at the pushing pose hitting B
 ///    adds B. The push is infeasible when A's gripper width does not fit, when no graspable
 ///    pose comes within push_max_length_m, or when a step leaves the table outline.
@@ -46,8 +47,9 @@ namespace tableclear::geometry {
 struct StateOptions {
   GripperParams gripper;
   double grasp_depth_m = 0.0225;      ///< closing point below the top centroid (half finger height)
-  /// An object standing on another is grasped higher where needed, so that the fingertips stay
-  /// this far above the top of its support (else the fingers pinch both).
+  /// An object is grasped higher where needed, so that the fingertips stay this far above the
+  /// top of its support (else the fingers pinch both) or the table (else they are aimed into it:
+  /// a departure from DESIGN.md's fixed 2.25 cm below the top, for objects under 4.5 cm tall).
   double support_clearance_m = 0.005;
   double grasp_clearance_m = 0.02;    ///< block_grasp when the open gripper is closer than this
   /// An object is taken to fit the gripper down to closing_m − width_tolerance_m wide. 0 here
@@ -102,7 +104,9 @@ struct StateOptions {
 };
 
 /// Why a push is infeasible.
-enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable, kLeavesWorkspace, kLeavesView };
+/// kRepeatsACycle is never set here: the loop sets it on a push that, from the same view, led
+/// back to that view before (LoopOptions::revisit_tolerance_m).
+enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable, kLeavesWorkspace, kLeavesView, kRepeatsACycle };
 const char* pushStatusName(PushStatus status);
 
 struct GraspInfo {
@@ -115,7 +119,7 @@ struct GraspInfo {
 struct PushInfo {
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit, on the table
   PushStatus status = PushStatus::kFeasible;
-  double length_m = 0.0;     ///< translation until graspable (a multiple of push_step_m)
+  double length_m = 0.0;     ///< translation until graspable and in the workspace (a multiple of push_step_m)
   int cost = 1;              ///< see the cost rule above
   double clearance_m = 0.0;  ///< d_min used for the cost
   Pose pushing_pose = Pose::Identity();  ///< closed gripper where the push starts

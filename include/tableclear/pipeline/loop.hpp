@@ -171,6 +171,13 @@ struct LoopOptions {
   /// two touching objects pushed at one rung can move together, push after push, and the plan
   /// from each new view is the same push back and forth (0 = never).
   int stall_pushes = 3;
+  /// Cycle rule: when the objects seen now are where they were seen at an earlier iteration
+  /// (same count, each centroid within this distance of one then), the pushes made from that
+  /// view led back to it; pushing the same object the same way (directions within 25°) is
+  /// then infeasible (PushStatus::kRepeatsACycle). Two touching objects pushed by turns move
+  /// together, back and forth; a push that moved nothing is caught the same way. Grasps are
+  /// not barred: a grasp that slipped may hold the next time. 0 = off.
+  double revisit_tolerance_m = 0.02;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
   /// Throws std::invalid_argument naming the bad field.
@@ -206,6 +213,10 @@ struct IterationRecord {
   symbolic::PlanResult plan;    ///< the accepted plan (empty when nothing to do)
   std::vector<symbolic::Backtrack> backtracks;
   std::vector<std::string> dropped_from_goal;  ///< perceived names
+  /// Earlier iterations whose view this one repeats (LoopOptions::revisit_tolerance_m), and the
+  /// pushes barred for it, e.g. "(push o1 dir2)".
+  std::vector<int> revisits;
+  std::vector<std::string> barred_pushes;
   std::optional<symbolic::Action> action;      ///< what was executed
   std::string action_text;                     ///< e.g. "(push o1 dir2)"
   std::vector<geometry::Waypoint> waypoints;   ///< of the executed action
