@@ -306,8 +306,8 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
   // the table. An object under 4.5 cm tall would otherwise have the fingertips aimed below the
   // table top: the arm stops on the table and the fingers close at its surface, from where a
   // toppled 3–3.6 cm cylinder was squeezed out (45 % of the grasps of toppled cylinders failed
-  // in the 20-scene bench; 19 such cylinders alone on the table took 62 grasps, 43 failed, and
-  // with the raised grasp 19, none failed).
+  // in the 20-scene bench; 20 toppled cylinders, each alone on the table, took 53 grasps of
+  // which 41 failed, and with the raised grasp 19 grasps, none failed).
   for (int a = 0; a < n; ++a) {
     double support_top = 0.0;  // the table
     for (int b = 0; b < n; ++b) {

@@ -317,6 +317,18 @@ TEST(StateGenerator, GraspPoseFollowsTheDefinitions) {
   EXPECT_NEAR(grasp.width_m, 0.05, 0.005);
 }
 
+TEST(StateGenerator, ALowObjectIsGraspedWithTheFingertipsAboveTheTable) {
+  // 3 cm tall: 2.25 cm below its top would put the 4.5 cm fingers' tips 1.5 cm into the table.
+  // The closing point rises to half a finger + support_clearance_m (5 mm) above it: 2.75 cm.
+  const auto low = generate(sceneOf({box("low", 0.6, 0.0, {0.05, 0.10, 0.03})}));
+  const StateOptions defaults;
+  const double tips = low.object("low").grasp.pose.translation().z() - 0.5 * defaults.gripper.finger_height_m;
+  EXPECT_NEAR(tips, defaults.support_clearance_m, 1e-3);
+  // 6 cm tall: DESIGN.md's 2.25 cm below the top already keeps them 1.5 cm above.
+  const auto tall = generate(sceneOf({box("tall", 0.6, 0.0, {0.05, 0.10, 0.06})}));
+  EXPECT_NEAR(tall.object("tall").grasp.pose.translation().z(), 0.06 - defaults.grasp_depth_m, 1e-3);
+}
+
 TEST(StateGenerator, DeterministicForTheSameInput) {
   const Scene scene = defaultScene();
   const auto a = generate(scene);

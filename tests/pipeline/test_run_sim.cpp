@@ -101,6 +101,19 @@ TEST(RunSim, SeparatedObjectsAreClearedWithThreeGrasps) {
   EXPECT_TRUE(run.result.fell_off_table.empty());
 }
 
+TEST(RunSim, AToppledThinCylinderIsGraspedAtTheFirstTry) {
+  // A 3.3 cm cylinder lying on its side. With the fingers closing 2.25 cm below its top (as
+  // DESIGN.md fixes), their tips were aimed 1.35 cm into the table, the arm stopped on it and
+  // the cylinder was squeezed out; the grasp now keeps the fingertips above the table.
+  SceneObject lying = test::cylinder("lying", 0.55, 0.0, 0.0165, 0.10);
+  lying.pose = poseFromXyzRpy({0.55, 0.0, 0.0165}, {M_PI / 2, 0.0, 1.0});
+  const SimRun run = runSim(sceneOf({lying}));
+  EXPECT_TRUE(run.result.cleared) << run.trace;
+  EXPECT_EQ(run.result.grasps, 1) << run.trace;
+  EXPECT_EQ(run.result.failed_grasps, 0);
+  EXPECT_EQ(run.result.removed, (std::vector<std::string>{"lying"}));
+}
+
 // Side by side, 5 mm apart, each grasped across y: a finger would have to enter the gap.
 Scene touchingPair() {
   return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})},
