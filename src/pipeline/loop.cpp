@@ -253,8 +253,9 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
         }
       }
     }
-    auto barPushes = [&barred](geometry::StateResult& s) {
+    auto barPushes = [&barred, &rec](geometry::StateResult& s) {
       const double cos_max = std::cos(25.0 * EIGEN_PI / 180.0);
+      std::vector<std::string> texts;
       for (const BarredPush& b : barred) {
         for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
           geometry::PushInfo& push = s.objects[b.object].pushes[d];
@@ -262,6 +263,9 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
           push.status = geometry::PushStatus::kRepeatsACycle;
           push.length_m = 0.0;
           s.state.objects[b.object].push_feasible[d] = false;
+          texts.push_back(symbolic::toString(
+              symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object), static_cast<symbolic::DirectionId>(d)),
+              s.state));
         }
       }
       // A barred push's blockers no longer matter.
@@ -271,42 +275,60 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
                                                             .push_feasible[static_cast<std::size_t>(f.dir)];
                                               }),
                                s.state.block_push.end());
+      std::sort(texts.begin(), texts.end());
+      texts.erase(std::unique(texts.begin(), texts.end()), texts.end());
+      if (rec.barred_pushes.empty()) rec.barred_pushes = texts;
     };
-    for (std::size_t rung = first_rung; rung < options.ladder.size(); ++rung) {
-      geometry::StateOptions state_options = base_state;
-      state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
-      state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
-      state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
-      t0 = Clock::now();
-      state_result = geometry::generateState(seen.objects, seen.table, state_options);
-      if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) removePushes(state_result.state);
-      barPushes(state_result);
-      rec.times.state_ms += msSince(t0);
+    // Down the ladder with the cycle rule's pushes barred; when nothing at all is actionable
+    // without them, once more with them allowed: a repeated push beats stopping with objects on
+    // the table (the next view may differ, and its own repeated pushes are barred in turn).
+    bool has_action = false;
+    bool timed_out = false;
+    for (int pass = 0; pass < 2 && !has_action && !timed_out; ++pass) {
+      if (pass == 1) {
+        if (barred.empty()) break;
+        barred.clear();
+        rec.barred_pushes_released = true;
+      }
+      for (std::size_t rung = first_rung; rung < options.ladder.size(); ++rung) {
+        geometry::StateOptions state_options = base_state;
+        state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
+        state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
+        state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+        t0 = Clock::now();
+        state_result = geometry::generateState(seen.objects, seen.table, state_options);
+        if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) removePushes(state_result.state);
+        barPushes(state_result);
+        rec.times.state_ms += msSince(t0);
 
-      ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
-      t0 = Clock::now();
-      if (options.strategy == Strategy::kReactive) {
-        ReactiveOptions reactive;
-        reactive.seed = options.seed * 2654435761u + static_cast<std::uint32_t>(iteration);
-        reactive.max_backtracks = options.planning.max_backtracks;
-        planned = reactiveDecision(state_result.state, rung_oracle, reactive);
-      } else {
-        planned = symbolic::planWithBacktracking(state_result.state, rung_oracle, options.planning);
+        ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
+        t0 = Clock::now();
+        if (options.strategy == Strategy::kReactive) {
+          ReactiveOptions reactive;
+          reactive.seed = options.seed * 2654435761u + static_cast<std::uint32_t>(iteration);
+          reactive.max_backtracks = options.planning.max_backtracks;
+          planned = reactiveDecision(state_result.state, rung_oracle, reactive);
+        } else {
+          planned = symbolic::planWithBacktracking(state_result.state, rung_oracle, options.planning);
+        }
+        const double total_ms = msSince(t0);
+        ik_ms += rung_oracle.ikTimeMs();
+        planning_ms += total_ms - rung_oracle.ikTimeMs();
+        rec.rung = static_cast<int>(rung);
+        rec.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
+        rec.path_blocks_push = options.ladder[rung].path_blocks_push;
+        rec.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+        for (const auto& b : planned.backtracks) rec.backtracks.push_back(b);
+        has_action = planned.result.status == symbolic::PlanStatus::kSolved && !planned.result.plan.empty();
+        if (has_action) {
+          rec.joints = rung_oracle.last().joints;
+          break;
+        }
+        if (planned.result.status == symbolic::PlanStatus::kTimeout) {
+          timed_out = true;
+          break;
+        }
       }
-      const double total_ms = msSince(t0);
-      ik_ms += rung_oracle.ikTimeMs();
-      planning_ms += total_ms - rung_oracle.ikTimeMs();
-      rec.rung = static_cast<int>(rung);
-      rec.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
-      rec.path_blocks_push = options.ladder[rung].path_blocks_push;
-      rec.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
-      for (const auto& b : planned.backtracks) rec.backtracks.push_back(b);
-      const bool has_action = planned.result.status == symbolic::PlanStatus::kSolved && !planned.result.plan.empty();
-      if (has_action) {
-        rec.joints = rung_oracle.last().joints;
-        break;
-      }
-      if (planned.result.status == symbolic::PlanStatus::kTimeout) break;
     }
     rec.times.planning_ms = planning_ms;
     rec.times.reachability_ms = ik_ms;
@@ -316,16 +338,6 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
     for (auto o : planned.unactionable) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
     for (auto o : planned.uncleared) rec.dropped_from_goal.push_back(planned.state.objects[static_cast<std::size_t>(o)].name);
     std::sort(rec.dropped_from_goal.begin(), rec.dropped_from_goal.end());
-    for (const BarredPush& b : barred) {
-      for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
-        if (state_result.objects[b.object].pushes[d].status != geometry::PushStatus::kRepeatsACycle) continue;
-        const auto push = symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object),
-                                                 static_cast<symbolic::DirectionId>(d));
-        rec.barred_pushes.push_back(symbolic::toString(push, planned.state));
-      }
-    }
-    std::sort(rec.barred_pushes.begin(), rec.barred_pushes.end());
-    rec.barred_pushes.erase(std::unique(rec.barred_pushes.begin(), rec.barred_pushes.end()), rec.barred_pushes.end());
     run.dropped_from_goal = rec.dropped_from_goal;
     run.backtracks += static_cast<int>(rec.backtracks.size());
 

@@ -70,7 +70,11 @@ std::string traceLine(const IterationRecord& r) {
   for (const auto& b : r.backtracks) backtracks.push_back({{"action", symbolic::toString(b.action, r.state)}, {"why", b.reason}});
   j["backtracks"] = backtracks;
   j["dropped_from_goal"] = names(r.dropped_from_goal);
-  if (!r.revisits.empty()) j["cycle"] = {{"repeats_iterations", r.revisits}, {"barred_pushes", names(r.barred_pushes)}};
+  if (!r.revisits.empty()) {
+    j["cycle"] = {{"repeats_iterations", r.revisits},
+                  {"barred_pushes", names(r.barred_pushes)},
+                  {"released", r.barred_pushes_released}};
+  }
   if (r.action) {
     Json waypoints = Json::array();
     for (std::size_t i = 0; i < r.waypoints.size(); ++i) {

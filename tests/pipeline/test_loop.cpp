@@ -224,12 +224,12 @@ TEST(LoopCycle, APushThatLedBackToTheSameViewIsNotRepeated) {
   // Every push changes nothing, so every view repeats the first: without the cycle rule the loop
   // makes the same push again and again; with it, each push made from this view is barred from
   // it, and no push is made twice.
-  auto pushesMade = [](double tolerance_m) {
+  auto pushesMade = [](double tolerance_m, int iterations = 6) {
     StuckPushEnvironment env(touchingPair());
     LoopOptions options;
     options.perception_source = PerceptionSource::kGroundTruth;
     options.turned_grasps = false;
-    options.max_iterations = 6;
+    options.max_iterations = iterations;
     options.stall_pushes = 0;
     options.revisit_tolerance_m = tolerance_m;
     return runLoop(env, kinematics::RobotModel::barrettWam(), options);
@@ -260,6 +260,27 @@ TEST(LoopCycle, APushThatLedBackToTheSameViewIsNotRepeated) {
   EXPECT_GE(made.size(), 2u);
   // The trace says so.
   EXPECT_NE(traceLine(with.records[1]).find("\"repeats_iterations\":[1]"), std::string::npos);
+
+  // Once every push is barred and nothing else is actionable, the barred pushes are allowed
+  // again rather than stopping with the objects on the table: pushes repeat only from then on.
+  const RunResult longer = pushesMade(0.02, 30);
+  EXPECT_EQ(longer.stop, StopReason::kMaxIterations);
+  std::set<std::string> before_release;
+  bool released = false;
+  for (const auto& r : longer.records) {
+    if (r.barred_pushes_released) {
+      released = true;
+      EXPECT_FALSE(r.barred_pushes.empty());
+      ASSERT_TRUE(r.action.has_value());
+      EXPECT_TRUE(before_release.count(r.action_text)) << r.action_text << " was not barred";
+      EXPECT_NE(traceLine(r).find("\"released\":true"), std::string::npos);
+      break;
+    }
+    if (r.action && r.action->kind == symbolic::Action::Kind::kPush) {
+      EXPECT_TRUE(before_release.insert(r.action_text).second) << "repeated " << r.action_text;
+    }
+  }
+  EXPECT_TRUE(released);
 }
 
 TEST(LoopOptionsTest, BadOptionsThrow) {

@@ -176,7 +176,8 @@ struct LoopOptions {
   /// view led back to it; pushing the same object the same way (directions within 25°) is
   /// then infeasible (PushStatus::kRepeatsACycle). Two touching objects pushed by turns move
   /// together, back and forth; a push that moved nothing is caught the same way. Grasps are
-  /// not barred: a grasp that slipped may hold the next time. 0 = off.
+  /// not barred: a grasp that slipped may hold the next time. When nothing at all is
+  /// actionable with them barred, they are allowed again. 0 = off.
   double revisit_tolerance_m = 0.02;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
@@ -217,6 +218,8 @@ struct IterationRecord {
   /// pushes barred for it, e.g. "(push o1 dir2)".
   std::vector<int> revisits;
   std::vector<std::string> barred_pushes;
+  /// Nothing was actionable with those pushes barred, so they were allowed again.
+  bool barred_pushes_released = false;
   std::optional<symbolic::Action> action;      ///< what was executed
   std::string action_text;                     ///< e.g. "(push o1 dir2)"
   std::vector<geometry::Waypoint> waypoints;   ///< of the executed action
