@@ -53,6 +53,58 @@ struct BarredPush {
   Eigen::Vector3d direction;
 };
 
+/// The cycle rule (LoopOptions::revisit_tolerance_m): for every earlier push whose view `now`
+/// repeats, that push's object in `now` and its direction. The earlier iterations go to
+/// `revisits`.
+std::vector<BarredPush> cyclePushes(const std::vector<ObjectModel>& now, const std::vector<IterationRecord>& records,
+                                    double tolerance_m, std::vector<int>* revisits) {
+  std::vector<BarredPush> barred;
+  for (const IterationRecord& earlier : records) {
+    if (!earlier.action || earlier.action->kind != symbolic::Action::Kind::kPush) continue;
+    const auto match = matchViews(now, earlier.objects, tolerance_m);
+    if (match.empty()) continue;
+    revisits->push_back(earlier.iteration);
+    const auto pushed = static_cast<std::size_t>(earlier.action->object);
+    const Eigen::Vector3d dir =
+        earlier.geometry[pushed].pushes[static_cast<std::size_t>(earlier.action->dir)].direction;
+    for (std::size_t i = 0; i < match.size(); ++i) {
+      if (match[i] == pushed) barred.push_back({i, dir});
+    }
+  }
+  return barred;
+}
+
+/// Makes the barred pushes (directions within 25° of a barred one) infeasible in `s`, with
+/// status kRepeatsACycle, and drops their block_push facts. Returns them as action texts,
+/// sorted, e.g. "(push o1 dir2)".
+std::vector<std::string> barPushesIn(const std::vector<BarredPush>& barred, geometry::StateResult& s) {
+  const double cos_max = std::cos(25.0 * EIGEN_PI / 180.0);
+  std::vector<std::string> texts;
+  for (const BarredPush& b : barred) {
+    for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
+      geometry::PushInfo& push = s.objects[b.object].pushes[d];
+      if (push.direction.dot(b.direction) < cos_max) continue;
+      push.status = geometry::PushStatus::kRepeatsACycle;
+      push.length_m = 0.0;
+      s.state.objects[b.object].push_feasible[d] = false;
+      texts.push_back(symbolic::toString(
+          symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object), static_cast<symbolic::DirectionId>(d)),
+          s.state));
+    }
+  }
+  // A barred push's blockers no longer matter.
+  auto& facts = s.state.block_push;
+  facts.erase(std::remove_if(facts.begin(), facts.end(),
+                             [&s](const symbolic::BlockPush& f) {
+                               return !s.state.objects[static_cast<std::size_t>(f.pushed)]
+                                           .push_feasible[static_cast<std::size_t>(f.dir)];
+                             }),
+              facts.end());
+  std::sort(texts.begin(), texts.end());
+  texts.erase(std::unique(texts.begin(), texts.end()), texts.end());
+  return texts;
+}
+
 struct Perceived {
   perception::PerceptionStatus status = perception::PerceptionStatus::kOk;
   std::string message;
@@ -238,47 +290,9 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
       base_state.workspace_min_radius_m = options.push_workspace_min_radius_m;
     }
     // Cycle rule: the pushes made from an earlier view that this one repeats.
-    std::vector<BarredPush> barred;
-    if (options.revisit_tolerance_m > 0) {
-      for (const IterationRecord& earlier : run.records) {
-        if (!earlier.action || earlier.action->kind != symbolic::Action::Kind::kPush) continue;
-        const auto match = matchViews(seen.objects, earlier.objects, options.revisit_tolerance_m);
-        if (match.empty()) continue;
-        rec.revisits.push_back(earlier.iteration);
-        const auto pushed = static_cast<std::size_t>(earlier.action->object);
-        const Eigen::Vector3d dir =
-            earlier.geometry[pushed].pushes[static_cast<std::size_t>(earlier.action->dir)].direction;
-        for (std::size_t i = 0; i < match.size(); ++i) {
-          if (match[i] == pushed) barred.push_back({i, dir});
-        }
-      }
-    }
-    auto barPushes = [&barred, &rec](geometry::StateResult& s) {
-      const double cos_max = std::cos(25.0 * EIGEN_PI / 180.0);
-      std::vector<std::string> texts;
-      for (const BarredPush& b : barred) {
-        for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
-          geometry::PushInfo& push = s.objects[b.object].pushes[d];
-          if (push.direction.dot(b.direction) < cos_max) continue;
-          push.status = geometry::PushStatus::kRepeatsACycle;
-          push.length_m = 0.0;
-          s.state.objects[b.object].push_feasible[d] = false;
-          texts.push_back(symbolic::toString(
-              symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object), static_cast<symbolic::DirectionId>(d)),
-              s.state));
-        }
-      }
-      // A barred push's blockers no longer matter.
-      s.state.block_push.erase(std::remove_if(s.state.block_push.begin(), s.state.block_push.end(),
-                                              [&s](const symbolic::BlockPush& f) {
-                                                return !s.state.objects[static_cast<std::size_t>(f.pushed)]
-                                                            .push_feasible[static_cast<std::size_t>(f.dir)];
-                                              }),
-                               s.state.block_push.end());
-      std::sort(texts.begin(), texts.end());
-      texts.erase(std::unique(texts.begin(), texts.end()), texts.end());
-      if (rec.barred_pushes.empty()) rec.barred_pushes = texts;
-    };
+    std::vector<BarredPush> barred =
+        options.revisit_tolerance_m > 0 ? cyclePushes(seen.objects, run.records, options.revisit_tolerance_m, &rec.revisits)
+                                        : std::vector<BarredPush>{};
     // Down the ladder with the cycle rule's pushes barred; when nothing at all is actionable
     // without them, once more with them allowed: a repeated push beats stopping with objects on
     // the table (the next view may differ, and its own repeated pushes are barred in turn).
@@ -298,7 +312,8 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
         t0 = Clock::now();
         state_result = geometry::generateState(seen.objects, seen.table, state_options);
         if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) removePushes(state_result.state);
-        barPushes(state_result);
+        std::vector<std::string> barred_here = barPushesIn(barred, state_result);
+        if (rec.barred_pushes.empty()) rec.barred_pushes = std::move(barred_here);
         rec.times.state_ms += msSince(t0);
 
         ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
