@@ -406,8 +406,7 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
       // An object already outside the workspace (shoved there by a neighbour) may still be
       // pushed back: only a step that ends outside it *and* farther out than the object is now
       // leaves it.
-      auto stepLeavesWorkspace = [&](const Eigen::Vector3d& offset) {
-        const Reach r = reachAt(offset);
+      auto leavesWorkspace = [&](const Reach& r) {
         return (r.farthest > options.workspace_radius_m && r.farthest > reach_now.farthest + 1e-9) ||
                (r.centroid < options.workspace_min_radius_m && r.centroid < reach_now.centroid - 1e-9);
       };
@@ -431,20 +430,19 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
 
       // The push ends where A is graspable and, when it lies outside the workspace now, back
       // inside it: a grasp beside the arm's base or beyond its reach fails however free A is.
-      auto insideWorkspace = [&](const Eigen::Vector3d& offset) {
-        const Reach r = reachAt(offset);
+      auto insideWorkspace = [&](const Reach& r) {
         return r.centroid >= options.workspace_min_radius_m && r.farthest <= options.workspace_radius_m;
       };
-      const bool inside_now = insideWorkspace(Eigen::Vector3d::Zero());
-      auto pushDone = [&](const Eigen::Vector3d& offset) {
-        return graspableAt(offset) && (inside_now || insideWorkspace(offset));
+      const bool inside_now = insideWorkspace(reach_now);
+      auto pushDone = [&](const Eigen::Vector3d& offset, const Reach& reach) {
+        return graspableAt(offset) && (inside_now || insideWorkspace(reach));
       };
 
       int steps = 0;
       if (!grasp.fits) {
         push.status = PushStatus::kGripperDoesNotFit;
       } else {
-        bool done = pushDone(Eigen::Vector3d::Zero());
+        bool done = pushDone(Eigen::Vector3d::Zero(), reach_now);
         while (!done) {
           ++steps;
           if (steps > max_steps) {
@@ -456,7 +454,8 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
             push.status = PushStatus::kLeavesTable;
             break;
           }
-          if (stepLeavesWorkspace(offset)) {
+          const Reach reach = reachAt(offset);
+          if (leavesWorkspace(reach)) {
             push.status = PushStatus::kLeavesWorkspace;
             break;
           }
@@ -470,7 +469,7 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
               if (options.path_blocks_push) result.state.block_push.push_back({b, a, d});
             }
           }
-          done = pushDone(offset);
+          done = pushDone(offset, reach);
         }
       }
       push.length_m = push.feasible() ? steps * options.push_step_m : 0.0;
