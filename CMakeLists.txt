@@ -41,6 +41,7 @@ add_subdirectory(src/symbolic)
 add_subdirectory(src/geometry)
 add_subdirectory(src/sim)
 add_subdirectory(src/kinematics)
+add_subdirectory(src/reach)
 add_subdirectory(src/perception)
 add_subdirectory(src/stereo)
 add_subdirectory(src/pipeline)
@@ -59,10 +60,10 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(module core symbolic geometry kinematics perception stereo pipeline sim report)
+foreach(module core symbolic geometry kinematics reach perception stereo pipeline sim report)
   set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
 endforeach()
-install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_perception tableclear_stereo tableclear_pipeline tableclear_sim tableclear_report
+install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_reach tableclear_perception tableclear_stereo tableclear_pipeline tableclear_sim tableclear_report
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

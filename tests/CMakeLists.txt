@@ -35,8 +35,11 @@ add_dependencies(test_bench_cli tableclear)
 tableclear_test(test_kinematics
   SOURCES kinematics/test_kinematics.cpp
   LIBS tableclear_kinematics)
+tableclear_test(test_reach
+  SOURCES reach/test_reachability.cpp
+  LIBS tableclear_reach)
 tableclear_test(test_pipeline
-  SOURCES pipeline/test_reachability.cpp pipeline/test_loop.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
+  SOURCES pipeline/test_loop.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
   LIBS tableclear_pipeline)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp

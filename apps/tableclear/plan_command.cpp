@@ -13,7 +13,7 @@
 #include "state_json.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
-#include "tableclear/pipeline/reachability.hpp"
+#include "tableclear/reach/reachability.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 #include "tableclear/symbolic/fast_downward.hpp"
 #include "tableclear/symbolic/pddl.hpp"
@@ -81,7 +81,7 @@ int runPlan(const PlanArgs& args) {
     // Backtracking on the arm's real reachability (thesis Algorithm 2).
     const SceneState ss = sceneState(args.scene_path);
     const kinematics::RobotModel robot = sceneRobot(ss.scene, args.robot);
-    pipeline::ArmOracle oracle(robot, ss.result, ss.seen.table);
+    reach::ArmOracle oracle(robot, ss.result, ss.seen.table);
     symbolic::BacktrackingOptions options;
     options.planner.deadline = deadline;
     backtracking = symbolic::planWithBacktracking(ss.result.state, oracle, options);

@@ -14,7 +14,7 @@
 #include "tableclear/core/io.hpp"
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/ik.hpp"
-#include "tableclear/pipeline/reachability.hpp"
+#include "tableclear/reach/reachability.hpp"
 
 namespace tableclear::cli {
 namespace {
@@ -32,7 +32,7 @@ int runSceneReach(const ReachArgs& args) {
   const SceneState ss = sceneState(args.scene_path);
   const kinematics::RobotModel robot = sceneRobot(ss.scene, args.robot);
   kinematics::IkWorkspace workspace(robot);
-  const pipeline::ReachOptions options;
+  const reach::ReachOptions options;
   nlohmann::ordered_json objects = nlohmann::ordered_json::array();
   double total_ms = 0.0;
   if (!args.quiet) {
@@ -55,7 +55,7 @@ int runSceneReach(const ReachArgs& args) {
         return j;
       }
       const auto waypoints = geometry::actionWaypoints(ss.result, action, ss.seen.table, options.waypoints);
-      const pipeline::ActionReach r = pipeline::reachWaypoints(robot, workspace, waypoints, robot.home(), options);
+      const reach::ActionReach r = reach::reachWaypoints(robot, workspace, waypoints, robot.home(), options);
       total_ms += r.time_ms;
       j["exists"] = true;
       j["reachable"] = r.reachable;

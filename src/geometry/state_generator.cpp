@@ -7,6 +7,7 @@
 #include <memory>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
@@ -222,6 +223,7 @@ const char* pushStatusName(PushStatus status) {
     case PushStatus::kLeavesWorkspace: return "leaves_workspace";
     case PushStatus::kLeavesView: return "leaves_view";
     case PushStatus::kRepeatsACycle: return "repeats_a_cycle";
+    case PushStatus::kNotAllowed: return "not_allowed";
   }
   return "?";
 }
@@ -530,6 +532,26 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
   result.timings.total_ms = msSince(t_start);
   result.state.canonicalize();
   return result;
+}
+
+void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir, PushStatus status) {
+  if (object >= result.objects.size() || object >= result.state.objects.size() || dir >= symbolic::kNumDirections) {
+    throw std::invalid_argument("markPushInfeasible: object " + std::to_string(object) + " dir " +
+                                std::to_string(dir) + " out of range");
+  }
+  if (status == PushStatus::kFeasible) throw std::invalid_argument("markPushInfeasible: status must not be feasible");
+  PushInfo& push = result.objects[object].pushes[dir];
+  push.status = status;
+  push.length_m = 0.0;
+  result.state.objects[object].push_feasible[dir] = false;
+  // An infeasible push's blockers no longer matter.
+  auto& facts = result.state.block_push;
+  facts.erase(std::remove_if(facts.begin(), facts.end(),
+                             [object, dir](const symbolic::BlockPush& f) {
+                               return static_cast<std::size_t>(f.pushed) == object &&
+                                      static_cast<std::size_t>(f.dir) == dir;
+                             }),
+              facts.end());
 }
 
 }  // namespace tableclear::geometry

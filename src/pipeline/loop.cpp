@@ -316,7 +316,7 @@ RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const L
         if (rec.barred_pushes.empty()) rec.barred_pushes = std::move(barred_here);
         rec.times.state_ms += msSince(t0);
 
-        ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
+        reach::ArmOracle rung_oracle(robot, state_result, seen.table, options.reach);
         t0 = Clock::now();
         if (options.strategy == Strategy::kReactive) {
           ReactiveOptions reactive;

@@ -104,9 +104,20 @@ struct StateOptions {
 };
 
 /// Why a push is infeasible.
-/// kRepeatsACycle is never set here: the loop sets it on a push that, from the same view, led
-/// back to that view before (LoopOptions::revisit_tolerance_m).
-enum class PushStatus { kFeasible, kGripperDoesNotFit, kTooLong, kLeavesTable, kLeavesWorkspace, kLeavesView, kRepeatsACycle };
+/// kRepeatsACycle and kNotAllowed are never set by generateState: the loop sets them through
+/// markPushInfeasible — kRepeatsACycle on a push that, from the same view, led back to that view
+/// before (LoopOptions::revisit_tolerance_m), kNotAllowed on every push when the strategy
+/// allows none (grasp-only).
+enum class PushStatus {
+  kFeasible,
+  kGripperDoesNotFit,
+  kTooLong,
+  kLeavesTable,
+  kLeavesWorkspace,
+  kLeavesView,
+  kRepeatsACycle,
+  kNotAllowed
+};
 const char* pushStatusName(PushStatus status);
 
 struct GraspInfo {
@@ -154,6 +165,12 @@ Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d)
 /// The grasp of a model (DESIGN.md): approach down the table normal, closing across axis1,
 /// closing point grasp_depth_m below the top centroid.
 GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const StateOptions& options);
+
+/// Marks push `dir` of object `object` infeasible with `status` (not kFeasible): the one place
+/// that does so after generateState, so that the geometric view (PushInfo::status, length 0)
+/// and the symbolic one (State::push_feasible, the push's block_push facts dropped) agree.
+/// \throws std::invalid_argument for an index out of range or status kFeasible.
+void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir, PushStatus status);
 
 /// Computes the full state. Deterministic; no allocation-heavy work beyond the hull shapes.
 /// \throws std::invalid_argument if options are invalid or two models share a name.

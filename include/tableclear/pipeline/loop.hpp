@@ -46,7 +46,7 @@
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/perception/perceive.hpp"
-#include "tableclear/pipeline/reachability.hpp"
+#include "tableclear/reach/reachability.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
 namespace tableclear::pipeline {
@@ -127,7 +127,7 @@ struct LoopOptions {
   std::vector<Rung> ladder = {{0.02, true, true},  {0.02, true, false}, {0.01, true, false},
                               {0.005, true, false}, {0.005, false, false}};
   symbolic::BacktrackingOptions planning;
-  ReachOptions reach;
+  reach::ReachOptions reach;
   Strategy strategy = Strategy::kPlanner;
   /// false: no push exists (every push marked infeasible), whatever the strategy; with kPlanner
   /// that is kGraspOnly. Kept for callers that predate `strategy`.

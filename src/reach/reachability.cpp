@@ -1,8 +1,8 @@
-#include "tableclear/pipeline/reachability.hpp"
+#include "tableclear/reach/reachability.hpp"
 
 #include <chrono>
 
-namespace tableclear::pipeline {
+namespace tableclear::reach {
 namespace {
 
 /// The same grasp with the gripper turned by π about its approach (z) axis.
@@ -68,4 +68,4 @@ bool ArmOracle::reachable(const symbolic::State& /*state*/, const symbolic::Acti
   return last_.reachable;
 }
 
-}  // namespace tableclear::pipeline
+}  // namespace tableclear::reach

@@ -17,7 +17,7 @@
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
-namespace tableclear::pipeline {
+namespace tableclear::reach {
 
 struct ReachOptions {
   kinematics::IkOptions ik;
@@ -68,4 +68,4 @@ class ArmOracle : public symbolic::ReachabilityOracle {
   double ik_ms_ = 0.0;
 };
 
-}  // namespace tableclear::pipeline
+}  // namespace tableclear::reach

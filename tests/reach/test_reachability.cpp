@@ -9,9 +9,9 @@
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
-#include "tableclear/pipeline/reachability.hpp"
+#include "tableclear/reach/reachability.hpp"
 
-namespace tableclear::pipeline {
+namespace tableclear::reach {
 namespace {
 
 using test::box;
@@ -110,4 +110,4 @@ TEST(Reachability, ObjectBeyondReachLeavesTheGoalAndTheRestIsCleared) {
 }
 
 }  // namespace
-}  // namespace tableclear::pipeline
+}  // namespace tableclear::reach
