@@ -14,15 +14,15 @@ endfunction()
 
 tableclear_test(test_core
   SOURCES core/test_pose.cpp core/test_mesh.cpp core/test_mesh_io.cpp core/test_scene_io.cpp
-          core/test_object_model.cpp core/test_random_scene.cpp
+          core/test_object_model.cpp core/test_random_scene.cpp core/test_objects_json.cpp
   LIBS tableclear_core nlohmann_json::nlohmann_json)
 tableclear_test(test_symbolic
   SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp symbolic/test_planner.cpp
           symbolic/test_backtracking.cpp symbolic/test_pddl_thesis.cpp
-          symbolic/test_fast_downward.cpp
+          symbolic/test_fast_downward.cpp symbolic/test_plan_json.cpp
   LIBS tableclear_symbolic)
 tableclear_test(test_geometry
-  SOURCES geometry/test_gripper.cpp geometry/test_state_generator.cpp
+  SOURCES geometry/test_gripper.cpp geometry/test_state_generator.cpp geometry/test_state_json.cpp
   LIBS tableclear_geometry)
 tableclear_test(test_cli
   SOURCES apps/test_cli.cpp
@@ -36,7 +36,7 @@ tableclear_test(test_kinematics
   SOURCES kinematics/test_kinematics.cpp
   LIBS tableclear_kinematics)
 tableclear_test(test_reach
-  SOURCES reach/test_reachability.cpp
+  SOURCES reach/test_reachability.cpp reach/test_reach_json.cpp
   LIBS tableclear_reach)
 tableclear_test(test_pipeline
   SOURCES pipeline/test_loop.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp

@@ -1,6 +1,6 @@
-add_library(tableclear_symbolic state.cpp pddl.cpp planner.cpp backtracking.cpp fast_downward.cpp)
+add_library(tableclear_symbolic state.cpp pddl.cpp planner.cpp backtracking.cpp fast_downward.cpp plan_json.cpp)
 add_library(tableclear::symbolic ALIAS tableclear_symbolic)
 target_include_directories(tableclear_symbolic PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # symbolic sees no geometry: it depends on core only for errors.
-target_link_libraries(tableclear_symbolic PUBLIC tableclear_core PRIVATE tableclear_warnings)
+target_link_libraries(tableclear_symbolic PUBLIC tableclear_core PRIVATE nlohmann_json::nlohmann_json tableclear_warnings)
