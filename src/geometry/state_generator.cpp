@@ -1,9 +1,9 @@
 #include "tableclear/geometry/state_generator.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -34,7 +34,8 @@ Shape convexShape(const TriangleMesh& hull) {
   faces->reserve(hull.triangles.size() * 4);
   for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
   Shape s;
-  s.geometry = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
+  s.geometry =
+      std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
   s.geometry->computeLocalAABB();
   s.local_bounds = hull.bounds();
   return s;
@@ -51,7 +52,8 @@ Shape boxShape(const Eigen::Vector3d& size) {
 /// World bounds of a local box under a pose (all 8 corners).
 Eigen::AlignedBox3d transformBounds(const Eigen::AlignedBox3d& box, const Pose& pose) {
   Eigen::AlignedBox3d out;
-  for (int i = 0; i < 8; ++i) out.extend(pose * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
+  for (int i = 0; i < 8; ++i)
+    out.extend(pose * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
   return out;
 }
 
@@ -115,7 +117,9 @@ struct Workspace {
   GripperShapes open_gripper, closed_gripper;
 
   Workspace(const std::vector<ObjectModel>& m, const TablePlane& t, const StateOptions& o)
-      : models(m), table(t), options(o),
+      : models(m),
+        table(t),
+        options(o),
         open_gripper(gripperParts(o.gripper, true)),
         closed_gripper(gripperParts(o.gripper, false)) {
     for (const auto& model : models) {
@@ -174,8 +178,340 @@ int projectedPointsInside(const ObjectModel& a, const ObjectModel& b, const Tabl
 }
 
 int pushCost(double clearance, const StateOptions& o) {
-  const double c = std::ceil(std::exp(o.push_cost_gain * (o.push_cost_safe_distance_m - clearance)));
+  const double c =
+      std::ceil(std::exp(o.push_cost_gain * (o.push_cost_safe_distance_m - clearance)));
   return static_cast<int>(std::clamp(c, 1.0, 1e9));
+}
+
+void requireUniqueNames(const std::vector<ObjectModel>& models) {
+  std::set<std::string> names;
+  for (const auto& m : models) {
+    if (!names.insert(m.name).second) {
+      throw std::invalid_argument("generateState: two object models are named '" + m.name + "'");
+    }
+  }
+}
+
+/// supports[a][b]: on(a, b).
+using Supports = std::vector<std::vector<char>>;
+
+/// Points of `a`'s table projection that must fall inside another's footprint for on(a, ·).
+double onThreshold(const Workspace& ws, int i) {
+  return std::max<double>(
+      ws.options.on_min_points,
+      ws.options.on_min_fraction *
+          static_cast<double>(ws.models[static_cast<size_t>(i)].projected_points.size()));
+}
+
+/// on(A, B), from the table projections (thesis §4.4.3): appends the facts to `on`, in pair
+/// order, and returns who stands on whom.
+Supports onFacts(const Workspace& ws, std::vector<symbolic::On>* on) {
+  const int n = ws.size();
+  Supports supports(static_cast<size_t>(n), std::vector<char>(static_cast<size_t>(n), 0));
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const auto& ba = ws.bounds[static_cast<size_t>(a)];
+      const auto& bb = ws.bounds[static_cast<size_t>(b)];
+      if (ba.min().x() > bb.max().x() || bb.min().x() > ba.max().x() ||
+          ba.min().y() > bb.max().y() || bb.min().y() > ba.max().y()) {
+        continue;
+      }
+      const auto& ma = ws.models[static_cast<size_t>(a)];
+      const auto& mb = ws.models[static_cast<size_t>(b)];
+      const int a_in_b = projectedPointsInside(ma, mb, ws.table);
+      const int b_in_a = projectedPointsInside(mb, ma, ws.table);
+      if (a_in_b >= onThreshold(ws, a) && b_in_a < onThreshold(ws, b)) {
+        on->push_back({a, b});
+        supports[static_cast<size_t>(a)][static_cast<size_t>(b)] = 1;
+      } else if (b_in_a >= onThreshold(ws, b) && a_in_b < onThreshold(ws, a)) {
+        on->push_back({b, a});
+        supports[static_cast<size_t>(b)][static_cast<size_t>(a)] = 1;
+      }
+    }
+  }
+  return supports;
+}
+
+/// An object is grasped high enough that the fingertips stay support_clearance_m above what it
+/// stands on: another object (a 2.25 cm grasp depth would otherwise pinch the support too) or
+/// the table. An object under 4.5 cm tall would otherwise have the fingertips aimed below the
+/// table top: the arm stops on the table and the fingers close at its surface, from where a
+/// toppled 3–3.6 cm cylinder was squeezed out (45 % of the grasps of toppled cylinders failed
+/// in the 20-scene bench; 20 toppled cylinders, each alone on the table, took 53 grasps of
+/// which 41 failed, and with the raised grasp 19 grasps, none failed).
+void raiseGraspsAboveSupports(const Supports& supports, Workspace* ws, StateResult* result) {
+  const int n = ws->size();
+  const TablePlane& table = ws->table;
+  const StateOptions& options = ws->options;
+  for (int a = 0; a < n; ++a) {
+    double support_top = 0.0;  // the table
+    for (int b = 0; b < n; ++b) {
+      if (!supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
+      for (const auto& v : ws->models[static_cast<size_t>(b)].hull.vertices) {
+        support_top = std::max(support_top, table.signedDistance(v));
+      }
+    }
+    GraspInfo& grasp = ws->grasps[static_cast<size_t>(a)];
+    const double top = table.signedDistance(ws->models[static_cast<size_t>(a)].top_centroid);
+    const double lowest =
+        support_top + options.support_clearance_m + 0.5 * options.gripper.finger_height_m;
+    const double closing = std::min(std::max(top - options.grasp_depth_m, lowest), top);
+    grasp.pose.translation() +=
+        (table.signedDistance(grasp.pose.translation()) - closing) * -table.normal;
+    result->objects[static_cast<size_t>(a)].grasp = grasp;
+  }
+}
+
+/// The objects that block the open gripper at `pose` grasping object a (block_grasp(B, a)):
+/// closer than grasp_clearance_m, a's supports exempt (thesis Algorithm 3).
+std::vector<int> graspBlockers(const Workspace& ws, const Supports& supports, int a,
+                               const Pose& pose) {
+  const PlacedGripper gripper(ws.open_gripper, pose);
+  std::vector<int> blockers;
+  for (int b = 0; b < ws.size(); ++b) {
+    if (b == a || supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
+    if (ws.gripperClearance(gripper, b, ws.options.grasp_clearance_m) <
+        ws.options.grasp_clearance_m) {
+      blockers.push_back(b);
+    }
+  }
+  return blockers;
+}
+
+/// block_grasp(B, A) for every A; with turned_grasps, A's grasp turns a quarter where that
+/// leaves fewer blockers.
+void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* result) {
+  const StateOptions& options = ws->options;
+  for (int a = 0; a < ws->size(); ++a) {
+    GraspInfo& grasp = ws->grasps[static_cast<size_t>(a)];
+    std::vector<int> blockers = graspBlockers(*ws, supports, a, grasp.pose);
+    const ObjectModel& model = ws->models[static_cast<size_t>(a)];
+    if (options.turned_grasps && grasp.fits && !blockers.empty() &&
+        model.box.size.x() <= options.gripper.opening_m) {
+      GraspInfo turned = grasp;
+      const Eigen::Vector3d z = grasp.pose.linear().col(2);
+      const Eigen::Vector3d y = model.axis1;
+      turned.pose.linear() << y.cross(z), y, z;
+      turned.width_m = model.box.size.x();
+      turned.turned = true;
+      std::vector<int> turned_blockers = graspBlockers(*ws, supports, a, turned.pose);
+      if (turned_blockers.size() < blockers.size()) {
+        grasp = turned;
+        blockers = std::move(turned_blockers);
+        result->objects[static_cast<size_t>(a)].grasp = grasp;
+      }
+    }
+    for (int b : blockers) result->state.block_grasp.push_back({b, a});
+  }
+}
+
+/// Distance of the grasp point (the centroid) and of the farthest footprint point from the
+/// workspace centre, in the table plane: the arm must reach down to the one and the object
+/// must not reach beyond the other.
+struct Reach {
+  double centroid = 0.0;
+  double farthest = 0.0;
+};
+
+/// One push of one object being evaluated (thesis Algorithm 4): the pushed object, its
+/// direction, the set BO of the objects already known to block it, and where it is now.
+struct PushContext {
+  const Workspace& ws;
+  const StateOptions& options;
+  const TablePlane& table;
+  int a;
+  symbolic::DirectionId d;
+  const ObjectModel& model;
+  const GraspInfo& grasp;
+  Eigen::Vector3d dir;
+  std::vector<char> known;  // BO
+  Reach reach_now;
+  int out_of_view_now = 0;
+  bool inside_now = false;
+
+  PushContext(const Workspace& w, int object, symbolic::DirectionId direction)
+      : ws(w),
+        options(w.options),
+        table(w.table),
+        a(object),
+        d(direction),
+        model(w.models[static_cast<size_t>(object)]),
+        grasp(w.grasps[static_cast<size_t>(object)]),
+        dir(pushDirection(model, direction)),
+        known(static_cast<size_t>(w.size()), 0) {
+    known[static_cast<size_t>(a)] = 1;
+    reach_now = reachAt(Eigen::Vector3d::Zero());
+    out_of_view_now = options.in_view ? outOfView(Eigen::Vector3d::Zero()) : 0;
+    inside_now = insideWorkspace(reach_now);
+  }
+
+  /// A graspable at `offset`, ignoring the objects in BO.
+  bool graspableAt(const Eigen::Vector3d& offset) const {
+    Pose pose = grasp.pose;
+    pose.translation() += offset;
+    const PlacedGripper gripper(ws.open_gripper, pose);
+    for (int b = 0; b < ws.size(); ++b) {
+      if (known[static_cast<size_t>(b)]) continue;
+      if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) < options.grasp_clearance_m) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  Reach reachAt(const Eigen::Vector3d& offset) const {
+    const Eigen::Vector3d center = table.project(options.workspace_center);
+    Reach r;
+    r.centroid = (table.project(model.centroid + offset) - center).norm();
+    for (const auto& v : model.footprint)
+      r.farthest = std::max(r.farthest, (table.project(v + offset) - center).norm());
+    return r;
+  }
+
+  /// An object already outside the workspace (shoved there by a neighbour) may still be pushed
+  /// back: only a step that ends outside it *and* farther out than the object is now leaves it.
+  bool leavesWorkspace(const Reach& r) const {
+    return (r.farthest > options.workspace_radius_m && r.farthest > reach_now.farthest + 1e-9) ||
+           (r.centroid < options.workspace_min_radius_m && r.centroid < reach_now.centroid - 1e-9);
+  }
+
+  int outOfView(const Eigen::Vector3d& offset) const {
+    int out = 0;
+    for (const auto& v : model.hull.vertices) out += options.in_view(v + offset) ? 0 : 1;
+    return out;
+  }
+
+  /// Likewise an object already at the edge of the view may be pushed further in.
+  bool stepLeavesView(const Eigen::Vector3d& offset) const {
+    if (!options.in_view) return false;
+    return outOfView(offset) > out_of_view_now;
+  }
+
+  bool stepLeavesTable(const Eigen::Vector3d& offset) const {
+    for (const auto& v : model.footprint) {
+      if (!table.containsProjection(v + offset, options.table_margin_m)) return true;
+    }
+    return false;
+  }
+
+  bool insideWorkspace(const Reach& r) const {
+    return r.centroid >= options.workspace_min_radius_m && r.farthest <= options.workspace_radius_m;
+  }
+
+  /// The push ends where A is graspable and, when it lies outside the workspace now, back
+  /// inside it: a grasp beside the arm's base or beyond its reach fails however free A is.
+  bool pushDone(const Eigen::Vector3d& offset, const Reach& reach) const {
+    return graspableAt(offset) && (inside_now || insideWorkspace(reach));
+  }
+
+  /// Translates A in push_step_m steps until pushDone; every object its hull hits on the way
+  /// joins BO (and blocks the push, with path_blocks_push). Returns how the push ends and the
+  /// steps taken in `steps`.
+  PushStatus slide(int* steps, std::vector<symbolic::BlockPush>* block_push) {
+    const int max_steps =
+        static_cast<int>(std::floor(options.push_max_length_m / options.push_step_m + 1e-9));
+    bool done = pushDone(Eigen::Vector3d::Zero(), reach_now);
+    while (!done) {
+      ++*steps;
+      if (*steps > max_steps) return PushStatus::kTooLong;
+      const Eigen::Vector3d offset = (*steps * options.push_step_m) * dir;
+      if (stepLeavesTable(offset)) return PushStatus::kLeavesTable;
+      const Reach reach = reachAt(offset);
+      if (leavesWorkspace(reach)) return PushStatus::kLeavesWorkspace;
+      if (stepLeavesView(offset)) return PushStatus::kLeavesView;
+      for (int b = 0; b < ws.size(); ++b) {
+        if (!known[static_cast<size_t>(b)] && ws.hullsCollide(a, offset, b)) {
+          known[static_cast<size_t>(b)] = 1;
+          if (options.path_blocks_push) block_push->push_back({b, a, d});
+        }
+      }
+      done = pushDone(offset, reach);
+    }
+    return PushStatus::kFeasible;
+  }
+
+  /// Pushing pose: closed gripper behind A, closing direction across the push; the final pose
+  /// after push.length_m.
+  void placeGripper(PushInfo* push) const {
+    const GripperParams& gp = options.gripper;
+    double behind = 0.0;  // extent of A's hull behind its centroid along −dir
+    for (const auto& v : model.hull.vertices)
+      behind = std::max(behind, (model.centroid - v).dot(dir));
+    const Eigen::Vector3d z = -table.normal;
+    const Eigen::Vector3d y = table.normal.cross(dir);
+    const double top_height = table.signedDistance(model.top_centroid);
+    const double closing_height =
+        std::max(top_height - options.grasp_depth_m,
+                 0.5 * gp.finger_height_m + options.push_table_clearance_m);
+    push->pushing_pose = Pose::Identity();
+    push->pushing_pose.linear() << y.cross(z), y, z;
+    push->pushing_pose.translation() =
+        table.project(model.centroid) -
+        (behind + options.pushing_offset_m + 0.5 * gp.depth_m) * dir +
+        closing_height * table.normal;
+    // The gripper starts pushing_offset_m short of A, so it travels that much further than A.
+    push->final_pose = push->pushing_pose;
+    push->final_pose.translation() += (push->length_m + options.pushing_offset_m) * dir;
+  }
+
+  /// The objects the closed gripper hits at the pushing pose (and, with
+  /// gripper_path_blocks_push, swept in push_step_m steps to the final pose) join BO and block
+  /// the push.
+  void gripperBlockers(const PushInfo& push, const PlacedGripper& gripper,
+                       std::vector<symbolic::BlockPush>* block_push) {
+    for (int b = 0; b < ws.size(); ++b) {
+      if (!known[static_cast<size_t>(b)] && ws.gripperCollides(gripper, b)) {
+        known[static_cast<size_t>(b)] = 1;
+        block_push->push_back({b, a, d});
+      }
+    }
+    if (!options.gripper_path_blocks_push) return;
+    const double travel = push.length_m + options.pushing_offset_m;
+    for (double s = options.push_step_m; s < travel + 0.5 * options.push_step_m;
+         s += options.push_step_m) {
+      Pose at = push.pushing_pose;
+      at.translation() += std::min(s, travel) * dir;
+      const PlacedGripper moved(ws.closed_gripper, at);
+      for (int b = 0; b < ws.size(); ++b) {
+        if (b != a && !known[static_cast<size_t>(b)] && ws.gripperCollides(moved, b)) {
+          known[static_cast<size_t>(b)] = 1;
+          block_push->push_back({b, a, d});
+        }
+      }
+    }
+  }
+
+  /// d_min of the cost rule: the closed gripper at the pushing pose to the objects not in BO,
+  /// capped at push_cost_safe_distance_m.
+  double clearance(const PlacedGripper& gripper) const {
+    double c = options.push_cost_safe_distance_m;
+    for (int b = 0; b < ws.size() && c > 0.0; ++b) {
+      if (known[static_cast<size_t>(b)]) continue;
+      c = std::min(c, ws.gripperClearance(gripper, b, c));
+    }
+    return c;
+  }
+};
+
+/// Push d of object a: direction, status, length, poses, clearance and cost; its blockers
+/// (block_push(B, a, d)) are appended to `block_push`.
+PushInfo evaluatePush(const Workspace& ws, int a, symbolic::DirectionId d,
+                      std::vector<symbolic::BlockPush>* block_push) {
+  PushContext context(ws, a, d);
+  PushInfo push;
+  push.direction = context.dir;
+  int steps = 0;
+  push.status =
+      context.grasp.fits ? context.slide(&steps, block_push) : PushStatus::kGripperDoesNotFit;
+  push.length_m = push.feasible() ? steps * ws.options.push_step_m : 0.0;
+  context.placeGripper(&push);
+  if (push.feasible()) {
+    const PlacedGripper gripper(ws.closed_gripper, push.pushing_pose);
+    context.gripperBlockers(push, gripper, block_push);
+    push.clearance_m = context.clearance(gripper);
+    push.cost = pushCost(push.clearance_m, ws.options);
+  }
+  return push;
 }
 
 }  // namespace
@@ -193,10 +529,10 @@ void StateOptions::validate() const {
   check(grasp_clearance_m >= 0 && std::isfinite(grasp_clearance_m), "grasp_clearance_m",
         grasp_clearance_m, ">= 0");
   check(workspace_radius_m > 0, "workspace_radius_m", workspace_radius_m, "> 0");
-  check(workspace_min_radius_m >= 0 && workspace_min_radius_m < workspace_radius_m, "workspace_min_radius_m",
-        workspace_min_radius_m, "in [0, workspace_radius_m)");
-  check(width_tolerance_m >= 0 && width_tolerance_m < gripper.closing_m, "width_tolerance_m", width_tolerance_m,
-        "in [0, gripper.closing_m)");
+  check(workspace_min_radius_m >= 0 && workspace_min_radius_m < workspace_radius_m,
+        "workspace_min_radius_m", workspace_min_radius_m, "in [0, workspace_radius_m)");
+  check(width_tolerance_m >= 0 && width_tolerance_m < gripper.closing_m, "width_tolerance_m",
+        width_tolerance_m, "in [0, gripper.closing_m)");
   check(support_clearance_m >= 0 && std::isfinite(support_clearance_m), "support_clearance_m",
         support_clearance_m, ">= 0");
   check(push_step_m > 1e-4 && std::isfinite(push_step_m), "push_step_m", push_step_m, "> 1e-4");
@@ -205,7 +541,8 @@ void StateOptions::validate() const {
   check(pushing_offset_m >= 0 && std::isfinite(pushing_offset_m), "pushing_offset_m",
         pushing_offset_m, ">= 0");
   check(push_table_clearance_m >= 0, "push_table_clearance_m", push_table_clearance_m, ">= 0");
-  check(push_cost_gain > 0 && std::isfinite(push_cost_gain), "push_cost_gain", push_cost_gain, "> 0");
+  check(push_cost_gain > 0 && std::isfinite(push_cost_gain), "push_cost_gain", push_cost_gain,
+        "> 0");
   check(push_cost_safe_distance_m >= 0, "push_cost_safe_distance_m", push_cost_safe_distance_m,
         ">= 0");
   check(on_min_fraction > 0 && on_min_fraction <= 1, "on_min_fraction", on_min_fraction,
@@ -216,25 +553,38 @@ void StateOptions::validate() const {
 
 const char* pushStatusName(PushStatus status) {
   switch (status) {
-    case PushStatus::kFeasible: return "feasible";
-    case PushStatus::kGripperDoesNotFit: return "gripper_does_not_fit";
-    case PushStatus::kTooLong: return "too_long";
-    case PushStatus::kLeavesTable: return "leaves_table";
-    case PushStatus::kLeavesWorkspace: return "leaves_workspace";
-    case PushStatus::kLeavesView: return "leaves_view";
-    case PushStatus::kRepeatsACycle: return "repeats_a_cycle";
-    case PushStatus::kNotAllowed: return "not_allowed";
+    case PushStatus::kFeasible:
+      return "feasible";
+    case PushStatus::kGripperDoesNotFit:
+      return "gripper_does_not_fit";
+    case PushStatus::kTooLong:
+      return "too_long";
+    case PushStatus::kLeavesTable:
+      return "leaves_table";
+    case PushStatus::kLeavesWorkspace:
+      return "leaves_workspace";
+    case PushStatus::kLeavesView:
+      return "leaves_view";
+    case PushStatus::kRepeatsACycle:
+      return "repeats_a_cycle";
+    case PushStatus::kNotAllowed:
+      return "not_allowed";
   }
   return "?";
 }
 
 Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d) {
   switch (d) {
-    case 0: return model.axis1;
-    case 1: return -model.axis1;
-    case 2: return model.axis2;
-    case 3: return -model.axis2;
-    default: throw std::invalid_argument("push direction index must be 0..3, got " + std::to_string(d));
+    case 0:
+      return model.axis1;
+    case 1:
+      return -model.axis1;
+    case 2:
+      return model.axis2;
+    case 3:
+      return -model.axis2;
+    default:
+      throw std::invalid_argument("push direction index must be 0..3, got " + std::to_string(d));
   }
 }
 
@@ -246,21 +596,15 @@ GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const Stat
   g.pose.linear() << y.cross(z), y, z;
   g.pose.translation() = model.top_centroid + o.grasp_depth_m * z;
   g.width_m = model.box.size.y();
-  g.fits = g.width_m >= o.gripper.closing_m - o.width_tolerance_m && g.width_m <= o.gripper.opening_m;
+  g.fits =
+      g.width_m >= o.gripper.closing_m - o.width_tolerance_m && g.width_m <= o.gripper.opening_m;
   return g;
 }
 
 StateResult generateState(const std::vector<ObjectModel>& models, const TablePlane& table,
                           const StateOptions& options) {
   options.validate();
-  {
-    std::set<std::string> names;
-    for (const auto& m : models) {
-      if (!names.insert(m.name).second) {
-        throw std::invalid_argument("generateState: two object models are named '" + m.name + "'");
-      }
-    }
-  }
+  requireUniqueNames(models);
   const auto t_start = Clock::now();
   Workspace ws(models, table, options);  // grasps of stacked objects are raised below
   const int n = ws.size();
@@ -270,260 +614,27 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
   result.state.objects.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     result.state.objects[static_cast<size_t>(i)].name = models[static_cast<size_t>(i)].name;
-    result.state.objects[static_cast<size_t>(i)].grasp_feasible = ws.grasps[static_cast<size_t>(i)].fits;
+    result.state.objects[static_cast<size_t>(i)].grasp_feasible =
+        ws.grasps[static_cast<size_t>(i)].fits;
     result.objects[static_cast<size_t>(i)].grasp = ws.grasps[static_cast<size_t>(i)];
   }
 
-  // on(A, B), from the table projections (thesis §4.4.3).
   auto t0 = Clock::now();
-  std::vector<std::vector<char>> supports(static_cast<size_t>(n), std::vector<char>(static_cast<size_t>(n), 0));
-  auto threshold = [&](int i) {
-    return std::max<double>(options.on_min_points,
-                            options.on_min_fraction *
-                                static_cast<double>(models[static_cast<size_t>(i)].projected_points.size()));
-  };
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
-      const auto& ba = ws.bounds[static_cast<size_t>(a)];
-      const auto& bb = ws.bounds[static_cast<size_t>(b)];
-      if (ba.min().x() > bb.max().x() || bb.min().x() > ba.max().x() ||
-          ba.min().y() > bb.max().y() || bb.min().y() > ba.max().y()) {
-        continue;
-      }
-      const auto& ma = models[static_cast<size_t>(a)];
-      const auto& mb = models[static_cast<size_t>(b)];
-      const int a_in_b = projectedPointsInside(ma, mb, table);
-      const int b_in_a = projectedPointsInside(mb, ma, table);
-      if (a_in_b >= threshold(a) && b_in_a < threshold(b)) {
-        result.state.on.push_back({a, b});
-        supports[static_cast<size_t>(a)][static_cast<size_t>(b)] = 1;
-      } else if (b_in_a >= threshold(b) && a_in_b < threshold(a)) {
-        result.state.on.push_back({b, a});
-        supports[static_cast<size_t>(b)][static_cast<size_t>(a)] = 1;
-      }
-    }
-  }
-  // An object is grasped high enough that the fingertips stay support_clearance_m above what it
-  // stands on: another object (a 2.25 cm grasp depth would otherwise pinch the support too) or
-  // the table. An object under 4.5 cm tall would otherwise have the fingertips aimed below the
-  // table top: the arm stops on the table and the fingers close at its surface, from where a
-  // toppled 3–3.6 cm cylinder was squeezed out (45 % of the grasps of toppled cylinders failed
-  // in the 20-scene bench; 20 toppled cylinders, each alone on the table, took 53 grasps of
-  // which 41 failed, and with the raised grasp 19 grasps, none failed).
-  for (int a = 0; a < n; ++a) {
-    double support_top = 0.0;  // the table
-    for (int b = 0; b < n; ++b) {
-      if (!supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
-      for (const auto& v : models[static_cast<size_t>(b)].hull.vertices) {
-        support_top = std::max(support_top, table.signedDistance(v));
-      }
-    }
-    GraspInfo& grasp = ws.grasps[static_cast<size_t>(a)];
-    const double top = table.signedDistance(models[static_cast<size_t>(a)].top_centroid);
-    const double lowest = support_top + options.support_clearance_m + 0.5 * options.gripper.finger_height_m;
-    const double closing = std::min(std::max(top - options.grasp_depth_m, lowest), top);
-    grasp.pose.translation() += (table.signedDistance(grasp.pose.translation()) - closing) * -table.normal;
-    result.objects[static_cast<size_t>(a)].grasp = grasp;
-  }
+  const Supports supports = onFacts(ws, &result.state.on);
+  raiseGraspsAboveSupports(supports, &ws, &result);
   result.timings.on_ms = msSince(t0);
 
-  // block_grasp(B, A): open gripper at A's grasp pose vs every other hull (thesis Algorithm 3).
   t0 = Clock::now();
-  auto graspBlockers = [&](int a, const Pose& pose) {
-    const PlacedGripper gripper(ws.open_gripper, pose);
-    std::vector<int> blockers;
-    for (int b = 0; b < n; ++b) {
-      if (b == a || supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
-      if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) < options.grasp_clearance_m) {
-        blockers.push_back(b);
-      }
-    }
-    return blockers;
-  };
-  for (int a = 0; a < n; ++a) {
-    GraspInfo& grasp = ws.grasps[static_cast<size_t>(a)];
-    std::vector<int> blockers = graspBlockers(a, grasp.pose);
-    const ObjectModel& model = models[static_cast<size_t>(a)];
-    if (options.turned_grasps && grasp.fits && !blockers.empty() && model.box.size.x() <= options.gripper.opening_m) {
-      GraspInfo turned = grasp;
-      const Eigen::Vector3d z = grasp.pose.linear().col(2);
-      const Eigen::Vector3d y = model.axis1;
-      turned.pose.linear() << y.cross(z), y, z;
-      turned.width_m = model.box.size.x();
-      turned.turned = true;
-      std::vector<int> turned_blockers = graspBlockers(a, turned.pose);
-      if (turned_blockers.size() < blockers.size()) {
-        grasp = turned;
-        blockers = std::move(turned_blockers);
-        result.objects[static_cast<size_t>(a)].grasp = grasp;
-      }
-    }
-    for (int b : blockers) result.state.block_grasp.push_back({b, a});
-  }
+  graspBlockFacts(supports, &ws, &result);
   result.timings.block_grasp_ms = msSince(t0);
 
   // block_push(B, A, d), push lengths and costs (thesis Algorithm 4, per-direction BO).
   t0 = Clock::now();
-  const int max_steps =
-      static_cast<int>(std::floor(options.push_max_length_m / options.push_step_m + 1e-9));
-  const GripperParams& gp = options.gripper;
   for (int a = 0; a < n; ++a) {
-    const ObjectModel& model = models[static_cast<size_t>(a)];
-    const GraspInfo& grasp = ws.grasps[static_cast<size_t>(a)];
     auto& info = result.state.objects[static_cast<size_t>(a)];
     for (int d = 0; d < symbolic::kNumDirections; ++d) {
       PushInfo& push = result.objects[static_cast<size_t>(a)].pushes[static_cast<size_t>(d)];
-      const Eigen::Vector3d dir = pushDirection(model, d);
-      push.direction = dir;
-      std::vector<char> known(static_cast<size_t>(n), 0);  // BO
-      known[static_cast<size_t>(a)] = 1;
-      auto graspableAt = [&](const Eigen::Vector3d& offset) {
-        Pose pose = grasp.pose;
-        pose.translation() += offset;
-        const PlacedGripper gripper(ws.open_gripper, pose);
-        for (int b = 0; b < n; ++b) {
-          if (known[static_cast<size_t>(b)]) continue;
-          if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) <
-              options.grasp_clearance_m) {
-            return false;
-          }
-        }
-        return true;
-      };
-      // Distance of the grasp point (the centroid) and of the farthest footprint point from the
-      // workspace centre, in the table plane: the arm must reach down to the one and the
-      // object must not reach beyond the other.
-      struct Reach {
-        double centroid = 0.0;
-        double farthest = 0.0;
-      };
-      auto reachAt = [&](const Eigen::Vector3d& offset) {
-        const Eigen::Vector3d center = table.project(options.workspace_center);
-        Reach r;
-        r.centroid = (table.project(model.centroid + offset) - center).norm();
-        for (const auto& v : model.footprint) r.farthest = std::max(r.farthest, (table.project(v + offset) - center).norm());
-        return r;
-      };
-      const Reach reach_now = reachAt(Eigen::Vector3d::Zero());
-      // An object already outside the workspace (shoved there by a neighbour) may still be
-      // pushed back: only a step that ends outside it *and* farther out than the object is now
-      // leaves it.
-      auto leavesWorkspace = [&](const Reach& r) {
-        return (r.farthest > options.workspace_radius_m && r.farthest > reach_now.farthest + 1e-9) ||
-               (r.centroid < options.workspace_min_radius_m && r.centroid < reach_now.centroid - 1e-9);
-      };
-      auto outOfView = [&](const Eigen::Vector3d& offset) {
-        int out = 0;
-        for (const auto& v : model.hull.vertices) out += options.in_view(v + offset) ? 0 : 1;
-        return out;
-      };
-      const int out_of_view_now = options.in_view ? outOfView(Eigen::Vector3d::Zero()) : 0;
-      // Likewise an object already at the edge of the view may be pushed further in.
-      auto stepLeavesView = [&](const Eigen::Vector3d& offset) {
-        if (!options.in_view) return false;
-        return outOfView(offset) > out_of_view_now;
-      };
-      auto stepLeavesTable = [&](const Eigen::Vector3d& offset) {
-        for (const auto& v : model.footprint) {
-          if (!table.containsProjection(v + offset, options.table_margin_m)) return true;
-        }
-        return false;
-      };
-
-      // The push ends where A is graspable and, when it lies outside the workspace now, back
-      // inside it: a grasp beside the arm's base or beyond its reach fails however free A is.
-      auto insideWorkspace = [&](const Reach& r) {
-        return r.centroid >= options.workspace_min_radius_m && r.farthest <= options.workspace_radius_m;
-      };
-      const bool inside_now = insideWorkspace(reach_now);
-      auto pushDone = [&](const Eigen::Vector3d& offset, const Reach& reach) {
-        return graspableAt(offset) && (inside_now || insideWorkspace(reach));
-      };
-
-      int steps = 0;
-      if (!grasp.fits) {
-        push.status = PushStatus::kGripperDoesNotFit;
-      } else {
-        bool done = pushDone(Eigen::Vector3d::Zero(), reach_now);
-        while (!done) {
-          ++steps;
-          if (steps > max_steps) {
-            push.status = PushStatus::kTooLong;
-            break;
-          }
-          const Eigen::Vector3d offset = (steps * options.push_step_m) * dir;
-          if (stepLeavesTable(offset)) {
-            push.status = PushStatus::kLeavesTable;
-            break;
-          }
-          const Reach reach = reachAt(offset);
-          if (leavesWorkspace(reach)) {
-            push.status = PushStatus::kLeavesWorkspace;
-            break;
-          }
-          if (stepLeavesView(offset)) {
-            push.status = PushStatus::kLeavesView;
-            break;
-          }
-          for (int b = 0; b < n; ++b) {
-            if (!known[static_cast<size_t>(b)] && ws.hullsCollide(a, offset, b)) {
-              known[static_cast<size_t>(b)] = 1;
-              if (options.path_blocks_push) result.state.block_push.push_back({b, a, d});
-            }
-          }
-          done = pushDone(offset, reach);
-        }
-      }
-      push.length_m = push.feasible() ? steps * options.push_step_m : 0.0;
-
-      // Pushing pose: closed gripper behind A, closing direction across the push.
-      double behind = 0.0;  // extent of A's hull behind its centroid along −dir
-      for (const auto& v : model.hull.vertices) behind = std::max(behind, (model.centroid - v).dot(dir));
-      const Eigen::Vector3d z = -table.normal;
-      const Eigen::Vector3d y = table.normal.cross(dir);
-      const double top_height = table.signedDistance(model.top_centroid);
-      const double closing_height = std::max(top_height - options.grasp_depth_m,
-                                             0.5 * gp.finger_height_m + options.push_table_clearance_m);
-      push.pushing_pose = Pose::Identity();
-      push.pushing_pose.linear() << y.cross(z), y, z;
-      push.pushing_pose.translation() = table.project(model.centroid) -
-                                        (behind + options.pushing_offset_m + 0.5 * gp.depth_m) * dir +
-                                        closing_height * table.normal;
-      // The gripper starts pushing_offset_m short of A, so it travels that much further than A.
-      push.final_pose = push.pushing_pose;
-      push.final_pose.translation() += (push.length_m + options.pushing_offset_m) * dir;
-
-      if (push.feasible()) {
-        const PlacedGripper gripper(ws.closed_gripper, push.pushing_pose);
-        for (int b = 0; b < n; ++b) {
-          if (!known[static_cast<size_t>(b)] && ws.gripperCollides(gripper, b)) {
-            known[static_cast<size_t>(b)] = 1;
-            result.state.block_push.push_back({b, a, d});
-          }
-        }
-        if (options.gripper_path_blocks_push) {
-          // The closed gripper swept along its travel, in push_step_m steps, to the final pose.
-          const double travel = push.length_m + options.pushing_offset_m;
-          for (double s = options.push_step_m; s < travel + 0.5 * options.push_step_m; s += options.push_step_m) {
-            Pose at = push.pushing_pose;
-            at.translation() += std::min(s, travel) * dir;
-            const PlacedGripper moved(ws.closed_gripper, at);
-            for (int b = 0; b < n; ++b) {
-              if (b != a && !known[static_cast<size_t>(b)] && ws.gripperCollides(moved, b)) {
-                known[static_cast<size_t>(b)] = 1;
-                result.state.block_push.push_back({b, a, d});
-              }
-            }
-          }
-        }
-        double clearance = options.push_cost_safe_distance_m;
-        for (int b = 0; b < n && clearance > 0.0; ++b) {
-          if (known[static_cast<size_t>(b)]) continue;
-          clearance = std::min(clearance, ws.gripperClearance(gripper, b, clearance));
-        }
-        push.clearance_m = clearance;
-        push.cost = pushCost(clearance, options);
-      }
+      push = evaluatePush(ws, a, d, &result.state.block_push);
       info.push_feasible[static_cast<size_t>(d)] = push.feasible();
       info.push_cost[static_cast<size_t>(d)] = push.cost;
     }
@@ -534,12 +645,15 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
   return result;
 }
 
-void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir, PushStatus status) {
-  if (object >= result.objects.size() || object >= result.state.objects.size() || dir >= symbolic::kNumDirections) {
+void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir,
+                        PushStatus status) {
+  if (object >= result.objects.size() || object >= result.state.objects.size() ||
+      dir >= symbolic::kNumDirections) {
     throw std::invalid_argument("markPushInfeasible: object " + std::to_string(object) + " dir " +
                                 std::to_string(dir) + " out of range");
   }
-  if (status == PushStatus::kFeasible) throw std::invalid_argument("markPushInfeasible: status must not be feasible");
+  if (status == PushStatus::kFeasible)
+    throw std::invalid_argument("markPushInfeasible: status must not be feasible");
   PushInfo& push = result.objects[object].pushes[dir];
   push.status = status;
   push.length_m = 0.0;
