@@ -103,18 +103,15 @@ Pose homePose(const Scene& scene, const SimOptions& options) {
   return home;
 }
 
-BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
-  BuiltModel built;
-  const auto& g = opt.gripper;
-  const Camera& cam = scene.camera;
-  const Pose cam_pose = cameraPose(cam);  // optical: z forward, y down → MuJoCo: −z forward, y up
-  const Eigen::Vector3d cam_x = cam_pose.linear().col(0);
-  const Eigen::Vector3d cam_up = -cam_pose.linear().col(1);
+namespace {
 
-  Xml x;
+/// `<compiler>`, `<option>`, `<size>`, `<statistic>` and `<visual>`: the physics options and
+/// the offscreen camera's buffer and clip planes.
+void writeHeader(Xml& x, const Scene& scene, const SimOptions& opt) {
+  const Camera& cam = scene.camera;
   x << "<mujoco model=\"tableclear\">\n";
   x << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
-  x << "  <option" ;
+  x << "  <option";
   x.attr("timestep", opt.timestep_s);
   x << " integrator=\"Euler\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 -9.81\"/>\n";
   x << "  <size njmax=\"4000\" nconmax=\"1000\"/>\n";
@@ -130,59 +127,79 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
   x.attr("numslices", opt.camera.cylinder_slices);
   x << "/>\n    <headlight ambient=\"0.3 0.3 0.3\" diffuse=\"0.3 0.3 0.3\" specular=\"0 0 0\"/>\n";
   x << "  </visual>\n";
+}
 
-  // Mesh objects: their convex hull's vertices only, so MuJoCo simulates the hull (MuJoCo 2.2.2
-  // rejects meshes whose faces are not consistently oriented, which many real meshes are not).
-  // The hull is computed here as well, to reject a flat mesh with a clear message.
+/// The vertices of a mesh object's convex hull that its triangles use.
+/// \throws InputError for a non-finite vertex or a mesh that encloses no volume.
+std::vector<Eigen::Vector3d> meshHullVertices(const SceneObject& o, int i) {
+  for (const auto& v : o.mesh.vertices) {
+    if (!v.allFinite()) {
+      throw InputError(ExitCode::kInvalidContent, "sim: " + objectLabel(o, i) + ": mesh '" +
+                                                      o.mesh_file + "' has a non-finite vertex");
+    }
+  }
+  std::string why;
+  const TriangleMesh hull = convexHull(o.mesh.vertices, &why);
+  if (hull.empty()) {
+    throw InputError(ExitCode::kInvalidContent, "sim: " + objectLabel(o, i) + ": mesh '" +
+                                                    o.mesh_file + "' encloses no volume (" + why +
+                                                    ")");
+  }
+  std::vector<Eigen::Vector3d> hv;
+  std::vector<bool> used(hull.vertices.size(), false);
+  for (const auto& t : hull.triangles)
+    for (int k = 0; k < 3; ++k) used[static_cast<size_t>(t[k])] = true;
+  for (size_t k = 0; k < hull.vertices.size(); ++k)
+    if (used[k]) hv.push_back(hull.vertices[k]);
+  return hv;
+}
+
+/// Mesh objects: their convex hull's vertices only, so MuJoCo simulates the hull (MuJoCo 2.2.2
+/// rejects meshes whose faces are not consistently oriented, which many real meshes are not).
+/// The hull is computed here as well, to reject a flat mesh with a clear message. Returns each
+/// object's hull vertices (empty for other shapes).
+std::vector<std::vector<Eigen::Vector3d>> writeMeshAssets(Xml& x, const Scene& scene,
+                                                          BuiltModel* built) {
   std::vector<std::vector<Eigen::Vector3d>> hull_vertices(scene.objects.size());
-  x << "  <asset>\n";
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
     const SceneObject& o = scene.objects[static_cast<size_t>(i)];
     if (o.shape != ShapeType::kMesh) continue;
-    for (const auto& v : o.mesh.vertices) {
-      if (!v.allFinite()) {
-        throw InputError(ExitCode::kInvalidContent,
-                         "sim: " + objectLabel(o, i) + ": mesh '" + o.mesh_file + "' has a non-finite vertex");
-      }
-    }
-    std::string why;
-    const TriangleMesh hull = convexHull(o.mesh.vertices, &why);
-    if (hull.empty()) {
-      throw InputError(ExitCode::kInvalidContent, "sim: " + objectLabel(o, i) + ": mesh '" +
-                                                      o.mesh_file + "' encloses no volume (" + why + ")");
-    }
     std::vector<Eigen::Vector3d>& hv = hull_vertices[static_cast<size_t>(i)];
-    std::vector<bool> used(hull.vertices.size(), false);
-    for (const auto& t : hull.triangles)
-      for (int k = 0; k < 3; ++k) used[static_cast<size_t>(t[k])] = true;
-    for (size_t k = 0; k < hull.vertices.size(); ++k)
-      if (used[k]) hv.push_back(hull.vertices[k]);
+    hv = meshHullVertices(o, i);
     x << "    <mesh name=\"mesh" << i << "\" vertex=\"";
     for (const auto& v : hv) x << v.x() << ' ' << v.y() << ' ' << v.z() << ' ';
     x << "\"/>\n";
-    built.notes.push_back(objectLabel(o, i) + " is a mesh: simulated and rendered by its convex hull (" +
-                          std::to_string(hv.size()) + " vertices)");
+    built->notes.push_back(objectLabel(o, i) +
+                           " is a mesh: simulated and rendered by its convex hull (" +
+                           std::to_string(hv.size()) + " vertices)");
   }
-  // Textures for stereo (SimOptions::textured): declared flat here, their texels are written by
-  // World from texture_seed after compiling (MuJoCo 2.2.2's own random marks are not seeded by
-  // us). 2d textures on boxes/cylinders are mapped by the geom's local x, y: top faces (what
-  // the camera sees of a table scene) get the full pattern; texuniform makes texrepeat a count
-  // per metre, so 1024 texels per metre on the table, 256 per 0.25 m on objects (≈ 1 mm).
-  if (opt.textured) {
-    x << "    <texture name=\"" << kTableTexture
-      << "\" type=\"2d\" builtin=\"flat\" width=\"1024\" height=\"1024\" rgb1=\"1 1 1\"/>\n";
-    x << "    <material name=\"mat_table\" texture=\"" << kTableTexture
-      << "\" texuniform=\"true\" texrepeat=\"1 1\" specular=\"0\" shininess=\"0\"/>\n";
-    for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
-      x << "    <texture name=\"" << objectTextureName(i)
-        << "\" type=\"2d\" builtin=\"flat\" width=\"256\" height=\"256\" rgb1=\"1 1 1\"/>\n";
-      x << "    <material name=\"mat_obj" << i << "\" texture=\"" << objectTextureName(i)
-        << "\" texuniform=\"true\" texrepeat=\"4 4\" specular=\"0\" shininess=\"0\"/>\n";
-    }
-  }
-  x << "  </asset>\n";
+  return hull_vertices;
+}
 
-  x << "  <worldbody>\n";
+/// Textures for stereo (SimOptions::textured): declared flat here, their texels are written by
+/// World from texture_seed after compiling (MuJoCo 2.2.2's own random marks are not seeded by
+/// us). 2d textures on boxes/cylinders are mapped by the geom's local x, y: top faces (what
+/// the camera sees of a table scene) get the full pattern; texuniform makes texrepeat a count
+/// per metre, so 1024 texels per metre on the table, 256 per 0.25 m on objects (≈ 1 mm).
+void writeTextureAssets(Xml& x, const Scene& scene) {
+  x << "    <texture name=\"" << kTableTexture
+    << "\" type=\"2d\" builtin=\"flat\" width=\"1024\" height=\"1024\" rgb1=\"1 1 1\"/>\n";
+  x << "    <material name=\"mat_table\" texture=\"" << kTableTexture
+    << "\" texuniform=\"true\" texrepeat=\"1 1\" specular=\"0\" shininess=\"0\"/>\n";
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    x << "    <texture name=\"" << objectTextureName(i)
+      << "\" type=\"2d\" builtin=\"flat\" width=\"256\" height=\"256\" rgb1=\"1 1 1\"/>\n";
+    x << "    <material name=\"mat_obj" << i << "\" texture=\"" << objectTextureName(i)
+      << "\" texuniform=\"true\" texrepeat=\"4 4\" specular=\"0\" shininess=\"0\"/>\n";
+  }
+}
+
+/// The light above the table and the scene camera (cam_pose: cameraPose of scene.camera).
+void writeLightAndCamera(Xml& x, const Scene& scene, const Pose& cam_pose) {
+  const Camera& cam = scene.camera;
+  // optical: z forward, y down → MuJoCo: −z forward, y up
+  const Eigen::Vector3d cam_x = cam_pose.linear().col(0);
+  const Eigen::Vector3d cam_up = -cam_pose.linear().col(1);
   x << "    <light directional=\"true\" castshadow=\"false\" diffuse=\"0.6 0.6 0.6\"";
   x.attr("pos", Eigen::Vector3d(scene.table.center.x(), scene.table.center.y(), 3.0));
   x << " dir=\"0 0 -1\"/>\n";
@@ -192,15 +209,17 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
     << cam_up.y() << ' ' << cam_up.z() << '"';
   x.attr("fovy", cam.fovy_deg);
   x << "/>\n";
+}
 
-  // Floor, hidden from the camera (pixels beyond the table see nothing), catches what falls.
+/// The floor, hidden from the camera (pixels beyond the table see nothing), catches what falls;
+/// the table is a static slab, its top at z = 0.
+void writeFloorAndTable(Xml& x, const Scene& scene, const SimOptions& opt) {
   x << "    <geom name=\"floor\" type=\"plane\" size=\"10 10 0.1\"";
   x.attr("pos", Eigen::Vector3d(0.0, 0.0, -opt.table_height_m));
   x << " group=\"" << kGroupFloor << "\"";
   x.attr("friction", friction(opt.object_friction));
   x << "/>\n";
 
-  // Table: a static slab, its top at z = 0.
   requirePositive(scene.table.size.x(), "table.size[0]");
   requirePositive(scene.table.size.y(), "table.size[1]");
   x << "    <geom name=\"table\" type=\"box\" rgba=\"0.75 0.65 0.5 1\"";
@@ -211,36 +230,43 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
                                 -0.5 * opt.table_thickness_m));
   x.attr("friction", friction(opt.object_friction));
   x << "/>\n";
+}
 
-  // Bin: Scene::bin.xyz is the centre of its floor's underside, size its outer extent; open top.
-  {
-    const Eigen::Vector3d c = scene.bin.xyz;
-    const Eigen::Vector3d s = scene.bin.size;
-    requirePositive(s.x(), "bin.size[0]");
-    requirePositive(s.y(), "bin.size[1]");
-    requirePositive(s.z(), "bin.size[2]");
-    const double w = opt.bin_wall_m;
-    if (!(s.x() > 4 * w && s.y() > 4 * w && s.z() > 2 * w)) {
-      throw InputError(ExitCode::kInvalidContent,
-                       "sim: bin.size is too small for walls of " + std::to_string(w) + " m");
-    }
-    auto wall = [&](const char* name, const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
-      x << "    <geom name=\"" << name << "\" type=\"box\" rgba=\"0.3 0.3 0.35 1\"";
-      x.attr("size", half).attr("pos", centre).attr("friction", friction(opt.object_friction));
-      x << "/>\n";
-    };
-    wall("bin_floor", c + Eigen::Vector3d(0, 0, 0.5 * w), Eigen::Vector3d(0.5 * s.x(), 0.5 * s.y(), 0.5 * w));
-    for (int sign : {-1, 1}) {
-      wall(sign < 0 ? "bin_wall_xn" : "bin_wall_xp",
-           c + Eigen::Vector3d(sign * 0.5 * (s.x() - w), 0, 0.5 * s.z()),
-           Eigen::Vector3d(0.5 * w, 0.5 * s.y(), 0.5 * s.z()));
-      wall(sign < 0 ? "bin_wall_yn" : "bin_wall_yp",
-           c + Eigen::Vector3d(0, sign * 0.5 * (s.y() - w), 0.5 * s.z()),
-           Eigen::Vector3d(0.5 * s.x() - w, 0.5 * w, 0.5 * s.z()));
-    }
+void writeBinWall(Xml& x, const char* name, const Eigen::Vector3d& centre,
+                  const Eigen::Vector3d& half, const SimOptions& opt) {
+  x << "    <geom name=\"" << name << "\" type=\"box\" rgba=\"0.3 0.3 0.35 1\"";
+  x.attr("size", half).attr("pos", centre).attr("friction", friction(opt.object_friction));
+  x << "/>\n";
+}
+
+/// The bin: Scene::bin.xyz is the centre of its floor's underside, size its outer extent; open top.
+void writeBin(Xml& x, const Scene& scene, const SimOptions& opt) {
+  const Eigen::Vector3d c = scene.bin.xyz;
+  const Eigen::Vector3d s = scene.bin.size;
+  requirePositive(s.x(), "bin.size[0]");
+  requirePositive(s.y(), "bin.size[1]");
+  requirePositive(s.z(), "bin.size[2]");
+  const double w = opt.bin_wall_m;
+  if (!(s.x() > 4 * w && s.y() > 4 * w && s.z() > 2 * w)) {
+    throw InputError(ExitCode::kInvalidContent,
+                     "sim: bin.size is too small for walls of " + std::to_string(w) + " m");
   }
+  writeBinWall(x, "bin_floor", c + Eigen::Vector3d(0, 0, 0.5 * w),
+               Eigen::Vector3d(0.5 * s.x(), 0.5 * s.y(), 0.5 * w), opt);
+  for (int sign : {-1, 1}) {
+    writeBinWall(x, sign < 0 ? "bin_wall_xn" : "bin_wall_xp",
+                 c + Eigen::Vector3d(sign * 0.5 * (s.x() - w), 0, 0.5 * s.z()),
+                 Eigen::Vector3d(0.5 * w, 0.5 * s.y(), 0.5 * s.z()), opt);
+    writeBinWall(x, sign < 0 ? "bin_wall_yn" : "bin_wall_yp",
+                 c + Eigen::Vector3d(0, sign * 0.5 * (s.y() - w), 0.5 * s.z()),
+                 Eigen::Vector3d(0.5 * s.x() - w, 0.5 * w, 0.5 * s.z()), opt);
+  }
+}
 
-  // Gripper: a free body welded to a mocap target (both start at home), fingers on slide joints.
+/// The gripper: a free body welded to a mocap target (both start at home), fingers on slide
+/// joints.
+void writeGripper(Xml& x, const Scene& scene, const SimOptions& opt) {
+  const auto& g = opt.gripper;
   g.validate();
   const Pose home = homePose(scene, opt);
   const double travel = 0.5 * (g.opening_m - g.closing_m);
@@ -252,8 +278,10 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
   x << "    <body name=\"" << kGripperBody << "\"";
   x.pose(home);
   x << ">\n      <joint name=\"gripper_free\" type=\"free\"/>\n";
-  x << "      <geom name=\"palm\" type=\"box\" rgba=\"0.2 0.2 0.2 1\" group=\"" << kGroupGripper << "\"";
-  x.attr("size", Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.opening_m + g.finger_width_m, 0.5 * palm_h));
+  x << "      <geom name=\"palm\" type=\"box\" rgba=\"0.2 0.2 0.2 1\" group=\"" << kGroupGripper
+    << "\"";
+  x.attr("size",
+         Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.opening_m + g.finger_width_m, 0.5 * palm_h));
   x.attr("pos", Eigen::Vector3d(0, 0, -0.5 * (g.finger_height_m + palm_h)));
   x.attr("mass", opt.palm_mass_kg).attr("friction", friction(opt.finger_friction));
   x << "/>\n";
@@ -264,114 +292,135 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
     x << ">\n        <joint name=\"" << name << "\" type=\"slide\" limited=\"true\" damping=\"50\"";
     x.attr("axis", Eigen::Vector3d(0, -side, 0));  // positive joint motion closes
     x << " range=\"0 " << travel << "\"/>\n";
-    x << "        <geom name=\"" << name << "\" type=\"box\" rgba=\"0.3 0.3 0.3 1\" condim=\"4\" group=\""
-      << kGroupGripper << "\"";
-    x.attr("size", Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.finger_width_m, 0.5 * g.finger_height_m));
+    x << "        <geom name=\"" << name
+      << "\" type=\"box\" rgba=\"0.3 0.3 0.3 1\" condim=\"4\" group=\"" << kGroupGripper << "\"";
+    x.attr("size",
+           Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.finger_width_m, 0.5 * g.finger_height_m));
     x.attr("mass", opt.finger_mass_kg).attr("friction", friction(opt.finger_friction));
     x << "/>\n      </body>\n";
   }
   x << "    </body>\n";
+}
 
-  // Objects: free bodies at their scene poses.
-  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
-    const SceneObject& o = scene.objects[static_cast<size_t>(i)];
-    const std::string label = objectLabel(o, i);
-    requirePositive(o.mass, label + ": mass");
-    if (!o.pose.matrix().allFinite()) {
-      throw InputError(ExitCode::kInvalidContent, "sim: " + label + ": pose is not finite");
+/// An object's visible geom: its shape, colour, material, mass.
+/// \throws InputError for a non-positive size.
+void writeObjectGeom(Xml& x, const SceneObject& o, int i, const std::string& label,
+                     const SimOptions& opt) {
+  x << "      <geom";
+  switch (o.shape) {
+    case ShapeType::kBox:
+      requirePositive(o.size.x(), label + ": size[0]");
+      requirePositive(o.size.y(), label + ": size[1]");
+      requirePositive(o.size.z(), label + ": size[2]");
+      x << " type=\"box\"";
+      x.attr("size", Eigen::Vector3d(0.5 * o.size));
+      break;
+    case ShapeType::kCylinder:
+      requirePositive(o.radius, label + ": radius");
+      requirePositive(o.length, label + ": length");
+      x << " type=\"cylinder\" size=\"" << o.radius << ' ' << 0.5 * o.length << '"';
+      break;
+    case ShapeType::kMesh:
+      x << " type=\"mesh\" mesh=\"mesh" << i << '"';
+      break;
+  }
+  Eigen::Vector4d rgba = o.rgba;
+  if (!rgba.allFinite()) rgba = Eigen::Vector4d(0.6, 0.6, 0.6, 1.0);
+  x.attr("rgba", Eigen::Vector4d(rgba.cwiseMax(0.0).cwiseMin(1.0)));
+  if (opt.textured) x << " material=\"mat_obj" << i << '"';
+  x.attr("mass", o.mass).attr("friction", friction(opt.object_friction));
+  x << "/>\n";
+}
+
+/// Contact spheres (see the file comment of world.hpp): MuJoCo 2.2.2 collides cylinders and
+/// meshes with boxes by MPR, one contact point per pair, so they rock and a flat-bottomed mesh
+/// sinks ~7 mm into the table. Small massless spheres inside the surface at the rims / hull
+/// vertices give exact multi-point support; they are not rendered (group 4 is hidden).
+std::vector<Eigen::Vector3d> contactSpheres(const SceneObject& o, int i,
+                                            const std::vector<Eigen::Vector3d>& hv,
+                                            BuiltModel* built) {
+  std::vector<Eigen::Vector3d> spheres;
+  const double r = kContactSphereRadius;
+  if (o.shape == ShapeType::kCylinder && o.radius > 2 * r && o.length > 2 * r) {
+    for (int k = 0; k < kCylinderRimSpheres; ++k) {
+      const double a = 2.0 * M_PI * k / kCylinderRimSpheres;
+      for (double z : {-0.5 * o.length + r, 0.5 * o.length - r}) {
+        spheres.emplace_back((o.radius - r) * std::cos(a), (o.radius - r) * std::sin(a), z);
+      }
     }
-    x << "    <body name=\"" << objectBodyName(i) << "\"";
-    x.pose(o.pose);
-    x << ">\n      <joint type=\"free\"/>\n      <geom";
-    switch (o.shape) {
-      case ShapeType::kBox:
-        requirePositive(o.size.x(), label + ": size[0]");
-        requirePositive(o.size.y(), label + ": size[1]");
-        requirePositive(o.size.z(), label + ": size[2]");
-        x << " type=\"box\"";
-        x.attr("size", Eigen::Vector3d(0.5 * o.size));
-        break;
-      case ShapeType::kCylinder:
-        requirePositive(o.radius, label + ": radius");
-        requirePositive(o.length, label + ": length");
-        x << " type=\"cylinder\" size=\"" << o.radius << ' ' << 0.5 * o.length << '"';
-        break;
-      case ShapeType::kMesh:
-        x << " type=\"mesh\" mesh=\"mesh" << i << '"';
-        break;
+  } else if (o.shape == ShapeType::kMesh) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& v : hv) centre += v;
+    centre /= static_cast<double>(hv.size());
+    if (hv.size() <= static_cast<size_t>(kMaxMeshSpheres)) {
+      for (const auto& v : hv) {
+        const Eigen::Vector3d in = centre - v;
+        if (in.norm() > 2 * r) spheres.push_back(v + r * in.normalized());
+      }
+    } else {
+      built->notes.push_back(
+          objectLabel(o, i) + ": hull has more than " + std::to_string(kMaxMeshSpheres) +
+          " vertices, so no contact spheres: it may rest a few mm into the table");
     }
-    Eigen::Vector4d rgba = o.rgba;
-    if (!rgba.allFinite()) rgba = Eigen::Vector4d(0.6, 0.6, 0.6, 1.0);
-    x.attr("rgba", Eigen::Vector4d(rgba.cwiseMax(0.0).cwiseMin(1.0)));
-    if (opt.textured) x << " material=\"mat_obj" << i << '"';
-    x.attr("mass", o.mass).attr("friction", friction(opt.object_friction));
+  }
+  return spheres;
+}
+
+/// Object i: a free body at its scene pose, its geom and its contact spheres.
+/// \throws InputError for a non-positive mass or size, or a non-finite pose.
+void writeObject(Xml& x, const SceneObject& o, int i,
+                 const std::vector<Eigen::Vector3d>& hull_vertices, const SimOptions& opt,
+                 BuiltModel* built) {
+  const std::string label = objectLabel(o, i);
+  requirePositive(o.mass, label + ": mass");
+  if (!o.pose.matrix().allFinite()) {
+    throw InputError(ExitCode::kInvalidContent, "sim: " + label + ": pose is not finite");
+  }
+  x << "    <body name=\"" << objectBodyName(i) << "\"";
+  x.pose(o.pose);
+  x << ">\n      <joint type=\"free\"/>\n";
+  writeObjectGeom(x, o, i, label, opt);
+  const double r = kContactSphereRadius;
+  for (const auto& c : contactSpheres(o, i, hull_vertices, built)) {
+    x << "      <geom type=\"sphere\" mass=\"0\" group=\"" << kGroupContact << "\"";
+    x.attr("size", r).attr("pos", c).attr("friction", friction(opt.object_friction));
     x << "/>\n";
-    // Contact spheres (see the file comment of world.hpp): MuJoCo 2.2.2 collides cylinders and
-    // meshes with boxes by MPR, one contact point per pair, so they rock and a flat-bottomed
-    // mesh sinks ~7 mm into the table. Small massless spheres inside the surface at the rims /
-    // hull vertices give exact multi-point support; they are not rendered (group 4 is hidden).
-    std::vector<Eigen::Vector3d> spheres;
-    const double r = kContactSphereRadius;
-    if (o.shape == ShapeType::kCylinder && o.radius > 2 * r && o.length > 2 * r) {
-      for (int k = 0; k < kCylinderRimSpheres; ++k) {
-        const double a = 2.0 * M_PI * k / kCylinderRimSpheres;
-        for (double z : {-0.5 * o.length + r, 0.5 * o.length - r}) {
-          spheres.emplace_back((o.radius - r) * std::cos(a), (o.radius - r) * std::sin(a), z);
-        }
-      }
-    } else if (o.shape == ShapeType::kMesh) {
-      const auto& hv = hull_vertices[static_cast<size_t>(i)];
-      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-      for (const auto& v : hv) centre += v;
-      centre /= static_cast<double>(hv.size());
-      if (hv.size() <= static_cast<size_t>(kMaxMeshSpheres)) {
-        for (const auto& v : hv) {
-          const Eigen::Vector3d in = centre - v;
-          if (in.norm() > 2 * r) spheres.push_back(v + r * in.normalized());
-        }
-      } else {
-        built.notes.push_back(objectLabel(o, i) + ": hull has more than " +
-                              std::to_string(kMaxMeshSpheres) +
-                              " vertices, so no contact spheres: it may rest a few mm into the table");
-      }
-    }
-    for (const auto& c : spheres) {
-      x << "      <geom type=\"sphere\" mass=\"0\" group=\"" << kGroupContact << "\"";
-      x.attr("size", r).attr("pos", c).attr("friction", friction(opt.object_friction));
+  }
+  x << "    </body>\n";
+}
+
+/// Chessboard target (SimOptions::chessboard): a mocap body that collides with nothing, parked
+/// out of sight; World::renderView moves it (in a copy of the state) for calibration views.
+void writeChessboard(Xml& x, const ChessboardTarget& b) {
+  const double sq = b.square_m;
+  const int nx = b.cols + 1;  // squares
+  const int ny = b.rows + 1;
+  x << "    <body name=\"" << kChessboardBody << "\" mocap=\"true\"";
+  x.attr("pos", Eigen::Vector3d(0, 0, kChessboardParkedZ));
+  x << ">\n";
+  // White plate, one square of border all round; its top at z = 0.002, the black squares'
+  // top 0.1 mm above (kChessboardFaceZ), far more than the depth buffer resolves.
+  // (MuJoCo needs a body mass even for a mocap body; it never moves by physics.)
+  x << "      <geom type=\"box\" contype=\"0\" conaffinity=\"0\" rgba=\"0.95 0.95 0.95 1\" "
+       "mass=\"0.5\"";
+  x.attr("size", Eigen::Vector3d(0.5 * (nx + 2) * sq, 0.5 * (ny + 2) * sq, 0.002));
+  x << "/>\n";
+  for (int a = 0; a < nx; ++a) {
+    for (int c = 0; c < ny; ++c) {
+      if ((a + c) % 2 != 0) continue;
+      x << "      <geom type=\"box\" contype=\"0\" conaffinity=\"0\" rgba=\"0.05 0.05 0.05 1\" "
+           "mass=\"0\"";
+      x.attr("size", Eigen::Vector3d(0.5 * sq, 0.5 * sq, 0.5 * (kChessboardFaceZ - 0.0015)));
+      x.attr("pos", Eigen::Vector3d((a - 0.5 * (nx - 1)) * sq, (c - 0.5 * (ny - 1)) * sq,
+                                    0.5 * (kChessboardFaceZ + 0.0015)));
       x << "/>\n";
     }
-    x << "    </body>\n";
   }
-  // Chessboard target (SimOptions::chessboard): a mocap body that collides with nothing, parked
-  // out of sight; World::renderView moves it (in a copy of the state) for calibration views.
-  if (opt.chessboard.enabled) {
-    const ChessboardTarget& b = opt.chessboard;
-    const double sq = b.square_m;
-    const int nx = b.cols + 1;  // squares
-    const int ny = b.rows + 1;
-    x << "    <body name=\"" << kChessboardBody << "\" mocap=\"true\"";
-    x.attr("pos", Eigen::Vector3d(0, 0, kChessboardParkedZ));
-    x << ">\n";
-    // White plate, one square of border all round; its top at z = 0.002, the black squares'
-    // top 0.1 mm above (kChessboardFaceZ), far more than the depth buffer resolves.
-    // (MuJoCo needs a body mass even for a mocap body; it never moves by physics.)
-    x << "      <geom type=\"box\" contype=\"0\" conaffinity=\"0\" rgba=\"0.95 0.95 0.95 1\" mass=\"0.5\"";
-    x.attr("size", Eigen::Vector3d(0.5 * (nx + 2) * sq, 0.5 * (ny + 2) * sq, 0.002));
-    x << "/>\n";
-    for (int a = 0; a < nx; ++a) {
-      for (int c = 0; c < ny; ++c) {
-        if ((a + c) % 2 != 0) continue;
-        x << "      <geom type=\"box\" contype=\"0\" conaffinity=\"0\" rgba=\"0.05 0.05 0.05 1\" mass=\"0\"";
-        x.attr("size", Eigen::Vector3d(0.5 * sq, 0.5 * sq, 0.5 * (kChessboardFaceZ - 0.0015)));
-        x.attr("pos", Eigen::Vector3d((a - 0.5 * (nx - 1)) * sq, (c - 0.5 * (ny - 1)) * sq,
-                                      0.5 * (kChessboardFaceZ + 0.0015)));
-        x << "/>\n";
-      }
-    }
-    x << "    </body>\n";
-  }
-  x << "  </worldbody>\n";
+  x << "    </body>\n";
+}
 
+/// The weld of the gripper to its mocap target and the fingers' motors.
+void writeEqualityAndActuators(Xml& x, const SimOptions& opt) {
   x << "  <equality>\n    <weld name=\"gripper_weld\" body1=\"" << kGripperBody << "\" body2=\""
     << kGripperTarget << "\" solref=\"0.02 1\"/>\n  </equality>\n";
   x << "  <actuator>\n";
@@ -382,6 +431,34 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
       << "\"/>\n";
   }
   x << "  </actuator>\n</mujoco>\n";
+}
+
+}  // namespace
+
+BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
+  BuiltModel built;
+  const Pose cam_pose = cameraPose(scene.camera);  // first: it rejects a camera without direction
+  Xml x;
+  writeHeader(x, scene, opt);
+
+  x << "  <asset>\n";
+  const std::vector<std::vector<Eigen::Vector3d>> hull_vertices = writeMeshAssets(x, scene, &built);
+  if (opt.textured) writeTextureAssets(x, scene);
+  x << "  </asset>\n";
+
+  x << "  <worldbody>\n";
+  writeLightAndCamera(x, scene, cam_pose);
+  writeFloorAndTable(x, scene, opt);
+  writeBin(x, scene, opt);
+  writeGripper(x, scene, opt);
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    writeObject(x, scene.objects[static_cast<size_t>(i)], i, hull_vertices[static_cast<size_t>(i)],
+                opt, &built);
+  }
+  if (opt.chessboard.enabled) writeChessboard(x, opt.chessboard);
+  x << "  </worldbody>\n";
+
+  writeEqualityAndActuators(x, opt);
   built.xml = x.str();
   return built;
 }
