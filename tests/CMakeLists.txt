@@ -1,4 +1,11 @@
 include(GoogleTest)
+# Labels: `fast` for quick suites that need neither the CLI binary nor rendering (OSMesa), the
+# ones scripts/sanitize.sh builds (target tableclear_fast_tests) and runs under ASan+UBSan
+# (`ctest -L fast`); `slow` for the rest. A test listed here must link none of perception, sim,
+# pipeline, report, and not run the CLI.
+set(TABLECLEAR_FAST_TESTS test_core test_symbolic test_geometry test_kinematics test_reach)
+add_custom_target(tableclear_fast_tests)
+
 # tableclear_test(NAME SOURCES... LIBS ...): one GoogleTest executable, tests discovered by ctest.
 function(tableclear_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
@@ -9,7 +16,12 @@ function(tableclear_test name)
     TABLECLEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TABLECLEAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     TABLECLEAR_CLI="$<TARGET_FILE:tableclear>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(label slow)
+  if(name IN_LIST TABLECLEAR_FAST_TESTS)
+    set(label fast)
+    add_dependencies(tableclear_fast_tests ${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${label})
 endfunction()
 
 tableclear_test(test_core
@@ -39,7 +51,7 @@ tableclear_test(test_reach
   SOURCES reach/test_reachability.cpp reach/test_reach_json.cpp
   LIBS tableclear_reach)
 tableclear_test(test_pipeline
-  SOURCES pipeline/test_loop.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
+  SOURCES pipeline/test_loop.cpp pipeline/test_decision.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
   LIBS tableclear_pipeline)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp
@@ -56,3 +68,9 @@ tableclear_test(test_stereo
   SOURCES stereo/test_stereo.cpp stereo/test_stereo_cli.cpp
   LIBS tableclear_pipeline tableclear_stereo tableclear_perception tableclear_sim tableclear_core)
 add_dependencies(test_stereo tableclear)
+
+# Golden traces: the main job's runs on fixed seeds (default scene, four thesis scenes, a
+# generated 10-object scene) must give the stored traces byte for byte, timings aside
+# (scripts/check_golden.sh; re-recorded with --update only by a change meant to alter behaviour).
+add_test(NAME golden_traces COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_golden.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(golden_traces PROPERTIES TIMEOUT 1800 LABELS golden)

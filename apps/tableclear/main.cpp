@@ -1,10 +1,17 @@
-// tableclear: the command-line interface. Subcommands live in *_command.cpp.
+// tableclear: the command-line interface's dispatcher. It runs the commands that need only the
+// light modules (state, plan, reach, scene) itself, and hands each other command to the program
+// of its group (commands.hpp), found beside this executable or in ../libexec/tableclear — so
+// that `tableclear plan` or `--version` never load PCL, VTK, MuJoCo, OSMesa or OpenCV
+// (218 shared libraries and 0.75 s when it was one binary; docs/cli.md, "Start-up").
 
-#include <cstdio>
-#include <exception>
-#include <stdexcept>
+#include <unistd.h>
 
-#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
 #include <fmt/core.h>
 
 #include "commands.hpp"
@@ -12,65 +19,54 @@
 
 namespace {
 
-constexpr const char* kExitCodes = R"(Exit codes:
-  0   done                      10  no plan exists / nothing actionable left
-  11  run: no progress          12  run: iteration limit    13  run: no table seen
-  20  deadline or limit reached
-  30  bad command line          31  input file missing or unreadable
-  32  malformed input file      33  invalid content (missing key, bad value)
-  34  cannot write output       40  internal error (a bug: please report it)
-Nothing is written when a command fails.)";
+/// The folder of this executable (from /proc/self/exe; argv[0] as a fallback).
+std::string selfDir(const char* argv0) {
+  std::vector<char> buf(4096);
+  const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  std::string self = n > 0 ? std::string(buf.data(), static_cast<std::size_t>(n)) : std::string(argv0);
+  const std::size_t slash = self.rfind('/');
+  return slash == std::string::npos ? std::string(".") : self.substr(0, slash);
+}
+
+/// Where the group programs may be, in order: $TABLECLEAR_EXEC_PATH, beside this executable
+/// (the build tree), ../libexec/tableclear (an installed prefix).
+std::vector<std::string> programDirs(const char* argv0) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("TABLECLEAR_EXEC_PATH"); env && *env) dirs.emplace_back(env);
+  const std::string self = selfDir(argv0);
+  dirs.push_back(self);
+  dirs.push_back(self + "/../libexec/tableclear");
+  return dirs;
+}
+
+/// Replaces this process by `program` with the same arguments; returns only on failure.
+int dispatch(const tableclear::cli::DispatchedCommand& command, char** argv) {
+  const std::vector<std::string> dirs = programDirs(argv[0]);
+  for (const std::string& dir : dirs) {
+    const std::string path = dir + "/" + command.program;
+    if (::access(path.c_str(), X_OK) != 0) continue;
+    ::execv(path.c_str(), argv);
+    fmt::print(stderr, "tableclear: internal error: cannot run {}: {}\n", path, std::strerror(errno));
+    return static_cast<int>(tableclear::ExitCode::kInternal);
+  }
+  std::string searched;
+  for (const std::string& dir : dirs) searched += (searched.empty() ? "" : ", ") + dir;
+  fmt::print(stderr,
+             "tableclear: internal error: the '{}' command is in the program {}, not found in {} "
+             "(a partial install? set TABLECLEAR_EXEC_PATH to its folder)\n",
+             command.name, command.program, searched);
+  return static_cast<int>(tableclear::ExitCode::kInternal);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  using tableclear::ExitCode;
-  CLI::App app{"tableclear: plans pushes and grasps that clear a cluttered table"};
-  app.footer(kExitCodes);
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "tableclear 0.1.0");
-  tableclear::cli::Command state = tableclear::cli::addStateCommand(app);
-  tableclear::cli::Command plan = tableclear::cli::addPlanCommand(app);
-  tableclear::cli::Command reach = tableclear::cli::addReachCommand(app);
-  tableclear::cli::Command run = tableclear::cli::addRunCommand(app);
-  tableclear::cli::Command perceive = tableclear::cli::addPerceiveCommand(app);
-  tableclear::cli::Command scene = tableclear::cli::addSceneCommand(app);
-  tableclear::cli::Command bench = tableclear::cli::addBenchCommand(app);
-  tableclear::cli::Command render = tableclear::cli::addRenderCommand(app);
-  tableclear::cli::Command stereo = tableclear::cli::addStereoCommand(app);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return static_cast<int>(ExitCode::kUsage);
+  using namespace tableclear::cli;
+  if (argc >= 2) {
+    for (const DispatchedCommand& c : dispatchedCommands()) {
+      if (std::strcmp(argv[1], c.name) == 0) return dispatch(c, argv);
+    }
   }
-
-  try {
-    if (app.got_subcommand("state")) return state();
-    if (app.got_subcommand("plan")) return plan();
-    if (app.got_subcommand("reach")) return reach();
-    if (app.got_subcommand("run")) return run();
-    if (app.got_subcommand("perceive")) return perceive();
-    if (app.got_subcommand("scene")) return scene();
-    if (app.got_subcommand("bench")) return bench();
-    if (app.got_subcommand("render")) return render();
-    if (app.got_subcommand("stereo")) return stereo();
-    return static_cast<int>(ExitCode::kUsage);
-  } catch (const tableclear::InputError& e) {
-    fmt::print(stderr, "tableclear: error: {}\n", e.what());
-    return static_cast<int>(e.code());
-  } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "tableclear: error: {}\n", e.what());
-    return static_cast<int>(ExitCode::kUsage);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "tableclear: internal error: {}\n", e.what());
-    return static_cast<int>(ExitCode::kInternal);
-  }
+  return runCli(argc, argv, {addStateCommand, addPlanCommand, addReachCommand, addSceneCommand},
+                dispatchedCommands());
 }

@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "objects_json.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/objects_json.hpp"
 #include "tableclear/perception/cloud.hpp"
 #include "tableclear/perception/perceive.hpp"
 
@@ -150,7 +150,17 @@ int runPerceive(const PerceiveArgs& args) {
   }
 
   // Render every output before writing any; if a later write fails, remove the earlier ones.
-  const std::string json_text = args.json_out.empty() ? "" : objectsToJson(result, args.cloud_path).dump(1) + "\n";
+  std::string json_text;
+  if (!args.json_out.empty()) {
+    ObjectsDocument doc;
+    doc.source = args.cloud_path;
+    doc.camera_to_scene = result.camera_to_scene;
+    doc.table = result.table;
+    doc.objects = result.objects;
+    const perception::PerceptionTimings& t = result.timings;
+    doc.timings = {t.filter_ms, t.table_ms, t.segment_ms, t.model_ms, t.total_ms};
+    json_text = objectsToJson(doc);
+  }
   std::string png_text;
   if (!args.png_out.empty()) {
     const auto png = perception::renderTopViewPng(result);
@@ -186,10 +196,7 @@ int runPerceive(const PerceiveArgs& args) {
 
 Command addPerceiveCommand(CLI::App& app) {
   auto args = std::make_shared<PerceiveArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "perceive",
-      "Table plane and object models (tableclear-objects/1) from a depth observation: statistical outlier "
-      "removal, RANSAC table, polygonal prism, supervoxels + LCCP");
+  CLI::App* cmd = app.add_subcommand("perceive", describe("perceive"));
   cmd->add_option("cloud", args->cloud_path,
                   "PCD or PLY point cloud, or 16-bit depth PNG in millimetres (needs --intrinsics)")
       ->required();

@@ -10,13 +10,15 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
-#include "objects_json.hpp"
 #include "scene_state.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/objects_json.hpp"
 #include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/geometry/state_json.hpp"
 #include "tableclear/report/documents.hpp"
 #include "tableclear/report/top_view.hpp"
+#include "tableclear/symbolic/plan_json.hpp"
 
 namespace tableclear::cli {
 namespace {
@@ -51,24 +53,28 @@ int runRender(const RenderArgs& args) {
     view.title = fmt::format("scene '{}': {} objects seen from above{}", ss.scene.name, ss.seen.models.size(),
                              ss.seen.unseen.empty() ? "" : fmt::format(", {} unseen", ss.seen.unseen.size()));
   } else if (format == "tableclear-objects/1") {
-    const PerceivedObjects po = objectsFromJson(text, args.input);
-    const geometry::StateResult result = geometry::generateState(po.models, po.table);
-    view = report::stateView(po.models, po.table, result);
-    view.title = fmt::format("perceived objects ({}): {} objects", std::filesystem::path(args.input).filename().string(),
-                             po.models.size());
+    const ObjectsDocument po = objectsFromJson(text, args.input);
+    const geometry::StateResult result = geometry::generateState(po.objects, po.table);
+    view = report::stateView(po.objects, po.table, result);
+    view.title =
+        fmt::format("perceived objects ({}): {} objects",
+                    std::filesystem::path(args.input).filename().string(), po.objects.size());
   } else if (format == "tableclear-state/1") {
-    view = report::stateViewFromJson(text, args.input);
+    view = report::stateView(geometry::stateFromJson(text, args.input), args.input);
   } else {
     throw InputError(ExitCode::kInvalidContent,
                      args.input + ": format: expected \"tableclear-scene/1\", \"tableclear-objects/1\" or "
                      "\"tableclear-state/1\", got \"" + format + "\"");
   }
   if (!args.plan_path.empty()) {
-    const report::PlanDocument plan =
-        report::planFromJson(readTextFile(args.plan_path), args.plan_path, view.state);
+    const symbolic::PlanDocument plan =
+        symbolic::planFromJson(readTextFile(args.plan_path), args.plan_path, view.state);
     view.plan = plan.plan;
-    if (plan.status != "solved") view.plan_note = plan.status;
-    else if (plan.plan.empty()) view.plan_note = "nothing to do";
+    if (plan.status != symbolic::PlanStatus::kSolved) {
+      view.plan_note = symbolic::planStatusName(plan.status);
+    } else if (plan.plan.empty()) {
+      view.plan_note = "nothing to do";
+    }
   } else {
     report::planView(view);  // facts only: the optimal plan, no reachability check
   }
@@ -96,8 +102,7 @@ int runRender(const RenderArgs& args) {
 
 Command addRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "render", "Draw a scene, perceived objects or a state from above (SVG or PNG): facts, pushes, grasps, plan");
+  CLI::App* cmd = app.add_subcommand("render", describe("render"));
   cmd->add_option("input", args->input,
                   "a tableclear-scene/1, tableclear-objects/1 (perceive --json) or tableclear-state/1 (state --json) "
                   "file")

@@ -14,6 +14,7 @@
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/scene_io.hpp"
+#include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
 #include "tableclear/pipeline/stereo_sim_environment.hpp"
@@ -37,6 +38,7 @@ struct RunArgs {
   bool no_noise = false;
   std::string sensor = "depth";  // depth (Kinect-like camera) or stereo (the thesis's rig)
   StereoSensorArgs stereo;
+  double time_limit_s = 0.0;  // 0 = none; checked between iterations
   bool report = false;  // also DIR/report.html
   bool quiet = false;
   RobotArgs robot;
@@ -49,6 +51,7 @@ int exitCodeOf(const pipeline::RunResult& run) {
     case pipeline::StopReason::kNoProgress: return static_cast<int>(ExitCode::kNoProgress);
     case pipeline::StopReason::kMaxIterations: return static_cast<int>(ExitCode::kIterationLimit);
     case pipeline::StopReason::kPerceptionFailed: return static_cast<int>(ExitCode::kPerceptionFailed);
+    case pipeline::StopReason::kCancelled: return static_cast<int>(ExitCode::kLimitReached);
   }
   return static_cast<int>(ExitCode::kInternal);
 }
@@ -74,14 +77,13 @@ int runRun(const RunArgs& args) {
       args.sensor == "stereo" ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet)
                               : makeEnvironment(args.physics, scene, noise, args.quiet);
 
-  pipeline::LoopOptions options;
-  options.perception_source = args.perception == "ground-truth" ? pipeline::PerceptionSource::kGroundTruth
-                                                                : pipeline::PerceptionSource::kPointCloud;
-  options.strategy = pipeline::strategyFromName(args.strategy);
-  options.seed = args.seed;
-  options.max_iterations = args.max_iterations;
-  options.no_progress_limit = args.no_progress;
-  options.reach.ik.seed = args.seed;
+  pipeline::RunSettings settings;
+  settings.strategy = pipeline::strategyFromName(args.strategy);
+  settings.perception = pipeline::perceptionSourceFromName(args.perception);
+  settings.seed = args.seed;
+  settings.max_iterations = args.max_iterations;
+  settings.no_progress_limit = args.no_progress;
+  pipeline::LoopOptions options = pipeline::loopOptionsFor(settings);
   // A stereo frame is already downscaled: perception may have to thin it less.
   if (args.sensor == "stereo") {
     options.perception.decimation =
@@ -126,7 +128,9 @@ int runRun(const RunArgs& args) {
       capture();
     };
   }
-  const pipeline::RunResult run = pipeline::runLoop(*env, robot, options);
+  const pipeline::TerminationCondition terminate =
+      args.time_limit_s > 0 ? pipeline::deadlineAfter(args.time_limit_s) : pipeline::TerminationCondition{};
+  const pipeline::RunResult run = pipeline::runLoop(*env, robot, options, terminate);
 
   pipeline::RunInfo info;
   info.scene = scene.name;
@@ -174,8 +178,7 @@ int runRun(const RunArgs& args) {
 
 Command addRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "run", "Clear a simulated table: observe, perceive, plan, check reach, act, repeat (the main job)");
+  CLI::App* cmd = app.add_subcommand("run", describe("run"));
   cmd->add_option("scene", args->scene_path, "tableclear-scene/1 file (default: the embedded 7-object scene)");
   cmd->add_option("--out", args->out_dir, "folder for summary.json and trace.jsonl")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seeds the camera noise, the IK restarts and the reactive tie-breaking")
@@ -199,6 +202,11 @@ Command addRunCommand(CLI::App& app) {
                   "mujoco (contacts, slips, collateral pushes) or kinematic (objects moved by decree, fast)")
       ->capture_default_str()
       ->check(CLI::IsMember(environmentKinds()));
+  cmd->add_option("--time-limit", args->time_limit_s,
+                  "stop (exit 20, stop 'cancelled') once this many seconds of wall time have passed, between "
+                  "iterations — an action once started is finished (0 = no limit)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
   cmd->add_option("--sensor", args->sensor,
                   "depth (the Kinect-like camera) or stereo (two cameras 0.13 m apart, matched; docs/stereo.md)")

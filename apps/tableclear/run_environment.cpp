@@ -3,26 +3,30 @@
 #include <cstdio>
 
 #include "tableclear/core/error.hpp"
-#include "tableclear/pipeline/kinematic_environment.hpp"
+#include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
 #include "tableclear/pipeline/stereo_sim_environment.hpp"
 #include "tableclear/stereo/stereo.hpp"
 
 namespace tableclear::cli {
 
-std::vector<std::string> environmentKinds() { return {"mujoco", "kinematic"}; }
+std::vector<std::string> environmentKinds() {
+  return {pipeline::physicsName(pipeline::PhysicsKind::kMujoco), pipeline::physicsName(pipeline::PhysicsKind::kKinematic)};
+}
 
 std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, const Scene& scene,
                                                        const DepthNoiseOptions& noise, bool quiet) {
-  if (kind == "kinematic") return std::make_unique<pipeline::KinematicEnvironment>(scene, noise);
-  if (kind == "mujoco") {
-    auto env = std::make_unique<pipeline::SimEnvironment>(scene, sim::SimOptions{}, noise);
-    if (!quiet) {
-      for (const auto& note : env->world().notes()) std::printf("sim: %s\n", note.c_str());
-    }
-    return env;
+  pipeline::PhysicsKind physics;
+  try {
+    physics = pipeline::physicsFromName(kind);
+  } catch (const std::invalid_argument&) {
+    throw InputError(ExitCode::kUsage, "physics '" + kind + "' is not available in this build");
   }
-  throw InputError(ExitCode::kUsage, "physics '" + kind + "' is not available in this build");
+  std::unique_ptr<pipeline::Environment> env = pipeline::makeEnvironment(physics, scene, noise);
+  if (const auto* sim_env = dynamic_cast<const pipeline::SimEnvironment*>(env.get()); sim_env && !quiet) {
+    for (const auto& note : sim_env->world().notes()) std::printf("sim: %s\n", note.c_str());
+  }
+  return env;
 }
 
 std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene, const DepthNoiseOptions& noise,

@@ -381,7 +381,7 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
 
 Command addStereoCommand(CLI::App& app) {
   auto a = std::make_shared<StereoArgs>();
-  CLI::App* cmd = app.add_subcommand("stereo", "Stereo rig as a depth source: calibrate, match, simulate, compare");
+  CLI::App* cmd = app.add_subcommand("stereo", describe("stereo"));
   cmd->require_subcommand(1);
 
   CLI::App* cal = cmd->add_subcommand("calibrate", "Calibrate a stereo rig from chessboard image pairs");

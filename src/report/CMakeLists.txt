@@ -1,4 +1,4 @@
-add_library(tableclear_report canvas.cpp top_view.cpp documents.cpp run_report.cpp)
+add_library(tableclear_report canvas.cpp top_view.cpp documents.cpp run_report.cpp experiment_report.cpp)
 add_library(tableclear::report ALIAS tableclear_report)
 target_include_directories(tableclear_report PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -52,9 +52,9 @@ std::string joined(const std::vector<std::string>& v) {
   return out;
 }
 
-class Loop : public ::testing::TestWithParam<PerceptionSource> {};
+class LoopRuns : public ::testing::TestWithParam<PerceptionSource> {};
 
-TEST_P(Loop, SeparatedObjectsAreClearedWithOneGraspEach) {
+TEST_P(LoopRuns, SeparatedObjectsAreClearedWithOneGraspEach) {
   const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}), box("b", 0.6, -0.2, {0.04, 0.12, 0.05}, 0.4),
                                cylinder("c", 0.7, 0.05, 0.025, 0.08)});
   const LoopRun run = runOn(scene, GetParam());
@@ -76,7 +76,7 @@ Scene touchingPair() {
   return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
 }
 
-TEST_P(Loop, TouchingBoxesNeedAPush) {
+TEST_P(LoopRuns, TouchingBoxesNeedAPush) {
   const LoopRun run = runOn(touchingPair(), GetParam());
   EXPECT_TRUE(run.result.cleared) << run.trace;
   EXPECT_GE(run.result.pushes, 1) << joined(run.actions);
@@ -85,7 +85,7 @@ TEST_P(Loop, TouchingBoxesNeedAPush) {
   EXPECT_EQ(run.actions.front().rfind("(push", 0), 0u) << joined(run.actions);
 }
 
-TEST_P(Loop, WithoutPushesTheTouchingBoxesStay) {
+TEST_P(LoopRuns, WithoutPushesTheTouchingBoxesStay) {
   const LoopRun run = runOn(touchingPair(), GetParam(), /*allow_pushes=*/false);
   EXPECT_FALSE(run.result.cleared) << run.trace;
   EXPECT_EQ(run.result.pushes, 0);
@@ -94,7 +94,7 @@ TEST_P(Loop, WithoutPushesTheTouchingBoxesStay) {
   EXPECT_EQ(run.result.grasps, 0);
 }
 
-TEST_P(Loop, AStackIsClearedTopFirst) {
+TEST_P(LoopRuns, AStackIsClearedTopFirst) {
   const Scene scene = sceneOf({box("bottom", 0.6, 0.0, {0.06, 0.06, 0.05}),
                                box("top", 0.6, 0.0, {0.04, 0.04, 0.04}, 0.0, 0.05)});
   const LoopRun run = runOn(scene, GetParam());
@@ -103,7 +103,7 @@ TEST_P(Loop, AStackIsClearedTopFirst) {
   EXPECT_EQ(run.result.removed.front(), "top");
 }
 
-TEST_P(Loop, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
+TEST_P(LoopRuns, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
   // The arm mounted 0.2 m behind the scene origin: "far" is in the camera's view, but a
   // downward grasp needs the wrist 1.0 m from the shoulder, beyond the WAM's 0.86 m.
   Scene scene = sceneOf({box("near", 0.4, 0.1, {0.05, 0.12, 0.05}), box("far", 0.8, 0.1, {0.05, 0.12, 0.05}),
@@ -117,7 +117,7 @@ TEST_P(Loop, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
   EXPECT_GE(run.result.backtracks, 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothPerceptions, Loop,
+INSTANTIATE_TEST_SUITE_P(BothPerceptions, LoopRuns,
                          ::testing::Values(PerceptionSource::kGroundTruth, PerceptionSource::kPointCloud),
                          [](const auto& param_info) {
                            return param_info.param == PerceptionSource::kGroundTruth ? "GroundTruth" : "PointCloud";

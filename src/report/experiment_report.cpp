@@ -1,4 +1,4 @@
-#include "bench_report.hpp"
+#include "tableclear/report/experiment_report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "tableclear/report/xml.hpp"
 
-namespace tableclear::cli {
+namespace tableclear::report {
 namespace {
 
 struct Stat {
@@ -52,7 +52,7 @@ struct Cell {
 
 using Cells = std::map<std::pair<int, std::string>, Cell>;
 
-Cells cellsOf(const std::vector<BenchRow>& rows) {
+Cells cellsOf(const std::vector<pipeline::ExperimentRow>& rows) {
   Cells cells;
   for (const auto& r : rows) {
     Cell& c = cells[{r.objects, r.strategy}];
@@ -79,7 +79,7 @@ Cells cellsOf(const std::vector<BenchRow>& rows) {
   return cells;
 }
 
-std::vector<int> counts(const std::vector<BenchRow>& rows) {
+std::vector<int> counts(const std::vector<pipeline::ExperimentRow>& rows) {
   std::set<int> s;
   for (const auto& r : rows) s.insert(r.objects);
   return {s.begin(), s.end()};
@@ -92,7 +92,6 @@ std::string csvField(const std::string& s) {
   return out + "\"";
 }
 
-using report::xmlEscape;
 
 /// The thesis's Table 7.1 "n° actions" (its own system on its 15 real trials), for reference.
 const std::map<int, std::string> kThesisActions = {
@@ -107,7 +106,7 @@ const char* colourOf(const std::string& strategy, std::size_t index) {
 }
 
 /// A line plot: x = object counts, one polyline per strategy.
-std::string linePlot(const std::vector<BenchRow>& rows, const std::vector<std::string>& strategies,
+std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
                      const std::string& title, const std::string& y_label, bool percent,
                      double (*value)(const Cell&, bool& defined)) {
   const Cells cells = cellsOf(rows);
@@ -179,7 +178,7 @@ std::string linePlot(const std::vector<BenchRow>& rows, const std::vector<std::s
 
 }  // namespace
 
-std::string resultsCsv(const std::vector<BenchRow>& rows) {
+std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows) {
   std::string out =
       "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,fell_off,"
       "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop\n";
@@ -192,8 +191,8 @@ std::string resultsCsv(const std::vector<BenchRow>& rows) {
   return out;
 }
 
-std::string resultsMarkdown(const std::vector<BenchRow>& rows, const std::vector<std::string>& strategies,
-                            const BenchInfo& info) {
+std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
+                            const ExperimentInfo& info) {
   const Cells cells = cellsOf(rows);
   const std::vector<int> xs = counts(rows);
   std::string md = "# tableclear bench\n\n";
@@ -286,7 +285,7 @@ std::string resultsMarkdown(const std::vector<BenchRow>& rows, const std::vector
     md += "On the scenes both cleared: mean actions of each. Then the scenes only one of the two cleared.\n\n";
     md += "| strategy | scenes both cleared | planner actions | its actions | planner fewer / equal / more | "
           "only planner cleared | only it cleared |\n|---|---|---|---|---|---|---|\n";
-    std::map<std::pair<std::string, std::string>, const BenchRow*> by;
+    std::map<std::pair<std::string, std::string>, const pipeline::ExperimentRow*> by;
     for (const auto& r : rows) by[{r.scene, r.strategy}] = &r;
     for (const auto& s : strategies) {
       if (s == "planner") continue;
@@ -296,7 +295,7 @@ std::string resultsMarkdown(const std::vector<BenchRow>& rows, const std::vector
         if (r.strategy != "planner") continue;
         const auto it = by.find({r.scene, s});
         if (it == by.end()) continue;
-        const BenchRow& o = *it->second;
+        const pipeline::ExperimentRow& o = *it->second;
         if (r.cleared && o.cleared) {
           pa.push_back(r.actions);
           sa.push_back(o.actions);
@@ -314,7 +313,7 @@ std::string resultsMarkdown(const std::vector<BenchRow>& rows, const std::vector
   }
 
   // --- What did not clear.
-  std::vector<const BenchRow*> failed;
+  std::vector<const pipeline::ExperimentRow*> failed;
   for (const auto& r : rows) {
     if (!r.cleared) failed.push_back(&r);
   }
@@ -322,7 +321,7 @@ std::string resultsMarkdown(const std::vector<BenchRow>& rows, const std::vector
   if (!failed.empty()) {
     md += "Traces: `runs/<scene>__<strategy>/trace.jsonl`.\n\n| scene | strategy | objects | removed | fell off | stop |\n"
           "|---|---|---|---|---|---|\n";
-    for (const BenchRow* r : failed) {
+    for (const pipeline::ExperimentRow* r : failed) {
       md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r->scene, r->strategy, r->objects, r->removed, r->fell_off,
                         r->stop);
     }
@@ -330,14 +329,14 @@ std::string resultsMarkdown(const std::vector<BenchRow>& rows, const std::vector
   return md;
 }
 
-std::string completionSvg(const std::vector<BenchRow>& rows, const std::vector<std::string>& strategies) {
+std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
   return linePlot(rows, strategies, "Table cleared", "completion rate", true, [](const Cell& c, bool& ok) {
     ok = c.runs > 0;
     return c.completion();
   });
 }
 
-std::string actionsSvg(const std::vector<BenchRow>& rows, const std::vector<std::string>& strategies) {
+std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
   return linePlot(rows, strategies, "Actions to clear the table", "mean actions (cleared runs)", false,
                   [](const Cell& c, bool& ok) {
                     ok = !c.actions_cleared.empty();
@@ -345,4 +344,4 @@ std::string actionsSvg(const std::vector<BenchRow>& rows, const std::vector<std:
                   });
 }
 
-}  // namespace tableclear::cli
+}  // namespace tableclear::report

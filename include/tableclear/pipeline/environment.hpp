@@ -1,0 +1,60 @@
+#pragma once
+/// \file environment.hpp
+/// The world the loop acts on (the MuJoCo world in sim_environment.hpp, a real arm elsewhere),
+/// and what executing one action did there.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/object_model.hpp"
+#include "tableclear/core/scene.hpp"
+#include "tableclear/geometry/waypoints.hpp"
+#include "tableclear/symbolic/state.hpp"
+
+namespace tableclear::pipeline {
+
+/// What executing one action did, as the environment saw it. Names are the environment's
+/// (ground-truth scene names in simulation).
+struct ExecutionReport {
+  bool completed = true;               ///< the gripper followed every waypoint
+  bool grasp_succeeded = false;        ///< a grasp whose object ended in the bin
+  std::vector<std::string> moved;      ///< objects that moved more than 1 cm
+  std::vector<std::string> removed;    ///< objects that ended in the bin during this action
+  std::vector<std::string> fell_off_table;  ///< objects that left the table, not into the bin
+  /// Where the objects still on the table are after the action (environments with ground
+  /// truth only; empty otherwise): for reading failures from the trace.
+  struct TruePose {
+    std::string name;
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  ///< scene frame
+    double tilt_deg = 0.0;  ///< between the object's z axis and the table normal (toppled objects)
+  };
+  std::vector<TruePose> on_table_after;
+  double sim_s = 0.0;                  ///< simulated time the action took
+  double wall_ms = 0.0;                ///< wall time of simulating it
+  std::string message;
+  /// True when the world changed: something moved or was removed.
+  bool progress() const { return !moved.empty() || !removed.empty() || !fell_off_table.empty(); }
+};
+
+/// The world the loop acts on.
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  /// A depth image of the table now (camera_to_scene set), the arm out of view.
+  virtual DepthFrame observe() = 0;
+  /// The objects still on the table, from ground truth (a simulator knows it; a real robot
+  /// returns nullopt). Used for the `ground_truth` perception source and for the stop rule.
+  virtual std::optional<Scene> groundTruth() const { return std::nullopt; }
+  /// Executes `action` on the perceived object `target` through `waypoints` (gripper poses,
+  /// scene frame; for a push the five push waypoints only). `joints` are the arm
+  /// configurations IK found for them.
+  virtual ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
+                                  const std::vector<geometry::Waypoint>& waypoints,
+                                  const std::vector<Eigen::VectorXd>& joints) = 0;
+};
+
+}  // namespace tableclear::pipeline

@@ -1,0 +1,146 @@
+#pragma once
+/// \file experiment.hpp
+/// Experiments: every scene × strategy through the closed loop, in parallel, each run giving one
+/// row (ExperimentRow) and its trace and summary — what `tableclear bench` prints and writes
+/// (the tables and plots of the rows are report/experiment_report.hpp). Also the one place a
+/// run's LoopOptions come from (`loopOptionsFor`), for the CLI's `run` as for every bench run.
+///
+/// Threads: each run builds its own environment (and so its own MuJoCo World and OSMesa
+/// context) and its own arm model inside the worker thread that runs it; nothing is shared
+/// between runs but the read-only scenes. OSMesa contexts are made current per render call on
+/// the calling thread, and MuJoCo's model loading and error handlers are thread-safe
+/// (src/sim/mujoco_errors.cpp), so runs render concurrently; rows do not depend on the number
+/// of threads (timings aside; tested).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/random_scene.hpp"
+#include "tableclear/core/scene.hpp"
+#include "tableclear/kinematics/robot_model.hpp"
+#include "tableclear/pipeline/environment.hpp"
+#include "tableclear/pipeline/loop.hpp"
+
+namespace tableclear::pipeline {
+
+/// Which simulated world a run acts on.
+enum class PhysicsKind {
+  kMujoco,     ///< contacts: slips, collateral pushes, falls (sim_environment.hpp)
+  kKinematic,  ///< a grasp removes the object, a push translates it (kinematic_environment.hpp)
+};
+/// "mujoco", "kinematic".
+const char* physicsName(PhysicsKind kind);
+/// \throws std::invalid_argument for another name.
+PhysicsKind physicsFromName(const std::string& name);
+
+/// "point-cloud", "ground-truth" (as the CLI spells them).
+const char* perceptionSourceName(PerceptionSource source);
+/// \throws std::invalid_argument for another name.
+PerceptionSource perceptionSourceFromName(const std::string& name);
+
+/// The environment of `kind` on `scene`, its camera noised by `noise` (its seed included).
+std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene, const DepthNoiseOptions& noise);
+
+/// The handful of settings that tell one run from another; everything else is LoopOptions'
+/// defaults.
+struct RunSettings {
+  Strategy strategy = Strategy::kPlanner;
+  PerceptionSource perception = PerceptionSource::kPointCloud;
+  /// Seeds the reactive strategy's tie-breaking and the IK restarts (and, in makeEnvironment's
+  /// caller, the camera noise).
+  std::uint32_t seed = 1;
+  int max_iterations = kDefaultMaxIterations;
+  int no_progress_limit = kDefaultNoProgressLimit;
+};
+
+/// LoopOptions' defaults with `settings` applied: the one place a run's options are assembled.
+LoopOptions loopOptionsFor(const RunSettings& settings);
+
+/// One scene of an experiment.
+struct ExperimentScene {
+  Scene scene;
+  std::string id;  ///< unique, file-system safe: names runs/<id>__<strategy>/
+};
+
+/// Every `.json` scene file of `folder`, sorted by name, with unique ids.
+/// \throws InputError (kFileNotFound) for a missing or empty folder; the scene reader's errors.
+std::vector<ExperimentScene> sceneFolder(const std::string& folder);
+
+/// "A..B", "N", or a comma-separated list of those ("3..7,10"), each 1 ≤ A ≤ B ≤ 64: object
+/// counts, ascending, each once. \throws InputError (kUsage) naming the text otherwise.
+std::vector<int> parseObjectCounts(const std::string& text);
+
+/// The seed of the i-th generated scene with n objects: S·10⁶ + n·10³ + i, readable in its name.
+std::uint32_t generatedSceneSeed(std::uint32_t seed, int n, int i);
+
+/// `per_count` generated cluttered scenes for each object count, seeded by generatedSceneSeed.
+/// \throws InputError (kUsage) when the generator cannot place the objects.
+std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int per_count, std::uint32_t seed,
+                                             ClutterSceneOptions options = {});
+
+/// One run of one strategy on one scene. Times are sums over the run's iterations, in seconds.
+struct ExperimentRow {
+  std::string scene;
+  std::string strategy;
+  int objects = 0;  ///< in the scene at the start
+  bool cleared = false;
+  int actions = 0;
+  int pushes = 0;
+  int grasps = 0;
+  int failed_grasps = 0;
+  int backtracks = 0;
+  int iterations = 0;
+  int fell_off = 0;  ///< objects that left the table, not into the bin
+  double perception_s = 0.0;  ///< observation (rendering) + segmentation
+  double state_s = 0.0;
+  double planning_s = 0.0;
+  double reachability_s = 0.0;
+  double execution_sim_s = 0.0;  ///< simulated time of the actions
+  double wall_s = 0.0;           ///< the whole run
+  int removed = 0;               ///< objects that ended in the bin
+  std::string stop;              ///< the loop's stop reason, or "error: …"
+};
+
+struct ExperimentOptions {
+  std::vector<Strategy> strategies = {Strategy::kPlanner, Strategy::kGraspOnly, Strategy::kReactive};
+  PhysicsKind physics = PhysicsKind::kMujoco;
+  PerceptionSource perception = PerceptionSource::kPointCloud;
+  std::uint32_t seed = 1;  ///< every run's seed (RunSettings::seed and the camera noise)
+  int max_iterations = kDefaultMaxIterations;
+  bool noise = true;  ///< Kinect-like depth noise
+  int jobs = 1;       ///< worker threads
+  /// Where each run's trace.jsonl and summary.json go (runs/<id>__<strategy>/); empty: nowhere.
+  std::string runs_dir;
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// What one run gave, for progress lines: its row and, when it failed, why.
+struct RunDone {
+  const ExperimentScene* scene = nullptr;
+  Strategy strategy = Strategy::kPlanner;
+  const ExperimentRow* row = nullptr;
+  std::string error;  ///< empty when the run ended by a stop rule
+};
+
+struct ExperimentResult {
+  std::vector<ExperimentRow> rows;  ///< scene-major, strategies in the order given
+  std::vector<std::string> errors;  ///< "<id> <strategy>: what" for runs that threw
+  double wall_s = 0.0;
+};
+
+/// One run: the loop on a fresh environment of `scene`, its trace and summary written under
+/// options.runs_dir when set. \throws what the environment or the loop throws.
+ExperimentRow runExperimentScene(const ExperimentScene& scene, Strategy strategy, const ExperimentOptions& options);
+
+/// Every scene × strategy on options.jobs threads. `on_run` (may be empty) is called after each
+/// run, from the worker thread that ran it, one call at a time. A run that throws gives a row
+/// with stop "error: …" and an entry in `errors`; the others go on.
+ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes, const ExperimentOptions& options,
+                               const std::function<void(const RunDone&)>& on_run = {});
+
+}  // namespace tableclear::pipeline

@@ -1,0 +1,121 @@
+#pragma once
+/// \file loop_options.hpp
+/// How the closed loop decides (loop.hpp): perception source, strategy, the relaxation ladder,
+/// the stall and cycle rules, limits — one struct with documented defaults, the one place
+/// LoopOptions come from (the CLI and the experiment harness start from its defaults).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/perception/perceive.hpp"
+#include "tableclear/reach/reachability.hpp"
+#include "tableclear/symbolic/backtracking.hpp"
+
+namespace tableclear::pipeline {
+
+enum class PerceptionSource {
+  kPointCloud,   ///< segment the observed depth image (perception module): the real system
+  kGroundTruth,  ///< model the environment's ground truth from above (perfect perception)
+};
+
+/// How the loop chooses its action (thesis §7): the optimal planner with backtracking (ours);
+/// the same planner with every push removed; or the reactive baseline of pipeline/reactive.hpp
+/// (one target at a time, after Dogar & Srinivasa). All three share perception, state
+/// generation, the relaxation ladder, the reachability oracle and execution.
+enum class Strategy { kPlanner, kGraspOnly, kReactive };
+/// "planner", "grasp-only", "reactive".
+const char* strategyName(Strategy strategy);
+/// The strategy named `name` (as strategyName writes it). 	hrows std::invalid_argument otherwise.
+Strategy strategyFromName(const std::string& name);
+
+enum class StopReason { kCleared, kMaxIterations, kNoProgress, kNothingActionable, kPerceptionFailed,
+                        kCancelled };
+/// "cleared", "max_iterations", "no_progress", "nothing_actionable", "perception_failed",
+/// "cancelled" (the caller's termination condition: Loop::step, runLoop).
+const char* stopReasonName(StopReason reason);
+
+struct IterationRecord;
+
+/// LoopOptions::max_iterations and no_progress_limit by default (named so that other option
+/// structs can start from them without a LoopOptions temporary).
+inline constexpr int kDefaultMaxIterations = 40;
+inline constexpr int kDefaultNoProgressLimit = 3;
+
+struct LoopOptions {
+  PerceptionSource perception_source = PerceptionSource::kPointCloud;
+  perception::PerceptionOptions perception;
+  PerfectPerceptionOptions ground_truth_perception;  ///< with kGroundTruth
+  geometry::StateOptions state;  ///< grasp_clearance_m and path_blocks_push come from the ladder
+  /// One rung of the relaxation ladder (see the file comment).
+  struct Rung {
+    double grasp_clearance_m;
+    bool path_blocks_push;          ///< StateOptions::path_blocks_push
+    bool gripper_path_blocks_push;  ///< StateOptions::gripper_path_blocks_push
+  };
+  /// Strictest first; each rung more relaxed than the one before. One rung = no relaxation.
+  std::vector<Rung> ladder = {{0.02, true, true},  {0.02, true, false}, {0.01, true, false},
+                              {0.005, true, false}, {0.005, false, false}};
+  symbolic::BacktrackingOptions planning;
+  reach::ReachOptions reach;
+  Strategy strategy = Strategy::kPlanner;
+  /// false: no push exists (every push marked infeasible), whatever the strategy; with kPlanner
+  /// that is kGraspOnly. Kept for callers that predate `strategy`.
+  bool allow_pushes = true;
+  /// Seeds the reactive strategy's tie-breaking; iteration k uses a seed derived from (seed, k),
+  /// so runs repeat for a seed. The other strategies are deterministic without it.
+  std::uint32_t seed = 1;
+  /// Pushes must keep the pushed object within this distance of the arm's first joint axis, in
+  /// the table plane (StateOptions::workspace_radius_m); 0 = unbounded. 0.75 m keeps pushed
+  /// objects — and the neighbours they shove — where the WAM can still grasp them from above
+  /// (its wrist reaches about 0.85 m from the shoulder).
+  double push_workspace_radius_m = 0.75;
+  /// ... and no nearer than this (StateOptions::workspace_min_radius_m): the WAM cannot grasp
+  /// from above within about 0.3 m of its first joint axis. 0 = unbounded.
+  double push_workspace_min_radius_m = 0.33;
+  /// Pushes must leave the pushed object whole in the camera's image, at least this many pixels
+  /// inside its border (StateOptions::in_view, checked at every vertex of the object's hull, top
+  /// and base): perception drops an object cut by the image border (PerceptionOptions::
+  /// image_border_px, 8 px), and one that is not seen is never cleared. The 12 px beyond that
+  /// allow for objects sliding past the planned push. Point-cloud perception only; 0 = off.
+  int push_view_border_px = 20;
+  /// Perception drops objects cut by the image border (PerceptionOptions::image_border_px):
+  /// seen in part, they are modelled badly. When they are all that is left, true: perceive
+  /// again keeping them and act on their partial models (a grasp from above usually still
+  /// works, a push may bring them back into view); false: stop as nothing_actionable.
+  bool act_on_clipped_objects = true;
+  /// Perceived objects come out 3–8 mm narrower than they are (edge pixels are dropped or
+  /// noisy; the true edge lies up to one sample spacing, 2.4–2.9 mm at decimation 2, beyond
+  /// the outermost point on each side), so the gripper is taken to fit objects down to
+  /// closing − this (StateOptions::width_tolerance_m, the larger of the two is used). 8 mm: in
+  /// the 20-scene bench, 3 cm boxes were seen 2.2–2.5 cm wide and never grasped at 5 mm.
+  double grasp_width_tolerance_m = 0.008;
+  /// Objects that fit the gripper both ways may be grasped turned a quarter when that grasp is
+  /// blocked by fewer neighbours (StateOptions::turned_grasps; either being true turns it on).
+  bool turned_grasps = true;
+  int max_iterations = kDefaultMaxIterations;
+  int no_progress_limit = kDefaultNoProgressLimit;
+  /// Stall rule: after this many pushes in a row that removed nothing, planning starts one rung
+  /// below the rung of the last push (more relaxed, but never the last rung, which lets pushes
+  /// shove others), until something is removed. In simulation
+  /// two touching objects pushed at one rung can move together, push after push, and the plan
+  /// from each new view is the same push back and forth (0 = never).
+  int stall_pushes = 3;
+  /// Cycle rule: when the objects seen now are where they were seen at an earlier iteration
+  /// (same count, each centroid within this distance of one then), the pushes made from that
+  /// view led back to it; pushing the same object the same way (directions within 25°) is
+  /// then infeasible (PushStatus::kRepeatsACycle). Two touching objects pushed by turns move
+  /// together, back and forth; a push that moved nothing is caught the same way. Grasps are
+  /// not barred: a grasp that slipped may hold the next time. When nothing at all is
+  /// actionable with them barred, they are allowed again. 0 = off.
+  double revisit_tolerance_m = 0.02;
+  /// Called after every iteration (progress lines, trace files). May be empty.
+  std::function<void(const IterationRecord&)> on_iteration;
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+}  // namespace tableclear::pipeline

@@ -1,0 +1,42 @@
+#pragma once
+/// \file experiment_report.hpp
+/// What `tableclear bench` writes from an experiment's rows (pipeline/experiment.hpp):
+/// results.csv (one row per run), results.md (the thesis's Table 7.1 per strategy, with the
+/// baselines beside the planner) and two SVG line plots.
+
+#include <string>
+#include <vector>
+
+#include "tableclear/pipeline/experiment.hpp"
+
+namespace tableclear::report {
+
+/// Header + one line per row, columns: scene, strategy, objects, cleared, actions, pushes,
+/// grasps, failed_grasps, backtracks, iterations, fell_off, perception_s, state_s, planning_s,
+/// reachability_s, execution_sim_s, wall_s, removed, stop.
+std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows);
+
+/// Describes the experiment at the top of results.md.
+struct ExperimentInfo {
+  std::string command;      ///< as typed, to reproduce it
+  std::string physics;      ///< "mujoco" / "kinematic"
+  std::string perception;   ///< "point-cloud" / "ground-truth"
+  std::string scenes;       ///< where the scenes came from
+  int jobs = 1;
+  double wall_s = 0.0;      ///< of the whole bench
+};
+
+/// Per object count and strategy: completion rate, actions mean ± std (cleared runs, as Table
+/// 7.1, and all runs), pushes, grasp success, action efficiency (objects / actions, cleared runs),
+/// mean perception / state / planning / reachability / simulated execution time per run,
+/// backtracks; then each baseline against the planner on the scenes both cleared, and the runs
+/// that did not clear. `strategies` gives the column order.
+std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
+                            const ExperimentInfo& info);
+
+/// Completion rate (%) versus object count, one line per strategy.
+std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies);
+/// Mean number of actions (cleared runs) versus object count, one line per strategy.
+std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies);
+
+}  // namespace tableclear::report

@@ -1,0 +1,284 @@
+#include "tableclear/pipeline/decision.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "tableclear/pipeline/reactive.hpp"
+#include "tableclear/reach/reachability.hpp"
+
+namespace tableclear::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::vector<Eigen::Vector3d> centroidsOf(const std::vector<ObjectModel>& objects) {
+  std::vector<Eigen::Vector3d> c;
+  c.reserve(objects.size());
+  for (const ObjectModel& o : objects) c.push_back(o.centroid);
+  return c;
+}
+
+/// The grasp-only strategy: no push exists.
+void disallowPushes(geometry::StateResult& s) {
+  for (std::size_t o = 0; o < s.objects.size(); ++o) {
+    for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
+      geometry::markPushInfeasible(s, o, d, geometry::PushStatus::kNotAllowed);
+    }
+  }
+}
+
+/// A push the cycle rule bars: object `object` of the current view, along `direction`.
+struct BarredPush {
+  std::size_t object;
+  Eigen::Vector3d direction;
+};
+
+/// The cycle rule (LoopOptions::revisit_tolerance_m): for every earlier push whose view `now`
+/// repeats, that push's object in `now` and its direction. The earlier iterations go to
+/// `revisits`.
+std::vector<BarredPush> cyclePushes(const std::vector<Eigen::Vector3d>& now,
+                                    const std::vector<LoopMemory::PushedView>& earlier_views, double tolerance_m,
+                                    std::vector<int>* revisits) {
+  std::vector<BarredPush> barred;
+  for (const LoopMemory::PushedView& earlier : earlier_views) {
+    const auto match = matchViews(now, earlier.centroids, tolerance_m);
+    if (match.empty()) continue;
+    revisits->push_back(earlier.iteration);
+    for (std::size_t i = 0; i < match.size(); ++i) {
+      if (match[i] == earlier.object) barred.push_back({i, earlier.direction});
+    }
+  }
+  return barred;
+}
+
+/// Makes the barred pushes (directions within 25° of a barred one) infeasible in `s`, with
+/// status kRepeatsACycle. Returns them as action texts, sorted, e.g. "(push o1 dir2)".
+std::vector<std::string> barPushesIn(const std::vector<BarredPush>& barred, geometry::StateResult& s) {
+  const double cos_max = std::cos(25.0 * EIGEN_PI / 180.0);
+  std::vector<std::string> texts;
+  for (const BarredPush& b : barred) {
+    for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
+      if (s.objects[b.object].pushes[d].direction.dot(b.direction) < cos_max) continue;
+      geometry::markPushInfeasible(s, b.object, d, geometry::PushStatus::kRepeatsACycle);
+      texts.push_back(symbolic::toString(
+          symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object), static_cast<symbolic::DirectionId>(d)),
+          s.state));
+    }
+  }
+  std::sort(texts.begin(), texts.end());
+  texts.erase(std::unique(texts.begin(), texts.end()), texts.end());
+  return texts;
+}
+
+/// State generation records what blocked a push on its way even when the push then turned out
+/// infeasible (too long, off the table …); for the planner those facts mean nothing, and the
+/// loop's states (and traces) carry none.
+void dropBlockersOfInfeasiblePushes(symbolic::State& state) {
+  auto& facts = state.block_push;
+  facts.erase(std::remove_if(facts.begin(), facts.end(),
+                             [&state](const symbolic::BlockPush& f) {
+                               return !state.objects[static_cast<std::size_t>(f.pushed)]
+                                           .push_feasible[static_cast<std::size_t>(f.dir)];
+                             }),
+              facts.end());
+}
+
+/// The state and plan at one rung of the ladder.
+struct RungTry {
+  geometry::StateResult state;
+  symbolic::BacktrackingResult planned;
+  std::vector<std::string> barred_texts;
+  std::vector<Eigen::VectorXd> joints;  ///< the oracle's last answer
+  double state_ms = 0.0;
+  double planning_ms = 0.0;
+  double ik_ms = 0.0;
+};
+
+RungTry tryRung(const PerceivedView& view, const LoopMemory& memory, const kinematics::RobotModel& robot,
+                const LoopOptions& options, const geometry::StateOptions& base_state, std::size_t rung,
+                const std::vector<BarredPush>& barred) {
+  RungTry t;
+  geometry::StateOptions state_options = base_state;
+  state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
+  state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
+  state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+  auto t0 = Clock::now();
+  t.state = geometry::generateState(view.objects, view.table, state_options);
+  if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) disallowPushes(t.state);
+  t.barred_texts = barPushesIn(barred, t.state);
+  dropBlockersOfInfeasiblePushes(t.state.state);
+  t.state_ms = msSince(t0);
+
+  reach::ArmOracle oracle(robot, t.state, view.table, options.reach);
+  t0 = Clock::now();
+  if (options.strategy == Strategy::kReactive) {
+    ReactiveOptions reactive;
+    reactive.seed = options.seed * 2654435761u + static_cast<std::uint32_t>(memory.iteration);
+    reactive.max_backtracks = options.planning.max_backtracks;
+    t.planned = reactiveDecision(t.state.state, oracle, reactive);
+  } else {
+    t.planned = symbolic::planWithBacktracking(t.state.state, oracle, options.planning);
+  }
+  const double total_ms = msSince(t0);
+  t.ik_ms = oracle.ikTimeMs();
+  t.planning_ms = total_ms - oracle.ikTimeMs();
+  t.joints = oracle.last().joints;
+  return t;
+}
+
+bool hasAction(const symbolic::BacktrackingResult& planned) {
+  return planned.result.status == symbolic::PlanStatus::kSolved && !planned.result.plan.empty();
+}
+
+/// The executed part of the plan's first action: its waypoints and IK solutions. For a push,
+/// actionWaypoints appends the grasp at the pushed pose (checked, not executed now): cut it.
+void setAction(const PerceivedView& view, const LoopOptions& options, Decision& d) {
+  const symbolic::Action action = d.planned.result.plan.front();
+  d.action = action;
+  d.action_text = symbolic::toString(action, d.planned.state);
+  d.waypoints = geometry::actionWaypoints(d.state, action, view.table, options.reach.waypoints);
+  d.joints = d.checked_joints;
+  if (action.kind == symbolic::Action::Kind::kPush) {
+    const auto& push =
+        d.state.objects[static_cast<std::size_t>(action.object)].pushes[static_cast<std::size_t>(action.dir)];
+    const std::size_t push_waypoints = geometry::pushWaypoints(push, view.table, options.reach.waypoints).size();
+    d.waypoints.resize(std::min(d.waypoints.size(), push_waypoints));
+    if (d.joints.size() > push_waypoints) d.joints.resize(push_waypoints);
+  }
+}
+
+}  // namespace
+
+std::vector<std::size_t> matchViews(const std::vector<Eigen::Vector3d>& now, const std::vector<Eigen::Vector3d>& then,
+                                    double tolerance_m) {
+  if (now.empty() || now.size() != then.size()) return {};
+  std::vector<std::size_t> match(now.size());
+  std::vector<char> used(then.size(), 0);
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    double best = tolerance_m;
+    std::size_t best_j = then.size();
+    for (std::size_t j = 0; j < then.size(); ++j) {
+      const double d = (now[i] - then[j]).norm();
+      if (!used[j] && d <= best) {
+        best = d;
+        best_j = j;
+      }
+    }
+    if (best_j == then.size()) return {};
+    used[best_j] = 1;
+    match[i] = best_j;
+  }
+  return match;
+}
+
+std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool table_clear, const LoopMemory& memory,
+                                             const LoopOptions& options) {
+  if (table_clear) return StopReason::kCleared;
+  if (memory.iteration > options.max_iterations) return StopReason::kMaxIterations;
+  if (memory.idle_actions >= options.no_progress_limit) return StopReason::kNoProgress;
+  if (view.status != perception::PerceptionStatus::kOk) return StopReason::kPerceptionFailed;
+  // Ground truth has objects the camera cannot separate from the table (or hidden ones).
+  if (view.objects.empty()) return StopReason::kNothingActionable;
+  return std::nullopt;
+}
+
+geometry::StateOptions viewStateOptions(const PerceivedView& view, const kinematics::RobotModel& robot,
+                                        const LoopOptions& options) {
+  geometry::StateOptions s = options.state;
+  if (options.push_view_border_px > 0 && options.perception_source == PerceptionSource::kPointCloud &&
+      view.intrinsics) {
+    s.in_view = [intrinsics = *view.intrinsics, border = static_cast<double>(options.push_view_border_px),
+                 to_camera = view.camera_to_scene.inverse()](const Eigen::Vector3d& p) {
+      return intrinsics.projectsInside(to_camera * p, border);
+    };
+  }
+  s.width_tolerance_m = std::max(s.width_tolerance_m, options.grasp_width_tolerance_m);
+  s.turned_grasps = s.turned_grasps || options.turned_grasps;
+  if (options.push_workspace_radius_m > 0 || options.push_workspace_min_radius_m > 0) {
+    s.workspace_center = robot.shoulder();
+    if (options.push_workspace_radius_m > 0) s.workspace_radius_m = options.push_workspace_radius_m;
+    s.workspace_min_radius_m = options.push_workspace_min_radius_m;
+  }
+  return s;
+}
+
+Decision decide(const PerceivedView& view, const LoopMemory& memory, const kinematics::RobotModel& robot,
+                const LoopOptions& options) {
+  Decision d;
+  const geometry::StateOptions base_state = viewStateOptions(view, robot, options);
+  // Cycle rule: the pushes made from an earlier view that this one repeats.
+  std::vector<BarredPush> barred =
+      options.revisit_tolerance_m > 0
+          ? cyclePushes(centroidsOf(view.objects), memory.pushed_views, options.revisit_tolerance_m, &d.revisits)
+          : std::vector<BarredPush>{};
+  // Down the ladder (from the stall rule's rung) with the cycle rule's pushes barred; when
+  // nothing at all is actionable without them, once more with them allowed: a repeated push
+  // beats stopping with objects on the table (the next view may differ, and its own repeated
+  // pushes are barred in turn).
+  bool has_action = false;
+  bool timed_out = false;
+  for (int pass = 0; pass < 2 && !has_action && !timed_out; ++pass) {
+    if (pass == 1) {
+      if (barred.empty()) break;
+      barred.clear();
+      d.barred_pushes_released = true;
+    }
+    for (std::size_t rung = memory.first_rung; rung < options.ladder.size(); ++rung) {
+      RungTry t = tryRung(view, memory, robot, options, base_state, rung, barred);
+      if (d.barred_pushes.empty()) d.barred_pushes = std::move(t.barred_texts);
+      d.state_ms += t.state_ms;
+      d.planning_ms += t.planning_ms;
+      d.reachability_ms += t.ik_ms;
+      d.rung = static_cast<int>(rung);
+      for (const auto& b : t.planned.backtracks) d.backtracks.push_back(b);
+      d.state = std::move(t.state);
+      d.planned = std::move(t.planned);
+      has_action = hasAction(d.planned);
+      if (has_action) {
+        d.checked_joints = std::move(t.joints);
+        break;
+      }
+      if (d.planned.result.status == symbolic::PlanStatus::kTimeout) {
+        timed_out = true;
+        break;
+      }
+    }
+  }
+  for (auto o : d.planned.unactionable) d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
+  for (auto o : d.planned.uncleared) d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
+  std::sort(d.dropped_from_goal.begin(), d.dropped_from_goal.end());
+  if (has_action) setAction(view, options, d);
+  return d;
+}
+
+void remember(LoopMemory& memory, const IterationRecord& record, const LoopOptions& options) {
+  if (!record.action) return;
+  const symbolic::Action& action = *record.action;
+  memory.idle_actions = record.outcome.progress() ? 0 : memory.idle_actions + 1;
+  if (!record.outcome.removed.empty() || !record.outcome.fell_off_table.empty()) {
+    memory.stalled_pushes = 0;
+    memory.first_rung = 0;
+  } else if (action.kind == symbolic::Action::Kind::kPush && options.stall_pushes > 0 &&
+             ++memory.stalled_pushes >= options.stall_pushes) {
+    memory.stalled_pushes = 0;
+    // Not into the last rung, whose pushes may shove others along: two objects moving
+    // together are what stalls, and shoving is how they do.
+    const std::size_t cap = options.ladder.size() >= 2 ? options.ladder.size() - 2 : 0;
+    memory.first_rung = std::max(memory.first_rung, std::min(static_cast<std::size_t>(record.rung) + 1, cap));
+  }
+  if (action.kind == symbolic::Action::Kind::kPush) {
+    LoopMemory::PushedView view;
+    view.iteration = record.iteration;
+    view.centroids = centroidsOf(record.objects);
+    view.object = static_cast<std::size_t>(action.object);
+    view.direction = record.geometry[view.object].pushes[static_cast<std::size_t>(action.dir)].direction;
+    memory.pushed_views.push_back(std::move(view));
+  }
+}
+
+}  // namespace tableclear::pipeline

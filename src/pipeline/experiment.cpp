@@ -1,0 +1,264 @@
+#include "tableclear/pipeline/experiment.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/io.hpp"
+#include "tableclear/core/pose.hpp"
+#include "tableclear/core/scene_io.hpp"
+#include "tableclear/pipeline/kinematic_environment.hpp"
+#include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/trace.hpp"
+
+namespace tableclear::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string safeId(const std::string& name) {
+  std::string out;
+  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  return out.empty() ? std::string("scene") : out;
+}
+
+/// Gives each scene a unique, file-system safe id from its name; refuses empty scenes.
+void assignIds(std::vector<ExperimentScene>& scenes) {
+  std::set<std::string> used;
+  for (auto& s : scenes) {
+    if (s.scene.objects.empty()) throw InputError(ExitCode::kInvalidContent, "scene '" + s.scene.name + "' has no objects");
+    std::string id = safeId(s.scene.name);
+    for (int k = 2; used.count(id); ++k) id = safeId(s.scene.name) + "_" + std::to_string(k);
+    used.insert(id);
+    s.id = id;
+  }
+}
+
+ExperimentRow rowOf(const Scene& scene, Strategy strategy, const RunResult& run) {
+  ExperimentRow row;
+  row.scene = scene.name;
+  row.strategy = strategyName(strategy);
+  row.objects = static_cast<int>(scene.objects.size());
+  row.cleared = run.cleared;
+  row.actions = run.actions;
+  row.pushes = run.pushes;
+  row.grasps = run.grasps;
+  row.failed_grasps = run.failed_grasps;
+  row.backtracks = run.backtracks;
+  row.iterations = run.iterations;
+  row.fell_off = static_cast<int>(run.fell_off_table.size());
+  row.removed = static_cast<int>(run.removed.size());
+  row.perception_s = (run.times.observe_ms + run.times.perception_ms) / 1000.0;
+  row.state_s = run.times.state_ms / 1000.0;
+  row.planning_s = run.times.planning_ms / 1000.0;
+  row.reachability_s = run.times.reachability_ms / 1000.0;
+  row.execution_sim_s = run.times.execution_sim_s;
+  row.stop = stopReasonName(run.stop);
+  return row;
+}
+
+}  // namespace
+
+const char* physicsName(PhysicsKind kind) { return kind == PhysicsKind::kMujoco ? "mujoco" : "kinematic"; }
+
+PhysicsKind physicsFromName(const std::string& name) {
+  if (name == "mujoco") return PhysicsKind::kMujoco;
+  if (name == "kinematic") return PhysicsKind::kKinematic;
+  throw std::invalid_argument("unknown physics '" + name + "' (expected mujoco or kinematic)");
+}
+
+const char* perceptionSourceName(PerceptionSource source) {
+  return source == PerceptionSource::kGroundTruth ? "ground-truth" : "point-cloud";
+}
+
+PerceptionSource perceptionSourceFromName(const std::string& name) {
+  if (name == "point-cloud") return PerceptionSource::kPointCloud;
+  if (name == "ground-truth") return PerceptionSource::kGroundTruth;
+  throw std::invalid_argument("unknown perception '" + name + "' (expected point-cloud or ground-truth)");
+}
+
+std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene, const DepthNoiseOptions& noise) {
+  if (kind == PhysicsKind::kKinematic) return std::make_unique<KinematicEnvironment>(scene, noise);
+  return std::make_unique<SimEnvironment>(scene, sim::SimOptions{}, noise);
+}
+
+LoopOptions loopOptionsFor(const RunSettings& settings) {
+  LoopOptions options;
+  options.perception_source = settings.perception;
+  options.strategy = settings.strategy;
+  options.seed = settings.seed;
+  options.max_iterations = settings.max_iterations;
+  options.no_progress_limit = settings.no_progress_limit;
+  options.reach.ik.seed = settings.seed;
+  return options;
+}
+
+std::vector<ExperimentScene> sceneFolder(const std::string& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw InputError(ExitCode::kFileNotFound, "--scenes: " + folder + " is not a folder");
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  if (ec) throw InputError(ExitCode::kFileNotFound, "--scenes: cannot list " + folder + ": " + ec.message());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(ExitCode::kFileNotFound, "--scenes: no .json scene files in " + folder);
+  std::vector<ExperimentScene> scenes;
+  for (const auto& f : files) scenes.push_back({readScene(f.string()), ""});
+  assignIds(scenes);
+  return scenes;
+}
+
+std::vector<int> parseObjectCounts(const std::string& text) {
+  auto bad = [&] {
+    return InputError(ExitCode::kUsage,
+                      "--objects: expected A..B, N or a list such as 3..7,10 (1 <= A <= B <= 64), got '" + text + "'");
+  };
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.size() > 3 || s.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    return std::stoi(s);
+  };
+  std::set<int> counts;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const std::size_t dots = item.find("..");
+    const int a = number(dots == std::string::npos ? item : item.substr(0, dots));
+    const int b = dots == std::string::npos ? a : number(item.substr(dots + 2));
+    if (a < 1 || b < a || b > 64) throw bad();
+    for (int n = a; n <= b; ++n) counts.insert(n);
+  }
+  if (counts.empty() || text.back() == ',') throw bad();
+  return {counts.begin(), counts.end()};
+}
+
+std::uint32_t generatedSceneSeed(std::uint32_t seed, int n, int i) {
+  return seed * 1000000u + static_cast<std::uint32_t>(n) * 1000u + static_cast<std::uint32_t>(i);
+}
+
+std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int per_count, std::uint32_t seed,
+                                             ClutterSceneOptions options) {
+  std::vector<ExperimentScene> scenes;
+  for (int n : counts) {
+    for (int i = 0; i < per_count; ++i) {
+      options.objects = n;
+      try {
+        scenes.push_back({generateClutteredScene(generatedSceneSeed(seed, n, i), options), ""});
+      } catch (const std::exception& e) {
+        throw InputError(ExitCode::kUsage, std::string("--random: ") + e.what());
+      }
+    }
+  }
+  assignIds(scenes);
+  return scenes;
+}
+
+void ExperimentOptions::validate() const {
+  if (strategies.empty()) throw std::invalid_argument("ExperimentOptions::strategies is empty");
+  for (std::size_t i = 0; i < strategies.size(); ++i) {
+    if (std::find(strategies.begin(), strategies.begin() + static_cast<std::ptrdiff_t>(i), strategies[i]) !=
+        strategies.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw std::invalid_argument(std::string("ExperimentOptions::strategies: '") + strategyName(strategies[i]) +
+                                  "' is listed twice");
+    }
+  }
+  if (max_iterations < 1) throw std::invalid_argument("ExperimentOptions::max_iterations must be >= 1");
+  if (jobs < 1) throw std::invalid_argument("ExperimentOptions::jobs must be >= 1");
+}
+
+ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy, const ExperimentOptions& options) {
+  const auto t0 = Clock::now();
+  const Scene& scene = es.scene;
+  const kinematics::RobotModel robot =
+      kinematics::RobotModel::barrettWam(poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  DepthNoiseOptions noise;
+  noise.enabled = options.noise;
+  noise.seed = options.seed;
+  std::unique_ptr<Environment> env = makeEnvironment(options.physics, scene, noise);
+
+  RunSettings settings;
+  settings.strategy = strategy;
+  settings.perception = options.perception;
+  settings.seed = options.seed;
+  settings.max_iterations = options.max_iterations;
+  LoopOptions loop_options = loopOptionsFor(settings);
+  std::string trace;
+  loop_options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };
+  const RunResult run = runLoop(*env, robot, loop_options);
+  ExperimentRow row = rowOf(scene, strategy, run);
+
+  if (!options.runs_dir.empty()) {
+    RunInfo info;
+    info.scene = scene.name;
+    info.objects_total = row.objects;
+    info.strategy = row.strategy;
+    info.perception = options.perception == PerceptionSource::kGroundTruth ? "ground_truth" : "point_cloud";
+    info.seed = options.seed;
+    const fs::path dir = fs::path(options.runs_dir) / (es.id + "__" + row.strategy);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(ExitCode::kOutputError, "cannot create " + dir.string() + ": " + ec.message());
+    writeFileAtomically((dir / "trace.jsonl").string(), trace);
+    writeFileAtomically((dir / "summary.json").string(), summaryJson(run, info));
+  }
+  row.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return row;
+}
+
+ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes, const ExperimentOptions& options,
+                               const std::function<void(const RunDone&)>& on_run) {
+  options.validate();
+  struct Job {
+    std::size_t scene;
+    Strategy strategy;
+  };
+  std::vector<Job> work;
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    for (Strategy st : options.strategies) work.push_back({s, st});
+  }
+  ExperimentResult result;
+  result.rows.resize(work.size());
+  std::vector<std::string> errors(work.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex report_mutex;
+  const auto t0 = Clock::now();
+  auto worker = [&] {
+    for (std::size_t i = next++; i < work.size(); i = next++) {
+      const ExperimentScene& es = scenes[work[i].scene];
+      ExperimentRow& row = result.rows[i];
+      try {
+        row = runExperimentScene(es, work[i].strategy, options);
+      } catch (const std::exception& e) {
+        row.scene = es.scene.name;
+        row.strategy = strategyName(work[i].strategy);
+        row.objects = static_cast<int>(es.scene.objects.size());
+        row.stop = std::string("error: ") + e.what();
+        errors[i] = es.id + " " + row.strategy + ": " + e.what();
+      }
+      if (on_run) {
+        const std::lock_guard<std::mutex> lock(report_mutex);
+        on_run(RunDone{&es, work[i].strategy, &row, errors[i]});
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < std::min<int>(options.jobs, static_cast<int>(work.size())); ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  for (auto& e : errors) {
+    if (!e.empty()) result.errors.push_back(std::move(e));
+  }
+  return result;
+}
+
+}  // namespace tableclear::pipeline
