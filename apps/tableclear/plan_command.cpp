@@ -6,17 +6,16 @@
 #include <string>
 
 #include <fmt/core.h>
-#include <nlohmann/json.hpp>
-
 #include "commands.hpp"
 #include "scene_state.hpp"
-#include "state_json.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/geometry/state_json.hpp"
 #include "tableclear/reach/reachability.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 #include "tableclear/symbolic/fast_downward.hpp"
 #include "tableclear/symbolic/pddl.hpp"
+#include "tableclear/symbolic/plan_json.hpp"
 #include "tableclear/symbolic/planner.hpp"
 
 namespace tableclear::cli {
@@ -41,7 +40,7 @@ symbolic::State loadState(const PlanArgs& args) {
     if (!args.problem_path.empty() || !args.domain_path.empty()) {
       throw InputError(ExitCode::kUsage, "give either a PDDL problem or --state, not both");
     }
-    return stateFromJson(readTextFile(args.state_path), args.state_path);
+    return geometry::stateFromJson(readTextFile(args.state_path), args.state_path).state;
   }
   if (args.problem_path.empty()) {
     throw InputError(ExitCode::kUsage, "give a PDDL problem file or --state STATE.json");
@@ -122,32 +121,12 @@ int runPlan(const PlanArgs& args) {
 
   std::string json_text;
   if (!args.json_out.empty()) {
-    nlohmann::ordered_json doc;
-    doc["format"] = "tableclear-plan/1";
-    doc["status"] = symbolic::planStatusName(result.status);
-    doc["cost"] = result.cost;
-    nlohmann::ordered_json steps = nlohmann::ordered_json::array();
-    for (const auto& a : result.plan) steps.push_back(symbolic::toString(a, state));
-    doc["plan"] = steps;
-    doc["expanded"] = result.expanded;
-    doc["time_ms"] = result.time_ms;
-    doc["planner"] = args.planner;
-    if (!result.message.empty()) doc["message"] = result.message;
+    symbolic::PlanDocument doc = symbolic::planDocument(result, args.planner);
     if (backtracking) {
-      nlohmann::ordered_json b = nlohmann::ordered_json::array();
-      for (const auto& x : backtracking->backtracks) {
-        b.push_back({{"action", symbolic::toString(x.action, state)}, {"why", x.reason}});
-      }
-      doc["backtracks"] = b;
-      auto names = [&](const std::vector<symbolic::ObjectId>& ids) {
-        nlohmann::ordered_json out = nlohmann::ordered_json::array();
-        for (auto o : ids) out.push_back(state.objects[static_cast<size_t>(o)].name);
-        return out;
-      };
-      doc["unactionable"] = names(backtracking->unactionable);
-      doc["uncleared"] = names(backtracking->uncleared);
+      doc.backtracking = symbolic::PlanDocumentBacktracking{
+          backtracking->backtracks, backtracking->unactionable, backtracking->uncleared};
     }
-    json_text = doc.dump(2) + "\n";
+    json_text = symbolic::planToJson(doc, state);
   }
   if (!args.quiet) {
     fmt::print("{} objects, {} in the goal; planner {}\n", state.numObjects(),

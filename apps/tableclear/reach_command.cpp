@@ -14,6 +14,7 @@
 #include "tableclear/core/io.hpp"
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/ik.hpp"
+#include "tableclear/reach/reach_json.hpp"
 #include "tableclear/reach/reachability.hpp"
 
 namespace tableclear::cli {
@@ -33,8 +34,8 @@ int runSceneReach(const ReachArgs& args) {
   const kinematics::RobotModel robot = sceneRobot(ss.scene, args.robot);
   kinematics::IkWorkspace workspace(robot);
   const reach::ReachOptions options;
-  nlohmann::ordered_json objects = nlohmann::ordered_json::array();
-  double total_ms = 0.0;
+  reach::ReachDocument doc;
+  doc.scene = ss.scene.name;
   if (!args.quiet) {
     fmt::print("scene '{}': {} objects; arm {} ({} DoF) mounted at ({:.3f}, {:.3f}, {:.3f})\n", ss.scene.name,
                ss.seen.models.size(), robot.source(), robot.dof(), robot.mount().translation().x(), robot.mount().translation().y(),
@@ -44,50 +45,35 @@ int runSceneReach(const ReachArgs& args) {
   }
   for (size_t i = 0; i < ss.seen.models.size(); ++i) {
     const auto& state_object = ss.result.state.objects[i];
-    nlohmann::ordered_json entry;
-    entry["name"] = state_object.name;
+    reach::ReachDocumentObject entry;
+    entry.name = state_object.name;
     std::string line = fmt::format("{:<22} ", state_object.name);
     auto query = [&](const symbolic::Action& action, bool exists) {
-      nlohmann::ordered_json j;
       if (!exists) {
-        j["exists"] = false;
         line += fmt::format("{:<14} ", "-");
-        return j;
+        return reach::ReachDocumentAction{};
       }
       const auto waypoints = geometry::actionWaypoints(ss.result, action, ss.seen.table, options.waypoints);
       const reach::ActionReach r = reach::reachWaypoints(robot, workspace, waypoints, robot.home(), options);
-      total_ms += r.time_ms;
-      j["exists"] = true;
-      j["reachable"] = r.reachable;
-      if (r.reachable) j["flipped"] = r.flipped;
-      if (!r.reachable) j["why"] = r.why;
-      j["waypoints"] = waypoints.size();
-      j["ik_ms"] = r.time_ms;
+      doc.ik_ms_total += r.time_ms;
       line += fmt::format("{:<14} ", fmt::format("{} {:.2f}ms", r.reachable ? "yes" : "NO", r.time_ms));
-      return j;
+      return reach::reachDocumentAction(r, waypoints.size());
     };
-    entry["grasp"] = query(symbolic::Action::grasp(static_cast<int>(i)), state_object.grasp_feasible);
-    nlohmann::ordered_json pushes = nlohmann::ordered_json::array();
+    entry.grasp = query(symbolic::Action::grasp(static_cast<int>(i)), state_object.grasp_feasible);
     for (int d = 0; d < symbolic::kNumDirections; ++d) {
-      auto j = query(symbolic::Action::push(static_cast<int>(i), d), state_object.push_feasible[static_cast<size_t>(d)]);
-      j["dir"] = symbolic::directionName(d);
-      pushes.push_back(j);
+      entry.pushes[static_cast<size_t>(d)] =
+          query(symbolic::Action::push(static_cast<int>(i), d),
+                state_object.push_feasible[static_cast<size_t>(d)]);
     }
-    entry["pushes"] = pushes;
-    objects.push_back(entry);
+    doc.objects.push_back(std::move(entry));
     if (!args.quiet) fmt::print("{}\n", line);
   }
   if (!args.quiet) {
     fmt::print("('-': the action does not exist — gripper does not fit, push too long or off the table)\n");
-    fmt::print("IK time, all actions: {:.2f} ms\n", total_ms);
+    fmt::print("IK time, all actions: {:.2f} ms\n", doc.ik_ms_total);
   }
   if (!args.json_out.empty()) {
-    nlohmann::ordered_json doc;
-    doc["format"] = "tableclear-reach/1";
-    doc["scene"] = ss.scene.name;
-    doc["objects"] = objects;
-    doc["ik_ms_total"] = total_ms;
-    writeFileAtomically(args.json_out, doc.dump(2) + "\n");
+    writeFileAtomically(args.json_out, reach::reachToJson(doc));
     if (!args.quiet) fmt::print("wrote {}\n", args.json_out);
   }
   return 0;

@@ -9,14 +9,14 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
-#include "objects_json.hpp"
-#include "state_json.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/objects_json.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/random_scene.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/geometry/state_json.hpp"
 #include "tableclear/symbolic/pddl.hpp"
 
 namespace tableclear::cli {
@@ -110,10 +110,10 @@ int runState(const StateArgs& args) {
   std::string scene_name = scene.name;
   if (!args.objects_path.empty()) {
     // Perceived objects: rebuild their models from the surface points the document carries.
-    PerceivedObjects perceived = objectsFromJson(readTextFile(args.objects_path), args.objects_path);
+    ObjectsDocument perceived =
+        objectsFromJson(readTextFile(args.objects_path), args.objects_path, &seen.unseen);
     seen.table = std::move(perceived.table);
-    seen.models = std::move(perceived.models);
-    seen.unseen = std::move(perceived.unseen);
+    seen.models = std::move(perceived.objects);
     scene_name = std::filesystem::path(args.objects_path).stem().string();
   } else {
     seen = perceiveGroundTruth(scene, perception);
@@ -125,7 +125,8 @@ int runState(const StateArgs& args) {
   // Render every output before writing any, so a failure leaves nothing behind.
   std::string json_text, domain_text, problem_text;
   if (!args.json_out.empty()) {
-    json_text = stateToJson(scene_name, seen.models, result, seen.unseen, models_ms).dump(2) + "\n";
+    json_text = geometry::stateToJson(
+        geometry::stateDocument(scene_name, seen.models, result, seen.unseen, models_ms));
   }
   if (!args.pddl_dir.empty()) {
     domain_text = symbolic::writeDomain();
