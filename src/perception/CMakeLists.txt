@@ -1,4 +1,5 @@
-add_library(tableclear_perception cloud.cpp perceive.cpp options.cpp views.cpp)
+add_library(tableclear_perception cloud.cpp perceive.cpp filter_stage.cpp table_stage.cpp segment_stage.cpp
+  model_stage.cpp options.cpp views.cpp)
 add_library(tableclear::perception ALIAS tableclear_perception)
 target_include_directories(tableclear_perception PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
