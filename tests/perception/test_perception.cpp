@@ -4,27 +4,28 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "tableclear/core/footprint.hpp"
+#include "scene_builder.hpp"
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/footprint.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/perception/cloud.hpp"
 #include "tableclear/perception/perceive.hpp"
-#include "scene_builder.hpp"
 
 namespace {
 
@@ -35,8 +36,8 @@ using perception::PerceptionResult;
 using perception::PerceptionStatus;
 
 const std::string kShared = TABLECLEAR_SHARED_DIR;
-const std::vector<std::string> kThesisScenes = {"simple3_1", "simple4_1", "simple5_1", "comparison1"};
-
+const std::vector<std::string> kThesisScenes = {"simple3_1", "simple4_1", "simple5_1",
+                                                "comparison1"};
 
 struct ThesisRun {
   Scene scene;
@@ -133,7 +134,8 @@ TEST(DepthCamera, NoiseIsSeededDepthDependentAndDropsEdges) {
     }
     if (na) ++missing;
     if (!na && !std::isnan(c.depth_m[i])) (a.depth_m[i] == c.depth_m[i] ? same : differ)++;
-    if (!na && a.depth_m[i] > 0.68) sq += (a.depth_m[i] - 0.7) * (a.depth_m[i] - 0.7), ++table_pixels;
+    if (!na && a.depth_m[i] > 0.68)
+      sq += (a.depth_m[i] - 0.7) * (a.depth_m[i] - 0.7), ++table_pixels;
   }
   EXPECT_GT(differ, same / 10);  // a different seed gives different noise
   EXPECT_GT(missing, 300u);      // the box's outline (≈ 1300 edge pixels) is mostly dropped
@@ -161,7 +163,8 @@ TEST(Perception, ThesisScenesGiveOneSegmentPerObject) {
       EXPECT_TRUE(used.insert(run.match[i]).second) << name << ": two objects share one segment";
       const ObjectModel& p = run.seen.objects[static_cast<size_t>(run.match[i])];
       const double err = (p.centroid - t.centroid).norm();
-      std::printf("%-12s %-20s %8.2f %6.3f\n", name.c_str(), t.name.c_str(), 1000 * err, run.iou[i]);
+      std::printf("%-12s %-20s %8.2f %6.3f\n", name.c_str(), t.name.c_str(), 1000 * err,
+                  run.iou[i]);
       EXPECT_LT(err, 0.01) << name << ": " << t.name;
       EXPECT_GE(run.iou[i], 0.7) << name << ": " << t.name;
     }
@@ -171,20 +174,24 @@ TEST(Perception, ThesisScenesGiveOneSegmentPerObject) {
 /// Facts as strings in ground-truth names; push directions of a perceived object are mapped to
 /// the ground-truth direction closest to them (the principal axes may come out in another order
 /// or sense from noisy points).
-std::set<std::string> factSet(const std::vector<ObjectModel>& models, const geometry::StateResult& r,
-                              const std::vector<std::string>& names, const std::vector<ObjectModel>* truth_models) {
+std::set<std::string> factSet(const std::vector<ObjectModel>& models,
+                              const geometry::StateResult& r, const std::vector<std::string>& names,
+                              const std::vector<ObjectModel>* truth_models) {
   std::set<std::string> facts;
   const auto& s = r.state;
   auto nm = [&](int i) { return names[static_cast<size_t>(i)]; };
   for (const auto& f : s.on) facts.insert("on " + nm(f.top) + " " + nm(f.bottom));
-  for (const auto& f : s.block_grasp) facts.insert("block_grasp " + nm(f.blocker) + " " + nm(f.blocked));
+  for (const auto& f : s.block_grasp)
+    facts.insert("block_grasp " + nm(f.blocker) + " " + nm(f.blocked));
   for (const auto& f : s.block_push) {
     int dir = f.dir;
     if (truth_models != nullptr) {
-      const Eigen::Vector3d v = geometry::pushDirection(models[static_cast<size_t>(f.pushed)], f.dir);
+      const Eigen::Vector3d v =
+          geometry::pushDirection(models[static_cast<size_t>(f.pushed)], f.dir);
       double best = -2;
       for (int d = 0; d < symbolic::kNumDirections; ++d) {
-        const double c = v.dot(geometry::pushDirection((*truth_models)[static_cast<size_t>(f.pushed)], d));
+        const double c =
+            v.dot(geometry::pushDirection((*truth_models)[static_cast<size_t>(f.pushed)], d));
         if (c > best) best = c, dir = d;
       }
     }
@@ -220,16 +227,19 @@ TEST(Perception, FactsFromPerceivedObjectsAgreeWithGroundTruth) {
     for (const auto& f : all) {
       const bool same = f_truth.count(f) == f_seen.count(f);
       scene_agree += same;
-      if (!same) std::printf("  %s: %s only %s\n", name.c_str(), f.c_str(), f_truth.count(f) ? "in truth" : "perceived");
+      if (!same)
+        std::printf("  %s: %s only %s\n", name.c_str(), f.c_str(),
+                    f_truth.count(f) ? "in truth" : "perceived");
     }
-    std::printf("%-12s facts: %zu truth, %zu perceived, %zu of %zu agree\n", name.c_str(), f_truth.size(),
-                f_seen.size(), scene_agree, all.size());
+    std::printf("%-12s facts: %zu truth, %zu perceived, %zu of %zu agree\n", name.c_str(),
+                f_truth.size(), f_seen.size(), scene_agree, all.size());
     agree += scene_agree;
     total += all.size();
   }
   const double rate = total == 0 ? 1.0 : static_cast<double>(agree) / static_cast<double>(total);
-  std::printf("fact agreement over the thesis scenes: %.1f %% (%zu of %zu facts true on either side)\n",
-              100 * rate, agree, total);
+  std::printf(
+      "fact agreement over the thesis scenes: %.1f %% (%zu of %zu facts true on either side)\n",
+      100 * rate, agree, total);
   EXPECT_GE(rate, 0.9);
 }
 
@@ -253,9 +263,9 @@ TEST(Perception, RealMugSceneGivesItsTableAndOneMug) {
   const PerceptionResult r = perceiveFile("table_scene_mug_stereo_textured.pcd");
   ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
   for (const auto& m : r.objects) {
-    std::printf("%s: centroid (%.3f %.3f %.3f) size %.3f x %.3f x %.3f m, %zu points\n", m.name.c_str(),
-                m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(), m.box.size.y(), m.box.size.z(),
-                m.top_points.size());
+    std::printf("%s: centroid (%.3f %.3f %.3f) size %.3f x %.3f x %.3f m, %zu points\n",
+                m.name.c_str(), m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(),
+                m.box.size.y(), m.box.size.z(), m.top_points.size());
   }
   ASSERT_EQ(r.objects.size(), 1u) << r.message;
   Eigen::AlignedBox3d all;
@@ -263,8 +273,8 @@ TEST(Perception, RealMugSceneGivesItsTableAndOneMug) {
   for (const auto& p : r.objects[0].projected_points) all.extend(p);
   const ObjectModel& mug = r.objects[0];
   const Eigen::Vector3d size = all.sizes();
-  std::printf("mug: size %.3f x %.3f x %.3f m, %zu points; table hull of %zu points\n", size.x(), size.y(), size.z(),
-              mug.top_points.size(), r.table.outline.size());
+  std::printf("mug: size %.3f x %.3f x %.3f m, %zu points; table hull of %zu points\n", size.x(),
+              size.y(), size.z(), mug.top_points.size(), r.table.outline.size());
   // A mug: 6–14 cm across (handle included), 6–14 cm tall.
   EXPECT_GT(size.x(), 0.06);
   EXPECT_LT(size.x(), 0.16);
@@ -294,11 +304,13 @@ TEST(Perception, SegmentationDoesNotDependOnTheHeapLayout) {
     for (int i = 0; i < 3000 * pattern; ++i) {
       scatter.emplace_back(new char[static_cast<std::size_t>(16 + (i * 37 * pattern) % 900)]);
     }
-    for (std::size_t i = 0; i < scatter.size(); i += 1 + static_cast<std::size_t>(pattern % 3)) scatter[i].reset();
+    for (std::size_t i = 0; i < scatter.size(); i += 1 + static_cast<std::size_t>(pattern % 3))
+      scatter[i].reset();
     const PerceptionResult again = perception::perceive(input, options);
     ASSERT_EQ(first.objects.size(), again.objects.size()) << "heap pattern " << pattern;
     for (std::size_t k = 0; k < first.objects.size(); ++k) {
-      EXPECT_EQ(first.objects[k].centroid, again.objects[k].centroid) << "pattern " << pattern << ", object " << k;
+      EXPECT_EQ(first.objects[k].centroid, again.objects[k].centroid)
+          << "pattern " << pattern << ", object " << k;
       EXPECT_EQ(first.objects[k].top_points.size(), again.objects[k].top_points.size())
           << "pattern " << pattern << ", object " << k;
     }
@@ -309,11 +321,179 @@ TEST(Perception, RealLaptopAndBoxSceneGivesTheFloorAndTwoObjects) {
   const PerceptionResult r = perceiveFile("frame_20121214T142255.814212.pcd");
   ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
   for (const auto& m : r.objects) {
-    std::printf("%s: centroid (%.3f %.3f %.3f) size %.3f x %.3f x %.3f m, %zu points\n", m.name.c_str(),
-                m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(), m.box.size.y(), m.box.size.z(),
-                m.top_points.size());
+    std::printf("%s: centroid (%.3f %.3f %.3f) size %.3f x %.3f x %.3f m, %zu points\n",
+                m.name.c_str(), m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(),
+                m.box.size.y(), m.box.size.z(), m.top_points.size());
   }
   EXPECT_EQ(r.objects.size(), 2u) << r.message;
+}
+
+// ---------------------------------------------------------------- stages on synthetic clouds
+
+/// A synthetic scene-frame cloud: the table top z = 0 over [0.3, 0.9] × [−0.3, 0.3] every 4 mm
+/// (grey), and two boxes sampled on their five visible faces every 3 mm: 6 × 4 × 8 cm at
+/// (0.62, −0.05) (red) and 5 × 5 × 5 cm at (0.45, 0.15) (blue).
+struct SyntheticBox {
+  Eigen::Vector3d centre;  // of its base (z unused)
+  Eigen::Vector3d size;
+  std::array<std::uint8_t, 3> rgb;
+};
+
+perception::Cloud syntheticTableCloud(const std::vector<SyntheticBox>& boxes,
+                                      std::size_t* table_points) {
+  perception::Cloud cloud;
+  auto add = [&](const Eigen::Vector3d& p, std::array<std::uint8_t, 3> rgb) {
+    cloud.points.push_back(p.cast<float>());
+    cloud.rgb.push_back(rgb);
+  };
+  *table_points = 0;
+  for (int i = 0; i <= 150; ++i) {
+    for (int j = 0; j <= 150; ++j) {
+      const Eigen::Vector3d p(0.3 + 0.004 * i, -0.3 + 0.004 * j, 0.0);
+      bool under = false;
+      for (const auto& b : boxes) {
+        under =
+            under ||
+            ((p - b.centre).head<2>().cwiseAbs().array() <= 0.5 * b.size.head<2>().array()).all();
+      }
+      if (under) continue;
+      add(p, {128, 128, 128});
+      ++*table_points;
+    }
+  }
+  const double step = 0.003;
+  for (const auto& b : boxes) {
+    const Eigen::Vector3d lo(b.centre.x() - 0.5 * b.size.x(), b.centre.y() - 0.5 * b.size.y(), 0.0);
+    const Eigen::Vector3d hi = lo + b.size;
+    for (double x = lo.x(); x <= hi.x() + 1e-9; x += step) {
+      for (double y = lo.y(); y <= hi.y() + 1e-9; y += step) add({x, y, hi.z()}, b.rgb);  // top
+      for (double z = step; z < hi.z(); z += step) {
+        add({x, lo.y(), z}, b.rgb);
+        add({x, hi.y(), z}, b.rgb);
+      }
+    }
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += step) {
+      for (double z = step; z < hi.z(); z += step) {
+        add({lo.x(), y, z}, b.rgb);
+        add({hi.x(), y, z}, b.rgb);
+      }
+    }
+  }
+  cloud.width = static_cast<int>(cloud.points.size());
+  cloud.height = 1;
+  return cloud;
+}
+
+const std::vector<SyntheticBox> kSyntheticBoxes = {
+    {{0.62, -0.05, 0.0}, {0.06, 0.04, 0.08}, {200, 30, 30}},
+    {{0.45, 0.15, 0.0}, {0.05, 0.05, 0.05}, {30, 30, 200}},
+};
+
+/// Area of a polygon seen from +z (positive when counter-clockwise).
+double signedAreaXY(const std::vector<Eigen::Vector3d>& poly) {
+  double a2 = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto& p = poly[i];
+    const auto& q = poly[(i + 1) % poly.size()];
+    a2 += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a2;
+}
+
+TEST(PerceptionStages, TableAndModelStagesOnASyntheticSceneFrameCloud) {
+  std::size_t table_points = 0;
+  const perception::Cloud cloud = syntheticTableCloud(kSyntheticBoxes, &table_points);
+  PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = FrameSource::kScene;
+  const PerceptionResult r = perception::perceive(input);
+  ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
+  // table: the plane z = 0, normal up, its outline the sampled rectangle (less the corners the
+  // outlier removal takes), counter-clockwise. Its inliers: the table and the boxes' sides up to
+  // plane_threshold_m (which pull the fitted plane up a little).
+  EXPECT_GT(r.table.normal.z(), 0.9999);
+  EXPECT_NEAR(r.table.d, 0.0, 1e-3);
+  EXPECT_NEAR(signedAreaXY(r.table.outline), 0.6 * 0.6, 0.015);
+  EXPECT_TRUE(r.camera_to_scene.isApprox(Pose::Identity()));
+  const auto tables = static_cast<std::size_t>(
+      std::count(r.labels.begin(), r.labels.end(), perception::kLabelTable));
+  EXPECT_GE(tables, table_points * 95 / 100);
+  // segment + model: one object per box, in order of centroid x, sized as the boxes.
+  ASSERT_EQ(r.objects.size(), 2u) << r.message;
+  EXPECT_EQ(r.objects[0].name, "o0");
+  const std::array<const SyntheticBox*, 2> expected = {&kSyntheticBoxes[1], &kSyntheticBoxes[0]};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const ObjectModel& m = r.objects[k];
+    const SyntheticBox& b = *expected[k];
+    EXPECT_NEAR(m.centroid.x(), b.centre.x(), 0.01) << m.name;
+    EXPECT_NEAR(m.centroid.y(), b.centre.y(), 0.01) << m.name;
+    const double lo = std::min(m.box.size.x(), m.box.size.y()),
+                 hi = std::max(m.box.size.x(), m.box.size.y());
+    EXPECT_NEAR(lo, std::min(b.size.x(), b.size.y()), 0.008) << m.name;
+    EXPECT_NEAR(hi, std::max(b.size.x(), b.size.y()), 0.008) << m.name;
+    EXPECT_NEAR(m.top_centroid.z(), b.size.z(), 0.004) << m.name;
+    const auto label = perception::kLabelFirstObject + static_cast<int>(k);
+    EXPECT_EQ(static_cast<std::size_t>(std::count(r.labels.begin(), r.labels.end(), label)),
+              r.object_points[k].size());
+  }
+  EXPECT_EQ(r.labelled_points.size(), r.filtered_points);
+  EXPECT_LE(r.prism_points, r.filtered_points - tables);
+}
+
+TEST(PerceptionStages, TableStageDefinesTheSceneFrameOfACameraFrameCloud) {
+  std::size_t table_points = 0;
+  const perception::Cloud scene_cloud = syntheticTableCloud(kSyntheticBoxes, &table_points);
+  // A camera 0.7 m above the table, 0.3 m behind its near edge, looking down at 50°.
+  const Eigen::Vector3d eye(0.0, 0.0, 0.7);
+  const Eigen::Vector3d z =
+      Eigen::Vector3d(std::cos(50 * M_PI / 180), 0.0, -std::sin(50 * M_PI / 180));
+  const Eigen::Vector3d x(0.0, -1.0, 0.0);
+  Pose camera_to_scene = Pose::Identity();
+  camera_to_scene.linear() << x, z.cross(x), z;
+  camera_to_scene.translation() = eye;
+  perception::Cloud cloud = scene_cloud;
+  for (auto& p : cloud.points) p = (camera_to_scene.inverse() * p.cast<double>()).cast<float>();
+  PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = FrameSource::kTable;
+  const PerceptionResult r = perception::perceive(input);
+  ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
+  // The table found is the scene frame's z = 0, and the frame it defines maps the camera's
+  // table points onto it.
+  EXPECT_EQ(r.table.normal, Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(r.table.d, 0.0);
+  EXPECT_NEAR(signedAreaXY(r.table.outline), 0.6 * 0.6, 0.015);
+  std::size_t tables = 0;
+  for (std::size_t i = 0; i < r.labels.size(); ++i) {
+    if (r.labels[i] != perception::kLabelTable) continue;
+    ++tables;
+    EXPECT_NEAR(r.labelled_points[i].z(), 0.0f, 0.0105f);  // plane_threshold_m
+  }
+  EXPECT_GE(tables, table_points * 95 / 100);
+  // Its up is the real up (towards the camera), the camera 0.7 m above it.
+  EXPECT_NEAR(r.camera_to_scene.translation().z(), 0.7, 0.002);
+  ASSERT_EQ(r.objects.size(), 2u) << r.message;
+  std::vector<double> heights;
+  for (const auto& m : r.objects) heights.push_back(m.top_centroid.z());
+  std::sort(heights.begin(), heights.end());
+  EXPECT_NEAR(heights[0], 0.05, 0.004);
+  EXPECT_NEAR(heights[1], 0.08, 0.004);
+}
+
+TEST(PerceptionStages, ModelStageDropsSegmentsAtTheTableEdge) {
+  // The second box sits on the table's edge (half of it beyond): a segment seen in part.
+  std::vector<SyntheticBox> boxes = kSyntheticBoxes;
+  boxes[1].centre = Eigen::Vector3d(0.45, 0.3, 0.0);
+  std::size_t table_points = 0;
+  perception::Cloud cloud = syntheticTableCloud(boxes, &table_points);
+  PerceptionInput input;
+  input.cloud = &cloud;
+  const PerceptionResult r = perception::perceive(input);
+  ASSERT_EQ(r.status, PerceptionStatus::kOk) << r.message;
+  ASSERT_EQ(r.objects.size(), 1u) << r.message;
+  EXPECT_NEAR(r.objects[0].centroid.x(), 0.62, 0.01);
+  EXPECT_NE(r.message.find("1 segments at the table's edge dropped"), std::string::npos)
+      << r.message;
 }
 
 // ---------------------------------------------------------------- bad input
@@ -337,7 +517,8 @@ TEST(Perception, EmptyAndAllNaNCloudsAndNoPlaneAreStatuses) {
   for (int i = 0; i < 4000; ++i) {
     const double a = i * 2.399963, b = std::acos(1 - 2 * (i + 0.5) / 4000.0);
     ball.points.emplace_back(static_cast<float>(0.3 * std::sin(b) * std::cos(a)),
-                             static_cast<float>(0.3 * std::sin(b) * std::sin(a)), static_cast<float>(0.3 * std::cos(b)));
+                             static_cast<float>(0.3 * std::sin(b) * std::sin(a)),
+                             static_cast<float>(0.3 * std::cos(b)));
   }
   ball.width = 4000, ball.height = 1;
   input.cloud = &ball;
@@ -351,7 +532,8 @@ TEST(Perception, EmptyAndAllNaNCloudsAndNoPlaneAreStatuses) {
 }
 
 TEST(Perception, OptionsFromJsonNameTheBadKey) {
-  const auto o = perception::perceptionOptionsFromJson(R"({"plane_threshold_m": 0.02, "crop_min": [0, -1, -1]})", "cfg");
+  const auto o = perception::perceptionOptionsFromJson(
+      R"({"plane_threshold_m": 0.02, "crop_min": [0, -1, -1]})", "cfg");
   EXPECT_EQ(o.plane_threshold_m, 0.02);
   EXPECT_EQ(o.crop_min.y(), -1.0);
   try {
@@ -361,8 +543,10 @@ TEST(Perception, OptionsFromJsonNameTheBadKey) {
     EXPECT_EQ(e.code(), ExitCode::kInvalidContent);
     EXPECT_NE(std::string(e.what()).find("plane_treshold_m"), std::string::npos);
   }
-  EXPECT_THROW(perception::perceptionOptionsFromJson(R"({"outlier_neighbours": 1.5})", "c"), InputError);
-  EXPECT_THROW(perception::perceptionOptionsFromJson(R"({"seed_resolution_m": 0.001})", "c"), InputError);
+  EXPECT_THROW(perception::perceptionOptionsFromJson(R"({"outlier_neighbours": 1.5})", "c"),
+               InputError);
+  EXPECT_THROW(perception::perceptionOptionsFromJson(R"({"seed_resolution_m": 0.001})", "c"),
+               InputError);
   EXPECT_THROW(perception::perceptionOptionsFromJson("{", "c"), InputError);
 }
 
