@@ -9,12 +9,6 @@
 
 # What every program shares: the CLI's main (option parsing, exit codes) and scene → state.
 set(TABLECLEAR_CLI_COMMON cli_main.cpp scene_state.cpp)
-# objects_json/state_json move into the library (issue 15 item 4); until then they are here.
-foreach(f objects_json.cpp state_json.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
-    list(APPEND TABLECLEAR_CLI_COMMON ${f})
-  endif()
-endforeach()
 add_library(tableclear_cli_common STATIC ${TABLECLEAR_CLI_COMMON})
 target_link_libraries(tableclear_cli_common
   PUBLIC tableclear_geometry tableclear_kinematics tableclear_symbolic tableclear_core CLI11::CLI11

@@ -47,7 +47,7 @@ struct BenchArgs {
   std::uint32_t seed = 1;
   double stack_fraction = 0.1;
   double min_across_m = ClutterSceneOptions{}.across_min_m;
-  int max_iterations = 40;
+  int max_iterations = pipeline::kDefaultMaxIterations;
   bool no_noise = false;
   bool quiet = false;
 };

@@ -24,14 +24,14 @@
 namespace tableclear::cli {
 namespace {
 
-const pipeline::LoopOptions kLoopDefaults;  // the loop's defaults are the CLI's
+const pipeline::RunSettings kRunDefaults;  // the loop's defaults are the CLI's
 
 struct RunArgs {
   std::string scene_path;
   std::string out_dir = "out/run";
   unsigned seed = 1;
-  int max_iterations = kLoopDefaults.max_iterations;
-  int no_progress = kLoopDefaults.no_progress_limit;
+  int max_iterations = kRunDefaults.max_iterations;
+  int no_progress = kRunDefaults.no_progress_limit;
   std::string strategy = "planner";
   std::string perception = "point-cloud";
   std::string physics = "mujoco";

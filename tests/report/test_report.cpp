@@ -153,7 +153,7 @@ TEST(TopView, EmptyStateStillDraws) {
 }
 
 nlohmann::json stateDocument(const Generated& g) {
-  // The fields of tableclear-state/1 that the view reads (apps/tableclear/state_json.cpp).
+  // The fields of tableclear-state/1 that the view reads (geometry/state_json.hpp).
   nlohmann::json doc;
   doc["format"] = "tableclear-state/1";
   doc["scene"] = "default7";

@@ -78,7 +78,12 @@ struct IkOptions {
   /// step. 0.4 treats 1 rad like 0.4 m, about half the WAM's reach; it only shapes the path, not
   /// what counts as solved.
   double orientation_weight_m_per_rad = 0.4;
-  std::chrono::microseconds deadline{20000};  ///< wall-clock budget for the whole call
+  /// Wall-clock budget for the whole call: a guard against a runaway call, not the limit that
+  /// decides. max_restarts and max_iterations bound the work; a deadline that can cut them
+  /// short makes the answer depend on the
+  /// machine's load (the loop's traces changed from run to run on a busy machine with 20 ms),
+  /// so it is set far beyond them. Same inputs and seed → same answer, unless it expires.
+  std::chrono::microseconds deadline{1000000};
   std::uint32_t seed = 1;  ///< seeds the restarts: same inputs and seed → same answer
   /// \throws std::invalid_argument naming the first field that is not finite and > 0
   ///   (max_restarts may be 0).

@@ -9,17 +9,19 @@
 /// decides is the pure function decide() of decision.hpp, over the perceived view and an explicit
 /// LoopMemory: the rules below live there, not in the stepping.
 ///
-/// Stop rule, checked in this order at the start of every iteration:
+/// Stop rule (decision.hpp: stopBeforePlanning, then decide), checked in this order at the
+/// start of every iteration, before planning:
 ///   1. `cleared`          — the observation shows no object on the table (with ground truth:
 ///                           no object is left on the table);
 ///   2. `max_iterations`   — LoopOptions::max_iterations iterations have run;
 ///   3. `no_progress`      — the last LoopOptions::no_progress_limit executed actions moved and
 ///                           removed nothing (pushes that move but remove nothing escalate the
 ///                           relaxation ladder instead: LoopOptions::stall_pushes);
-/// and after planning:
-///   4. `nothing_actionable` — even at the most relaxed rung of the clearance ladder the plan
+///   4. `perception_failed` — no table was found in the observation;
+///   5. `nothing_actionable` — no object was seen although ground truth has some;
+/// after planning:
+///   6. `nothing_actionable` — even at the most relaxed rung of the clearance ladder the plan
 ///                           is empty while objects remain (every one unreachable or deadlocked);
-///   5. `perception_failed`  — no table was found in the observation;
 /// and, between iterations, `cancelled` — the caller's termination condition said so.
 ///
 /// Relaxation ladder. State generation is conservative: the open gripper must stay 2 cm from
