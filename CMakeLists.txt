@@ -4,7 +4,8 @@ project(tableclear VERSION 0.1.0 LANGUAGES C CXX)
 
 option(TABLECLEAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TABLECLEAR_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
-option(TABLECLEAR_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
+option(TABLECLEAR_BUILD_EXAMPLES "Build the example programs under examples/" OFF)
+option(TABLECLEAR_SANITIZE "Build everything with AddressSanitizer + UBSan (cmake/Sanitizers.cmake)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,7 @@ if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 include(cmake/Warnings.cmake)
+include(cmake/Sanitizers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -57,12 +59,17 @@ if(TABLECLEAR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+if(TABLECLEAR_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 foreach(module core symbolic geometry kinematics reach perception stereo pipeline sim report)
   set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
 endforeach()
+# The public headers are C++17 (std::optional, structured bindings): consumers compile as such.
+target_compile_features(tableclear_core PUBLIC cxx_std_17)
 install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_reach tableclear_perception tableclear_stereo tableclear_pipeline tableclear_sim tableclear_report
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -77,3 +84,16 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tableclearConfigVer
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tableclearConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/tableclearConfigVersion.cmake
         DESTINATION ${TABLECLEAR_CMAKE_DIR})
+
+# The package test: install into the build tree, then configure, build and run the consumer
+# project tests/package/ against that prefix (tests/package/consume.cmake).
+if(TABLECLEAR_BUILD_TESTS)
+  add_test(NAME package_consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${PROJECT_SOURCE_DIR}/tests/package
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test -DCONFIG=$<CONFIG>
+      -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DC_COMPILER=${CMAKE_C_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+      -P ${PROJECT_SOURCE_DIR}/tests/package/consume.cmake)
+  set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 900)
+endif()

@@ -6,7 +6,9 @@ target_compile_options(tableclear_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   -Wold-style-cast -Wcast-align -Woverloaded-virtual>)
 if(TABLECLEAR_SANITIZE)
-  target_compile_options(tableclear_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # The compile flags are directory-wide (cmake/Sanitizers.cmake); this link flag travels with
+  # the installed static libraries (as $<LINK_ONLY:tableclear::tableclear_warnings>), so that a
+  # consumer of a sanitized install links the sanitizer runtimes.
   target_link_options(tableclear_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 install(TARGETS tableclear_warnings EXPORT tableclearTargets)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages that tableclear's build, tests and benchmarks need.
+# Installs the Debian 12 packages that tableclear's build, tests and benchmarks need, and the
+# tools the test command uses (clang-format-14 for the format check, chromium for the browser test).
 # Idempotent: when every package is already installed it does nothing (no network access).
 # Must run as root (or with sudo available) the first time.
 set -euo pipefail
@@ -12,6 +13,8 @@ PACKAGES=(
   libpcl-dev libopencv-dev
   libmujoco-dev libosmesa6-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-format-14 python3
+  chromium  # headless browser for the report's browser test (tests/report/test_render_cli.cpp)
 )
 
 missing=()

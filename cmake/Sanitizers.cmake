@@ -1,0 +1,16 @@
+# TABLECLEAR_SANITIZE: AddressSanitizer + UndefinedBehaviorSanitizer on every target this
+# project compiles (libraries, apps, tests, benchmarks, examples), so that the instrumented code
+# and its callers agree. Included before any add_subdirectory; the flags are directory-wide.
+# UBSan aborts on the first finding (-fno-sanitize-recover) so that a test fails instead of
+# printing a line nobody reads; frame pointers keep ASan's stack traces whole.
+# Prebuilt dependencies (PCL, OpenCV, MuJoCo, GoogleTest …) are not instrumented.
+# The suite under sanitizers: scripts/sanitize.sh (docs/development.md).
+if(TABLECLEAR_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "TABLECLEAR_SANITIZE needs GCC or Clang (found ${CMAKE_CXX_COMPILER_ID})")
+  endif()
+  set(TABLECLEAR_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  add_compile_options(${TABLECLEAR_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()

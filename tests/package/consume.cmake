@@ -1,0 +1,59 @@
+# The package test (ctest: package_consumer), run with cmake -P from the top-level
+# CMakeLists.txt: install the build tree into WORK_DIR/prefix, then configure, build and run the
+# consumer project of this folder against that prefix only.
+# Variables: BUILD_DIR CONSUMER_DIR WORK_DIR CONFIG GENERATOR CXX_COMPILER C_COMPILER LAUNCHER.
+cmake_minimum_required(VERSION 3.16)
+
+function(step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "package test: ${what} failed (${rc})\n${out}\n${err}")
+  endif()
+  set(step_output "${out}" PARENT_SCOPE)
+endfunction()
+
+if(NOT CONFIG)
+  set(CONFIG Release)
+endif()
+set(prefix ${WORK_DIR}/prefix)
+set(consumer_build ${WORK_DIR}/consumer)
+file(REMOVE_RECURSE ${WORK_DIR})
+
+step("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${CONFIG})
+if(NOT EXISTS ${prefix}/lib/cmake/tableclear/tableclearConfig.cmake)
+  message(FATAL_ERROR "package test: no ${prefix}/lib/cmake/tableclear/tableclearConfig.cmake")
+endif()
+
+# Only the prefix: no package registry, no build tree.
+set(configure_args -S ${CONSUMER_DIR} -B ${consumer_build} -G ${GENERATOR}
+    -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
+if(C_COMPILER)
+  list(APPEND configure_args -DCMAKE_C_COMPILER=${C_COMPILER})
+endif()
+if(LAUNCHER)
+  list(APPEND configure_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+endif()
+step("configuring the consumer" ${CMAKE_COMMAND} ${configure_args})
+string(FIND "${step_output}" "from ${prefix}/lib/cmake/tableclear" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "package test: the consumer did not find tableclear in ${prefix}\n${step_output}")
+endif()
+step("building the consumer" ${CMAKE_COMMAND} --build ${consumer_build} --config ${CONFIG})
+
+set(exe ${consumer_build}/consumer)
+if(EXISTS ${consumer_build}/${CONFIG}/consumer)
+  set(exe ${consumer_build}/${CONFIG}/consumer)
+endif()
+step("running the consumer" ${exe})
+set(consumer_output "${step_output}")
+message(STATUS "consumer output:\n${consumer_output}")
+# The installed CLI: the dispatcher, and one command it hands to a program in libexec/tableclear.
+step("installed tableclear --version" ${prefix}/bin/tableclear --version)
+step("installed tableclear perceive --help" ${prefix}/bin/tableclear perceive --help)
+
+foreach(line "plan: solved, [0-9]+ actions" "svg: [0-9]+ bytes" "loop: cleared after [0-9]+ actions")
+  if(NOT consumer_output MATCHES "${line}")
+    message(FATAL_ERROR "package test: the consumer printed no line matching '${line}'")
+  endif()
+endforeach()
