@@ -191,15 +191,13 @@ std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows) {
   return out;
 }
 
-std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
-                            const ExperimentInfo& info) {
+namespace {
+
+/// Table 7.1 layout: metrics down, object counts across, one line per strategy.
+std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
+  std::string md;
   const Cells cells = cellsOf(rows);
   const std::vector<int> xs = counts(rows);
-  std::string md = "# tableclear bench\n\n";
-  md += fmt::format("- command: `{}`\n- physics: {}; perception: {}; scenes: {}\n- {} runs on {} worker threads, "
-                    "{:.1f} s wall in all\n\n",
-                    info.command, info.physics, info.perception, info.scenes, rows.size(), info.jobs, info.wall_s);
-
   // --- Table 7.1 layout: metrics down, object counts across, one line per strategy.
   md += "## Table 7.1, with the baselines beside the planner\n\n";
   md += "Actions: mean ± std over the runs that cleared the table (as the thesis's Table 7.1); times: mean ± std "
@@ -256,6 +254,14 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, co
   for (const auto& s : strategies) line("n° backtracks", s, [](const Cell& c) { return fmt::format("{:.2f}", stat(c.backtracks).mean); });
   md += "\n";
 
+  return md;
+}
+
+/// One line per (object count, strategy), every column.
+std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
+  std::string md;
+  const Cells cells = cellsOf(rows);
+  const std::vector<int> xs = counts(rows);
   // --- One line per (count, strategy), every column.
   md += "## Per object count and strategy\n\n";
   md += "| objects | strategy | runs | completion | actions (cleared) | actions (all) | pushes | grasp success | "
@@ -278,6 +284,12 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, co
   }
   md += "\n";
 
+  return md;
+}
+
+/// Each other strategy against the planner, scene by scene (empty without the planner).
+std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
+  std::string md;
   // --- Paired: each other strategy against the planner, scene by scene.
   const bool has_planner = std::find(strategies.begin(), strategies.end(), "planner") != strategies.end();
   if (has_planner && strategies.size() > 1) {
@@ -312,6 +324,12 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, co
     md += "\n";
   }
 
+  return md;
+}
+
+/// The runs that did not clear the table.
+std::string failedSection(const std::vector<pipeline::ExperimentRow>& rows) {
+  std::string md;
   // --- What did not clear.
   std::vector<const pipeline::ExperimentRow*> failed;
   for (const auto& r : rows) {
@@ -326,6 +344,21 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, co
                         r->stop);
     }
   }
+  return md;
+}
+
+}  // namespace
+
+std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
+                            const ExperimentInfo& info) {
+  std::string md = "# tableclear bench\n\n";
+  md += fmt::format("- command: `{}`\n- physics: {}; perception: {}; scenes: {}\n- {} runs on {} worker threads, "
+                    "{:.1f} s wall in all\n\n",
+                    info.command, info.physics, info.perception, info.scenes, rows.size(), info.jobs, info.wall_s);
+  md += table71Section(rows, strategies);
+  md += perCountSection(rows, strategies);
+  md += pairedSection(rows, strategies);
+  md += failedSection(rows);
   return md;
 }
 
