@@ -74,3 +74,8 @@ add_dependencies(test_stereo tableclear)
 # (scripts/check_golden.sh; re-recorded with --update only by a change meant to alter behaviour).
 add_test(NAME golden_traces COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_golden.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(golden_traces PROPERTIES TIMEOUT 1800 LABELS golden)
+
+# Issue 15: no function in src/ longer than 120 lines (scripts/check_function_length.py names
+# the offender); long functions are where the next change goes wrong.
+add_test(NAME function_length COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py --max 120)
+set_tests_properties(function_length PROPERTIES LABELS fast)
