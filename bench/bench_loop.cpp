@@ -14,10 +14,12 @@ namespace {
 void BM_ClearDefaultScene(benchmark::State& st) {
   const tableclear::Scene scene = tableclear::defaultScene();
   const auto robot = tableclear::kinematics::RobotModel::barrettWam();
-  const tableclear::pipeline::LoopOptions options;  // a named object: GCC 12 warns on the default argument's temporary
+  const tableclear::pipeline::LoopOptions
+      options;  // a named object: GCC 12 warns on the default argument's temporary
   tableclear::pipeline::RunResult run;
   for (auto _ : st) {
-    tableclear::pipeline::SimEnvironment env(scene, tableclear::sim::SimOptions{}, tableclear::DepthNoiseOptions{});
+    tableclear::pipeline::SimEnvironment env(scene, tableclear::sim::SimOptions{},
+                                             tableclear::DepthNoiseOptions{});
     run = tableclear::pipeline::runLoop(env, robot, options);
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, run.records.size()));

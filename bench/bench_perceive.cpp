@@ -25,7 +25,8 @@ void run(benchmark::State& state, const perception::PerceptionInput& input) {
     const auto r = perception::perceive(input);
     benchmark::DoNotOptimize(r.objects.data());
     sum.filter_ms += r.timings.filter_ms, sum.table_ms += r.timings.table_ms;
-    sum.segment_ms += r.timings.segment_ms, sum.model_ms += r.timings.model_ms, sum.total_ms += r.timings.total_ms;
+    sum.segment_ms += r.timings.segment_ms, sum.model_ms += r.timings.model_ms,
+        sum.total_ms += r.timings.total_ms;
     objects = r.objects.size();
   }
   const auto n = static_cast<double>(state.iterations());
@@ -38,7 +39,8 @@ void run(benchmark::State& state, const perception::PerceptionInput& input) {
 }
 
 void BM_PerceiveVirtualCamera(benchmark::State& state) {
-  const Scene scene = readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
+  const Scene scene =
+      readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
   const DepthFrame frame = renderDepth(scene);
   const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
   perception::PerceptionInput input;
@@ -50,8 +52,8 @@ void BM_PerceiveVirtualCamera(benchmark::State& state) {
 BENCHMARK(BM_PerceiveVirtualCamera)->Unit(benchmark::kMillisecond);
 
 void BM_PerceiveRealMug(benchmark::State& state) {
-  const perception::Cloud cloud =
-      perception::readCloud(std::string(TABLECLEAR_SHARED_DIR) + "/data/pcl/table_scene_mug_stereo_textured.pcd");
+  const perception::Cloud cloud = perception::readCloud(
+      std::string(TABLECLEAR_SHARED_DIR) + "/data/pcl/table_scene_mug_stereo_textured.pcd");
   perception::PerceptionInput input;
   input.cloud = &cloud;
   input.frame = perception::FrameSource::kTable;
@@ -60,7 +62,8 @@ void BM_PerceiveRealMug(benchmark::State& state) {
 BENCHMARK(BM_PerceiveRealMug)->Unit(benchmark::kMillisecond);
 
 void BM_RenderDepth(benchmark::State& state) {
-  const Scene scene = readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
+  const Scene scene =
+      readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
   for (auto _ : state) benchmark::DoNotOptimize(renderDepth(scene).depth_m.data());
 }
 BENCHMARK(BM_RenderDepth)->Unit(benchmark::kMillisecond);

@@ -27,7 +27,8 @@ std::vector<tableclear::symbolic::State> tasks(int n) {
   for (int i = 0; i < kScenes; ++i) {
     tableclear::RandomSceneOptions options;
     options.area_per_object_m2 = 0.02;
-    const auto scene = tableclear::randomClutteredScene(n, 1000u + static_cast<unsigned>(i), options);
+    const auto scene =
+        tableclear::randomClutteredScene(n, 1000u + static_cast<unsigned>(i), options);
     const auto seen = tableclear::perceiveGroundTruth(scene);
     out.push_back(tableclear::geometry::generateState(seen.models, seen.table).state);
   }
@@ -48,7 +49,8 @@ void BM_Plan(benchmark::State& st) {
     for (size_t i = 0; i < all.size(); ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = tableclear::symbolic::plan(all[i]);
-      ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ms[i] =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       expanded[i] = static_cast<double>(r.expanded);
       solved += r.status == tableclear::symbolic::PlanStatus::kSolved;
       benchmark::DoNotOptimize(r);
@@ -72,9 +74,11 @@ void BM_PlanChain(benchmark::State& st) {
   for (int t = 0; t < 10; ++t) {
     auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
     tableclear::symbolic::State s;
-    for (int i = 0; i < n; ++i) s.objects.push_back(tableclear::symbolic::ObjectInfo{"o" + std::to_string(i)});
+    for (int i = 0; i < n; ++i)
+      s.objects.push_back(tableclear::symbolic::ObjectInfo{"o" + std::to_string(i)});
     for (auto& o : s.objects) {
-      for (auto& c : o.push_cost) c = chance(0.5) ? 1 : 1 + std::uniform_int_distribution<int>(0, chance(0.7) ? 9 : 148)(rng);
+      for (auto& c : o.push_cost)
+        c = chance(0.5) ? 1 : 1 + std::uniform_int_distribution<int>(0, chance(0.7) ? 9 : 148)(rng);
     }
     for (int a = 0; a < n; ++a) {
       for (int b = 0; b < n; ++b) {
@@ -93,7 +97,8 @@ void BM_PlanChain(benchmark::State& st) {
     for (size_t i = 0; i < all.size(); ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = tableclear::symbolic::plan(all[i]);
-      ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ms[i] =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       expanded[i] = static_cast<double>(r.expanded);
     }
   }
@@ -105,6 +110,13 @@ void BM_PlanChain(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_PlanChain)->Arg(8)->Arg(12)->Arg(16)->Arg(20)->Arg(24)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlanChain)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Arg(20)
+    ->Arg(24)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_Plan)->DenseRange(4, 24, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

@@ -14,7 +14,8 @@ using tableclear::Pose;
 using tableclear::Scene;
 using tableclear::geometry::Waypoint;
 
-const std::string kScene = std::string(TABLECLEAR_BENCH_SHARED_DIR) + "/scenes/thesis/comparison1.json";
+const std::string kScene =
+    std::string(TABLECLEAR_BENCH_SHARED_DIR) + "/scenes/thesis/comparison1.json";
 
 Pose downPose(const Eigen::Vector3d& closing_point) {
   Pose p = Pose::Identity();
@@ -47,8 +48,11 @@ std::vector<Waypoint> pushWaypoints() {
   final_pose.translation().x() += 0.15;
   Pose midway = pushing;
   midway.translation() = 0.5 * (pushing.translation() + final_pose.translation());
-  return {{"pre-push", raised(pushing, 0.3)}, {"pushing", pushing}, {"midway", midway},
-          {"final", final_pose}, {"post-push", raised(final_pose, 0.3)}};
+  return {{"pre-push", raised(pushing, 0.3)},
+          {"pushing", pushing},
+          {"midway", midway},
+          {"final", final_pose},
+          {"post-push", raised(final_pose, 0.3)}};
 }
 
 std::vector<Waypoint> graspWaypoints() {

@@ -51,15 +51,24 @@ void BM_Match(benchmark::State& state, stereo::Algorithm algorithm) {
   }
   state.counters["match_ms"] = match_ms / static_cast<double>(state.iterations());
 }
-BENCHMARK_CAPTURE(BM_Match, sgbm, stereo::Algorithm::kSgbm)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Match, bm, stereo::Algorithm::kBm)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Match, sgbm, stereo::Algorithm::kSgbm)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Match, bm, stereo::Algorithm::kBm)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_RenderPair(benchmark::State& state) {
   const Fixture& f = fixture();
   sim::SimOptions options;
   options.textured = true;
   sim::World world(f.scene, options);
-  pipeline::renderPair(world, f.scene, f.rig);  // the GL context and textures are made on the first render
+  pipeline::renderPair(world, f.scene,
+                       f.rig);  // the GL context and textures are made on the first render
   for (auto _ : state) {
     pipeline::StereoPair pair = pipeline::renderPair(world, f.scene, f.rig);
     benchmark::DoNotOptimize(pair.image1.data.data());

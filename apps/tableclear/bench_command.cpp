@@ -69,7 +69,9 @@ std::vector<pipeline::Strategy> parseStrategies(const std::string& text) {
     out.push_back(st);
   }
   if (out.empty() || text.back() == ',') {
-    throw InputError(ExitCode::kUsage, "--strategies: expected a comma-separated list of planner, grasp-only, reactive");
+    throw InputError(
+        ExitCode::kUsage,
+        "--strategies: expected a comma-separated list of planner, grasp-only, reactive");
   }
   return out;
 }
@@ -80,7 +82,8 @@ std::vector<pipeline::ExperimentScene> loadScenes(const BenchArgs& args) {
   ClutterSceneOptions options;
   options.stack_fraction = args.stack_fraction;
   options.across_min_m = args.min_across_m;
-  return pipeline::generatedScenes(pipeline::parseObjectCounts(args.objects), args.random, args.seed, options);
+  return pipeline::generatedScenes(pipeline::parseObjectCounts(args.objects), args.random,
+                                   args.seed, options);
 }
 
 std::string duration(double s) {
@@ -92,7 +95,8 @@ std::string duration(double s) {
 /// The progress bar on stderr: redrawn in place on a terminal, one line per run otherwise.
 class Progress {
  public:
-  Progress(std::size_t total, bool quiet) : total_(total), quiet_(quiet), tty_(::isatty(2) != 0), start_(Clock::now()) {
+  Progress(std::size_t total, bool quiet)
+      : total_(total), quiet_(quiet), tty_(::isatty(2) != 0), start_(Clock::now()) {
     draw("");
   }
   void done(const std::string& what) {
@@ -108,12 +112,17 @@ class Progress {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     const int width = 30;
     const int filled = total_ ? static_cast<int>(width * done_ / total_) : width;
-    const std::string eta = done_ ? duration(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_)) : "?";
-    const std::string bar = std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.');
+    const std::string eta =
+        done_ ? duration(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_))
+              : "?";
+    const std::string bar = std::string(static_cast<std::size_t>(filled), '#') +
+                            std::string(static_cast<std::size_t>(width - filled), '.');
     if (tty_) {
-      fmt::print(stderr, "\r[{}] {}/{} runs  elapsed {}  ETA {}  {:<40.40}", bar, done_, total_, duration(elapsed), eta, what);
+      fmt::print(stderr, "\r[{}] {}/{} runs  elapsed {}  ETA {}  {:<40.40}", bar, done_, total_,
+                 duration(elapsed), eta, what);
     } else if (done_ > 0) {
-      fmt::print(stderr, "[{}] {}/{} runs  elapsed {}  ETA {}  {}\n", bar, done_, total_, duration(elapsed), eta, what);
+      fmt::print(stderr, "[{}] {}/{} runs  elapsed {}  ETA {}  {}\n", bar, done_, total_,
+                 duration(elapsed), eta, what);
     }
     std::fflush(stderr);
   }
@@ -131,18 +140,23 @@ std::string commandLine(const BenchArgs& a, int jobs) {
   if (!a.scenes_dir.empty()) {
     c += " --scenes " + a.scenes_dir;
   } else {
-    c += fmt::format(" --random {} --objects {} --stack-fraction {:g}", a.random, a.objects, a.stack_fraction);
-    if (a.min_across_m != ClutterSceneOptions{}.across_min_m) c += fmt::format(" --min-across {:g}", a.min_across_m);
+    c += fmt::format(" --random {} --objects {} --stack-fraction {:g}", a.random, a.objects,
+                     a.stack_fraction);
+    if (a.min_across_m != ClutterSceneOptions{}.across_min_m)
+      c += fmt::format(" --min-across {:g}", a.min_across_m);
   }
-  c += fmt::format(" --strategies {} --jobs {} --out {} --physics {} --perception {} --seed {} --max-iterations {}",
-                   a.strategies, jobs, a.out_dir, a.physics, a.perception, a.seed, a.max_iterations);
+  c += fmt::format(
+      " --strategies {} --jobs {} --out {} --physics {} --perception {} --seed {} --max-iterations "
+      "{}",
+      a.strategies, jobs, a.out_dir, a.physics, a.perception, a.seed, a.max_iterations);
   if (a.no_noise) c += " --no-noise";
   return c;
 }
 
 int runBench(const BenchArgs& args) {
   if (args.scenes_dir.empty() == (args.random == 0)) {
-    throw InputError(ExitCode::kUsage, "give either --scenes DIR or --random N (with --objects A..B), not both");
+    throw InputError(ExitCode::kUsage,
+                     "give either --scenes DIR or --random N (with --objects A..B), not both");
   }
   pipeline::ExperimentOptions options;
   options.strategies = parseStrategies(args.strategies);
@@ -151,7 +165,8 @@ int runBench(const BenchArgs& args) {
   options.seed = args.seed;
   options.max_iterations = args.max_iterations;
   options.noise = !args.no_noise;
-  options.jobs = args.jobs > 0 ? args.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  options.jobs = args.jobs > 0 ? args.jobs
+                               : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::vector<pipeline::ExperimentScene> scenes = loadScenes(args);
 
   const fs::path out(args.out_dir);
@@ -164,15 +179,18 @@ int runBench(const BenchArgs& args) {
 
   const std::size_t runs = scenes.size() * options.strategies.size();
   if (!args.quiet) {
-    fmt::print(stderr, "bench: {} scenes x {} strategies = {} runs, physics {}, {} worker threads\n", scenes.size(),
-               options.strategies.size(), runs, args.physics, options.jobs);
+    fmt::print(stderr,
+               "bench: {} scenes x {} strategies = {} runs, physics {}, {} worker threads\n",
+               scenes.size(), options.strategies.size(), runs, args.physics, options.jobs);
   }
   Progress progress(runs, args.quiet);
   const pipeline::ExperimentResult result =
       pipeline::runExperiment(scenes, options, [&progress](const pipeline::RunDone& done) {
-        progress.done(done.error.empty() ? fmt::format("{} {}: {}", done.scene->id, done.row->strategy,
-                                                       done.row->cleared ? "cleared" : done.row->stop)
-                                         : fmt::format("{} {}: {}", done.scene->id, done.row->strategy, done.error));
+        progress.done(
+            done.error.empty()
+                ? fmt::format("{} {}: {}", done.scene->id, done.row->strategy,
+                              done.row->cleared ? "cleared" : done.row->stop)
+                : fmt::format("{} {}: {}", done.scene->id, done.row->strategy, done.error));
       });
   const std::vector<pipeline::ExperimentRow>& rows = result.rows;
   std::vector<std::string> strategies;
@@ -182,19 +200,24 @@ int runBench(const BenchArgs& args) {
   info.command = commandLine(args, options.jobs);
   info.physics = args.physics;
   info.perception = args.perception;
-  info.scenes = args.scenes_dir.empty()
-                    ? fmt::format("{} generated per object count {} (seed of scene i with n objects = {}·10⁶ + n·10³ + i, "
-                                  "stack fraction {:g}, objects {:g}-7 cm across)",
-                                  args.random, args.objects, args.seed, args.stack_fraction, 100 * args.min_across_m)
-                    : fmt::format("{} files from {}", scenes.size(), args.scenes_dir);
+  info.scenes =
+      args.scenes_dir.empty()
+          ? fmt::format(
+                "{} generated per object count {} (seed of scene i with n objects = {}·10⁶ + n·10³ "
+                "+ i, "
+                "stack fraction {:g}, objects {:g}-7 cm across)",
+                args.random, args.objects, args.seed, args.stack_fraction, 100 * args.min_across_m)
+          : fmt::format("{} files from {}", scenes.size(), args.scenes_dir);
   info.jobs = options.jobs;
   info.wall_s = result.wall_s;
   writeFileAtomically((out / "results.csv").string(), report::resultsCsv(rows));
-  writeFileAtomically((out / "results.md").string(), report::resultsMarkdown(rows, strategies, info));
+  writeFileAtomically((out / "results.md").string(),
+                      report::resultsMarkdown(rows, strategies, info));
   writeFileAtomically((out / "completion.svg").string(), report::completionSvg(rows, strategies));
   writeFileAtomically((out / "actions.svg").string(), report::actionsSvg(rows, strategies));
 
-  for (const auto& e : result.errors) fmt::print(stderr, "tableclear: internal error in run {}\n", e);
+  for (const auto& e : result.errors)
+    fmt::print(stderr, "tableclear: internal error in run {}\n", e);
   if (!args.quiet) {
     std::map<std::string, std::pair<int, int>> cleared;  // strategy → (cleared, runs)
     for (const auto& r : rows) {
@@ -204,10 +227,11 @@ int runBench(const BenchArgs& args) {
     for (const auto& s : strategies) {
       fmt::print("{:<11} cleared {:>4} of {:>4} scenes\n", s, cleared[s].first, cleared[s].second);
     }
-    fmt::print("{} runs in {}; wrote {}, results.md, completion.svg, actions.svg and runs/\n", rows.size(),
-               duration(result.wall_s), (out / "results.csv").string());
+    fmt::print("{} runs in {}; wrote {}, results.md, completion.svg, actions.svg and runs/\n",
+               rows.size(), duration(result.wall_s), (out / "results.csv").string());
   }
-  return result.errors.empty() ? static_cast<int>(ExitCode::kOk) : static_cast<int>(ExitCode::kInternal);
+  return result.errors.empty() ? static_cast<int>(ExitCode::kOk)
+                               : static_cast<int>(ExitCode::kInternal);
 }
 
 }  // namespace
@@ -216,19 +240,25 @@ Command addBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand("bench", describe("bench"));
   cmd->add_option("--scenes", args->scenes_dir, "folder of tableclear-scene/1 files (*.json)");
-  cmd->add_option("--random", args->random, "instead: N generated scenes per object count of --objects")
+  cmd->add_option("--random", args->random,
+                  "instead: N generated scenes per object count of --objects")
       ->check(CLI::Range(1, 999));
-  cmd->add_option("--objects", args->objects, "object counts of the generated scenes: A..B, N, or a list such as 3..7,10")->capture_default_str();
-  cmd->add_option("--stack-fraction", args->stack_fraction, "share of generated objects stacked on another (0 to 0.5)")
+  cmd->add_option("--objects", args->objects,
+                  "object counts of the generated scenes: A..B, N, or a list such as 3..7,10")
+      ->capture_default_str();
+  cmd->add_option("--stack-fraction", args->stack_fraction,
+                  "share of generated objects stacked on another (0 to 0.5)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
   cmd->add_option("--min-across", args->min_across_m,
                   "smallest width (box) / diameter (cylinder) of generated objects, m (up to 0.07)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 0.07));
-  cmd->add_option("--strategies", args->strategies, "comma-separated: planner, grasp-only, reactive")
+  cmd->add_option("--strategies", args->strategies,
+                  "comma-separated: planner, grasp-only, reactive")
       ->capture_default_str();
-  cmd->add_option("--jobs", args->jobs, "worker threads (default: one per hardware thread)")->check(CLI::Range(1, 256));
+  cmd->add_option("--jobs", args->jobs, "worker threads (default: one per hardware thread)")
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--out", args->out_dir, "output folder")->capture_default_str();
   cmd->add_option("--physics", args->physics, "mujoco or kinematic (objects moved by decree, fast)")
       ->capture_default_str()
@@ -236,9 +266,12 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option("--perception", args->perception, "point-cloud or ground-truth")
       ->capture_default_str()
       ->check(CLI::IsMember({"point-cloud", "ground-truth"}));
-  cmd->add_option("--seed", args->seed, "seeds the generated scenes, the camera noise, IK and reactive tie-breaking")
+  cmd->add_option("--seed", args->seed,
+                  "seeds the generated scenes, the camera noise, IK and reactive tie-breaking")
       ->capture_default_str();
-  cmd->add_option("--max-iterations", args->max_iterations, "per run")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--max-iterations", args->max_iterations, "per run")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar, no summary");
   return [args] { return runBench(*args); };

@@ -28,12 +28,17 @@ const std::vector<DispatchedCommand>& dispatchedCommands() {
       {"run", "tableclear-sim",
        "Clear a simulated table: observe, perceive, plan, check reach, act, repeat (the main job)"},
       {"perceive", "tableclear-perceive",
-       "Table plane and object models (tableclear-objects/1) from a depth observation: statistical outlier "
+       "Table plane and object models (tableclear-objects/1) from a depth observation: statistical "
+       "outlier "
        "removal, RANSAC table, polygonal prism, supervoxels + LCCP"},
       {"bench", "tableclear-sim",
-       "Run every scene x strategy through the closed loop in parallel; write results.csv, results.md "
-       "(Table 7.1 with the baselines), completion.svg, actions.svg and per-run traces under runs/"},
-      {"render", "tableclear-render", "Draw a scene, perceived objects or a state from above (SVG or PNG): facts, pushes, grasps, plan"},
+       "Run every scene x strategy through the closed loop in parallel; write results.csv, "
+       "results.md "
+       "(Table 7.1 with the baselines), completion.svg, actions.svg and per-run traces under "
+       "runs/"},
+      {"render", "tableclear-render",
+       "Draw a scene, perceived objects or a state from above (SVG or PNG): facts, pushes, grasps, "
+       "plan"},
       {"stereo", "tableclear-sim",
        "Stereo rig as a depth source: calibrate, match, simulate, compare"},
   };

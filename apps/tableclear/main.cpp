@@ -23,7 +23,8 @@ namespace {
 std::string selfDir(const char* argv0) {
   std::vector<char> buf(4096);
   const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
-  std::string self = n > 0 ? std::string(buf.data(), static_cast<std::size_t>(n)) : std::string(argv0);
+  std::string self =
+      n > 0 ? std::string(buf.data(), static_cast<std::size_t>(n)) : std::string(argv0);
   const std::size_t slash = self.rfind('/');
   return slash == std::string::npos ? std::string(".") : self.substr(0, slash);
 }
@@ -46,7 +47,8 @@ int dispatch(const tableclear::cli::DispatchedCommand& command, char** argv) {
     const std::string path = dir + "/" + command.program;
     if (::access(path.c_str(), X_OK) != 0) continue;
     ::execv(path.c_str(), argv);
-    fmt::print(stderr, "tableclear: internal error: cannot run {}: {}\n", path, std::strerror(errno));
+    fmt::print(stderr, "tableclear: internal error: cannot run {}: {}\n", path,
+               std::strerror(errno));
     return static_cast<int>(tableclear::ExitCode::kInternal);
   }
   std::string searched;

@@ -41,16 +41,19 @@ struct PerceiveArgs {
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
 Pose poseFrom7(const std::vector<double>& v, const std::string& what) {
   for (double x : v) {
-    if (!std::isfinite(x)) throw InputError(ExitCode::kUsage, what + ": every number must be finite");
+    if (!std::isfinite(x))
+      throw InputError(ExitCode::kUsage, what + ": every number must be finite");
   }
   Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-  if (!(q.norm() > 1e-9)) throw InputError(ExitCode::kUsage, what + ": the quaternion must not be zero");
+  if (!(q.norm() > 1e-9))
+    throw InputError(ExitCode::kUsage, what + ": the quaternion must not be zero");
   Pose pose = Pose::Identity();
   pose.linear() = q.normalized().toRotationMatrix();
   pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -71,8 +74,9 @@ Pose readPoseFile(const std::string& path) {
   std::vector<double> v;
   for (const auto& [key, n] : {std::pair<const char*, size_t>{"xyz", 3}, {"quaternion_xyzw", 4}}) {
     if (!doc.is_object() || !doc.contains(key) || !doc[key].is_array() || doc[key].size() != n) {
-      throw InputError(ExitCode::kInvalidContent,
-                       path + ": key '" + key + "': expected an array of " + std::to_string(n) + " numbers");
+      throw InputError(
+          ExitCode::kInvalidContent,
+          path + ": key '" + key + "': expected an array of " + std::to_string(n) + " numbers");
     }
     for (const auto& x : doc[key]) {
       if (!x.is_number()) {
@@ -85,32 +89,38 @@ Pose readPoseFile(const std::string& path) {
 }
 
 void printSummary(const perception::PerceptionResult& r) {
-  fmt::print("table: normal ({:.3f}, {:.3f}, {:.3f}), d {:.4f}, hull of {} points\n", r.table.normal.x(),
-             r.table.normal.y(), r.table.normal.z(), r.table.d, r.table.outline.size());
-  fmt::print("{} objects ({} input points, {} after filtering, {} above the table)\n", r.objects.size(),
-             r.input_points, r.filtered_points, r.prism_points);
+  fmt::print("table: normal ({:.3f}, {:.3f}, {:.3f}), d {:.4f}, hull of {} points\n",
+             r.table.normal.x(), r.table.normal.y(), r.table.normal.z(), r.table.d,
+             r.table.outline.size());
+  fmt::print("{} objects ({} input points, {} after filtering, {} above the table)\n",
+             r.objects.size(), r.input_points, r.filtered_points, r.prism_points);
   fmt::print("{:<6} {:>24} {:>24} {:>7}\n", "object", "centroid (m)", "size (m)", "points");
   for (const auto& m : r.objects) {
-    fmt::print("{:<6} ({:>6.3f}, {:>6.3f}, {:>6.3f}) ({:>6.3f}, {:>6.3f}, {:>6.3f}) {:>7}\n", m.name, m.centroid.x(),
-               m.centroid.y(), m.centroid.z(), m.box.size.x(), m.box.size.y(), m.box.size.z(), m.top_points.size());
+    fmt::print("{:<6} ({:>6.3f}, {:>6.3f}, {:>6.3f}) ({:>6.3f}, {:>6.3f}, {:>6.3f}) {:>7}\n",
+               m.name, m.centroid.x(), m.centroid.y(), m.centroid.z(), m.box.size.x(),
+               m.box.size.y(), m.box.size.z(), m.top_points.size());
   }
   fmt::print("time (ms): filter {:.1f}, table {:.1f}, segment {:.1f}, model {:.1f}, total {:.1f}\n",
-             r.timings.filter_ms, r.timings.table_ms, r.timings.segment_ms, r.timings.model_ms, r.timings.total_ms);
+             r.timings.filter_ms, r.timings.table_ms, r.timings.segment_ms, r.timings.model_ms,
+             r.timings.total_ms);
 }
 
 int runPerceive(const PerceiveArgs& args) {
-  const int pose_sources = (!args.camera_pose.empty() ? 1 : 0) + (!args.camera_pose_file.empty() ? 1 : 0) +
-                           (args.camera_frame ? 1 : 0);
+  const int pose_sources = (!args.camera_pose.empty() ? 1 : 0) +
+                           (!args.camera_pose_file.empty() ? 1 : 0) + (args.camera_frame ? 1 : 0);
   if (pose_sources > 1) {
-    throw InputError(ExitCode::kUsage, "give at most one of --camera-pose, --camera-pose-file, --camera-frame");
+    throw InputError(ExitCode::kUsage,
+                     "give at most one of --camera-pose, --camera-pose-file, --camera-frame");
   }
   perception::PerceptionOptions options;
   if (!args.config_path.empty()) {
-    options = perception::perceptionOptionsFromJson(readTextFile(args.config_path), args.config_path);
+    options =
+        perception::perceptionOptionsFromJson(readTextFile(args.config_path), args.config_path);
   }
   for (const auto& kv : args.set) {
     const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw InputError(ExitCode::kUsage, "--set expects KEY=VALUE, got '" + kv + "'");
+    if (eq == std::string::npos)
+      throw InputError(ExitCode::kUsage, "--set expects KEY=VALUE, got '" + kv + "'");
     perception::setPerceptionOption(&options, kv.substr(0, eq), kv.substr(eq + 1));
   }
   if (args.verbose) options.verbose = true;
@@ -137,12 +147,14 @@ int runPerceive(const PerceiveArgs& args) {
       throw InputError(ExitCode::kUsage, "a depth PNG needs --intrinsics fx fy cx cy");
     }
     CameraIntrinsics k;
-    k.fx = args.intrinsics[0], k.fy = args.intrinsics[1], k.cx = args.intrinsics[2], k.cy = args.intrinsics[3];
+    k.fx = args.intrinsics[0], k.fy = args.intrinsics[1], k.cx = args.intrinsics[2],
+    k.cy = args.intrinsics[3];
     cloud = perception::readDepthPng(args.cloud_path, k, args.depth_scale_m);
   } else {
     cloud = perception::readCloud(args.cloud_path, options.verbose);
   }
-  if (cloud.size() == 0) throw InputError(ExitCode::kInvalidContent, args.cloud_path + ": the cloud has no points");
+  if (cloud.size() == 0)
+    throw InputError(ExitCode::kInvalidContent, args.cloud_path + ": the cloud has no points");
   input.cloud = &cloud;
   const perception::PerceptionResult result = perception::perceive(input, options);
   if (result.status != perception::PerceptionStatus::kOk) {
@@ -205,20 +217,27 @@ Command addPerceiveCommand(CLI::App& app) {
       ->expected(7);
   cmd->add_option("--camera-pose-file", args->camera_pose_file,
                   "the same as a JSON file {\"xyz\": [...], \"quaternion_xyzw\": [...]}");
-  cmd->add_flag("--camera-frame", args->camera_frame,
-                "the cloud is in the camera frame, camera at its origin: the table found defines the scene "
-                "frame (z up along its normal). Without any pose option the cloud is taken as already in "
-                "the scene frame");
-  cmd->add_option("--intrinsics", args->intrinsics, "pinhole intrinsics of a depth PNG: fx fy cx cy (pixels)")
+  cmd->add_flag(
+      "--camera-frame", args->camera_frame,
+      "the cloud is in the camera frame, camera at its origin: the table found defines the scene "
+      "frame (z up along its normal). Without any pose option the cloud is taken as already in "
+      "the scene frame");
+  cmd->add_option("--intrinsics", args->intrinsics,
+                  "pinhole intrinsics of a depth PNG: fx fy cx cy (pixels)")
       ->expected(4);
-  cmd->add_option("--depth-scale", args->depth_scale_m, "metres per depth PNG unit")->capture_default_str();
-  cmd->add_option("--config", args->config_path, "JSON object of perception options (field names as --set)");
+  cmd->add_option("--depth-scale", args->depth_scale_m, "metres per depth PNG unit")
+      ->capture_default_str();
+  cmd->add_option("--config", args->config_path,
+                  "JSON object of perception options (field names as --set)");
   std::string names;
-  for (const auto& n : perception::perceptionOptionNames()) names += (names.empty() ? "" : ", ") + n;
-  cmd->add_option("--set", args->set, "set one perception option, KEY=JSON_VALUE (repeatable). Keys: " + names);
+  for (const auto& n : perception::perceptionOptionNames())
+    names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--set", args->set,
+                  "set one perception option, KEY=JSON_VALUE (repeatable). Keys: " + names);
   cmd->add_option("--json", args->json_out, "write the tableclear-objects/1 document to this file");
-  cmd->add_option("--labels", args->labels_out,
-                  "write the filtered cloud as PCD with a label per point (0 none, 1 table, 2+i object o<i>)");
+  cmd->add_option(
+      "--labels", args->labels_out,
+      "write the filtered cloud as PCD with a label per point (0 none, 1 table, 2+i object o<i>)");
   cmd->add_option("--png", args->png_out, "write a top-down picture of the segmentation (PNG)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   cmd->add_flag("-v,--verbose", args->verbose, "let PCL print its own messages");

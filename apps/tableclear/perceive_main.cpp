@@ -1,4 +1,6 @@
 // tableclear-perceive: the CLI's perception program (PCL), run by `tableclear perceive`.
 #include "commands.hpp"
 
-int main(int argc, char** argv) { return tableclear::cli::runCli(argc, argv, {tableclear::cli::addPerceiveCommand}); }
+int main(int argc, char** argv) {
+  return tableclear::cli::runCli(argc, argv, {tableclear::cli::addPerceiveCommand});
+}

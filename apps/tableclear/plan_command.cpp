@@ -61,9 +61,12 @@ symbolic::State loadState(const PlanArgs& args) {
 
 int exitCodeOf(symbolic::PlanStatus status) {
   switch (status) {
-    case symbolic::PlanStatus::kSolved: return static_cast<int>(ExitCode::kOk);
-    case symbolic::PlanStatus::kUnsolvable: return static_cast<int>(ExitCode::kNoSolution);
-    case symbolic::PlanStatus::kTimeout: return static_cast<int>(ExitCode::kLimitReached);
+    case symbolic::PlanStatus::kSolved:
+      return static_cast<int>(ExitCode::kOk);
+    case symbolic::PlanStatus::kUnsolvable:
+      return static_cast<int>(ExitCode::kNoSolution);
+    case symbolic::PlanStatus::kTimeout:
+      return static_cast<int>(ExitCode::kLimitReached);
   }
   return static_cast<int>(ExitCode::kInternal);
 }
@@ -75,7 +78,8 @@ int runPlan(const PlanArgs& args) {
   std::optional<symbolic::BacktrackingResult> backtracking;
   if (!args.scene_path.empty()) {
     if (!args.problem_path.empty() || !args.state_path.empty() || args.planner != "tableclear") {
-      throw InputError(ExitCode::kUsage, "--scene plans with tableclear's planner from the scene alone");
+      throw InputError(ExitCode::kUsage,
+                       "--scene plans with tableclear's planner from the scene alone");
     }
     // Backtracking on the arm's real reachability (thesis Algorithm 2).
     const SceneState ss = sceneState(args.scene_path);
@@ -87,16 +91,18 @@ int runPlan(const PlanArgs& args) {
     result = backtracking->result;
     state = backtracking->state;
     if (!args.quiet) {
-      fmt::print("scene '{}': {} reachability queries, IK {:.2f} ms\n", ss.scene.name, oracle.queries(),
-                 oracle.ikTimeMs());
+      fmt::print("scene '{}': {} reachability queries, IK {:.2f} ms\n", ss.scene.name,
+                 oracle.queries(), oracle.ikTimeMs());
       for (const auto& b : backtracking->backtracks) {
         fmt::print("  backtrack: {} — {}\n", symbolic::toString(b.action, state), b.reason);
       }
       for (symbolic::ObjectId o : backtracking->unactionable) {
-        fmt::print("  dropped from the goal (no reachable action): {}\n", state.objects[static_cast<size_t>(o)].name);
+        fmt::print("  dropped from the goal (no reachable action): {}\n",
+                   state.objects[static_cast<size_t>(o)].name);
       }
       for (symbolic::ObjectId o : backtracking->uncleared) {
-        fmt::print("  dropped from the goal (cannot be cleared): {}\n", state.objects[static_cast<size_t>(o)].name);
+        fmt::print("  dropped from the goal (cannot be cleared): {}\n",
+                   state.objects[static_cast<size_t>(o)].name);
       }
     }
   } else {
@@ -106,7 +112,8 @@ int runPlan(const PlanArgs& args) {
     // planned above
   } else if (args.planner == "fast-downward") {
     if (args.fd_path.empty()) {
-      throw InputError(ExitCode::kUsage, "--planner fast-downward needs --fd PATH (fast-downward.py)");
+      throw InputError(ExitCode::kUsage,
+                       "--planner fast-downward needs --fd PATH (fast-downward.py)");
     }
     symbolic::FastDownwardOptions fd;
     fd.executable = args.fd_path;
@@ -156,8 +163,9 @@ Command addPlanCommand(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand(
       "plan", "Cheapest sequence of pushes and grasps that removes every object (optimal)");
-  cmd->add_option("problem", args->problem_path,
-                  "PDDL problem (as `tableclear state --pddl-dir` writes it, or the thesis's style)");
+  cmd->add_option(
+      "problem", args->problem_path,
+      "PDDL problem (as `tableclear state --pddl-dir` writes it, or the thesis's style)");
   cmd->add_option("--domain", args->domain_path,
                   "PDDL domain; a thesis-style grounded domain supplies the push costs");
   cmd->add_option("--state", args->state_path, "a tableclear-state/1 JSON file instead of PDDL");

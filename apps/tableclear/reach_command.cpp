@@ -37,8 +37,9 @@ int runSceneReach(const ReachArgs& args) {
   reach::ReachDocument doc;
   doc.scene = ss.scene.name;
   if (!args.quiet) {
-    fmt::print("scene '{}': {} objects; arm {} ({} DoF) mounted at ({:.3f}, {:.3f}, {:.3f})\n", ss.scene.name,
-               ss.seen.models.size(), robot.source(), robot.dof(), robot.mount().translation().x(), robot.mount().translation().y(),
+    fmt::print("scene '{}': {} objects; arm {} ({} DoF) mounted at ({:.3f}, {:.3f}, {:.3f})\n",
+               ss.scene.name, ss.seen.models.size(), robot.source(), robot.dof(),
+               robot.mount().translation().x(), robot.mount().translation().y(),
                robot.mount().translation().z());
     fmt::print("{:<22} {:<14} {:<14} {:<14} {:<14} {:<14}\n", "object", "grasp", "push dir1",
                "push dir2", "push dir3", "push dir4");
@@ -53,10 +54,13 @@ int runSceneReach(const ReachArgs& args) {
         line += fmt::format("{:<14} ", "-");
         return reach::ReachDocumentAction{};
       }
-      const auto waypoints = geometry::actionWaypoints(ss.result, action, ss.seen.table, options.waypoints);
-      const reach::ActionReach r = reach::reachWaypoints(robot, workspace, waypoints, robot.home(), options);
+      const auto waypoints =
+          geometry::actionWaypoints(ss.result, action, ss.seen.table, options.waypoints);
+      const reach::ActionReach r =
+          reach::reachWaypoints(robot, workspace, waypoints, robot.home(), options);
       doc.ik_ms_total += r.time_ms;
-      line += fmt::format("{:<14} ", fmt::format("{} {:.2f}ms", r.reachable ? "yes" : "NO", r.time_ms));
+      line +=
+          fmt::format("{:<14} ", fmt::format("{} {:.2f}ms", r.reachable ? "yes" : "NO", r.time_ms));
       return reach::reachDocumentAction(r, waypoints.size());
     };
     entry.grasp = query(symbolic::Action::grasp(static_cast<int>(i)), state_object.grasp_feasible);
@@ -69,7 +73,9 @@ int runSceneReach(const ReachArgs& args) {
     if (!args.quiet) fmt::print("{}\n", line);
   }
   if (!args.quiet) {
-    fmt::print("('-': the action does not exist — gripper does not fit, push too long or off the table)\n");
+    fmt::print(
+        "('-': the action does not exist — gripper does not fit, push too long or off the "
+        "table)\n");
     fmt::print("IK time, all actions: {:.2f} ms\n", doc.ik_ms_total);
   }
   if (!args.json_out.empty()) {
@@ -114,7 +120,9 @@ int runBenchmark(const ReachArgs& args) {
     }
   }
   std::sort(ms.begin(), ms.end());
-  auto quantile = [&](double q) { return ms.empty() ? 0.0 : ms[static_cast<size_t>(q * (ms.size() - 1))]; };
+  auto quantile = [&](double q) {
+    return ms.empty() ? 0.0 : ms[static_cast<size_t>(q * (ms.size() - 1))];
+  };
   nlohmann::ordered_json doc;
   doc["samples"] = n;
   doc["success_rate"] = n ? static_cast<double>(solved) / n : 0.0;
@@ -134,18 +142,22 @@ int runBenchmark(const ReachArgs& args) {
 Command addReachCommand(CLI::App& app) {
   auto args = std::make_shared<ReachArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "reach", "Which grasps and pushes of a scene the arm can reach (IK of every waypoint); IK benchmark");
-  cmd->add_option("scene", args->scene_path, "tableclear-scene/1 file (default: the embedded scene)");
+      "reach",
+      "Which grasps and pushes of a scene the arm can reach (IK of every waypoint); IK benchmark");
+  cmd->add_option("scene", args->scene_path,
+                  "tableclear-scene/1 file (default: the embedded scene)");
   cmd->add_option("--json", args->json_out, "write the result as JSON");
-  cmd->add_option("--benchmark", args->benchmark,
-                  "instead: solve N random reachable poses (FK of random joints) from random starts")
+  cmd->add_option(
+         "--benchmark", args->benchmark,
+         "instead: solve N random reachable poses (FK of random joints) from random starts")
       ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", args->seed, "seed of --benchmark")->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   addRobotOptions(cmd, args->robot);
   return [args] {
     if (args->benchmark > 0) {
-      if (!args->scene_path.empty()) throw InputError(ExitCode::kUsage, "--benchmark takes no scene");
+      if (!args->scene_path.empty())
+        throw InputError(ExitCode::kUsage, "--benchmark takes no scene");
       return runBenchmark(*args);
     }
     return runSceneReach(*args);

@@ -34,7 +34,8 @@ struct RenderArgs {
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -42,7 +43,8 @@ int runRender(const RenderArgs& args) {
   // Check the output's kind before any work, so that a typo costs nothing.
   const std::string ext = lowerExtension(args.out);
   if (ext != ".svg" && ext != ".png") {
-    throw InputError(ExitCode::kUsage, "--out " + args.out + ": expected a file ending in .svg or .png");
+    throw InputError(ExitCode::kUsage,
+                     "--out " + args.out + ": expected a file ending in .svg or .png");
   }
   const std::string text = readTextFile(args.input);
   const std::string format = report::documentFormat(text, args.input);
@@ -50,8 +52,9 @@ int runRender(const RenderArgs& args) {
   if (format == "tableclear-scene/1") {
     const SceneState ss = sceneState(args.input);
     view = report::stateView(ss.seen.models, ss.seen.table, ss.result);
-    view.title = fmt::format("scene '{}': {} objects seen from above{}", ss.scene.name, ss.seen.models.size(),
-                             ss.seen.unseen.empty() ? "" : fmt::format(", {} unseen", ss.seen.unseen.size()));
+    view.title = fmt::format(
+        "scene '{}': {} objects seen from above{}", ss.scene.name, ss.seen.models.size(),
+        ss.seen.unseen.empty() ? "" : fmt::format(", {} unseen", ss.seen.unseen.size()));
   } else if (format == "tableclear-objects/1") {
     const ObjectsDocument po = objectsFromJson(text, args.input);
     const geometry::StateResult result = geometry::generateState(po.objects, po.table);
@@ -63,8 +66,10 @@ int runRender(const RenderArgs& args) {
     view = report::stateView(geometry::stateFromJson(text, args.input), args.input);
   } else {
     throw InputError(ExitCode::kInvalidContent,
-                     args.input + ": format: expected \"tableclear-scene/1\", \"tableclear-objects/1\" or "
-                     "\"tableclear-state/1\", got \"" + format + "\"");
+                     args.input +
+                         ": format: expected \"tableclear-scene/1\", \"tableclear-objects/1\" or "
+                         "\"tableclear-state/1\", got \"" +
+                         format + "\"");
   }
   if (!args.plan_path.empty()) {
     const symbolic::PlanDocument plan =
@@ -90,10 +95,12 @@ int runRender(const RenderArgs& args) {
   }
   if (!args.quiet) {
     const auto& s = view.state;
-    fmt::print("{}: {} objects, {} on, {} block_grasp, {} block_push; first action {}\n", args.out, view.objects.size(),
-               s.on.size(), s.block_grasp.size(), s.block_push.size(),
-               view.plan.empty() ? "(none" + (view.plan_note.empty() ? std::string() : ": " + view.plan_note) + ")"
-                                 : symbolic::toString(view.plan.front(), s));
+    fmt::print(
+        "{}: {} objects, {} on, {} block_grasp, {} block_push; first action {}\n", args.out,
+        view.objects.size(), s.on.size(), s.block_grasp.size(), s.block_push.size(),
+        view.plan.empty()
+            ? "(none" + (view.plan_note.empty() ? std::string() : ": " + view.plan_note) + ")"
+            : symbolic::toString(view.plan.front(), s));
   }
   return static_cast<int>(ExitCode::kOk);
 }
@@ -104,17 +111,21 @@ Command addRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", describe("render"));
   cmd->add_option("input", args->input,
-                  "a tableclear-scene/1, tableclear-objects/1 (perceive --json) or tableclear-state/1 (state --json) "
+                  "a tableclear-scene/1, tableclear-objects/1 (perceive --json) or "
+                  "tableclear-state/1 (state --json) "
                   "file")
       ->required();
-  cmd->add_option("--plan", args->plan_path,
-                  "a tableclear-plan/1 file (plan --json) whose first action is highlighted (default: plan the "
-                  "state's facts)");
+  cmd->add_option(
+      "--plan", args->plan_path,
+      "a tableclear-plan/1 file (plan --json) whose first action is highlighted (default: plan the "
+      "state's facts)");
   cmd->add_option("--out", args->out, "the picture: FILE.svg or FILE.png")->required();
-  cmd->add_option("--pixels-per-m", args->pixels_per_m, "scale (reduced so that no side exceeds 1100 px)")
+  cmd->add_option("--pixels-per-m", args->pixels_per_m,
+                  "scale (reduced so that no side exceeds 1100 px)")
       ->capture_default_str()
       ->check(CLI::Range(10.0, 20000.0));
-  cmd->add_flag("--no-legend", args->no_legend, "the picture only, without the colour key and caption");
+  cmd->add_flag("--no-legend", args->no_legend,
+                "the picture only, without the colour key and caption");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   return [args] { return runRender(*args); };
 }

@@ -39,19 +39,25 @@ struct RunArgs {
   std::string sensor = "depth";  // depth (Kinect-like camera) or stereo (the thesis's rig)
   StereoSensorArgs stereo;
   double time_limit_s = 0.0;  // 0 = none; checked between iterations
-  bool report = false;  // also DIR/report.html
+  bool report = false;        // also DIR/report.html
   bool quiet = false;
   RobotArgs robot;
 };
 
 int exitCodeOf(const pipeline::RunResult& run) {
   switch (run.stop) {
-    case pipeline::StopReason::kCleared: return static_cast<int>(ExitCode::kOk);
-    case pipeline::StopReason::kNothingActionable: return static_cast<int>(ExitCode::kNoSolution);
-    case pipeline::StopReason::kNoProgress: return static_cast<int>(ExitCode::kNoProgress);
-    case pipeline::StopReason::kMaxIterations: return static_cast<int>(ExitCode::kIterationLimit);
-    case pipeline::StopReason::kPerceptionFailed: return static_cast<int>(ExitCode::kPerceptionFailed);
-    case pipeline::StopReason::kCancelled: return static_cast<int>(ExitCode::kLimitReached);
+    case pipeline::StopReason::kCleared:
+      return static_cast<int>(ExitCode::kOk);
+    case pipeline::StopReason::kNothingActionable:
+      return static_cast<int>(ExitCode::kNoSolution);
+    case pipeline::StopReason::kNoProgress:
+      return static_cast<int>(ExitCode::kNoProgress);
+    case pipeline::StopReason::kMaxIterations:
+      return static_cast<int>(ExitCode::kIterationLimit);
+    case pipeline::StopReason::kPerceptionFailed:
+      return static_cast<int>(ExitCode::kPerceptionFailed);
+    case pipeline::StopReason::kCancelled:
+      return static_cast<int>(ExitCode::kLimitReached);
   }
   return static_cast<int>(ExitCode::kInternal);
 }
@@ -71,11 +77,13 @@ int runRun(const RunArgs& args) {
   noise.enabled = !args.no_noise;
   noise.seed = args.seed;
   if (args.sensor == "stereo" && args.physics != "mujoco") {
-    throw InputError(ExitCode::kUsage, "--sensor stereo needs --physics mujoco (the rig's images are rendered)");
+    throw InputError(ExitCode::kUsage,
+                     "--sensor stereo needs --physics mujoco (the rig's images are rendered)");
   }
   std::unique_ptr<pipeline::Environment> env =
-      args.sensor == "stereo" ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet)
-                              : makeEnvironment(args.physics, scene, noise, args.quiet);
+      args.sensor == "stereo"
+          ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet)
+          : makeEnvironment(args.physics, scene, noise, args.quiet);
 
   pipeline::RunSettings settings;
   settings.strategy = pipeline::strategyFromName(args.strategy);
@@ -97,20 +105,27 @@ int runRun(const RunArgs& args) {
     std::string outcome;
     if (r.action) {
       if (!r.outcome.removed.empty()) outcome += " removed " + r.outcome.removed.front();
-      if (r.action->kind == symbolic::Action::Kind::kGrasp && !r.outcome.grasp_succeeded) outcome += " GRASP FAILED";
-      if (!r.outcome.fell_off_table.empty()) outcome += " — fell off the table: " + r.outcome.fell_off_table.front();
-      if (outcome.empty()) outcome = r.outcome.moved.empty() ? " nothing moved" : " moved " + std::to_string(r.outcome.moved.size());
+      if (r.action->kind == symbolic::Action::Kind::kGrasp && !r.outcome.grasp_succeeded)
+        outcome += " GRASP FAILED";
+      if (!r.outcome.fell_off_table.empty())
+        outcome += " — fell off the table: " + r.outcome.fell_off_table.front();
+      if (outcome.empty())
+        outcome = r.outcome.moved.empty() ? " nothing moved"
+                                          : " moved " + std::to_string(r.outcome.moved.size());
     }
-    fmt::print("[{:>2}] {} objects seen, rung {}, plan {} actions (cost {}), {} backtracks → {}{}  "
-               "| decide {:.0f} ms, act {:.1f} s sim\n",
-               r.iteration, r.objects.size(), r.rung, r.plan.plan.size(), r.plan.cost,
-               r.backtracks.size(), what, outcome, r.times.decisionMs(), r.times.execution_sim_s);
+    fmt::print(
+        "[{:>2}] {} objects seen, rung {}, plan {} actions (cost {}), {} backtracks → {}{}  "
+        "| decide {:.0f} ms, act {:.1f} s sim\n",
+        r.iteration, r.objects.size(), r.rung, r.plan.plan.size(), r.plan.cost, r.backtracks.size(),
+        what, outcome, r.times.decisionMs(), r.times.execution_sim_s);
     std::fflush(stdout);
   };
 
   if (!args.quiet) {
-    fmt::print("scene '{}': {} objects; physics {}, sensor {}, perception {}, strategy {}, seed {}\n", scene.name,
-               scene.objects.size(), args.physics, args.sensor, args.perception, args.strategy, args.seed);
+    fmt::print(
+        "scene '{}': {} objects; physics {}, sensor {}, perception {}, strategy {}, seed {}\n",
+        scene.name, scene.objects.size(), args.physics, args.sensor, args.perception, args.strategy,
+        args.seed);
   }
   // --report: the camera's view before each observation, collected with every iteration.
   std::optional<report::RunReport> run_report;
@@ -122,14 +137,16 @@ int runRun(const RunArgs& args) {
       if (sim_env) run_report->addCameraImage(sim_env->world().renderRgb());
     };
     capture();
-    options.on_iteration = [&run_report, capture, print = options.on_iteration](const pipeline::IterationRecord& r) {
+    options.on_iteration = [&run_report, capture,
+                            print = options.on_iteration](const pipeline::IterationRecord& r) {
       if (print) print(r);
       run_report->addIteration(r);
       capture();
     };
   }
-  const pipeline::TerminationCondition terminate =
-      args.time_limit_s > 0 ? pipeline::deadlineAfter(args.time_limit_s) : pipeline::TerminationCondition{};
+  const pipeline::TerminationCondition terminate = args.time_limit_s > 0
+                                                       ? pipeline::deadlineAfter(args.time_limit_s)
+                                                       : pipeline::TerminationCondition{};
   const pipeline::RunResult run = pipeline::runLoop(*env, robot, options, terminate);
 
   pipeline::RunInfo info;
@@ -148,11 +165,14 @@ int runRun(const RunArgs& args) {
   }
 
   if (!args.quiet) {
-    fmt::print("\n{}: {} of {} objects removed in {} actions ({} pushes, {} grasps, {} failed), {} backtracks, "
-               "{} iterations\n",
-               run.cleared ? "CLEARED" : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
-               run.removed.size(), scene.objects.size(), run.actions, run.pushes, run.grasps, run.failed_grasps,
-               run.backtracks, run.iterations);
+    fmt::print(
+        "\n{}: {} of {} objects removed in {} actions ({} pushes, {} grasps, {} failed), {} "
+        "backtracks, "
+        "{} iterations\n",
+        run.cleared ? "CLEARED"
+                    : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
+        run.removed.size(), scene.objects.size(), run.actions, run.pushes, run.grasps,
+        run.failed_grasps, run.backtracks, run.iterations);
     if (!run.fell_off_table.empty()) {
       std::string names;
       for (const auto& n : run.fell_off_table) names += " " + n;
@@ -164,12 +184,15 @@ int runRun(const RunArgs& args) {
       fmt::print("dropped from the goal (last plan):{}\n", names);
     }
     const double n = std::max<std::size_t>(1, run.records.size());
-    fmt::print("time per iteration: perception {:.0f} ms, state {:.1f} ms, planning {:.2f} ms, reachability {:.1f} ms "
-               "(decision {:.0f} ms); simulated {:.1f} s in {:.1f} s wall\n",
-               run.times.perception_ms / n, run.times.state_ms / n, run.times.planning_ms / n,
-               run.times.reachability_ms / n, run.times.decisionMs() / n, run.times.execution_sim_s,
-               run.times.execution_ms / 1000.0);
-    fmt::print("wrote {} and {}\n", (out / "summary.json").string(), (out / "trace.jsonl").string());
+    fmt::print(
+        "time per iteration: perception {:.0f} ms, state {:.1f} ms, planning {:.2f} ms, "
+        "reachability {:.1f} ms "
+        "(decision {:.0f} ms); simulated {:.1f} s in {:.1f} s wall\n",
+        run.times.perception_ms / n, run.times.state_ms / n, run.times.planning_ms / n,
+        run.times.reachability_ms / n, run.times.decisionMs() / n, run.times.execution_sim_s,
+        run.times.execution_ms / 1000.0);
+    fmt::print("wrote {} and {}\n", (out / "summary.json").string(),
+               (out / "trace.jsonl").string());
   }
   return exitCodeOf(run);
 }
@@ -179,9 +202,12 @@ int runRun(const RunArgs& args) {
 Command addRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", describe("run"));
-  cmd->add_option("scene", args->scene_path, "tableclear-scene/1 file (default: the embedded 7-object scene)");
-  cmd->add_option("--out", args->out_dir, "folder for summary.json and trace.jsonl")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "seeds the camera noise, the IK restarts and the reactive tie-breaking")
+  cmd->add_option("scene", args->scene_path,
+                  "tableclear-scene/1 file (default: the embedded 7-object scene)");
+  cmd->add_option("--out", args->out_dir, "folder for summary.json and trace.jsonl")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed,
+                  "seeds the camera noise, the IK restarts and the reactive tie-breaking")
       ->capture_default_str();
   cmd->add_option("--max-iterations", args->max_iterations, "stop after this many iterations")
       ->capture_default_str()
@@ -191,37 +217,44 @@ Command addRunCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--strategy", args->strategy,
-                  "planner (pushes and grasps), grasp-only, or reactive (one target at a time, the thesis's baseline)")
+                  "planner (pushes and grasps), grasp-only, or reactive (one target at a time, the "
+                  "thesis's baseline)")
       ->capture_default_str()
       ->check(CLI::IsMember({"planner", "grasp-only", "reactive"}));
   cmd->add_option("--perception", args->perception,
                   "point-cloud (segment the depth image) or ground-truth (perfect object models)")
       ->capture_default_str()
       ->check(CLI::IsMember({"point-cloud", "ground-truth"}));
-  cmd->add_option("--physics", args->physics,
-                  "mujoco (contacts, slips, collateral pushes) or kinematic (objects moved by decree, fast)")
+  cmd->add_option(
+         "--physics", args->physics,
+         "mujoco (contacts, slips, collateral pushes) or kinematic (objects moved by decree, fast)")
       ->capture_default_str()
       ->check(CLI::IsMember(environmentKinds()));
   cmd->add_option("--time-limit", args->time_limit_s,
-                  "stop (exit 20, stop 'cancelled') once this many seconds of wall time have passed, between "
+                  "stop (exit 20, stop 'cancelled') once this many seconds of wall time have "
+                  "passed, between "
                   "iterations — an action once started is finished (0 = no limit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
   cmd->add_option("--sensor", args->sensor,
-                  "depth (the Kinect-like camera) or stereo (two cameras 0.13 m apart, matched; docs/stereo.md)")
+                  "depth (the Kinect-like camera) or stereo (two cameras 0.13 m apart, matched; "
+                  "docs/stereo.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"depth", "stereo"}));
   cmd->add_option("--calib", args->stereo.calib_dir,
-                  "with --sensor stereo: calibration folder (default: calibrate from rendered chessboard views)");
+                  "with --sensor stereo: calibration folder (default: calibrate from rendered "
+                  "chessboard views)");
   cmd->add_option("--stereo-algo", args->stereo.algo, "with --sensor stereo: sgbm or bm")
       ->capture_default_str()
       ->check(CLI::IsMember({"sgbm", "bm"}));
-  cmd->add_option("--downscale", args->stereo.downscale, "with --sensor stereo: match images shrunk by this factor")
+  cmd->add_option("--downscale", args->stereo.downscale,
+                  "with --sensor stereo: match images shrunk by this factor")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
   cmd->add_flag("--report", args->report,
-                "also write DIR/report.html: camera images, states, plans and timings in one self-contained page");
+                "also write DIR/report.html: camera images, states, plans and timings in one "
+                "self-contained page");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   addRobotOptions(cmd, args->robot);
   return [args] { return runRun(*args); };

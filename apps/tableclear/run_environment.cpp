@@ -11,7 +11,8 @@
 namespace tableclear::cli {
 
 std::vector<std::string> environmentKinds() {
-  return {pipeline::physicsName(pipeline::PhysicsKind::kMujoco), pipeline::physicsName(pipeline::PhysicsKind::kKinematic)};
+  return {pipeline::physicsName(pipeline::PhysicsKind::kMujoco),
+          pipeline::physicsName(pipeline::PhysicsKind::kKinematic)};
 }
 
 std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, const Scene& scene,
@@ -23,14 +24,17 @@ std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, 
     throw InputError(ExitCode::kUsage, "physics '" + kind + "' is not available in this build");
   }
   std::unique_ptr<pipeline::Environment> env = pipeline::makeEnvironment(physics, scene, noise);
-  if (const auto* sim_env = dynamic_cast<const pipeline::SimEnvironment*>(env.get()); sim_env && !quiet) {
+  if (const auto* sim_env = dynamic_cast<const pipeline::SimEnvironment*>(env.get());
+      sim_env && !quiet) {
     for (const auto& note : sim_env->world().notes()) std::printf("sim: %s\n", note.c_str());
   }
   return env;
 }
 
-std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene, const DepthNoiseOptions& noise,
-                                                             const StereoSensorArgs& args, unsigned seed, bool quiet) {
+std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene,
+                                                             const DepthNoiseOptions& noise,
+                                                             const StereoSensorArgs& args,
+                                                             unsigned seed, bool quiet) {
   const pipeline::StereoRigOptions rig;
   stereo::StereoCalibration calibration;
   if (!args.calib_dir.empty()) {
@@ -38,21 +42,27 @@ std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene,
     // The rig stands where the scene's camera is (camera 1 = Scene::camera).
     calibration.camera1_to_scene = cameraPose(scene.camera);
   } else {
-    const stereo::CalibrationResult r = pipeline::calibrateSimRig(scene, rig, stereo::ChessboardOptions{}, args.views, seed);
-    if (!r.ok()) throw InputError(ExitCode::kInvalidContent, "stereo: calibration of the simulated rig failed: " + r.message);
+    const stereo::CalibrationResult r =
+        pipeline::calibrateSimRig(scene, rig, stereo::ChessboardOptions{}, args.views, seed);
+    if (!r.ok())
+      throw InputError(ExitCode::kInvalidContent,
+                       "stereo: calibration of the simulated rig failed: " + r.message);
     calibration = r.calibration;
   }
   if (!quiet) {
-    std::printf("stereo: %s rig, baseline %.4f m, %d chessboard views, reprojection error %.3f px%s\n",
-                calibration.vertical() ? "vertical" : "horizontal", calibration.baselineM(), calibration.views,
-                calibration.rms_px, args.calib_dir.empty() ? " (calibrated from rendered views)" : "");
+    std::printf(
+        "stereo: %s rig, baseline %.4f m, %d chessboard views, reprojection error %.3f px%s\n",
+        calibration.vertical() ? "vertical" : "horizontal", calibration.baselineM(),
+        calibration.views, calibration.rms_px,
+        args.calib_dir.empty() ? " (calibrated from rendered views)" : "");
   }
   stereo::MatchOptions match;
   match.algorithm = stereo::algorithmFromName(args.algo);
   match.downscale = args.downscale;
   sim::SimOptions options;
   options.camera.noise = noise;
-  auto env = std::make_unique<pipeline::StereoSimEnvironment>(scene, options, rig, calibration, match);
+  auto env =
+      std::make_unique<pipeline::StereoSimEnvironment>(scene, options, rig, calibration, match);
   if (!quiet) {
     for (const auto& note : env->world().notes()) std::printf("sim: %s\n", note.c_str());
   }

@@ -28,7 +28,9 @@ struct StereoSensorArgs {
 
 /// \param[in] seed seeds the chessboard poses (and, through noise, nothing else: stereo depth
 ///   has no noise model, its errors are the matcher's)
-std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene, const DepthNoiseOptions& noise,
-                                                             const StereoSensorArgs& args, unsigned seed, bool quiet);
+std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene,
+                                                             const DepthNoiseOptions& noise,
+                                                             const StereoSensorArgs& args,
+                                                             unsigned seed, bool quiet);
 
 }  // namespace tableclear::cli

@@ -42,18 +42,21 @@ int runGenerate(const GenerateArgs& args) {
   if (out.has_parent_path()) {
     std::error_code ec;
     std::filesystem::create_directories(out.parent_path(), ec);
-    if (ec) throw InputError(ExitCode::kOutputError, "cannot create the folder of " + args.out + ": " + ec.message());
+    if (ec)
+      throw InputError(ExitCode::kOutputError,
+                       "cannot create the folder of " + args.out + ": " + ec.message());
   }
   writeFileAtomically(args.out, sceneToJson(scene));
   if (!args.quiet) {
     int stacked = 0, cylinders = 0;
     for (const auto& o : scene.objects) {
-      const double bottom = o.pose.translation().z() - 0.5 * (o.shape == ShapeType::kBox ? o.size.z() : o.length);
+      const double bottom =
+          o.pose.translation().z() - 0.5 * (o.shape == ShapeType::kBox ? o.size.z() : o.length);
       stacked += bottom > 1e-6 ? 1 : 0;
       cylinders += o.shape == ShapeType::kCylinder ? 1 : 0;
     }
-    fmt::print("wrote {}: scene '{}', {} objects ({} cylinders, {} stacked)\n", args.out, scene.name,
-               scene.objects.size(), cylinders, stacked);
+    fmt::print("wrote {}: scene '{}', {} objects ({} cylinders, {} stacked)\n", args.out,
+               scene.name, scene.objects.size(), cylinders, stacked);
   }
   return static_cast<int>(ExitCode::kOk);
 }
@@ -64,15 +67,20 @@ Command addSceneCommand(CLI::App& app) {
   auto args = std::make_shared<GenerateArgs>();
   CLI::App* scene = app.add_subcommand("scene", "Scene files: generate seeded cluttered scenes");
   scene->require_subcommand(1);
-  CLI::App* gen = scene->add_subcommand(
-      "generate",
-      "Write a cluttered scene: boxes lying flat and standing cylinders (3-7 cm across, 4-15 cm long), packed "
-      "in front of the arm (x 0.35-0.85, y +-0.25, within 0.75 m of J1) with gaps of 0-2 cm; deterministic per seed");
-  gen->add_option("--objects", args->objects, "number of objects")->required()->check(CLI::Range(1, 64));
-  gen->add_option("--seed", args->seed, "random seed (same seed, same scene)")->capture_default_str();
+  CLI::App* gen = scene->add_subcommand("generate",
+                                        "Write a cluttered scene: boxes lying flat and standing "
+                                        "cylinders (3-7 cm across, 4-15 cm long), packed "
+                                        "in front of the arm (x 0.35-0.85, y +-0.25, within 0.75 m "
+                                        "of J1) with gaps of 0-2 cm; deterministic per seed");
+  gen->add_option("--objects", args->objects, "number of objects")
+      ->required()
+      ->check(CLI::Range(1, 64));
+  gen->add_option("--seed", args->seed, "random seed (same seed, same scene)")
+      ->capture_default_str();
   gen->add_option("--out", args->out, "tableclear-scene/1 file to write")->required();
   gen->add_option("--stack-fraction", args->stack_fraction,
-                  "share of the objects put on top of a box (0 to 0.5; round(F*N) of them), e.g. 0.2 stacks 2 of 10")
+                  "share of the objects put on top of a box (0 to 0.5; round(F*N) of them), e.g. "
+                  "0.2 stacks 2 of 10")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
   gen->add_option("--min-across", args->min_across_m,

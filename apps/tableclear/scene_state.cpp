@@ -12,7 +12,8 @@ SceneState sceneState(const std::string& path, const PerfectPerceptionOptions& p
   s.scene = path.empty() ? defaultScene() : readScene(path);
   const auto t0 = std::chrono::steady_clock::now();
   s.seen = perceiveGroundTruth(s.scene, perception);
-  s.models_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  s.models_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   s.result = geometry::generateState(s.seen.models, s.seen.table);
   return s;
 }
@@ -20,11 +21,14 @@ SceneState sceneState(const std::string& path, const PerfectPerceptionOptions& p
 void addRobotOptions(CLI::App* cmd, RobotArgs& args) {
   cmd->add_option("--urdf", args.urdf, "the arm's URDF instead of the embedded Barrett WAM")
       ->group("Robot");
-  cmd->add_option("--base-link", args.base_link, "first link of the chain (with --urdf)")->group("Robot");
-  cmd->add_option("--tip-link", args.tip_link, "last link of the chain (with --urdf)")->group("Robot");
-  cmd->add_option("--tcp", args.tcp,
-                  "tool centre point in the tip link: x y z roll pitch yaw (m, rad); +z = approach, "
-                  "+y = closing")
+  cmd->add_option("--base-link", args.base_link, "first link of the chain (with --urdf)")
+      ->group("Robot");
+  cmd->add_option("--tip-link", args.tip_link, "last link of the chain (with --urdf)")
+      ->group("Robot");
+  cmd->add_option(
+         "--tcp", args.tcp,
+         "tool centre point in the tip link: x y z roll pitch yaw (m, rad); +z = approach, "
+         "+y = closing")
       ->expected(6)
       ->capture_default_str()
       ->group("Robot");
@@ -48,7 +52,8 @@ kinematics::RobotModel sceneRobot(const Scene& scene, const RobotArgs& args) {
   if (args.base_link.empty() || args.tip_link.empty()) {
     throw InputError(ExitCode::kUsage, "--urdf needs --base-link and --tip-link");
   }
-  return kinematics::RobotModel::fromUrdfFile(args.urdf, args.base_link, args.tip_link, tool, mount);
+  return kinematics::RobotModel::fromUrdfFile(args.urdf, args.base_link, args.tip_link, tool,
+                                              mount);
 }
 
 }  // namespace tableclear::cli

@@ -80,10 +80,11 @@ void printSummary(const std::string& scene_name, const std::vector<ObjectModel>&
   fmt::print("\non: {} facts\n{}", on.size(), joinFacts(on));
   fmt::print("block_grasp: {} facts\n{}", bg.size(), joinFacts(bg));
   fmt::print("block_push: {} facts\n{}", bp.size(), joinFacts(bp));
-  fmt::print("\ntime (ms): models {:.2f}, on {:.2f}, block_grasp {:.2f}, block_push {:.2f}, "
-             "total {:.2f}\n",
-             models_ms, r.timings.on_ms, r.timings.block_grasp_ms, r.timings.block_push_ms,
-             models_ms + r.timings.total_ms);
+  fmt::print(
+      "\ntime (ms): models {:.2f}, on {:.2f}, block_grasp {:.2f}, block_push {:.2f}, "
+      "total {:.2f}\n",
+      models_ms, r.timings.on_ms, r.timings.block_grasp_ms, r.timings.block_push_ms,
+      models_ms + r.timings.total_ms);
 }
 
 int runState(const StateArgs& args) {
@@ -91,7 +92,8 @@ int runState(const StateArgs& args) {
     throw InputError(ExitCode::kUsage, "give either a scene file or --random, not both");
   }
   if (!args.objects_path.empty() && (args.random_count > 0 || !args.scene_path.empty())) {
-    throw InputError(ExitCode::kUsage, "give either a scene (file or --random) or --objects, not both");
+    throw InputError(ExitCode::kUsage,
+                     "give either a scene (file or --random) or --objects, not both");
   }
   const Scene scene = !args.objects_path.empty() ? Scene{}
                       : args.random_count > 0   ? randomClutteredScene(args.random_count, args.seed)
@@ -147,7 +149,8 @@ int runState(const StateArgs& args) {
   }
   if (!args.quiet) {
     if (!args.json_out.empty()) fmt::print("wrote {}\n", args.json_out);
-    if (!args.pddl_dir.empty()) fmt::print("wrote {}/domain.pddl, {}/problem.pddl\n", args.pddl_dir, args.pddl_dir);
+    if (!args.pddl_dir.empty())
+      fmt::print("wrote {}/domain.pddl, {}/problem.pddl\n", args.pddl_dir, args.pddl_dir);
   }
   return 0;
 }

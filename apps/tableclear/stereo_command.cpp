@@ -20,9 +20,9 @@
 
 #include "commands.hpp"
 #include "run_environment.hpp"
-#include "tableclear/core/footprint.hpp"
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/footprint.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
@@ -62,7 +62,8 @@ stereo::ChessboardOptions boardOf(const StereoArgs& a) {
   char x = 0;
   std::istringstream s(a.board);
   if (!(s >> cols >> x >> rows) || (x != 'x' && x != 'X') || !s.eof()) {
-    throw InputError(ExitCode::kUsage, "--board " + a.board + ": expected COLSxROWS inner corners, e.g. 7x7");
+    throw InputError(ExitCode::kUsage,
+                     "--board " + a.board + ": expected COLSxROWS inner corners, e.g. 7x7");
   }
   b.cols = cols;
   b.rows = rows;
@@ -103,7 +104,8 @@ stereo::MatchOptions matchOptionsOf(const StereoArgs& a, bool downscale_given, b
 void makeFolder(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError(ExitCode::kOutputError, "cannot create the output folder " + dir);
+  if (ec || !fs::is_directory(dir))
+    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + dir);
 }
 
 Scene sceneOf(const std::string& path) { return path.empty() ? defaultScene() : readScene(path); }
@@ -120,9 +122,10 @@ int runCalibrate(const StereoArgs& a) {
   const std::vector<std::string> left = readList(a.left_list);
   const std::vector<std::string> right = readList(a.right_list);
   if (left.size() != right.size()) {
-    throw InputError(ExitCode::kInvalidContent, a.left_list + " lists " + std::to_string(left.size()) + " images, " +
-                                                    a.right_list + " " + std::to_string(right.size()) +
-                                                    ": they must list the same pairs");
+    throw InputError(ExitCode::kInvalidContent,
+                     a.left_list + " lists " + std::to_string(left.size()) + " images, " +
+                         a.right_list + " " + std::to_string(right.size()) +
+                         ": they must list the same pairs");
   }
   std::vector<stereo::Image> im1;
   std::vector<stereo::Image> im2;
@@ -135,9 +138,11 @@ int runCalibrate(const StereoArgs& a) {
   options.min_views = a.min_views;
   const auto t0 = std::chrono::steady_clock::now();
   stereo::CalibrationResult r = stereo::calibrate(im1, im2, options);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!r.ok()) throw InputError(ExitCode::kInvalidContent, "stereo calibrate: " + r.message);
-  if (!a.scene_path.empty()) r.calibration.camera1_to_scene = cameraPose(readScene(a.scene_path).camera);
+  if (!a.scene_path.empty())
+    r.calibration.camera1_to_scene = cameraPose(readScene(a.scene_path).camera);
   const stereo::StereoCalibration& c = r.calibration;
   // Previews first, calibration.yaml last: a folder with a calibration is a complete one.
   makeFolder(a.out);
@@ -151,20 +156,23 @@ int runCalibrate(const StereoArgs& a) {
   }
   stereo::saveCalibration(c, a.out);
   if (!a.quiet) {
-    fmt::print("board {}x{} inner corners, {} m squares: found in {} of {} pairs", board.cols, board.rows, board.square_m,
-               c.views, left.size());
+    fmt::print("board {}x{} inner corners, {} m squares: found in {} of {} pairs", board.cols,
+               board.rows, board.square_m, c.views, left.size());
     if (!r.skipped.empty()) {
       std::string s;
       for (int k : r.skipped) s += " " + left[static_cast<size_t>(k)];
       fmt::print(" (not found:{})", s);
     }
-    fmt::print("\nreprojection error: camera 1 {:.3f} px, camera 2 {:.3f} px, stereo {:.3f} px\n", c.camera1.rms_px,
-               c.camera2.rms_px, c.rms_px);
-    fmt::print("camera 1: fx {:.2f} fy {:.2f} cx {:.2f} cy {:.2f}; camera 2: fx {:.2f} fy {:.2f} cx {:.2f} cy {:.2f}\n",
-               c.camera1.K(0, 0), c.camera1.K(1, 1), c.camera1.K(0, 2), c.camera1.K(1, 2), c.camera2.K(0, 0),
-               c.camera2.K(1, 1), c.camera2.K(0, 2), c.camera2.K(1, 2));
-    fmt::print("baseline {:.5f} m (T = {:.5f} {:.5f} {:.5f}), {} rig; calibrated in {:.0f} ms\n", c.baselineM(), c.T.x(),
-               c.T.y(), c.T.z(), c.vertical() ? "vertical" : "horizontal", ms);
+    fmt::print("\nreprojection error: camera 1 {:.3f} px, camera 2 {:.3f} px, stereo {:.3f} px\n",
+               c.camera1.rms_px, c.camera2.rms_px, c.rms_px);
+    fmt::print(
+        "camera 1: fx {:.2f} fy {:.2f} cx {:.2f} cy {:.2f}; camera 2: fx {:.2f} fy {:.2f} cx "
+        "{:.2f} cy {:.2f}\n",
+        c.camera1.K(0, 0), c.camera1.K(1, 1), c.camera1.K(0, 2), c.camera1.K(1, 2),
+        c.camera2.K(0, 0), c.camera2.K(1, 1), c.camera2.K(0, 2), c.camera2.K(1, 2));
+    fmt::print("baseline {:.5f} m (T = {:.5f} {:.5f} {:.5f}), {} rig; calibrated in {:.0f} ms\n",
+               c.baselineM(), c.T.x(), c.T.y(), c.T.z(), c.vertical() ? "vertical" : "horizontal",
+               ms);
     for (const auto& p : previews) fmt::print("rectified preview: {}\n", p);
     fmt::print("wrote {}\n", (fs::path(a.out) / "calibration.yaml").string());
   }
@@ -179,11 +187,12 @@ int runMatch(const StereoArgs& a, bool downscale_given, bool algo_given) {
   const stereo::MatchOptions options = matchOptionsOf(a, downscale_given, algo_given);
   const stereo::Image im1 = stereo::readImage(a.left_image);
   const stereo::Image im2 = stereo::readImage(a.right_image);
-  if (im1.width != c.camera1.width || im1.height != c.camera1.height || im2.width != c.camera2.width ||
-      im2.height != c.camera2.height) {
-    throw InputError(ExitCode::kInvalidContent, fmt::format("images are {}x{} and {}x{}, the calibration is for {}x{}",
-                                                            im1.width, im1.height, im2.width, im2.height,
-                                                            c.camera1.width, c.camera1.height));
+  if (im1.width != c.camera1.width || im1.height != c.camera1.height ||
+      im2.width != c.camera2.width || im2.height != c.camera2.height) {
+    throw InputError(
+        ExitCode::kInvalidContent,
+        fmt::format("images are {}x{} and {}x{}, the calibration is for {}x{}", im1.width,
+                    im1.height, im2.width, im2.height, c.camera1.width, c.camera1.height));
   }
   // A calibration that loads but cannot rectify (e.g. two image sizes) is invalid content.
   std::unique_ptr<stereo::StereoMatcher> made;
@@ -199,12 +208,14 @@ int runMatch(const StereoArgs& a, bool downscale_given, bool algo_given) {
   for (float z : frame.depth_m) valid += std::isfinite(z) ? 1 : 0;
   writeFileAtomically(a.out, stereo::pcdText(frame, matcher.rectifiedReference(im1)));
   if (!a.quiet) {
-    fmt::print("{} on {}x{} (downscale {}), disparities [{}, {}): {} of {} pixels with depth ({:.1f} %)\n",
-               stereo::algorithmName(options.algorithm), frame.intrinsics.width, frame.intrinsics.height,
-               options.downscale, matcher.minDisparity(), matcher.minDisparity() + matcher.numDisparities(), valid,
-               frame.depth_m.size(), 100.0 * static_cast<double>(valid) / static_cast<double>(frame.depth_m.size()));
-    fmt::print("time: rectify {:.1f} ms, match {:.1f} ms, reproject {:.1f} ms (total {:.1f} ms)\n", times.rectify_ms,
-               times.match_ms, times.reproject_ms, times.totalMs());
+    fmt::print(
+        "{} on {}x{} (downscale {}), disparities [{}, {}): {} of {} pixels with depth ({:.1f} %)\n",
+        stereo::algorithmName(options.algorithm), frame.intrinsics.width, frame.intrinsics.height,
+        options.downscale, matcher.minDisparity(),
+        matcher.minDisparity() + matcher.numDisparities(), valid, frame.depth_m.size(),
+        100.0 * static_cast<double>(valid) / static_cast<double>(frame.depth_m.size()));
+    fmt::print("time: rectify {:.1f} ms, match {:.1f} ms, reproject {:.1f} ms (total {:.1f} ms)\n",
+               times.rectify_ms, times.match_ms, times.reproject_ms, times.totalMs());
     fmt::print("wrote {}\n", a.out);
   }
   return 0;
@@ -213,7 +224,8 @@ int runMatch(const StereoArgs& a, bool downscale_given, bool algo_given) {
 int runRenderCalibration(const StereoArgs& a) {
   const Scene scene = sceneOf(a.scene_path);
   const stereo::ChessboardOptions board = boardOf(a);
-  if (a.views < 1 || a.views > 200) throw InputError(ExitCode::kUsage, "--views must be in [1, 200]");
+  if (a.views < 1 || a.views > 200)
+    throw InputError(ExitCode::kUsage, "--views must be in [1, 200]");
   const auto pairs = pipeline::renderCalibrationViews(scene, rigOf(a), board, a.views, a.seed);
   makeFolder(a.out);
   std::string l;
@@ -229,9 +241,11 @@ int runRenderCalibration(const StereoArgs& a) {
   writeFileAtomically((fs::path(a.out) / "left.txt").string(), l);
   writeFileAtomically((fs::path(a.out) / "right.txt").string(), r);
   if (!a.quiet) {
-    fmt::print("{} chessboard pairs ({}x{} inner corners, {} m) of the {} rig, baseline {} m: {}/left.txt, right.txt\n",
-               pairs.size(), board.cols, board.rows, board.square_m, a.horizontal ? "horizontal" : "vertical",
-               a.baseline_m, a.out);
+    fmt::print(
+        "{} chessboard pairs ({}x{} inner corners, {} m) of the {} rig, baseline {} m: "
+        "{}/left.txt, right.txt\n",
+        pairs.size(), board.cols, board.rows, board.square_m,
+        a.horizontal ? "horizontal" : "vertical", a.baseline_m, a.out);
   }
   return 0;
 }
@@ -245,27 +259,28 @@ int runRenderScene(const StereoArgs& a) {
   makeFolder(a.out);
   stereo::writePng((fs::path(a.out) / "left.png").string(), pair.image1);
   stereo::writePng((fs::path(a.out) / "right.png").string(), pair.image2);
-  if (!a.quiet) fmt::print("wrote {}/left.png and right.png (camera 1 = the scene's camera)\n", a.out);
+  if (!a.quiet)
+    fmt::print("wrote {}/left.png and right.png (camera 1 = the scene's camera)\n", a.out);
   return 0;
 }
 
 // ---------------------------------------------------------------- compare
 
-
 struct SensorRow {
   stereo::DepthComparison depth;
-  double frame_ms = 0.0;     ///< producing the depth frame (render + noise, or render 2 + match)
-  double match_ms = 0.0;     ///< stereo only: rectify + match + reproject
+  double frame_ms = 0.0;  ///< producing the depth frame (render + noise, or render 2 + match)
+  double match_ms = 0.0;  ///< stereo only: rectify + match + reproject
   double perceive_ms = 0.0;
   int found = 0;
   int truth = 0;
-  int matched = 0;              ///< truth objects with a perceived footprint overlapping (IoU > 0.3)
+  int matched = 0;  ///< truth objects with a perceived footprint overlapping (IoU > 0.3)
   double centroid_err_m = 0.0;  ///< mean over matched
   double iou = 0.0;             ///< mean best IoU over all truth objects
   std::string status;
 };
 
-void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth, int downscale, SensorRow* row) {
+void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth, int downscale,
+                  SensorRow* row) {
   const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
   perception::PerceptionInput input;
   input.cloud = &cloud;
@@ -274,9 +289,11 @@ void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth,
   const auto t0 = std::chrono::steady_clock::now();
   // As `run --sensor stereo` (stereoPerceptionDecimation).
   perception::PerceptionOptions options;
-  if (downscale > 1) options.decimation = pipeline::stereoPerceptionDecimation(options.decimation, downscale);
+  if (downscale > 1)
+    options.decimation = pipeline::stereoPerceptionDecimation(options.decimation, downscale);
   const perception::PerceptionResult seen = perception::perceive(input, options);
-  row->perceive_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  row->perceive_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   row->status = perception::perceptionStatusName(seen.status);
   row->found = static_cast<int>(seen.objects.size());
   row->truth = static_cast<int>(truth.models.size());
@@ -296,7 +313,8 @@ void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth,
     }
   }
   row->centroid_err_m = row->matched ? err / row->matched : std::nan("");
-  row->iou = truth.models.empty() ? std::nan("") : iou_sum / static_cast<double>(truth.models.size());
+  row->iou =
+      truth.models.empty() ? std::nan("") : iou_sum / static_cast<double>(truth.models.size());
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -304,14 +322,17 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
-  if (a.scenes.empty()) throw InputError(ExitCode::kUsage, "stereo compare: give at least one scene file");
+  if (a.scenes.empty())
+    throw InputError(ExitCode::kUsage, "stereo compare: give at least one scene file");
   std::vector<Scene> scenes;
   for (const auto& p : a.scenes) scenes.push_back(readScene(p));
   const stereo::MatchOptions match = matchOptionsOf(a, downscale_given, algo_given);
   const pipeline::StereoRigOptions rig = rigOf(a);
-  std::string out = "| scene | sensor | coverage (table) | depth err median / p90 | table err median / p90 | "
-                    "frame ms (match ms) | objects found / true | matched | centroid err | mean IoU | perceive ms |\n"
-                    "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string out =
+      "| scene | sensor | coverage (table) | depth err median / p90 | table err median / p90 | "
+      "frame ms (match ms) | objects found / true | matched | centroid err | mean IoU | perceive "
+      "ms |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::map<std::string, stereo::StereoCalibration> calibrations;  // per camera setup
   for (size_t s = 0; s < scenes.size(); ++s) {
     const Scene& scene = scenes[s];
@@ -320,12 +341,15 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
       calib = stereo::loadCalibration(a.calib);
       calib.camera1_to_scene = cameraPose(scene.camera);
     } else {
-      const stereo::CalibrationResult r = pipeline::calibrateSimRig(scene, rig, boardOf(a), a.views, a.seed);
-      if (!r.ok()) throw InputError(ExitCode::kInvalidContent, "stereo compare: calibration failed: " + r.message);
+      const stereo::CalibrationResult r =
+          pipeline::calibrateSimRig(scene, rig, boardOf(a), a.views, a.seed);
+      if (!r.ok())
+        throw InputError(ExitCode::kInvalidContent,
+                         "stereo compare: calibration failed: " + r.message);
       calib = r.calibration;
       if (!a.quiet) {
-        fmt::print("{}: calibrated from {} rendered views, baseline {:.5f} m, rms {:.3f} px\n", scene.name,
-                   calib.views, calib.baselineM(), calib.rms_px);
+        fmt::print("{}: calibrated from {} rendered views, baseline {:.5f} m, rms {:.3f} px\n",
+                   scene.name, calib.views, calib.baselineM(), calib.rms_px);
       }
     }
     const PerfectPerceptionResult truth = perceiveGroundTruth(scene);
@@ -357,16 +381,19 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
     for (const auto* row : {&kinect, &st}) {
       const bool is_stereo = row == &st;
       out += fmt::format(
-          "| {} | {} | {:.1f} % ({:.1f} %) | {:.1f} / {:.1f} mm | {:.1f} / {:.1f} mm | {:.0f}{} | {} / {} | {} | "
+          "| {} | {} | {:.1f} % ({:.1f} %) | {:.1f} / {:.1f} mm | {:.1f} / {:.1f} mm | {:.0f}{} | "
+          "{} / {} | {} | "
           "{:.1f} mm | {:.2f} | {:.0f} |\n",
           scene.name,
-          is_stereo ? fmt::format("stereo {} /{}", stereo::algorithmName(match.algorithm), match.downscale)
+          is_stereo ? fmt::format("stereo {} /{}", stereo::algorithmName(match.algorithm),
+                                  match.downscale)
                     : std::string("Kinect-like"),
-          100 * row->depth.coverage(), 100 * row->depth.tableCoverage(), 1000 * row->depth.median_error_m,
-          1000 * row->depth.p90_error_m, 1000 * row->depth.table_median_error_m, 1000 * row->depth.table_p90_error_m,
+          100 * row->depth.coverage(), 100 * row->depth.tableCoverage(),
+          1000 * row->depth.median_error_m, 1000 * row->depth.p90_error_m,
+          1000 * row->depth.table_median_error_m, 1000 * row->depth.table_p90_error_m,
           row->frame_ms, is_stereo ? fmt::format(" ({:.0f})", row->match_ms) : std::string(),
-          row->status == "ok" ? std::to_string(row->found) : row->status, row->truth,
-          row->matched, 1000 * row->centroid_err_m, row->iou, row->perceive_ms);
+          row->status == "ok" ? std::to_string(row->found) : row->status, row->truth, row->matched,
+          1000 * row->centroid_err_m, row->iou, row->perceive_ms);
     }
   }
   fmt::print("{}", out);
@@ -384,15 +411,20 @@ Command addStereoCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("stereo", describe("stereo"));
   cmd->require_subcommand(1);
 
-  CLI::App* cal = cmd->add_subcommand("calibrate", "Calibrate a stereo rig from chessboard image pairs");
-  cal->add_option("--left", a->left_list, "text file listing camera 1's images, one per line")->required();
-  cal->add_option("--right", a->right_list, "text file listing camera 2's images, same pairs, same order")->required();
+  CLI::App* cal =
+      cmd->add_subcommand("calibrate", "Calibrate a stereo rig from chessboard image pairs");
+  cal->add_option("--left", a->left_list, "text file listing camera 1's images, one per line")
+      ->required();
+  cal->add_option("--right", a->right_list,
+                  "text file listing camera 2's images, same pairs, same order")
+      ->required();
   cal->add_option("--board", a->board, "inner corners COLSxROWS")->capture_default_str();
   cal->add_option("--square", a->square_m, "side of a square, m")->capture_default_str();
   cal->add_option("--min-views", a->min_views, "pairs with the board found in both images needed")
       ->capture_default_str()
       ->check(CLI::Range(3, 1000));
-  cal->add_option("--scene", a->scene_path, "set camera 1's pose in the scene frame from this scene's camera");
+  cal->add_option("--scene", a->scene_path,
+                  "set camera 1's pose in the scene frame from this scene's camera");
   cal->add_option("--out", a->out, "folder for calibration.yaml and rectified_NN.png")->required();
   cal->add_flag("-q,--quiet", a->quiet, "print nothing on success");
 
@@ -403,41 +435,54 @@ Command addStereoCommand(CLI::App& app) {
     sub->add_option("--downscale", a->downscale, "match images shrunk by this factor")
         ->capture_default_str()
         ->check(CLI::Range(1, 16));
-    sub->add_option("--params", a->params, "matcher parameters (OpenCV YAML, as written by the library)");
+    sub->add_option("--params", a->params,
+                    "matcher parameters (OpenCV YAML, as written by the library)");
   };
-  CLI::App* match = cmd->add_subcommand("match", "Match a stereo pair into a point cloud (scene frame)");
+  CLI::App* match =
+      cmd->add_subcommand("match", "Match a stereo pair into a point cloud (scene frame)");
   match->add_option("left", a->left_image, "camera 1's image")->required();
   match->add_option("right", a->right_image, "camera 2's image")->required();
-  match->add_option("--calib", a->calib, "calibration folder (or its calibration.yaml)")->required();
+  match->add_option("--calib", a->calib, "calibration folder (or its calibration.yaml)")
+      ->required();
   add_match_options(match);
   match->add_option("--out", a->out, "point cloud, .pcd (organised, x y z rgb)")->required();
   match->add_flag("-q,--quiet", a->quiet, "print nothing on success");
 
   auto add_rig_options = [a](CLI::App* sub) {
-    sub->add_flag("--horizontal", a->horizontal, "cameras side by side (default: one above the other, the thesis's)");
-    sub->add_option("--baseline", a->baseline_m, "distance between the cameras, m")->capture_default_str();
+    sub->add_flag("--horizontal", a->horizontal,
+                  "cameras side by side (default: one above the other, the thesis's)");
+    sub->add_option("--baseline", a->baseline_m, "distance between the cameras, m")
+        ->capture_default_str();
   };
-  CLI::App* rc = cmd->add_subcommand("render-calibration", "Render the simulated rig's chessboard views");
-  rc->add_option("scene", a->scene_path, "scene whose camera is camera 1 (default: the embedded scene)");
+  CLI::App* rc =
+      cmd->add_subcommand("render-calibration", "Render the simulated rig's chessboard views");
+  rc->add_option("scene", a->scene_path,
+                 "scene whose camera is camera 1 (default: the embedded scene)");
   rc->add_option("--views", a->views, "number of pairs")->capture_default_str();
   rc->add_option("--seed", a->seed, "seeds the board poses")->capture_default_str();
   rc->add_option("--board", a->board, "inner corners COLSxROWS")->capture_default_str();
   rc->add_option("--square", a->square_m, "side of a square, m")->capture_default_str();
   add_rig_options(rc);
-  rc->add_option("--out", a->out, "folder for left_NN.png, right_NN.png, left.txt, right.txt")->required();
+  rc->add_option("--out", a->out, "folder for left_NN.png, right_NN.png, left.txt, right.txt")
+      ->required();
   rc->add_flag("-q,--quiet", a->quiet, "print nothing on success");
 
-  CLI::App* rs = cmd->add_subcommand("render", "Render the simulated rig's view of a scene (textured)");
+  CLI::App* rs =
+      cmd->add_subcommand("render", "Render the simulated rig's view of a scene (textured)");
   rs->add_option("scene", a->scene_path, "scene file (default: the embedded scene)");
   add_rig_options(rs);
   rs->add_option("--out", a->out, "folder for left.png and right.png")->required();
   rs->add_flag("-q,--quiet", a->quiet, "print nothing on success");
 
-  CLI::App* cmp = cmd->add_subcommand("compare", "Kinect-like camera vs stereo rig on scenes (markdown table)");
+  CLI::App* cmp =
+      cmd->add_subcommand("compare", "Kinect-like camera vs stereo rig on scenes (markdown table)");
   cmp->add_option("scenes", a->scenes, "scene files")->required();
-  cmp->add_option("--calib", a->calib, "calibration folder (default: calibrate from rendered chessboard views)");
-  cmp->add_option("--views", a->views, "rendered chessboard views when calibrating")->capture_default_str();
-  cmp->add_option("--seed", a->seed, "seeds the board poses and the Kinect-like noise")->capture_default_str();
+  cmp->add_option("--calib", a->calib,
+                  "calibration folder (default: calibrate from rendered chessboard views)");
+  cmp->add_option("--views", a->views, "rendered chessboard views when calibrating")
+      ->capture_default_str();
+  cmp->add_option("--seed", a->seed, "seeds the board poses and the Kinect-like noise")
+      ->capture_default_str();
   add_match_options(cmp);
   add_rig_options(cmp);
   cmp->add_option("--out", a->out, "also write the table to this file");

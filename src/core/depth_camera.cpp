@@ -20,8 +20,10 @@ void require(bool ok, const std::string& what, double value) {
 }  // namespace
 
 CameraIntrinsics CameraIntrinsics::fromFovy(int width, int height, double fovy_deg) {
-  require(width > 0 && height > 0, "CameraIntrinsics: width and height must be > 0", width * 1.0 * height);
-  require(fovy_deg > 0 && fovy_deg < 180, "CameraIntrinsics: fovy_deg must be in (0, 180)", fovy_deg);
+  require(width > 0 && height > 0, "CameraIntrinsics: width and height must be > 0",
+          width * 1.0 * height);
+  require(fovy_deg > 0 && fovy_deg < 180, "CameraIntrinsics: fovy_deg must be in (0, 180)",
+          fovy_deg);
   CameraIntrinsics k;
   k.width = width;
   k.height = height;
@@ -36,12 +38,14 @@ bool CameraIntrinsics::projectsInside(const Eigen::Vector3d& p, double margin_px
   if (!(p.z() > 0)) return false;
   const double u = fx * p.x() / p.z() + cx;
   const double v = fy * p.y() / p.z() + cy;
-  return u >= margin_px && v >= margin_px && u <= width - 1 - margin_px && v <= height - 1 - margin_px;
+  return u >= margin_px && v >= margin_px && u <= width - 1 - margin_px &&
+         v <= height - 1 - margin_px;
 }
 
 void CameraIntrinsics::validate() const {
   require(width > 0 && width <= 100000, "CameraIntrinsics::width must be in [1, 100000]", width);
-  require(height > 0 && height <= 100000, "CameraIntrinsics::height must be in [1, 100000]", height);
+  require(height > 0 && height <= 100000, "CameraIntrinsics::height must be in [1, 100000]",
+          height);
   require(std::isfinite(fx) && fx > 0, "CameraIntrinsics::fx must be > 0", fx);
   require(std::isfinite(fy) && fy > 0, "CameraIntrinsics::fy must be > 0", fy);
   require(std::isfinite(cx), "CameraIntrinsics::cx must be finite", cx);
@@ -49,17 +53,20 @@ void CameraIntrinsics::validate() const {
 }
 
 void DepthNoiseOptions::validate() const {
-  require(sigma_base_m >= 0 && sigma_base_m < 0.1, "DepthNoiseOptions::sigma_base_m must be in [0, 0.1)", sigma_base_m);
-  require(sigma_quadratic >= 0 && sigma_quadratic < 1, "DepthNoiseOptions::sigma_quadratic must be in [0, 1)",
-          sigma_quadratic);
+  require(sigma_base_m >= 0 && sigma_base_m < 0.1,
+          "DepthNoiseOptions::sigma_base_m must be in [0, 0.1)", sigma_base_m);
+  require(sigma_quadratic >= 0 && sigma_quadratic < 1,
+          "DepthNoiseOptions::sigma_quadratic must be in [0, 1)", sigma_quadratic);
   require(std::isfinite(sigma_z0_m), "DepthNoiseOptions::sigma_z0_m must be finite", sigma_z0_m);
-  require(baseline_m > 0 && baseline_m < 10, "DepthNoiseOptions::baseline_m must be in (0, 10)", baseline_m);
+  require(baseline_m > 0 && baseline_m < 10, "DepthNoiseOptions::baseline_m must be in (0, 10)",
+          baseline_m);
   require(disparity_step_px >= 0 && disparity_step_px < 10,
           "DepthNoiseOptions::disparity_step_px must be in [0, 10)", disparity_step_px);
   require(edge_jump_m > 0, "DepthNoiseOptions::edge_jump_m must be > 0", edge_jump_m);
-  require(edge_dropout >= 0 && edge_dropout <= 1, "DepthNoiseOptions::edge_dropout must be in [0, 1]", edge_dropout);
-  require(random_dropout >= 0 && random_dropout <= 1, "DepthNoiseOptions::random_dropout must be in [0, 1]",
-          random_dropout);
+  require(edge_dropout >= 0 && edge_dropout <= 1,
+          "DepthNoiseOptions::edge_dropout must be in [0, 1]", edge_dropout);
+  require(random_dropout >= 0 && random_dropout <= 1,
+          "DepthNoiseOptions::random_dropout must be in [0, 1]", random_dropout);
   require(min_range_m >= 0 && min_range_m < max_range_m,
           "DepthNoiseOptions::min_range_m must be in [0, max_range_m)", min_range_m);
 }
@@ -86,7 +93,8 @@ Pose cameraPose(const Camera& camera) {
 }
 
 Eigen::Vector3f DepthFrame::pointInCamera(int u, int v) const {
-  const float z = depth_m[static_cast<size_t>(v) * static_cast<size_t>(intrinsics.width) + static_cast<size_t>(u)];
+  const float z = depth_m[static_cast<size_t>(v) * static_cast<size_t>(intrinsics.width) +
+                          static_cast<size_t>(u)];
   if (!std::isfinite(z)) return Eigen::Vector3f::Constant(kNaN);
   return {static_cast<float>((u - intrinsics.cx) / intrinsics.fx) * z,
           static_cast<float>((v - intrinsics.cy) / intrinsics.fy) * z, z};
@@ -113,8 +121,9 @@ void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise) {
   const int w = intrinsics.width, h = intrinsics.height;
   const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
   if (frame.depth_m.size() != n) {
-    throw std::invalid_argument("applyDepthNoise: depth image has " + std::to_string(frame.depth_m.size()) +
-                                " pixels, intrinsics say " + std::to_string(n));
+    throw std::invalid_argument("applyDepthNoise: depth image has " +
+                                std::to_string(frame.depth_m.size()) + " pixels, intrinsics say " +
+                                std::to_string(n));
   }
   const std::vector<float> exact = frame.depth_m;
   std::mt19937 rng(noise.seed);
@@ -136,7 +145,8 @@ void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise) {
       for (int k = 0; k < 4 && !edge; ++k) {
         const int uu = u + du[k], vv = v + dv[k];
         if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
-        const double zn = exact[static_cast<size_t>(vv) * static_cast<size_t>(w) + static_cast<size_t>(uu)];
+        const double zn =
+            exact[static_cast<size_t>(vv) * static_cast<size_t>(w) + static_cast<size_t>(uu)];
         edge = !std::isfinite(zn) || std::abs(zn - z) > noise.edge_jump_m;
       }
       if (drop < (edge ? noise.edge_dropout : noise.random_dropout)) continue;
@@ -144,7 +154,8 @@ void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise) {
       const double dz = z - noise.sigma_z0_m;
       z += g * (noise.sigma_base_m + noise.sigma_quadratic * dz * dz);
       if (noise.disparity_step_px > 0 && z > 0) {
-        const double disparity = std::round(fb / z / noise.disparity_step_px) * noise.disparity_step_px;
+        const double disparity =
+            std::round(fb / z / noise.disparity_step_px) * noise.disparity_step_px;
         if (disparity <= 0) continue;
         z = fb / disparity;
       }
@@ -170,7 +181,8 @@ DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraInt
   std::vector<double> exact(n, std::numeric_limits<double>::quiet_NaN());
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
-      const Eigen::Vector3d ray_cam((u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy, 1.0);
+      const Eigen::Vector3d ray_cam((u - intrinsics.cx) / intrinsics.fx,
+                                    (v - intrinsics.cy) / intrinsics.fy, 1.0);
       const double norm = ray_cam.norm();
       const Eigen::Vector3d dir = r * (ray_cam / norm);
       double t = std::numeric_limits<double>::infinity();
@@ -182,7 +194,8 @@ DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraInt
       }
       const double max_t = std::isfinite(t) ? t : 1e9;
       if (const auto hit = caster.cast(origin, dir, max_t)) t = std::min(t, hit->distance);
-      if (std::isfinite(t)) exact[static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u)] = t / norm;
+      if (std::isfinite(t))
+        exact[static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u)] = t / norm;
     }
   }
 
@@ -194,9 +207,10 @@ DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraInt
 }
 
 DepthFrame renderDepth(const Scene& scene, const DepthNoiseOptions& noise) {
-  return renderDepth(scene, scene.camera,
-                     CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg),
-                     noise);
+  return renderDepth(
+      scene, scene.camera,
+      CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg),
+      noise);
 }
 
 }  // namespace tableclear

@@ -18,11 +18,13 @@ bool insideConvex(const std::vector<Eigen::Vector3d>& poly, double x, double y) 
 
 }  // namespace
 
-double footprintIoU(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, double cell_m) {
+double footprintIoU(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                    double cell_m) {
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   for (const auto* poly : {&a, &b}) {
     for (const auto& p : *poly) {
-      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()),
+      y1 = std::max(y1, p.y());
     }
   }
   long inter = 0, uni = 0;

@@ -151,9 +151,7 @@ std::vector<Eigen::Vector2d> convexHull2d(const std::vector<Eigen::Vector2d>& po
   std::vector<Eigen::Vector2d> hull;
   if (status == 0) {
     vertexT* vertex;
-    FORALLvertices {
-      hull.push_back(points[static_cast<size_t>(qh_pointid(qh, vertex->point))]);
-    }
+    FORALLvertices { hull.push_back(points[static_cast<size_t>(qh_pointid(qh, vertex->point))]); }
   }
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 #include <limits>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
 
@@ -68,7 +68,8 @@ bool TablePlane::containsProjection(const Eigen::Vector3d& p, double margin) con
   return true;
 }
 
-bool footprintContains(const ObjectModel& model, const TablePlane& table, const Eigen::Vector3d& p) {
+bool footprintContains(const ObjectModel& model, const TablePlane& table,
+                       const Eigen::Vector3d& p) {
   const auto& poly = model.footprint;
   if (poly.size() < 3) return false;
   const Eigen::Vector3d q = table.project(p);
@@ -133,7 +134,8 @@ std::optional<ObjectModel> buildObjectModel(const std::string& name,
   const Eigen::Vector3d origin = -table.d * table.normal;
   // A midpoint of two points projects to the midpoint of their projections, so the hull
   // candidates serve the 2D hull as well.
-  const std::vector<Eigen::Vector3d>& outline_input = hull_candidates ? *hull_candidates : m.top_points;
+  const std::vector<Eigen::Vector3d>& outline_input =
+      hull_candidates ? *hull_candidates : m.top_points;
   std::vector<Eigen::Vector2d> flat;
   flat.reserve(outline_input.size());
   for (const auto& top : outline_input) {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
-#include <string>
 #include <stdexcept>
+#include <string>
+#include <unordered_map>
 
 #include "tableclear/core/raycast.hpp"
 
@@ -12,8 +12,9 @@ namespace tableclear {
 
 void PerfectPerceptionOptions::validate() const {
   if (!(grid_step_m > 1e-4 && grid_step_m < 0.1)) {
-    throw std::invalid_argument("PerfectPerceptionOptions::grid_step_m must be in (1e-4, 0.1) m, got " +
-                                std::to_string(grid_step_m));
+    throw std::invalid_argument(
+        "PerfectPerceptionOptions::grid_step_m must be in (1e-4, 0.1) m, got " +
+        std::to_string(grid_step_m));
   }
   if (min_points < 3) {
     throw std::invalid_argument("PerfectPerceptionOptions::min_points must be >= 3, got " +
@@ -27,8 +28,8 @@ PerfectPerceptionResult perceiveGroundTruth(const Scene& scene,
   PerfectPerceptionResult result;
   const Eigen::Vector2d lo = scene.table.center - 0.5 * scene.table.size;
   const Eigen::Vector2d hi = scene.table.center + 0.5 * scene.table.size;
-  result.table.outline = {{lo.x(), lo.y(), 0}, {hi.x(), lo.y(), 0}, {hi.x(), hi.y(), 0},
-                          {lo.x(), hi.y(), 0}};
+  result.table.outline = {
+      {lo.x(), lo.y(), 0}, {hi.x(), lo.y(), 0}, {hi.x(), hi.y(), 0}, {lo.x(), hi.y(), 0}};
 
   const SceneRaycaster caster(scene);
   const int n = caster.size();
@@ -40,7 +41,9 @@ PerfectPerceptionResult perceiveGroundTruth(const Scene& scene,
   std::vector<std::vector<Eigen::Vector3d>> seen(static_cast<size_t>(n));
   // Grid cell of each seen point, for the hull pre-filter below.
   std::vector<std::unordered_map<std::int64_t, double>> heights(static_cast<size_t>(n));
-  auto cellKey = [](long ix, long iy) { return (static_cast<std::int64_t>(ix) << 32) ^ (iy & 0xffffffff); };
+  auto cellKey = [](long ix, long iy) {
+    return (static_cast<std::int64_t>(ix) << 32) ^ (iy & 0xffffffff);
+  };
   for (int i = 0; i < n; ++i) {
     const auto& b = caster.bounds(i);
     if (b.max().z() < kMinHeight) continue;

@@ -29,8 +29,10 @@ bool overlap(const Footprint& a, const Footprint& b, double gap) {
   for (const Eigen::Matrix2d* r : {&ra, &rb}) {
     for (int k = 0; k < 2; ++k) {
       const Eigen::Vector2d axis = r->col(k);
-      const double pa = a.half.x() * std::abs(ra.col(0).dot(axis)) + a.half.y() * std::abs(ra.col(1).dot(axis));
-      const double pb = b.half.x() * std::abs(rb.col(0).dot(axis)) + b.half.y() * std::abs(rb.col(1).dot(axis));
+      const double pa =
+          a.half.x() * std::abs(ra.col(0).dot(axis)) + a.half.y() * std::abs(ra.col(1).dot(axis));
+      const double pb =
+          b.half.x() * std::abs(rb.col(0).dot(axis)) + b.half.y() * std::abs(rb.col(1).dot(axis));
       if (std::abs(t.dot(axis)) > pa + pb + gap) return false;
     }
   }
@@ -46,7 +48,9 @@ class Uniform {
     const double u = static_cast<double>(rng_() >> 5) * (1.0 / 134217728.0);  // [0, 1)
     return lo + (hi - lo) * u;
   }
-  int index(int n) { return std::min(n - 1, static_cast<int>((*this)(0.0, static_cast<double>(n)))); }
+  int index(int n) {
+    return std::min(n - 1, static_cast<int>((*this)(0.0, static_cast<double>(n))));
+  }
 
  private:
   std::mt19937 rng_;
@@ -57,7 +61,9 @@ std::array<Eigen::Vector2d, 4> corners(const Footprint& f) {
   std::array<Eigen::Vector2d, 4> out;
   int k = 0;
   for (double sx : {-1.0, 1.0}) {
-    for (double sy : {-1.0, 1.0}) out[static_cast<size_t>(k++)] = f.center + r * Eigen::Vector2d(sx * f.half.x(), sy * f.half.y());
+    for (double sy : {-1.0, 1.0})
+      out[static_cast<size_t>(k++)] =
+          f.center + r * Eigen::Vector2d(sx * f.half.x(), sy * f.half.y());
   }
   return out;
 }
@@ -71,13 +77,17 @@ struct View {
       : scene_to_camera(cameraPose(o.camera).inverse()),
         k(CameraIntrinsics::fromFovy(o.camera.width, o.camera.height, o.camera.fovy_deg)),
         margin_px(o.view_margin_px) {}
-  bool sees(const Eigen::Vector3d& p) const { return k.projectsInside(scene_to_camera * p, margin_px); }
+  bool sees(const Eigen::Vector3d& p) const {
+    return k.projectsInside(scene_to_camera * p, margin_px);
+  }
 };
 
 /// Inside the region, the reach circle and the view, from `bottom` to `top` (z).
-bool insideRegion(const Footprint& f, double bottom, double top, const ClutterSceneOptions& o, const View& view) {
+bool insideRegion(const Footprint& f, double bottom, double top, const ClutterSceneOptions& o,
+                  const View& view) {
   for (const Eigen::Vector2d& c : corners(f)) {
-    if ((c.array() < o.region_min.array()).any() || (c.array() > o.region_max.array()).any()) return false;
+    if ((c.array() < o.region_min.array()).any() || (c.array() > o.region_max.array()).any())
+      return false;
     if (c.norm() > o.reach_radius_m) return false;
     if (!view.sees({c.x(), c.y(), bottom}) || !view.sees({c.x(), c.y(), top})) return false;
   }
@@ -123,7 +133,8 @@ Item randomItem(Uniform& u, const ClutterSceneOptions& o) {
 
 /// Smallest distance s along `dir` from `anchor`'s centre at which `f` keeps `gap` from it
 /// (bisection: the positions within `gap` of a convex footprint form an interval along a ray).
-double contactDistance(Footprint f, const Footprint& anchor, const Eigen::Vector2d& dir, double gap) {
+double contactDistance(Footprint f, const Footprint& anchor, const Eigen::Vector2d& dir,
+                       double gap) {
   double lo = 0.0, hi = anchor.half.norm() + f.half.norm() + gap + 0.01;
   for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -135,13 +146,16 @@ double contactDistance(Footprint f, const Footprint& anchor, const Eigen::Vector
 
 /// Puts `it` against a random earlier table object (or near the middle of the region when there
 /// is none) where it keeps min_gap_m from all; false when max_attempts run out.
-bool placeOnTable(Uniform& u, const ClutterSceneOptions& o, const View& view, std::vector<Item>& table, Item it) {
+bool placeOnTable(Uniform& u, const ClutterSceneOptions& o, const View& view,
+                  std::vector<Item>& table, Item it) {
   const Eigen::Vector2d lo = o.region_min, hi = o.region_max, mid = 0.5 * (lo + hi);
   for (int attempt = 0; attempt < o.max_attempts; ++attempt) {
     if (table.empty()) {
-      it.footprint.center = mid + Eigen::Vector2d(u(-0.25, 0.25) * (hi.x() - lo.x()), u(-0.25, 0.25) * (hi.y() - lo.y()));
+      it.footprint.center = mid + Eigen::Vector2d(u(-0.25, 0.25) * (hi.x() - lo.x()),
+                                                  u(-0.25, 0.25) * (hi.y() - lo.y()));
     } else {
-      const Footprint& anchor = table[static_cast<size_t>(u.index(static_cast<int>(table.size())))].footprint;
+      const Footprint& anchor =
+          table[static_cast<size_t>(u.index(static_cast<int>(table.size())))].footprint;
       const double angle = u(-M_PI, M_PI);
       const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
       it.footprint.yaw = u(-M_PI, M_PI);
@@ -149,8 +163,9 @@ bool placeOnTable(Uniform& u, const ClutterSceneOptions& o, const View& view, st
       it.footprint.center = anchor.center + contactDistance(it.footprint, anchor, dir, gap) * dir;
     }
     if (!insideRegion(it.footprint, 0.0, it.height, o, view)) continue;
-    const bool free = std::none_of(table.begin(), table.end(),
-                                   [&](const Item& other) { return overlap(it.footprint, other.footprint, o.min_gap_m); });
+    const bool free = std::none_of(table.begin(), table.end(), [&](const Item& other) {
+      return overlap(it.footprint, other.footprint, o.min_gap_m);
+    });
     if (!free) continue;
     table.push_back(it);
     return true;
@@ -159,7 +174,8 @@ bool placeOnTable(Uniform& u, const ClutterSceneOptions& o, const View& view, st
 }
 
 /// One layout attempt; false when an object found no place.
-bool layout(Uniform& u, const ClutterSceneOptions& o, std::vector<Item>& table, std::vector<Item>& stacked) {
+bool layout(Uniform& u, const ClutterSceneOptions& o, std::vector<Item>& table,
+            std::vector<Item>& stacked) {
   const View view(o);
   const int n_stacked = static_cast<int>(std::lround(o.stack_fraction * o.objects));
   for (int i = 0; i < o.objects - n_stacked; ++i) {
@@ -170,25 +186,30 @@ bool layout(Uniform& u, const ClutterSceneOptions& o, std::vector<Item>& table, 
     std::vector<int> bases;
     for (int k = 0; k < static_cast<int>(table.size()); ++k) {
       const Item& b = table[static_cast<size_t>(k)];
-      if (b.object.shape == ShapeType::kBox && !b.carries && 2 * b.footprint.half.x() >= o.across_min_m + 0.005 &&
+      if (b.object.shape == ShapeType::kBox && !b.carries &&
+          2 * b.footprint.half.x() >= o.across_min_m + 0.005 &&
           2 * b.footprint.half.y() >= std::max(o.length_min_m, o.across_min_m) + 0.005) {
         bases.push_back(k);
       }
     }
     if (bases.empty()) break;  // the rest go on the table below
-    Item& base = table[static_cast<size_t>(bases[static_cast<size_t>(u.index(static_cast<int>(bases.size())))])];
+    Item& base = table[static_cast<size_t>(
+        bases[static_cast<size_t>(u.index(static_cast<int>(bases.size())))])];
     Item it;
     it.object.rgba = {u(0.2, 1.0), u(0.2, 1.0), u(0.2, 1.0), 1.0};
     it.object.shape = ShapeType::kBox;
     const double across = u(o.across_min_m, 2 * base.footprint.half.x() - 0.005);
-    const double length = u(std::max(o.length_min_m, across), std::max(2 * base.footprint.half.y() - 0.005, across));
+    const double length =
+        u(std::max(o.length_min_m, across), std::max(2 * base.footprint.half.y() - 0.005, across));
     const double height = u(0.03, std::max(0.03, std::min(across, 0.07)));
     it.object.size = {across, length, height};
     it.object.mass = massOf(across * length * height, o);
     it.footprint.half = 0.5 * it.object.size.head<2>();
     it.footprint.yaw = base.footprint.yaw;
     const Eigen::Vector2d slack = base.footprint.half - it.footprint.half;
-    it.footprint.center = base.footprint.center + base.footprint.axes() * Eigen::Vector2d(u(-0.5, 0.5) * slack.x(), u(-0.5, 0.5) * slack.y());
+    it.footprint.center =
+        base.footprint.center +
+        base.footprint.axes() * Eigen::Vector2d(u(-0.5, 0.5) * slack.x(), u(-0.5, 0.5) * slack.y());
     it.height = base.height;  // its bottom
     if (!insideRegion(it.footprint, base.height, base.height + height, o, view)) {
       base.carries = true;  // not this base again; this object tries the next one
@@ -208,15 +229,23 @@ bool layout(Uniform& u, const ClutterSceneOptions& o, std::vector<Item>& table, 
 }  // namespace
 
 void ClutterSceneOptions::validate() const {
-  auto bad = [](const std::string& what) { throw std::invalid_argument("ClutterSceneOptions: " + what); };
+  auto bad = [](const std::string& what) {
+    throw std::invalid_argument("ClutterSceneOptions: " + what);
+  };
   if (objects < 1 || objects > 64) bad("objects must be in 1..64, got " + std::to_string(objects));
-  if (!(stack_fraction >= 0.0 && stack_fraction <= 0.5)) bad("stack_fraction must be in [0, 0.5], got " + std::to_string(stack_fraction));
-  if (!(cylinder_probability >= 0.0 && cylinder_probability <= 1.0)) bad("cylinder_probability must be in [0, 1]");
-  if (!(across_min_m > 0.0 && across_min_m <= across_max_m)) bad("need 0 < across_min_m <= across_max_m");
-  if (!(length_min_m > 0.0 && length_min_m <= length_max_m)) bad("need 0 < length_min_m <= length_max_m");
-  if (!(mass_min_kg > 0.0 && mass_min_kg <= mass_max_kg)) bad("need 0 < mass_min_kg <= mass_max_kg");
+  if (!(stack_fraction >= 0.0 && stack_fraction <= 0.5))
+    bad("stack_fraction must be in [0, 0.5], got " + std::to_string(stack_fraction));
+  if (!(cylinder_probability >= 0.0 && cylinder_probability <= 1.0))
+    bad("cylinder_probability must be in [0, 1]");
+  if (!(across_min_m > 0.0 && across_min_m <= across_max_m))
+    bad("need 0 < across_min_m <= across_max_m");
+  if (!(length_min_m > 0.0 && length_min_m <= length_max_m))
+    bad("need 0 < length_min_m <= length_max_m");
+  if (!(mass_min_kg > 0.0 && mass_min_kg <= mass_max_kg))
+    bad("need 0 < mass_min_kg <= mass_max_kg");
   if (!(min_gap_m >= 0.0 && min_gap_m <= max_gap_m)) bad("need 0 <= min_gap_m <= max_gap_m");
-  if (!((region_min.array() < region_max.array()).all())) bad("region_min must be below region_max");
+  if (!((region_min.array() < region_max.array()).all()))
+    bad("region_min must be below region_max");
   if (!(reach_radius_m > 0.0)) bad("reach_radius_m must be > 0");
   if (!(view_margin_px >= 0.0)) bad("view_margin_px must be >= 0");
   if (max_attempts < 1) bad("max_attempts must be >= 1");
@@ -234,20 +263,23 @@ Scene generateClutteredScene(std::uint32_t seed, const ClutterSceneOptions& o) {
   }
   if (!ok) {
     throw std::runtime_error("generateClutteredScene: no room for " + std::to_string(o.objects) +
-                             " objects in the region after 20 layouts (seed " + std::to_string(seed) + ")");
+                             " objects in the region after 20 layouts (seed " +
+                             std::to_string(seed) + ")");
   }
   Scene scene;
   scene.camera = o.camera;
   scene.name = "clutter" + std::to_string(o.objects) + "_seed" + std::to_string(seed);
-  if (o.stack_fraction > 0) scene.name += "_stack" + std::to_string(std::lround(100 * o.stack_fraction));
+  if (o.stack_fraction > 0)
+    scene.name += "_stack" + std::to_string(std::lround(100 * o.stack_fraction));
   if (o.across_min_m != ClutterSceneOptions{}.across_min_m) {
     scene.name += "_min" + std::to_string(std::lround(1000 * o.across_min_m)) + "mm";
   }
   auto add = [&](Item& it, double bottom) {
     it.object.name = "obj" + std::to_string(scene.objects.size());
     const double h = it.object.shape == ShapeType::kBox ? it.object.size.z() : it.object.length;
-    it.object.pose = poseFromXyzRpy({it.footprint.center.x(), it.footprint.center.y(), bottom + 0.5 * h},
-                                    {0, 0, it.object.shape == ShapeType::kBox ? it.footprint.yaw : 0.0});
+    it.object.pose =
+        poseFromXyzRpy({it.footprint.center.x(), it.footprint.center.y(), bottom + 0.5 * h},
+                       {0, 0, it.object.shape == ShapeType::kBox ? it.footprint.yaw : 0.0});
     scene.objects.push_back(it.object);
   };
   for (Item& it : table) add(it, 0.0);
@@ -257,12 +289,14 @@ Scene generateClutteredScene(std::uint32_t seed, const ClutterSceneOptions& o) {
 
 Scene randomClutteredScene(int count, std::uint32_t seed, const RandomSceneOptions& o) {
   std::mt19937 rng(seed);
-  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   Scene scene;
   const double side = std::sqrt(o.area_per_object_m2 * std::max(count, 1));
-  std::vector<Footprint> placed;             // objects standing on the table
-  std::vector<double> top;                   // their heights
-  std::vector<char> covered;                 // already carries an object
+  std::vector<Footprint> placed;  // objects standing on the table
+  std::vector<double> top;        // their heights
+  std::vector<char> covered;      // already carries an object
   for (int i = 0; i < count; ++i) {
     SceneObject obj;
     obj.name = "obj" + std::to_string(i);
@@ -287,14 +321,16 @@ Scene randomClutteredScene(int count, std::uint32_t seed, const RandomSceneOptio
     bool done = false;
     // A stack: a small box on a free earlier box, inside its top.
     if (!is_cylinder && !placed.empty() && uniform(0, 1) < o.stack_probability) {
-      const int base = std::uniform_int_distribution<int>(0, static_cast<int>(placed.size()) - 1)(rng);
+      const int base =
+          std::uniform_int_distribution<int>(0, static_cast<int>(placed.size()) - 1)(rng);
       const Footprint& b = placed[static_cast<size_t>(base)];
       if (!covered[static_cast<size_t>(base)] && b.half.minCoeff() > 0.022) {
         obj.size.x() = std::min(obj.size.x(), 2 * b.half.minCoeff() - 0.005);
         obj.size.y() = std::min(obj.size.y(), 2 * b.half.maxCoeff() - 0.005);
         obj.size.x() = std::max(obj.size.x(), 0.035);
-        obj.pose = poseFromXyzRpy({b.center.x(), b.center.y(), top[static_cast<size_t>(base)] + 0.5 * obj.size.z()},
-                                  {0, 0, b.yaw});
+        obj.pose = poseFromXyzRpy(
+            {b.center.x(), b.center.y(), top[static_cast<size_t>(base)] + 0.5 * obj.size.z()},
+            {0, 0, b.yaw});
         covered[static_cast<size_t>(base)] = 1;
         done = true;
       }

@@ -84,8 +84,8 @@ std::optional<double> rayMesh(const Eigen::Vector3d& o, const Eigen::Vector3d& d
 }
 
 /// Slab test on an axis-aligned box in the scene frame (cull before the exact test).
-bool hitsBounds(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o,
-                const Eigen::Vector3d& d, double max_distance) {
+bool hitsBounds(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                double max_distance) {
   double t0 = 0.0, t1 = max_distance;
   for (int k = 0; k < 3; ++k) {
     if (std::abs(d[k]) < 1e-15) {
@@ -125,9 +125,12 @@ std::optional<double> SceneRaycaster::castObject(int i, const Eigen::Vector3d& o
   const Eigen::Vector3d o = inv * origin;
   const Eigen::Vector3d d = inv.linear() * direction;
   switch (object.shape) {
-    case ShapeType::kBox: return rayBox(o, d, 0.5 * object.size);
-    case ShapeType::kCylinder: return rayCylinder(o, d, object.radius, 0.5 * object.length);
-    case ShapeType::kMesh: return rayMesh(o, d, object.mesh);
+    case ShapeType::kBox:
+      return rayBox(o, d, 0.5 * object.size);
+    case ShapeType::kCylinder:
+      return rayCylinder(o, d, object.radius, 0.5 * object.length);
+    case ShapeType::kMesh:
+      return rayMesh(o, d, object.mesh);
   }
   return std::nullopt;
 }

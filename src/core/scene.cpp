@@ -7,9 +7,12 @@ namespace tableclear {
 
 const char* shapeTypeName(ShapeType type) {
   switch (type) {
-    case ShapeType::kBox: return "box";
-    case ShapeType::kCylinder: return "cylinder";
-    case ShapeType::kMesh: return "mesh";
+    case ShapeType::kBox:
+      return "box";
+    case ShapeType::kCylinder:
+      return "cylinder";
+    case ShapeType::kMesh:
+      return "mesh";
   }
   return "?";
 }
@@ -17,8 +20,12 @@ const char* shapeTypeName(ShapeType type) {
 TriangleMesh SceneObject::surfaceMesh(int segments) const {
   TriangleMesh local;
   switch (shape) {
-    case ShapeType::kBox: local = boxMesh(size); break;
-    case ShapeType::kMesh: local = mesh; break;
+    case ShapeType::kBox:
+      local = boxMesh(size);
+      break;
+    case ShapeType::kMesh:
+      local = mesh;
+      break;
     case ShapeType::kCylinder: {
       const int n = std::max(segments, 3);
       const double h = 0.5 * length;

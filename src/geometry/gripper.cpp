@@ -51,7 +51,8 @@ TriangleMesh gripperMesh(const GripperParams& params, bool open) {
     const TriangleMesh box = boxMesh(part.size).transformed(at);
     const int base = static_cast<int>(mesh.vertices.size());
     mesh.vertices.insert(mesh.vertices.end(), box.vertices.begin(), box.vertices.end());
-    for (const auto& t : box.triangles) mesh.triangles.push_back(t + Eigen::Vector3i::Constant(base));
+    for (const auto& t : box.triangles)
+      mesh.triangles.push_back(t + Eigen::Vector3i::Constant(base));
   }
   return mesh;
 }

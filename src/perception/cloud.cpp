@@ -11,8 +11,6 @@
 #include <limits>
 #include <string>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
@@ -20,6 +18,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/perception/perceive.hpp"
@@ -31,7 +31,8 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -52,9 +53,10 @@ bool hasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
 }  // namespace
 
 std::size_t Cloud::finiteCount() const {
-  return static_cast<std::size_t>(std::count_if(points.begin(), points.end(), [](const Eigen::Vector3f& p) {
-    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
-  }));
+  return static_cast<std::size_t>(
+      std::count_if(points.begin(), points.end(), [](const Eigen::Vector3f& p) {
+        return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+      }));
 }
 
 Cloud readCloud(const std::string& path, bool verbose) {
@@ -62,7 +64,8 @@ Cloud readCloud(const std::string& path, bool verbose) {
   requireReadable(path);
   const std::string ext = lowerExtension(path);
   if (ext != ".pcd" && ext != ".ply") {
-    throw InputError(ExitCode::kUsage, path + ": unknown cloud format '" + ext + "' (expected .pcd, .ply or .png)");
+    throw InputError(ExitCode::kUsage,
+                     path + ": unknown cloud format '" + ext + "' (expected .pcd, .ply or .png)");
   }
   pcl::PCLPointCloud2 blob;
   int rc = -1;
@@ -79,7 +82,8 @@ Cloud readCloud(const std::string& path, bool verbose) {
       rc = reader.read(path, blob, origin, orientation, version);
     }
   } catch (const std::exception& e) {
-    throw InputError(ExitCode::kMalformedFile, path + ": not a valid " + ext.substr(1) + " file (" + e.what() + ")");
+    throw InputError(ExitCode::kMalformedFile,
+                     path + ": not a valid " + ext.substr(1) + " file (" + e.what() + ")");
   }
   if (rc < 0) {
     throw InputError(ExitCode::kMalformedFile,
@@ -90,7 +94,8 @@ Cloud readCloud(const std::string& path, bool verbose) {
       throw InputError(ExitCode::kInvalidContent, path + ": the cloud has no '" + f + "' field");
     }
   }
-  const std::size_t n = static_cast<std::size_t>(blob.width) * static_cast<std::size_t>(blob.height);
+  const std::size_t n =
+      static_cast<std::size_t>(blob.width) * static_cast<std::size_t>(blob.height);
   if (blob.data.size() < n * blob.point_step) {
     throw InputError(ExitCode::kMalformedFile, path + ": data shorter than the header says");
   }
@@ -123,7 +128,8 @@ Cloud readCloud(const std::string& path, bool verbose) {
 
 Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics, double depth_scale_m) {
   if (!(depth_scale_m > 0 && depth_scale_m < 1e3)) {
-    throw InputError(ExitCode::kUsage, "depth scale must be in (0, 1000) m per unit, got " + std::to_string(depth_scale_m));
+    throw InputError(ExitCode::kUsage, "depth scale must be in (0, 1000) m per unit, got " +
+                                           std::to_string(depth_scale_m));
   }
   requireReadable(path);
   cv::Mat image;
@@ -132,11 +138,13 @@ Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics, double 
   } catch (const cv::Exception& e) {
     throw InputError(ExitCode::kMalformedFile, path + ": not a readable image (" + e.what() + ")");
   }
-  if (image.empty()) throw InputError(ExitCode::kMalformedFile, path + ": not a readable PNG image");
+  if (image.empty())
+    throw InputError(ExitCode::kMalformedFile, path + ": not a readable PNG image");
   if (image.depth() != CV_16U || image.channels() != 1) {
     throw InputError(ExitCode::kInvalidContent,
-                     path + ": a depth image must be 16-bit single channel, got " + std::to_string(image.channels()) +
-                         " channel(s) of " + std::to_string(8 * image.elemSize1()) + " bits");
+                     path + ": a depth image must be 16-bit single channel, got " +
+                         std::to_string(image.channels()) + " channel(s) of " +
+                         std::to_string(8 * image.elemSize1()) + " bits");
   }
   intrinsics.width = image.cols;
   intrinsics.height = image.rows;
@@ -158,7 +166,8 @@ Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics, double 
       }
       const double z = row[u] * depth_scale_m;
       cloud.points.emplace_back(static_cast<float>((u - intrinsics.cx) / intrinsics.fx * z),
-                                static_cast<float>((v - intrinsics.cy) / intrinsics.fy * z), static_cast<float>(z));
+                                static_cast<float>((v - intrinsics.cy) / intrinsics.fy * z),
+                                static_cast<float>(z));
     }
   }
   return cloud;
@@ -202,7 +211,8 @@ void writeLabelledCloud(const std::string& path, const PerceptionResult& result)
   out.width = static_cast<std::uint32_t>(out.size());
   out.height = 1;
   const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp");
+  const std::filesystem::path tmp =
+      target.parent_path() / ("." + target.filename().string() + ".tmp");
   int rc = -1;
   try {
     rc = out.empty() ? -1 : pcl::io::savePCDFileBinary(tmp.string(), out);
@@ -223,7 +233,8 @@ void writeLabelledCloud(const std::string& path, const PerceptionResult& result)
   std::filesystem::rename(tmp, target, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    throw InputError(ExitCode::kOutputError, path + ": cannot write the labelled cloud (" + ec.message() + ")");
+    throw InputError(ExitCode::kOutputError,
+                     path + ": cannot write the labelled cloud (" + ec.message() + ")");
   }
 }
 

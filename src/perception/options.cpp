@@ -15,8 +15,8 @@ namespace tableclear::perception {
 namespace {
 
 using json = nlohmann::json;
-using Field = std::variant<double PerceptionOptions::*, int PerceptionOptions::*, bool PerceptionOptions::*,
-                           Eigen::Vector3d PerceptionOptions::*>;
+using Field = std::variant<double PerceptionOptions::*, int PerceptionOptions::*,
+                           bool PerceptionOptions::*, Eigen::Vector3d PerceptionOptions::*>;
 
 struct NamedField {
   const char* name;
@@ -74,20 +74,21 @@ const std::vector<NamedField>& fields() {
 std::string assign(PerceptionOptions* o, const NamedField& f, const json& v) {
   if (const auto* pd = std::get_if<double PerceptionOptions::*>(&f.field)) {
     if (!v.is_number()) return "a number";
-    o->**pd = v.get<double>();
+    o->** pd = v.get<double>();
   } else if (const auto* pi = std::get_if<int PerceptionOptions::*>(&f.field)) {
     if (!v.is_number_integer()) return "an integer";
     const auto x = v.get<long long>();
     if (x < -1000000000LL || x > 1000000000LL) return "an integer of at most 1e9";
-    o->**pi = static_cast<int>(x);
+    o->** pi = static_cast<int>(x);
   } else if (const auto* pb = std::get_if<bool PerceptionOptions::*>(&f.field)) {
     if (!v.is_boolean()) return "true or false";
-    o->**pb = v.get<bool>();
+    o->** pb = v.get<bool>();
   } else if (const auto* pv = std::get_if<Eigen::Vector3d PerceptionOptions::*>(&f.field)) {
-    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+        !v[2].is_number()) {
       return "an array of 3 numbers";
     }
-    o->**pv = Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    o->** pv = Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
   }
   return "";
 }
@@ -100,7 +101,8 @@ const NamedField* findField(const std::string& key) {
 }
 
 void require(bool ok, const std::string& what, double value) {
-  if (!ok) throw std::invalid_argument("PerceptionOptions::" + what + ", got " + std::to_string(value));
+  if (!ok)
+    throw std::invalid_argument("PerceptionOptions::" + what + ", got " + std::to_string(value));
 }
 
 }  // namespace
@@ -110,51 +112,57 @@ void PerceptionOptions::validate() const {
   require(max_range_m > min_range_m, "max_range_m must be > min_range_m", max_range_m);
   for (int k = 0; k < 3; ++k) {
     require(!std::isnan(crop_min[k]) && !std::isnan(crop_max[k]) && crop_min[k] < crop_max[k],
-            "crop_min must be below crop_max on every axis (axis " + std::to_string(k) + ")", crop_min[k]);
+            "crop_min must be below crop_max on every axis (axis " + std::to_string(k) + ")",
+            crop_min[k]);
   }
   require(decimation >= 1 && decimation <= 64, "decimation must be in [1, 64]", decimation);
   require(downsample_leaf_m == 0 || (downsample_leaf_m >= 1e-4 && downsample_leaf_m <= 0.1),
           "downsample_leaf_m must be 0 (off) or in [1e-4, 0.1] m", downsample_leaf_m);
-  require(outlier_neighbours >= 1 && outlier_neighbours <= 1000, "outlier_neighbours must be in [1, 1000]",
-          outlier_neighbours);
+  require(outlier_neighbours >= 1 && outlier_neighbours <= 1000,
+          "outlier_neighbours must be in [1, 1000]", outlier_neighbours);
   require(outlier_stddev > 0, "outlier_stddev must be > 0", outlier_stddev);
-  require(plane_threshold_m > 0 && plane_threshold_m < 1, "plane_threshold_m must be in (0, 1) m", plane_threshold_m);
+  require(plane_threshold_m > 0 && plane_threshold_m < 1, "plane_threshold_m must be in (0, 1) m",
+          plane_threshold_m);
   require(plane_max_iterations >= 1, "plane_max_iterations must be >= 1", plane_max_iterations);
-  require(plane_max_tilt_deg > 0 && plane_max_tilt_deg <= 90, "plane_max_tilt_deg must be in (0, 90]",
-          plane_max_tilt_deg);
+  require(plane_max_tilt_deg > 0 && plane_max_tilt_deg <= 90,
+          "plane_max_tilt_deg must be in (0, 90]", plane_max_tilt_deg);
   require(plane_max_view_angle_deg > 0 && plane_max_view_angle_deg <= 90,
           "plane_max_view_angle_deg must be in (0, 90]", plane_max_view_angle_deg);
-  require(plane_max_tries >= 1 && plane_max_tries <= 100, "plane_max_tries must be in [1, 100]", plane_max_tries);
+  require(plane_max_tries >= 1 && plane_max_tries <= 100, "plane_max_tries must be in [1, 100]",
+          plane_max_tries);
   require(plane_min_inliers >= 3, "plane_min_inliers must be >= 3", plane_min_inliers);
   require(prism_min_height_m >= 0, "prism_min_height_m must be >= 0", prism_min_height_m);
-  require(prism_max_height_m > prism_min_height_m, "prism_max_height_m must be > prism_min_height_m",
-          prism_max_height_m);
-  require(voxel_resolution_m >= 1e-4 && voxel_resolution_m <= 0.5, "voxel_resolution_m must be in [1e-4, 0.5] m",
-          voxel_resolution_m);
+  require(prism_max_height_m > prism_min_height_m,
+          "prism_max_height_m must be > prism_min_height_m", prism_max_height_m);
+  require(voxel_resolution_m >= 1e-4 && voxel_resolution_m <= 0.5,
+          "voxel_resolution_m must be in [1e-4, 0.5] m", voxel_resolution_m);
   require(seed_resolution_m > voxel_resolution_m && seed_resolution_m <= 2,
           "seed_resolution_m must be in (voxel_resolution_m, 2] m", seed_resolution_m);
   require(color_importance >= 0, "color_importance must be >= 0", color_importance);
   require(spatial_importance >= 0, "spatial_importance must be >= 0", spatial_importance);
   require(normal_importance >= 0, "normal_importance must be >= 0", normal_importance);
-  require(concavity_tolerance_deg >= 0 && concavity_tolerance_deg <= 180, "concavity_tolerance_deg must be in [0, 180]",
-          concavity_tolerance_deg);
+  require(concavity_tolerance_deg >= 0 && concavity_tolerance_deg <= 180,
+          "concavity_tolerance_deg must be in [0, 180]", concavity_tolerance_deg);
   require(smoothness_threshold > 0, "smoothness_threshold must be > 0", smoothness_threshold);
   require(color_split_width_m >= 0, "color_split_width_m must be >= 0", color_split_width_m);
   require(color_split_distance >= 0, "color_split_distance must be >= 0", color_split_distance);
   require(color_split_brightness > 0, "color_split_brightness must be > 0", color_split_brightness);
-  require(min_segment_supervoxels >= 0, "min_segment_supervoxels must be >= 0", min_segment_supervoxels);
+  require(min_segment_supervoxels >= 0, "min_segment_supervoxels must be >= 0",
+          min_segment_supervoxels);
   require(min_object_points >= 3, "min_object_points must be >= 3", min_object_points);
-  require(top_cell_m == 0 || (top_cell_m >= 1e-4 && top_cell_m <= 0.05), "top_cell_m must be 0 (off) or in [1e-4, 0.05] m",
-          top_cell_m);
-  require(min_object_width_m >= 0 && min_object_width_m < 1, "min_object_width_m must be in [0, 1) m",
-          min_object_width_m);
-  require(merge_overlap_fraction > 0, "merge_overlap_fraction must be > 0 (> 1: never merge)", merge_overlap_fraction);
+  require(top_cell_m == 0 || (top_cell_m >= 1e-4 && top_cell_m <= 0.05),
+          "top_cell_m must be 0 (off) or in [1e-4, 0.05] m", top_cell_m);
+  require(min_object_width_m >= 0 && min_object_width_m < 1,
+          "min_object_width_m must be in [0, 1) m", min_object_width_m);
+  require(merge_overlap_fraction > 0, "merge_overlap_fraction must be > 0 (> 1: never merge)",
+          merge_overlap_fraction);
   require(image_border_px >= 0, "image_border_px must be >= 0", image_border_px);
-  require(image_border_fraction >= 0 && image_border_fraction <= 1, "image_border_fraction must be in [0, 1]",
-          image_border_fraction);
-  require(stack_tolerance_m >= 0 && stack_tolerance_m < 1, "stack_tolerance_m must be in [0, 1) m", stack_tolerance_m);
-  require(table_edge_margin_m >= 0 && table_edge_margin_m < 1, "table_edge_margin_m must be in [0, 1) m",
-          table_edge_margin_m);
+  require(image_border_fraction >= 0 && image_border_fraction <= 1,
+          "image_border_fraction must be in [0, 1]", image_border_fraction);
+  require(stack_tolerance_m >= 0 && stack_tolerance_m < 1, "stack_tolerance_m must be in [0, 1) m",
+          stack_tolerance_m);
+  require(table_edge_margin_m >= 0 && table_edge_margin_m < 1,
+          "table_edge_margin_m must be in [0, 1) m", table_edge_margin_m);
 }
 
 PerceptionOptions perceptionOptionsFromJson(const std::string& text, const std::string& source,
@@ -165,16 +173,19 @@ PerceptionOptions perceptionOptionsFromJson(const std::string& text, const std::
   } catch (const json::parse_error& e) {
     throw InputError(ExitCode::kMalformedFile, source + ": not valid JSON (" + e.what() + ")");
   }
-  if (!doc.is_object()) throw InputError(ExitCode::kInvalidContent, source + ": expected a JSON object of options");
+  if (!doc.is_object())
+    throw InputError(ExitCode::kInvalidContent, source + ": expected a JSON object of options");
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     if (it.key() == "format") continue;
     const NamedField* f = findField(it.key());
     if (f == nullptr) {
-      throw InputError(ExitCode::kInvalidContent, source + ": unknown perception option '" + it.key() + "'");
+      throw InputError(ExitCode::kInvalidContent,
+                       source + ": unknown perception option '" + it.key() + "'");
     }
     const std::string expected = assign(&base, *f, it.value());
     if (!expected.empty()) {
-      throw InputError(ExitCode::kInvalidContent, source + ": key '" + it.key() + "': expected " + expected);
+      throw InputError(ExitCode::kInvalidContent,
+                       source + ": key '" + it.key() + "': expected " + expected);
     }
   }
   try {
@@ -185,9 +196,11 @@ PerceptionOptions perceptionOptionsFromJson(const std::string& text, const std::
   return base;
 }
 
-void setPerceptionOption(PerceptionOptions* options, const std::string& key, const std::string& value) {
+void setPerceptionOption(PerceptionOptions* options, const std::string& key,
+                         const std::string& value) {
   const NamedField* f = findField(key);
-  if (f == nullptr) throw InputError(ExitCode::kUsage, "--set: unknown perception option '" + key + "'");
+  if (f == nullptr)
+    throw InputError(ExitCode::kUsage, "--set: unknown perception option '" + key + "'");
   json v;
   try {
     v = json::parse(value);
@@ -195,7 +208,8 @@ void setPerceptionOption(PerceptionOptions* options, const std::string& key, con
     throw InputError(ExitCode::kUsage, "--set " + key + ": '" + value + "' is not a JSON value");
   }
   const std::string expected = assign(options, *f, v);
-  if (!expected.empty()) throw InputError(ExitCode::kUsage, "--set " + key + ": expected " + expected);
+  if (!expected.empty())
+    throw InputError(ExitCode::kUsage, "--set " + key + ": expected " + expected);
 }
 
 std::vector<std::string> perceptionOptionNames() {

@@ -17,9 +17,10 @@ namespace {
 /// Distinct colours (BGR) for objects, repeating after 10.
 cv::Scalar objectColour(int i) {
   static const std::array<cv::Scalar, 10> palette = {
-      cv::Scalar(49, 130, 230), cv::Scalar(60, 180, 75),  cv::Scalar(200, 70, 40),  cv::Scalar(25, 225, 255),
-      cv::Scalar(180, 30, 145), cv::Scalar(240, 240, 70), cv::Scalar(230, 50, 240), cv::Scalar(60, 245, 210),
-      cv::Scalar(75, 25, 230),  cv::Scalar(128, 128, 0)};
+      cv::Scalar(49, 130, 230), cv::Scalar(60, 180, 75),  cv::Scalar(200, 70, 40),
+      cv::Scalar(25, 225, 255), cv::Scalar(180, 30, 145), cv::Scalar(240, 240, 70),
+      cv::Scalar(230, 50, 240), cv::Scalar(60, 245, 210), cv::Scalar(75, 25, 230),
+      cv::Scalar(128, 128, 0)};
   return palette[static_cast<std::size_t>(i) % palette.size()];
 }
 
@@ -33,7 +34,8 @@ std::vector<std::uint8_t> renderTopViewPng(const PerceptionResult& result, doubl
   };
   for (const auto& p : result.table.outline) grow(p.x(), p.y());
   for (std::size_t i = 0; i < result.labelled_points.size(); ++i) {
-    if (result.labels[i] != kLabelNone) grow(result.labelled_points[i].x(), result.labelled_points[i].y());
+    if (result.labels[i] != kLabelNone)
+      grow(result.labelled_points[i].x(), result.labelled_points[i].y());
   }
   if (!(x1 > x0) || !(y1 > y0)) x0 = -0.5, x1 = 0.5, y0 = -0.5, y1 = 0.5;
   const double margin = 0.02;
@@ -44,7 +46,8 @@ std::vector<std::uint8_t> renderTopViewPng(const PerceptionResult& result, doubl
   const int cols = std::max(1, static_cast<int>(std::ceil((y1 - y0) * scale)));
   // Seen from above with the robot at the bottom: scene +x up the picture, +y to the left.
   auto pixel = [&](double x, double y) {
-    return cv::Point(static_cast<int>(std::lround((y1 - y) * scale)), static_cast<int>(std::lround((x1 - x) * scale)));
+    return cv::Point(static_cast<int>(std::lround((y1 - y) * scale)),
+                     static_cast<int>(std::lround((x1 - x) * scale)));
   };
   cv::Mat image(rows, cols, CV_8UC3, cv::Scalar(255, 255, 255));
   if (result.table.outline.size() >= 3) {
@@ -65,9 +68,11 @@ std::vector<std::uint8_t> renderTopViewPng(const PerceptionResult& result, doubl
     const auto& m = result.objects[k];
     std::vector<cv::Point> outline;
     for (const auto& p : m.footprint) outline.push_back(pixel(p.x(), p.y()));
-    if (outline.size() >= 2) cv::polylines(image, outline, true, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    if (outline.size() >= 2)
+      cv::polylines(image, outline, true, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     const cv::Point c = pixel(m.centroid.x(), m.centroid.y());
-    cv::putText(image, m.name, c, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(image, m.name, c, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
   }
   std::vector<std::uint8_t> png;
   cv::imencode(".png", image, png);

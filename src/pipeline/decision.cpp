@@ -42,8 +42,8 @@ struct BarredPush {
 /// repeats, that push's object in `now` and its direction. The earlier iterations go to
 /// `revisits`.
 std::vector<BarredPush> cyclePushes(const std::vector<Eigen::Vector3d>& now,
-                                    const std::vector<LoopMemory::PushedView>& earlier_views, double tolerance_m,
-                                    std::vector<int>* revisits) {
+                                    const std::vector<LoopMemory::PushedView>& earlier_views,
+                                    double tolerance_m, std::vector<int>* revisits) {
   std::vector<BarredPush> barred;
   for (const LoopMemory::PushedView& earlier : earlier_views) {
     const auto match = matchViews(now, earlier.centroids, tolerance_m);
@@ -58,16 +58,18 @@ std::vector<BarredPush> cyclePushes(const std::vector<Eigen::Vector3d>& now,
 
 /// Makes the barred pushes (directions within 25° of a barred one) infeasible in `s`, with
 /// status kRepeatsACycle. Returns them as action texts, sorted, e.g. "(push o1 dir2)".
-std::vector<std::string> barPushesIn(const std::vector<BarredPush>& barred, geometry::StateResult& s) {
+std::vector<std::string> barPushesIn(const std::vector<BarredPush>& barred,
+                                     geometry::StateResult& s) {
   const double cos_max = std::cos(25.0 * EIGEN_PI / 180.0);
   std::vector<std::string> texts;
   for (const BarredPush& b : barred) {
     for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
       if (s.objects[b.object].pushes[d].direction.dot(b.direction) < cos_max) continue;
       geometry::markPushInfeasible(s, b.object, d, geometry::PushStatus::kRepeatsACycle);
-      texts.push_back(symbolic::toString(
-          symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object), static_cast<symbolic::DirectionId>(d)),
-          s.state));
+      texts.push_back(
+          symbolic::toString(symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object),
+                                                    static_cast<symbolic::DirectionId>(d)),
+                             s.state));
     }
   }
   std::sort(texts.begin(), texts.end());
@@ -99,8 +101,9 @@ struct RungTry {
   double ik_ms = 0.0;
 };
 
-RungTry tryRung(const PerceivedView& view, const LoopMemory& memory, const kinematics::RobotModel& robot,
-                const LoopOptions& options, const geometry::StateOptions& base_state, std::size_t rung,
+RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
+                const kinematics::RobotModel& robot, const LoopOptions& options,
+                const geometry::StateOptions& base_state, std::size_t rung,
                 const std::vector<BarredPush>& barred) {
   RungTry t;
   geometry::StateOptions state_options = base_state;
@@ -144,9 +147,10 @@ void setAction(const PerceivedView& view, const LoopOptions& options, Decision& 
   d.waypoints = geometry::actionWaypoints(d.state, action, view.table, options.reach.waypoints);
   d.joints = d.checked_joints;
   if (action.kind == symbolic::Action::Kind::kPush) {
-    const auto& push =
-        d.state.objects[static_cast<std::size_t>(action.object)].pushes[static_cast<std::size_t>(action.dir)];
-    const std::size_t push_waypoints = geometry::pushWaypoints(push, view.table, options.reach.waypoints).size();
+    const auto& push = d.state.objects[static_cast<std::size_t>(action.object)]
+                           .pushes[static_cast<std::size_t>(action.dir)];
+    const std::size_t push_waypoints =
+        geometry::pushWaypoints(push, view.table, options.reach.waypoints).size();
     d.waypoints.resize(std::min(d.waypoints.size(), push_waypoints));
     if (d.joints.size() > push_waypoints) d.joints.resize(push_waypoints);
   }
@@ -154,8 +158,8 @@ void setAction(const PerceivedView& view, const LoopOptions& options, Decision& 
 
 }  // namespace
 
-std::vector<std::size_t> matchViews(const std::vector<Eigen::Vector3d>& now, const std::vector<Eigen::Vector3d>& then,
-                                    double tolerance_m) {
+std::vector<std::size_t> matchViews(const std::vector<Eigen::Vector3d>& now,
+                                    const std::vector<Eigen::Vector3d>& then, double tolerance_m) {
   if (now.empty() || now.size() != then.size()) return {};
   std::vector<std::size_t> match(now.size());
   std::vector<char> used(then.size(), 0);
@@ -176,8 +180,8 @@ std::vector<std::size_t> matchViews(const std::vector<Eigen::Vector3d>& now, con
   return match;
 }
 
-std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool table_clear, const LoopMemory& memory,
-                                             const LoopOptions& options) {
+std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool table_clear,
+                                             const LoopMemory& memory, const LoopOptions& options) {
   if (table_clear) return StopReason::kCleared;
   if (memory.iteration > options.max_iterations) return StopReason::kMaxIterations;
   if (memory.idle_actions >= options.no_progress_limit) return StopReason::kNoProgress;
@@ -187,12 +191,14 @@ std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool tab
   return std::nullopt;
 }
 
-geometry::StateOptions viewStateOptions(const PerceivedView& view, const kinematics::RobotModel& robot,
+geometry::StateOptions viewStateOptions(const PerceivedView& view,
+                                        const kinematics::RobotModel& robot,
                                         const LoopOptions& options) {
   geometry::StateOptions s = options.state;
-  if (options.push_view_border_px > 0 && options.perception_source == PerceptionSource::kPointCloud &&
-      view.intrinsics) {
-    s.in_view = [intrinsics = *view.intrinsics, border = static_cast<double>(options.push_view_border_px),
+  if (options.push_view_border_px > 0 &&
+      options.perception_source == PerceptionSource::kPointCloud && view.intrinsics) {
+    s.in_view = [intrinsics = *view.intrinsics,
+                 border = static_cast<double>(options.push_view_border_px),
                  to_camera = view.camera_to_scene.inverse()](const Eigen::Vector3d& p) {
       return intrinsics.projectsInside(to_camera * p, border);
     };
@@ -207,15 +213,15 @@ geometry::StateOptions viewStateOptions(const PerceivedView& view, const kinemat
   return s;
 }
 
-Decision decide(const PerceivedView& view, const LoopMemory& memory, const kinematics::RobotModel& robot,
-                const LoopOptions& options) {
+Decision decide(const PerceivedView& view, const LoopMemory& memory,
+                const kinematics::RobotModel& robot, const LoopOptions& options) {
   Decision d;
   const geometry::StateOptions base_state = viewStateOptions(view, robot, options);
   // Cycle rule: the pushes made from an earlier view that this one repeats.
-  std::vector<BarredPush> barred =
-      options.revisit_tolerance_m > 0
-          ? cyclePushes(centroidsOf(view.objects), memory.pushed_views, options.revisit_tolerance_m, &d.revisits)
-          : std::vector<BarredPush>{};
+  std::vector<BarredPush> barred = options.revisit_tolerance_m > 0
+                                       ? cyclePushes(centroidsOf(view.objects), memory.pushed_views,
+                                                     options.revisit_tolerance_m, &d.revisits)
+                                       : std::vector<BarredPush>{};
   // Down the ladder (from the stall rule's rung) with the cycle rule's pushes barred; when
   // nothing at all is actionable without them, once more with them allowed: a repeated push
   // beats stopping with objects on the table (the next view may differ, and its own repeated
@@ -249,8 +255,10 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory, const kinem
       }
     }
   }
-  for (auto o : d.planned.unactionable) d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
-  for (auto o : d.planned.uncleared) d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
+  for (auto o : d.planned.unactionable)
+    d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
+  for (auto o : d.planned.uncleared)
+    d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
   std::sort(d.dropped_from_goal.begin(), d.dropped_from_goal.end());
   if (has_action) setAction(view, options, d);
   return d;
@@ -269,14 +277,16 @@ void remember(LoopMemory& memory, const IterationRecord& record, const LoopOptio
     // Not into the last rung, whose pushes may shove others along: two objects moving
     // together are what stalls, and shoving is how they do.
     const std::size_t cap = options.ladder.size() >= 2 ? options.ladder.size() - 2 : 0;
-    memory.first_rung = std::max(memory.first_rung, std::min(static_cast<std::size_t>(record.rung) + 1, cap));
+    memory.first_rung =
+        std::max(memory.first_rung, std::min(static_cast<std::size_t>(record.rung) + 1, cap));
   }
   if (action.kind == symbolic::Action::Kind::kPush) {
     LoopMemory::PushedView view;
     view.iteration = record.iteration;
     view.centroids = centroidsOf(record.objects);
     view.object = static_cast<std::size_t>(action.object);
-    view.direction = record.geometry[view.object].pushes[static_cast<std::size_t>(action.dir)].direction;
+    view.direction =
+        record.geometry[view.object].pushes[static_cast<std::size_t>(action.dir)].direction;
     memory.pushed_views.push_back(std::move(view));
   }
 }

@@ -27,7 +27,9 @@ using Clock = std::chrono::steady_clock;
 
 std::string safeId(const std::string& name) {
   std::string out;
-  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  for (char c : name)
+    out +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
   return out.empty() ? std::string("scene") : out;
 }
 
@@ -35,7 +37,8 @@ std::string safeId(const std::string& name) {
 void assignIds(std::vector<ExperimentScene>& scenes) {
   std::set<std::string> used;
   for (auto& s : scenes) {
-    if (s.scene.objects.empty()) throw InputError(ExitCode::kInvalidContent, "scene '" + s.scene.name + "' has no objects");
+    if (s.scene.objects.empty())
+      throw InputError(ExitCode::kInvalidContent, "scene '" + s.scene.name + "' has no objects");
     std::string id = safeId(s.scene.name);
     for (int k = 2; used.count(id); ++k) id = safeId(s.scene.name) + "_" + std::to_string(k);
     used.insert(id);
@@ -68,7 +71,9 @@ ExperimentRow rowOf(const Scene& scene, Strategy strategy, const RunResult& run)
 
 }  // namespace
 
-const char* physicsName(PhysicsKind kind) { return kind == PhysicsKind::kMujoco ? "mujoco" : "kinematic"; }
+const char* physicsName(PhysicsKind kind) {
+  return kind == PhysicsKind::kMujoco ? "mujoco" : "kinematic";
+}
 
 PhysicsKind physicsFromName(const std::string& name) {
   if (name == "mujoco") return PhysicsKind::kMujoco;
@@ -83,10 +88,12 @@ const char* perceptionSourceName(PerceptionSource source) {
 PerceptionSource perceptionSourceFromName(const std::string& name) {
   if (name == "point-cloud") return PerceptionSource::kPointCloud;
   if (name == "ground-truth") return PerceptionSource::kGroundTruth;
-  throw std::invalid_argument("unknown perception '" + name + "' (expected point-cloud or ground-truth)");
+  throw std::invalid_argument("unknown perception '" + name +
+                              "' (expected point-cloud or ground-truth)");
 }
 
-std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene, const DepthNoiseOptions& noise) {
+std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene,
+                                             const DepthNoiseOptions& noise) {
   if (kind == PhysicsKind::kKinematic) return std::make_unique<KinematicEnvironment>(scene, noise);
   return std::make_unique<SimEnvironment>(scene, sim::SimOptions{}, noise);
 }
@@ -104,14 +111,19 @@ LoopOptions loopOptionsFor(const RunSettings& settings) {
 
 std::vector<ExperimentScene> sceneFolder(const std::string& folder) {
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) throw InputError(ExitCode::kFileNotFound, "--scenes: " + folder + " is not a folder");
+  if (!fs::is_directory(folder, ec))
+    throw InputError(ExitCode::kFileNotFound, "--scenes: " + folder + " is not a folder");
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path());
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path());
   }
-  if (ec) throw InputError(ExitCode::kFileNotFound, "--scenes: cannot list " + folder + ": " + ec.message());
+  if (ec)
+    throw InputError(ExitCode::kFileNotFound,
+                     "--scenes: cannot list " + folder + ": " + ec.message());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError(ExitCode::kFileNotFound, "--scenes: no .json scene files in " + folder);
+  if (files.empty())
+    throw InputError(ExitCode::kFileNotFound, "--scenes: no .json scene files in " + folder);
   std::vector<ExperimentScene> scenes;
   for (const auto& f : files) scenes.push_back({readScene(f.string()), ""});
   assignIds(scenes);
@@ -120,11 +132,14 @@ std::vector<ExperimentScene> sceneFolder(const std::string& folder) {
 
 std::vector<int> parseObjectCounts(const std::string& text) {
   auto bad = [&] {
-    return InputError(ExitCode::kUsage,
-                      "--objects: expected A..B, N or a list such as 3..7,10 (1 <= A <= B <= 64), got '" + text + "'");
+    return InputError(
+        ExitCode::kUsage,
+        "--objects: expected A..B, N or a list such as 3..7,10 (1 <= A <= B <= 64), got '" + text +
+            "'");
   };
   auto number = [&](const std::string& s) {
-    if (s.empty() || s.size() > 3 || s.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    if (s.empty() || s.size() > 3 || s.find_first_not_of("0123456789") != std::string::npos)
+      throw bad();
     return std::stoi(s);
   };
   std::set<int> counts;
@@ -145,8 +160,8 @@ std::uint32_t generatedSceneSeed(std::uint32_t seed, int n, int i) {
   return seed * 1000000u + static_cast<std::uint32_t>(n) * 1000u + static_cast<std::uint32_t>(i);
 }
 
-std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int per_count, std::uint32_t seed,
-                                             ClutterSceneOptions options) {
+std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int per_count,
+                                             std::uint32_t seed, ClutterSceneOptions options) {
   std::vector<ExperimentScene> scenes;
   for (int n : counts) {
     for (int i = 0; i < per_count; ++i) {
@@ -165,21 +180,23 @@ std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int
 void ExperimentOptions::validate() const {
   if (strategies.empty()) throw std::invalid_argument("ExperimentOptions::strategies is empty");
   for (std::size_t i = 0; i < strategies.size(); ++i) {
-    if (std::find(strategies.begin(), strategies.begin() + static_cast<std::ptrdiff_t>(i), strategies[i]) !=
-        strategies.begin() + static_cast<std::ptrdiff_t>(i)) {
-      throw std::invalid_argument(std::string("ExperimentOptions::strategies: '") + strategyName(strategies[i]) +
-                                  "' is listed twice");
+    if (std::find(strategies.begin(), strategies.begin() + static_cast<std::ptrdiff_t>(i),
+                  strategies[i]) != strategies.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw std::invalid_argument(std::string("ExperimentOptions::strategies: '") +
+                                  strategyName(strategies[i]) + "' is listed twice");
     }
   }
-  if (max_iterations < 1) throw std::invalid_argument("ExperimentOptions::max_iterations must be >= 1");
+  if (max_iterations < 1)
+    throw std::invalid_argument("ExperimentOptions::max_iterations must be >= 1");
   if (jobs < 1) throw std::invalid_argument("ExperimentOptions::jobs must be >= 1");
 }
 
-ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy, const ExperimentOptions& options) {
+ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
+                                 const ExperimentOptions& options) {
   const auto t0 = Clock::now();
   const Scene& scene = es.scene;
-  const kinematics::RobotModel robot =
-      kinematics::RobotModel::barrettWam(poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  const kinematics::RobotModel robot = kinematics::RobotModel::barrettWam(
+      poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
   DepthNoiseOptions noise;
   noise.enabled = options.noise;
   noise.seed = options.seed;
@@ -201,12 +218,15 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy, c
     info.scene = scene.name;
     info.objects_total = row.objects;
     info.strategy = row.strategy;
-    info.perception = options.perception == PerceptionSource::kGroundTruth ? "ground_truth" : "point_cloud";
+    info.perception =
+        options.perception == PerceptionSource::kGroundTruth ? "ground_truth" : "point_cloud";
     info.seed = options.seed;
     const fs::path dir = fs::path(options.runs_dir) / (es.id + "__" + row.strategy);
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (ec) throw InputError(ExitCode::kOutputError, "cannot create " + dir.string() + ": " + ec.message());
+    if (ec)
+      throw InputError(ExitCode::kOutputError,
+                       "cannot create " + dir.string() + ": " + ec.message());
     writeFileAtomically((dir / "trace.jsonl").string(), trace);
     writeFileAtomically((dir / "summary.json").string(), summaryJson(run, info));
   }
@@ -214,7 +234,8 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy, c
   return row;
 }
 
-ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes, const ExperimentOptions& options,
+ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
+                               const ExperimentOptions& options,
                                const std::function<void(const RunDone&)>& on_run) {
   options.validate();
   struct Job {
@@ -251,7 +272,8 @@ ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes, const
     }
   };
   std::vector<std::thread> threads;
-  for (int t = 1; t < std::min<int>(options.jobs, static_cast<int>(work.size())); ++t) threads.emplace_back(worker);
+  for (int t = 1; t < std::min<int>(options.jobs, static_cast<int>(work.size())); ++t)
+    threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
   result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -24,7 +24,8 @@ int matchObject(const Scene& scene, const ObjectModel& target) {
   int nearest = -1;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Eigen::AlignedBox3d b = bounds(scene.objects[i]);
-    const bool inside = p.x() >= b.min().x() && p.x() <= b.max().x() && p.y() >= b.min().y() && p.y() <= b.max().y();
+    const bool inside = p.x() >= b.min().x() && p.x() <= b.max().x() && p.y() >= b.min().y() &&
+                        p.y() <= b.max().y();
     if (inside && b.max().z() > best_top) {
       best_top = b.max().z();
       best = static_cast<int>(i);
@@ -40,7 +41,8 @@ int matchObject(const Scene& scene, const ObjectModel& target) {
 
 }  // namespace
 
-KinematicEnvironment::KinematicEnvironment(Scene scene, DepthNoiseOptions noise, double pushing_offset_m)
+KinematicEnvironment::KinematicEnvironment(Scene scene, DepthNoiseOptions noise,
+                                           double pushing_offset_m)
     : scene_(std::move(scene)), noise_(noise), pushing_offset_m_(pushing_offset_m) {
   noise_.validate();
 }
@@ -51,7 +53,8 @@ DepthFrame KinematicEnvironment::observe() {
   return renderDepth(scene_, noise);
 }
 
-ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action, const ObjectModel& target,
+ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
+                                              const ObjectModel& target,
                                               const std::vector<geometry::Waypoint>& waypoints,
                                               const std::vector<Eigen::VectorXd>& /*joints*/) {
   ExecutionReport report;
@@ -72,7 +75,8 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action, co
   }
   // A push: from the "pushing" waypoint to the "final" one.
   auto find = [&](const std::string& n) {
-    return std::find_if(waypoints.begin(), waypoints.end(), [&](const geometry::Waypoint& w) { return w.name == n; });
+    return std::find_if(waypoints.begin(), waypoints.end(),
+                        [&](const geometry::Waypoint& w) { return w.name == n; });
   };
   const auto from = find("pushing");
   const auto to = find("final");
@@ -85,8 +89,9 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action, co
   travel.z() = 0.0;
   const double travel_m = travel.norm();
   const Eigen::Vector3d shift =
-      travel_m > pushing_offset_m_ ? Eigen::Vector3d(travel * ((travel_m - pushing_offset_m_) / travel_m))
-                                   : Eigen::Vector3d::Zero();
+      travel_m > pushing_offset_m_
+          ? Eigen::Vector3d(travel * ((travel_m - pushing_offset_m_) / travel_m))
+          : Eigen::Vector3d::Zero();
   // The pushed object carries what stands on it.
   const Eigen::AlignedBox3d pushed_box = bounds(scene_.objects[static_cast<std::size_t>(index)]);
   std::vector<std::size_t> carried{static_cast<std::size_t>(index)};
@@ -94,8 +99,9 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action, co
     if (static_cast<int>(i) == index) continue;
     const Eigen::AlignedBox3d b = bounds(scene_.objects[i]);
     const Eigen::Vector2d c = b.center().head<2>();
-    if (b.min().z() > pushed_box.max().z() - 0.01 && c.x() >= pushed_box.min().x() && c.x() <= pushed_box.max().x() &&
-        c.y() >= pushed_box.min().y() && c.y() <= pushed_box.max().y()) {
+    if (b.min().z() > pushed_box.max().z() - 0.01 && c.x() >= pushed_box.min().x() &&
+        c.x() <= pushed_box.max().x() && c.y() >= pushed_box.min().y() &&
+        c.y() <= pushed_box.max().y()) {
       carried.push_back(i);
     }
   }

@@ -17,7 +17,8 @@ double msSince(Clock::time_point t0) {
 }
 
 /// Observe → perceive: the point-cloud pipeline on the frame, or ground truth modelled from above.
-PerceivedView perceiveObservation(Environment& env, const LoopOptions& options, const DepthFrame& frame) {
+PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
+                                  const DepthFrame& frame) {
   PerceivedView out;
   out.intrinsics = frame.intrinsics;
   out.camera_to_scene = frame.camera_to_scene;
@@ -26,7 +27,8 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options, 
   if (options.perception_source == PerceptionSource::kGroundTruth) {
     const std::optional<Scene> truth = env.groundTruth();
     if (!truth) {
-      throw std::invalid_argument("perception source ground_truth needs an environment with ground truth");
+      throw std::invalid_argument(
+          "perception source ground_truth needs an environment with ground truth");
     }
     PerfectPerceptionResult seen = perceiveGroundTruth(*truth, options.ground_truth_perception);
     out.table = std::move(seen.table);
@@ -39,8 +41,8 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options, 
   input.frame = perception::FrameSource::kCameraPose;
   input.camera_to_scene = frame.camera_to_scene;
   perception::PerceptionResult r = perception::perceive(input, options.perception);
-  if (options.act_on_clipped_objects && r.status == perception::PerceptionStatus::kOk && r.objects.empty() &&
-      r.dropped_at_image_border > 0) {
+  if (options.act_on_clipped_objects && r.status == perception::PerceptionStatus::kOk &&
+      r.objects.empty() && r.dropped_at_image_border > 0) {
     // Only objects cut by the image border are left (shoved there by a neighbour, or fallen
     // over and rolled): model them from what is seen rather than stop with them on the table.
     perception::PerceptionOptions keep_clipped = options.perception;
@@ -57,7 +59,8 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options, 
 }
 
 /// The record of an iteration that planned, from its view and decision.
-IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d, const LoopOptions& options) {
+IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d,
+                         const LoopOptions& options) {
   IterationRecord rec;
   rec.iteration = iteration;
   rec.observed_points = view.points;
@@ -90,9 +93,12 @@ IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d, cons
 
 const char* strategyName(Strategy strategy) {
   switch (strategy) {
-    case Strategy::kPlanner: return "planner";
-    case Strategy::kGraspOnly: return "grasp-only";
-    case Strategy::kReactive: return "reactive";
+    case Strategy::kPlanner:
+      return "planner";
+    case Strategy::kGraspOnly:
+      return "grasp-only";
+    case Strategy::kReactive:
+      return "reactive";
   }
   return "?";
 }
@@ -101,17 +107,24 @@ Strategy strategyFromName(const std::string& name) {
   for (Strategy s : {Strategy::kPlanner, Strategy::kGraspOnly, Strategy::kReactive}) {
     if (name == strategyName(s)) return s;
   }
-  throw std::invalid_argument("unknown strategy '" + name + "' (expected planner, grasp-only or reactive)");
+  throw std::invalid_argument("unknown strategy '" + name +
+                              "' (expected planner, grasp-only or reactive)");
 }
 
 const char* stopReasonName(StopReason reason) {
   switch (reason) {
-    case StopReason::kCleared: return "cleared";
-    case StopReason::kMaxIterations: return "max_iterations";
-    case StopReason::kNoProgress: return "no_progress";
-    case StopReason::kNothingActionable: return "nothing_actionable";
-    case StopReason::kPerceptionFailed: return "perception_failed";
-    case StopReason::kCancelled: return "cancelled";
+    case StopReason::kCleared:
+      return "cleared";
+    case StopReason::kMaxIterations:
+      return "max_iterations";
+    case StopReason::kNoProgress:
+      return "no_progress";
+    case StopReason::kNothingActionable:
+      return "nothing_actionable";
+    case StopReason::kPerceptionFailed:
+      return "perception_failed";
+    case StopReason::kCancelled:
+      return "cancelled";
   }
   return "?";
 }
@@ -120,29 +133,38 @@ void LoopOptions::validate() const {
   if (ladder.empty()) throw std::invalid_argument("LoopOptions::ladder is empty");
   for (std::size_t i = 0; i < ladder.size(); ++i) {
     const double c = ladder[i].grasp_clearance_m;
-    if (!std::isfinite(c) || c < 0.0) throw std::invalid_argument("LoopOptions::ladder: clearance must be finite and >= 0");
+    if (!std::isfinite(c) || c < 0.0)
+      throw std::invalid_argument("LoopOptions::ladder: clearance must be finite and >= 0");
     if (i == 0) continue;
     const Rung& p = ladder[i - 1];
     const Rung& r = ladder[i];
-    const bool no_stricter = c <= p.grasp_clearance_m && (!r.path_blocks_push || p.path_blocks_push) &&
+    const bool no_stricter = c <= p.grasp_clearance_m &&
+                             (!r.path_blocks_push || p.path_blocks_push) &&
                              (!r.gripper_path_blocks_push || p.gripper_path_blocks_push);
     const bool same = c == p.grasp_clearance_m && r.path_blocks_push == p.path_blocks_push &&
                       r.gripper_path_blocks_push == p.gripper_path_blocks_push;
     if (!no_stricter || same) {
-      throw std::invalid_argument("LoopOptions::ladder: each rung must be more relaxed than the one before");
+      throw std::invalid_argument(
+          "LoopOptions::ladder: each rung must be more relaxed than the one before");
     }
   }
-  if (push_view_border_px < 0) throw std::invalid_argument("LoopOptions::push_view_border_px must be >= 0");
-  if (!(grasp_width_tolerance_m >= 0)) throw std::invalid_argument("LoopOptions::grasp_width_tolerance_m must be >= 0");
-  if (!(push_workspace_radius_m >= 0)) throw std::invalid_argument("LoopOptions::push_workspace_radius_m must be >= 0");
+  if (push_view_border_px < 0)
+    throw std::invalid_argument("LoopOptions::push_view_border_px must be >= 0");
+  if (!(grasp_width_tolerance_m >= 0))
+    throw std::invalid_argument("LoopOptions::grasp_width_tolerance_m must be >= 0");
+  if (!(push_workspace_radius_m >= 0))
+    throw std::invalid_argument("LoopOptions::push_workspace_radius_m must be >= 0");
   if (!(push_workspace_min_radius_m >= 0) ||
       (push_workspace_radius_m > 0 && push_workspace_min_radius_m >= push_workspace_radius_m)) {
-    throw std::invalid_argument("LoopOptions::push_workspace_min_radius_m must be >= 0 and below push_workspace_radius_m");
+    throw std::invalid_argument(
+        "LoopOptions::push_workspace_min_radius_m must be >= 0 and below push_workspace_radius_m");
   }
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
-  if (no_progress_limit < 1) throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
+  if (no_progress_limit < 1)
+    throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
   if (stall_pushes < 0) throw std::invalid_argument("LoopOptions::stall_pushes must be >= 0");
-  if (!(revisit_tolerance_m >= 0)) throw std::invalid_argument("LoopOptions::revisit_tolerance_m must be >= 0");
+  if (!(revisit_tolerance_m >= 0))
+    throw std::invalid_argument("LoopOptions::revisit_tolerance_m must be >= 0");
   if (perception_source == PerceptionSource::kPointCloud) perception.validate();
   ground_truth_perception.validate();
   reach.ik.validate();
@@ -160,7 +182,8 @@ StageTimes& StageTimes::operator+=(const StageTimes& o) {
 }
 
 TerminationCondition deadlineAfter(double seconds) {
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(seconds));
   return [end] { return Clock::now() >= end; };
 }
 
@@ -192,9 +215,11 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
 
   // --- stop rule, part 1
   const std::optional<Scene> truth = env_.groundTruth();
-  const bool table_clear = truth ? truth->objects.empty()
-                                 : (seen.status == perception::PerceptionStatus::kOk && seen.objects.empty());
-  if (const auto stop = stopBeforePlanning(seen, table_clear, memory_, options_)) return stopWith(*stop, seen.message);
+  const bool table_clear =
+      truth ? truth->objects.empty()
+            : (seen.status == perception::PerceptionStatus::kOk && seen.objects.empty());
+  if (const auto stop = stopBeforePlanning(seen, table_clear, memory_, options_))
+    return stopWith(*stop, seen.message);
 
   // --- state, plan and reach: the decision
   Decision decision = decide(seen, memory_, robot_, options_);

@@ -22,7 +22,9 @@ std::uint32_t mix(std::uint32_t seed, std::uint32_t k) {
   return static_cast<std::uint32_t>((z ^ (z >> 31)) >> 16);
 }
 
-bool contains(const std::vector<ObjectId>& v, ObjectId x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<ObjectId>& v, ObjectId x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 bool applicable(const State& state, const Action& action) {
   State copy = state;
@@ -46,8 +48,9 @@ bool chooseAction(const State& state, std::uint32_t seed, Action& chosen) {
     }
     std::vector<std::tuple<int, ObjectId, int>> pushes;
     for (ObjectId b : graspBlockers(state, t)) {
-      const bool grasp_blocker = std::any_of(state.block_grasp.begin(), state.block_grasp.end(),
-                                             [&](const symbolic::BlockGrasp& f) { return f.blocker == b && f.blocked == t; });
+      const bool grasp_blocker = std::any_of(
+          state.block_grasp.begin(), state.block_grasp.end(),
+          [&](const symbolic::BlockGrasp& f) { return f.blocker == b && f.blocked == t; });
       if (grasp_blocker) addPushes(state, b, pushes);
     }
     if (pushes.empty()) addPushes(state, t, pushes);
@@ -83,7 +86,8 @@ std::vector<ObjectId> reactiveTargets(const State& state, std::uint32_t seed) {
   };
   std::vector<Key> keys;
   for (ObjectId o : state.goalObjects()) {
-    if (contains(state.removed, o) || !state.objects[static_cast<std::size_t>(o)].grasp_feasible) continue;
+    if (contains(state.removed, o) || !state.objects[static_cast<std::size_t>(o)].grasp_feasible)
+      continue;
     keys.push_back({graspBlockers(state, o).size(), contains(state.ik_unfeasible_grasp, o),
                     mix(seed, static_cast<std::uint32_t>(o)), o});
   }
@@ -104,7 +108,8 @@ symbolic::BacktrackingResult reactiveDecision(State state, symbolic::Reachabilit
   symbolic::BacktrackingResult out;
   auto finish = [&] {
     out.state = state;
-    out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    out.time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     out.result.time_ms = out.time_ms;
     return out;
   };
@@ -121,7 +126,8 @@ symbolic::BacktrackingResult reactiveDecision(State state, symbolic::Reachabilit
       out.result.status = symbolic::PlanStatus::kSolved;
       out.result.plan.clear();
       out.result.cost = 0;
-      if (!out.unactionable.empty() || !out.uncleared.empty()) out.result.message = "reactive: no applicable action";
+      if (!out.unactionable.empty() || !out.uncleared.empty())
+        out.result.message = "reactive: no applicable action";
       return finish();
     }
     ++out.result.expanded;

@@ -14,7 +14,8 @@ namespace tableclear::pipeline {
 
 void StereoRigOptions::validate() const {
   if (!(std::isfinite(baseline_m) && baseline_m > 0.001 && baseline_m < 2.0)) {
-    throw std::invalid_argument("StereoRigOptions::baseline_m must be in (0.001, 2) m, got " + std::to_string(baseline_m));
+    throw std::invalid_argument("StereoRigOptions::baseline_m must be in (0.001, 2) m, got " +
+                                std::to_string(baseline_m));
   }
 }
 
@@ -30,14 +31,16 @@ sim::ViewCamera rigCamera1(const Scene& scene) {
 sim::ViewCamera rigCamera2(const Scene& scene, const StereoRigOptions& rig) {
   rig.validate();
   sim::ViewCamera view = rigCamera1(scene);
-  const Eigen::Vector3d along = rig.vertical ? Eigen::Vector3d(0, -rig.baseline_m, 0) : Eigen::Vector3d(rig.baseline_m, 0, 0);
+  const Eigen::Vector3d along =
+      rig.vertical ? Eigen::Vector3d(0, -rig.baseline_m, 0) : Eigen::Vector3d(rig.baseline_m, 0, 0);
   view.optical_to_scene.translation() += view.optical_to_scene.linear() * along;
   return view;
 }
 
 stereo::StereoCalibration exactRigCalibration(const Scene& scene, const StereoRigOptions& rig) {
   stereo::StereoCalibration c;
-  const CameraIntrinsics k = CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg);
+  const CameraIntrinsics k =
+      CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg);
   c.camera1.width = c.camera2.width = k.width;
   c.camera1.height = c.camera2.height = k.height;
   c.camera1.K << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
@@ -67,10 +70,13 @@ StereoPair renderPair(sim::World& world, const Scene& scene, const StereoRigOpti
 }
 
 std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoRigOptions& rig,
-                                               const stereo::ChessboardOptions& board, int views, std::uint32_t seed) {
+                                               const stereo::ChessboardOptions& board, int views,
+                                               std::uint32_t seed) {
   rig.validate();
   board.validate();
-  if (views < 1) throw std::invalid_argument("renderCalibrationViews: views must be >= 1, got " + std::to_string(views));
+  if (views < 1)
+    throw std::invalid_argument("renderCalibrationViews: views must be >= 1, got " +
+                                std::to_string(views));
   // An empty room: no table, no objects, no bin in sight; only the board.
   Scene room = scene;
   room.objects.clear();
@@ -87,13 +93,15 @@ std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoR
   const sim::ViewCamera cam1 = rigCamera1(scene);
   const sim::ViewCamera cam2 = rigCamera2(scene, rig);
   const CameraIntrinsics k = CameraIntrinsics::fromFovy(cam1.width, cam1.height, cam1.fovy_deg);
-  const Eigen::Vector3d c2 = cam1.optical_to_scene.inverse() * cam2.optical_to_scene.translation();  // cam-1 frame
+  const Eigen::Vector3d c2 =
+      cam1.optical_to_scene.inverse() * cam2.optical_to_scene.translation();  // cam-1 frame
   // Distance at which the board (with its border) spans 60 % of the common field of view.
   const double ex = (board.cols + 3) * board.square_m;
   const double ey = (board.rows + 3) * board.square_m;
   const double half_w = 0.5 * cam1.width / k.fx;  // tan of the half field of view
   const double half_h = 0.5 * cam1.height / k.fy;
-  const double z_nominal = std::max((ex / 0.6 + std::abs(c2.x())) / (2 * half_w), (ey / 0.6 + std::abs(c2.y())) / (2 * half_h));
+  const double z_nominal = std::max((ex / 0.6 + std::abs(c2.x())) / (2 * half_w),
+                                    (ey / 0.6 + std::abs(c2.y())) / (2 * half_h));
 
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -110,13 +118,15 @@ std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoR
     bool found = false;
     for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
       const double z = z_nominal * (1.0 + 0.125 * (unit(rng) + 1.0));
-      const Eigen::Vector3d centre(0.5 * c2.x() + 0.15 * z * unit(rng), 0.5 * c2.y() + 0.1 * z * unit(rng), z);
+      const Eigen::Vector3d centre(0.5 * c2.x() + 0.15 * z * unit(rng),
+                                   0.5 * c2.y() + 0.1 * z * unit(rng), z);
       const double deg = M_PI / 180.0;
-      const Eigen::Matrix3d r = (Eigen::AngleAxisd(15 * deg * unit(rng), Eigen::Vector3d::UnitZ()) *
-                                 Eigen::AngleAxisd(25 * deg * unit(rng), Eigen::Vector3d::UnitX()) *
-                                 Eigen::AngleAxisd(25 * deg * unit(rng), Eigen::Vector3d::UnitY()))
-                                    .toRotationMatrix() *
-                                Eigen::Vector3d(1, -1, -1).asDiagonal();  // printed face towards the camera
+      const Eigen::Matrix3d r =
+          (Eigen::AngleAxisd(15 * deg * unit(rng), Eigen::Vector3d::UnitZ()) *
+           Eigen::AngleAxisd(25 * deg * unit(rng), Eigen::Vector3d::UnitX()) *
+           Eigen::AngleAxisd(25 * deg * unit(rng), Eigen::Vector3d::UnitY()))
+              .toRotationMatrix() *
+          Eigen::Vector3d(1, -1, -1).asDiagonal();  // printed face towards the camera
       board_in_cam.linear() = r;
       board_in_cam.translation() = centre;
       found = true;
@@ -128,7 +138,8 @@ std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoR
       }
     }
     if (!found) {
-      throw std::invalid_argument("renderCalibrationViews: the board does not fit both cameras' views");
+      throw std::invalid_argument(
+          "renderCalibrationViews: the board does not fit both cameras' views");
     }
     const Pose board_to_scene = cam1.optical_to_scene * board_in_cam;
     sim::RgbImage a;
@@ -141,7 +152,8 @@ std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoR
 }
 
 stereo::CalibrationResult calibrateSimRig(const Scene& scene, const StereoRigOptions& rig,
-                                          const stereo::ChessboardOptions& board, int views, std::uint32_t seed) {
+                                          const stereo::ChessboardOptions& board, int views,
+                                          std::uint32_t seed) {
   const std::vector<StereoPair> pairs = renderCalibrationViews(scene, rig, board, views, seed);
   std::vector<stereo::Image> a;
   std::vector<stereo::Image> b;
@@ -161,17 +173,20 @@ sim::SimOptions textured(sim::SimOptions options) {
   options.textured = true;
   return options;
 }
-const stereo::StereoCalibration& checkedCalibration(const stereo::StereoCalibration& c, const Scene& scene) {
+const stereo::StereoCalibration& checkedCalibration(const stereo::StereoCalibration& c,
+                                                    const Scene& scene) {
   if (c.camera1.width != scene.camera.width || c.camera1.height != scene.camera.height) {
-    throw std::invalid_argument("stereo: the calibration is for " + std::to_string(c.camera1.width) + "x" +
-                                std::to_string(c.camera1.height) + " images, the scene's camera makes " +
-                                std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height));
+    throw std::invalid_argument(
+        "stereo: the calibration is for " + std::to_string(c.camera1.width) + "x" +
+        std::to_string(c.camera1.height) + " images, the scene's camera makes " +
+        std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height));
   }
   return c;
 }
 }  // namespace
 
-StereoSimEnvironment::StereoSimEnvironment(const Scene& scene, sim::SimOptions options, const StereoRigOptions& rig,
+StereoSimEnvironment::StereoSimEnvironment(const Scene& scene, sim::SimOptions options,
+                                           const StereoRigOptions& rig,
                                            const stereo::StereoCalibration& calibration,
                                            const stereo::MatchOptions& match)
     : SimEnvironment(scene, textured(options), options.camera.noise),
@@ -184,7 +199,8 @@ StereoSimEnvironment::StereoSimEnvironment(const Scene& scene, sim::SimOptions o
 DepthFrame StereoSimEnvironment::observe() {
   const auto t0 = std::chrono::steady_clock::now();
   pair_ = renderPair(world(), scene_, rig_);
-  render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  render_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return matcher_.match(pair_.image1, pair_.image2, &match_times_);
 }
 

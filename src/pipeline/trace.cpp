@@ -13,14 +13,20 @@ Json vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); 
 
 Json facts(const symbolic::State& s) {
   auto name = [&](symbolic::ObjectId o) { return s.objects[static_cast<std::size_t>(o)].name; };
-  Json on = Json::array(), grasp = Json::array(), push = Json::array(), ikg = Json::array(), ikd = Json::array();
+  Json on = Json::array(), grasp = Json::array(), push = Json::array(), ikg = Json::array(),
+       ikd = Json::array();
   for (const auto& f : s.on) on.push_back({name(f.top), name(f.bottom)});
   for (const auto& f : s.block_grasp) grasp.push_back({name(f.blocker), name(f.blocked)});
-  for (const auto& f : s.block_push) push.push_back({name(f.blocker), name(f.pushed), symbolic::directionName(f.dir)});
+  for (const auto& f : s.block_push)
+    push.push_back({name(f.blocker), name(f.pushed), symbolic::directionName(f.dir)});
   for (auto o : s.ik_unfeasible_grasp) ikg.push_back(name(o));
-  for (const auto& f : s.ik_unfeasible_dir) ikd.push_back({name(f.object), symbolic::directionName(f.dir)});
-  return Json{{"on", on}, {"block_grasp", grasp}, {"block_push", push},
-              {"ik_unfeasible_grasp", ikg}, {"ik_unfeasible_dir", ikd}};
+  for (const auto& f : s.ik_unfeasible_dir)
+    ikd.push_back({name(f.object), symbolic::directionName(f.dir)});
+  return Json{{"on", on},
+              {"block_grasp", grasp},
+              {"block_push", push},
+              {"ik_unfeasible_grasp", ikg},
+              {"ik_unfeasible_dir", ikd}};
 }
 
 Json names(const std::vector<std::string>& v) { return Json(v); }
@@ -45,29 +51,38 @@ std::string traceLine(const IterationRecord& r) {
   Json objects = Json::array();
   for (std::size_t i = 0; i < r.objects.size(); ++i) {
     const ObjectModel& o = r.objects[i];
-    Json object{{"name", o.name}, {"centroid", vec(o.centroid)}, {"size", vec(o.box.size)},
+    Json object{{"name", o.name},
+                {"centroid", vec(o.centroid)},
+                {"size", vec(o.box.size)},
                 {"points", o.top_points.size()}};
     if (i < r.geometry.size()) {
       const geometry::ObjectState& g = r.geometry[i];
       object["grasp"] = {{"width_m", g.grasp.width_m}, {"fits", g.grasp.fits}};
       Json pushes = Json::array();
       for (const auto& p : g.pushes) {
-        pushes.push_back({{"status", geometry::pushStatusName(p.status)}, {"length_m", p.length_m}, {"cost", p.cost}});
+        pushes.push_back({{"status", geometry::pushStatusName(p.status)},
+                          {"length_m", p.length_m},
+                          {"cost", p.cost}});
       }
       object["pushes"] = pushes;
     }
     objects.push_back(object);
   }
   j["objects"] = objects;
-  j["rung"] = {{"index", r.rung}, {"grasp_clearance_m", r.grasp_clearance_m}, {"path_blocks_push", r.path_blocks_push},
+  j["rung"] = {{"index", r.rung},
+               {"grasp_clearance_m", r.grasp_clearance_m},
+               {"path_blocks_push", r.path_blocks_push},
                {"gripper_path_blocks_push", r.gripper_path_blocks_push}};
   j["facts"] = facts(r.state);
   Json plan = Json::array();
   for (const auto& a : r.plan.plan) plan.push_back(symbolic::toString(a, r.state));
-  j["plan"] = {{"status", symbolic::planStatusName(r.plan.status)}, {"cost", r.plan.cost}, {"actions", plan},
+  j["plan"] = {{"status", symbolic::planStatusName(r.plan.status)},
+               {"cost", r.plan.cost},
+               {"actions", plan},
                {"expanded", r.plan.expanded}};
   Json backtracks = Json::array();
-  for (const auto& b : r.backtracks) backtracks.push_back({{"action", symbolic::toString(b.action, r.state)}, {"why", b.reason}});
+  for (const auto& b : r.backtracks)
+    backtracks.push_back({{"action", symbolic::toString(b.action, r.state)}, {"why", b.reason}});
   j["backtracks"] = backtracks;
   j["dropped_from_goal"] = names(r.dropped_from_goal);
   if (!r.revisits.empty()) {
@@ -79,7 +94,8 @@ std::string traceLine(const IterationRecord& r) {
     Json waypoints = Json::array();
     for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
       Json w{{"name", r.waypoints[i].name}, {"xyz", vec(r.waypoints[i].pose.translation())}};
-      if (i < r.joints.size()) w["q"] = std::vector<double>(r.joints[i].data(), r.joints[i].data() + r.joints[i].size());
+      if (i < r.joints.size())
+        w["q"] = std::vector<double>(r.joints[i].data(), r.joints[i].data() + r.joints[i].size());
       waypoints.push_back(w);
     }
     j["action"] = {{"text", r.action_text}, {"waypoints", waypoints}};
@@ -100,9 +116,12 @@ std::string traceLine(const IterationRecord& r) {
   } else {
     j["action"] = nullptr;
   }
-  j["times_ms"] = {{"observe", r.times.observe_ms},     {"perception", r.times.perception_ms},
-                   {"state", r.times.state_ms},         {"planning", r.times.planning_ms},
-                   {"reachability", r.times.reachability_ms}, {"execution", r.times.execution_ms},
+  j["times_ms"] = {{"observe", r.times.observe_ms},
+                   {"perception", r.times.perception_ms},
+                   {"state", r.times.state_ms},
+                   {"planning", r.times.planning_ms},
+                   {"reachability", r.times.reachability_ms},
+                   {"execution", r.times.execution_ms},
                    {"decision", r.times.decisionMs()}};
   return j.dump();
 }

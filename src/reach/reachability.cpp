@@ -50,13 +50,18 @@ ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWo
     }
   }
   if (!out.reachable && options.allow_flip) out.why += " (also with the gripper turned by π)";
-  out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 
 ArmOracle::ArmOracle(const kinematics::RobotModel& robot, const geometry::StateResult& result,
                      const TablePlane& table, ReachOptions options)
-    : robot_(robot), result_(result), table_(table), options_(std::move(options)), workspace_(robot) {}
+    : robot_(robot),
+      result_(result),
+      table_(table),
+      options_(std::move(options)),
+      workspace_(robot) {}
 
 bool ArmOracle::reachable(const symbolic::State& /*state*/, const symbolic::Action& action,
                           std::string* why) {

@@ -29,7 +29,8 @@ std::string pointsAttr(const std::vector<Eigen::Vector2d>& pts) {
 
 std::string strokeAttrs(const Item& it) {
   if (!it.stroke) return " stroke=\"none\"";
-  std::string s = " stroke=\"" + it.stroke->hex() + "\" stroke-width=\"" + num(it.stroke_width) + "\"";
+  std::string s =
+      " stroke=\"" + it.stroke->hex() + "\" stroke-width=\"" + num(it.stroke_width) + "\"";
   if (it.dash_px > 0) s += " stroke-dasharray=\"" + num(it.dash_px) + " " + num(it.dash_px) + "\"";
   return s;
 }
@@ -45,8 +46,8 @@ cv::Point fixedPoint(const Eigen::Vector2d& p) {
 
 int thickness(double w) { return std::max(1, static_cast<int>(std::lround(w))); }
 
-void strokePolyline(cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, bool closed, const Colour& c, double w,
-                    double dash) {
+void strokePolyline(cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, bool closed,
+                    const Colour& c, double w, double dash) {
   if (pts.size() < 2) return;
   std::vector<Eigen::Vector2d> path = pts;
   if (closed) path.push_back(pts.front());
@@ -67,8 +68,9 @@ void strokePolyline(cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, bool 
       const bool on = period_pos < dash;
       const double step = std::min(len - t, on ? dash - period_pos : 2 * dash - period_pos);
       if (on) {
-        cv::line(img, fixedPoint(a + (b - a) * (t / len)), fixedPoint(a + (b - a) * ((t + step) / len)), bgr(c),
-                 thickness(w), cv::LINE_AA, kShift);
+        cv::line(img, fixedPoint(a + (b - a) * (t / len)),
+                 fixedPoint(a + (b - a) * ((t + step) / len)), bgr(c), thickness(w), cv::LINE_AA,
+                 kShift);
       }
       t += step;
       phase += step;
@@ -79,7 +81,6 @@ void strokePolyline(cv::Mat& img, const std::vector<Eigen::Vector2d>& pts, bool 
 }  // namespace
 
 std::string Colour::hex() const { return fmt::format("#{:02x}{:02x}{:02x}", r, g, b); }
-
 
 void Canvas::beginGroup(const std::string& id, const std::string& cls) {
   Item it;
@@ -95,8 +96,8 @@ void Canvas::endGroup() {
   items_.push_back(std::move(it));
 }
 
-void Canvas::polygon(std::vector<Eigen::Vector2d> pts, std::optional<Colour> fill, std::optional<Colour> stroke,
-                     double width, double dash_px) {
+void Canvas::polygon(std::vector<Eigen::Vector2d> pts, std::optional<Colour> fill,
+                     std::optional<Colour> stroke, double width, double dash_px) {
   Item it;
   it.kind = Item::Kind::kPolygon;
   it.points = std::move(pts);
@@ -107,7 +108,8 @@ void Canvas::polygon(std::vector<Eigen::Vector2d> pts, std::optional<Colour> fil
   items_.push_back(std::move(it));
 }
 
-void Canvas::polyline(std::vector<Eigen::Vector2d> pts, Colour stroke, double width, double dash_px) {
+void Canvas::polyline(std::vector<Eigen::Vector2d> pts, Colour stroke, double width,
+                      double dash_px) {
   Item it;
   it.kind = Item::Kind::kPolyline;
   it.points = std::move(pts);
@@ -117,8 +119,8 @@ void Canvas::polyline(std::vector<Eigen::Vector2d> pts, Colour stroke, double wi
   items_.push_back(std::move(it));
 }
 
-void Canvas::circle(const Eigen::Vector2d& c, double r, std::optional<Colour> fill, std::optional<Colour> stroke,
-                    double width) {
+void Canvas::circle(const Eigen::Vector2d& c, double r, std::optional<Colour> fill,
+                    std::optional<Colour> stroke, double width) {
   Item it;
   it.kind = Item::Kind::kCircle;
   it.points = {c};
@@ -129,8 +131,8 @@ void Canvas::circle(const Eigen::Vector2d& c, double r, std::optional<Colour> fi
   items_.push_back(std::move(it));
 }
 
-void Canvas::text(const Eigen::Vector2d& at, const std::string& s, double font_px, Colour colour, bool centred,
-                  bool bold, bool halo) {
+void Canvas::text(const Eigen::Vector2d& at, const std::string& s, double font_px, Colour colour,
+                  bool centred, bool bold, bool halo) {
   Item it;
   it.kind = Item::Kind::kText;
   it.points = {at};
@@ -143,7 +145,8 @@ void Canvas::text(const Eigen::Vector2d& at, const std::string& s, double font_p
   items_.push_back(std::move(it));
 }
 
-void Canvas::arrow(std::vector<Eigen::Vector2d> pts, Colour colour, double width, double dash_px, double head_px) {
+void Canvas::arrow(std::vector<Eigen::Vector2d> pts, Colour colour, double width, double dash_px,
+                   double head_px) {
   if (pts.size() < 2) return;
   const Eigen::Vector2d tip = pts.back();
   Eigen::Vector2d dir = tip - pts[pts.size() - 2];
@@ -154,7 +157,8 @@ void Canvas::arrow(std::vector<Eigen::Vector2d> pts, Colour colour, double width
   // The line stops inside the head so that a thick stroke does not poke through its tip.
   pts.back() = tip - 0.6 * head_px * dir;
   polyline(std::move(pts), colour, width, dash_px);
-  polygon({tip, base + 0.45 * head_px * normal, base - 0.45 * head_px * normal}, colour, std::nullopt);
+  polygon({tip, base + 0.45 * head_px * normal, base - 0.45 * head_px * normal}, colour,
+          std::nullopt);
 }
 
 std::string toSvg(const Canvas& canvas) {
@@ -162,7 +166,8 @@ std::string toSvg(const Canvas& canvas) {
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" "
       "font-family=\"DejaVu Sans, Arial, sans-serif\">\n",
       canvas.width(), canvas.height(), canvas.width(), canvas.height());
-  out += fmt::format("<rect width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>\n", canvas.width(), canvas.height());
+  out += fmt::format("<rect width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>\n", canvas.width(),
+                     canvas.height());
   for (const Item& it : canvas.items()) {
     switch (it.kind) {
       case Item::Kind::kGroupBegin:
@@ -171,26 +176,32 @@ std::string toSvg(const Canvas& canvas) {
         if (!it.cls.empty()) out += " class=\"" + xmlEscape(it.cls) + "\"";
         out += ">\n";
         break;
-      case Item::Kind::kGroupEnd: out += "</g>\n"; break;
+      case Item::Kind::kGroupEnd:
+        out += "</g>\n";
+        break;
       case Item::Kind::kPolygon:
-        out += "<polygon points=\"" + pointsAttr(it.points) + "\" fill=\"" + (it.fill ? it.fill->hex() : "none") +
-               "\"" + strokeAttrs(it) + " stroke-linejoin=\"round\"/>\n";
+        out += "<polygon points=\"" + pointsAttr(it.points) + "\" fill=\"" +
+               (it.fill ? it.fill->hex() : "none") + "\"" + strokeAttrs(it) +
+               " stroke-linejoin=\"round\"/>\n";
         break;
       case Item::Kind::kPolyline:
-        out += "<polyline points=\"" + pointsAttr(it.points) + "\" fill=\"none\"" + strokeAttrs(it) +
-               " stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
+        out += "<polyline points=\"" + pointsAttr(it.points) + "\" fill=\"none\"" +
+               strokeAttrs(it) + " stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
         break;
       case Item::Kind::kCircle:
-        out += "<circle cx=\"" + num(it.points[0].x()) + "\" cy=\"" + num(it.points[0].y()) + "\" r=\"" +
-               num(it.radius) + "\" fill=\"" + (it.fill ? it.fill->hex() : "none") + "\"" + strokeAttrs(it) + "/>\n";
+        out += "<circle cx=\"" + num(it.points[0].x()) + "\" cy=\"" + num(it.points[0].y()) +
+               "\" r=\"" + num(it.radius) + "\" fill=\"" + (it.fill ? it.fill->hex() : "none") +
+               "\"" + strokeAttrs(it) + "/>\n";
         break;
       case Item::Kind::kText:
-        out += "<text x=\"" + num(it.points[0].x()) + "\" y=\"" + num(it.points[0].y()) + "\" font-size=\"" +
-               num(it.font_px) + "\" fill=\"" + it.fill->hex() + "\"" +
-               (it.centred ? " text-anchor=\"middle\"" : "") + (it.bold ? " font-weight=\"bold\"" : "") +
-               (it.halo ? " stroke=\"#ffffff\" stroke-width=\"3\" paint-order=\"stroke\" stroke-linejoin=\"round\"" : "") +
-               ">" +
-               xmlEscape(it.text) + "</text>\n";
+        out += "<text x=\"" + num(it.points[0].x()) + "\" y=\"" + num(it.points[0].y()) +
+               "\" font-size=\"" + num(it.font_px) + "\" fill=\"" + it.fill->hex() + "\"" +
+               (it.centred ? " text-anchor=\"middle\"" : "") +
+               (it.bold ? " font-weight=\"bold\"" : "") +
+               (it.halo ? " stroke=\"#ffffff\" stroke-width=\"3\" paint-order=\"stroke\" "
+                          "stroke-linejoin=\"round\""
+                        : "") +
+               ">" + xmlEscape(it.text) + "</text>\n";
         break;
     }
   }
@@ -199,11 +210,13 @@ std::string toSvg(const Canvas& canvas) {
 }
 
 std::vector<std::uint8_t> toPng(const Canvas& canvas) {
-  cv::Mat img(std::max(1, canvas.height()), std::max(1, canvas.width()), CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat img(std::max(1, canvas.height()), std::max(1, canvas.width()), CV_8UC3,
+              cv::Scalar(255, 255, 255));
   for (const Item& it : canvas.items()) {
     switch (it.kind) {
       case Item::Kind::kGroupBegin:
-      case Item::Kind::kGroupEnd: break;
+      case Item::Kind::kGroupEnd:
+        break;
       case Item::Kind::kPolygon: {
         if (it.fill && it.points.size() >= 3) {
           std::vector<cv::Point> poly;
@@ -211,7 +224,8 @@ std::vector<std::uint8_t> toPng(const Canvas& canvas) {
           std::vector<std::vector<cv::Point>> polys{poly};
           cv::fillPoly(img, polys, bgr(*it.fill), cv::LINE_AA, kShift);
         }
-        if (it.stroke) strokePolyline(img, it.points, true, *it.stroke, it.stroke_width, it.dash_px);
+        if (it.stroke)
+          strokePolyline(img, it.points, true, *it.stroke, it.stroke_width, it.dash_px);
         break;
       }
       case Item::Kind::kPolyline:
@@ -219,10 +233,12 @@ std::vector<std::uint8_t> toPng(const Canvas& canvas) {
         break;
       case Item::Kind::kCircle: {
         const int r = static_cast<int>(std::lround(it.radius * (1 << kShift)));
-        if (it.fill) cv::circle(img, fixedPoint(it.points[0]), r, bgr(*it.fill), cv::FILLED, cv::LINE_AA, kShift);
-        if (it.stroke) {
-          cv::circle(img, fixedPoint(it.points[0]), r, bgr(*it.stroke), thickness(it.stroke_width), cv::LINE_AA,
+        if (it.fill)
+          cv::circle(img, fixedPoint(it.points[0]), r, bgr(*it.fill), cv::FILLED, cv::LINE_AA,
                      kShift);
+        if (it.stroke) {
+          cv::circle(img, fixedPoint(it.points[0]), r, bgr(*it.stroke), thickness(it.stroke_width),
+                     cv::LINE_AA, kShift);
         }
         break;
       }
@@ -232,12 +248,17 @@ std::vector<std::uint8_t> toPng(const Canvas& canvas) {
         // Hershey strokes two pixels thick look smeared at these sizes: bold is a larger size.
         const int thick = 1;
         int baseline = 0;
-        const cv::Size size = cv::getTextSize(it.text, cv::FONT_HERSHEY_SIMPLEX, scale, thick, &baseline);
+        const cv::Size size =
+            cv::getTextSize(it.text, cv::FONT_HERSHEY_SIMPLEX, scale, thick, &baseline);
         Eigen::Vector2d at = it.points[0];
         if (it.centred) at.x() -= 0.5 * size.width;
-        const cv::Point org(static_cast<int>(std::lround(at.x())), static_cast<int>(std::lround(at.y())));
-        if (it.halo) cv::putText(img, it.text, org, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
-        cv::putText(img, it.text, org, cv::FONT_HERSHEY_SIMPLEX, scale, bgr(*it.fill), thick, cv::LINE_AA);
+        const cv::Point org(static_cast<int>(std::lround(at.x())),
+                            static_cast<int>(std::lround(at.y())));
+        if (it.halo)
+          cv::putText(img, it.text, org, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255),
+                      3, cv::LINE_AA);
+        cv::putText(img, it.text, org, cv::FONT_HERSHEY_SIMPLEX, scale, bgr(*it.fill), thick,
+                    cv::LINE_AA);
         break;
       }
     }
@@ -256,12 +277,23 @@ std::string xmlEscape(const std::string& s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

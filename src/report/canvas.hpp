@@ -32,8 +32,8 @@ struct Item {
   double font_px = 12.0;
   bool centred = false;  ///< text anchored at its middle (else at its start)
   bool bold = false;
-  bool halo = false;     ///< text drawn over a white outline, legible on anything
-  std::string id, cls;   ///< groups only
+  bool halo = false;    ///< text drawn over a white outline, legible on anything
+  std::string id, cls;  ///< groups only
 };
 
 class Canvas {
@@ -45,15 +45,17 @@ class Canvas {
 
   void beginGroup(const std::string& id, const std::string& cls);
   void endGroup();
-  void polygon(std::vector<Eigen::Vector2d> pts, std::optional<Colour> fill, std::optional<Colour> stroke,
-               double width = 1.0, double dash_px = 0.0);
-  void polyline(std::vector<Eigen::Vector2d> pts, Colour stroke, double width = 1.0, double dash_px = 0.0);
-  void circle(const Eigen::Vector2d& c, double r, std::optional<Colour> fill, std::optional<Colour> stroke,
-              double width = 1.0);
-  void text(const Eigen::Vector2d& at, const std::string& s, double font_px, Colour colour, bool centred = false,
-            bool bold = false, bool halo = false);
+  void polygon(std::vector<Eigen::Vector2d> pts, std::optional<Colour> fill,
+               std::optional<Colour> stroke, double width = 1.0, double dash_px = 0.0);
+  void polyline(std::vector<Eigen::Vector2d> pts, Colour stroke, double width = 1.0,
+                double dash_px = 0.0);
+  void circle(const Eigen::Vector2d& c, double r, std::optional<Colour> fill,
+              std::optional<Colour> stroke, double width = 1.0);
+  void text(const Eigen::Vector2d& at, const std::string& s, double font_px, Colour colour,
+            bool centred = false, bool bold = false, bool halo = false);
   /// A polyline with a filled arrowhead at its last point.
-  void arrow(std::vector<Eigen::Vector2d> pts, Colour colour, double width, double dash_px, double head_px);
+  void arrow(std::vector<Eigen::Vector2d> pts, Colour colour, double width, double dash_px,
+             double head_px);
 
  private:
   int width_, height_;

@@ -45,8 +45,8 @@ struct Cell {
   int failed_grasps = 0;
   int fell_off = 0;
   int cleared_into_bin = 0;  ///< cleared with every object in the bin (none fell off the table)
-  std::vector<double> actions_cleared, actions_all, pushes, efficiency, perception, state, planning, reach,
-      execution, backtracks, wall;
+  std::vector<double> actions_cleared, actions_all, pushes, efficiency, perception, state, planning,
+      reach, execution, backtracks, wall;
   double completion() const { return runs ? 100.0 * cleared / runs : 0.0; }
 };
 
@@ -92,7 +92,6 @@ std::string csvField(const std::string& s) {
   return out + "\"";
 }
 
-
 /// The thesis's Table 7.1 "n° actions" (its own system on its 15 real trials), for reference.
 const std::map<int, std::string> kThesisActions = {
     {3, "4.33 ± 0.58"}, {4, "7 ± 1.73"}, {5, "8 ± 1"}, {6, "9.67 ± 1.53"}, {7, "12 ± 3.46"}};
@@ -106,8 +105,9 @@ const char* colourOf(const std::string& strategy, std::size_t index) {
 }
 
 /// A line plot: x = object counts, one polyline per strategy.
-std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
-                     const std::string& title, const std::string& y_label, bool percent,
+std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows,
+                     const std::vector<std::string>& strategies, const std::string& title,
+                     const std::string& y_label, bool percent,
                      double (*value)(const Cell&, bool& defined)) {
   const Cells cells = cellsOf(rows);
   const std::vector<int> xs = counts(rows);
@@ -125,30 +125,44 @@ std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows, const std
     y_max = std::ceil(y_max / step + 1e-9) * step;
   }
   const int x_lo = xs.empty() ? 0 : xs.front(), x_hi = xs.empty() ? 1 : xs.back();
-  auto px = [&](double x) { return L + (x_hi == x_lo ? 0.5 * pw : (x - x_lo) / (x_hi - x_lo) * pw); };
+  auto px = [&](double x) {
+    return L + (x_hi == x_lo ? 0.5 * pw : (x - x_lo) / (x_hi - x_lo) * pw);
+  };
   auto py = [&](double y) { return T + ph - y / y_max * ph; };
 
   std::string svg = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
-      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
+      "{1}\" "
+      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{0}\" height=\"{1}\" "
+      "fill=\"white\"/>\n"
       "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
       W, H, L + pw / 2, xmlEscape(title));
   // Grid and y ticks.
   const int y_ticks = 5;
   for (int k = 0; k <= y_ticks; ++k) {
     const double y = y_max * k / y_ticks;
-    svg += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n", L, py(y), L + pw, py(y));
-    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>\n", L - 6, py(y) + 4,
-                       percent ? fmt::format("{:.0f} %", y) : fmt::format("{:g}", y));
+    svg += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n",
+                       L, py(y), L + pw, py(y));
+    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>\n", L - 6,
+                       py(y) + 4, percent ? fmt::format("{:.0f} %", y) : fmt::format("{:g}", y));
   }
   for (int x : xs) {
-    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#888\"/>\n", px(x), T + ph, T + ph + 5);
-    svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", px(x), T + ph + 18, x);
+    svg +=
+        fmt::format("<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#888\"/>\n",
+                    px(x), T + ph, T + ph + 5);
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", px(x),
+                       T + ph + 18, x);
   }
-  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n", L, T, pw, ph);
-  svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">objects on the table</text>\n", L + pw / 2, H - 12);
-  svg += fmt::format("<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {0:.1f})\">{1}</text>\n",
-                     T + ph / 2, xmlEscape(y_label));
+  svg += fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n", L, T,
+      pw, ph);
+  svg += fmt::format(
+      "<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">objects on the table</text>\n",
+      L + pw / 2, H - 12);
+  svg += fmt::format(
+      "<text x=\"18\" y=\"{0:.1f}\" text-anchor=\"middle\" transform=\"rotate(-90 18 "
+      "{0:.1f})\">{1}</text>\n",
+      T + ph / 2, xmlEscape(y_label));
   for (std::size_t s = 0; s < strategies.size(); ++s) {
     const char* colour = colourOf(strategies[s], s);
     std::string points;
@@ -160,17 +174,24 @@ std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows, const std
       const double v = value(it->second, ok);
       if (!ok) continue;
       points += fmt::format("{:.1f},{:.1f} ", px(x), py(v));
-      marks += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\"><title>{} objects, {}: {:.2f}</title></circle>\n",
-                           px(x), py(v), colour, x, xmlEscape(strategies[s]), v);
+      marks += fmt::format(
+          "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\"><title>{} objects, {}: "
+          "{:.2f}</title></circle>\n",
+          px(x), py(v), colour, x, xmlEscape(strategies[s]), v);
     }
     if (!points.empty()) {
-      svg += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", points, colour);
+      svg +=
+          fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n",
+                      points, colour);
     }
     svg += marks;
     const double ly = T + 14 + 20.0 * static_cast<double>(s);
-    svg += fmt::format("<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"2\"/>\n",
-                       L + pw + 15, ly, L + pw + 40, colour);
-    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\">{}</text>\n", L + pw + 46, ly + 4, xmlEscape(strategies[s]));
+    svg += fmt::format(
+        "<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"{3}\" "
+        "stroke-width=\"2\"/>\n",
+        L + pw + 15, ly, L + pw + 40, colour);
+    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\">{}</text>\n", L + pw + 46, ly + 4,
+                       xmlEscape(strategies[s]));
   }
   svg += "</svg>\n";
   return svg;
@@ -180,13 +201,16 @@ std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows, const std
 
 std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows) {
   std::string out =
-      "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,fell_off,"
+      "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,"
+      "fell_off,"
       "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop\n";
   for (const auto& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}\n",
-                       csvField(r.scene), csvField(r.strategy), r.objects, r.cleared ? 1 : 0, r.actions, r.pushes,
-                       r.grasps, r.failed_grasps, r.backtracks, r.iterations, r.fell_off, r.perception_s, r.state_s,
-                       r.planning_s, r.reachability_s, r.execution_sim_s, r.wall_s, r.removed, csvField(r.stop));
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}\n",
+        csvField(r.scene), csvField(r.strategy), r.objects, r.cleared ? 1 : 0, r.actions, r.pushes,
+        r.grasps, r.failed_grasps, r.backtracks, r.iterations, r.fell_off, r.perception_s,
+        r.state_s, r.planning_s, r.reachability_s, r.execution_sim_s, r.wall_s, r.removed,
+        csvField(r.stop));
   }
   return out;
 }
@@ -194,15 +218,20 @@ std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows) {
 namespace {
 
 /// Table 7.1 layout: metrics down, object counts across, one line per strategy.
-std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
+std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows,
+                           const std::vector<std::string>& strategies) {
   std::string md;
   const Cells cells = cellsOf(rows);
   const std::vector<int> xs = counts(rows);
   // --- Table 7.1 layout: metrics down, object counts across, one line per strategy.
   md += "## Table 7.1, with the baselines beside the planner\n\n";
-  md += "Actions: mean ± std over the runs that cleared the table (as the thesis's Table 7.1); times: mean ± std "
-        "per run over all runs, summed over its iterations (perception = rendering + segmentation; planning = "
-        "state generation + planner + IK, the thesis's planning subsystem; execution = simulated time).\n\n";
+  md +=
+      "Actions: mean ± std over the runs that cleared the table (as the thesis's Table 7.1); "
+      "times: mean ± std "
+      "per run over all runs, summed over its iterations (perception = rendering + segmentation; "
+      "planning = "
+      "state generation + planner + IK, the thesis's planning subsystem; execution = simulated "
+      "time).\n\n";
   md += "| | strategy |";
   for (int x : xs) md += fmt::format(" {} objects |", x);
   md += "\n|---|---|";
@@ -218,18 +247,23 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows, con
   };
   auto planning_total = [](const Cell& c) {
     std::vector<double> v;
-    for (std::size_t i = 0; i < c.state.size(); ++i) v.push_back(c.state[i] + c.planning[i] + c.reach[i]);
+    for (std::size_t i = 0; i < c.state.size(); ++i)
+      v.push_back(c.state[i] + c.planning[i] + c.reach[i]);
     return v;
   };
   for (const auto& s : strategies) {
-    line("completion", s, [](const Cell& c) { return fmt::format("{:.0f} % ({}/{})", c.completion(), c.cleared, c.runs); });
+    line("completion", s, [](const Cell& c) {
+      return fmt::format("{:.0f} % ({}/{})", c.completion(), c.cleared, c.runs);
+    });
   }
   for (const auto& s : strategies) {
     line("completion, all in the bin", s, [](const Cell& c) {
-      return fmt::format("{:.0f} % ({}/{})", c.runs ? 100.0 * c.cleared_into_bin / c.runs : 0.0, c.cleared_into_bin, c.runs);
+      return fmt::format("{:.0f} % ({}/{})", c.runs ? 100.0 * c.cleared_into_bin / c.runs : 0.0,
+                         c.cleared_into_bin, c.runs);
     });
   }
-  for (const auto& s : strategies) line("n° actions", s, [](const Cell& c) { return pm(stat(c.actions_cleared)); });
+  for (const auto& s : strategies)
+    line("n° actions", s, [](const Cell& c) { return pm(stat(c.actions_cleared)); });
   md += "| n° actions | thesis (Table 7.1) |";
   for (int x : xs) {
     const auto it = kThesisActions.find(x);
@@ -238,35 +272,45 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows, con
   md += "\n";
   for (const auto& s : strategies) {
     line("grasp success", s, [](const Cell& c) {
-      return c.grasps ? fmt::format("{:.0f} % ({}/{})", 100.0 * (c.grasps - c.failed_grasps) / c.grasps,
-                                    c.grasps - c.failed_grasps, c.grasps)
-                      : std::string("–");
+      return c.grasps
+                 ? fmt::format("{:.0f} % ({}/{})", 100.0 * (c.grasps - c.failed_grasps) / c.grasps,
+                               c.grasps - c.failed_grasps, c.grasps)
+                 : std::string("–");
     });
   }
   for (const auto& s : strategies) {
-    line("efficiency (objects/actions)", s, [](const Cell& c) { return pm(stat(c.efficiency), 2); });
+    line("efficiency (objects/actions)", s,
+         [](const Cell& c) { return pm(stat(c.efficiency), 2); });
   }
-  for (const auto& s : strategies) line("perception [s]", s, [](const Cell& c) { return pm(stat(c.perception), 2); });
+  for (const auto& s : strategies)
+    line("perception [s]", s, [](const Cell& c) { return pm(stat(c.perception), 2); });
   for (const auto& s : strategies) {
     line("planning [s]", s, [&](const Cell& c) { return pm(stat(planning_total(c)), 3); });
   }
-  for (const auto& s : strategies) line("execution [s, sim]", s, [](const Cell& c) { return pm(stat(c.execution)); });
-  for (const auto& s : strategies) line("n° backtracks", s, [](const Cell& c) { return fmt::format("{:.2f}", stat(c.backtracks).mean); });
+  for (const auto& s : strategies)
+    line("execution [s, sim]", s, [](const Cell& c) { return pm(stat(c.execution)); });
+  for (const auto& s : strategies)
+    line("n° backtracks", s,
+         [](const Cell& c) { return fmt::format("{:.2f}", stat(c.backtracks).mean); });
   md += "\n";
 
   return md;
 }
 
 /// One line per (object count, strategy), every column.
-std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
+std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows,
+                            const std::vector<std::string>& strategies) {
   std::string md;
   const Cells cells = cellsOf(rows);
   const std::vector<int> xs = counts(rows);
   // --- One line per (count, strategy), every column.
   md += "## Per object count and strategy\n\n";
-  md += "| objects | strategy | runs | completion | actions (cleared) | actions (all) | pushes | grasp success | "
-        "objects/actions | perception s | state s | planning s | reachability s | execution s (sim) | backtracks | "
-        "fell off | wall s |\n";
+  md +=
+      "| objects | strategy | runs | completion | actions (cleared) | actions (all) | pushes | "
+      "grasp success | "
+      "objects/actions | perception s | state s | planning s | reachability s | execution s (sim) "
+      "| backtracks | "
+      "fell off | wall s |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int x : xs) {
     for (const auto& s : strategies) {
@@ -274,12 +318,16 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows, co
       if (it == cells.end()) continue;
       const Cell& c = it->second;
       md += fmt::format(
-          "| {} | {} | {} | {:.0f} % | {} | {} | {:.2f} | {} | {} | {:.2f} | {:.3f} | {:.4f} | {:.3f} | {:.1f} | {:.2f} | "
+          "| {} | {} | {} | {:.0f} % | {} | {} | {:.2f} | {} | {} | {:.2f} | {:.3f} | {:.4f} | "
+          "{:.3f} | {:.1f} | {:.2f} | "
           "{} | {:.1f} |\n",
-          x, s, c.runs, c.completion(), pm(stat(c.actions_cleared)), pm(stat(c.actions_all)), stat(c.pushes).mean,
-          c.grasps ? fmt::format("{:.0f} %", 100.0 * (c.grasps - c.failed_grasps) / c.grasps) : std::string("–"),
-          pm(stat(c.efficiency), 2), stat(c.perception).mean, stat(c.state).mean, stat(c.planning).mean,
-          stat(c.reach).mean, stat(c.execution).mean, stat(c.backtracks).mean, c.fell_off, stat(c.wall).mean);
+          x, s, c.runs, c.completion(), pm(stat(c.actions_cleared)), pm(stat(c.actions_all)),
+          stat(c.pushes).mean,
+          c.grasps ? fmt::format("{:.0f} %", 100.0 * (c.grasps - c.failed_grasps) / c.grasps)
+                   : std::string("–"),
+          pm(stat(c.efficiency), 2), stat(c.perception).mean, stat(c.state).mean,
+          stat(c.planning).mean, stat(c.reach).mean, stat(c.execution).mean,
+          stat(c.backtracks).mean, c.fell_off, stat(c.wall).mean);
     }
   }
   md += "\n";
@@ -288,15 +336,21 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows, co
 }
 
 /// Each other strategy against the planner, scene by scene (empty without the planner).
-std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
+std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows,
+                          const std::vector<std::string>& strategies) {
   std::string md;
   // --- Paired: each other strategy against the planner, scene by scene.
-  const bool has_planner = std::find(strategies.begin(), strategies.end(), "planner") != strategies.end();
+  const bool has_planner =
+      std::find(strategies.begin(), strategies.end(), "planner") != strategies.end();
   if (has_planner && strategies.size() > 1) {
     md += "## Against the planner, scene by scene\n\n";
-    md += "On the scenes both cleared: mean actions of each. Then the scenes only one of the two cleared.\n\n";
-    md += "| strategy | scenes both cleared | planner actions | its actions | planner fewer / equal / more | "
-          "only planner cleared | only it cleared |\n|---|---|---|---|---|---|---|\n";
+    md +=
+        "On the scenes both cleared: mean actions of each. Then the scenes only one of the two "
+        "cleared.\n\n";
+    md +=
+        "| strategy | scenes both cleared | planner actions | its actions | planner fewer / equal "
+        "/ more | "
+        "only planner cleared | only it cleared |\n|---|---|---|---|---|---|---|\n";
     std::map<std::pair<std::string, std::string>, const pipeline::ExperimentRow*> by;
     for (const auto& r : rows) by[{r.scene, r.strategy}] = &r;
     for (const auto& s : strategies) {
@@ -318,8 +372,8 @@ std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows, cons
           ++only_s;
         }
       }
-      md += fmt::format("| {} | {} | {} | {} | {} / {} / {} | {} | {} |\n", s, pa.size(), pm(stat(pa), 2), pm(stat(sa), 2),
-                        fewer, equal, more, only_p, only_s);
+      md += fmt::format("| {} | {} | {} | {} | {} / {} / {} | {} | {} |\n", s, pa.size(),
+                        pm(stat(pa), 2), pm(stat(sa), 2), fewer, equal, more, only_p, only_s);
     }
     md += "\n";
   }
@@ -337,11 +391,13 @@ std::string failedSection(const std::vector<pipeline::ExperimentRow>& rows) {
   }
   md += fmt::format("## Runs that did not clear the table ({})\n\n", failed.size());
   if (!failed.empty()) {
-    md += "Traces: `runs/<scene>__<strategy>/trace.jsonl`.\n\n| scene | strategy | objects | removed | fell off | stop |\n"
-          "|---|---|---|---|---|---|\n";
+    md +=
+        "Traces: `runs/<scene>__<strategy>/trace.jsonl`.\n\n| scene | strategy | objects | removed "
+        "| fell off | stop |\n"
+        "|---|---|---|---|---|---|\n";
     for (const pipeline::ExperimentRow* r : failed) {
-      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r->scene, r->strategy, r->objects, r->removed, r->fell_off,
-                        r->stop);
+      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r->scene, r->strategy, r->objects,
+                        r->removed, r->fell_off, r->stop);
     }
   }
   return md;
@@ -349,12 +405,15 @@ std::string failedSection(const std::vector<pipeline::ExperimentRow>& rows) {
 
 }  // namespace
 
-std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
+std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows,
+                            const std::vector<std::string>& strategies,
                             const ExperimentInfo& info) {
   std::string md = "# tableclear bench\n\n";
-  md += fmt::format("- command: `{}`\n- physics: {}; perception: {}; scenes: {}\n- {} runs on {} worker threads, "
-                    "{:.1f} s wall in all\n\n",
-                    info.command, info.physics, info.perception, info.scenes, rows.size(), info.jobs, info.wall_s);
+  md += fmt::format(
+      "- command: `{}`\n- physics: {}; perception: {}; scenes: {}\n- {} runs on {} worker threads, "
+      "{:.1f} s wall in all\n\n",
+      info.command, info.physics, info.perception, info.scenes, rows.size(), info.jobs,
+      info.wall_s);
   md += table71Section(rows, strategies);
   md += perCountSection(rows, strategies);
   md += pairedSection(rows, strategies);
@@ -362,16 +421,19 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, co
   return md;
 }
 
-std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
-  return linePlot(rows, strategies, "Table cleared", "completion rate", true, [](const Cell& c, bool& ok) {
-    ok = c.runs > 0;
-    return c.completion();
-  });
+std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows,
+                          const std::vector<std::string>& strategies) {
+  return linePlot(rows, strategies, "Table cleared", "completion rate", true,
+                  [](const Cell& c, bool& ok) {
+                    ok = c.runs > 0;
+                    return c.completion();
+                  });
 }
 
-std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies) {
-  return linePlot(rows, strategies, "Actions to clear the table", "mean actions (cleared runs)", false,
-                  [](const Cell& c, bool& ok) {
+std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows,
+                       const std::vector<std::string>& strategies) {
+  return linePlot(rows, strategies, "Actions to clear the table", "mean actions (cleared runs)",
+                  false, [](const Cell& c, bool& ok) {
                     ok = !c.actions_cleared.empty();
                     return stat(c.actions_cleared).mean;
                   });

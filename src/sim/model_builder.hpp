@@ -20,8 +20,9 @@ inline constexpr const char* kFingerRight = "finger_r";  ///< on the gripper's â
 inline constexpr const char* kActuatorLeft = "act_l";
 inline constexpr const char* kActuatorRight = "act_r";
 inline constexpr const char* kCamera = "scene_camera";
-inline constexpr const char* kChessboardBody = "chessboard";  ///< mocap body (SimOptions::chessboard)
-inline constexpr const char* kTableTexture = "tex_table";      ///< SimOptions::textured
+inline constexpr const char* kChessboardBody =
+    "chessboard";                                          ///< mocap body (SimOptions::chessboard)
+inline constexpr const char* kTableTexture = "tex_table";  ///< SimOptions::textured
 /// Texture of object i (SimOptions::textured): "tex_obj<i>".
 std::string objectTextureName(int index);
 /// Where the chessboard waits when not shown: far below the floor, beyond the far clip plane.
@@ -32,7 +33,7 @@ inline constexpr int kGroupFloor = 3;
 /// Contact spheres of cylinders and meshes (hidden from the camera).
 inline constexpr int kGroupContact = 4;
 inline constexpr double kContactSphereRadius = 0.001;  ///< m
-inline constexpr int kCylinderRimSpheres = 16;           ///< per rim
+inline constexpr int kCylinderRimSpheres = 16;         ///< per rim
 inline constexpr int kMaxMeshSpheres = 256;
 
 std::string objectBodyName(int index);

@@ -31,7 +31,8 @@ struct Offscreen::Gl {
   ~Gl() {
     if (context && render_made) {
       // mjr_freeContext deletes GL objects: our context must be current.
-      if (OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) mjr_freeContext(&render);
+      if (OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
+        mjr_freeContext(&render);
     }
     if (scene_made) mjv_freeScene(&scene);
     if (context) OSMesaDestroyContext(context);
@@ -71,17 +72,19 @@ Offscreen::Offscreen(const mjModel* model, int width, int height, int camera_id)
     }
     if (gl_->render.offWidth < width || gl_->render.offHeight < height) {
       throw RenderError("sim: MuJoCo's offscreen buffer (" + std::to_string(gl_->render.offWidth) +
-                        "x" + std::to_string(gl_->render.offHeight) + ") is smaller than the camera");
+                        "x" + std::to_string(gl_->render.offHeight) +
+                        ") is smaller than the camera");
     }
   } catch (const MujocoError& e) {
-    throw RenderError(std::string("sim: MuJoCo's renderer could not start under OSMesa: ") + e.what());
+    throw RenderError(std::string("sim: MuJoCo's renderer could not start under OSMesa: ") +
+                      e.what());
   }
 }
 
 Offscreen::~Offscreen() = default;
 
-void Offscreen::render(const mjModel* model, mjData* data, unsigned char* rgb, float* depth, int width,
-                       int height) {
+void Offscreen::render(const mjModel* model, mjData* data, unsigned char* rgb, float* depth,
+                       int width, int height) {
   gl_->makeCurrent(width_, height_);
   mjv_updateScene(model, data, &gl_->option, nullptr, &gl_->camera, mjCAT_ALL, &gl_->scene);
   gl_->scene.flags[mjRND_SHADOW] = 0;

@@ -7,9 +7,9 @@
 #include <cstring>
 #include <limits>
 #include <random>
-#include <utility>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -155,19 +155,26 @@ void checkWaypoints(const std::vector<geometry::Waypoint>& waypoints, size_t exp
 
 const char* placementName(Placement placement) {
   switch (placement) {
-    case Placement::kOnTable: return "on_table";
-    case Placement::kInBin: return "in_bin";
-    case Placement::kFell: return "fell";
+    case Placement::kOnTable:
+      return "on_table";
+    case Placement::kInBin:
+      return "in_bin";
+    case Placement::kFell:
+      return "fell";
   }
   return "?";
 }
 
 const char* actionStatusName(ActionStatus status) {
   switch (status) {
-    case ActionStatus::kDone: return "done";
-    case ActionStatus::kNotInBin: return "not_in_bin";
-    case ActionStatus::kUnstable: return "unstable";
-    case ActionStatus::kTimeLimit: return "time_limit";
+    case ActionStatus::kDone:
+      return "done";
+    case ActionStatus::kNotInBin:
+      return "not_in_bin";
+    case ActionStatus::kUnstable:
+      return "unstable";
+    case ActionStatus::kTimeLimit:
+      return "time_limit";
   }
   return "?";
 }
@@ -175,7 +182,8 @@ const char* actionStatusName(ActionStatus status) {
 void CameraOptions::validate() const {
   noise.validate();
   require(std::isfinite(znear_m) && znear_m > 0, "CameraOptions::znear_m must be > 0", znear_m);
-  require(std::isfinite(zfar_m) && zfar_m > znear_m, "CameraOptions::zfar_m must exceed znear_m", zfar_m);
+  require(std::isfinite(zfar_m) && zfar_m > znear_m, "CameraOptions::zfar_m must exceed znear_m",
+          zfar_m);
   require(cylinder_slices >= 8 && cylinder_slices <= 1000,
           "CameraOptions::cylinder_slices must be in [8, 1000]", cylinder_slices);
 }
@@ -278,11 +286,12 @@ struct World::Impl {
     mjtByte* rgb = model->tex_rgb + model->tex_adr[tex];
     for (int v = 0; v < h; ++v) {
       for (int u = 0; u < w; ++u) {
-        const double value = 0.4 * coarse.second[static_cast<size_t>((v / 8) * coarse.first + u / 8)] +
-                             0.4 * fine.second[static_cast<size_t>((v / 3) * fine.first + u / 3)] +
-                             0.2 * unit(rng);
+        const double value =
+            0.4 * coarse.second[static_cast<size_t>((v / 8) * coarse.first + u / 8)] +
+            0.4 * fine.second[static_cast<size_t>((v / 3) * fine.first + u / 3)] + 0.2 * unit(rng);
         const auto byte = static_cast<mjtByte>(std::lround(255.0 * (0.35 + 0.65 * value)));
-        mjtByte* texel = rgb + 3 * (static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u));
+        mjtByte* texel =
+            rgb + 3 * (static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u));
         texel[0] = texel[1] = texel[2] = byte;
       }
     }
@@ -348,8 +357,12 @@ struct World::Impl {
   void run(const std::vector<Op>& ops) {
     for (const Op& op : ops) {
       switch (op.kind) {
-        case Op::kMove: move(op.to, op.speed); break;
-        case Op::kHold: hold(op.seconds); break;
+        case Op::kMove:
+          move(op.to, op.speed);
+          break;
+        case Op::kHold:
+          hold(op.seconds);
+          break;
         case Op::kFingers:
           setFingers(op.close);
           hold(op.seconds);
@@ -411,7 +424,8 @@ World::Impl::Impl(const Scene& input, const SimOptions& opt) : scene(input), opt
     if (o.shape != ShapeType::kMesh || !o.mesh.vertices.empty()) continue;
     const std::string label = "sim: object " + std::to_string(i) + " ('" + o.name + "')";
     if (o.mesh_file.empty()) {
-      throw InputError(ExitCode::kInvalidContent, label + ": a mesh object with neither mesh data nor a mesh file");
+      throw InputError(ExitCode::kInvalidContent,
+                       label + ": a mesh object with neither mesh data nor a mesh file");
     }
     try {
       o.mesh = loadMesh(o.mesh_file);
@@ -470,7 +484,8 @@ World::Impl::Impl(const Scene& input, const SimOptions& opt) : scene(input), opt
   if (options.textured) {
     writeTexture(id(mjOBJ_TEXTURE, detail::kTableTexture), 0);
     for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
-      writeTexture(id(mjOBJ_TEXTURE, detail::objectTextureName(i).c_str()), static_cast<std::uint32_t>(i + 1));
+      writeTexture(id(mjOBJ_TEXTURE, detail::objectTextureName(i).c_str()),
+                   static_cast<std::uint32_t>(i + 1));
     }
   }
 
@@ -625,18 +640,21 @@ void World::render(DepthFrame* depth, RgbImage* rgb) {
 void World::renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
                        const Pose* chessboard_to_scene) {
   const Camera& cam = impl_->scene.camera;
-  require(view.width >= 1 && view.width <= cam.width, "ViewCamera::width must be in [1, the scene camera's width]",
-          view.width);
+  require(view.width >= 1 && view.width <= cam.width,
+          "ViewCamera::width must be in [1, the scene camera's width]", view.width);
   require(view.height >= 1 && view.height <= cam.height,
           "ViewCamera::height must be in [1, the scene camera's height]", view.height);
   require(std::isfinite(view.fovy_deg) && view.fovy_deg > 1 && view.fovy_deg < 170,
           "ViewCamera::fovy_deg must be in (1, 170)", view.fovy_deg);
-  require(view.optical_to_scene.matrix().allFinite(), "ViewCamera::optical_to_scene must be finite", 0.0);
+  require(view.optical_to_scene.matrix().allFinite(), "ViewCamera::optical_to_scene must be finite",
+          0.0);
   if (chessboard_to_scene) {
     if (!impl_->options.chessboard.enabled) {
-      throw std::invalid_argument("renderView: a chessboard pose, but SimOptions::chessboard is not enabled");
+      throw std::invalid_argument(
+          "renderView: a chessboard pose, but SimOptions::chessboard is not enabled");
     }
-    require(chessboard_to_scene->matrix().allFinite(), "renderView: the chessboard pose must be finite", 0.0);
+    require(chessboard_to_scene->matrix().allFinite(),
+            "renderView: the chessboard pose must be finite", 0.0);
   }
   renderImpl(view, depth, rgb, /*scene_camera=*/false, chessboard_to_scene);
 }
@@ -654,7 +672,8 @@ void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
   if (!w.render_data) w.render_data.reset(mj_makeData(w.model));
   mj_copyData(w.render_data.get(), w.model, w.data);
   if (w.chessboard_mocap >= 0 && chessboard_to_scene) {
-    Eigen::Map<Eigen::Vector3d>(w.render_data->mocap_pos + 3 * w.chessboard_mocap) = chessboard_to_scene->translation();
+    Eigen::Map<Eigen::Vector3d>(w.render_data->mocap_pos + 3 * w.chessboard_mocap) =
+        chessboard_to_scene->translation();
     const Eigen::Quaterniond q(chessboard_to_scene->linear());
     double* mq = w.render_data->mocap_quat + 4 * w.chessboard_mocap;
     mq[0] = q.w();
@@ -671,8 +690,10 @@ void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
     Eigen::Matrix3d mj_axes = view.optical_to_scene.linear();
     mj_axes.col(1) = -mj_axes.col(1);
     mj_axes.col(2) = -mj_axes.col(2);
-    Eigen::Map<Eigen::Vector3d>(w.render_data->cam_xpos + 3 * w.camera) = view.optical_to_scene.translation();
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(w.render_data->cam_xmat + 9 * w.camera) = mj_axes;
+    Eigen::Map<Eigen::Vector3d>(w.render_data->cam_xpos + 3 * w.camera) =
+        view.optical_to_scene.translation();
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(w.render_data->cam_xmat +
+                                                             9 * w.camera) = mj_axes;
     w.model->cam_fovy[w.camera] = view.fovy_deg;
   }
   const int width = view.width;
@@ -681,8 +702,8 @@ void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
   std::vector<unsigned char> gl_rgb(rgb ? 3 * pixels : 0);
   std::vector<float> gl_depth(depth ? pixels : 0);
   try {
-    w.gl->render(w.model, w.render_data.get(), rgb ? gl_rgb.data() : nullptr, depth ? gl_depth.data() : nullptr,
-                 width, height);
+    w.gl->render(w.model, w.render_data.get(), rgb ? gl_rgb.data() : nullptr,
+                 depth ? gl_depth.data() : nullptr, width, height);
   } catch (...) {
     w.model->cam_fovy[w.camera] = saved_fovy;
     throw;
@@ -709,7 +730,8 @@ void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
     depth->camera_to_scene = view.optical_to_scene;
     depth->depth_m.resize(pixels);
     for (int v = 0; v < height; ++v) {
-      const float* src = gl_depth.data() + static_cast<size_t>(height - 1 - v) * static_cast<size_t>(width);
+      const float* src =
+          gl_depth.data() + static_cast<size_t>(height - 1 - v) * static_cast<size_t>(width);
       float* dst = depth->depth_m.data() + static_cast<size_t>(v) * static_cast<size_t>(width);
       for (int u = 0; u < width; ++u) {
         const double d = src[u];

@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <locale>
 #include <sstream>
@@ -74,10 +74,11 @@ cv::Mat grey(const Image& image) {
 
 void checkImage(const Image& image, const std::string& what) {
   if (!(image.width > 0 && image.height > 0 && (image.channels == 1 || image.channels == 3) &&
-        image.data.size() ==
-            static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * static_cast<size_t>(image.channels))) {
-    throw std::invalid_argument(what + ": not a valid 1- or 3-channel image (" + std::to_string(image.width) + "x" +
-                                std::to_string(image.height) + "x" + std::to_string(image.channels) + ", " +
+        image.data.size() == static_cast<size_t>(image.width) * static_cast<size_t>(image.height) *
+                                 static_cast<size_t>(image.channels))) {
+    throw std::invalid_argument(what + ": not a valid 1- or 3-channel image (" +
+                                std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                "x" + std::to_string(image.channels) + ", " +
                                 std::to_string(image.data.size()) + " bytes)");
   }
 }
@@ -130,7 +131,8 @@ std::vector<cv::Point2f> canonicalCorners(const std::vector<cv::Point2f>& c, int
   return best;
 }
 
-bool findCorners(const cv::Mat& grey_image, const ChessboardOptions& board, std::vector<cv::Point2f>* corners) {
+bool findCorners(const cv::Mat& grey_image, const ChessboardOptions& board,
+                 std::vector<cv::Point2f>* corners) {
   const cv::Size pattern(board.cols, board.rows);
   if (!cv::findChessboardCorners(grey_image, pattern, *corners,
                                  cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
@@ -166,48 +168,59 @@ cv::FileStorage openStorage(const std::string& path) {
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
-    throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file (" + e.err + ")");
+    throw InputError(ExitCode::kMalformedFile,
+                     path + ": not an OpenCV YAML/XML file (" + e.err + ")");
   }
-  if (!fs.isOpened()) throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file");
+  if (!fs.isOpened())
+    throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file");
   return fs;
 }
 
-cv::Mat readMat(const cv::FileStorage& fs, const std::string& path, const char* key, int rows, int cols) {
+cv::Mat readMat(const cv::FileStorage& fs, const std::string& path, const char* key, int rows,
+                int cols) {
   cv::Mat m;
   try {
     fs[key] >> m;
   } catch (const cv::Exception& e) {
-    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is not a matrix (" + e.err + ")");
+    throw InputError(ExitCode::kInvalidContent,
+                     path + ": key '" + key + "' is not a matrix (" + e.err + ")");
   }
-  if (m.empty()) throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is missing");
+  if (m.empty())
+    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is missing");
   if (m.total() != static_cast<size_t>(rows * cols) || m.channels() != 1) {
-    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' must be a " + std::to_string(rows) + "x" +
+    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' must be a " +
+                                                    std::to_string(rows) + "x" +
                                                     std::to_string(cols) + " matrix");
   }
   m = m.reshape(1, rows);
   cv::Mat d;
   m.convertTo(d, CV_64F);
-  if (!cv::checkRange(d)) throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is not finite");
+  if (!cv::checkRange(d))
+    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is not finite");
   return d;
 }
 
 int readInt(const cv::FileStorage& fs, const std::string& path, const char* key, int lo, int hi) {
   const cv::FileNode n = fs[key];
   if (n.empty() || !n.isInt()) {
-    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is missing or not an integer");
+    throw InputError(ExitCode::kInvalidContent,
+                     path + ": key '" + key + "' is missing or not an integer");
   }
   const int v = static_cast<int>(n);
   if (v < lo || v > hi) {
-    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' must be in [" + std::to_string(lo) + ", " +
-                                                    std::to_string(hi) + "], got " + std::to_string(v));
+    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' must be in [" +
+                                                    std::to_string(lo) + ", " + std::to_string(hi) +
+                                                    "], got " + std::to_string(v));
   }
   return v;
 }
 
-double readReal(const cv::FileStorage& fs, const std::string& path, const char* key, double fallback) {
+double readReal(const cv::FileStorage& fs, const std::string& path, const char* key,
+                double fallback) {
   const cv::FileNode n = fs[key];
   if (n.empty()) return fallback;
-  if (!n.isReal() && !n.isInt()) throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is not a number");
+  if (!n.isReal() && !n.isInt())
+    throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' is not a number");
   return static_cast<double>(n);
 }
 
@@ -244,10 +257,12 @@ void writePng(const std::string& path, const Image& image) {
 // Calibration
 
 void ChessboardOptions::validate() const {
-  require(cols >= 2 && cols <= 40, "ChessboardOptions::cols (inner corners) must be in [2, 40]", cols);
-  require(rows >= 2 && rows <= 40, "ChessboardOptions::rows (inner corners) must be in [2, 40]", rows);
-  require(std::isfinite(square_m) && square_m > 0 && square_m <= 1.0, "ChessboardOptions::square_m must be in (0, 1] m",
-          square_m);
+  require(cols >= 2 && cols <= 40, "ChessboardOptions::cols (inner corners) must be in [2, 40]",
+          cols);
+  require(rows >= 2 && rows <= 40, "ChessboardOptions::rows (inner corners) must be in [2, 40]",
+          rows);
+  require(std::isfinite(square_m) && square_m > 0 && square_m <= 1.0,
+          "ChessboardOptions::square_m must be in (0, 1] m", square_m);
 }
 
 void CalibrationOptions::validate() const {
@@ -257,9 +272,12 @@ void CalibrationOptions::validate() const {
 
 const char* calibrationStatusName(CalibrationStatus status) {
   switch (status) {
-    case CalibrationStatus::kOk: return "ok";
-    case CalibrationStatus::kTooFewViews: return "too_few_views";
-    case CalibrationStatus::kSizeMismatch: return "size_mismatch";
+    case CalibrationStatus::kOk:
+      return "ok";
+    case CalibrationStatus::kTooFewViews:
+      return "too_few_views";
+    case CalibrationStatus::kSizeMismatch:
+      return "size_mismatch";
   }
   return "?";
 }
@@ -284,7 +302,8 @@ CalibrationResult calibrate(const std::vector<Image>& images1, const std::vector
   for (size_t k = 0; k < images1.size(); ++k) {
     checkImage(images1[k], "camera 1 image " + std::to_string(k));
     checkImage(images2[k], "camera 2 image " + std::to_string(k));
-    if (cv::Size(images1[k].width, images1[k].height) != size1 || cv::Size(images2[k].width, images2[k].height) != size2) {
+    if (cv::Size(images1[k].width, images1[k].height) != size1 ||
+        cv::Size(images2[k].width, images2[k].height) != size2) {
       result.status = CalibrationStatus::kSizeMismatch;
       result.message = "image pair " + std::to_string(k) + " differs in size from the first pair";
       return result;
@@ -295,7 +314,8 @@ CalibrationResult calibrate(const std::vector<Image>& images1, const std::vector
   std::vector<cv::Point3f> board_points;
   for (int j = 0; j < b.rows; ++j)
     for (int i = 0; i < b.cols; ++i)
-      board_points.emplace_back(static_cast<float>(i * b.square_m), static_cast<float>(j * b.square_m), 0.0f);
+      board_points.emplace_back(static_cast<float>(i * b.square_m),
+                                static_cast<float>(j * b.square_m), 0.0f);
 
   std::vector<std::vector<cv::Point3f>> object_points;
   std::vector<std::vector<cv::Point2f>> points1;
@@ -314,13 +334,15 @@ CalibrationResult calibrate(const std::vector<Image>& images1, const std::vector
   }
   if (static_cast<int>(result.used.size()) < options.min_views) {
     result.status = CalibrationStatus::kTooFewViews;
-    result.message = "the " + std::to_string(b.cols) + "x" + std::to_string(b.rows) + " board was found in both images of " +
-                     std::to_string(result.used.size()) + " pairs out of " + std::to_string(images1.size()) +
-                     "; at least " + std::to_string(options.min_views) + " are needed";
+    result.message = "the " + std::to_string(b.cols) + "x" + std::to_string(b.rows) +
+                     " board was found in both images of " + std::to_string(result.used.size()) +
+                     " pairs out of " + std::to_string(images1.size()) + "; at least " +
+                     std::to_string(options.min_views) + " are needed";
     return result;
   }
 
-  const int flags = options.simple_distortion ? (cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K3) : 0;
+  const int flags =
+      options.simple_distortion ? (cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K3) : 0;
   const cv::TermCriteria criteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 200, 1e-9);
   cv::Mat K1;
   cv::Mat D1;
@@ -328,14 +350,16 @@ CalibrationResult calibrate(const std::vector<Image>& images1, const std::vector
   cv::Mat D2;
   std::vector<cv::Mat> rv;
   std::vector<cv::Mat> tv;
-  const double rms1 = cv::calibrateCamera(object_points, points1, size1, K1, D1, rv, tv, flags, criteria);
-  const double rms2 = cv::calibrateCamera(object_points, points2, size2, K2, D2, rv, tv, flags, criteria);
+  const double rms1 =
+      cv::calibrateCamera(object_points, points1, size1, K1, D1, rv, tv, flags, criteria);
+  const double rms2 =
+      cv::calibrateCamera(object_points, points2, size2, K2, D2, rv, tv, flags, criteria);
   cv::Mat R;
   cv::Mat T;
   cv::Mat E;
   cv::Mat F;
-  const double rms = cv::stereoCalibrate(object_points, points1, points2, K1, D1, K2, D2, size1, R, T, E, F,
-                                         cv::CALIB_FIX_INTRINSIC, criteria);
+  const double rms = cv::stereoCalibrate(object_points, points1, points2, K1, D1, K2, D2, size1, R,
+                                         T, E, F, cv::CALIB_FIX_INTRINSIC, criteria);
   StereoCalibration& c = result.calibration;
   c.camera1 = cameraModel(K1, D1, size1, rms1);
   c.camera2 = cameraModel(K2, D2, size2, rms2);
@@ -354,13 +378,15 @@ void saveCalibration(const StereoCalibration& c, const std::string& dir) {
     throw InputError(ExitCode::kOutputError, "cannot create the calibration folder " + dir);
   }
   const std::string text = fileStorageText([&](cv::FileStorage& fs) {
-    fs << "format" << "tableclear-stereo-calibration/1";
+    fs << "format"
+       << "tableclear-stereo-calibration/1";
     fs << "image_width_1" << c.camera1.width << "image_height_1" << c.camera1.height;
     fs << "image_width_2" << c.camera2.width << "image_height_2" << c.camera2.height;
     fs << "K1" << eigenToMat(c.camera1.K) << "D1" << eigenToMat(c.camera1.distortion.transpose());
     fs << "K2" << eigenToMat(c.camera2.K) << "D2" << eigenToMat(c.camera2.distortion.transpose());
     fs << "R" << eigenToMat(c.R) << "T" << eigenToMat(c.T);
-    fs << "rms_1_px" << c.camera1.rms_px << "rms_2_px" << c.camera2.rms_px << "rms_stereo_px" << c.rms_px;
+    fs << "rms_1_px" << c.camera1.rms_px << "rms_2_px" << c.camera2.rms_px << "rms_stereo_px"
+       << c.rms_px;
     fs << "views" << c.views << "baseline_m" << c.baselineM();
     fs << "camera1_to_scene" << eigenToMat(c.camera1_to_scene.matrix());
   });
@@ -369,7 +395,8 @@ void saveCalibration(const StereoCalibration& c, const std::string& dir) {
 
 StereoCalibration loadCalibration(const std::string& dir_or_file) {
   std::string path = dir_or_file;
-  if (std::filesystem::is_directory(path)) path = (std::filesystem::path(path) / "calibration.yaml").string();
+  if (std::filesystem::is_directory(path))
+    path = (std::filesystem::path(path) / "calibration.yaml").string();
   cv::FileStorage fs = openStorage(path);
   StereoCalibration c;
   c.camera1.width = readInt(fs, path, "image_width_1", 1, 100000);
@@ -391,20 +418,25 @@ StereoCalibration loadCalibration(const std::string& dir_or_file) {
   }
   for (const CameraModel* m : {&c.camera1, &c.camera2}) {
     if (!(m->K(0, 0) > 0 && m->K(1, 1) > 0)) {
-      throw InputError(ExitCode::kInvalidContent, path + ": K1/K2 must have positive focal lengths");
+      throw InputError(ExitCode::kInvalidContent,
+                       path + ": K1/K2 must have positive focal lengths");
     }
   }
-  if (!((c.R.transpose() * c.R - Eigen::Matrix3d::Identity()).norm() < 1e-4 && c.R.determinant() > 0)) {
+  if (!((c.R.transpose() * c.R - Eigen::Matrix3d::Identity()).norm() < 1e-4 &&
+        c.R.determinant() > 0)) {
     throw InputError(ExitCode::kInvalidContent, path + ": key 'R' is not a rotation matrix");
   }
-  if (!(c.T.norm() > 1e-6)) throw InputError(ExitCode::kInvalidContent, path + ": key 'T' is zero: no baseline");
+  if (!(c.T.norm() > 1e-6))
+    throw InputError(ExitCode::kInvalidContent, path + ": key 'T' is zero: no baseline");
   return c;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Matching
 
-const char* algorithmName(Algorithm algorithm) { return algorithm == Algorithm::kBm ? "bm" : "sgbm"; }
+const char* algorithmName(Algorithm algorithm) {
+  return algorithm == Algorithm::kBm ? "bm" : "sgbm";
+}
 
 Algorithm algorithmFromName(const std::string& name) {
   if (name == "sgbm") return Algorithm::kSgbm;
@@ -413,26 +445,34 @@ Algorithm algorithmFromName(const std::string& name) {
 }
 
 void MatchOptions::validate() const {
-  require(downscale >= 1 && downscale <= 16, "MatchOptions::downscale must be in [1, 16]", downscale);
-  require(std::isfinite(min_depth_m) && min_depth_m > 0, "MatchOptions::min_depth_m must be > 0", min_depth_m);
-  require(std::isfinite(max_depth_m) && max_depth_m > min_depth_m, "MatchOptions::max_depth_m must exceed min_depth_m",
-          max_depth_m);
-  require(block_size >= 1 && block_size <= 51 && block_size % 2 == 1, "MatchOptions::block_size must be odd, in [1, 51]",
-          block_size);
-  require(algorithm != Algorithm::kBm || block_size >= 5, "MatchOptions::block_size must be >= 5 for BM", block_size);
-  require(uniqueness >= 0 && uniqueness <= 100, "MatchOptions::uniqueness must be in [0, 100]", uniqueness);
+  require(downscale >= 1 && downscale <= 16, "MatchOptions::downscale must be in [1, 16]",
+          downscale);
+  require(std::isfinite(min_depth_m) && min_depth_m > 0, "MatchOptions::min_depth_m must be > 0",
+          min_depth_m);
+  require(std::isfinite(max_depth_m) && max_depth_m > min_depth_m,
+          "MatchOptions::max_depth_m must exceed min_depth_m", max_depth_m);
+  require(block_size >= 1 && block_size <= 51 && block_size % 2 == 1,
+          "MatchOptions::block_size must be odd, in [1, 51]", block_size);
+  require(algorithm != Algorithm::kBm || block_size >= 5,
+          "MatchOptions::block_size must be >= 5 for BM", block_size);
+  require(uniqueness >= 0 && uniqueness <= 100, "MatchOptions::uniqueness must be in [0, 100]",
+          uniqueness);
   require(speckle_window >= 0, "MatchOptions::speckle_window must be >= 0", speckle_window);
   require(speckle_range >= 0, "MatchOptions::speckle_range must be >= 0", speckle_range);
-  require(texture_threshold >= 0, "MatchOptions::texture_threshold must be >= 0", texture_threshold);
+  require(texture_threshold >= 0, "MatchOptions::texture_threshold must be >= 0",
+          texture_threshold);
   require(p1 >= 0 && p2 > p1, "MatchOptions::p2 must exceed p1 (>= 0)", p2);
 }
 
 void saveMatchOptions(const MatchOptions& o, const std::string& path) {
   const std::string text = fileStorageText([&](cv::FileStorage& fs) {
-    fs << "format" << "tableclear-stereo-matcher/1";
+    fs << "format"
+       << "tableclear-stereo-matcher/1";
     fs << "algorithm" << algorithmName(o.algorithm) << "downscale" << o.downscale;
-    fs << "min_depth_m" << o.min_depth_m << "max_depth_m" << o.max_depth_m << "block_size" << o.block_size;
-    fs << "uniqueness" << o.uniqueness << "speckle_window" << o.speckle_window << "speckle_range" << o.speckle_range;
+    fs << "min_depth_m" << o.min_depth_m << "max_depth_m" << o.max_depth_m << "block_size"
+       << o.block_size;
+    fs << "uniqueness" << o.uniqueness << "speckle_window" << o.speckle_window << "speckle_range"
+       << o.speckle_range;
     fs << "texture_threshold" << o.texture_threshold << "p1" << o.p1 << "p2" << o.p2;
   });
   writeFileAtomically(path, text);
@@ -499,19 +539,33 @@ struct StereoMatcher::Impl {
   cv::Mat turnForMatching(const cv::Mat& m) const {
     cv::Mat out;
     switch (turn) {
-      case 1: cv::flip(m, out, 1); return out;
-      case 2: cv::rotate(m, out, cv::ROTATE_90_COUNTERCLOCKWISE); return out;
-      case 3: cv::rotate(m, out, cv::ROTATE_90_CLOCKWISE); return out;
-      default: return m;
+      case 1:
+        cv::flip(m, out, 1);
+        return out;
+      case 2:
+        cv::rotate(m, out, cv::ROTATE_90_COUNTERCLOCKWISE);
+        return out;
+      case 3:
+        cv::rotate(m, out, cv::ROTATE_90_CLOCKWISE);
+        return out;
+      default:
+        return m;
     }
   }
   cv::Mat turnBack(const cv::Mat& m) const {
     cv::Mat out;
     switch (turn) {
-      case 1: cv::flip(m, out, 1); return out;
-      case 2: cv::rotate(m, out, cv::ROTATE_90_CLOCKWISE); return out;
-      case 3: cv::rotate(m, out, cv::ROTATE_90_COUNTERCLOCKWISE); return out;
-      default: return m;
+      case 1:
+        cv::flip(m, out, 1);
+        return out;
+      case 2:
+        cv::rotate(m, out, cv::ROTATE_90_CLOCKWISE);
+        return out;
+      case 3:
+        cv::rotate(m, out, cv::ROTATE_90_COUNTERCLOCKWISE);
+        return out;
+      default:
+        return m;
     }
   }
 };
@@ -522,11 +576,12 @@ StereoMatcher::StereoMatcher(const StereoCalibration& calibration, const MatchOp
   Impl& m = *impl_;
   m.options = options;
   m.calibration = calibration;
-  require(calibration.T.allFinite() && calibration.T.norm() > 1e-6, "StereoMatcher: the calibration has no baseline",
-          calibration.T.norm());
+  require(calibration.T.allFinite() && calibration.T.norm() > 1e-6,
+          "StereoMatcher: the calibration has no baseline", calibration.T.norm());
   require(calibration.camera1.width == calibration.camera2.width &&
               calibration.camera1.height == calibration.camera2.height,
-          "StereoMatcher: both cameras must have the same image size; camera 2's width is", calibration.camera2.width);
+          "StereoMatcher: both cameras must have the same image size; camera 2's width is",
+          calibration.camera2.width);
   require(calibration.camera1.width >= 16 && calibration.camera1.height >= 16,
           "StereoMatcher: images must be at least 16x16; width", calibration.camera1.width);
   m.size = cv::Size(calibration.camera1.width, calibration.camera1.height);
@@ -537,8 +592,8 @@ StereoMatcher::StereoMatcher(const StereoCalibration& calibration, const MatchOp
   cv::Mat R1, R2, P1, P2, Q;
   // Bouguet's rectification; CALIB_ZERO_DISPARITY puts both principal points at the same place,
   // so disparity 0 is at infinity; alpha 0 keeps only valid pixels (no black borders to match).
-  cv::stereoRectify(K1, D1, K2, D2, m.size, eigenToMat(calibration.R), eigenToMat(calibration.T), R1, R2, P1, P2, Q,
-                    cv::CALIB_ZERO_DISPARITY, 0.0, m.size);
+  cv::stereoRectify(K1, D1, K2, D2, m.size, eigenToMat(calibration.R), eigenToMat(calibration.T),
+                    R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0, m.size);
   cv::initUndistortRectifyMap(K1, D1, R1, P1, m.size, CV_32FC1, m.map1x, m.map1y);
   cv::initUndistortRectifyMap(K2, D2, R2, P2, m.size, CV_32FC1, m.map2x, m.map2y);
   const Eigen::MatrixXd p1 = matToEigen(P1);
@@ -554,8 +609,10 @@ StereoMatcher::StereoMatcher(const StereoCalibration& calibration, const MatchOp
 
   const int ds = options.downscale;
   m.small = cv::Size(m.size.width / ds, m.size.height / ds);
-  require(m.small.width >= 16 && m.small.height >= 16, "StereoMatcher: downscaled images would be smaller than 16 px; "
-          "downscale", ds);
+  require(m.small.width >= 16 && m.small.height >= 16,
+          "StereoMatcher: downscaled images would be smaller than 16 px; "
+          "downscale",
+          ds);
   // Pixel k of the downscaled image covers full pixels [k·ds − ½, (k+1)·ds − ½]: its centre is
   // full pixel k·ds + (ds − 1)/2.
   const double sx = static_cast<double>(m.size.width) / m.small.width;
@@ -570,7 +627,8 @@ StereoMatcher::StereoMatcher(const StereoCalibration& calibration, const MatchOp
   const double d_min = f_small * m.baseline_m / options.max_depth_m;
   const double d_max = f_small * m.baseline_m / options.min_depth_m;
   m.min_disparity = static_cast<int>(std::floor(d_min));
-  m.num_disparities = std::max(16, static_cast<int>(std::ceil((d_max - m.min_disparity) / 16.0)) * 16);
+  m.num_disparities =
+      std::max(16, static_cast<int>(std::ceil((d_max - m.min_disparity) / 16.0)) * 16);
   // Rectified → raw camera 1: x₁ = R1ᵀ·x_rect.
   m.camera_to_scene = calibration.camera1_to_scene;
   m.camera_to_scene.linear() = calibration.camera1_to_scene.linear() * matToEigen(R1).transpose();
@@ -586,9 +644,10 @@ DepthFrame StereoMatcher::match(const Image& image1, const Image& image2, MatchT
   checkImage(image2, "stereo match: image 2");
   for (const Image* im : {&image1, &image2}) {
     if (im->width != m.size.width || im->height != m.size.height) {
-      throw std::invalid_argument("stereo match: images must be " + std::to_string(m.size.width) + "x" +
-                                  std::to_string(m.size.height) + " (the calibration's), got " +
-                                  std::to_string(im->width) + "x" + std::to_string(im->height));
+      throw std::invalid_argument("stereo match: images must be " + std::to_string(m.size.width) +
+                                  "x" + std::to_string(m.size.height) +
+                                  " (the calibration's), got " + std::to_string(im->width) + "x" +
+                                  std::to_string(im->height));
     }
   }
   auto t0 = std::chrono::steady_clock::now();
@@ -612,9 +671,10 @@ DepthFrame StereoMatcher::match(const Image& image1, const Image& image2, MatchT
   cv::Mat disparity;  // CV_16S, 4 fractional bits
   if (o.algorithm == Algorithm::kSgbm) {
     const int area = o.block_size * o.block_size;
-    auto sgbm = cv::StereoSGBM::create(m.min_disparity, m.num_disparities, o.block_size, o.p1 * area, o.p2 * area,
-                                       /*disp12MaxDiff=*/1, /*preFilterCap=*/63, o.uniqueness, o.speckle_window,
-                                       o.speckle_range, cv::StereoSGBM::MODE_SGBM);
+    auto sgbm = cv::StereoSGBM::create(
+        m.min_disparity, m.num_disparities, o.block_size, o.p1 * area, o.p2 * area,
+        /*disp12MaxDiff=*/1, /*preFilterCap=*/63, o.uniqueness, o.speckle_window, o.speckle_range,
+        cv::StereoSGBM::MODE_SGBM);
     sgbm->compute(r1, r2, disparity);
   } else {
     auto bm = cv::StereoBM::create(m.num_disparities, o.block_size);
@@ -647,8 +707,8 @@ DepthFrame StereoMatcher::match(const Image& image1, const Image& image2, MatchT
       if (d <= 0) continue;
       const double z = fb / d;
       if (z < o.min_depth_m || z > o.max_depth_m) continue;
-      frame.depth_m[static_cast<size_t>(v) * static_cast<size_t>(m.small.width) + static_cast<size_t>(u)] =
-          static_cast<float>(z);
+      frame.depth_m[static_cast<size_t>(v) * static_cast<size_t>(m.small.width) +
+                    static_cast<size_t>(u)] = static_cast<float>(z);
     }
   }
   const double reproject_ms = msSince(t0);
@@ -672,10 +732,12 @@ Image StereoMatcher::rectifiedPreview(const Image& image1, const Image& image2) 
   cv::Mat both;
   if (vertical) {
     cv::vconcat(r1, r2, both);
-    for (int u = 16; u < both.cols; u += 32) cv::line(both, {u, 0}, {u, both.rows - 1}, {0, 255, 0}, 1);
+    for (int u = 16; u < both.cols; u += 32)
+      cv::line(both, {u, 0}, {u, both.rows - 1}, {0, 255, 0}, 1);
   } else {
     cv::hconcat(r1, r2, both);
-    for (int v = 16; v < both.rows; v += 32) cv::line(both, {0, v}, {both.cols - 1, v}, {0, 255, 0}, 1);
+    for (int v = 16; v < both.rows; v += 32)
+      cv::line(both, {0, v}, {both.cols - 1, v}, {0, 255, 0}, 1);
   }
   return fromMat(both);
 }
@@ -694,7 +756,8 @@ const MatchOptions& StereoMatcher::options() const { return impl_->options; }
 std::string pcdText(const DepthFrame& frame, const Image& colour) {
   const int w = frame.intrinsics.width;
   const int h = frame.intrinsics.height;
-  const bool has_rgb = !colour.empty() && colour.width == w && colour.height == h && colour.channels == 3;
+  const bool has_rgb =
+      !colour.empty() && colour.width == w && colour.height == h && colour.channels == 3;
   const std::vector<Eigen::Vector3f> points = frame.points(/*scene_frame=*/true);
   std::ostringstream s;
   s.imbue(std::locale::classic());
@@ -713,7 +776,8 @@ std::string pcdText(const DepthFrame& frame, const Image& colour) {
     }
     if (has_rgb) {
       const std::uint32_t rgb = (static_cast<std::uint32_t>(colour.data[3 * i]) << 16) |
-                                (static_cast<std::uint32_t>(colour.data[3 * i + 1]) << 8) | colour.data[3 * i + 2];
+                                (static_cast<std::uint32_t>(colour.data[3 * i + 1]) << 8) |
+                                colour.data[3 * i + 2];
       s << ' ' << rgb;
     }
     s << '\n';
@@ -751,13 +815,16 @@ DepthComparison compareDepth(const DepthFrame& measured, const DepthFrame& truth
       const long tu = std::lround(t.fx * far.x() / far.z() + t.cx);
       const long tv = std::lround(t.fy * far.y() / far.z() + t.cy);
       if (tu < 0 || tv < 0 || tu >= t.width || tv >= t.height) continue;
-      const float zt = truth.depth_m[static_cast<size_t>(tv) * static_cast<size_t>(t.width) + static_cast<size_t>(tu)];
+      const float zt = truth.depth_m[static_cast<size_t>(tv) * static_cast<size_t>(t.width) +
+                                     static_cast<size_t>(tu)];
       if (!std::isfinite(zt)) continue;
       ++c.truth_pixels;
-      const Eigen::Vector3f truth_point = truth.pointInCamera(static_cast<int>(tu), static_cast<int>(tv));
+      const Eigen::Vector3f truth_point =
+          truth.pointInCamera(static_cast<int>(tu), static_cast<int>(tv));
       const bool table = std::abs((truth.camera_to_scene * truth_point.cast<double>()).z()) < 0.002;
       if (table) ++c.table_pixels;
-      const float zm = measured.depth_m[static_cast<size_t>(v) * static_cast<size_t>(m.width) + static_cast<size_t>(u)];
+      const float zm = measured.depth_m[static_cast<size_t>(v) * static_cast<size_t>(m.width) +
+                                        static_cast<size_t>(u)];
       if (!std::isfinite(zm)) continue;
       ++c.covered;
       const Eigen::Vector3d p = to_truth * (ray * static_cast<double>(zm));

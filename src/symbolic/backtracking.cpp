@@ -8,12 +8,13 @@ namespace tableclear::symbolic {
 bool unactionable(const State& s, ObjectId o) {
   const auto& info = s.objects.at(static_cast<size_t>(o));
   const bool grasp_known_bad =
-      !info.grasp_feasible ||
-      std::find(s.ik_unfeasible_grasp.begin(), s.ik_unfeasible_grasp.end(), o) != s.ik_unfeasible_grasp.end();
+      !info.grasp_feasible || std::find(s.ik_unfeasible_grasp.begin(), s.ik_unfeasible_grasp.end(),
+                                        o) != s.ik_unfeasible_grasp.end();
   if (!grasp_known_bad) return false;
   for (int d = 0; d < kNumDirections; ++d) {
-    const bool flagged = std::any_of(s.ik_unfeasible_dir.begin(), s.ik_unfeasible_dir.end(),
-                                     [&](const IkUnfeasibleDir& f) { return f.object == o && f.dir == d; });
+    const bool flagged =
+        std::any_of(s.ik_unfeasible_dir.begin(), s.ik_unfeasible_dir.end(),
+                    [&](const IkUnfeasibleDir& f) { return f.object == o && f.dir == d; });
     if (info.push_feasible[static_cast<size_t>(d)] && !flagged) return false;
   }
   return true;
@@ -53,7 +54,8 @@ BacktrackingResult planWithBacktracking(State state, ReachabilityOracle& oracle,
   const auto start = std::chrono::steady_clock::now();
   BacktrackingResult out;
   auto elapsed = [&] {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
   };
   for (;;) {
     PlanResult r = plan(state, options.planner);
@@ -97,7 +99,8 @@ BacktrackingResult planWithBacktracking(State state, ReachabilityOracle& oracle,
     if (static_cast<int>(out.backtracks.size()) >= options.max_backtracks) {
       out.result = PlanResult{};
       out.result.status = PlanStatus::kTimeout;
-      out.result.message = "backtrack limit (" + std::to_string(options.max_backtracks) + ") reached";
+      out.result.message =
+          "backtrack limit (" + std::to_string(options.max_backtracks) + ") reached";
       break;
     }
   }

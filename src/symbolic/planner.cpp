@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <limits>
 #include <queue>
-#include <tuple>
 #include <stdexcept>
+#include <tuple>
 #include <unordered_map>
 
 namespace tableclear::symbolic {
@@ -23,15 +23,15 @@ struct Compiled {
   Mask all = 0;
   Mask goal = 0;
   Mask removed0 = 0;  ///< removed before the plan (their facts stay; see planner.hpp)
-  std::vector<Mask> grasp_blockers;               ///< x with block_grasp(x, o)
-  std::vector<Mask> tops;                         ///< x with on(x, o)
-  std::vector<Mask> bottoms;                      ///< x with on(o, x): o can never be pushed
+  std::vector<Mask> grasp_blockers;  ///< x with block_grasp(x, o)
+  std::vector<Mask> tops;            ///< x with on(x, o)
+  std::vector<Mask> bottoms;         ///< x with on(o, x): o can never be pushed
   std::vector<std::array<Mask, kNumDirections>> push_blockers;
-  std::vector<char> grasp_ok;                     ///< a grasp action exists
-  std::vector<char> ik_grasp;                     ///< ik_unfeasible_grasp (deleted by pushing o)
+  std::vector<char> grasp_ok;  ///< a grasp action exists
+  std::vector<char> ik_grasp;  ///< ik_unfeasible_grasp (deleted by pushing o)
   std::vector<std::array<char, kNumDirections>> push_ok;  ///< feasible and no ik flag
   std::vector<std::array<int, kNumDirections>> cost;
-  std::vector<int> min_push;  ///< cheapest push ignoring blockers; kInf if none possible
+  std::vector<int> min_push;    ///< cheapest push ignoring blockers; kInf if none possible
   std::vector<char> self_loop;  ///< direct grasp impossible until o is pushed
   std::vector<char> never;      ///< can never be removed
 
@@ -50,12 +50,15 @@ struct Compiled {
       if (info.in_goal) goal |= bit(o);
       grasp_ok[static_cast<size_t>(o)] = info.grasp_feasible;
       for (int d = 0; d < kNumDirections; ++d) {
-        push_ok[static_cast<size_t>(o)][static_cast<size_t>(d)] = info.push_feasible[static_cast<size_t>(d)];
-        cost[static_cast<size_t>(o)][static_cast<size_t>(d)] = info.push_cost[static_cast<size_t>(d)];
+        push_ok[static_cast<size_t>(o)][static_cast<size_t>(d)] =
+            info.push_feasible[static_cast<size_t>(d)];
+        cost[static_cast<size_t>(o)][static_cast<size_t>(d)] =
+            info.push_cost[static_cast<size_t>(d)];
       }
     }
     for (ObjectId o : s.removed) removed0 |= bit(o);
-    for (const auto& f : s.block_grasp) grasp_blockers[static_cast<size_t>(f.blocked)] |= bit(f.blocker);
+    for (const auto& f : s.block_grasp)
+      grasp_blockers[static_cast<size_t>(f.blocked)] |= bit(f.blocker);
     for (const auto& f : s.on) {
       tops[static_cast<size_t>(f.bottom)] |= bit(f.top);
       bottoms[static_cast<size_t>(f.top)] |= bit(f.bottom);
@@ -64,7 +67,8 @@ struct Compiled {
       push_blockers[static_cast<size_t>(f.pushed)][static_cast<size_t>(f.dir)] |= bit(f.blocker);
     }
     for (ObjectId o : s.ik_unfeasible_grasp) ik_grasp[static_cast<size_t>(o)] = 1;
-    for (const auto& f : s.ik_unfeasible_dir) push_ok[static_cast<size_t>(f.object)][static_cast<size_t>(f.dir)] = 0;
+    for (const auto& f : s.ik_unfeasible_dir)
+      push_ok[static_cast<size_t>(f.object)][static_cast<size_t>(f.dir)] = 0;
     min_push.assign(static_cast<size_t>(n), kInf);
     self_loop.assign(static_cast<size_t>(n), 0);
     never.assign(static_cast<size_t>(n), 0);
@@ -72,7 +76,8 @@ struct Compiled {
       const size_t i = static_cast<size_t>(o);
       if (bottoms[i] == 0) {
         for (int d = 0; d < kNumDirections; ++d) {
-          if (push_ok[i][static_cast<size_t>(d)]) min_push[i] = std::min(min_push[i], cost[i][static_cast<size_t>(d)]);
+          if (push_ok[i][static_cast<size_t>(d)])
+            min_push[i] = std::min(min_push[i], cost[i][static_cast<size_t>(d)]);
         }
       }
       // A blocker removed before the plan can never be handled: only pushing o clears it.
@@ -125,7 +130,8 @@ class Search {
     for (int d = 0; d < kNumDirections; ++d) {
       if (!c_.push_ok[i][static_cast<size_t>(d)]) continue;
       if ((c_.push_blockers[i][static_cast<size_t>(d)] & ~handled) != 0) continue;
-      if (best < 0 || c_.cost[i][static_cast<size_t>(d)] < c_.cost[i][static_cast<size_t>(best)]) best = d;
+      if (best < 0 || c_.cost[i][static_cast<size_t>(d)] < c_.cost[i][static_cast<size_t>(best)])
+        best = d;
     }
     return best;
   }
@@ -213,7 +219,8 @@ class Search {
         const size_t vi = static_cast<size_t>(v);
         const bool v_to_u = has(preds_grasp, v) || has(preds_on, v);
         if (!v_to_u) continue;
-        const bool u_to_v = has(c_.grasp_blockers[vi] & unpushed, u) || has(c_.tops[vi] & present_mask, u);
+        const bool u_to_v =
+            has(c_.grasp_blockers[vi] & unpushed, u) || has(c_.tops[vi] & present_mask, u);
         if (!u_to_v) continue;
         int cost = kInf;
         if (has(preds_grasp, v)) cost = std::min(cost, c_.min_push[ui]);
@@ -246,10 +253,13 @@ class Search {
     auto finish = [&](PlanStatus status, const std::string& message) {
       result.status = status;
       result.message = message;
-      result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      result.time_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
       return result;
     };
-    if (root_node.h >= kInf) return finish(PlanStatus::kUnsolvable, "no plan removes every goal object");
+    if (root_node.h >= kInf)
+      return finish(PlanStatus::kUnsolvable, "no plan removes every goal object");
     nodes_.push_back(root_node);
     best_g_.clear();
     best_g_[root] = root_node.g;
@@ -294,8 +304,8 @@ class Search {
         if (d < 0) continue;
         Key k = node.key;
         k.pushed |= bit(o);
-        generate(id, node.g + c_.cost[static_cast<size_t>(o)][static_cast<size_t>(d)], Action::push(o, d), k,
-                 open, result);
+        generate(id, node.g + c_.cost[static_cast<size_t>(o)][static_cast<size_t>(d)],
+                 Action::push(o, d), k, open, result);
       }
     }
     return finish(PlanStatus::kUnsolvable, "no plan removes every goal object");
@@ -311,7 +321,8 @@ class Search {
   };
 
   template <typename Open>
-  void generate(std::int64_t parent, int g, const Action& action, Key k, Open& open, PlanResult& result) {
+  void generate(std::int64_t parent, int g, const Action& action, Key k, Open& open,
+                PlanResult& result) {
     Node child;
     child.parent = parent;
     child.action = action;
@@ -357,9 +368,12 @@ void eraseIf(std::vector<T>& v, Pred pred) {
 
 const char* planStatusName(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kUnsolvable: return "unsolvable";
-    case PlanStatus::kTimeout: return "timeout";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kUnsolvable:
+      return "unsolvable";
+    case PlanStatus::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -372,7 +386,8 @@ std::string toString(const Action& action, const State& state) {
 
 int actionCost(const Action& action, const State& state) {
   if (action.kind == Action::Kind::kGrasp) return 1;
-  return state.objects.at(static_cast<size_t>(action.object)).push_cost.at(static_cast<size_t>(action.dir));
+  return state.objects.at(static_cast<size_t>(action.object))
+      .push_cost.at(static_cast<size_t>(action.dir));
 }
 
 void PlannerOptions::validate() const {
@@ -442,15 +457,22 @@ PlanResult plan(const State& state, const PlannerOptions& options) {
     if (!has_goal) continue;
     auto in = [&](ObjectId o) { return local[static_cast<size_t>(o)] >= 0; };
     auto at = [&](ObjectId o) { return local[static_cast<size_t>(o)]; };
-    for (const auto& f : state.on) if (in(f.top)) sub.on.push_back({at(f.top), at(f.bottom)});
-    for (const auto& f : state.block_grasp) if (in(f.blocked)) sub.block_grasp.push_back({at(f.blocker), at(f.blocked)});
-    for (const auto& f : state.block_push) if (in(f.pushed)) sub.block_push.push_back({at(f.blocker), at(f.pushed), f.dir});
-    for (ObjectId o : state.ik_unfeasible_grasp) if (in(o)) sub.ik_unfeasible_grasp.push_back(at(o));
-    for (const auto& f : state.ik_unfeasible_dir) if (in(f.object)) sub.ik_unfeasible_dir.push_back({at(f.object), f.dir});
-    for (ObjectId o : state.removed) if (in(o)) sub.removed.push_back(at(o));
+    for (const auto& f : state.on)
+      if (in(f.top)) sub.on.push_back({at(f.top), at(f.bottom)});
+    for (const auto& f : state.block_grasp)
+      if (in(f.blocked)) sub.block_grasp.push_back({at(f.blocker), at(f.blocked)});
+    for (const auto& f : state.block_push)
+      if (in(f.pushed)) sub.block_push.push_back({at(f.blocker), at(f.pushed), f.dir});
+    for (ObjectId o : state.ik_unfeasible_grasp)
+      if (in(o)) sub.ik_unfeasible_grasp.push_back(at(o));
+    for (const auto& f : state.ik_unfeasible_dir)
+      if (in(f.object)) sub.ik_unfeasible_dir.push_back({at(f.object), f.dir});
+    for (ObjectId o : state.removed)
+      if (in(o)) sub.removed.push_back(at(o));
 
     PlannerOptions sub_options = options;
-    const auto used = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
+    const auto used = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::steady_clock::now() - start);
     sub_options.deadline = std::max(std::chrono::milliseconds(1), options.deadline - used);
     const Compiled compiled(sub);
     Search search(compiled, sub_options);
@@ -459,7 +481,8 @@ PlanResult plan(const State& state, const PlannerOptions& options) {
     total.generated += r.generated;
     if (r.status != PlanStatus::kSolved) {
       total.status = r.status;
-      total.message = r.message + " (component of " + state.objects[static_cast<size_t>(members.front())].name + ")";
+      total.message = r.message + " (component of " +
+                      state.objects[static_cast<size_t>(members.front())].name + ")";
       total.plan.clear();
       total.cost = 0;
       break;
@@ -470,7 +493,8 @@ PlanResult plan(const State& state, const PlannerOptions& options) {
     }
     total.cost += r.cost;
   }
-  total.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  total.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return total;
 }
 
@@ -496,7 +520,8 @@ bool applyAction(State& s, const Action& a, std::string* why) {
     if (!info.grasp_feasible) return fail("the gripper does not fit");
     if (contains(s.ik_unfeasible_grasp, o)) return fail("ik_unfeasible_grasp");
     for (const auto& f : s.block_grasp) {
-      if (f.blocked == o) return fail("block_grasp by " + s.objects[static_cast<size_t>(f.blocker)].name);
+      if (f.blocked == o)
+        return fail("block_grasp by " + s.objects[static_cast<size_t>(f.blocker)].name);
     }
     s.removed.push_back(o);
     std::sort(s.removed.begin(), s.removed.end());

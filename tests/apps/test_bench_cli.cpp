@@ -16,9 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
-#include "temp_dir.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/scene_io.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -81,25 +81,30 @@ class BenchCli : public ::testing::Test {
     write("scenes/a_separated.json", sceneJson("separated", {{"a", 0.45, 0.2, 0.05, 0.10, 0.06},
                                                              {"b", 0.6, -0.2, 0.04, 0.12, 0.05},
                                                              {"c", 0.7, 0.05, 0.05, 0.05, 0.05}}));
-    write("scenes/b_touching.json", sceneJson("touching", {{"left", 0.55, 0.0325, 0.08, 0.06, 0.05},
-                                                           {"right", 0.55, -0.0325, 0.08, 0.06, 0.07}}));
+    write("scenes/b_touching.json",
+          sceneJson("touching", {{"left", 0.55, 0.0325, 0.08, 0.06, 0.05},
+                                 {"right", 0.55, -0.0325, 0.08, 0.06, 0.07}}));
     return path("scenes");
   }
   tableclear::test::TempDir dir_;
 };
 
 const char* kHeader =
-    "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,fell_off,"
+    "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,fell_"
+    "off,"
     "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop";
 
 TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
-  const CliRun r = runCli("bench --scenes " + smallScenes() + " --physics kinematic --jobs 2 --out " + path("out"));
+  const CliRun r = runCli("bench --scenes " + smallScenes() +
+                          " --physics kinematic --jobs 2 --out " + path("out"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("6/6 runs"), std::string::npos) << r.output;  // the progress bar
 
   std::vector<std::string> header;
   const auto rows = readCsv(path("out/results.csv"), &header);
-  EXPECT_EQ(tableclear::readTextFile(path("out/results.csv")).substr(0, std::string(kHeader).size()), kHeader);
+  EXPECT_EQ(
+      tableclear::readTextFile(path("out/results.csv")).substr(0, std::string(kHeader).size()),
+      kHeader);
   ASSERT_EQ(rows.size(), 6u);
   // Scenes in file order, strategies in the default order, whatever the threads did.
   const std::vector<std::pair<std::string, std::string>> order = {
@@ -132,10 +137,16 @@ TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
   const std::string md = tableclear::readTextFile(path("out/results.md"));
   EXPECT_NE(md.find("Table 7.1"), std::string::npos);
   // Columns by object count: the touching pair (2 objects), then the separated boxes (3).
-  EXPECT_NE(md.find("| completion | grasp-only | 0 % (0/1) | 100 % (1/1) |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| completion | planner | 100 % (1/1) | 100 % (1/1) |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| completion, all in the bin | planner | 100 % (1/1) | 100 % (1/1) |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| touching | grasp-only | 2 | 0 | 0 | nothing_actionable |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| completion | grasp-only | 0 % (0/1) | 100 % (1/1) |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| completion | planner | 100 % (1/1) | 100 % (1/1) |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| completion, all in the bin | planner | 100 % (1/1) | 100 % (1/1) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| touching | grasp-only | 2 | 0 | 0 | nothing_actionable |"),
+            std::string::npos)
+      << md;
   for (const char* svg : {"completion.svg", "actions.svg"}) {
     const std::string text = tableclear::readTextFile(path(std::string("out/") + svg));
     EXPECT_EQ(text.rfind("<svg", 0), 0u) << svg;
@@ -145,20 +156,24 @@ TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
   for (const char* run : {"separated__planner", "touching__grasp-only", "touching__reactive"}) {
     const std::string trace = path(std::string("out/runs/") + run + "/trace.jsonl");
     ASSERT_TRUE(fs::exists(trace)) << run;
-    const auto summary = nlohmann::json::parse(tableclear::readTextFile(path(std::string("out/runs/") + run + "/summary.json")));
+    const auto summary = nlohmann::json::parse(
+        tableclear::readTextFile(path(std::string("out/runs/") + run + "/summary.json")));
     EXPECT_EQ(summary["format"], "tableclear-run/1");
   }
 }
 
 TEST_F(BenchCli, RandomScenesPerObjectCount) {
-  const CliRun r = runCli("bench --random 2 --objects 3..4 --strategies planner --physics kinematic --jobs 2 -q --seed 5 --out " +
-                          path("out"));
+  const CliRun r = runCli(
+      "bench --random 2 --objects 3..4 --strategies planner --physics kinematic --jobs 2 -q --seed "
+      "5 --out " +
+      path("out"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output, "");  // --quiet
   const auto rows = readCsv(path("out/results.csv"));
   ASSERT_EQ(rows.size(), 4u);
-  const std::vector<std::string> scenes = {"clutter3_seed5003000_stack10", "clutter3_seed5003001_stack10",
-                                           "clutter4_seed5004000_stack10", "clutter4_seed5004001_stack10"};
+  const std::vector<std::string> scenes = {
+      "clutter3_seed5003000_stack10", "clutter3_seed5003001_stack10",
+      "clutter4_seed5004000_stack10", "clutter4_seed5004001_stack10"};
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(rows[i].at("scene"), scenes[i]);
     EXPECT_EQ(rows[i].at("objects"), i < 2 ? "3" : "4");
@@ -172,10 +187,13 @@ TEST_F(BenchCli, RandomScenesPerObjectCount) {
 TEST_F(BenchCli, MujocoRunsAgreeAcrossWorkerCounts) {
   // Two small scenes, two strategies, in MuJoCo: with two worker threads (two Worlds, two OSMesa
   // contexts rendering at once) the rows are the ones one worker gives, timings aside.
-  write("scenes/pair.json", sceneJson("pair", {{"a", 0.5, 0.12, 0.05, 0.08, 0.05}, {"b", 0.65, -0.1, 0.05, 0.05, 0.05}}));
-  write("scenes/touching.json", sceneJson("touching", {{"left", 0.55, 0.0325, 0.08, 0.06, 0.05},
-                                                       {"right", 0.55, -0.0325, 0.08, 0.06, 0.07}}));
-  const std::string common = "bench --scenes " + path("scenes") + " --strategies planner,grasp-only --physics mujoco -q";
+  write("scenes/pair.json", sceneJson("pair", {{"a", 0.5, 0.12, 0.05, 0.08, 0.05},
+                                               {"b", 0.65, -0.1, 0.05, 0.05, 0.05}}));
+  write("scenes/touching.json",
+        sceneJson("touching", {{"left", 0.55, 0.0325, 0.08, 0.06, 0.05},
+                               {"right", 0.55, -0.0325, 0.08, 0.06, 0.07}}));
+  const std::string common =
+      "bench --scenes " + path("scenes") + " --strategies planner,grasp-only --physics mujoco -q";
   const CliRun two = runCli(common + " --jobs 2 --out " + path("two"));
   ASSERT_EQ(two.code, 0) << two.output;
   const CliRun one = runCli(common + " --jobs 1 --out " + path("one"));
@@ -184,8 +202,9 @@ TEST_F(BenchCli, MujocoRunsAgreeAcrossWorkerCounts) {
   ASSERT_EQ(a.size(), 4u);
   ASSERT_EQ(b.size(), 4u);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    for (const char* key : {"scene", "strategy", "cleared", "actions", "pushes", "grasps", "failed_grasps", "backtracks",
-                            "iterations", "fell_off", "execution_sim_s", "removed", "stop"}) {
+    for (const char* key :
+         {"scene", "strategy", "cleared", "actions", "pushes", "grasps", "failed_grasps",
+          "backtracks", "iterations", "fell_off", "execution_sim_s", "removed", "stop"}) {
       EXPECT_EQ(a[i].at(key), b[i].at(key)) << "row " << i << " " << key;
     }
   }
@@ -199,7 +218,8 @@ TEST_F(BenchCli, MujocoRunsAgreeAcrossWorkerCounts) {
 
 TEST_F(BenchCli, SceneGenerateIsDeterministic) {
   ASSERT_EQ(runCli("scene generate --objects 6 --seed 9 --out " + path("a.json")).code, 0);
-  const CliRun again = runCli("scene generate --objects 6 --seed 9 --stack-fraction 0.1 --out " + path("sub/b.json"));
+  const CliRun again = runCli("scene generate --objects 6 --seed 9 --stack-fraction 0.1 --out " +
+                              path("sub/b.json"));
   ASSERT_EQ(again.code, 0) << again.output;
   EXPECT_NE(again.output.find("6 objects"), std::string::npos) << again.output;
   ASSERT_EQ(runCli("scene generate --objects 6 --seed 10 --out " + path("c.json")).code, 0);
@@ -209,14 +229,17 @@ TEST_F(BenchCli, SceneGenerateIsDeterministic) {
   const tableclear::Scene s = tableclear::readScene(path("a.json"));
   EXPECT_EQ(s.objects.size(), 6u);
   EXPECT_EQ(s.name, "clutter6_seed9_stack10");
-  ASSERT_EQ(runCli("scene generate --objects 6 --seed 9 --stack-fraction 0 --out " + path("d.json")).code, 0);
+  ASSERT_EQ(
+      runCli("scene generate --objects 6 --seed 9 --stack-fraction 0 --out " + path("d.json")).code,
+      0);
   EXPECT_EQ(tableclear::readScene(path("d.json")).name, "clutter6_seed9");
 }
 
 TEST_F(BenchCli, SceneGenerateBadInput) {
   EXPECT_EQ(runCli("scene generate --objects 0 --out " + path("x.json")).code, 30);
   EXPECT_EQ(runCli("scene generate --objects 3").code, 30);  // no --out
-  EXPECT_EQ(runCli("scene generate --objects 3 --stack-fraction 0.9 --out " + path("x.json")).code, 30);
+  EXPECT_EQ(runCli("scene generate --objects 3 --stack-fraction 0.9 --out " + path("x.json")).code,
+            30);
   EXPECT_EQ(runCli("scene").code, 30);
   EXPECT_FALSE(fs::exists(path("x.json")));
   write("file", "not a folder");
@@ -233,7 +256,8 @@ TEST_F(BenchCli, BadInputWritesNothing) {
     std::string says;
   };
   write("bad/broken.json", "{ not json");
-  write("bad2/incomplete.json", R"({"format": "tableclear-scene/1", "name": "x", "objects": [{"name": "a"}]})");
+  write("bad2/incomplete.json",
+        R"({"format": "tableclear-scene/1", "name": "x", "objects": [{"name": "a"}]})");
   fs::create_directories(path("empty"));
   const std::vector<Case> cases = {
       {"bench --scenes " + scenes + " --random 2" + out, 30, "not both"},
@@ -257,7 +281,8 @@ TEST_F(BenchCli, BadInputWritesNothing) {
     EXPECT_FALSE(fs::exists(path("out"))) << c.args;
   }
   write("blocker", "a file where the output folder should go");
-  const CliRun r = runCli("bench --scenes " + scenes + " --physics kinematic --out " + path("blocker/out"));
+  const CliRun r =
+      runCli("bench --scenes " + scenes + " --physics kinematic --out " + path("blocker/out"));
   EXPECT_EQ(r.code, 34) << r.output;
 }
 

@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
-#include "temp_dir.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/symbolic/pddl.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,8 +38,8 @@ class Cli : public ::testing::Test {
 const std::string kShared = TABLECLEAR_SHARED_DIR;
 
 TEST_F(Cli, StateWritesJsonAndPddlThatAgree) {
-  const CliRun ok = runCli("state " + kShared + "/scenes/thesis/simple5_1.json --json " + path("s.json") +
-                        " --pddl-dir " + path("pddl"));
+  const CliRun ok = runCli("state " + kShared + "/scenes/thesis/simple5_1.json --json " +
+                           path("s.json") + " --pddl-dir " + path("pddl"));
   ASSERT_EQ(ok.code, 0) << ok.output;
   EXPECT_NE(ok.output.find("block_push"), std::string::npos);
   EXPECT_NE(ok.output.find("time (ms)"), std::string::npos);
@@ -53,31 +53,37 @@ TEST_F(Cli, StateWritesJsonAndPddlThatAgree) {
   for (const char* key : {"models", "on", "block_grasp", "block_push", "total"}) {
     EXPECT_TRUE(doc["timings_ms"][key].is_number()) << key;
   }
-  EXPECT_EQ(doc["facts"]["on"], nlohmann::json::parse(R"([["wood_cylinder_5x2cm","wood_cube_10cm"]])"));
+  EXPECT_EQ(doc["facts"]["on"],
+            nlohmann::json::parse(R"([["wood_cylinder_5x2cm","wood_cube_10cm"]])"));
 
   // The PDDL problem carries the same facts as the JSON.
   ASSERT_TRUE(fs::exists(path("pddl/domain.pddl")));
-  const auto state = tableclear::symbolic::readProblem(tableclear::readTextFile(path("pddl/problem.pddl")),
-                                                       path("pddl/problem.pddl"));
+  const auto state = tableclear::symbolic::readProblem(
+      tableclear::readTextFile(path("pddl/problem.pddl")), path("pddl/problem.pddl"));
   auto name = [&](int i) { return state.objects[static_cast<size_t>(i)].name; };
   std::set<std::string> from_pddl, from_json;
   for (const auto& f : state.block_push) {
-    from_pddl.insert(name(f.blocker) + " " + name(f.pushed) + " " + tableclear::symbolic::directionName(f.dir));
+    from_pddl.insert(name(f.blocker) + " " + name(f.pushed) + " " +
+                     tableclear::symbolic::directionName(f.dir));
   }
   for (const auto& f : doc["facts"]["block_push"]) {
-    from_json.insert(f[0].get<std::string>() + " " + f[1].get<std::string>() + " " + f[2].get<std::string>());
+    from_json.insert(f[0].get<std::string>() + " " + f[1].get<std::string>() + " " +
+                     f[2].get<std::string>());
   }
   EXPECT_EQ(from_pddl, from_json);
   EXPECT_EQ(state.block_grasp.size(), doc["facts"]["block_grasp"].size());
   for (const auto& p : doc["pushes"]) {
     const int o = [&] {
-      for (int i = 0; i < state.numObjects(); ++i) if (name(i) == p["object"]) return i;
+      for (int i = 0; i < state.numObjects(); ++i)
+        if (name(i) == p["object"]) return i;
       return -1;
     }();
     ASSERT_GE(o, 0);
     const int d = tableclear::symbolic::directionFromName(p["dir"]);
-    EXPECT_EQ(state.objects[static_cast<size_t>(o)].push_cost[static_cast<size_t>(d)], p["cost"].get<int>());
-    EXPECT_EQ(state.objects[static_cast<size_t>(o)].push_feasible[static_cast<size_t>(d)], p["feasible"].get<bool>());
+    EXPECT_EQ(state.objects[static_cast<size_t>(o)].push_cost[static_cast<size_t>(d)],
+              p["cost"].get<int>());
+    EXPECT_EQ(state.objects[static_cast<size_t>(o)].push_feasible[static_cast<size_t>(d)],
+              p["feasible"].get<bool>());
   }
 }
 
@@ -107,8 +113,10 @@ TEST_F(Cli, BadSceneFilesFailCleanlyAndLeaveNoOutput) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"missing key", R"({"format":"tableclear-scene/1","name":"t","objects":[]})"},
       {"wrong type", scene(R"({"name":"a","shape":"box","size":"big","xyz":[0.6,0,0.025]})")},
-      {"negative size", scene(R"({"name":"a","shape":"box","size":[0.05,-0.1,0.05],"xyz":[0.6,0,0.025]})")},
-      {"unknown shape", scene(R"({"name":"a","shape":"sphere","radius":0.03,"xyz":[0.6,0,0.025]})")},
+      {"negative size",
+       scene(R"({"name":"a","shape":"box","size":[0.05,-0.1,0.05],"xyz":[0.6,0,0.025]})")},
+      {"unknown shape",
+       scene(R"({"name":"a","shape":"sphere","radius":0.03,"xyz":[0.6,0,0.025]})")},
       {"NaN", scene(R"({"name":"a","shape":"box","size":[0.05,NaN,0.05],"xyz":[0.6,0,0.025]})")},
       {"not JSON", scene(good_object).substr(0, 60)},
   };
@@ -116,10 +124,12 @@ TEST_F(Cli, BadSceneFilesFailCleanlyAndLeaveNoOutput) {
   for (size_t i = 0; i < cases.size(); ++i) {
     SCOPED_TRACE(cases[i].first);
     const std::string file = write("bad" + std::to_string(i) + ".json", cases[i].second);
-    const CliRun r = runCli("state " + file + " --json " + path("out.json") + " --pddl-dir " + path("pddl"));
+    const CliRun r =
+        runCli("state " + file + " --json " + path("out.json") + " --pddl-dir " + path("pddl"));
     EXPECT_GE(r.code, 30) << r.output;
     EXPECT_LE(r.code, 39) << r.output;
-    EXPECT_NE(r.output.find(file), std::string::npos) << "message should name the file: " << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos)
+        << "message should name the file: " << r.output;
     EXPECT_NE(r.output.find(mention[i]), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(path("out.json")));
     EXPECT_FALSE(fs::exists(path("pddl")));
@@ -154,8 +164,9 @@ TEST_F(Cli, MissingFileUnknownOptionAndUnwritableOutput) {
 const std::string kSource = TABLECLEAR_SOURCE_DIR;
 
 TEST_F(Cli, PlanThesisListingWithItsGroundedDomain) {
-  const CliRun r = runCli("plan " + kSource + "/tests/data/thesis/listing_3_2_problem.pddl --domain " +
-                          kSource + "/tests/data/thesis/listing_3_1_domain_cost2.pddl --json " + path("plan.json"));
+  const CliRun r =
+      runCli("plan " + kSource + "/tests/data/thesis/listing_3_2_problem.pddl --domain " + kSource +
+             "/tests/data/thesis/listing_3_1_domain_cost2.pddl --json " + path("plan.json"));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("plan.json")));
   EXPECT_EQ(doc["format"], "tableclear-plan/1");
@@ -168,17 +179,20 @@ TEST_F(Cli, PlanThesisListingWithItsGroundedDomain) {
 }
 
 TEST_F(Cli, PlanWithoutCostsWarnsAndUsesOne) {
-  const CliRun r = runCli("plan " + kSource + "/tests/data/thesis/listing_3_2_problem.pddl --json " + path("p.json"));
+  const CliRun r = runCli("plan " + kSource +
+                          "/tests/data/thesis/listing_3_2_problem.pddl --json " + path("p.json"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("every push costs 1"), std::string::npos) << r.output;
   EXPECT_EQ(nlohmann::json::parse(tableclear::readTextFile(path("p.json")))["cost"], 7);
 }
 
 TEST_F(Cli, StateThenPlanFromPddlAndFromJsonAgree) {
-  ASSERT_EQ(runCli("state -q " + kShared + "/scenes/thesis/simple3_1.json --json " + path("s.json") +
-                   " --pddl-dir " + path("pddl")).code, 0);
-  const CliRun a = runCli("plan -q " + path("pddl/problem.pddl") + " --domain " + path("pddl/domain.pddl") +
-                          " --json " + path("a.json"));
+  ASSERT_EQ(runCli("state -q " + kShared + "/scenes/thesis/simple3_1.json --json " +
+                   path("s.json") + " --pddl-dir " + path("pddl"))
+                .code,
+            0);
+  const CliRun a = runCli("plan -q " + path("pddl/problem.pddl") + " --domain " +
+                          path("pddl/domain.pddl") + " --json " + path("a.json"));
   const CliRun b = runCli("plan -q --state " + path("s.json") + " --json " + path("b.json"));
   ASSERT_EQ(a.code, 0) << a.output;
   ASSERT_EQ(b.code, 0) << b.output;
@@ -197,15 +211,19 @@ TEST_F(Cli, PlanExitCodes) {
     init += std::string("(block_push a b ") + d + ") (block_push b a " + d + ")\n";
   }
   const std::string problem =
-      "(define (problem t) (:domain table-clearing)\n(:objects a b - obj dir1 dir2 dir3 dir4 - direction)\n"
-      "(:init (block_grasp a b) (block_grasp b a)\n" + init + ")\n(:goal (and (removed a) (removed b))))\n";
+      "(define (problem t) (:domain table-clearing)\n(:objects a b - obj dir1 dir2 dir3 dir4 - "
+      "direction)\n"
+      "(:init (block_grasp a b) (block_grasp b a)\n" +
+      init + ")\n(:goal (and (removed a) (removed b))))\n";
   const std::string file = write("stuck.pddl", problem);
   CliRun r = runCli("plan " + file + " --json " + path("out.json"));
   EXPECT_EQ(r.code, 10) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(tableclear::readTextFile(path("out.json")))["status"], "unsolvable");
+  EXPECT_EQ(nlohmann::json::parse(tableclear::readTextFile(path("out.json")))["status"],
+            "unsolvable");
 
   // Malformed PDDL: a clear message with the line number, code 32, nothing written.
-  const std::string bad = write("bad.pddl", "(define (problem t)\n(:domain table-clearing)\n(:objects a - obj\n");
+  const std::string bad =
+      write("bad.pddl", "(define (problem t)\n(:domain table-clearing)\n(:objects a - obj\n");
   r = runCli("plan " + bad + " --json " + path("bad.json"));
   EXPECT_EQ(r.code, 32) << r.output;
   EXPECT_NE(r.output.find("bad.pddl:"), std::string::npos) << r.output;
@@ -217,20 +235,24 @@ TEST_F(Cli, PlanExitCodes) {
   EXPECT_EQ(r.code, 30) << r.output;
   r = runCli("plan " + file + " --planner fast-downward --fd " + path("no-such-fd.py"));
   EXPECT_EQ(r.code, 31) << r.output;
-  r = runCli("plan --state " + write("x.json", "{\"format\":\"tableclear-state/1\",\"objects\":[{\"name\":1}]}"));
+  r = runCli("plan --state " +
+             write("x.json", "{\"format\":\"tableclear-state/1\",\"objects\":[{\"name\":1}]}"));
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_NE(r.output.find("objects[0].name"), std::string::npos) << r.output;
 }
 
 TEST_F(Cli, PlanWithAFakeFastDownward) {
   // A stand-in for fast-downward.py: writes a recorded sas_plan where Fast Downward would.
-  const std::string fd = write("fake-fd.sh",
-                               "#!/bin/sh\nprintf '(grasp a)\\n(grasp b)\\n; cost = 2 (general cost)\\n' > sas_plan\n");
+  const std::string fd = write(
+      "fake-fd.sh",
+      "#!/bin/sh\nprintf '(grasp a)\\n(grasp b)\\n; cost = 2 (general cost)\\n' > sas_plan\n");
   fs::permissions(fd, fs::perms::owner_all);
   const std::string file = write("p.pddl",
-                                 "(define (problem t) (:domain table-clearing)\n(:objects a b - obj dir1 dir2 dir3 dir4 - direction)\n"
+                                 "(define (problem t) (:domain table-clearing)\n(:objects a b - "
+                                 "obj dir1 dir2 dir3 dir4 - direction)\n"
                                  "(:init)\n(:goal (and (removed a) (removed b))))\n");
-  const CliRun r = runCli("plan " + file + " --planner fast-downward --fd " + fd + " --json " + path("fd.json"));
+  const CliRun r =
+      runCli("plan " + file + " --planner fast-downward --fd " + fd + " --json " + path("fd.json"));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("fd.json")));
   EXPECT_EQ(doc["cost"], 2);
@@ -276,7 +298,8 @@ TEST_F(Cli, ReachWithTheShippedUrdfFileAgreesWithTheEmbeddedArm) {
     for (const auto& o : doc["objects"]) {
       if (o["grasp"].value("reachable", false)) out.insert(o["name"].get<std::string>() + " grasp");
       for (const auto& p : o["pushes"]) {
-        if (p.value("reachable", false)) out.insert(o["name"].get<std::string>() + " " + p["dir"].get<std::string>());
+        if (p.value("reachable", false))
+          out.insert(o["name"].get<std::string>() + " " + p["dir"].get<std::string>());
       }
     }
     return out;
@@ -291,13 +314,15 @@ TEST_F(Cli, ReachBadRobotArguments) {
   CliRun r = runCli("reach --urdf " + kSource + "/data/robots/wam7.urdf --json " + path("x.json"));
   EXPECT_EQ(r.code, 30) << r.output;
   EXPECT_NE(r.output.find("--base-link"), std::string::npos) << r.output;
-  r = runCli("reach --urdf " + path("none.urdf") + " --base-link a --tip-link b --json " + path("x.json"));
+  r = runCli("reach --urdf " + path("none.urdf") + " --base-link a --tip-link b --json " +
+             path("x.json"));
   EXPECT_EQ(r.code, 31) << r.output;
   r = runCli("reach --urdf " + write("bad.urdf", "<robot name='x'><link name='a'>") +
              " --base-link a --tip-link b --json " + path("x.json"));
   EXPECT_EQ(r.code, 32) << r.output;
   EXPECT_NE(r.output.find("bad.urdf"), std::string::npos) << r.output;
-  r = runCli("reach --urdf " + kSource + "/data/robots/wam7.urdf --base-link wam_base --tip-link nowhere --json " +
+  r = runCli("reach --urdf " + kSource +
+             "/data/robots/wam7.urdf --base-link wam_base --tip-link nowhere --json " +
              path("x.json"));
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_NE(r.output.find("nowhere"), std::string::npos) << r.output;
@@ -313,7 +338,8 @@ TEST_F(Cli, ReachBenchmarkIsSeededAndSolvesNearlyEveryPose) {
   ASSERT_EQ(b.code, 0) << b.output;
   const auto da = nlohmann::json::parse(tableclear::readTextFile(path("a.json")));
   const auto db = nlohmann::json::parse(tableclear::readTextFile(path("b.json")));
-  for (const char* key : {"samples", "success_rate", "median_ms", "p95_ms", "max_position_error_m"}) {
+  for (const char* key :
+       {"samples", "success_rate", "median_ms", "p95_ms", "max_position_error_m"}) {
     EXPECT_TRUE(da.contains(key)) << key;
   }
   EXPECT_EQ(da["samples"], 300);
@@ -325,7 +351,8 @@ TEST_F(Cli, ReachBenchmarkIsSeededAndSolvesNearlyEveryPose) {
 }
 
 TEST_F(Cli, PlanOnASceneReportsBacktracksAndDroppedObjects) {
-  const CliRun r = runCli("plan --scene " + kShared + "/scenes/thesis/simple3_1.json --json " + path("p.json"));
+  const CliRun r =
+      runCli("plan --scene " + kShared + "/scenes/thesis/simple3_1.json --json " + path("p.json"));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("p.json")));
   EXPECT_EQ(doc["status"], "solved");
@@ -345,7 +372,8 @@ TEST_F(Cli, RunClearsTheDefaultSceneAndWritesItsReport) {
   EXPECT_EQ(doc["objects_total"], 7);
   EXPECT_EQ(doc["objects_removed"].get<int>() + static_cast<int>(doc["fell_off_table"].size()), 7);
   EXPECT_EQ(doc["actions"].get<int>(), doc["pushes"].get<int>() + doc["grasps"].get<int>());
-  for (const char* k : {"failed_grasps", "backtracks", "iterations", "dropped_from_goal"}) EXPECT_TRUE(doc.contains(k)) << k;
+  for (const char* k : {"failed_grasps", "backtracks", "iterations", "dropped_from_goal"})
+    EXPECT_TRUE(doc.contains(k)) << k;
   for (const char* k : {"perception", "state", "planning", "reachability", "execution_sim"}) {
     EXPECT_TRUE(doc["timings_s"][k].is_number()) << k;
   }
@@ -360,10 +388,13 @@ TEST_F(Cli, RunClearsTheDefaultSceneAndWritesItsReport) {
 
 TEST_F(Cli, RunGraspOnlyOnTheKinematicTableIsNotClearedAndSaysWhy) {
   // Two boxes 5 mm apart: neither can be grasped, and the grasp-only strategy may not push.
-  const std::string scene = write("pair.json", R"({"format":"tableclear-scene/1","name":"pair","table":{"center":[0.75,0],"size":[1.2,1.0]},"objects":[
+  const std::string scene = write(
+      "pair.json",
+      R"({"format":"tableclear-scene/1","name":"pair","table":{"center":[0.75,0],"size":[1.2,1.0]},"objects":[
       {"name":"left","shape":"box","size":[0.08,0.06,0.05],"xyz":[0.55,0.0325,0.025]},
       {"name":"right","shape":"box","size":[0.08,0.06,0.07],"xyz":[0.55,-0.0325,0.035]}]})");
-  const CliRun r = runCli("run " + scene + " --physics kinematic --strategy grasp-only --out " + path("g"));
+  const CliRun r =
+      runCli("run " + scene + " --physics kinematic --strategy grasp-only --out " + path("g"));
   EXPECT_EQ(r.code, 10) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("g/summary.json")));
   EXPECT_EQ(doc["cleared"], false);

@@ -19,7 +19,8 @@ TEST(Mesh, HullOfACubeCloudIsTheCube) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < 8; ++i) points.emplace_back(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
+  for (int i = 0; i < 8; ++i)
+    points.emplace_back(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
   for (int i = 0; i < 500; ++i) points.emplace_back(u(rng), u(rng), u(rng));  // interior
   const TriangleMesh hull = convexHull(points);
   EXPECT_EQ(hull.vertices.size(), 8u);
@@ -28,7 +29,8 @@ TEST(Mesh, HullOfACubeCloudIsTheCube) {
   // Every triangle faces outward: the centre is behind each face.
   for (const auto& t : hull.triangles) {
     const auto& a = hull.vertices[static_cast<size_t>(t[0])];
-    const Eigen::Vector3d n = (hull.vertices[static_cast<size_t>(t[1])] - a).cross(hull.vertices[static_cast<size_t>(t[2])] - a);
+    const Eigen::Vector3d n = (hull.vertices[static_cast<size_t>(t[1])] - a)
+                                  .cross(hull.vertices[static_cast<size_t>(t[2])] - a);
     EXPECT_LT(n.dot(-a), 0.0);
   }
 }
@@ -43,7 +45,8 @@ TEST(Mesh, HullOfRandomPointsContainsThemAll) {
   for (const auto& p : points) {
     for (const auto& t : hull.triangles) {
       const auto& a = hull.vertices[static_cast<size_t>(t[0])];
-      const Eigen::Vector3d n = (hull.vertices[static_cast<size_t>(t[1])] - a).cross(hull.vertices[static_cast<size_t>(t[2])] - a);
+      const Eigen::Vector3d n = (hull.vertices[static_cast<size_t>(t[1])] - a)
+                                    .cross(hull.vertices[static_cast<size_t>(t[2])] - a);
       ASSERT_LE(n.normalized().dot(p - a), 1e-9);
     }
   }

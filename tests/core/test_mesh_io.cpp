@@ -13,9 +13,9 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_dir.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/mesh.hpp"
+#include "temp_dir.hpp"
 
 namespace tableclear {
 namespace {

@@ -16,7 +16,8 @@ using test::cylinder;
 using test::sceneOf;
 
 TEST(Raycast, HitsBoxCylinderAndTheNearestObject) {
-  const Scene s = sceneOf({box("b", 0.5, 0.0, {0.1, 0.1, 0.1}), cylinder("c", 0.8, 0.0, 0.03, 0.2)});
+  const Scene s =
+      sceneOf({box("b", 0.5, 0.0, {0.1, 0.1, 0.1}), cylinder("c", 0.8, 0.0, 0.03, 0.2)});
   const SceneRaycaster caster(s);
   auto hit = caster.cast({0.5, 0.0, 1.0}, {0, 0, -1});
   ASSERT_TRUE(hit);
@@ -66,8 +67,10 @@ TEST(ObjectModel, SquareTopUsesTheMinimumRectangleAxes) {
   const Scene s = sceneOf({box("cube", 0.6, 0.0, {0.06, 0.06, 0.06}, 0.2)});
   const auto seen = perceiveGroundTruth(s);
   ASSERT_EQ(seen.models.size(), 1u);
-  const double c = std::abs(seen.models[0].axis1.dot(Eigen::Vector3d(std::cos(0.2), std::sin(0.2), 0)));
-  const double sn = std::abs(seen.models[0].axis1.dot(Eigen::Vector3d(-std::sin(0.2), std::cos(0.2), 0)));
+  const double c =
+      std::abs(seen.models[0].axis1.dot(Eigen::Vector3d(std::cos(0.2), std::sin(0.2), 0)));
+  const double sn =
+      std::abs(seen.models[0].axis1.dot(Eigen::Vector3d(-std::sin(0.2), std::cos(0.2), 0)));
   EXPECT_NEAR(std::max(c, sn), 1.0, 1e-3);
   EXPECT_LT(seen.models[0].box.size.y(), 0.061);
 }

@@ -32,13 +32,14 @@ Polygon footprint(const SceneObject& o) {
   if (o.shape == ShapeType::kCylinder) {
     const int n = 32;
     const double r = o.radius / std::cos(M_PI / n);
-    for (int k = 0; k < n; ++k) p.push_back(c + r * Eigen::Vector2d(std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n)));
+    for (int k = 0; k < n; ++k)
+      p.push_back(c + r * Eigen::Vector2d(std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n)));
     return p;
   }
   const Eigen::Matrix2d rot = o.pose.linear().topLeftCorner<2, 2>();
   const double hx = 0.5 * o.size.x(), hy = 0.5 * o.size.y();
-  for (const Eigen::Vector2d& l : {Eigen::Vector2d(-hx, -hy), Eigen::Vector2d(hx, -hy), Eigen::Vector2d(hx, hy),
-                                   Eigen::Vector2d(-hx, hy)}) {
+  for (const Eigen::Vector2d& l : {Eigen::Vector2d(-hx, -hy), Eigen::Vector2d(hx, -hy),
+                                   Eigen::Vector2d(hx, hy), Eigen::Vector2d(-hx, hy)}) {
     p.push_back(c + rot * l);
   }
   return p;
@@ -72,7 +73,8 @@ double distance(const Polygon& a, const Polygon& b) {
     const Polygon& p = pass ? b : a;
     const Polygon& q = pass ? a : b;
     for (const auto& v : p) {
-      for (std::size_t i = 0; i < q.size(); ++i) d = std::min(d, pointSegment(v, q[i], q[(i + 1) % q.size()]));
+      for (std::size_t i = 0; i < q.size(); ++i)
+        d = std::min(d, pointSegment(v, q[i], q[(i + 1) % q.size()]));
     }
   }
   return d;
@@ -116,7 +118,8 @@ void checkScene(const Scene& s, const ClutterSceneOptions& o, Counts& counts) {
   SCOPED_TRACE(s.name);
   ASSERT_EQ(static_cast<int>(s.objects.size()), o.objects);
   const Pose cam = cameraPose(s.camera).inverse();
-  const CameraIntrinsics k = CameraIntrinsics::fromFovy(s.camera.width, s.camera.height, s.camera.fovy_deg);
+  const CameraIntrinsics k =
+      CameraIntrinsics::fromFovy(s.camera.width, s.camera.height, s.camera.fovy_deg);
   std::vector<Polygon> fps;
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const SceneObject& obj = s.objects[i];
@@ -151,7 +154,8 @@ void checkScene(const Scene& s, const ClutterSceneOptions& o, Counts& counts) {
         const Eigen::Vector3d p = cam * Eigen::Vector3d(c.x(), c.y(), z);
         ASSERT_GT(p.z(), 0);
         const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
-        EXPECT_TRUE(u >= 0 && v >= 0 && u <= k.width - 1 && v <= k.height - 1) << obj.name << " out of view";
+        EXPECT_TRUE(u >= 0 && v >= 0 && u <= k.width - 1 && v <= k.height - 1)
+            << obj.name << " out of view";
       }
     }
   }
@@ -168,7 +172,8 @@ void checkScene(const Scene& s, const ClutterSceneOptions& o, Counts& counts) {
         ++supports;
         EXPECT_EQ(b.shape, ShapeType::kBox);
         EXPECT_LT(std::abs(bottomOf(b)), 1e-9) << "stacks are one level deep";
-        for (const auto& c : footprint(a)) EXPECT_TRUE(insidePolygon(c, footprint(b), 1e-9)) << a.name << " overhangs";
+        for (const auto& c : footprint(a))
+          EXPECT_TRUE(insidePolygon(c, footprint(b), 1e-9)) << a.name << " overhangs";
       }
       EXPECT_EQ(supports, 1) << a.name;
     }
@@ -207,7 +212,8 @@ TEST(ClutteredScene, ManySeedsGiveValidPackedScenes) {
     }
   }
   // Clutter: most objects on the table touch or nearly touch another (gap ≤ 2 cm).
-  EXPECT_GT(counts.near_neighbour, 0.85 * counts.table_objects) << counts.near_neighbour << " of " << counts.table_objects;
+  EXPECT_GT(counts.near_neighbour, 0.85 * counts.table_objects)
+      << counts.near_neighbour << " of " << counts.table_objects;
   // Stacking where asked: round(0.2·n) of n = 1, 1, 1, 2 per scene for 3, 5, 7, 10 objects (a
   // base may be missing, rarely).
   EXPECT_GT(counts.stacked, 0.8 * 25 * (1 + 1 + 1 + 2));
@@ -223,7 +229,8 @@ TEST(ClutteredScene, NoStacksWithoutStackFraction) {
   Counts counts;
   ClutterSceneOptions o;
   o.objects = 8;
-  for (std::uint32_t seed = 100; seed < 110; ++seed) checkScene(generateClutteredScene(seed, o), o, counts);
+  for (std::uint32_t seed = 100; seed < 110; ++seed)
+    checkScene(generateClutteredScene(seed, o), o, counts);
   EXPECT_EQ(counts.stacked, 0);
 }
 

@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "temp_dir.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/scene_io.hpp"
+#include "temp_dir.hpp"
 
 namespace tableclear {
 namespace {

@@ -16,7 +16,8 @@ TEST(Gripper, OpenPartsLeaveTheOpeningBetweenTheFingers) {
   EXPECT_NEAR(parts[0].center.z(), 0.0, 1e-12);
   EXPECT_NEAR(parts[0].size.z(), p.finger_height_m, 1e-12);
   EXPECT_LT(parts[2].center.z(), 0.0);
-  EXPECT_NEAR(parts[2].center.z() - 0.5 * parts[2].size.z(), -p.finger_height_m / 2 - (p.height_m - p.finger_height_m), 1e-12);
+  EXPECT_NEAR(parts[2].center.z() - 0.5 * parts[2].size.z(),
+              -p.finger_height_m / 2 - (p.height_m - p.finger_height_m), 1e-12);
 }
 
 TEST(Gripper, ClosedFingersAreClosingApart) {
@@ -33,9 +34,11 @@ TEST(Gripper, MeshBoundsMatchTheParameters) {
   EXPECT_NEAR(b.sizes().x(), p.depth_m, 1e-12);
   EXPECT_NEAR(b.sizes().y(), p.opening_m + 2 * p.finger_width_m, 1e-12);
   EXPECT_NEAR(b.sizes().z(), p.height_m, 1e-12);
-  EXPECT_NEAR(open.volume(), 2 * p.depth_m * p.finger_width_m * p.finger_height_m +
-                                 p.depth_m * (p.opening_m + 2 * p.finger_width_m) * (p.height_m - p.finger_height_m),
-              1e-12);
+  EXPECT_NEAR(
+      open.volume(),
+      2 * p.depth_m * p.finger_width_m * p.finger_height_m +
+          p.depth_m * (p.opening_m + 2 * p.finger_width_m) * (p.height_m - p.finger_height_m),
+      1e-12);
 }
 
 TEST(Gripper, ValidateNamesTheBadField) {

@@ -96,8 +96,8 @@ TEST(StateGenerator, HiddenObjectUnderAWiderOneIsUnseen) {
 TEST(StateGenerator, BoxesOneCentimetreApartBlockEachOthersGrasp) {
   // Long axes along x, side by side along y with a 1 cm gap: the open fingers (7 cm apart
   // across y) reach into the neighbour.
-  const auto g = generate(sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}),
-                                   box("b", 0.6, 0.06, {0.12, 0.05, 0.05})}));
+  const auto g = generate(
+      sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}), box("b", 0.6, 0.06, {0.12, 0.05, 0.05})}));
   EXPECT_EQ(g.blockGrasp(), (Facts2{{"a", "b"}, {"b", "a"}}));
   EXPECT_TRUE(g.on().empty());
 }
@@ -107,7 +107,8 @@ TEST(StateGenerator, TurnedGraspAvoidsTheNeighboursBesideAShortBox) {
   // (7 cm apart, 3 cm thick, along y) reach into the neighbour and each blocks the other. Both
   // fit the gripper along x too (6 cm < 7 cm opening): turned a quarter, the fingers close along
   // x and the gripper is only its 6 cm depth wide along y, leaving 2.25 cm to the neighbour.
-  const Scene scene = sceneOf({box("a", 0.6, 0.0, {0.06, 0.045, 0.05}), box("b", 0.6, 0.075, {0.06, 0.045, 0.05})});
+  const Scene scene =
+      sceneOf({box("a", 0.6, 0.0, {0.06, 0.045, 0.05}), box("b", 0.6, 0.075, {0.06, 0.045, 0.05})});
   const auto across = generate(scene);
   EXPECT_EQ(across.blockGrasp(), (Facts2{{"a", "b"}, {"b", "a"}}));
   EXPECT_FALSE(across.object("a").grasp.turned);
@@ -125,16 +126,17 @@ TEST(StateGenerator, TurnedGraspAvoidsTheNeighboursBesideAShortBox) {
     EXPECT_NEAR(g.pose.linear().col(2).z(), -1.0, 1e-9) << name;
   }
   // A long box cannot be turned: 12 cm does not fit the opening, the blocked grasp stays.
-  const auto long_boxes = generate(sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}), box("b", 0.6, 0.06, {0.12, 0.05, 0.05})}),
-                                   turned_options);
+  const auto long_boxes = generate(
+      sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}), box("b", 0.6, 0.06, {0.12, 0.05, 0.05})}),
+      turned_options);
   EXPECT_EQ(long_boxes.blockGrasp(), (Facts2{{"a", "b"}, {"b", "a"}}));
   EXPECT_FALSE(long_boxes.object("a").grasp.turned);
 }
 
 TEST(StateGenerator, BoxesFarApartDoNotBlock) {
   // 20 cm gap: beyond the pushing pose (5 cm offset + 6 cm gripper depth) and the grasp margin.
-  const auto g = generate(sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}),
-                                   box("b", 0.6, 0.25, {0.12, 0.05, 0.05})}));
+  const auto g = generate(
+      sceneOf({box("a", 0.6, 0.0, {0.12, 0.05, 0.05}), box("b", 0.6, 0.25, {0.12, 0.05, 0.05})}));
   EXPECT_TRUE(g.blockGrasp().empty());
   EXPECT_TRUE(g.blockPush().empty());
 }
@@ -163,18 +165,24 @@ TEST(StateGenerator, ThinBoxNarrowerThanTheClosedGripperIsNotGraspable) {
 ///  dir3 (−x) runs into o0 and o1, its dir4 pushing pose (at −x) hits both; along its long
 ///  axis (dir1, dir2) it is free. These are exactly the thesis's twelve block_push facts.
 TEST(StateGenerator, ThesisFigure432Facts) {
-  const auto g = generate(sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}),
-                                   box("o1", 0.55, 0.06, {0.15, 0.05, 0.05}),
-                                   box("o2", 0.66, 0.03, {0.05, 0.15, 0.05})}));
+  const auto g = generate(
+      sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}), box("o1", 0.55, 0.06, {0.15, 0.05, 0.05}),
+               box("o2", 0.66, 0.03, {0.05, 0.15, 0.05})}));
   ASSERT_EQ(g.r.state.numObjects(), 3);
   EXPECT_TRUE(g.on().empty());
   EXPECT_EQ(g.blockGrasp(), (Facts2{{"o1", "o0"}, {"o0", "o1"}, {"o0", "o2"}, {"o1", "o2"}}));
-  EXPECT_EQ(g.blockPush(), (Facts3{{"o2", "o0", "dir1"}, {"o2", "o0", "dir2"},
-                                   {"o1", "o0", "dir3"}, {"o1", "o0", "dir4"},
-                                   {"o2", "o1", "dir1"}, {"o2", "o1", "dir2"},
-                                   {"o0", "o1", "dir3"}, {"o0", "o1", "dir4"},
-                                   {"o0", "o2", "dir3"}, {"o1", "o2", "dir3"},
-                                   {"o0", "o2", "dir4"}, {"o1", "o2", "dir4"}}));
+  EXPECT_EQ(g.blockPush(), (Facts3{{"o2", "o0", "dir1"},
+                                   {"o2", "o0", "dir2"},
+                                   {"o1", "o0", "dir3"},
+                                   {"o1", "o0", "dir4"},
+                                   {"o2", "o1", "dir1"},
+                                   {"o2", "o1", "dir2"},
+                                   {"o0", "o1", "dir3"},
+                                   {"o0", "o1", "dir4"},
+                                   {"o0", "o2", "dir3"},
+                                   {"o1", "o2", "dir3"},
+                                   {"o0", "o2", "dir4"},
+                                   {"o1", "o2", "dir4"}}));
   // Push lengths (multiples of 3 cm) from the same hand computation.
   const auto& o0 = g.object("o0").pushes;
   EXPECT_NEAR(o0[0].length_m, 0.15, 1e-9);  // gripper 2 cm past o1's end
@@ -193,8 +201,8 @@ TEST(StateGenerator, ThesisFigure432Facts) {
 TEST(StateGenerator, PushThatLeavesTheTableIsInfeasible) {
   // Near the +x edge (table ends at x = 1.35), grasp blocked by a neighbour along y; pushing
   // along +x would cross the edge before the gripper is clear.
-  const auto g = generate(sceneOf({box("edge", 1.28, 0.0, {0.12, 0.05, 0.05}),
-                                   box("side", 1.28, 0.06, {0.12, 0.05, 0.05})}));
+  const auto g = generate(sceneOf(
+      {box("edge", 1.28, 0.0, {0.12, 0.05, 0.05}), box("side", 1.28, 0.06, {0.12, 0.05, 0.05})}));
   const auto& p = g.object("edge").pushes;
   EXPECT_EQ(p[0].status, PushStatus::kLeavesTable);
   EXPECT_FALSE(g.r.state.objects[static_cast<size_t>(g.index("edge"))].push_feasible[0]);
@@ -216,12 +224,12 @@ TEST(StateGenerator, PushThatLeavesTheCameraViewIsInfeasible) {
   // its far end from x = 0.625 to 0.775, out of a view that ends at x = 0.7.
   StateOptions options;
   options.in_view = [](const Eigen::Vector3d& p) { return p.x() < 0.7; };
-  const Scene scene =
-      sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}), box("o1", 0.55, 0.06, {0.15, 0.05, 0.05})});
+  const Scene scene = sceneOf(
+      {box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}), box("o1", 0.55, 0.06, {0.15, 0.05, 0.05})});
   const auto g = generate(scene, options);
   EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kLeavesView);
   EXPECT_FALSE(g.r.state.objects[static_cast<size_t>(g.index("o0"))].push_feasible[0]);
-  EXPECT_TRUE(g.object("o0").pushes[2].feasible());  // −x: stays in view
+  EXPECT_TRUE(g.object("o0").pushes[2].feasible());                // −x: stays in view
   EXPECT_TRUE(generate(scene).object("o0").pushes[0].feasible());  // no view given: no constraint
   EXPECT_STREQ(pushStatusName(PushStatus::kLeavesView), "leaves_view");
 }
@@ -231,8 +239,8 @@ TEST(StateGenerator, ObjectsOutsideTheViewOrWorkspaceMayBePushedBackOnly) {
   // Pushing it further out (+x) loses more of it; pushing it back in (−x) is allowed.
   StateOptions options;
   options.in_view = [](const Eigen::Vector3d& p) { return p.x() < 0.6; };
-  const Scene scene =
-      sceneOf({box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}), box("o1", 0.55, 0.06, {0.15, 0.05, 0.05})});
+  const Scene scene = sceneOf(
+      {box("o0", 0.55, 0.0, {0.15, 0.05, 0.05}), box("o1", 0.55, 0.06, {0.15, 0.05, 0.05})});
   auto g = generate(scene, options);
   EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kLeavesView);
   EXPECT_TRUE(g.object("o0").pushes[1].feasible());
@@ -293,8 +301,8 @@ TEST(StateGenerator, PushCostFollowsTheClearanceAtThePushingPose) {
   // "near" sits 3 cm behind the pushing pose of a's dir1 (−x side of a); nothing else around.
   // Pushing pose front face: a's back (x = 0.54) − 5 cm = 0.49; gripper depth 6 cm → its back
   // at 0.43. "near" ends at 0.40: clearance ≈ 3 cm → cost ceil(e^{100·0.02}) = 8.
-  const auto g = generate(sceneOf({box("a", 0.60, 0.0, {0.12, 0.05, 0.05}),
-                                   box("near", 0.37, 0.0, {0.06, 0.05, 0.05})}));
+  const auto g = generate(sceneOf(
+      {box("a", 0.60, 0.0, {0.12, 0.05, 0.05}), box("near", 0.37, 0.0, {0.06, 0.05, 0.05})}));
   const auto& p = g.object("a").pushes[0];
   ASSERT_TRUE(p.feasible());
   EXPECT_NEAR(p.clearance_m, 0.03, 0.005);
@@ -322,11 +330,13 @@ TEST(StateGenerator, ALowObjectIsGraspedWithTheFingertipsAboveTheTable) {
   // The closing point rises to half a finger + support_clearance_m (5 mm) above it: 2.75 cm.
   const auto low = generate(sceneOf({box("low", 0.6, 0.0, {0.05, 0.10, 0.03})}));
   const StateOptions defaults;
-  const double tips = low.object("low").grasp.pose.translation().z() - 0.5 * defaults.gripper.finger_height_m;
+  const double tips =
+      low.object("low").grasp.pose.translation().z() - 0.5 * defaults.gripper.finger_height_m;
   EXPECT_NEAR(tips, defaults.support_clearance_m, 1e-3);
   // 6 cm tall: DESIGN.md's 2.25 cm below the top already keeps them 1.5 cm above.
   const auto tall = generate(sceneOf({box("tall", 0.6, 0.0, {0.05, 0.10, 0.06})}));
-  EXPECT_NEAR(tall.object("tall").grasp.pose.translation().z(), 0.06 - defaults.grasp_depth_m, 1e-3);
+  EXPECT_NEAR(tall.object("tall").grasp.pose.translation().z(), 0.06 - defaults.grasp_depth_m,
+              1e-3);
 }
 
 TEST(StateGenerator, DeterministicForTheSameInput) {
@@ -340,7 +350,8 @@ TEST(StateGenerator, DeterministicForTheSameInput) {
 TEST(StateGenerator, ThesisScenesGiveFacts) {
   const std::filesystem::path dir = std::filesystem::path(TABLECLEAR_SHARED_DIR) / "scenes/thesis";
   int scenes = 0;
-  for (const char* file : {"simple3_1.json", "simple4_1.json", "simple5_1.json", "comparison1.json"}) {
+  for (const char* file :
+       {"simple3_1.json", "simple4_1.json", "simple5_1.json", "comparison1.json"}) {
     SCOPED_TRACE(file);
     const Scene scene = readScene((dir / file).string());
     const auto g = generate(scene);
@@ -355,7 +366,8 @@ TEST(StateGenerator, ThesisScenesGiveFacts) {
 }
 
 TEST(StateGenerator, CylinderOnTheBigBoxInSimple5IsOnIt) {
-  const Scene scene = readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
+  const Scene scene =
+      readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
   const auto g = generate(scene);
   EXPECT_EQ(g.on(), (Facts2{{"wood_cylinder_5x2cm", "wood_cube_10cm"}}));
 }

@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
-#include "temp_dir.hpp"
 #include "tableclear/core/io.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,7 +22,8 @@ namespace {
 using tableclear::test::CliRun;
 using tableclear::test::runCli;
 
-const std::string kMug = std::string(TABLECLEAR_SHARED_DIR) + "/data/pcl/table_scene_mug_stereo_textured.pcd";
+const std::string kMug =
+    std::string(TABLECLEAR_SHARED_DIR) + "/data/pcl/table_scene_mug_stereo_textured.pcd";
 
 class PerceiveCli : public ::testing::Test {
  protected:
@@ -54,7 +55,8 @@ TEST_F(PerceiveCli, MugSceneWritesObjectsLabelsAndPictureAndStateReadsThem) {
   EXPECT_EQ(doc["table"]["normal"].size(), 3u);
   EXPECT_TRUE(doc["table"]["d"].is_number());
   EXPECT_GE(doc["table"]["hull"].size(), 3u);
-  for (const char* k : {"filter", "table", "segment", "model"}) EXPECT_TRUE(doc["timings_ms"][k].is_number()) << k;
+  for (const char* k : {"filter", "table", "segment", "model"})
+    EXPECT_TRUE(doc["timings_ms"][k].is_number()) << k;
   EXPECT_GT(fs::file_size(path("o.pcd")), 1000u);
   EXPECT_GT(fs::file_size(path("o.png")), 100u);
   const std::string png = tableclear::readTextFile(path("o.png"));
@@ -74,18 +76,28 @@ TEST_F(PerceiveCli, BadInputFailsWithA3xCodeAndLeavesNothing) {
   };
   const std::string header =
       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
-  std::string nan_cloud = header + "WIDTH 100\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100\nDATA ascii\n";
+  std::string nan_cloud =
+      header + "WIDTH 100\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100\nDATA ascii\n";
   for (int i = 0; i < 100; ++i) nan_cloud += "nan nan nan\n";
-  std::string line_cloud = header + "WIDTH 2000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2000\nDATA ascii\n";
-  for (int i = 0; i < 2000; ++i) line_cloud += std::to_string(0.5 + 0.0005 * i) + " 0 " + std::to_string(0.3 * (i % 7)) + "\n";
+  std::string line_cloud =
+      header + "WIDTH 2000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2000\nDATA ascii\n";
+  for (int i = 0; i < 2000; ++i)
+    line_cloud += std::to_string(0.5 + 0.0005 * i) + " 0 " + std::to_string(0.3 * (i % 7)) + "\n";
   const Case cases[] = {
       {"missing file", "perceive " + path("nope.pcd"), 31},
-      {"corrupt header", "perceive " + write("bad.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4\nWIDTH x\n"), 32},
+      {"corrupt header",
+       "perceive " +
+           write("bad.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4\nWIDTH x\n"),
+       32},
       {"empty cloud",
-       "perceive " + write("empty.pcd", header + "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n"), 33},
+       "perceive " +
+           write("empty.pcd",
+                 header + "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n"),
+       33},
       {"all NaN", "perceive " + write("nan.pcd", nan_cloud), 33},
       {"no plane", "perceive " + write("lines.pcd", line_cloud), 33},
-      {"binary garbage", "perceive " + write("garbage.ply", std::string("\x01\x02garbage\x00\xff", 12)), 32},
+      {"binary garbage",
+       "perceive " + write("garbage.ply", std::string("\x01\x02garbage\x00\xff", 12)), 32},
       {"unknown format", "perceive " + write("cloud.xyz", "0 0 0\n"), 30},
       {"PNG without intrinsics", "perceive " + write("d.png", "x"), 30},
       {"bad option", "perceive " + kMug + " --set plane_threshold_m=-1", 30},
@@ -98,8 +110,8 @@ TEST_F(PerceiveCli, BadInputFailsWithA3xCodeAndLeavesNothing) {
     expectNoOutputs();
   }
   // An unwritable output: nothing else is left either.
-  const CliRun r = runCli("perceive " + kMug + " --camera-frame --json " + path("o.json") + " --png " +
-                          path("no/such/dir/o.png"));
+  const CliRun r = runCli("perceive " + kMug + " --camera-frame --json " + path("o.json") +
+                          " --png " + path("no/such/dir/o.png"));
   EXPECT_EQ(r.code, 34) << r.output;
   EXPECT_FALSE(fs::exists(path("o.json")));
 }

@@ -23,7 +23,8 @@ using test::sceneOf;
 
 /// Two touching boxes (test_loop.cpp's pair): each blocks the other's grasp, one must be pushed.
 Scene touchingPair() {
-  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),
+                  box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
 }
 
 /// What perfect perception sees of `scene`: a view with no camera constraint.
@@ -54,8 +55,8 @@ const kinematics::RobotModel& wam() {
 }
 
 TEST(Decide, ASingleFreeObjectIsGrasped) {
-  const Decision d = decide(viewOf(sceneOf({box("a", 0.55, 0.1, {0.05, 0.05, 0.08})})), firstIteration(), wam(),
-                            groundTruthOptions());
+  const Decision d = decide(viewOf(sceneOf({box("a", 0.55, 0.1, {0.05, 0.05, 0.08})})),
+                            firstIteration(), wam(), groundTruthOptions());
   ASSERT_TRUE(d.action.has_value());
   EXPECT_EQ(d.action->kind, symbolic::Action::Kind::kGrasp);
   EXPECT_EQ(d.action_text, "(grasp a)");
@@ -125,7 +126,9 @@ TEST(Decide, APushMadeFromThisViewBeforeIsBarred) {
   earlier.iteration = 1;
   for (const auto& o : view.objects) earlier.centroids.push_back(o.centroid);
   earlier.object = static_cast<std::size_t>(first.action->object);
-  earlier.direction = first.state.objects[earlier.object].pushes[static_cast<std::size_t>(first.action->dir)].direction;
+  earlier.direction = first.state.objects[earlier.object]
+                          .pushes[static_cast<std::size_t>(first.action->dir)]
+                          .direction;
   memory.pushed_views.push_back(earlier);
 
   const Decision again = decide(view, memory, wam(), options);
@@ -134,7 +137,9 @@ TEST(Decide, APushMadeFromThisViewBeforeIsBarred) {
             again.barred_pushes.end());
   ASSERT_TRUE(again.action.has_value());
   EXPECT_NE(again.action_text, first.action_text);
-  EXPECT_EQ(again.state.objects[earlier.object].pushes[static_cast<std::size_t>(first.action->dir)].status,
+  EXPECT_EQ(again.state.objects[earlier.object]
+                .pushes[static_cast<std::size_t>(first.action->dir)]
+                .status,
             geometry::PushStatus::kRepeatsACycle);
 
   // Objects elsewhere: no revisit, nothing barred.
@@ -152,7 +157,8 @@ TEST(StopBeforePlanning, RulesInOrder) {
   EXPECT_FALSE(stopBeforePlanning(view, false, memory, options).has_value());
   EXPECT_EQ(stopBeforePlanning(view, true, memory, options), StopReason::kCleared);
   memory.iteration = options.max_iterations + 1;
-  EXPECT_EQ(stopBeforePlanning(view, true, memory, options), StopReason::kCleared);  // cleared comes first
+  EXPECT_EQ(stopBeforePlanning(view, true, memory, options),
+            StopReason::kCleared);  // cleared comes first
   EXPECT_EQ(stopBeforePlanning(view, false, memory, options), StopReason::kMaxIterations);
   memory.iteration = 2;
   memory.idle_actions = options.no_progress_limit;
@@ -200,7 +206,8 @@ TEST(Remember, PushesThatRemoveNothingMoveTheFirstRungDownAndARemovalResetsIt) {
 }
 
 TEST(LoopStepper, StepsGiveTheSameRunAsRunLoop) {
-  const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}), box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),
+  const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}),
+                               box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),
                                box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
   std::string by_steps;
   {
@@ -226,7 +233,8 @@ TEST(LoopStepper, StepsGiveTheSameRunAsRunLoop) {
   {
     KinematicEnvironment env(scene);
     const LoopOptions options;
-    for (const auto& r : runLoop(env, wam(), options).records) by_run += timingFreeJson(traceLine(r)) + "\n";
+    for (const auto& r : runLoop(env, wam(), options).records)
+      by_run += timingFreeJson(traceLine(r)) + "\n";
   }
   EXPECT_EQ(by_steps, by_run);
 }

@@ -37,7 +37,8 @@ LoopRun runOn(const Scene& scene, PerceptionSource source, bool allow_pushes = t
   options.allow_pushes = allow_pushes;
   options.max_iterations = 20;
   LoopRun run;
-  const auto robot = kinematics::RobotModel::barrettWam(poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  const auto robot = kinematics::RobotModel::barrettWam(
+      poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
   run.result = runLoop(env, robot, options);
   for (const auto& r : run.result.records) {
     if (r.action) run.actions.push_back(r.action_text);
@@ -55,7 +56,8 @@ std::string joined(const std::vector<std::string>& v) {
 class LoopRuns : public ::testing::TestWithParam<PerceptionSource> {};
 
 TEST_P(LoopRuns, SeparatedObjectsAreClearedWithOneGraspEach) {
-  const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}), box("b", 0.6, -0.2, {0.04, 0.12, 0.05}, 0.4),
+  const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}),
+                               box("b", 0.6, -0.2, {0.04, 0.12, 0.05}, 0.4),
                                cylinder("c", 0.7, 0.05, 0.025, 0.08)});
   const LoopRun run = runOn(scene, GetParam());
   EXPECT_TRUE(run.result.cleared) << run.trace;
@@ -73,7 +75,8 @@ TEST_P(LoopRuns, SeparatedObjectsAreClearedWithOneGraspEach) {
 // long: too long for the 7 cm opening, so neither can be grasped turned a quarter either
 // (StateOptions::turned_grasps; at 7 cm the turned grasp takes them at the 5 mm rung).
 Scene touchingPair() {
-  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),
+                  box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
 }
 
 TEST_P(LoopRuns, TouchingBoxesNeedAPush) {
@@ -106,8 +109,9 @@ TEST_P(LoopRuns, AStackIsClearedTopFirst) {
 TEST_P(LoopRuns, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
   // The arm mounted 0.2 m behind the scene origin: "far" is in the camera's view, but a
   // downward grasp needs the wrist 1.0 m from the shoulder, beyond the WAM's 0.86 m.
-  Scene scene = sceneOf({box("near", 0.4, 0.1, {0.05, 0.12, 0.05}), box("far", 0.8, 0.1, {0.05, 0.12, 0.05}),
-                         box("mid", 0.5, -0.15, {0.05, 0.10, 0.05}, 0.5)});
+  Scene scene =
+      sceneOf({box("near", 0.4, 0.1, {0.05, 0.12, 0.05}), box("far", 0.8, 0.1, {0.05, 0.12, 0.05}),
+               box("mid", 0.5, -0.15, {0.05, 0.10, 0.05}, 0.5)});
   scene.robot.base_xyz = Eigen::Vector3d(-0.2, 0.0, 0.0);
   const LoopRun run = runOn(scene, GetParam());
   EXPECT_FALSE(run.result.cleared) << run.trace;
@@ -118,9 +122,11 @@ TEST_P(LoopRuns, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothPerceptions, LoopRuns,
-                         ::testing::Values(PerceptionSource::kGroundTruth, PerceptionSource::kPointCloud),
+                         ::testing::Values(PerceptionSource::kGroundTruth,
+                                           PerceptionSource::kPointCloud),
                          [](const auto& param_info) {
-                           return param_info.param == PerceptionSource::kGroundTruth ? "GroundTruth" : "PointCloud";
+                           return param_info.param == PerceptionSource::kGroundTruth ? "GroundTruth"
+                                                                                     : "PointCloud";
                          });
 
 TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
@@ -138,7 +144,8 @@ TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
   const RunResult off = run(false);
   EXPECT_EQ(off.stop, StopReason::kNothingActionable);
   EXPECT_EQ(off.actions, 0);
-  EXPECT_NE(off.final_perception.find("image's edge dropped"), std::string::npos) << off.final_perception;
+  EXPECT_NE(off.final_perception.find("image's edge dropped"), std::string::npos)
+      << off.final_perception;
   const RunResult on = run(true);
   EXPECT_TRUE(on.cleared) << on.final_perception;
   EXPECT_EQ(on.removed, (std::vector<std::string>{"edge"}));
@@ -164,7 +171,8 @@ TEST(LoopTrace, SameSeedSameTrace) {
     std::string lines;
     options.on_iteration = [&](const IterationRecord& r) { lines += traceLine(r) + "\n"; };
     const RunResult run = runLoop(env, kinematics::RobotModel::barrettWam(), options);
-    return timingFreeJson(lines) + timingFreeJson(summaryJson(run, RunInfo{scene.name, 4, "planner", "point_cloud", 1}));
+    return timingFreeJson(lines) +
+           timingFreeJson(summaryJson(run, RunInfo{scene.name, 4, "planner", "point_cloud", 1}));
   };
   const std::string a = trace();
   EXPECT_EQ(a, trace());
@@ -182,7 +190,8 @@ class StuckPushEnvironment : public Environment {
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
                           const std::vector<Eigen::VectorXd>& joints) override {
-    if (action.kind == symbolic::Action::Kind::kGrasp) return inner_.execute(action, target, waypoints, joints);
+    if (action.kind == symbolic::Action::Kind::kGrasp)
+      return inner_.execute(action, target, waypoints, joints);
     ExecutionReport report;
     report.moved.push_back(target.name);
     return report;

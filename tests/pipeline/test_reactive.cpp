@@ -30,7 +30,8 @@ const std::string kShared = TABLECLEAR_SHARED_DIR;
 
 class ScriptedOracle : public symbolic::ReachabilityOracle {
  public:
-  explicit ScriptedOracle(std::function<bool(const Action&)> ok = [](const Action&) { return true; })
+  explicit ScriptedOracle(std::function<bool(const Action&)> ok =
+                              [](const Action&) { return true; })
       : ok_(std::move(ok)) {}
   bool reachable(const State& state, const Action& action, std::string* why) override {
     asked.push_back(action);
@@ -138,7 +139,8 @@ TEST(Reactive, TiesAreBrokenBySeed) {
     ASSERT_EQ(r.result.plan.size(), 1u);
     firsts.insert(r.result.plan.front().object);
     ScriptedOracle again;
-    EXPECT_EQ(reactiveDecision(s, again, ReactiveOptions{seed, 1000}).result.plan.front(), r.result.plan.front());
+    EXPECT_EQ(reactiveDecision(s, again, ReactiveOptions{seed, 1000}).result.plan.front(),
+              r.result.plan.front());
   }
   EXPECT_GE(firsts.size(), 3u);
 }
@@ -194,11 +196,13 @@ LoopRun runWith(const Scene& scene, Strategy strategy, std::uint32_t seed = 1) {
 
 // tests/pipeline/test_loop.cpp's pair: side by side, 5 mm apart, each grasped across y.
 Scene touchingPair() {
-  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),
+                  box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
 }
 
 TEST(ReactiveLoop, ClearsSeparatedObjectsWithOneGraspEach) {
-  const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}), box("b", 0.6, -0.2, {0.04, 0.12, 0.05}, 0.4),
+  const Scene scene = sceneOf({box("a", 0.45, 0.2, {0.05, 0.10, 0.06}),
+                               box("b", 0.6, -0.2, {0.04, 0.12, 0.05}, 0.4),
                                cylinder("c", 0.7, 0.05, 0.025, 0.08)});
   const LoopRun run = runWith(scene, Strategy::kReactive);
   EXPECT_TRUE(run.result.cleared) << run.trace;

@@ -43,10 +43,12 @@ SimRun runSim(const Scene& scene, bool allow_pushes = true, unsigned seed = 1) {
   options.reach.ik.seed = seed;
   SimRun run;
   options.on_iteration = [&](const IterationRecord& r) { run.trace += traceLine(r) + "\n"; };
-  const auto robot = kinematics::RobotModel::barrettWam(poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  const auto robot = kinematics::RobotModel::barrettWam(
+      poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
   run.result = runLoop(env, robot, options);
-  run.summary = summaryJson(run.result, RunInfo{scene.name, static_cast<int>(scene.objects.size()),
-                                               allow_pushes ? "planner" : "grasp-only", "point_cloud", seed});
+  run.summary = summaryJson(run.result,
+                            RunInfo{scene.name, static_cast<int>(scene.objects.size()),
+                                    allow_pushes ? "planner" : "grasp-only", "point_cloud", seed});
   return run;
 }
 
@@ -54,7 +56,8 @@ TEST(RunSim, TheSimulatedCameraGivesDepthAndRegisteredColour) {
   const Scene scene = sceneOf({box("a", 0.55, 0.0, {0.05, 0.10, 0.06})});
   SimEnvironment env(scene, sim::SimOptions{}, DepthNoiseOptions{});
   const DepthFrame frame = env.observe();
-  const std::size_t pixels = static_cast<std::size_t>(frame.intrinsics.width) * frame.intrinsics.height;
+  const std::size_t pixels =
+      static_cast<std::size_t>(frame.intrinsics.width) * frame.intrinsics.height;
   ASSERT_EQ(frame.depth_m.size(), pixels);
   ASSERT_EQ(frame.rgb.size(), 3 * pixels);
   const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
@@ -66,7 +69,8 @@ TEST(RunSim, TheSimulatedCameraGivesDepthAndRegisteredColour) {
 // Two boxes of one height side by side, touching: their tops are one plane, which LCCP keeps
 // as one segment 12 cm across — no gripper takes it. Their colours tell them apart.
 TEST(RunSim, TouchingBoxesOfOneHeightAreToldApartByColour) {
-  Scene scene = sceneOf({box("red", 0.55, 0.03, {0.10, 0.06, 0.04}), box("blue", 0.55, -0.03, {0.10, 0.06, 0.04})});
+  Scene scene = sceneOf(
+      {box("red", 0.55, 0.03, {0.10, 0.06, 0.04}), box("blue", 0.55, -0.03, {0.10, 0.06, 0.04})});
   scene.objects[0].rgba = {0.9, 0.15, 0.1, 1.0};
   scene.objects[1].rgba = {0.15, 0.3, 0.9, 1.0};
   SimEnvironment env(scene, sim::SimOptions{}, DepthNoiseOptions{});
@@ -79,9 +83,10 @@ TEST(RunSim, TouchingBoxesOfOneHeightAreToldApartByColour) {
   const perception::PerceptionResult two = perception::perceive(input);
   ASSERT_EQ(two.objects.size(), 2u) << two.message;
   for (const auto& o : two.objects) {
-    std::printf("%s: centroid (%.3f %.3f) size %.3f x %.3f\n", o.name.c_str(), o.centroid.x(), o.centroid.y(),
-                o.box.size.x(), o.box.size.y());
-    EXPECT_NEAR(std::abs(o.centroid.y()), 0.03, 0.015) << o.name;  // one box each, either side of y = 0
+    std::printf("%s: centroid (%.3f %.3f) size %.3f x %.3f\n", o.name.c_str(), o.centroid.x(),
+                o.centroid.y(), o.box.size.x(), o.box.size.y());
+    EXPECT_NEAR(std::abs(o.centroid.y()), 0.03, 0.015)
+        << o.name;  // one box each, either side of y = 0
     EXPECT_NEAR(o.centroid.x(), 0.55, 0.015) << o.name;
   }
   EXPECT_LT(two.objects[0].centroid.y() * two.objects[1].centroid.y(), 0.0);
@@ -91,7 +96,8 @@ TEST(RunSim, TouchingBoxesOfOneHeightAreToldApartByColour) {
 }
 
 TEST(RunSim, SeparatedObjectsAreClearedWithThreeGrasps) {
-  const Scene scene = sceneOf({box("a", 0.45, 0.15, {0.05, 0.10, 0.06}), box("b", 0.6, -0.15, {0.04, 0.12, 0.05}, 0.4),
+  const Scene scene = sceneOf({box("a", 0.45, 0.15, {0.05, 0.10, 0.06}),
+                               box("b", 0.6, -0.15, {0.04, 0.12, 0.05}, 0.4),
                                box("c", 0.7, 0.1, {0.05, 0.05, 0.05})});
   const SimRun run = runSim(scene);
   EXPECT_TRUE(run.result.cleared) << run.trace;
@@ -116,7 +122,8 @@ TEST(RunSim, AToppledThinCylinderIsGraspedAtTheFirstTry) {
 
 // Side by side, 5 mm apart, each grasped across y: a finger would have to enter the gap.
 Scene touchingPair() {
-  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}), box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})},
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),
+                  box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})},
                  "touching");
 }
 
@@ -136,7 +143,8 @@ TEST(RunSim, TouchingBoxesWithoutPushesAreNotCleared) {
 }
 
 TEST(RunSim, AStackedPairIsClearedTopFirst) {
-  const Scene scene = sceneOf({box("bottom", 0.6, 0.0, {0.06, 0.06, 0.05}), box("top", 0.6, 0.0, {0.04, 0.04, 0.04}, 0.0, 0.05)});
+  const Scene scene = sceneOf({box("bottom", 0.6, 0.0, {0.06, 0.06, 0.05}),
+                               box("top", 0.6, 0.0, {0.04, 0.04, 0.04}, 0.0, 0.05)});
   const SimRun run = runSim(scene);
   EXPECT_TRUE(run.result.cleared) << run.trace;
   ASSERT_EQ(run.result.removed.size(), 2u) << run.trace;
@@ -144,8 +152,9 @@ TEST(RunSim, AStackedPairIsClearedTopFirst) {
 }
 
 TEST(RunSim, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
-  Scene scene = sceneOf({box("near", 0.4, 0.1, {0.05, 0.12, 0.05}), box("far", 0.8, 0.1, {0.05, 0.12, 0.05}),
-                         box("mid", 0.5, -0.15, {0.05, 0.10, 0.05}, 0.5)});
+  Scene scene =
+      sceneOf({box("near", 0.4, 0.1, {0.05, 0.12, 0.05}), box("far", 0.8, 0.1, {0.05, 0.12, 0.05}),
+               box("mid", 0.5, -0.15, {0.05, 0.10, 0.05}, 0.5)});
   scene.robot.base_xyz = Eigen::Vector3d(-0.2, 0.0, 0.0);  // "far" is out of the arm's reach
   const SimRun run = runSim(scene);
   EXPECT_FALSE(run.result.cleared);
@@ -168,15 +177,19 @@ class ThesisScene : public ::testing::TestWithParam<const char*> {};
 TEST_P(ThesisScene, IsCleared) {
   const Scene scene = readScene(kShared + "/scenes/thesis/" + GetParam() + ".json");
   const SimRun run = runSim(scene);
-  std::printf("[ figures ] %s: cleared %d, %zu of %zu removed, %d actions (%d pushes, %d grasps, %d failed), "
-              "%zu fell, %d iterations, decision %.0f ms per iteration\n",
-              GetParam(), run.result.cleared, run.result.removed.size(), scene.objects.size(), run.result.actions,
-              run.result.pushes, run.result.grasps, run.result.failed_grasps, run.result.fell_off_table.size(),
-              run.result.iterations, run.result.times.decisionMs() / std::max<std::size_t>(1, run.result.records.size()));
+  std::printf(
+      "[ figures ] %s: cleared %d, %zu of %zu removed, %d actions (%d pushes, %d grasps, %d "
+      "failed), "
+      "%zu fell, %d iterations, decision %.0f ms per iteration\n",
+      GetParam(), run.result.cleared, run.result.removed.size(), scene.objects.size(),
+      run.result.actions, run.result.pushes, run.result.grasps, run.result.failed_grasps,
+      run.result.fell_off_table.size(), run.result.iterations,
+      run.result.times.decisionMs() / std::max<std::size_t>(1, run.result.records.size()));
   EXPECT_TRUE(run.result.cleared) << run.trace;
 }
 
-INSTANTIATE_TEST_SUITE_P(All, ThesisScene, ::testing::Values("simple3_1", "simple4_1", "simple5_1", "comparison1"));
+INSTANTIATE_TEST_SUITE_P(All, ThesisScene,
+                         ::testing::Values("simple3_1", "simple4_1", "simple5_1", "comparison1"));
 
 }  // namespace
 }  // namespace tableclear::pipeline

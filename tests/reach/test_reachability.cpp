@@ -37,7 +37,8 @@ TEST(Reachability, GraspOfAnObjectInFrontOfTheArmHasJointWaypoints) {
   const World w = worldOf(sceneOf({box("a", 0.55, 0.05, {0.05, 0.12, 0.05}, 0.4)}));
   const auto robot = kinematics::RobotModel::barrettWam();
   kinematics::IkWorkspace ws(robot);
-  const auto waypoints = geometry::actionWaypoints(w.result, symbolic::Action::grasp(0), w.seen.table);
+  const auto waypoints =
+      geometry::actionWaypoints(w.result, symbolic::Action::grasp(0), w.seen.table);
   ASSERT_EQ(waypoints.size(), 3u);
   const ActionReach r = reachWaypoints(robot, ws, waypoints, robot.home());
   ASSERT_TRUE(r.reachable) << r.why;
@@ -58,9 +59,10 @@ TEST(Reachability, GraspOfAnObjectInFrontOfTheArmHasJointWaypoints) {
 }
 
 TEST(Reachability, PushIncludesTheGraspAtThePushedPose) {
-  const World w = worldOf(sceneOf({box("a", 0.55, 0.0, {0.12, 0.05, 0.05}),
-                                   box("b", 0.55, 0.06, {0.12, 0.05, 0.05})}));
-  const auto waypoints = geometry::actionWaypoints(w.result, symbolic::Action::push(0, 3), w.seen.table);
+  const World w = worldOf(
+      sceneOf({box("a", 0.55, 0.0, {0.12, 0.05, 0.05}), box("b", 0.55, 0.06, {0.12, 0.05, 0.05})}));
+  const auto waypoints =
+      geometry::actionWaypoints(w.result, symbolic::Action::push(0, 3), w.seen.table);
   ASSERT_EQ(waypoints.size(), 5u + 3u);
   EXPECT_EQ(waypoints[0].name, "pre-push");
   EXPECT_EQ(waypoints[7].name, "pushed post-grasp");
@@ -73,20 +75,23 @@ TEST(Reachability, EveryGraspOfTheThesisScenesIsReachable) {
   const auto robot = kinematics::RobotModel::barrettWam();
   kinematics::IkWorkspace ws(robot);
   for (const char* name : {"simple3_1", "simple4_1", "simple5_1", "comparison1"}) {
-    const World w = worldOf(readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/" + name + ".json"));
+    const World w =
+        worldOf(readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/" + name + ".json"));
     for (int i = 0; i < w.result.state.numObjects(); ++i) {
-      const auto waypoints = geometry::actionWaypoints(w.result, symbolic::Action::grasp(i), w.seen.table);
+      const auto waypoints =
+          geometry::actionWaypoints(w.result, symbolic::Action::grasp(i), w.seen.table);
       const ActionReach r = reachWaypoints(robot, ws, waypoints, robot.home());
-      EXPECT_TRUE(r.reachable) << name << " " << w.result.state.objects[static_cast<size_t>(i)].name << ": " << r.why;
+      EXPECT_TRUE(r.reachable) << name << " " << w.result.state.objects[static_cast<size_t>(i)].name
+                               << ": " << r.why;
     }
   }
 }
 
 TEST(Reachability, ObjectBeyondReachLeavesTheGoalAndTheRestIsCleared) {
   // "far" at the far corner of the table, about 1.35 m from J1: out of the WAM's reach.
-  const World w = worldOf(sceneOf({box("near", 0.5, 0.1, {0.05, 0.12, 0.05}),
-                                   box("far", 1.3, 0.42, {0.05, 0.12, 0.05}),
-                                   box("mid", 0.6, -0.15, {0.05, 0.10, 0.05}, 0.5)}));
+  const World w = worldOf(
+      sceneOf({box("near", 0.5, 0.1, {0.05, 0.12, 0.05}), box("far", 1.3, 0.42, {0.05, 0.12, 0.05}),
+               box("mid", 0.6, -0.15, {0.05, 0.10, 0.05}, 0.5)}));
   const auto robot = kinematics::RobotModel::barrettWam();
   ArmOracle oracle(robot, w.result, w.seen.table);
   symbolic::State state = w.result.state;

@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
-#include "temp_dir.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/pipeline/trace.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,7 +28,9 @@ using tableclear::test::runShell;
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
+  for (std::size_t p = text.find(what); p != std::string::npos;
+       p = text.find(what, p + what.size()))
+    ++n;
   return n;
 }
 
@@ -48,7 +50,8 @@ TEST_F(RenderCli, StateDocumentDrawsEveryObjectAndFact) {
   const std::string scene = kShared + "/scenes/thesis/simple4_1.json";
   ASSERT_EQ(runCli("state " + scene + " --json " + path("s.json") + " -q").code, 0);
   ASSERT_EQ(runCli("plan --state " + path("s.json") + " --json " + path("p.json")).code, 0);
-  const CliRun r = runCli("render " + path("s.json") + " --plan " + path("p.json") + " --out " + path("s.svg"));
+  const CliRun r =
+      runCli("render " + path("s.json") + " --plan " + path("p.json") + " --out " + path("s.svg"));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("s.json")));
   const auto plan = nlohmann::json::parse(tableclear::readTextFile(path("p.json")));
@@ -67,14 +70,15 @@ TEST_F(RenderCli, StateDocumentDrawsEveryObjectAndFact) {
 }
 
 TEST_F(RenderCli, SceneAndObjectsToPng) {
-  const CliRun a = runCli("render " + kShared + "/scenes/thesis/comparison1.json --out " + path("scene.png"));
+  const CliRun a =
+      runCli("render " + kShared + "/scenes/thesis/comparison1.json --out " + path("scene.png"));
   ASSERT_EQ(a.code, 0) << a.output;
   const std::string png = tableclear::readTextFile(path("scene.png"));
   ASSERT_GT(png.size(), 1000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
   // The embedded default scene via a written scene file, to SVG with a capitalised extension.
-  const CliRun b = runCli("render " + std::string(TABLECLEAR_SOURCE_DIR) + "/data/scenes/default.json --out " +
-                          path("d.SVG") + " -q");
+  const CliRun b = runCli("render " + std::string(TABLECLEAR_SOURCE_DIR) +
+                          "/data/scenes/default.json --out " + path("d.SVG") + " -q");
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_EQ(count(tableclear::readTextFile(path("d.SVG")), "class=\"object\""), 7u);
 }
@@ -90,9 +94,11 @@ TEST_F(RenderCli, BadInputGivesItsExitCodeAndNoFile) {
       {"render " + good + " --out " + path("x.gif"), 30, ".svg or .png"},
       {"render " + path("missing.json") + " --out " + path("x.svg"), 31, "missing.json"},
       {"render " + write("bad.json", "{oops") + " --out " + path("x.svg"), 32, "bad.json"},
-      {"render " + write("other.json", R"J({"format":"tableclear-run/1"})J") + " --out " + path("x.svg"), 33,
-       "tableclear-run/1"},
-      {"render " + good + " --plan " + write("p.json", R"J({"format":"tableclear-plan/1","plan":["(grasp zz)"]})J") +
+      {"render " + write("other.json", R"J({"format":"tableclear-run/1"})J") + " --out " +
+           path("x.svg"),
+       33, "tableclear-run/1"},
+      {"render " + good + " --plan " +
+           write("p.json", R"J({"format":"tableclear-plan/1","plan":["(grasp zz)"]})J") +
            " --out " + path("x.svg"),
        33, "zz"},
       {"render " + good + " --out " + path("no/such/dir/x.svg"), 34, "x.svg"},
@@ -119,37 +125,44 @@ TEST_F(RenderCli, RunReportOfTheDefaultSceneWorksInABrowser) {
   const int iterations = summary["iterations"].get<int>();
   EXPECT_EQ(count(html, "class=\"iteration\""), static_cast<std::size_t>(iterations));
   EXPECT_EQ(count(html, "class=\"camera\""), static_cast<std::size_t>(iterations) + 2);
-  EXPECT_NE(html.find("<td data-key=\"actions\">" + std::to_string(summary["actions"].get<int>()) + "</td>"),
+  EXPECT_NE(html.find("<td data-key=\"actions\">" + std::to_string(summary["actions"].get<int>()) +
+                      "</td>"),
             std::string::npos);
-  EXPECT_NE(html.find("<td data-key=\"pushes\">" + std::to_string(summary["pushes"].get<int>()) + "</td>"),
+  EXPECT_NE(html.find("<td data-key=\"pushes\">" + std::to_string(summary["pushes"].get<int>()) +
+                      "</td>"),
             std::string::npos);
   // The trace is the same with and without the report (rendering colour changes nothing).
   const CliRun plain = runCli("run --out " + path("plain") + " -q");
   ASSERT_EQ(plain.code, 0) << plain.output;
   EXPECT_EQ(fs::exists(path("plain/report.html")), false);
-  EXPECT_EQ(tableclear::pipeline::timingFreeJson(tableclear::readTextFile(path("plain/trace.jsonl"))),
-            tableclear::pipeline::timingFreeJson(tableclear::readTextFile(path("run/trace.jsonl"))));
+  EXPECT_EQ(
+      tableclear::pipeline::timingFreeJson(tableclear::readTextFile(path("plain/trace.jsonl"))),
+      tableclear::pipeline::timingFreeJson(tableclear::readTextFile(path("run/trace.jsonl"))));
 
   const std::string chromium = "/usr/bin/chromium";
   if (!fs::exists(chromium)) GTEST_SKIP() << "no " << chromium << ": the browser check is skipped";
-  const std::string flags = " --headless --no-sandbox --disable-gpu --user-data-dir=" + path("profile") +
-                            " --enable-logging=stderr --v=0 ";
+  const std::string flags =
+      " --headless --no-sandbox --disable-gpu --user-data-dir=" + path("profile") +
+      " --enable-logging=stderr --v=0 ";
   const std::string url = "file://" + report_path;
   // The DOM after load: the page's own check counts the images that decoded.
   const CliRun dom = runShell("timeout 120 " + chromium + flags + "--dump-dom " + url);
   ASSERT_EQ(dom.code, 0) << dom.output.substr(0, 4000);
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom.output, m, std::regex("data-images-ok=\"([0-9]+)\""))) << "the page's script did not run";
+  ASSERT_TRUE(std::regex_search(dom.output, m, std::regex("data-images-ok=\"([0-9]+)\"")))
+      << "the page's script did not run";
   EXPECT_EQ(std::stoi(m[1]), 2 * iterations + 2) << "every camera and segmentation image decoded";
   EXPECT_NE(dom.output.find("data-images-bad=\"0\""), std::string::npos);
   // Chromium logs every console message of the page as "…:CONSOLE(…)" (all at level INFO); the
   // page writes none unless something is wrong.
   std::smatch console;
-  EXPECT_FALSE(std::regex_search(dom.output, console, std::regex(":CONSOLE[^\n]*"))) << console.str();
+  EXPECT_FALSE(std::regex_search(dom.output, console, std::regex(":CONSOLE[^\n]*")))
+      << console.str();
   // A screenshot of the page.
   const std::string shot = path("report.png");
-  const CliRun s = runShell("timeout 120 " + chromium + flags + "--hide-scrollbars --window-size=1200,3000 --screenshot=" +
-                            shot + " " + url);
+  const CliRun s =
+      runShell("timeout 120 " + chromium + flags +
+               "--hide-scrollbars --window-size=1200,3000 --screenshot=" + shot + " " + url);
   ASSERT_EQ(s.code, 0) << s.output.substr(0, 4000);
   ASSERT_TRUE(fs::exists(shot));
   const std::string png = tableclear::readTextFile(shot);

@@ -25,7 +25,9 @@ namespace {
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
+  for (std::size_t p = text.find(what); p != std::string::npos;
+       p = text.find(what, p + what.size()))
+    ++n;
   return n;
 }
 
@@ -74,13 +76,15 @@ TEST(TopView, DefaultSceneHasOneElementPerObjectPushGraspAndFact) {
   EXPECT_EQ(count(svg, "class=\"object\""), 7u);
   for (const auto& o : s.objects) {
     EXPECT_EQ(count(svg, "id=\"object-" + o.name + "\""), 1u) << o.name;
-    for (int d = 1; d <= 4; ++d) EXPECT_EQ(count(svg, "id=\"push-" + o.name + "-dir" + std::to_string(d) + "\""), 1u);
+    for (int d = 1; d <= 4; ++d)
+      EXPECT_EQ(count(svg, "id=\"push-" + o.name + "-dir" + std::to_string(d) + "\""), 1u);
   }
   EXPECT_EQ(count(svg, "class=\"relation on\""), s.on.size());
   EXPECT_EQ(count(svg, "class=\"relation block_grasp\""), s.block_grasp.size());
   EXPECT_EQ(count(svg, "class=\"relation block_push\""), s.block_push.size());
   for (const auto& f : s.block_grasp) {
-    const std::string id = "id=\"block_grasp-" + s.objects[static_cast<std::size_t>(f.blocker)].name + "-" +
+    const std::string id = "id=\"block_grasp-" +
+                           s.objects[static_cast<std::size_t>(f.blocker)].name + "-" +
                            s.objects[static_cast<std::size_t>(f.blocked)].name + "\"";
     EXPECT_EQ(count(svg, id), 1u) << id;
   }
@@ -107,12 +111,15 @@ TEST(TopView, DefaultSceneHasOneElementPerObjectPushGraspAndFact) {
   EXPECT_EQ(count(svg, "id=\"first-action\""), 1u);
   EXPECT_EQ(count(svg, "planned\""), 1u);
   if (first.kind == symbolic::Action::Kind::kGrasp) {
-    EXPECT_NE(svg.find("id=\"grasp-" + name + "\" class=\"grasp planned\""), std::string::npos) << svg;
+    EXPECT_NE(svg.find("id=\"grasp-" + name + "\" class=\"grasp planned\""), std::string::npos)
+        << svg;
   } else {
-    EXPECT_NE(svg.find("id=\"push-" + name + "-" + symbolic::directionName(first.dir) + "\" class=\"push planned\""),
+    EXPECT_NE(svg.find("id=\"push-" + name + "-" + symbolic::directionName(first.dir) +
+                       "\" class=\"push planned\""),
               std::string::npos);
   }
-  EXPECT_NE(svg.find(symbolic::toString(first, s)), std::string::npos) << "the caption names the plan";
+  EXPECT_NE(svg.find(symbolic::toString(first, s)), std::string::npos)
+      << "the caption names the plan";
 }
 
 TEST(TopView, TouchingPairBlocksBothGraspsAndNamesAreEscaped) {
@@ -162,13 +169,21 @@ nlohmann::json stateDocument(const Generated& g) {
   for (std::size_t i = 0; i < g.seen.models.size(); ++i) {
     const auto& m = g.seen.models[i];
     const auto& o = g.result.objects[i];
-    doc["objects"].push_back({{"name", m.name}, {"graspable", o.grasp.fits}, {"centroid", vec(m.centroid)},
-                              {"top_centroid", vec(m.top_centroid)}, {"axis1", vec(m.axis1)}, {"axis2", vec(m.axis2)},
-                              {"size", vec(m.box.size)}, {"grasp_position", vec(o.grasp.pose.translation())}});
+    doc["objects"].push_back({{"name", m.name},
+                              {"graspable", o.grasp.fits},
+                              {"centroid", vec(m.centroid)},
+                              {"top_centroid", vec(m.top_centroid)},
+                              {"axis1", vec(m.axis1)},
+                              {"axis2", vec(m.axis2)},
+                              {"size", vec(m.box.size)},
+                              {"grasp_position", vec(o.grasp.pose.translation())}});
     for (int d = 0; d < 4; ++d) {
       const auto& p = o.pushes[static_cast<std::size_t>(d)];
-      doc["pushes"].push_back({{"object", m.name}, {"dir", symbolic::directionName(d)},
-                               {"direction", vec(p.direction)}, {"length_m", p.length_m}, {"cost", p.cost},
+      doc["pushes"].push_back({{"object", m.name},
+                               {"dir", symbolic::directionName(d)},
+                               {"direction", vec(p.direction)},
+                               {"length_m", p.length_m},
+                               {"cost", p.cost},
                                {"feasible", p.feasible()}});
     }
   }
@@ -177,9 +192,11 @@ nlohmann::json stateDocument(const Generated& g) {
   doc["facts"]["block_grasp"] = nlohmann::json::array();
   doc["facts"]["block_push"] = nlohmann::json::array();
   for (const auto& f : s.on) doc["facts"]["on"].push_back({name(f.top), name(f.bottom)});
-  for (const auto& f : s.block_grasp) doc["facts"]["block_grasp"].push_back({name(f.blocker), name(f.blocked)});
+  for (const auto& f : s.block_grasp)
+    doc["facts"]["block_grasp"].push_back({name(f.blocker), name(f.blocked)});
   for (const auto& f : s.block_push) {
-    doc["facts"]["block_push"].push_back({name(f.blocker), name(f.pushed), symbolic::directionName(f.dir)});
+    doc["facts"]["block_push"].push_back(
+        {name(f.blocker), name(f.pushed), symbolic::directionName(f.dir)});
   }
   return doc;
 }
@@ -195,8 +212,9 @@ TEST(Documents, StateDocumentGivesTheSameFactsAndPlan) {
   const std::string svg = renderSvg(v);
   EXPECT_EQ(count(svg, "class=\"relation block_push\""), g.result.state.block_push.size());
 
-  const std::string plan_doc = std::string(R"J({"format":"tableclear-plan/1","status":"solved","cost":2,"plan":[")J") +
-                               symbolic::toString(g.view.plan.front(), v.state) + "\"]}";
+  const std::string plan_doc =
+      std::string(R"J({"format":"tableclear-plan/1","status":"solved","cost":2,"plan":[")J") +
+      symbolic::toString(g.view.plan.front(), v.state) + "\"]}";
   const PlanDocument p = planFromJson(plan_doc, "p.json", v.state);
   ASSERT_EQ(p.plan.size(), 1u);
   EXPECT_EQ(p.plan.front(), g.view.plan.front());
@@ -215,22 +233,26 @@ TEST(Documents, BadDocumentsSayWhatIsWrong) {
   EXPECT_EQ(code([] { documentFormat("{\"a\":1}", "x.json"); }), 33);
   EXPECT_EQ(code([] { stateViewFromJson("{\"format\":\"tableclear-state/1\"}", "x.json"); }), 33);
   EXPECT_EQ(code([] {
-              stateViewFromJson(R"J({"format":"tableclear-state/1","objects":[{"name":"a","centroid":[0,0],
+              stateViewFromJson(
+                  R"J({"format":"tableclear-state/1","objects":[{"name":"a","centroid":[0,0],
                                 "axis1":[1,0,0],"axis2":[0,1,0],"size":[0.1,0.1,0.1]}]})J",
-                                "x.json");
+                  "x.json");
             }),
             33);
   const Generated g = generate(defaultScene());
   EXPECT_EQ(code([&] {
-              planFromJson(R"J({"format":"tableclear-plan/1","plan":["(grasp nobody)"]})J", "p.json", g.result.state);
+              planFromJson(R"J({"format":"tableclear-plan/1","plan":["(grasp nobody)"]})J",
+                           "p.json", g.result.state);
             }),
             33);
   EXPECT_EQ(code([&] {
-              planFromJson(R"J({"format":"tableclear-plan/1","plan":["(push )" ]})J", "p.json", g.result.state);
+              planFromJson(R"J({"format":"tableclear-plan/1","plan":["(push )" ]})J", "p.json",
+                           g.result.state);
             }),
             33);
   try {
-    planFromJson(R"J({"format":"tableclear-plan/1","plan":["(grasp nobody)"]})J", "p.json", g.result.state);
+    planFromJson(R"J({"format":"tableclear-plan/1","plan":["(grasp nobody)"]})J", "p.json",
+                 g.result.state);
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("p.json: plan[0]"), std::string::npos) << e.what();
   }
@@ -252,7 +274,8 @@ TEST(RunReport, SectionsImagesAndSummaryOfARealRun) {
     report.addCameraImage(const_cast<sim::World&>(env.world()).renderRgb());
   };
   report.addCameraImage(const_cast<sim::World&>(env.world()).renderRgb());
-  const auto robot = kinematics::RobotModel::barrettWam(poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  const auto robot = kinematics::RobotModel::barrettWam(
+      poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
   const pipeline::RunResult run = pipeline::runLoop(env, robot, options);
   report.setResult(run, pipeline::RunInfo{scene.name, 2, "planner", "ground_truth", 1});
   ASSERT_TRUE(run.cleared);
@@ -272,8 +295,10 @@ TEST(RunReport, SectionsImagesAndSummaryOfARealRun) {
   EXPECT_EQ(count(html, "<svg"), run.records.size() + 1);
   EXPECT_EQ(count(html, "id=\"it1-object-a\""), 1u);
   EXPECT_EQ(count(html, "class=\"bar\""), run.records.size());
-  EXPECT_NE(html.find("<td data-key=\"actions\">" + std::to_string(run.actions) + "</td>"), std::string::npos);
-  EXPECT_NE(html.find("<td data-key=\"iterations\">" + std::to_string(n) + "</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td data-key=\"actions\">" + std::to_string(run.actions) + "</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td data-key=\"iterations\">" + std::to_string(n) + "</td>"),
+            std::string::npos);
   EXPECT_NE(html.find("<td data-key=\"cleared\">yes</td>"), std::string::npos);
   EXPECT_NE(html.find("<td data-key=\"objects_removed\">2</td>"), std::string::npos);
   // Self-contained: nothing to fetch.

@@ -140,7 +140,8 @@ Agreement compare(const DepthFrame& a, const DepthFrame& reference, double tol) 
   r.within = valid ? static_cast<double>(close) / static_cast<double>(valid) : 0.0;
   r.nan_mismatch = static_cast<double>(mismatch) / static_cast<double>(reference.depth_m.size());
   if (!diffs.empty()) {
-    std::nth_element(diffs.begin(), diffs.begin() + static_cast<long>(diffs.size() / 2), diffs.end());
+    std::nth_element(diffs.begin(), diffs.begin() + static_cast<long>(diffs.size() / 2),
+                     diffs.end());
     r.median_abs_m = diffs[diffs.size() / 2];
   }
   return r;
@@ -161,9 +162,10 @@ TEST(SimCamera, DepthAgreesWithRayCastGroundTruth) {
     EXPECT_EQ(rendered.intrinsics.width, truth.intrinsics.width);
     EXPECT_TRUE(rendered.camera_to_scene.isApprox(truth.camera_to_scene));
     const Agreement a = compare(rendered, truth, 0.003);
-    std::printf("[ figures ] %s: %.2f %% of pixels within 3 mm of the ray cast, median |dz| %.3f mm, "
-                "NaN mismatch %.3f %%\n",
-                name, 100 * a.within, 1000 * a.median_abs_m, 100 * a.nan_mismatch);
+    std::printf(
+        "[ figures ] %s: %.2f %% of pixels within 3 mm of the ray cast, median |dz| %.3f mm, "
+        "NaN mismatch %.3f %%\n",
+        name, 100 * a.within, 1000 * a.median_abs_m, 100 * a.nan_mismatch);
     EXPECT_GT(a.within, 0.97);
     EXPECT_LT(a.median_abs_m, 0.0005);
     EXPECT_LT(a.nan_mismatch, 0.01);
@@ -174,7 +176,7 @@ TEST(SimCamera, BackgroundIsNaNAndTheGripperIsNotSeen) {
   Scene scene = oneObjectScene(box("red", {0.05, 0.05, 0.05}, {0.75, 0.0, 0.025}));
   scene.camera.xyz = Eigen::Vector3d(0.75, 0.0, 1.5);  // sees past the table's ±0.5 m sides
   scene.camera.look_at = Eigen::Vector3d(0.75, 0.0, 0.0);
-  scene.bin.xyz = Eigen::Vector3d(0.75, -2.0, 0.0);     // out of view
+  scene.bin.xyz = Eigen::Vector3d(0.75, -2.0, 0.0);  // out of view
   SimOptions options;
   options.camera.noise.enabled = false;  // compared with exact ray casting
   World world(scene, options);
@@ -215,7 +217,8 @@ TEST(SimCamera, ImageRowsStartAtTheTop) {
   World world(oneObjectScene(box("tall", {0.06, 0.06, 0.2}, centre)));
   const DepthFrame depth = world.renderDepth();
   const CameraIntrinsics& k = depth.intrinsics;
-  const Eigen::Vector3d top = depth.camera_to_scene.inverse() * (centre + Eigen::Vector3d(0, 0, 0.1));
+  const Eigen::Vector3d top =
+      depth.camera_to_scene.inverse() * (centre + Eigen::Vector3d(0, 0, 0.1));
   const int u = static_cast<int>(std::lround(k.fx * top.x() / top.z() + k.cx));
   const int v = static_cast<int>(std::lround(k.fy * top.y() / top.z() + k.cy));
   ASSERT_LT(v, k.height / 2 - 50);
@@ -230,10 +233,11 @@ TEST(SimPush, IsolatedBoxMovesAlongThePush) {
   const ActionOutcome out = world.push(pushAlongX(0.675, 0.0, 0.0275, 0.10));
   ASSERT_EQ(out.status, ActionStatus::kDone) << out.message;
   const Eigen::Vector3d d = out.objects[0].after.translation() - start.translation();
-  std::printf("[ figures ] push 0.10 m along +x: moved (%.4f, %.4f, %.4f) m, yaw %.2f deg, "
-              "%.1f s simulated in %.2f s\n",
-              d.x(), d.y(), d.z(), rotationError(start, out.objects[0].after) * 180 / M_PI,
-              out.sim_seconds, out.wall_seconds);
+  std::printf(
+      "[ figures ] push 0.10 m along +x: moved (%.4f, %.4f, %.4f) m, yaw %.2f deg, "
+      "%.1f s simulated in %.2f s\n",
+      d.x(), d.y(), d.z(), rotationError(start, out.objects[0].after) * 180 / M_PI, out.sim_seconds,
+      out.wall_seconds);
   EXPECT_NEAR(d.x(), 0.10, 0.015);
   EXPECT_LT(std::abs(d.y()), 0.01);
   EXPECT_LT(std::abs(d.z()), 0.002);
@@ -242,8 +246,8 @@ TEST(SimPush, IsolatedBoxMovesAlongThePush) {
   EXPECT_TRUE(out.in_bin.empty());
   EXPECT_EQ(out.target, -1);
   EXPECT_GT(out.sim_seconds, 5.0);
-  EXPECT_NEAR(world.simTime(), world.options().settle_steps * world.options().timestep_s +
-                                   out.sim_seconds, 1e-6);
+  EXPECT_NEAR(world.simTime(),
+              world.options().settle_steps * world.options().timestep_s + out.sim_seconds, 1e-6);
 }
 
 TEST(SimPush, ObjectPushedOffTheTableFalls) {
@@ -297,11 +301,14 @@ TEST(SimGrasp, ThesisScenesGraspsThePlannerAllowsLandInTheBin) {
       ++tried;
       landed += out.target == object && out.succeeded() ? 1 : 0;
       for (int f : out.fell) others_fell += f != object ? 1 : 0;
-      std::printf("[ figures ] %s: grasp %s -> %s%s\n", name, scene.objects[static_cast<size_t>(object)].name.c_str(),
-                  actionStatusName(out.status), out.message.empty() ? "" : (" (" + out.message + ")").c_str());
+      std::printf("[ figures ] %s: grasp %s -> %s%s\n", name,
+                  scene.objects[static_cast<size_t>(object)].name.c_str(),
+                  actionStatusName(out.status),
+                  out.message.empty() ? "" : (" (" + out.message + ")").c_str());
     }
   }
-  std::printf("[ figures ] thesis scenes: %d of %d allowed grasps landed in the bin\n", landed, tried);
+  std::printf("[ figures ] thesis scenes: %d of %d allowed grasps landed in the bin\n", landed,
+              tried);
   ASSERT_GE(tried, 6);
   EXPECT_GE(4 * landed, 3 * tried);  // 13 of 16 with the defaults
   EXPECT_EQ(others_fell, 0);

@@ -34,7 +34,8 @@ const stereo::CalibrationResult& simCalibration() {
   return result;
 }
 
-stereo::DepthComparison depthOf(const Scene& scene, const StereoRigOptions& rig, const stereo::StereoCalibration& calib,
+stereo::DepthComparison depthOf(const Scene& scene, const StereoRigOptions& rig,
+                                const stereo::StereoCalibration& calib,
                                 const stereo::MatchOptions& match) {
   sim::SimOptions options;
   options.textured = true;
@@ -48,19 +49,23 @@ stereo::DepthComparison depthOf(const Scene& scene, const StereoRigOptions& rig,
 }
 
 void print(const char* what, const stereo::DepthComparison& c) {
-  std::printf("%s: coverage %.3f (table %.3f), error median %.2f mm p90 %.2f mm, table median %.2f mm p90 %.2f mm\n",
-              what, c.coverage(), c.tableCoverage(), 1000 * c.median_error_m, 1000 * c.p90_error_m,
-              1000 * c.table_median_error_m, 1000 * c.table_p90_error_m);
+  std::printf(
+      "%s: coverage %.3f (table %.3f), error median %.2f mm p90 %.2f mm, table median %.2f mm p90 "
+      "%.2f mm\n",
+      what, c.coverage(), c.tableCoverage(), 1000 * c.median_error_m, 1000 * c.p90_error_m,
+      1000 * c.table_median_error_m, 1000 * c.table_p90_error_m);
 }
 
 TEST(StereoCalibration, RecoversTheSimulatedRigFromRenderedChessboards) {
   const stereo::CalibrationResult& r = simCalibration();
   ASSERT_TRUE(r.ok()) << r.message;
   const stereo::StereoCalibration& c = r.calibration;
-  std::printf("views %d (skipped %zu), rms: camera 1 %.3f px, camera 2 %.3f px, stereo %.3f px; baseline %.5f m; "
-              "fx %.2f fy %.2f cx %.2f cy %.2f\n",
-              c.views, r.skipped.size(), c.camera1.rms_px, c.camera2.rms_px, c.rms_px, c.baselineM(), c.camera1.K(0, 0),
-              c.camera1.K(1, 1), c.camera1.K(0, 2), c.camera1.K(1, 2));
+  std::printf(
+      "views %d (skipped %zu), rms: camera 1 %.3f px, camera 2 %.3f px, stereo %.3f px; baseline "
+      "%.5f m; "
+      "fx %.2f fy %.2f cx %.2f cy %.2f\n",
+      c.views, r.skipped.size(), c.camera1.rms_px, c.camera2.rms_px, c.rms_px, c.baselineM(),
+      c.camera1.K(0, 0), c.camera1.K(1, 1), c.camera1.K(0, 2), c.camera1.K(1, 2));
   EXPECT_GE(c.views, 10);
   EXPECT_NEAR(c.baselineM(), 0.13, 0.02 * 0.13);
   EXPECT_LT(c.rms_px, 1.0);
@@ -76,10 +81,12 @@ TEST(StereoCalibration, RecoversTheSimulatedRigFromRenderedChessboards) {
 
 TEST(StereoDepth, TablePlaneMedianErrorUnder5mmAt0p7m) {
   const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
-  ASSERT_NEAR((cameraPose(scene.camera).translation()).z(), 0.7, 0.05) << "the check is for a table about 0.7 m away";
+  ASSERT_NEAR((cameraPose(scene.camera).translation()).z(), 0.7, 0.05)
+      << "the check is for a table about 0.7 m away";
   ASSERT_TRUE(simCalibration().ok());
   stereo::StereoCalibration calib = simCalibration().calibration;
-  const stereo::DepthComparison c = depthOf(scene, StereoRigOptions{}, calib, stereo::MatchOptions{});
+  const stereo::DepthComparison c =
+      depthOf(scene, StereoRigOptions{}, calib, stereo::MatchOptions{});
   print("sgbm /2, calibrated", c);
   EXPECT_LT(c.table_median_error_m, 0.005);
   EXPECT_GT(c.tableCoverage(), 0.6);
@@ -126,10 +133,12 @@ TEST(StereoDepth, UntexturedSurfacesGiveNoReliableDepth) {
   const StereoRigOptions rig;
   sim::World world(scene, sim::SimOptions{});
   const pipeline::StereoPair pair = pipeline::renderPair(world, scene, rig);
-  const stereo::StereoMatcher matcher(pipeline::exactRigCalibration(scene, rig), stereo::MatchOptions{});
+  const stereo::StereoMatcher matcher(pipeline::exactRigCalibration(scene, rig),
+                                      stereo::MatchOptions{});
   DepthFrame truth;
   world.renderView(pipeline::rigCamera1(scene), &truth, nullptr);
-  const stereo::DepthComparison c = stereo::compareDepth(matcher.match(pair.image1, pair.image2), truth);
+  const stereo::DepthComparison c =
+      stereo::compareDepth(matcher.match(pair.image1, pair.image2), truth);
   print("untextured", c);
   EXPECT_TRUE(c.tableCoverage() < 0.3 || c.table_median_error_m > 0.02);
 }
@@ -141,7 +150,8 @@ TEST(StereoFiles, CalibrationRoundTripsThroughYaml) {
   stereo::saveCalibration(c, dir.file("calib"));
   const stereo::StereoCalibration back = stereo::loadCalibration(dir.file("calib"));
   EXPECT_TRUE(back.camera1.K.isApprox(c.camera1.K, 1e-12));
-  EXPECT_TRUE(back.camera2.distortion.isApprox(c.camera2.distortion, 1e-12) || c.camera2.distortion.isZero());
+  EXPECT_TRUE(back.camera2.distortion.isApprox(c.camera2.distortion, 1e-12) ||
+              c.camera2.distortion.isZero());
   EXPECT_TRUE(back.R.isApprox(c.R, 1e-12));
   EXPECT_TRUE(back.T.isApprox(c.T, 1e-12));
   EXPECT_TRUE(back.camera1_to_scene.matrix().isApprox(c.camera1_to_scene.matrix(), 1e-12));
@@ -170,13 +180,17 @@ ExitCode codeOf(const std::function<void()>& f) {
 
 TEST(StereoFiles, BadCalibrationFilesAreNamedErrors) {
   test::TempDir dir;
-  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("none.yaml")); }), ExitCode::kFileNotFound);
+  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("none.yaml")); }),
+            ExitCode::kFileNotFound);
   std::ofstream(dir.file("garbage.yaml")) << "this: [is not: yaml\n";
-  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("garbage.yaml")); }), ExitCode::kMalformedFile);
+  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("garbage.yaml")); }),
+            ExitCode::kMalformedFile);
   std::ofstream(dir.file("partial.yaml")) << "%YAML:1.0\n---\nimage_width_1: 640\n";
-  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("partial.yaml")); }), ExitCode::kInvalidContent);
+  EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file("partial.yaml")); }),
+            ExitCode::kInvalidContent);
   std::ofstream(dir.file("bad_matcher.yaml")) << "%YAML:1.0\n---\nalgorithm: \"fast\"\n";
-  EXPECT_EQ(codeOf([&] { stereo::loadMatchOptions(dir.file("bad_matcher.yaml")); }), ExitCode::kInvalidContent);
+  EXPECT_EQ(codeOf([&] { stereo::loadMatchOptions(dir.file("bad_matcher.yaml")); }),
+            ExitCode::kInvalidContent);
   EXPECT_EQ(codeOf([&] { stereo::readImage(dir.file("garbage.yaml")); }), ExitCode::kMalformedFile);
   EXPECT_EQ(codeOf([&] { stereo::readImage(dir.file("missing.png")); }), ExitCode::kFileNotFound);
 }
@@ -190,7 +204,8 @@ TEST(StereoCalibration, TooFewBoardViewsIsAStatusNotACrash) {
   const stereo::CalibrationResult r = stereo::calibrate(a, b, stereo::CalibrationOptions{});
   EXPECT_EQ(r.status, stereo::CalibrationStatus::kTooFewViews);
   EXPECT_EQ(r.skipped.size(), 3u);
-  const stereo::CalibrationResult m = stereo::calibrate(a, std::vector<stereo::Image>(2, pair.image2), {});
+  const stereo::CalibrationResult m =
+      stereo::calibrate(a, std::vector<stereo::Image>(2, pair.image2), {});
   EXPECT_EQ(m.status, stereo::CalibrationStatus::kSizeMismatch);
 }
 
@@ -235,11 +250,14 @@ TEST(SimRig, RenderViewFromTheSceneCameraIsTheExactDepthOfRender) {
   // Camera 2 of the vertical rig sees the table top 0.7 m away too (same orientation).
   DepthFrame c;
   world.renderView(pipeline::rigCamera2(scene, StereoRigOptions{}), &c, nullptr);
-  EXPECT_NEAR(c.camera_to_scene.translation().y() - b.camera_to_scene.translation().y(), 0.13, 1e-9);
+  EXPECT_NEAR(c.camera_to_scene.translation().y() - b.camera_to_scene.translation().y(), 0.13,
+              1e-9);
   EXPECT_NEAR(c.depth_m[5 * 640 + 5], 0.7, 1e-4);
-  EXPECT_THROW(world.renderView(sim::ViewCamera{Pose::Identity(), 1280, 960, 45.0}, &c, nullptr), std::invalid_argument);
+  EXPECT_THROW(world.renderView(sim::ViewCamera{Pose::Identity(), 1280, 960, 45.0}, &c, nullptr),
+               std::invalid_argument);
   const Pose board = Pose::Identity();
-  EXPECT_THROW(world.renderView(pipeline::rigCamera1(scene), &c, nullptr, &board), std::invalid_argument);
+  EXPECT_THROW(world.renderView(pipeline::rigCamera1(scene), &c, nullptr, &board),
+               std::invalid_argument);
 }
 
 TEST(SimRig, TexturesChangeThePixelsButNotThePhysics) {
@@ -253,7 +271,8 @@ TEST(SimRig, TexturesChangeThePixelsButNotThePhysics) {
   const auto pa = a.objects();
   const auto pb = b.objects();
   ASSERT_EQ(pa.size(), pb.size());
-  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(pa[i].pose.matrix() == pb[i].pose.matrix()) << pa[i].name;
+  for (size_t i = 0; i < pa.size(); ++i)
+    EXPECT_TRUE(pa[i].pose.matrix() == pb[i].pose.matrix()) << pa[i].name;
   const sim::RgbImage ia = a.renderRgb();
   const sim::RgbImage ib = b.renderRgb();
   EXPECT_NE(ia.rgb, ib.rgb);

@@ -3,10 +3,10 @@
 // table points lie on z = 0; bad input gets its documented exit code and leaves no file; a
 // thesis scene is cleared with the stereo rig as the only depth source.
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -26,13 +26,14 @@ const std::string kThesis = std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis
 /// Rendered chessboard views + their calibration, made once for the suite.
 const std::string& calibrationDir() {
   static const std::string dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("tableclear_stereo_cli_" + std::to_string(::getpid()));
-    const test::CliRun views = runCli("stereo render-calibration " + kThesis + "simple3_1.json --views 12 --out " +
-                                      (d / "views").string());
+    const fs::path d =
+        fs::temp_directory_path() / ("tableclear_stereo_cli_" + std::to_string(::getpid()));
+    const test::CliRun views = runCli("stereo render-calibration " + kThesis +
+                                      "simple3_1.json --views 12 --out " + (d / "views").string());
     EXPECT_EQ(views.code, 0) << views.output;
-    const test::CliRun cal = runCli("stereo calibrate --left " + (d / "views/left.txt").string() + " --right " +
-                                    (d / "views/right.txt").string() + " --board 7x7 --square 0.0625 --out " +
-                                    (d / "calib").string());
+    const test::CliRun cal = runCli("stereo calibrate --left " + (d / "views/left.txt").string() +
+                                    " --right " + (d / "views/right.txt").string() +
+                                    " --board 7x7 --square 0.0625 --out " + (d / "calib").string());
     EXPECT_EQ(cal.code, 0) << cal.output;
     std::printf("%s", cal.output.c_str());
     EXPECT_NE(cal.output.find("baseline 0.1"), std::string::npos) << cal.output;
@@ -62,17 +63,21 @@ TEST_F(StereoCli, CalibrateWritesYamlAndRectifiedPreviews) {
 
 TEST_F(StereoCli, MatchedCloudPutsTheTableOnZeroInTheSceneFrame) {
   test::TempDir tmp;
-  const test::CliRun render = runCli("stereo render " + kThesis + "simple3_1.json --out " + tmp.file("pair"));
+  const test::CliRun render =
+      runCli("stereo render " + kThesis + "simple3_1.json --out " + tmp.file("pair"));
   ASSERT_EQ(render.code, 0) << render.output;
   // The calibration does not know where the rig stands: --scene gives camera 1's pose.
-  const test::CliRun cal = runCli("stereo calibrate --left " + (fs::path(calibrationDir()).parent_path() / "views/left.txt").string() +
-                                  " --right " + (fs::path(calibrationDir()).parent_path() / "views/right.txt").string() +
-                                  " --scene " + kThesis + "simple3_1.json -q --out " + tmp.file("calib"));
+  const test::CliRun cal =
+      runCli("stereo calibrate --left " +
+             (fs::path(calibrationDir()).parent_path() / "views/left.txt").string() + " --right " +
+             (fs::path(calibrationDir()).parent_path() / "views/right.txt").string() + " --scene " +
+             kThesis + "simple3_1.json -q --out " + tmp.file("calib"));
   ASSERT_EQ(cal.code, 0) << cal.output;
   for (const char* algo : {"sgbm", "bm"}) {
     const std::string out = tmp.file(std::string("cloud_") + algo + ".pcd");
-    const test::CliRun match = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") +
-                                      " --calib " + tmp.file("calib") + " --algo " + algo + " --downscale 4 --out " + out);
+    const test::CliRun match =
+        runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") +
+               " --calib " + tmp.file("calib") + " --algo " + algo + " --downscale 4 --out " + out);
     ASSERT_EQ(match.code, 0) << match.output;
     std::printf("%s", match.output.c_str());
     const perception::Cloud cloud = perception::readCloud(out);
@@ -94,52 +99,56 @@ TEST_F(StereoCli, BadInputGetsItsExitCodeAndWritesNothing) {
   test::TempDir tmp;
   const std::string calib = calibrationDir();
   // 31: a list that is not there
-  test::CliRun r = runCli("stereo calibrate --left " + tmp.file("no.txt") + " --right " + tmp.file("no.txt") +
-                          " --out " + tmp.file("c1"));
+  test::CliRun r = runCli("stereo calibrate --left " + tmp.file("no.txt") + " --right " +
+                          tmp.file("no.txt") + " --out " + tmp.file("c1"));
   EXPECT_EQ(r.code, 31) << r.output;
   EXPECT_FALSE(fs::exists(tmp.file("c1")));
   // 30: a board that is not COLSxROWS
   r = runCli("stereo calibrate --left a --right b --board 7by7 --out " + tmp.file("c2"));
   EXPECT_EQ(r.code, 30) << r.output;
   // 33: images without a chessboard
-  ASSERT_EQ(runCli("stereo render " + kThesis + "simple3_1.json -q --out " + tmp.file("pair")).code, 0);
+  ASSERT_EQ(runCli("stereo render " + kThesis + "simple3_1.json -q --out " + tmp.file("pair")).code,
+            0);
   {
     std::ofstream l(tmp.file("l.txt"));
     std::ofstream rr(tmp.file("r.txt"));
     for (int k = 0; k < 5; ++k) l << "pair/left.png\n", rr << "pair/right.png\n";
   }
-  r = runCli("stereo calibrate --left " + tmp.file("l.txt") + " --right " + tmp.file("r.txt") + " --out " + tmp.file("c3"));
+  r = runCli("stereo calibrate --left " + tmp.file("l.txt") + " --right " + tmp.file("r.txt") +
+             " --out " + tmp.file("c3"));
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_NE(r.output.find("board"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(tmp.file("c3/calibration.yaml")));
   // 32: an image that is not an image
   std::ofstream(tmp.file("junk.png")) << "not a png";
-  r = runCli("stereo match " + tmp.file("junk.png") + " " + tmp.file("pair/right.png") + " --calib " + calib +
-             " --out " + tmp.file("x.pcd"));
+  r = runCli("stereo match " + tmp.file("junk.png") + " " + tmp.file("pair/right.png") +
+             " --calib " + calib + " --out " + tmp.file("x.pcd"));
   EXPECT_EQ(r.code, 32) << r.output;
   EXPECT_FALSE(fs::exists(tmp.file("x.pcd")));
   // 31: no calibration there
-  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") + " --calib " +
-             tmp.file("nothing") + " --out " + tmp.file("x.pcd"));
+  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") +
+             " --calib " + tmp.file("nothing") + " --out " + tmp.file("x.pcd"));
   EXPECT_EQ(r.code, 31) << r.output;
   // 30: not a .pcd; unknown algorithm
-  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") + " --calib " + calib +
-             " --out " + tmp.file("x.ply"));
+  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") +
+             " --calib " + calib + " --out " + tmp.file("x.ply"));
   EXPECT_EQ(r.code, 30) << r.output;
-  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") + " --calib " + calib +
-             " --algo fast --out " + tmp.file("x.pcd"));
+  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") +
+             " --calib " + calib + " --algo fast --out " + tmp.file("x.pcd"));
   EXPECT_EQ(r.code, 30) << r.output;
   // 33: a calibration file with a key missing
   std::ofstream(tmp.file("bad.yaml")) << "%YAML:1.0\n---\nimage_width_1: 640\n";
-  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") + " --calib " +
-             tmp.file("bad.yaml") + " --out " + tmp.file("x.pcd"));
+  r = runCli("stereo match " + tmp.file("pair/left.png") + " " + tmp.file("pair/right.png") +
+             " --calib " + tmp.file("bad.yaml") + " --out " + tmp.file("x.pcd"));
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_FALSE(fs::exists(tmp.file("x.pcd")));
   // 30: stereo needs rendered images
-  r = runCli("run " + kThesis + "simple3_1.json --sensor stereo --physics kinematic --out " + tmp.file("run"));
+  r = runCli("run " + kThesis + "simple3_1.json --sensor stereo --physics kinematic --out " +
+             tmp.file("run"));
   EXPECT_EQ(r.code, 30) << r.output;
   // 31: run with a calibration folder that is not there, before any simulation
-  r = runCli("run " + kThesis + "simple3_1.json --sensor stereo --calib " + tmp.file("nothing") + " --out " + tmp.file("run"));
+  r = runCli("run " + kThesis + "simple3_1.json --sensor stereo --calib " + tmp.file("nothing") +
+             " --out " + tmp.file("run"));
   EXPECT_EQ(r.code, 31) << r.output;
   EXPECT_FALSE(fs::exists(tmp.file("run/summary.json")));
 }

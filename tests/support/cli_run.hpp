@@ -29,7 +29,9 @@ inline CliRun runShell(const std::string& cmd) {
 
 #ifdef TABLECLEAR_CLI
 /// The tableclear binary with `args`.
-inline CliRun runCli(const std::string& args) { return runShell(std::string(TABLECLEAR_CLI) + " " + args); }
+inline CliRun runCli(const std::string& args) {
+  return runShell(std::string(TABLECLEAR_CLI) + " " + args);
+}
 #endif
 
 }  // namespace tableclear::test

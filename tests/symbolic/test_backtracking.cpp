@@ -47,7 +47,8 @@ TEST(Backtracking, ThesisFigure33FirstPlan) {
   const State s = figure33();
   const PlanResult r = plan(s);
   ASSERT_EQ(r.status, PlanStatus::kSolved);
-  EXPECT_EQ(names(r.plan, s), (std::vector<std::string>{"(grasp o2)", "(push o0 dir1)", "(grasp o1)", "(grasp o0)"}));
+  EXPECT_EQ(names(r.plan, s),
+            (std::vector<std::string>{"(grasp o2)", "(push o0 dir1)", "(grasp o1)", "(grasp o0)"}));
 }
 
 TEST(Backtracking, ThesisFigure33UnreachableCupLeavesTheGoal) {
@@ -56,7 +57,8 @@ TEST(Backtracking, ThesisFigure33UnreachableCupLeavesTheGoal) {
   // The flags come one by one: grasp first, then each push direction in turn.
   ASSERT_EQ(r.backtracks.size(), 5u);
   EXPECT_EQ(r.backtracks[0].action, Action::grasp(2));
-  for (int d = 0; d < 4; ++d) EXPECT_EQ(r.backtracks[static_cast<size_t>(d + 1)].action, Action::push(2, d));
+  for (int d = 0; d < 4; ++d)
+    EXPECT_EQ(r.backtracks[static_cast<size_t>(d + 1)].action, Action::push(2, d));
   EXPECT_NE(r.backtracks[0].reason.find("out of reach"), std::string::npos);
   EXPECT_EQ(r.unactionable, (std::vector<ObjectId>{2}));
   EXPECT_EQ(r.uncleared, (std::vector<ObjectId>{0, 1}));

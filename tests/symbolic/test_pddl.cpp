@@ -775,8 +775,9 @@ TEST(PddlFastDownward, SolvesListing32) {
 TEST(PddlRead, AnyDomainNameIsAcceptedAndReported) {
   // The thesis's problems name another domain than its domain file (Listings 3.1, 3.2).
   ProblemInfo info;
-  const State s = readProblem("(define (problem t)\n(:domain blocks)\n(:objects)\n(:init)\n(:goal (and)))",
-                              "case.pddl", &info);
+  const State s =
+      readProblem("(define (problem t)\n(:domain blocks)\n(:objects)\n(:init)\n(:goal (and)))",
+                  "case.pddl", &info);
   EXPECT_EQ(s.numObjects(), 0);
   EXPECT_EQ(info.domain_name, "blocks");
   EXPECT_EQ(info.problem_name, "t");

@@ -108,7 +108,7 @@ TEST(Planner, ApplyActionRefusesWhatTheSemanticsForbid) {
   EXPECT_FALSE(applyAction(s, Action::grasp(1), &why));  // o0 on it
   EXPECT_NE(why.find("on it"), std::string::npos);
   EXPECT_FALSE(applyAction(s, Action::push(0, 0), &why));  // o0 is on o1
-  EXPECT_FALSE(applyAction(s, Action::grasp(0), &why));     // blocked by o2
+  EXPECT_FALSE(applyAction(s, Action::grasp(0), &why));    // blocked by o2
   EXPECT_TRUE(applyAction(s, Action::grasp(2), &why)) << why;
   EXPECT_TRUE(s.block_grasp.empty());
   EXPECT_TRUE(applyAction(s, Action::grasp(0), &why)) << why;
@@ -125,7 +125,8 @@ struct Literal {
   std::set<int> ikg, removed;
   std::set<std::pair<int, int>> ikd;
   bool operator<(const Literal& o) const {
-    return std::tie(on, bg, bp, ikg, removed, ikd) < std::tie(o.on, o.bg, o.bp, o.ikg, o.removed, o.ikd);
+    return std::tie(on, bg, bp, ikg, removed, ikd) <
+           std::tie(o.on, o.bg, o.bp, o.ikg, o.removed, o.ikd);
   }
 };
 
@@ -145,25 +146,34 @@ bool literalApply(const State& task, Literal& l, const Action& a) {
   const int o = a.object;
   const auto& info = task.objects[static_cast<size_t>(o)];
   if (l.removed.count(o)) return false;
-  for (const auto& [x, y] : l.on) if (y == o) return false;
+  for (const auto& [x, y] : l.on)
+    if (y == o) return false;
   if (a.kind == Action::Kind::kGrasp) {
     if (!info.grasp_feasible || l.ikg.count(o)) return false;
-    for (const auto& [x, y] : l.bg) if (y == o) return false;
+    for (const auto& [x, y] : l.bg)
+      if (y == o) return false;
     l.removed.insert(o);
-    for (auto it = l.on.begin(); it != l.on.end();) it = it->first == o ? l.on.erase(it) : std::next(it);
-    for (auto it = l.bg.begin(); it != l.bg.end();) it = it->first == o ? l.bg.erase(it) : std::next(it);
-    for (auto it = l.bp.begin(); it != l.bp.end();) it = std::get<0>(*it) == o ? l.bp.erase(it) : std::next(it);
+    for (auto it = l.on.begin(); it != l.on.end();)
+      it = it->first == o ? l.on.erase(it) : std::next(it);
+    for (auto it = l.bg.begin(); it != l.bg.end();)
+      it = it->first == o ? l.bg.erase(it) : std::next(it);
+    for (auto it = l.bp.begin(); it != l.bp.end();)
+      it = std::get<0>(*it) == o ? l.bp.erase(it) : std::next(it);
     return true;
   }
   if (!info.push_feasible[static_cast<size_t>(a.dir)] || l.ikd.count({o, a.dir})) return false;
-  for (const auto& [x, y, d] : l.bp) if (y == o && d == a.dir) return false;
-  for (const auto& [x, y] : l.on) if (x == o) return false;
-  for (auto it = l.bg.begin(); it != l.bg.end();) it = (it->first == o || it->second == o) ? l.bg.erase(it) : std::next(it);
+  for (const auto& [x, y, d] : l.bp)
+    if (y == o && d == a.dir) return false;
+  for (const auto& [x, y] : l.on)
+    if (x == o) return false;
+  for (auto it = l.bg.begin(); it != l.bg.end();)
+    it = (it->first == o || it->second == o) ? l.bg.erase(it) : std::next(it);
   for (auto it = l.bp.begin(); it != l.bp.end();) {
     it = (std::get<0>(*it) == o || std::get<1>(*it) == o) ? l.bp.erase(it) : std::next(it);
   }
   l.ikg.erase(o);
-  for (auto it = l.ikd.begin(); it != l.ikd.end();) it = it->first == o ? l.ikd.erase(it) : std::next(it);
+  for (auto it = l.ikd.begin(); it != l.ikd.end();)
+    it = it->first == o ? l.ikd.erase(it) : std::next(it);
   return true;
 }
 
@@ -250,7 +260,8 @@ TEST(Planner, OptimalAgainstExhaustiveSearchOnRandomTasks) {
     const PlanResult r = plan(task);
     ASSERT_NE(r.status, PlanStatus::kTimeout) << "trial " << trial;
     if (optimum < 0) {
-      ASSERT_EQ(r.status, PlanStatus::kUnsolvable) << "trial " << trial << " planner cost " << r.cost;
+      ASSERT_EQ(r.status, PlanStatus::kUnsolvable)
+          << "trial " << trial << " planner cost " << r.cost;
       ++unsolvable;
       continue;
     }
@@ -283,7 +294,8 @@ State chainTask(std::mt19937& rng, int n, double density) {
   auto pick = [&](int k) { return std::uniform_int_distribution<int>(0, k - 1)(rng); };
   State s = namedState(n);
   for (auto& o : s.objects) {
-    for (int d = 0; d < 4; ++d) o.push_cost[static_cast<size_t>(d)] = chance(0.5) ? 1 : 1 + pick(chance(0.7) ? 10 : 149);
+    for (int d = 0; d < 4; ++d)
+      o.push_cost[static_cast<size_t>(d)] = chance(0.5) ? 1 : 1 + pick(chance(0.7) ? 10 : 149);
   }
   for (int a = 0; a < n; ++a) {
     for (int b = 0; b < n; ++b) {

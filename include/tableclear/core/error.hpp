@@ -12,17 +12,17 @@ namespace tableclear {
 
 enum class ExitCode : int {
   kOk = 0,
-  kNoSolution = 10,      ///< no plan exists (run: nothing actionable is left on the table)
-  kNoProgress = 11,      ///< run: the last actions moved nothing
-  kIterationLimit = 12,  ///< run: the iteration limit came before a clear table
+  kNoSolution = 10,        ///< no plan exists (run: nothing actionable is left on the table)
+  kNoProgress = 11,        ///< run: the last actions moved nothing
+  kIterationLimit = 12,    ///< run: the iteration limit came before a clear table
   kPerceptionFailed = 13,  ///< run: no table in the observation
-  kLimitReached = 20,    ///< a deadline or other limit stopped the work
-  kUsage = 30,           ///< bad command line (unknown option, missing argument, bad value)
-  kFileNotFound = 31,    ///< an input file does not exist or cannot be read
-  kMalformedFile = 32,   ///< an input file is not valid JSON / PDDL / mesh syntax
-  kInvalidContent = 33,  ///< well-formed file with a missing key, wrong type or bad value
-  kOutputError = 34,     ///< an output file or folder cannot be written
-  kInternal = 40,        ///< a bug: an unexpected exception
+  kLimitReached = 20,      ///< a deadline or other limit stopped the work
+  kUsage = 30,             ///< bad command line (unknown option, missing argument, bad value)
+  kFileNotFound = 31,      ///< an input file does not exist or cannot be read
+  kMalformedFile = 32,     ///< an input file is not valid JSON / PDDL / mesh syntax
+  kInvalidContent = 33,    ///< well-formed file with a missing key, wrong type or bad value
+  kOutputError = 34,       ///< an output file or folder cannot be written
+  kInternal = 40,          ///< a bug: an unexpected exception
 };
 
 /// Bad input at an API boundary: carries the exit code and a message naming the file, the

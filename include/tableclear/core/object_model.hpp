@@ -4,8 +4,8 @@
 /// way from perceived points (perception) or from ground truth (perfect_perception.hpp).
 
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>

@@ -14,17 +14,18 @@
 namespace tableclear {
 
 struct PerfectPerceptionOptions {
-  double grid_step_m = 0.002;  ///< spacing of the vertical rays (a 640×480 camera 0.7 m up: ≈ 1.2 mm)
-  int min_points = 8;          ///< objects with fewer visible points are unseen
+  double grid_step_m =
+      0.002;           ///< spacing of the vertical rays (a 640×480 camera 0.7 m up: ≈ 1.2 mm)
+  int min_points = 8;  ///< objects with fewer visible points are unseen
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
 
 struct PerfectPerceptionResult {
-  TablePlane table;                  ///< z = 0, with the table rectangle as outline
-  std::vector<ObjectModel> models;   ///< in scene order, unseen objects left out
-  std::vector<int> model_to_scene;   ///< models[i] is scene object model_to_scene[i]
-  std::vector<std::string> unseen;   ///< objects hidden from above or degenerate, with reason
+  TablePlane table;                 ///< z = 0, with the table rectangle as outline
+  std::vector<ObjectModel> models;  ///< in scene order, unseen objects left out
+  std::vector<int> model_to_scene;  ///< models[i] is scene object model_to_scene[i]
+  std::vector<std::string> unseen;  ///< objects hidden from above or degenerate, with reason
 };
 
 PerfectPerceptionResult perceiveGroundTruth(const Scene& scene,

@@ -36,19 +36,21 @@ Scene randomClutteredScene(int count, std::uint32_t seed, const RandomSceneOptio
 /// against a random earlier one, in a random direction, at a random gap in [min_gap_m,
 /// max_gap_m], with a random yaw, and is kept only if its oriented footprint (a cylinder's
 /// circumscribed square) keeps min_gap_m from every other footprint, lies inside the region
-/// and the reach circle, and is in the camera's view. Then round(stack_fraction · objects) of them are instead put on top of
-/// a box on the table that carries nothing yet (a smaller box, its footprint inside the base's
-/// top, same yaw); when no base is wide enough the object goes on the table. Masses come from a
-/// density of 700 kg/m³ clamped to [mass_min_kg, mass_max_kg]. Objects are named obj0, obj1, ….
+/// and the reach circle, and is in the camera's view. Then round(stack_fraction · objects) of them
+/// are instead put on top of a box on the table that carries nothing yet (a smaller box, its
+/// footprint inside the base's top, same yaw); when no base is wide enough the object goes on the
+/// table. Masses come from a density of 700 kg/m³ clamped to [mass_min_kg, mass_max_kg]. Objects
+/// are named obj0, obj1, ….
 struct ClutterSceneOptions {
   int objects = 5;
-  double stack_fraction = 0.0;      ///< in [0, 0.5]: share of the objects stacked on another
+  double stack_fraction = 0.0;  ///< in [0, 0.5]: share of the objects stacked on another
   double cylinder_probability = 0.3;
-  double across_min_m = 0.03, across_max_m = 0.07;   ///< box width / cylinder diameter
-  double length_min_m = 0.04, length_max_m = 0.15;   ///< box length / cylinder height
+  double across_min_m = 0.03, across_max_m = 0.07;  ///< box width / cylinder diameter
+  double length_min_m = 0.04, length_max_m = 0.15;  ///< box length / cylinder height
   double mass_min_kg = 0.05, mass_max_kg = 0.3;
-  double min_gap_m = 0.001;  ///< no two footprints closer (no interpenetration, no contact at start)
-  double max_gap_m = 0.02;   ///< each new object this close (or closer) to the one it is put against
+  double min_gap_m =
+      0.001;                ///< no two footprints closer (no interpenetration, no contact at start)
+  double max_gap_m = 0.02;  ///< each new object this close (or closer) to the one it is put against
   Eigen::Vector2d region_min{0.35, -0.25};  ///< every footprint corner inside [min, max]
   Eigen::Vector2d region_max{0.85, 0.25};
   /// Every footprint corner at most this far from the arm's J1 axis (0, 0) in the table plane:

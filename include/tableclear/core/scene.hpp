@@ -28,7 +28,7 @@ struct SceneObject {
   double length = 0.0;                             ///< cylinder full length along local z
   std::string mesh_file;                           ///< mesh: path as written in the scene file
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
-  TriangleMesh mesh;  ///< mesh: loaded and scaled, in the object frame (origin = `pose`)
+  TriangleMesh mesh;             ///< mesh: loaded and scaled, in the object frame (origin = `pose`)
   Pose pose = Pose::Identity();  ///< box/cylinder: centre; mesh: mesh origin
   Eigen::Vector4d rgba{0.6, 0.6, 0.6, 1.0};
   double mass = 0.1;  ///< kg

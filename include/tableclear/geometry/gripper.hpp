@@ -16,12 +16,12 @@
 namespace tableclear::geometry {
 
 struct GripperParams {
-  double opening_m = 0.07;        ///< gap between the fingers when open
-  double closing_m = 0.03;        ///< gap between the fingers when closed
-  double finger_width_m = 0.03;   ///< finger thickness along the closing direction (y)
-  double finger_height_m = 0.045; ///< finger length along the approach (z): the closing region
-  double depth_m = 0.06;          ///< extent along x, fingers and palm
-  double height_m = 0.10;         ///< total extent along z, fingers + palm
+  double opening_m = 0.07;         ///< gap between the fingers when open
+  double closing_m = 0.03;         ///< gap between the fingers when closed
+  double finger_width_m = 0.03;    ///< finger thickness along the closing direction (y)
+  double finger_height_m = 0.045;  ///< finger length along the approach (z): the closing region
+  double depth_m = 0.06;           ///< extent along x, fingers and palm
+  double height_m = 0.10;          ///< total extent along z, fingers + palm
   /// Throws std::invalid_argument naming the first bad field (non-positive, closing > opening,
   /// height ≤ finger height).
   void validate() const;

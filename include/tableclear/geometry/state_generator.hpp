@@ -46,25 +46,25 @@ namespace tableclear::geometry {
 
 struct StateOptions {
   GripperParams gripper;
-  double grasp_depth_m = 0.0225;      ///< closing point below the top centroid (half finger height)
+  double grasp_depth_m = 0.0225;  ///< closing point below the top centroid (half finger height)
   /// An object is grasped higher where needed, so that the fingertips stay this far above the
   /// top of its support (else the fingers pinch both) or the table (else they are aimed into it:
   /// a departure from DESIGN.md's fixed 2.25 cm below the top, for objects under 4.5 cm tall).
   double support_clearance_m = 0.005;
-  double grasp_clearance_m = 0.02;    ///< block_grasp when the open gripper is closer than this
+  double grasp_clearance_m = 0.02;  ///< block_grasp when the open gripper is closer than this
   /// An object is taken to fit the gripper down to closing_m − width_tolerance_m wide. 0 here
   /// (DESIGN.md); the loop allows for perception measuring objects a few mm narrower than they
   /// are (pipeline/loop.hpp).
   double width_tolerance_m = 0.0;
-  double push_step_m = 0.03;          ///< ρ: translation step when simulating a push
-  double push_max_length_m = 0.6;     ///< longer pushes are infeasible
-  double pushing_offset_m = 0.05;     ///< gap between the gripper and the object at the pushing pose
-  double push_table_clearance_m = 0.005;  ///< fingertips at least this far above the table
-  double push_cost_gain = 100.0;          ///< k in ceil(exp(k·(n − d_min)))
+  double push_step_m = 0.03;       ///< ρ: translation step when simulating a push
+  double push_max_length_m = 0.6;  ///< longer pushes are infeasible
+  double pushing_offset_m = 0.05;  ///< gap between the gripper and the object at the pushing pose
+  double push_table_clearance_m = 0.005;    ///< fingertips at least this far above the table
+  double push_cost_gain = 100.0;            ///< k in ceil(exp(k·(n − d_min)))
   double push_cost_safe_distance_m = 0.05;  ///< n in ceil(exp(k·(n − d_min)))
-  double on_min_fraction = 0.1;       ///< see the on rule above
-  int on_min_points = 5;              ///< see the on rule above
-  double table_margin_m = 0.0;        ///< a pushed object must stay this far inside the table
+  double on_min_fraction = 0.1;             ///< see the on rule above
+  int on_min_points = 5;                    ///< see the on rule above
+  double table_margin_m = 0.0;              ///< a pushed object must stay this far inside the table
   /// The arm's workspace for pushes (DESIGN.md: "a push that would leave the table or the
   /// workspace is infeasible"): no footprint point of a pushed object may end farther than
   /// workspace_radius_m from workspace_center, measured in the table plane. Default: unbounded.
@@ -123,16 +123,17 @@ const char* pushStatusName(PushStatus status);
 struct GraspInfo {
   Pose pose = Pose::Identity();  ///< gripper frame (gripper.hpp) at the grasp, scene frame
   double width_m = 0.0;          ///< object width across the fingers (box extent along axis2)
-  bool turned = false;           ///< fingers close along axis1 instead (StateOptions::turned_grasps)
-  bool fits = false;             ///< width in [closing, opening]
+  bool turned = false;  ///< fingers close along axis1 instead (StateOptions::turned_grasps)
+  bool fits = false;    ///< width in [closing, opening]
 };
 
 struct PushInfo {
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit, on the table
   PushStatus status = PushStatus::kFeasible;
-  double length_m = 0.0;     ///< translation until graspable and in the workspace (a multiple of push_step_m)
-  int cost = 1;              ///< see the cost rule above
-  double clearance_m = 0.0;  ///< d_min used for the cost
+  double length_m =
+      0.0;       ///< translation until graspable and in the workspace (a multiple of push_step_m)
+  int cost = 1;  ///< see the cost rule above
+  double clearance_m = 0.0;              ///< d_min used for the cost
   Pose pushing_pose = Pose::Identity();  ///< closed gripper where the push starts
   /// Where the push ends: pushing_pose moved by length_m + pushing_offset_m along direction
   /// (the gripper starts pushing_offset_m short of the object, which then travels length_m).
@@ -170,7 +171,8 @@ GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const Stat
 /// that does so after generateState, so that the geometric view (PushInfo::status, length 0)
 /// and the symbolic one (State::push_feasible, the push's block_push facts dropped) agree.
 /// \throws std::invalid_argument for an index out of range or status kFeasible.
-void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir, PushStatus status);
+void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir,
+                        PushStatus status);
 
 /// Computes the full state. Deterministic; no allocation-heavy work beyond the hull shapes.
 /// \throws std::invalid_argument if options are invalid or two models share a name.

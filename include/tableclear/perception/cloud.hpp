@@ -43,7 +43,8 @@ Cloud readCloud(const std::string& path, bool verbose = false);
 /// intrinsics.width/height are taken from the image.
 /// \throws InputError kFileNotFound, kMalformedFile (not a readable PNG), kInvalidContent (not
 ///   16-bit single channel), kUsage (bad intrinsics or scale).
-Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics, double depth_scale_m = 0.001);
+Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics,
+                   double depth_scale_m = 0.001);
 
 /// The virtual camera's frame as an organised cloud in the camera optical frame.
 Cloud cloudFromDepthFrame(const DepthFrame& frame);

@@ -63,15 +63,15 @@ struct PerceptionOptions {
   int outlier_neighbours = 10;
   double outlier_stddev = 1.0;
   // --- table plane
-  double plane_threshold_m = 0.01;   ///< RANSAC inlier distance
-  int plane_max_iterations = 1000;   ///< RANSAC iterations per plane tried
+  double plane_threshold_m = 0.01;  ///< RANSAC inlier distance
+  int plane_max_iterations = 1000;  ///< RANSAC iterations per plane tried
   /// The plane's normal must be within this of scene +z (kScene, kCameraPose), deg.
   double plane_max_tilt_deg = 30.0;
   /// kTable: the plane must face the camera: angle between its normal and the direction to the
   /// camera (from the inliers' centroid) below this, deg.
   double plane_max_view_angle_deg = 80.0;
-  int plane_max_tries = 5;       ///< planes tried (largest first) before giving up
-  int plane_min_inliers = 500;   ///< smaller planes are no table
+  int plane_max_tries = 5;      ///< planes tried (largest first) before giving up
+  int plane_min_inliers = 500;  ///< smaller planes are no table
   // --- polygonal prism above the table hull (thesis: 1.5 cm to 50 cm)
   double prism_min_height_m = 0.015;
   double prism_max_height_m = 0.5;
@@ -90,7 +90,8 @@ struct PerceptionOptions {
   double normal_importance = 4.0;
   double concavity_tolerance_deg = 15.0;
   double smoothness_threshold = 0.1;
-  int min_segment_supervoxels = 5;  ///< segments of at most this many supervoxels join their largest neighbour
+  int min_segment_supervoxels =
+      5;  ///< segments of at most this many supervoxels join their largest neighbour
   /// Extended convexity (LCCP's k = 1): an edge is convex only if it is between convex
   /// neighbours too. On by default: without it a 5 cm cube touching a 6 cm box merges with it
   /// (the 1 cm of visible face between their tops is smoothed away by 2 cm supervoxels).
@@ -133,7 +134,7 @@ struct PerceptionOptions {
   /// ... when at least this fraction of their points is there (a corner clipped off an object
   /// leaves it well modelled).
   double image_border_fraction = 0.05;
-  bool verbose = false;        ///< let PCL print its own messages
+  bool verbose = false;  ///< let PCL print its own messages
   /// Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
 };
@@ -147,7 +148,8 @@ PerceptionOptions perceptionOptionsFromJson(const std::string& text, const std::
 
 /// Sets one option from its JSON field name and a JSON value text ("0.01", "true", "[0,0,0]"),
 /// as `--set key=value` on the command line. \throws InputError kUsage naming the key.
-void setPerceptionOption(PerceptionOptions* options, const std::string& key, const std::string& value);
+void setPerceptionOption(PerceptionOptions* options, const std::string& key,
+                         const std::string& value);
 
 /// Names of every field perceptionOptionsFromJson() accepts, for help texts.
 std::vector<std::string> perceptionOptionNames();
@@ -159,9 +161,9 @@ struct PerceptionInput {
 };
 
 enum class PerceptionStatus {
-  kOk,           ///< table found (there may be no objects on it)
-  kEmptyCloud,   ///< no finite point left after cropping
-  kNoTable,      ///< no plane satisfying the table rules
+  kOk,          ///< table found (there may be no objects on it)
+  kEmptyCloud,  ///< no finite point left after cropping
+  kNoTable,     ///< no plane satisfying the table rules
 };
 const char* perceptionStatusName(PerceptionStatus status);
 
@@ -194,7 +196,8 @@ struct PerceptionResult {
   std::size_t input_points = 0;     ///< finite points in the input
   std::size_t filtered_points = 0;  ///< after crop, thinning and outlier removal
   std::size_t prism_points = 0;     ///< above the table, inside the prism
-  int dropped_at_image_border = 0;  ///< segments dropped as cut by the image's edge (image_border_px)
+  int dropped_at_image_border =
+      0;  ///< segments dropped as cut by the image's edge (image_border_px)
   PerceptionTimings timings;
 };
 
@@ -208,6 +211,7 @@ void writeLabelledCloud(const std::string& path, const PerceptionResult& result)
 
 /// A top-down picture of the segmentation as PNG bytes: table hull grey, each object's points in
 /// its own colour with its footprint outlined and its name; about `pixels_per_m` pixels a metre.
-std::vector<std::uint8_t> renderTopViewPng(const PerceptionResult& result, double pixels_per_m = 1000.0);
+std::vector<std::uint8_t> renderTopViewPng(const PerceptionResult& result,
+                                           double pixels_per_m = 1000.0);
 
 }  // namespace tableclear::perception

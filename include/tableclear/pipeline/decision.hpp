@@ -31,7 +31,7 @@ namespace tableclear::pipeline {
 /// What perception made of one observation: the decision's input.
 struct PerceivedView {
   perception::PerceptionStatus status = perception::PerceptionStatus::kOk;
-  std::string message;               ///< perception's one-line summary
+  std::string message;  ///< perception's one-line summary
   TablePlane table;
   std::vector<ObjectModel> objects;  ///< named o0, o1, … (or ground-truth names)
   std::size_t points = 0;            ///< finite depth pixels of the observation
@@ -64,13 +64,13 @@ struct Decision {
   /// The plan accepted at the rung used (kSolved with a non-empty plan when there is an
   /// action), the ik flags learned and the reduced goal.
   symbolic::BacktrackingResult planned;
-  geometry::StateResult state;  ///< state generation at the rung used
-  int rung = 0;                 ///< index into LoopOptions::ladder
+  geometry::StateResult state;                  ///< state generation at the rung used
+  int rung = 0;                                 ///< index into LoopOptions::ladder
   std::vector<symbolic::Backtrack> backtracks;  ///< over every rung tried
-  std::vector<int> revisits;                    ///< cycle rule: earlier iterations this view repeats
-  std::vector<std::string> barred_pushes;       ///< and the pushes barred for it
-  bool barred_pushes_released = false;          ///< nothing was actionable with them barred
-  std::vector<std::string> dropped_from_goal;   ///< perceived names, sorted
+  std::vector<int> revisits;                   ///< cycle rule: earlier iterations this view repeats
+  std::vector<std::string> barred_pushes;      ///< and the pushes barred for it
+  bool barred_pushes_released = false;         ///< nothing was actionable with them barred
+  std::vector<std::string> dropped_from_goal;  ///< perceived names, sorted
   /// The action to execute (the plan's first), its waypoints and the IK solutions for them.
   /// For a push only the five push waypoints (the grasp at the new pose was checked, not done).
   std::optional<symbolic::Action> action;
@@ -87,20 +87,21 @@ struct Decision {
 /// Stop rule, part 1 (loop.hpp), before planning: cleared, the iteration limit, no progress,
 /// no table seen, or nothing seen while ground truth has objects. `table_clear` is ground truth's
 /// word where the environment has it, else the view's (a table seen with no object on it).
-std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool table_clear, const LoopMemory& memory,
-                                             const LoopOptions& options);
+std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool table_clear,
+                                             const LoopMemory& memory, const LoopOptions& options);
 
 /// The state options every rung shares for this view: the width tolerance, turned grasps, the
 /// workspace ring around `robot`'s shoulder and the camera's image (LoopOptions).
-geometry::StateOptions viewStateOptions(const PerceivedView& view, const kinematics::RobotModel& robot,
+geometry::StateOptions viewStateOptions(const PerceivedView& view,
+                                        const kinematics::RobotModel& robot,
                                         const LoopOptions& options);
 
 /// The decision of one iteration: state generation and planning down the relaxation ladder from
 /// the stall rule's rung, with the cycle rule's pushes barred (released when nothing at all is
 /// actionable with them), the strategy's planner, IK of the plan's first action by `robot` from
 /// its home configuration. Deterministic: a function of its arguments (its times aside).
-Decision decide(const PerceivedView& view, const LoopMemory& memory, const kinematics::RobotModel& robot,
-                const LoopOptions& options);
+Decision decide(const PerceivedView& view, const LoopMemory& memory,
+                const kinematics::RobotModel& robot, const LoopOptions& options);
 
 /// The memory after an executed iteration `record` (its action and outcome): idle actions, the
 /// stall rule's rung, the cycle rule's views.
@@ -108,7 +109,7 @@ void remember(LoopMemory& memory, const IterationRecord& record, const LoopOptio
 
 /// For each object of `now`, the index of the object of `then` within `tolerance_m` of it, one
 /// to one (nearest first); empty unless every object of both views is matched.
-std::vector<std::size_t> matchViews(const std::vector<Eigen::Vector3d>& now, const std::vector<Eigen::Vector3d>& then,
-                                    double tolerance_m);
+std::vector<std::size_t> matchViews(const std::vector<Eigen::Vector3d>& now,
+                                    const std::vector<Eigen::Vector3d>& then, double tolerance_m);
 
 }  // namespace tableclear::pipeline

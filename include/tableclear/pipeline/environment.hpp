@@ -20,10 +20,10 @@ namespace tableclear::pipeline {
 /// What executing one action did, as the environment saw it. Names are the environment's
 /// (ground-truth scene names in simulation).
 struct ExecutionReport {
-  bool completed = true;               ///< the gripper followed every waypoint
-  bool grasp_succeeded = false;        ///< a grasp whose object ended in the bin
-  std::vector<std::string> moved;      ///< objects that moved more than 1 cm
-  std::vector<std::string> removed;    ///< objects that ended in the bin during this action
+  bool completed = true;                    ///< the gripper followed every waypoint
+  bool grasp_succeeded = false;             ///< a grasp whose object ended in the bin
+  std::vector<std::string> moved;           ///< objects that moved more than 1 cm
+  std::vector<std::string> removed;         ///< objects that ended in the bin during this action
   std::vector<std::string> fell_off_table;  ///< objects that left the table, not into the bin
   /// Where the objects still on the table are after the action (environments with ground
   /// truth only; empty otherwise): for reading failures from the trace.
@@ -33,8 +33,8 @@ struct ExecutionReport {
     double tilt_deg = 0.0;  ///< between the object's z axis and the table normal (toppled objects)
   };
   std::vector<TruePose> on_table_after;
-  double sim_s = 0.0;                  ///< simulated time the action took
-  double wall_ms = 0.0;                ///< wall time of simulating it
+  double sim_s = 0.0;    ///< simulated time the action took
+  double wall_ms = 0.0;  ///< wall time of simulating it
   std::string message;
   /// True when the world changed: something moved or was removed.
   bool progress() const { return !moved.empty() || !removed.empty() || !fell_off_table.empty(); }

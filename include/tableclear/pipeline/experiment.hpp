@@ -43,7 +43,8 @@ const char* perceptionSourceName(PerceptionSource source);
 PerceptionSource perceptionSourceFromName(const std::string& name);
 
 /// The environment of `kind` on `scene`, its camera noised by `noise` (its seed included).
-std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene, const DepthNoiseOptions& noise);
+std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene,
+                                             const DepthNoiseOptions& noise);
 
 /// The handful of settings that tell one run from another; everything else is LoopOptions'
 /// defaults.
@@ -79,8 +80,8 @@ std::uint32_t generatedSceneSeed(std::uint32_t seed, int n, int i);
 
 /// `per_count` generated cluttered scenes for each object count, seeded by generatedSceneSeed.
 /// \throws InputError (kUsage) when the generator cannot place the objects.
-std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int per_count, std::uint32_t seed,
-                                             ClutterSceneOptions options = {});
+std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int per_count,
+                                             std::uint32_t seed, ClutterSceneOptions options = {});
 
 /// One run of one strategy on one scene. Times are sums over the run's iterations, in seconds.
 struct ExperimentRow {
@@ -94,7 +95,7 @@ struct ExperimentRow {
   int failed_grasps = 0;
   int backtracks = 0;
   int iterations = 0;
-  int fell_off = 0;  ///< objects that left the table, not into the bin
+  int fell_off = 0;           ///< objects that left the table, not into the bin
   double perception_s = 0.0;  ///< observation (rendering) + segmentation
   double state_s = 0.0;
   double planning_s = 0.0;
@@ -106,7 +107,8 @@ struct ExperimentRow {
 };
 
 struct ExperimentOptions {
-  std::vector<Strategy> strategies = {Strategy::kPlanner, Strategy::kGraspOnly, Strategy::kReactive};
+  std::vector<Strategy> strategies = {Strategy::kPlanner, Strategy::kGraspOnly,
+                                      Strategy::kReactive};
   PhysicsKind physics = PhysicsKind::kMujoco;
   PerceptionSource perception = PerceptionSource::kPointCloud;
   std::uint32_t seed = 1;  ///< every run's seed (RunSettings::seed and the camera noise)
@@ -135,12 +137,14 @@ struct ExperimentResult {
 
 /// One run: the loop on a fresh environment of `scene`, its trace and summary written under
 /// options.runs_dir when set. \throws what the environment or the loop throws.
-ExperimentRow runExperimentScene(const ExperimentScene& scene, Strategy strategy, const ExperimentOptions& options);
+ExperimentRow runExperimentScene(const ExperimentScene& scene, Strategy strategy,
+                                 const ExperimentOptions& options);
 
 /// Every scene × strategy on options.jobs threads. `on_run` (may be empty) is called after each
 /// run, from the worker thread that ran it, one call at a time. A run that throws gives a row
 /// with stop "error: …" and an entry in `errors`; the others go on.
-ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes, const ExperimentOptions& options,
+ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
+                               const ExperimentOptions& options,
                                const std::function<void(const RunDone&)>& on_run = {});
 
 }  // namespace tableclear::pipeline

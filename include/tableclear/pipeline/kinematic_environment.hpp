@@ -24,8 +24,9 @@ class KinematicEnvironment : public Environment {
   /// \param[in] noise the camera's noise; its seed is advanced by one per observation
   /// \param[in] pushing_offset_m the gap between gripper and object at the pushing pose: a push
   ///   moves the object by the gripper's travel from "pushing" to "final" minus this gap
-  explicit KinematicEnvironment(Scene scene, DepthNoiseOptions noise = {},
-                                double pushing_offset_m = geometry::StateOptions{}.pushing_offset_m);
+  explicit KinematicEnvironment(
+      Scene scene, DepthNoiseOptions noise = {},
+      double pushing_offset_m = geometry::StateOptions{}.pushing_offset_m);
 
   DepthFrame observe() override;
   std::optional<Scene> groundTruth() const override { return scene_; }

@@ -33,10 +33,10 @@
 /// anything the closed gripper's path sweeps (stricter than DESIGN.md, which checks the pushing
 /// pose only — in simulation the gripper's path otherwise shoves neighbours along, often out of
 /// reach); then DESIGN.md's facts; then grasp clearance 1 cm and 5 mm; last, pushes allowed to
-/// shove other objects along (only the gripper at the pushing pose blocks a push). The thesis relaxes its collision model the same way for the gripper's path
-/// (§4.4.4: "some collisions must be permitted otherwise the task would be likely
-/// unsolvable"); physics then tells whether the relaxed action worked, and the next
-/// observation absorbs the outcome.
+/// shove other objects along (only the gripper at the pushing pose blocks a push). The thesis
+/// relaxes its collision model the same way for the gripper's path (§4.4.4: "some collisions must
+/// be permitted otherwise the task would be likely unsolvable"); physics then tells whether the
+/// relaxed action worked, and the next observation absorbs the outcome.
 
 #include <chrono>
 #include <functional>
@@ -99,7 +99,7 @@ class Loop {
 /// Runs the loop until the stop rule (or `terminate`) says so: `while (!loop.done()) loop.step()`.
 /// Deterministic when the environment is.
 /// \throws std::invalid_argument for invalid options.
-RunResult runLoop(Environment& environment, const kinematics::RobotModel& robot, const LoopOptions& options = {},
-                  const TerminationCondition& terminate = {});
+RunResult runLoop(Environment& environment, const kinematics::RobotModel& robot,
+                  const LoopOptions& options = {}, const TerminationCondition& terminate = {});
 
 }  // namespace tableclear::pipeline

@@ -29,11 +29,18 @@ enum class PerceptionSource {
 enum class Strategy { kPlanner, kGraspOnly, kReactive };
 /// "planner", "grasp-only", "reactive".
 const char* strategyName(Strategy strategy);
-/// The strategy named `name` (as strategyName writes it). 	hrows std::invalid_argument otherwise.
+/// The strategy named `name` (as strategyName writes it). 	hrows std::invalid_argument
+/// otherwise.
 Strategy strategyFromName(const std::string& name);
 
-enum class StopReason { kCleared, kMaxIterations, kNoProgress, kNothingActionable, kPerceptionFailed,
-                        kCancelled };
+enum class StopReason {
+  kCleared,
+  kMaxIterations,
+  kNoProgress,
+  kNothingActionable,
+  kPerceptionFailed,
+  kCancelled
+};
 /// "cleared", "max_iterations", "no_progress", "nothing_actionable", "perception_failed",
 /// "cancelled" (the caller's termination condition: Loop::step, runLoop).
 const char* stopReasonName(StopReason reason);
@@ -57,8 +64,11 @@ struct LoopOptions {
     bool gripper_path_blocks_push;  ///< StateOptions::gripper_path_blocks_push
   };
   /// Strictest first; each rung more relaxed than the one before. One rung = no relaxation.
-  std::vector<Rung> ladder = {{0.02, true, true},  {0.02, true, false}, {0.01, true, false},
-                              {0.005, true, false}, {0.005, false, false}};
+  std::vector<Rung> ladder = {{0.02, true, true},
+                              {0.02, true, false},
+                              {0.01, true, false},
+                              {0.005, true, false},
+                              {0.005, false, false}};
   symbolic::BacktrackingOptions planning;
   reach::ReachOptions reach;
   Strategy strategy = Strategy::kPlanner;

@@ -49,7 +49,8 @@ std::vector<symbolic::ObjectId> reactiveTargets(const symbolic::State& state, st
 /// the one action accepted by the oracle (cost its action cost), `state` the input with the ik
 /// flags learned and, when nothing is possible, the goal reduced.
 /// \throws std::invalid_argument if the state is invalid.
-symbolic::BacktrackingResult reactiveDecision(symbolic::State state, symbolic::ReachabilityOracle& oracle,
+symbolic::BacktrackingResult reactiveDecision(symbolic::State state,
+                                              symbolic::ReachabilityOracle& oracle,
                                               const ReactiveOptions& options = {});
 
 }  // namespace tableclear::pipeline

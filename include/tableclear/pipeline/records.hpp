@@ -35,18 +35,19 @@ struct StageTimes {
 
 /// Everything one iteration saw, decided and did (one line of trace.jsonl).
 struct IterationRecord {
-  int iteration = 0;            ///< from 1
+  int iteration = 0;                ///< from 1
   std::size_t observed_points = 0;  ///< finite depth pixels
   perception::PerceptionStatus perception_status = perception::PerceptionStatus::kOk;
   std::vector<ObjectModel> objects;  ///< perceived, named o0, o1, … (or ground-truth names)
-  symbolic::State state;        ///< facts at the rung used, with the ik flags learned and the goal reduced
+  symbolic::State
+      state;  ///< facts at the rung used, with the ik flags learned and the goal reduced
   /// Per object (as `objects`), at the rung used: grasp width and fit, push statuses and lengths.
   std::vector<geometry::ObjectState> geometry;
-  double grasp_clearance_m = 0.0;  ///< the rung used: its grasp clearance
-  bool path_blocks_push = true;    ///< and whether objects in a push's path block it
+  double grasp_clearance_m = 0.0;         ///< the rung used: its grasp clearance
+  bool path_blocks_push = true;           ///< and whether objects in a push's path block it
   bool gripper_path_blocks_push = false;  ///< and whether the gripper's swept path does
-  int rung = 0;                 ///< its index in the ladder
-  symbolic::PlanResult plan;    ///< the accepted plan (empty when nothing to do)
+  int rung = 0;                           ///< its index in the ladder
+  symbolic::PlanResult plan;              ///< the accepted plan (empty when nothing to do)
   std::vector<symbolic::Backtrack> backtracks;
   std::vector<std::string> dropped_from_goal;  ///< perceived names
   /// Earlier iterations whose view this one repeats (LoopOptions::revisit_tolerance_m), and the
@@ -55,10 +56,10 @@ struct IterationRecord {
   std::vector<std::string> barred_pushes;
   /// Nothing was actionable with those pushes barred, so they were allowed again.
   bool barred_pushes_released = false;
-  std::optional<symbolic::Action> action;      ///< what was executed
-  std::string action_text;                     ///< e.g. "(push o1 dir2)"
-  std::vector<geometry::Waypoint> waypoints;   ///< of the executed action
-  std::vector<Eigen::VectorXd> joints;         ///< IK solutions of those waypoints
+  std::optional<symbolic::Action> action;     ///< what was executed
+  std::string action_text;                    ///< e.g. "(push o1 dir2)"
+  std::vector<geometry::Waypoint> waypoints;  ///< of the executed action
+  std::vector<Eigen::VectorXd> joints;        ///< IK solutions of those waypoints
   ExecutionReport outcome;
   StageTimes times;
 };
@@ -72,9 +73,10 @@ struct RunResult {
   int grasps = 0;
   int failed_grasps = 0;  ///< grasps after which the object was not in the bin
   int backtracks = 0;
-  std::vector<std::string> removed;            ///< environment names, in order
-  std::vector<std::string> fell_off_table;     ///< environment names
-  std::vector<std::string> dropped_from_goal;  ///< at the last iteration that planned (perceived names)
+  std::vector<std::string> removed;         ///< environment names, in order
+  std::vector<std::string> fell_off_table;  ///< environment names
+  std::vector<std::string>
+      dropped_from_goal;  ///< at the last iteration that planned (perceived names)
   std::vector<IterationRecord> records;
   /// Perception's one-line summary of the observation that stopped the loop (what it kept and
   /// what it dropped, and why): the first thing to read when objects remain that it did not see.

@@ -65,7 +65,9 @@ stereo::CalibrationResult calibrateSimRig(const Scene& scene, const StereoRigOpt
 /// frame less buys 0.02–0.05 IoU for 4× the perception time), 1 from downscale 4 on, where a
 /// 160×120 frame thinned by 2 leaves points 1 cm apart, coarser than the 5 mm supervoxels,
 /// and no object is found.
-inline int stereoPerceptionDecimation(int decimation, int downscale) { return downscale >= 4 ? 1 : decimation; }
+inline int stereoPerceptionDecimation(int decimation, int downscale) {
+  return downscale >= 4 ? 1 : decimation;
+}
 
 /// SimEnvironment whose observe() renders the rig's two cameras and matches them. The world is
 /// textured (SimOptions::textured is forced on); physics is that of SimEnvironment.
@@ -74,7 +76,8 @@ class StereoSimEnvironment : public SimEnvironment {
   /// \throws as SimEnvironment and stereo::StereoMatcher; std::invalid_argument when the
   ///   calibration's image size is not the scene camera's.
   StereoSimEnvironment(const Scene& scene, sim::SimOptions options, const StereoRigOptions& rig,
-                       const stereo::StereoCalibration& calibration, const stereo::MatchOptions& match);
+                       const stereo::StereoCalibration& calibration,
+                       const stereo::MatchOptions& match);
 
   DepthFrame observe() override;
 

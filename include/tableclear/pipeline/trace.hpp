@@ -17,10 +17,10 @@ namespace tableclear::pipeline {
 std::string traceLine(const IterationRecord& record);
 
 struct RunInfo {
-  std::string scene;        ///< scene name
-  int objects_total = 0;    ///< objects in the scene at the start
-  std::string strategy;     ///< "planner", "grasp-only", …
-  std::string perception;   ///< "point_cloud" or "ground_truth"
+  std::string scene;       ///< scene name
+  int objects_total = 0;   ///< objects in the scene at the start
+  std::string strategy;    ///< "planner", "grasp-only", …
+  std::string perception;  ///< "point_cloud" or "ground_truth"
   unsigned seed = 0;
 };
 

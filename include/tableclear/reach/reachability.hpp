@@ -27,10 +27,10 @@ struct ReachOptions {
 
 struct ActionReach {
   bool reachable = false;
-  bool flipped = false;                ///< solved with the gripper turned by π
-  std::vector<Eigen::VectorXd> joints; ///< one configuration per waypoint, when reachable
-  int failed_waypoint = -1;            ///< first waypoint without a solution (unflipped try)
-  std::string why;                     ///< e.g. "waypoint 3 (final): not reachable"
+  bool flipped = false;                 ///< solved with the gripper turned by π
+  std::vector<Eigen::VectorXd> joints;  ///< one configuration per waypoint, when reachable
+  int failed_waypoint = -1;             ///< first waypoint without a solution (unflipped try)
+  std::string why;                      ///< e.g. "waypoint 3 (final): not reachable"
   int ik_calls = 0;
   double time_ms = 0.0;
 };

@@ -18,12 +18,12 @@ std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows);
 
 /// Describes the experiment at the top of results.md.
 struct ExperimentInfo {
-  std::string command;      ///< as typed, to reproduce it
-  std::string physics;      ///< "mujoco" / "kinematic"
-  std::string perception;   ///< "point-cloud" / "ground-truth"
-  std::string scenes;       ///< where the scenes came from
+  std::string command;     ///< as typed, to reproduce it
+  std::string physics;     ///< "mujoco" / "kinematic"
+  std::string perception;  ///< "point-cloud" / "ground-truth"
+  std::string scenes;      ///< where the scenes came from
   int jobs = 1;
-  double wall_s = 0.0;      ///< of the whole bench
+  double wall_s = 0.0;  ///< of the whole bench
 };
 
 /// Per object count and strategy: completion rate, actions mean ± std (cleared runs, as Table
@@ -31,12 +31,14 @@ struct ExperimentInfo {
 /// mean perception / state / planning / reachability / simulated execution time per run,
 /// backtracks; then each baseline against the planner on the scenes both cleared, and the runs
 /// that did not clear. `strategies` gives the column order.
-std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies,
-                            const ExperimentInfo& info);
+std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows,
+                            const std::vector<std::string>& strategies, const ExperimentInfo& info);
 
 /// Completion rate (%) versus object count, one line per strategy.
-std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies);
+std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows,
+                          const std::vector<std::string>& strategies);
 /// Mean number of actions (cleared runs) versus object count, one line per strategy.
-std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows, const std::vector<std::string>& strategies);
+std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows,
+                       const std::vector<std::string>& strategies);
 
 }  // namespace tableclear::report

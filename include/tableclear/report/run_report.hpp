@@ -53,7 +53,7 @@ struct IterationSection {
   std::string segmentation_data_uri;  ///< PNG of the perceived objects
   std::string state_svg;              ///< inline SVG
   pipeline::StageTimes times;
-  std::string html;                   ///< the rest: plan, backtracks, action, outcome
+  std::string html;  ///< the rest: plan, backtracks, action, outcome
 };
 
 class RunReport {
@@ -97,7 +97,8 @@ std::vector<std::uint8_t> encodeRgb(const sim::RgbImage& image, int max_width, b
 /// A top view of perceived objects: each object's top points in its own colour, its footprint
 /// outlined and its name; the table outline when given. PNG bytes, at most side_px a side.
 std::vector<std::uint8_t> renderObjectsPng(const std::vector<ObjectModel>& objects,
-                                           const std::vector<Eigen::Vector2d>& table_outline, int side_px);
+                                           const std::vector<Eigen::Vector2d>& table_outline,
+                                           int side_px);
 
 /// "data:MIME;base64,…".
 std::string dataUri(const std::string& mime, const std::vector<std::uint8_t>& bytes);

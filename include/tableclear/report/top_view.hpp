@@ -58,7 +58,7 @@ struct ObjectView {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   double top_z = 0.0;  ///< height of the top (draw order: lower objects first)
   bool graspable = true;
-  Eigen::Vector2d grasp_xy = Eigen::Vector2d::Zero();       ///< the closing point
+  Eigen::Vector2d grasp_xy = Eigen::Vector2d::Zero();        ///< the closing point
   Eigen::Vector2d grasp_closing = Eigen::Vector2d::UnitY();  ///< fingers close along this (unit)
   std::array<PushView, symbolic::kNumDirections> pushes;
 };
@@ -82,7 +82,8 @@ struct StateView {
 /// result, facts from result.state. No plan.
 /// \throws std::invalid_argument when models and result.objects differ in size.
 StateView stateView(const std::vector<ObjectModel>& models, const TablePlane& table,
-                    const geometry::StateResult& result, const geometry::GripperParams& gripper = {});
+                    const geometry::StateResult& result,
+                    const geometry::GripperParams& gripper = {});
 
 /// Plans `view.state` with the optimal planner (facts only, no reachability) and stores the
 /// plan, or the reason there is none in plan_note.

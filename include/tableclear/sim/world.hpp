@@ -72,8 +72,8 @@ struct CameraOptions {
   /// depth frame of a World (from 0) uses seed + k, so frames differ but runs repeat. Set
   /// `enabled = false` for exact depths.
   DepthNoiseOptions noise;
-  double znear_m = 0.05;  ///< near clip plane (nearer surfaces are not seen)
-  double zfar_m = 10.0;   ///< far clip plane; nothing is farther in a table scene
+  double znear_m = 0.05;     ///< near clip plane (nearer surfaces are not seen)
+  double zfar_m = 10.0;      ///< far clip plane; nothing is farther in a table scene
   int cylinder_slices = 64;  ///< polygon sides of rendered cylinders (radial error ≤ 0.12 % r)
   void validate() const;
 };
@@ -87,8 +87,8 @@ struct CameraOptions {
 /// ((i − (cols − 1)/2)·square_m, (j − (rows − 1)/2)·square_m, kChessboardFaceZ).
 struct ChessboardTarget {
   bool enabled = false;
-  int cols = 7;            ///< inner corners along x
-  int rows = 7;            ///< inner corners along y
+  int cols = 7;  ///< inner corners along x
+  int rows = 7;  ///< inner corners along y
   double square_m = 0.0625;
   void validate() const;
 };
@@ -116,7 +116,8 @@ struct SimOptions {
   double finger_mass_kg = 0.05;     ///< each finger
   double table_thickness_m = 0.04;  ///< the table top slab; its top is at z = 0
   double table_height_m = 0.75;     ///< floor (hidden from the camera) at z = −table_height_m
-  double bin_wall_m = 0.03;         ///< bin wall and floor thickness (inside Scene::bin.size); thick so a dropped flat object cannot tunnel through
+  double bin_wall_m = 0.03;  ///< bin wall and floor thickness (inside Scene::bin.size); thick so a
+                             ///< dropped flat object cannot tunnel through
 
   /// Peak Cartesian speed between an action's waypoints (pushing, approaching, lifting).
   double speed_mps = 0.15;
@@ -181,10 +182,10 @@ struct ObjectPose {
 };
 
 enum class ActionStatus {
-  kDone,          ///< push: executed; grasp: the grasped object ended in the bin
-  kNotInBin,      ///< grasp executed, but the object it aimed at is not in the bin
-  kUnstable,      ///< the simulation diverged (MuJoCo reset its state); poses are not physical
-  kTimeLimit,     ///< not executed: the motion would exceed SimOptions::max_action_sim_s
+  kDone,       ///< push: executed; grasp: the grasped object ended in the bin
+  kNotInBin,   ///< grasp executed, but the object it aimed at is not in the bin
+  kUnstable,   ///< the simulation diverged (MuJoCo reset its state); poses are not physical
+  kTimeLimit,  ///< not executed: the motion would exceed SimOptions::max_action_sim_s
 };
 const char* actionStatusName(ActionStatus status);
 

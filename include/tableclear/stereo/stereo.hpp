@@ -144,10 +144,10 @@ struct MatchOptions {
   /// [f·B/max_depth_m, f·B/min_depth_m], rounded out to multiples of 16.
   double min_depth_m = 0.4;
   double max_depth_m = 1.5;
-  int block_size = 5;       ///< matching window (odd; BM needs ≥ 5)
-  int uniqueness = 10;      ///< % margin of the best match over the second (both)
-  int speckle_window = 100; ///< speckle filter: regions smaller than this (px) are dropped
-  int speckle_range = 2;    ///< … when their disparity varies by more than this
+  int block_size = 5;          ///< matching window (odd; BM needs ≥ 5)
+  int uniqueness = 10;         ///< % margin of the best match over the second (both)
+  int speckle_window = 100;    ///< speckle filter: regions smaller than this (px) are dropped
+  int speckle_range = 2;       ///< … when their disparity varies by more than this
   int texture_threshold = 10;  ///< BM: minimum texture in the window
   /// SGBM smoothness penalties P1 = p1·channels·block², P2 = p2·channels·block² (OpenCV's
   /// recommended 8 and 32).
@@ -218,16 +218,20 @@ namespace tableclear::stereo {
 
 /// How a measured depth frame compares with the exact one (evaluation of a depth source).
 struct DepthComparison {
-  int truth_pixels = 0;        ///< measured pixels whose ray sees something in the truth frame
-  int covered = 0;             ///< … of which have a measured depth
-  int table_pixels = 0;        ///< measured pixels whose truth is the table top (|z_scene| < 2 mm)
+  int truth_pixels = 0;  ///< measured pixels whose ray sees something in the truth frame
+  int covered = 0;       ///< … of which have a measured depth
+  int table_pixels = 0;  ///< measured pixels whose truth is the table top (|z_scene| < 2 mm)
   int table_covered = 0;
   double median_error_m = std::numeric_limits<double>::quiet_NaN();  ///< |z − z_true|, all covered
   double p90_error_m = std::numeric_limits<double>::quiet_NaN();
   double table_median_error_m = std::numeric_limits<double>::quiet_NaN();  ///< table top only
   double table_p90_error_m = std::numeric_limits<double>::quiet_NaN();
-  double coverage() const { return truth_pixels ? static_cast<double>(covered) / truth_pixels : 0.0; }
-  double tableCoverage() const { return table_pixels ? static_cast<double>(table_covered) / table_pixels : 0.0; }
+  double coverage() const {
+    return truth_pixels ? static_cast<double>(covered) / truth_pixels : 0.0;
+  }
+  double tableCoverage() const {
+    return table_pixels ? static_cast<double>(table_covered) / table_pixels : 0.0;
+  }
 };
 
 /// Compares `measured` with `truth` (exact depth, e.g. World::renderView) of a camera with the

@@ -45,12 +45,12 @@ struct BacktrackingResult {
   /// The final plan: for the reduced goal, its first action accepted by the oracle. kSolved
   /// with an empty plan when nothing is left to do (possibly after dropping objects).
   PlanResult result;
-  State state;                          ///< the input with the ik flags learned and the goal reduced
-  std::vector<Backtrack> backtracks;    ///< in the order they happened
-  std::vector<ObjectId> unactionable;   ///< dropped: no feasible action at all
-  std::vector<ObjectId> uncleared;      ///< dropped: blocked for good by the above (or otherwise)
-  int plans = 0;                        ///< planner calls
-  double time_ms = 0.0;                 ///< all planner calls and oracle queries
+  State state;                         ///< the input with the ik flags learned and the goal reduced
+  std::vector<Backtrack> backtracks;   ///< in the order they happened
+  std::vector<ObjectId> unactionable;  ///< dropped: no feasible action at all
+  std::vector<ObjectId> uncleared;     ///< dropped: blocked for good by the above (or otherwise)
+  int plans = 0;                       ///< planner calls
+  double time_ms = 0.0;                ///< all planner calls and oracle queries
 };
 
 /// The goal objects that can be cleared (sorted): the fixpoint of the sub-goal rule above.
