@@ -1,6 +1,48 @@
 #!/usr/bin/env bash
-# Builds tableclear with its tests and runs the whole suite with ctest.
+# The test command (README, .ci/run). Three stages, in this order:
+#   1. format: scripts/check_format.sh — clang-format-14 must change no tracked C++ file (a few
+#      seconds). A diff does not stop the run: the build and the tests still run, so one CI run
+#      reports everything; the command fails at the end.
+#   2. build (scripts/build.sh: tests, benchmarks and examples) and the whole suite with ctest,
+#      including the package test (install, then build a consumer project against it) and the
+#      report's browser test (headless Chromium). A failed build stops here.
+#   3. sanitizers: scripts/sanitize.sh — the fast tests (label `fast`) built with ASan+UBSan in
+#      build-asan/ and run there.
+# Exit 0 only when all three passed. Options: --no-asan skips stage 3 (local iterations; CI runs
+# it), --asan-only runs stage 3 alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+asan=1
+case "${1:-}" in
+  "") ;;
+  --no-asan) asan=0 ;;
+  --asan-only) exec bash scripts/sanitize.sh ;;
+  *) echo "usage: $0 [--no-asan|--asan-only]" >&2; exit 2 ;;
+esac
+
+failed=()
+t0=$SECONDS
+bash scripts/setup.sh
+bash scripts/check_format.sh || failed+=("format (scripts/check_format.sh --diff shows it)")
+t_format=$((SECONDS - t0))
+
+t0=$SECONDS
 bash scripts/build.sh
-ctest --test-dir build --output-on-failure -j "$(nproc)"
+t_build=$((SECONDS - t0))
+t0=$SECONDS
+ctest --test-dir build --output-on-failure -j "$(nproc)" || failed+=("tests (ctest --test-dir build)")
+t_tests=$((SECONDS - t0))
+
+t_asan=0
+if [ $asan -eq 1 ]; then
+  t0=$SECONDS
+  bash scripts/sanitize.sh || failed+=("sanitizers (scripts/sanitize.sh)")
+  t_asan=$((SECONDS - t0))
+fi
+
+echo "test: format ${t_format} s, build ${t_build} s, tests ${t_tests} s, sanitizers ${t_asan} s"
+if [ ${#failed[@]} -ne 0 ]; then
+  printf 'test: FAILED: %s\n' "${failed[@]}" >&2
+  exit 1
+fi
+echo "test: all passed"

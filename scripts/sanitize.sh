@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The fast tests (ctest label `fast`: core, symbolic, geometry, kinematics, reach) built with
+# AddressSanitizer + UndefinedBehaviorSanitizer into build-asan/ and run there. Any finding
+# (memory error, leak, undefined behaviour) fails its test. scripts/test.sh runs this after the
+# normal suite; on its own: `bash scripts/sanitize.sh`.
+# Build type RelWithDebInfo at -O1 with line tables (-g1) and *with* asserts (no -DNDEBUG):
+# -O1 is ASan's own advice and, measured on 2 cores with a cold ccache, the cheapest in all
+# (build 410 s + tests 109 s, against 554 s + 85 s at -O2); line tables give the reports file
+# and line; the invariants are checked.
+# Extra arguments go to ctest (e.g. -R Planner).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+launcher=()
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+start=$SECONDS
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
+  -DTABLECLEAR_SANITIZE=ON -DTABLECLEAR_BUILD_TESTS=ON -DTABLECLEAR_BUILD_BENCHMARKS=OFF \
+  -DTABLECLEAR_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
+# Only what the fast tests need: no PCL, OpenCV or MuJoCo code is compiled.
+cmake --build build-asan -j "$(nproc)" --target tableclear_fast_tests
+built=$SECONDS
+# Leaks are findings too; UBSan stops at the first report (the build also has
+# -fno-sanitize-recover), with a stack trace.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+status=0
+ctest --test-dir build-asan -L fast --output-on-failure -j "$(nproc)" "$@" || status=$?
+echo "sanitize: build $((built - start)) s, tests $((SECONDS - built)) s"
+exit $status
