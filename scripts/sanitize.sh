@@ -5,8 +5,9 @@
 # normal suite; on its own: `bash scripts/sanitize.sh`.
 # Build type RelWithDebInfo at -O1 with line tables (-g1) and *with* asserts (no -DNDEBUG):
 # -O1 is ASan's own advice and, measured on 2 cores with a cold ccache, the cheapest in all
-# (build 410 s + tests 109 s, against 554 s + 85 s at -O2); line tables give the reports file
-# and line; the invariants are checked.
+# (build 410 s + tests 109 s, against 554 s + 85 s at -O2, on one busy machine; 217 s + 69 s
+# on a quieter one: docs/development.md); line tables give the reports file and line; the
+# invariants are checked.
 # Extra arguments go to ctest (e.g. -R Planner).
 set -euo pipefail
 cd "$(dirname "$0")/.."
