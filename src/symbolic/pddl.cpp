@@ -314,7 +314,7 @@ class SexpReader {
   }
 
   const std::string& text_;
-  const std::string& source_;
+  std::string source_;  // a copy: callers pass temporaries such as "<pddl>"
   const char* kind_;
   std::vector<Comment> comments_;
 };
