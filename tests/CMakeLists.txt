@@ -45,7 +45,7 @@ tableclear_test(test_bench_cli
   LIBS tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_bench_cli tableclear)
 tableclear_test(test_kinematics
-  SOURCES kinematics/test_kinematics.cpp
+  SOURCES kinematics/test_kinematics.cpp kinematics/test_collision_geometry.cpp
   LIBS tableclear_kinematics)
 tableclear_test(test_reach
   SOURCES reach/test_reachability.cpp reach/test_reach_json.cpp

@@ -1,6 +1,7 @@
 #include "tableclear/kinematics/robot_model.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <mutex>
 #include <sstream>
@@ -149,6 +150,55 @@ RobotModel RobotModel::fromUrdfFile(const std::string& path, const std::string& 
   return fromUrdfString(readTextFile(path), path, base_link, tip_link, tool, mount);
 }
 
+namespace {
+
+/// The <collision> primitives of `link`, their origins moved by `offset` (the link's pose in
+/// the frame it moves with). A link with none, or with a mesh, is noted in `missing`.
+void readCollision(const urdf::Link& link, const Pose& offset, int frame,
+                   std::vector<LinkGeometry>* geometry, std::vector<std::string>* missing) {
+  LinkGeometry g;
+  g.link = link.name;
+  g.frame = frame;
+  bool mesh = false;
+  for (const urdf::CollisionSharedPtr& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    CollisionShape shape;
+    shape.origin = offset * toPose(c->origin);
+    switch (c->geometry->type) {
+      case urdf::Geometry::SPHERE: {
+        const auto& sphere = static_cast<const urdf::Sphere&>(*c->geometry);
+        shape.type = CollisionShape::Type::kSphere;
+        shape.size = Eigen::Vector3d(sphere.radius, 0.0, 0.0);
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+        shape.type = CollisionShape::Type::kBox;
+        shape.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& cylinder = static_cast<const urdf::Cylinder&>(*c->geometry);
+        shape.type = CollisionShape::Type::kCylinder;
+        shape.size = Eigen::Vector3d(cylinder.radius, 0.0, cylinder.length);
+        break;
+      }
+      default:
+        mesh = true;
+        continue;
+    }
+    g.shapes.push_back(shape);
+  }
+  if (g.shapes.empty()) {
+    missing->push_back(
+        "'" + link.name + "' (" +
+        (mesh ? "mesh collision: use box, cylinder or sphere" : "no <collision> element") + ")");
+  }
+  geometry->push_back(std::move(g));
+}
+
+}  // namespace
+
 RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string& source,
                                       const std::string& base_link, const std::string& tip_link,
                                       const Pose& tool, const Pose& mount) {
@@ -183,12 +233,18 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
   model.tool_ = tool;
   model.mount_ = mount;
   Pose pending = Pose::Identity();  // fixed joints since the last movable one
+  readCollision(*urdf_model->getLink(base_link), Pose::Identity(), -1, &model.link_geometry_,
+                &model.links_without_collision_);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
     const urdf::Joint& joint = **it;
     const std::string where = "joint '" + joint.name + "'";
     const Pose origin = pending * toPose(joint.parent_to_joint_origin_transform);
+    const urdf::Link& child = *urdf_model->getLink(joint.child_link_name);
     if (joint.type == urdf::Joint::FIXED) {
       pending = origin;
+      // A fixed child moves with the last movable joint's frame (or the base's).
+      readCollision(child, origin, static_cast<int>(model.joints_.size()) - 1,
+                    &model.link_geometry_, &model.links_without_collision_);
       continue;
     }
     if (joint.type != urdf::Joint::REVOLUTE) {
@@ -224,6 +280,8 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
     }
     model.joints_.push_back({joint.name, origin, axis.normalized(), {lower, upper}});
     pending = Pose::Identity();
+    readCollision(child, Pose::Identity(), static_cast<int>(model.joints_.size()) - 1,
+                  &model.link_geometry_, &model.links_without_collision_);
   }
   if (model.joints_.empty()) {
     fail(ExitCode::kInvalidContent, source,
@@ -285,6 +343,34 @@ bool RobotModel::withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q) const 
     if (!(l.lower <= q[i] && q[i] <= l.upper)) return false;  // also false for NaN
   }
   return true;
+}
+
+void RobotModel::requireCollisionGeometry() const {
+  if (links_without_collision_.empty()) return;
+  std::string names;
+  for (const std::string& l : links_without_collision_) names += (names.empty() ? "" : ", ") + l;
+  fail(ExitCode::kInvalidContent, source_,
+       "links of the chain '" + base_link_ + "' -> '" + tip_link_ +
+           "' without a collision shape, needed to check the arm for collisions: " + names);
+}
+
+void RobotModel::collisionPoses(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                std::vector<Pose>* out) const {
+  assert(q.size() == dof());
+  // frames[k + 1]: the scene-frame pose of joint k's rotated frame; frames[0]: the mount.
+  std::vector<Pose> frames(joints_.size() + 1);
+  frames[0] = mount_;
+  for (std::size_t k = 0; k < joints_.size(); ++k) {
+    const ChainJoint& j = joints_[k];
+    frames[k + 1] =
+        frames[k] * j.origin * Eigen::AngleAxisd(q[static_cast<Eigen::Index>(k)], j.axis);
+  }
+  out->clear();
+  for (const LinkGeometry& g : link_geometry_) {
+    for (const CollisionShape& shape : g.shapes) {
+      out->push_back(frames[static_cast<std::size_t>(g.frame + 1)] * shape.origin);
+    }
+  }
 }
 
 void RobotModel::finish() {

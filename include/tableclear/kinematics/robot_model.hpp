@@ -47,6 +47,28 @@ struct ChainJoint {
   JointLimits limits;
 };
 
+/// A collision primitive of a link (a URDF <collision> element): what motion planning checks
+/// the arm with. Box, cylinder and sphere only; a mesh collision is reported, not read
+/// (RobotModel::linksWithoutCollision).
+struct CollisionShape {
+  enum class Type { kSphere, kBox, kCylinder };
+  Type type = Type::kSphere;
+  /// kSphere: radius in x; kBox: full lengths x, y, z; kCylinder: radius in x, length (along
+  /// the shape's z) in z. Metres.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  /// In the frame the link moves with (LinkGeometry::frame), fixed joints folded in.
+  Pose origin = Pose::Identity();
+};
+
+/// The collision shapes of one link of the chain, base link to tip link.
+struct LinkGeometry {
+  std::string link;  ///< URDF link name
+  /// The frame it moves with: −1 the base link (the mount), k the frame of joint k (0-based)
+  /// rotated by q_k — the link that joint moves.
+  int frame = -1;
+  std::vector<CollisionShape> shapes;
+};
+
 /// The gripper's tool centre point on the WAM: 0.12 m past the tool plate along the plate's +z,
 /// i.e. between the finger pads of the thesis's two-finger gripper. The TCP frame has the tool
 /// plate's axes, which makes it tableclear's gripper frame (geometry/gripper.hpp): +z is the
@@ -130,6 +152,19 @@ class RobotModel {
   /// True when q has dof() entries, all finite and within the limits (inclusive).
   bool withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  /// The chain's links (base link, then the link each joint moves, fixed children folded into
+  /// them) with their collision shapes, from the URDF's <collision> elements.
+  const std::vector<LinkGeometry>& linkGeometry() const { return link_geometry_; }
+  /// Links of the chain with no usable collision shape, each with why ("no <collision>
+  /// element", "mesh collision (use box, cylinder or sphere)"); empty for the WAM.
+  const std::vector<std::string>& linksWithoutCollision() const { return links_without_collision_; }
+  /// \throws InputError (kInvalidContent) naming the source and every link of
+  ///   linksWithoutCollision(): what a caller that checks the arm for collisions calls first.
+  void requireCollisionGeometry() const;
+  /// Scene-frame pose of every collision shape at q, in linkGeometry() order (link by link,
+  /// shape by shape); `out` is resized. \pre q.size() == dof()
+  void collisionPoses(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Pose>* out) const;
+
  private:
   RobotModel() = default;
   void finish();  // derives limits_, tip_to_tcp_, reach radius from the chain
@@ -145,6 +180,8 @@ class RobotModel {
   std::string tip_link_;
   std::string source_;
   double reach_radius_m_ = 0.0;
+  std::vector<LinkGeometry> link_geometry_;
+  std::vector<std::string> links_without_collision_;
 };
 
 }  // namespace tableclear::kinematics
