@@ -31,6 +31,8 @@ find_package(fcl 0.7 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(urdfdom REQUIRED)
+# motion: Debian's OMPL 1.5 config defines OMPL_INCLUDE_DIRS / OMPL_LIBRARIES (no imported target).
+find_package(ompl REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus segmentation surface search kdtree features octree)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # sim: Debian's libmujoco-dev ships a CMake config (mujoco::mujoco); OSMesa has none.
@@ -43,6 +45,7 @@ add_subdirectory(src/symbolic)
 add_subdirectory(src/geometry)
 add_subdirectory(src/sim)
 add_subdirectory(src/kinematics)
+add_subdirectory(src/motion)
 add_subdirectory(src/reach)
 add_subdirectory(src/perception)
 add_subdirectory(src/stereo)
@@ -65,12 +68,12 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(module core symbolic geometry kinematics reach perception stereo pipeline sim report)
+foreach(module core symbolic geometry kinematics motion reach perception stereo pipeline sim report)
   set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
 endforeach()
 # The public headers are C++17 (std::optional, structured bindings): consumers compile as such.
 target_compile_features(tableclear_core PUBLIC cxx_std_17)
-install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_reach tableclear_perception tableclear_stereo tableclear_pipeline tableclear_sim tableclear_report
+install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_motion tableclear_reach tableclear_perception tableclear_stereo tableclear_pipeline tableclear_sim tableclear_report
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -10,6 +10,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libfcl-dev libccd-dev liboctomap-dev libqhull-dev
   liburdfdom-dev liburdfdom-headers-dev
+  libompl-dev
   libpcl-dev libopencv-dev
   libmujoco-dev libosmesa6-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -3,7 +3,7 @@ include(GoogleTest)
 # ones scripts/sanitize.sh builds (target tableclear_fast_tests) and runs under ASan+UBSan
 # (`ctest -L fast`); `slow` for the rest. A test listed here must link none of perception, sim,
 # pipeline, report, and not run the CLI.
-set(TABLECLEAR_FAST_TESTS test_core test_symbolic test_geometry test_kinematics test_reach)
+set(TABLECLEAR_FAST_TESTS test_core test_symbolic test_geometry test_kinematics test_motion test_reach)
 add_custom_target(tableclear_fast_tests)
 
 # tableclear_test(NAME SOURCES... LIBS ...): one GoogleTest executable, tests discovered by ctest.
@@ -47,6 +47,9 @@ add_dependencies(test_bench_cli tableclear)
 tableclear_test(test_kinematics
   SOURCES kinematics/test_kinematics.cpp kinematics/test_collision_geometry.cpp
   LIBS tableclear_kinematics)
+tableclear_test(test_motion
+  SOURCES motion/test_motion.cpp
+  LIBS tableclear_motion)
 tableclear_test(test_reach
   SOURCES reach/test_reachability.cpp reach/test_reach_json.cpp
   LIBS tableclear_reach)

@@ -1,0 +1,167 @@
+// Motion planning (issue 16, item 3): arm-vs-scene collision with FCL and collision-free joint
+// paths with OMPL RRT-Connect + shortcutting, against the table slab and a tall object.
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tableclear/core/error.hpp"
+#include "tableclear/kinematics/ik.hpp"
+#include "tableclear/kinematics/robot_model.hpp"
+#include "tableclear/motion/motion.hpp"
+
+namespace tableclear::motion {
+namespace {
+
+using kinematics::RobotModel;
+
+Eigen::VectorXd q7(double a, double b, double c, double d, double e, double f, double g) {
+  Eigen::VectorXd q(7);
+  q << a, b, c, d, e, f, g;
+  return q;
+}
+
+CollisionWorld tableOnly() {
+  CollisionWorld world;
+  world.addTableSlab(0.15, 1.35, -0.5, 0.5);
+  return world;
+}
+
+/// 8 × 8 cm footprint, 30 cm tall, as a convex hull of its corners (a perceived object).
+std::vector<Eigen::Vector3d> tallBoxHull(const Eigen::Vector2d& centre) {
+  std::vector<Eigen::Vector3d> v;
+  for (double dx : {-0.04, 0.04})
+    for (double dy : {-0.04, 0.04})
+      for (double z : {0.0, 0.30}) v.emplace_back(centre.x() + dx, centre.y() + dy, z);
+  return v;
+}
+
+/// Every segment of a path free at a resolution finer than the planner's.
+void expectPathFree(const RobotModel& wam, const CollisionWorld& world, const PathResult& r,
+                    const Eigen::VectorXd& start, const Eigen::VectorXd& goal) {
+  ASSERT_EQ(r.status, PathResult::Status::kSolved) << r.message;
+  ASSERT_GE(r.waypoints.size(), 2u);
+  EXPECT_TRUE(r.waypoints.front().isApprox(start));
+  EXPECT_TRUE(r.waypoints.back().isApprox(goal));
+  for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+    EXPECT_TRUE(wam.withinLimits(r.waypoints[i]));
+    std::string what;
+    EXPECT_FALSE(segmentCollides(wam, world, r.waypoints[i], r.waypoints[i + 1], 0.002, &what))
+        << "segment " << i << ": " << what;
+  }
+}
+
+/// The tall box at (0.6, 0): the arm low over the table at q1 = ±0.5 is free on either side,
+/// at q1 = 0 the wrist is inside it.
+struct TallBoxScene {
+  RobotModel wam = RobotModel::barrettWam();
+  CollisionWorld world = tableOnly();
+  Eigen::VectorXd start = q7(0.5, 1.2, 0, 1.6, 0, 0.3, 0);
+  Eigen::VectorXd goal = q7(-0.5, 1.2, 0, 1.6, 0, 0.3, 0);
+  TallBoxScene() { world.addConvex("tall_box", tallBoxHull({0.60, 0.0})); }
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+TEST(CollisionWorld, HomeIsFreeOfTheTableAndAFreeTable) {
+  const RobotModel wam = RobotModel::barrettWam();
+  std::string what;
+  EXPECT_FALSE(tableOnly().armCollides(wam, RobotModel::wamHome(), &what)) << what;
+  EXPECT_FALSE(CollisionWorld().armCollides(wam, RobotModel::wamHome(), &what)) << what;
+  // The arm pushed down through the table collides, and says with what.
+  EXPECT_TRUE(tableOnly().armCollides(wam, q7(0, 1.6, 0, 1.0, 0, 0, 0), &what));
+  EXPECT_NE(what.find("table"), std::string::npos) << what;
+}
+
+TEST(CollisionWorld, RejectsDegenerateHullsAndBadBoxes) {
+  CollisionWorld world;
+  EXPECT_THROW(world.addConvex("flat", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}),
+               std::invalid_argument);
+  EXPECT_THROW(world.addBox("thin", Pose::Identity(), {0.1, 0.0, 0.1}), std::invalid_argument);
+  EXPECT_THROW(world.addBox("", Pose::Identity(), {0.1, 0.1, 0.1}), std::invalid_argument);
+  EXPECT_EQ(world.size(), 0);
+  PathPlannerOptions bad;
+  bad.resolution_rad = 0.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+TEST(PathPlanner, FreeStraightSegmentIsReturnedDirectly) {
+  const RobotModel wam = RobotModel::barrettWam();
+  const CollisionWorld world = tableOnly();
+  const Eigen::VectorXd goal = q7(0.5, 1.2, 0, 1.6, 0, 0.3, 0);
+  const PathResult r = planPath(wam, world, RobotModel::wamHome(), goal);
+  expectPathFree(wam, world, r, RobotModel::wamHome(), goal);
+  EXPECT_TRUE(r.direct);
+  EXPECT_EQ(r.waypoints.size(), 2u);
+}
+
+TEST(PathPlanner, TallObjectIsAvoidedWhereTheStraightSegmentSweepsIt) {
+  const TallBoxScene scene;
+  std::string what;
+  ASSERT_FALSE(scene.world.armCollides(scene.wam, scene.start, &what)) << what;
+  ASSERT_FALSE(scene.world.armCollides(scene.wam, scene.goal, &what)) << what;
+  ASSERT_TRUE(segmentCollides(scene.wam, scene.world, scene.start, scene.goal, 0.02, &what));
+  EXPECT_NE(what.find("tall_box"), std::string::npos) << what;
+  std::vector<double> ms;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    PathPlannerOptions options;
+    options.seed = seed;
+    const PathResult r = planPath(scene.wam, scene.world, scene.start, scene.goal, options);
+    expectPathFree(scene.wam, scene.world, r, scene.start, scene.goal);
+    EXPECT_FALSE(r.direct);
+    EXPECT_GE(r.waypoints.size(), 3u);
+    ms.push_back(r.planning_ms);
+  }
+  // Also from home, the usual start of an action.
+  const PathResult from_home = planPath(scene.wam, scene.world, RobotModel::wamHome(), scene.goal);
+  expectPathFree(scene.wam, scene.world, from_home, RobotModel::wamHome(), scene.goal);
+  ms.push_back(from_home.planning_ms);
+  std::printf("[ motion ] planning time median %.1f ms over %zu plans\n", median(ms), ms.size());
+}
+
+TEST(PathPlanner, StartOrGoalInCollisionIsReportedWithTheObstacle) {
+  const TallBoxScene scene;
+  const Eigen::VectorXd inside = q7(0, 1.2, 0, 1.6, 0, 0.3, 0);
+  const PathResult a = planPath(scene.wam, scene.world, inside, scene.goal);
+  EXPECT_EQ(a.status, PathResult::Status::kStartInCollision);
+  EXPECT_NE(a.message.find("tall_box"), std::string::npos) << a.message;
+  EXPECT_TRUE(a.waypoints.empty());
+  const PathResult b = planPath(scene.wam, scene.world, scene.start, inside);
+  EXPECT_EQ(b.status, PathResult::Status::kGoalInCollision);
+  EXPECT_NE(b.message.find("tall_box"), std::string::npos) << b.message;
+  EXPECT_STREQ(pathStatusName(a.status), "start_in_collision");
+}
+
+TEST(PathPlanner, SameSeedGivesTheSamePath) {
+  const TallBoxScene scene;
+  PathPlannerOptions options;
+  options.seed = 42;
+  const PathResult a = planPath(scene.wam, scene.world, scene.start, scene.goal, options);
+  // Something else planned in between must not change the next plan.
+  options.seed = 7;
+  (void)planPath(scene.wam, scene.world, scene.goal, scene.start, options);
+  options.seed = 42;
+  const PathResult b = planPath(scene.wam, scene.world, scene.start, scene.goal, options);
+  ASSERT_EQ(a.status, PathResult::Status::kSolved) << a.message;
+  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+  for (std::size_t i = 0; i < a.waypoints.size(); ++i)
+    EXPECT_EQ(a.waypoints[i], b.waypoints[i]) << "waypoint " << i;
+}
+
+TEST(PathPlanner, RejectsBadConfigurations) {
+  const TallBoxScene scene;
+  EXPECT_THROW(planPath(scene.wam, scene.world, Eigen::VectorXd::Zero(3), scene.goal),
+               std::invalid_argument);
+  Eigen::VectorXd out = scene.goal;
+  out[0] = 100.0;
+  EXPECT_THROW(planPath(scene.wam, scene.world, scene.start, out), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tableclear::motion
