@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fast tests (ctest label `fast`: core, symbolic, geometry, kinematics, reach) built with
+# The fast tests (ctest label `fast`: core, symbolic, geometry, kinematics, reach, motion) built with
 # AddressSanitizer + UndefinedBehaviorSanitizer into build-asan/ and run there. Any finding
 # (memory error, leak, undefined behaviour) fails its test. scripts/test.sh runs this after the
 # normal suite; on its own: `bash scripts/sanitize.sh`.
