@@ -1,0 +1,47 @@
+#pragma once
+/// \file trajectory.hpp
+/// Time parametrisation of a joint-space path (issue 16, item 3): the path's waypoints are
+/// joined by straight joint-space segments, and each segment is traversed with a trapezoidal
+/// velocity profile along its path parameter, starting and ending at rest. All joints move in
+/// step (the path's shape is kept exactly) and no joint exceeds its velocity or acceleration
+/// limit; the slowest joint of a segment sets its duration. Stopping at every waypoint is
+/// conservative (a blended profile would be faster) but needs no look-ahead and keeps contact
+/// segments (push, approach) exactly straight.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tableclear::motion {
+
+struct TimingOptions {
+  std::vector<double> max_velocity_rad_s;       ///< per joint, > 0
+  std::vector<double> max_acceleration_rad_s2;  ///< per joint, > 0
+  double sample_period_s = 0.01;                ///< spacing of the samples returned (> 0)
+  /// \throws std::invalid_argument naming the first bad field (sizes must be `dof`).
+  void validate(int dof) const;
+};
+
+/// The WAM's limits. Velocities are those of data/robots/wam7.urdf's <limit velocity> (2.0,
+/// 2.0, 2.0, 2.0, 2.5, 2.5, 3.0 rad/s: the data sheet's order of magnitude, not calibrated);
+/// accelerations are a conservative 4 rad/s² for the four large joints and 8 rad/s² for the
+/// wrist — chosen, not taken from a data sheet.
+TimingOptions wamTimingOptions();
+
+/// A joint trajectory: q[i] at time t_s[i], t_s[0] = 0, increasing; the last sample is the
+/// path's last waypoint.
+struct TimedTrajectory {
+  std::vector<double> t_s;
+  std::vector<Eigen::VectorXd> q;
+  /// Times at which each waypoint of the path is reached (at rest), one per waypoint.
+  std::vector<double> waypoint_t_s;
+  double durationS() const { return t_s.empty() ? 0.0 : t_s.back(); }
+};
+
+/// The trajectory through `path` (at least one waypoint, all of size options' dof).
+/// \throws std::invalid_argument for an empty path, waypoints of other sizes or non-finite
+///   values, or invalid options.
+TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
+                                const TimingOptions& options);
+
+}  // namespace tableclear::motion
