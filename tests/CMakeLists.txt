@@ -48,7 +48,7 @@ tableclear_test(test_kinematics
   SOURCES kinematics/test_kinematics.cpp kinematics/test_collision_geometry.cpp
   LIBS tableclear_kinematics)
 tableclear_test(test_motion
-  SOURCES motion/test_motion.cpp motion/test_trajectory.cpp
+  SOURCES motion/test_motion.cpp motion/test_trajectory.cpp motion/test_cartesian.cpp
   LIBS tableclear_motion)
 tableclear_test(test_reach
   SOURCES reach/test_reachability.cpp reach/test_reach_json.cpp

@@ -1,4 +1,4 @@
-add_library(tableclear_motion collision_world.cpp path_planner.cpp trajectory.cpp)
+add_library(tableclear_motion collision_world.cpp path_planner.cpp trajectory.cpp cartesian.cpp)
 add_library(tableclear::motion ALIAS tableclear_motion)
 target_include_directories(tableclear_motion PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

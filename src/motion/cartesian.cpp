@@ -1,0 +1,78 @@
+#include "tableclear/motion/cartesian.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace tableclear::motion {
+
+void CartesianOptions::validate() const {
+  auto positive = [](double v, const char* what) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string("CartesianOptions::") + what +
+                                  " must be finite and > 0, got " + std::to_string(v));
+    }
+  };
+  positive(step_m, "step_m");
+  positive(step_rad, "step_rad");
+  positive(max_joint_step_rad, "max_joint_step_rad");
+  ik.validate();
+}
+
+CartesianResult cartesianSegment(const kinematics::RobotModel& robot,
+                                 kinematics::IkWorkspace& workspace, const Eigen::VectorXd& q_start,
+                                 const Pose& to, const CartesianOptions& options) {
+  options.validate();
+  if (q_start.size() != robot.dof()) {
+    throw std::invalid_argument("cartesianSegment: q_start must have " +
+                                std::to_string(robot.dof()) + " entries");
+  }
+  const Pose from = kinematics::forwardKinematics(robot, q_start, workspace);
+  const Eigen::Vector3d p0 = from.translation();
+  const Eigen::Vector3d p1 = to.translation();
+  const Eigen::Quaterniond r0(from.linear());
+  const Eigen::Quaterniond r1(to.linear());
+  const double length = (p1 - p0).norm();
+  const double angle = r0.angularDistance(r1);
+  // 0.1 % of slack: IK's residual at the start (1 µm) must not add a step to a 0.2 m push.
+  const int steps = std::max({1, static_cast<int>(std::ceil(length / options.step_m - 1e-3)),
+                              static_cast<int>(std::ceil(angle / options.step_rad - 1e-3))});
+
+  kinematics::IkOptions ik = options.ik;
+  ik.max_restarts = 0;  // the seeded attempt only: a restart may land on another branch
+  CartesianResult out;
+  out.joints.push_back(q_start);
+  Eigen::VectorXd q = q_start;
+  for (int i = 1; i <= steps; ++i) {
+    const double s = static_cast<double>(i) / steps;
+    Pose target = Pose::Identity();
+    target.linear() = r0.slerp(s, r1).toRotationMatrix();
+    target.translation() = p0 + s * (p1 - p0);
+    const kinematics::IkResult r = kinematics::solveIk(robot, target, q, ik, workspace);
+    char where[96];
+    std::snprintf(where, sizeof where, "step %d of %d (%.3f m along)", i, steps, s * length);
+    if (r.status != kinematics::IkStatus::kSolved) {
+      out.status = CartesianResult::Status::kNoIk;
+      out.failed_step = i;
+      out.message = std::string(where) + ": no IK (" + kinematics::ikStatusName(r.status) + ")";
+      return out;
+    }
+    const double jump = (r.q - q).cwiseAbs().maxCoeff();
+    if (jump > options.max_joint_step_rad) {
+      out.status = CartesianResult::Status::kJointJump;
+      out.failed_step = i;
+      out.message = std::string(where) + ": a joint jumps " + std::to_string(jump) +
+                    " rad (limit " + std::to_string(options.max_joint_step_rad) + ")";
+      return out;
+    }
+    q = r.q;
+    out.joints.push_back(q);
+  }
+  out.status = CartesianResult::Status::kSolved;
+  return out;
+}
+
+}  // namespace tableclear::motion
