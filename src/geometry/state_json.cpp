@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear::geometry {
 namespace {
@@ -18,21 +19,9 @@ using ojson = nlohmann::ordered_json;
 ojson vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 /// Reads the keys of one document; every error names the source and the JSON path.
-class Reader {
+class Reader : public JsonReader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  InputError bad(const std::string& key, const std::string& expected) const {
-    return InputError(ExitCode::kInvalidContent, source_ + ": " + key + ": expected " + expected);
-  }
-
-  json parse(const std::string& text) const {
-    try {
-      return json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw InputError(ExitCode::kMalformedFile, source_ + ": not JSON: " + e.what());
-    }
-  }
+  explicit Reader(std::string source) : JsonReader(std::move(source)) {}
 
   std::optional<Eigen::Vector3d> vec3(const json& o, const char* key,
                                       const std::string& where) const {
@@ -208,7 +197,6 @@ class Reader {
   }
 
  private:
-  std::string source_;
   std::map<std::string, int> index_;
 };
 

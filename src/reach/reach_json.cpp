@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear::reach {
 namespace {
@@ -29,21 +30,9 @@ ojson actionToJson(const ReachDocumentAction& a) {
 }
 
 /// Reads the keys of one document; every error names the source and the JSON path.
-class Reader {
+class Reader : public JsonReader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  InputError bad(const std::string& key, const std::string& expected) const {
-    return InputError(ExitCode::kInvalidContent, source_ + ": " + key + ": expected " + expected);
-  }
-
-  json parse(const std::string& text) const {
-    try {
-      return json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw InputError(ExitCode::kMalformedFile, source_ + ": not JSON: " + e.what());
-    }
-  }
+  explicit Reader(std::string source) : JsonReader(std::move(source)) {}
 
   static std::string path(const std::string& where, const char* key) {
     return where.empty() ? std::string(key) : where + "." + key;
@@ -108,9 +97,6 @@ class Reader {
     }
     return out;
   }
-
- private:
-  std::string source_;
 };
 
 }  // namespace

@@ -3,12 +3,13 @@
 #include <nlohmann/json.hpp>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear::report {
 namespace {
 
 InputError bad(const std::string& source, const std::string& key, const std::string& expected) {
-  return InputError(ExitCode::kInvalidContent, source + ": " + key + ": expected " + expected);
+  return JsonReader(source).bad(key, expected);
 }
 
 /// A key the drawing needs.
@@ -21,12 +22,7 @@ const Eigen::Vector3d& needed(const std::optional<Eigen::Vector3d>& v, const std
 }  // namespace
 
 std::string documentFormat(const std::string& text, const std::string& source) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(ExitCode::kMalformedFile, source + ": not JSON: " + e.what());
-  }
+  const nlohmann::json doc = JsonReader(source).parse(text);
   if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string()) {
     throw bad(source, "format",
               "a string naming the document's format (e.g. \"tableclear-state/1\")");

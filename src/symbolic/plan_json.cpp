@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear::symbolic {
 namespace {
@@ -17,23 +18,11 @@ using json = nlohmann::json;
 using ojson = nlohmann::ordered_json;
 
 /// Reads the keys of one document; every error names the source and the JSON path.
-class Reader {
+class Reader : public JsonReader {
  public:
-  Reader(std::string source, const State& state) : source_(std::move(source)) {
+  Reader(std::string source, const State& state) : JsonReader(std::move(source)) {
     for (int i = 0; i < state.numObjects(); ++i) {
       index_[state.objects[static_cast<std::size_t>(i)].name] = i;
-    }
-  }
-
-  InputError bad(const std::string& key, const std::string& expected) const {
-    return InputError(ExitCode::kInvalidContent, source_ + ": " + key + ": expected " + expected);
-  }
-
-  json parse(const std::string& text) const {
-    try {
-      return json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw InputError(ExitCode::kMalformedFile, source_ + ": not JSON: " + e.what());
     }
   }
 
@@ -93,7 +82,6 @@ class Reader {
   }
 
  private:
-  std::string source_;
   std::map<std::string, int> index_;
 };
 
