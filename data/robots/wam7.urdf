@@ -25,8 +25,16 @@
   with radii estimated to enclose the housings (not measured on a real arm: check against
   yours). The gripper on the plate is the thesis's two-finger gripper, open.
 
-  effort/velocity are required by the URDF schema; tableclear does not use them (values from
-  the WAM's data sheet order of magnitude, not calibrated).
+  Inertials (what the simulator moves): link masses from Barrett's published WAM inertial
+  specifications rounded (link 1 10.77 kg, 2 3.87, 3 1.80, 4 + 5 (elbow and forearm) 2.50
+  split 1.20 / 1.30, 6 0.42, 7 0.07 kg), each centred in the link's collision shape with the
+  inertia of that solid shape: the right order of magnitude, not Barrett's centres of mass
+  (whose frames differ from these). The gripper's are the simulator's (0.3 kg palm, 0.05 kg
+  fingers).
+
+  effort is each joint's torque limit (N m) and velocity its speed limit (rad/s): the data
+  sheet's order of magnitude, not calibrated. The simulator clamps its joint torques to effort;
+  the motion timing keeps to velocity.
 -->
 <robot name="barrett_wam7">
   <link name="wam_base">
@@ -34,40 +42,60 @@
     <collision><origin xyz="0 0 0.173" rpy="0 0 0"/><geometry><cylinder radius="0.12" length="0.346"/></geometry></collision>
   </link>
   <link name="wam_link1">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="10.77"/><inertia ixx="0.0620352" ixy="0" ixz="0" iyy="0.0620352" iyz="0" izz="0.0620352"/></inertial>
     <!-- shoulder housing around J1/J2 -->
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.12"/></geometry></collision>
   </link>
   <link name="wam_link2">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="3.87"/><inertia ixx="0.0125388" ixy="0" ixz="0" iyy="0.0125388" iyz="0" izz="0.0125388"/></inertial>
     <!-- shoulder pitch (J2/J3 meet here) -->
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.09"/></geometry></collision>
   </link>
   <link name="wam_link3">
+    <inertial><origin xyz="0 0 0.3" rpy="0 0 0"/><mass value="1.8"/><inertia ixx="0.025125" ixy="0" ixz="0" iyy="0.025125" iyz="0" izz="0.00225"/></inertial>
     <!-- upper arm: 0.55 m along z to the elbow, 0.045 m out in x -->
     <collision><origin xyz="0 0 0.30" rpy="0 0 0"/><geometry><cylinder radius="0.05" length="0.4"/></geometry></collision>
   </link>
   <link name="wam_link4">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1.2"/><inertia ixx="0.002352" ixy="0" ixz="0" iyy="0.002352" iyz="0" izz="0.002352"/></inertial>
     <!-- elbow housing -->
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.07"/></geometry></collision>
   </link>
   <link name="wam_link5">
+    <inertial><origin xyz="0 0 0.15" rpy="0 0 0"/><mass value="1.3"/><inertia ixx="0.00590146" ixy="0" ixz="0" iyy="0.00590146" iyz="0" izz="0.00131625"/></inertial>
     <!-- forearm: 0.30 m along z to the wrist -->
     <collision><origin xyz="0 0 0.15" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.22"/></geometry></collision>
   </link>
   <link name="wam_link6">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.42"/><inertia ixx="0.0006048" ixy="0" ixz="0" iyy="0.0006048" iyz="0" izz="0.0006048"/></inertial>
     <!-- wrist (J5/J6/J7 meet here) -->
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
   </link>
   <link name="wam_link7">
+    <inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="0.07"/><inertia ixx="5.64375e-05" ixy="0" ixz="0" iyy="5.64375e-05" iyz="0" izz="7.0875e-05"/></inertial>
     <!-- wrist roll body up to the tool plate -->
     <collision><origin xyz="0 0 0.03" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.06"/></geometry></collision>
   </link>
   <link name="wam_tool_plate">
-    <!-- tool plate, then the two-finger gripper (geometry/gripper.hpp): palm up to the
-         closing region, fingers open (70 mm) around the TCP 0.12 m out -->
+    <!-- tool plate -->
     <collision><origin xyz="0 0 -0.005" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.01"/></geometry></collision>
-    <collision><origin xyz="0 0 0.04875" rpy="0 0 0"/><geometry><box size="0.06 0.11 0.0975"/></geometry></collision>
-    <collision><origin xyz="0 0.04 0.12" rpy="0 0 0"/><geometry><box size="0.03 0.01 0.045"/></geometry></collision>
-    <collision><origin xyz="0 -0.04 0.12" rpy="0 0 0"/><geometry><box size="0.03 0.01 0.045"/></geometry></collision>
+  </link>
+  <!-- The two-finger gripper (geometry/gripper.hpp), fixed below the tool plate: tool links
+       (RobotModel::linkGeometry) that motion planning checks and the simulator replaces with
+       its actuated gripper. Sized as geometry::GripperParams' defaults (fingers 0.06 deep,
+       0.03 thick, 0.045 long; 0.13 m across the palm), the palm reaching from the plate to the
+       closing region, the fingers open (70 mm gap) around the TCP 0.12 m out. -->
+  <link name="gripper_palm">
+    <inertial><origin xyz="0 0 0.04875" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000540156" ixy="0" ixz="0" iyy="0.000327656" iyz="0" izz="0.0003925"/></inertial>
+    <collision><origin xyz="0 0 0.04875" rpy="0 0 0"/><geometry><box size="0.06 0.13 0.0975"/></geometry></collision>
+  </link>
+  <link name="gripper_finger_left">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="8.85417e-06" ixy="0" ixz="0" iyy="1.21875e-05" iyz="0" izz="4.16667e-06"/></inertial>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.06 0.03 0.045"/></geometry></collision>
+  </link>
+  <link name="gripper_finger_right">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="8.85417e-06" ixy="0" ixz="0" iyy="1.21875e-05" iyz="0" izz="4.16667e-06"/></inertial>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.06 0.03 0.045"/></geometry></collision>
   </link>
 
   <joint name="wam_j1" type="revolute">
@@ -123,5 +151,20 @@
     <parent link="wam_link7"/>
     <child link="wam_tool_plate"/>
     <origin xyz="0 0 0.0609" rpy="0 0 0"/>
+  </joint>
+  <joint name="gripper_palm_joint" type="fixed">
+    <parent link="wam_tool_plate"/>
+    <child link="gripper_palm"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
+  <joint name="gripper_finger_left_joint" type="fixed">
+    <parent link="gripper_palm"/>
+    <child link="gripper_finger_left"/>
+    <origin xyz="0 0.05 0.12" rpy="0 0 0"/>
+  </joint>
+  <joint name="gripper_finger_right_joint" type="fixed">
+    <parent link="gripper_palm"/>
+    <child link="gripper_finger_right"/>
+    <origin xyz="0 -0.05 0.12" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -155,7 +155,8 @@ namespace {
 /// The <collision> primitives of `link`, their origins moved by `offset` (the link's pose in
 /// the frame it moves with). A link with none, or with a mesh, is noted in `missing`.
 void readCollision(const urdf::Link& link, const Pose& offset, int frame,
-                   std::vector<LinkGeometry>* geometry, std::vector<std::string>* missing) {
+                   std::vector<LinkGeometry>* geometry, std::vector<std::string>* missing,
+                   bool tool = false) {
   LinkGeometry g;
   g.link = link.name;
   g.frame = frame;
@@ -189,12 +190,37 @@ void readCollision(const urdf::Link& link, const Pose& offset, int frame,
     }
     g.shapes.push_back(shape);
   }
+  if (link.inertial && link.inertial->mass > 0.0) {
+    const urdf::Inertial& in = *link.inertial;
+    g.has_inertial = true;
+    g.inertial.mass_kg = in.mass;
+    g.inertial.origin = offset * toPose(in.origin);
+    g.inertial.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  }
+  if (tool && g.shapes.empty()) return;  // a frame-only link below the tip: nothing to check
+  g.tool = tool;
   if (g.shapes.empty()) {
     missing->push_back(
         "'" + link.name + "' (" +
         (mesh ? "mesh collision: use box, cylinder or sphere" : "no <collision> element") + ")");
   }
   geometry->push_back(std::move(g));
+}
+
+/// The tool links: every link below `link` reached through fixed joints only, depth first,
+/// `offset` being `link`'s pose in the frame it moves with (joint `frame`'s).
+void readToolLinks(const urdf::ModelInterface& urdf_model, const urdf::Link& link,
+                   const Pose& offset, int frame, int depth, std::vector<LinkGeometry>* geometry,
+                   std::vector<std::string>* missing) {
+  if (depth > 64) return;  // a tool is a handful of links; deeper is a malformed tree
+  for (const urdf::JointSharedPtr& joint : link.child_joints) {
+    if (!joint || joint->type != urdf::Joint::FIXED) continue;
+    const urdf::LinkConstSharedPtr child = urdf_model.getLink(joint->child_link_name);
+    if (!child) continue;
+    const Pose origin = offset * toPose(joint->parent_to_joint_origin_transform);
+    readCollision(*child, origin, frame, geometry, missing, true);
+    readToolLinks(urdf_model, *child, origin, frame, depth + 1, geometry, missing);
+  }
 }
 
 }  // namespace
@@ -278,7 +304,12 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
            "the chain from '" + base_link + "' to '" + tip_link + "' has more than " +
                std::to_string(kMaxDof) + " revolute joints");
     }
-    model.joints_.push_back({joint.name, origin, axis.normalized(), {lower, upper}});
+    model.joints_.push_back({joint.name,
+                             origin,
+                             axis.normalized(),
+                             {lower, upper},
+                             std::max(0.0, joint.limits->effort),
+                             std::max(0.0, joint.limits->velocity)});
     pending = Pose::Identity();
     readCollision(child, Pose::Identity(), static_cast<int>(model.joints_.size()) - 1,
                   &model.link_geometry_, &model.links_without_collision_);
@@ -288,6 +319,9 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
          "the chain from '" + base_link + "' to '" + tip_link + "' has no revolute joint");
   }
   model.tip_offset_ = pending;
+  readToolLinks(*urdf_model, *urdf_model->getLink(tip_link), pending,
+                static_cast<int>(model.joints_.size()) - 1, 0, &model.link_geometry_,
+                &model.links_without_collision_);
   model.finish();
   model.home_.resize(model.dof());
   for (int i = 0; i < model.dof(); ++i) {

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fcl/geometry/collision_geometry.h>
@@ -23,6 +24,7 @@ struct CollisionWorld::Impl {
     Eigen::AlignedBox3d bounds;  ///< scene frame
   };
   std::vector<Obstacle> obstacles;
+  std::vector<std::pair<std::string, std::string>> allowed;  ///< (link, obstacle) may touch
 };
 
 /// The arm's FCL shapes, built once per robot, and scratch poses: checks configurations of one
@@ -49,6 +51,8 @@ class ArmChecker {
   const CollisionWorld::Impl& world_;
   std::vector<ArmShape> shapes_;
   std::vector<Pose> poses_;
+  /// allowed_[i * obstacles + k]: shape i may touch obstacle k (CollisionWorld::allowContact).
+  std::vector<char> allowed_;
 };
 
 }  // namespace tableclear::motion

@@ -43,6 +43,10 @@ CartesianResult cartesianSegment(const kinematics::RobotModel& robot,
 
   kinematics::IkOptions ik = options.ik;
   ik.max_restarts = 0;  // the seeded attempt only: a restart may land on another branch
+  // ... so it is given its whole iteration budget: near a wrist singularity (forearm and hand
+  // both vertical) the step from the last solution converges slowly, and abandoning it as
+  // stalled would end the line with no IK where a few more iterations reach it.
+  ik.stall_iterations = ik.max_iterations;
   CartesianResult out;
   out.joints.push_back(q_start);
   Eigen::VectorXd q = q_start;

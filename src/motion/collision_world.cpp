@@ -111,6 +111,33 @@ void CollisionWorld::addTableSlab(double x_min, double x_max, double y_min, doub
   addBox(name, pose, Eigen::Vector3d(x_max - x_min, y_max - y_min, kThickness));
 }
 
+void CollisionWorld::allowContact(const std::string& link, const std::string& obstacle) {
+  if (link.empty() || obstacle.empty())
+    throw std::invalid_argument("CollisionWorld::allowContact: empty link or obstacle name");
+  impl_->allowed.emplace_back(link, obstacle);
+}
+
+void CollisionWorld::add(const CollisionWorld& other) {
+  if (&other == this) {
+    const CollisionWorld copy(other);
+    add(copy);
+    return;
+  }
+  impl_->obstacles.insert(impl_->obstacles.end(), other.impl_->obstacles.begin(),
+                          other.impl_->obstacles.end());
+  impl_->allowed.insert(impl_->allowed.end(), other.impl_->allowed.begin(),
+                        other.impl_->allowed.end());
+}
+
+bool CollisionWorld::remove(const std::string& name) {
+  auto& obstacles = impl_->obstacles;
+  const auto it = std::find_if(obstacles.begin(), obstacles.end(),
+                               [&](const Impl::Obstacle& o) { return o.name == name; });
+  if (it == obstacles.end()) return false;
+  obstacles.erase(it);
+  return true;
+}
+
 int CollisionWorld::size() const { return static_cast<int>(impl_->obstacles.size()); }
 const std::string& CollisionWorld::name(int index) const {
   return impl_->obstacles.at(static_cast<std::size_t>(index)).name;
@@ -130,6 +157,13 @@ ArmChecker::ArmChecker(const kinematics::RobotModel& robot, const CollisionWorld
     for (const auto& shape : link.shapes)
       shapes_.push_back(
           {armGeometry(shape, padding_m), boundingRadius(shape) + padding_m, &link.link});
+  const std::size_t n = world_.obstacles.size();
+  allowed_.assign(shapes_.size() * n, 0);
+  for (const auto& [link, obstacle] : world_.allowed)
+    for (std::size_t i = 0; i < shapes_.size(); ++i)
+      for (std::size_t k = 0; k < n; ++k)
+        if (*shapes_[i].link == link && world_.obstacles[k].name == obstacle)
+          allowed_[i * n + k] = 1;
 }
 
 bool ArmChecker::collides(const Eigen::VectorXd& q, std::string* what) {
@@ -139,8 +173,10 @@ bool ArmChecker::collides(const Eigen::VectorXd& q, std::string* what) {
     const Eigen::Vector3d c = poses_[i].translation();
     const Eigen::Vector3d r = Eigen::Vector3d::Constant(shapes_[i].radius);
     const Eigen::AlignedBox3d arm_bounds(c - r, c + r);
-    for (const auto& obstacle : world_.obstacles) {
-      if (!arm_bounds.intersects(obstacle.bounds)) continue;
+    for (std::size_t k = 0; k < world_.obstacles.size(); ++k) {
+      const auto& obstacle = world_.obstacles[k];
+      if (allowed_[i * world_.obstacles.size() + k] || !arm_bounds.intersects(obstacle.bounds))
+        continue;
       fcl::CollisionResultd result;
       if (fcl::collide(shapes_[i].geometry.get(), poses_[i], obstacle.geometry.get(), obstacle.pose,
                        request, result) > 0) {
@@ -174,6 +210,25 @@ bool segmentCollides(const kinematics::RobotModel& robot, const CollisionWorld& 
     throw std::invalid_argument("segmentCollides: resolution_rad must be positive");
   ArmChecker checker(robot, world);
   return checker.segmentCollides(qa, qb, resolution_rad, what);
+}
+
+bool pathCollides(const kinematics::RobotModel& robot, const CollisionWorld& world,
+                  const std::vector<Eigen::VectorXd>& path, double resolution_rad,
+                  std::string* what, int* failed_index) {
+  if (!(resolution_rad > 0.0) || !std::isfinite(resolution_rad))
+    throw std::invalid_argument("pathCollides: resolution_rad must be positive");
+  ArmChecker checker(robot, world);
+  if (path.size() == 1 && checker.collides(path.front(), what)) {
+    if (failed_index) *failed_index = 0;
+    return true;
+  }
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (checker.segmentCollides(path[i], path[i + 1], resolution_rad, what)) {
+      if (failed_index) *failed_index = static_cast<int>(i);
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace tableclear::motion

@@ -73,6 +73,16 @@ TimingOptions wamTimingOptions() {
   return o;
 }
 
+TimingOptions timingOptionsFor(const kinematics::RobotModel& robot) {
+  TimingOptions o;
+  for (const kinematics::ChainJoint& j : robot.joints()) {
+    const double v = j.velocity_rad_s > 0.0 ? j.velocity_rad_s : 1.0;
+    o.max_velocity_rad_s.push_back(v);
+    o.max_acceleration_rad_s2.push_back(2.0 * v);
+  }
+  return o;
+}
+
 TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
                                 const TimingOptions& options) {
   if (path.empty()) throw std::invalid_argument("timeParametrize: the path has no waypoint");
@@ -116,6 +126,59 @@ TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
     t0 += profile.t_total;
     out.waypoint_t_s.push_back(t0);
   }
+  return out;
+}
+
+TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
+                              const TimingOptions& options, double length_m, double max_speed_mps,
+                              double max_accel_mps2) {
+  if (path.empty()) throw std::invalid_argument("timeAlongPath: the path has no waypoint");
+  if (!(length_m >= 0.0) || !(max_speed_mps >= 0.0) || !(max_accel_mps2 >= 0.0) ||
+      !std::isfinite(length_m) || !std::isfinite(max_speed_mps) || !std::isfinite(max_accel_mps2))
+    throw std::invalid_argument("timeAlongPath: length, speed and acceleration must be >= 0");
+  const int dof = static_cast<int>(path.front().size());
+  options.validate(dof);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i].size() != dof || !path[i].allFinite()) {
+      throw std::invalid_argument("timeAlongPath: sample " + std::to_string(i) + " must have " +
+                                  std::to_string(dof) + " finite entries");
+    }
+  }
+  TimedTrajectory out;
+  out.t_s.push_back(0.0);
+  out.q.push_back(path.front());
+  out.waypoint_t_s.push_back(0.0);
+  const auto pieces = static_cast<double>(path.size() - 1);
+  // Bounds on u̇ and ü (pieces per second), normalised to s = u / n ∈ [0, 1] for Trapezoid.
+  double v = std::numeric_limits<double>::infinity();
+  double a = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    for (int j = 0; j < dof; ++j) {
+      const double d = std::abs(path[k][j] - path[k - 1][j]);
+      if (d == 0.0) continue;
+      v = std::min(v, options.max_velocity_rad_s[static_cast<std::size_t>(j)] / d);
+      a = std::min(a, options.max_acceleration_rad_s2[static_cast<std::size_t>(j)] / d);
+    }
+  }
+  if (length_m > 0.0 && max_speed_mps > 0.0) v = std::min(v, max_speed_mps * pieces / length_m);
+  if (length_m > 0.0 && max_accel_mps2 > 0.0) a = std::min(a, max_accel_mps2 * pieces / length_m);
+  if (!std::isfinite(v) || !std::isfinite(a) || path.size() < 2) {  // no motion, no time
+    out.waypoint_t_s.push_back(0.0);
+    return out;
+  }
+  const Trapezoid profile(v / pieces, a / pieces);
+  const int steps =
+      std::max(1, static_cast<int>(std::ceil(profile.t_total / options.sample_period_s)));
+  for (int i = 1; i <= steps; ++i) {
+    const double t = i == steps ? profile.t_total : i * options.sample_period_s;
+    const double u = std::min(pieces, profile.s(t) * pieces);
+    const auto k = std::min(static_cast<std::size_t>(u), path.size() - 2);
+    const double f = u - static_cast<double>(k);
+    out.t_s.push_back(t);
+    out.q.push_back(i == steps ? path.back()
+                               : Eigen::VectorXd((1.0 - f) * path[k] + f * path[k + 1]));
+  }
+  out.waypoint_t_s.push_back(profile.t_total);
   return out;
 }
 

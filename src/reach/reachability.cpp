@@ -1,6 +1,10 @@
 #include "tableclear/reach/reachability.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace tableclear::reach {
 namespace {
@@ -31,7 +35,8 @@ ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWo
       if (r.status != kinematics::IkStatus::kSolved) {
         if (!flip) {
           out.failed_waypoint = static_cast<int>(i);
-          out.why = "waypoint " + std::to_string(i + 1) + " (" + waypoints[i].name +
+          out.failure = MotionFailure::kNoIk;
+          out.why = "no_ik: waypoint " + std::to_string(i + 1) + " (" + waypoints[i].name +
                     "): " + kinematics::ikStatusName(r.status);
         }
         ok = false;
@@ -45,6 +50,7 @@ ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWo
       out.flipped = flip;
       out.joints = std::move(joints);
       out.failed_waypoint = -1;
+      out.failure = MotionFailure::kNone;
       out.why.clear();
       break;
     }
@@ -55,20 +61,70 @@ ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWo
   return out;
 }
 
+namespace {
+
+/// The perceived objects as obstacles, named as the state names them. A hull with no volume
+/// (a degenerate segment) becomes the box around its points, at least 1 cm thick.
+motion::CollisionWorld objectObstacles(const std::vector<ObjectModel>& objects,
+                                       std::vector<std::string>* names) {
+  motion::CollisionWorld world;
+  for (const ObjectModel& o : objects) {
+    names->push_back(o.name);
+    if (o.hull.vertices.empty()) continue;
+    try {
+      world.addConvex(o.name, o.hull.vertices);
+    } catch (const std::invalid_argument&) {
+      Eigen::AlignedBox3d box;
+      for (const auto& v : o.hull.vertices) box.extend(v);
+      Pose pose = Pose::Identity();
+      pose.translation() = box.center();
+      world.addBox(o.name, pose, box.sizes().cwiseMax(0.01));
+    }
+  }
+  return world;
+}
+
+}  // namespace
+
 ArmOracle::ArmOracle(const kinematics::RobotModel& robot, const geometry::StateResult& result,
-                     const TablePlane& table, ReachOptions options)
+                     const TablePlane& table, ReachOptions options,
+                     const std::vector<ObjectModel>& objects, Eigen::VectorXd start)
     : robot_(robot),
       result_(result),
       table_(table),
       options_(std::move(options)),
-      workspace_(robot) {}
+      workspace_(robot),
+      start_(start.size() == robot.dof() ? std::move(start) : robot.home()) {
+  if (options_.motion.plan_paths) {
+    options_.motion.validate();
+    objects_ = objectObstacles(objects, &names_);
+  }
+}
 
-bool ArmOracle::reachable(const symbolic::State& /*state*/, const symbolic::Action& action,
+bool ArmOracle::reachable(const symbolic::State& state, const symbolic::Action& action,
                           std::string* why) {
-  const auto waypoints = geometry::actionWaypoints(result_, action, table_, options_.waypoints);
-  last_ = reachWaypoints(robot_, workspace_, waypoints, robot_.home(), options_);
+  auto waypoints = geometry::actionWaypoints(result_, action, table_, options_.waypoints);
+  if (options_.motion.plan_paths) {
+    const bool grasp = action.kind == symbolic::Action::Kind::kGrasp;
+    const std::size_t executed = grasp ? 3 : 5;
+    const std::vector<geometry::Waypoint> checked(
+        waypoints.begin() + static_cast<std::ptrdiff_t>(std::min(executed, waypoints.size())),
+        waypoints.end());
+    waypoints.resize(std::min(executed, waypoints.size()));
+    const auto index = static_cast<std::size_t>(action.object);
+    const std::string target = index < names_.size()          ? names_[index]
+                               : index < state.objects.size() ? state.objects[index].name
+                                                              : std::string();
+    last_ = reachWithMotion(robot_, workspace_, grasp, waypoints, checked, objects_, target, start_,
+                            options_);
+  } else {
+    last_ = reachWaypoints(robot_, workspace_, waypoints, start_, options_);
+  }
   ++queries_;
   ik_ms_ += last_.time_ms;
+  paths_planned_ += last_.paths_planned;
+  path_failures_ += last_.path_failures;
+  path_ms_.insert(path_ms_.end(), last_.path_ms.begin(), last_.path_ms.end());
   if (!last_.reachable && why) *why = last_.why;
   return last_.reachable;
 }

@@ -18,18 +18,28 @@ TEST(CollisionGeometry, EveryLinkOfTheWamHasShapes) {
   const RobotModel wam = RobotModel::barrettWam();
   EXPECT_TRUE(wam.linksWithoutCollision().empty());
   EXPECT_NO_THROW(wam.requireCollisionGeometry());
-  const std::vector<std::string> expected = {"wam_base",  "wam_link1", "wam_link2",
-                                             "wam_link3", "wam_link4", "wam_link5",
-                                             "wam_link6", "wam_link7", "wam_tool_plate"};
+  const std::vector<std::string> expected = {
+      "wam_base",       "wam_link1",    "wam_link2",           "wam_link3",
+      "wam_link4",      "wam_link5",    "wam_link6",           "wam_link7",
+      "wam_tool_plate", "gripper_palm", "gripper_finger_left", "gripper_finger_right"};
   ASSERT_EQ(wam.linkGeometry().size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
-    EXPECT_EQ(wam.linkGeometry()[i].link, expected[i]);
-    EXPECT_FALSE(wam.linkGeometry()[i].shapes.empty()) << expected[i];
-    // The base moves with the mount, link k with joint k, the tool plate with the last joint.
-    EXPECT_EQ(wam.linkGeometry()[i].frame, i == 8 ? 6 : static_cast<int>(i) - 1) << expected[i];
+    const LinkGeometry& g = wam.linkGeometry()[i];
+    EXPECT_EQ(g.link, expected[i]);
+    EXPECT_FALSE(g.shapes.empty()) << expected[i];
+    // The base moves with the mount, link k with joint k, the tool plate and the gripper (the
+    // tool links, fixed below it) with the last joint.
+    EXPECT_EQ(g.frame, i >= 8 ? 6 : static_cast<int>(i) - 1) << expected[i];
+    EXPECT_EQ(g.tool, i >= 9) << expected[i];
+    // Every link a joint moves has a mass for the simulator (the plate's is in link 7's).
+    if (i >= 1 && i <= 7) {
+      EXPECT_TRUE(g.has_inertial) << expected[i];
+    }
   }
-  // The gripper on the plate: a palm and two fingers besides the plate itself.
-  EXPECT_EQ(wam.linkGeometry().back().shapes.size(), 4u);
+  EXPECT_NEAR(wam.linkGeometry()[1].inertial.mass_kg, 10.77, 1e-9);
+  // Torque and speed limits come with the joints.
+  EXPECT_DOUBLE_EQ(wam.joints()[0].effort_nm, 60.0);
+  EXPECT_DOUBLE_EQ(wam.joints()[6].velocity_rad_s, 3.0);
 }
 
 TEST(CollisionGeometry, StraightUpTheUpperArmStandsAboveTheShoulder) {
@@ -66,7 +76,7 @@ TEST(CollisionGeometry, TheToolPlateShapesFollowForwardKinematics) {
     // In the plate's own frame the finger is where the URDF puts it.
     EXPECT_TRUE((wam.tipOffset().inverse() * finger.origin)
                     .translation()
-                    .isApprox(Eigen::Vector3d(0.0, -0.04, 0.12), 1e-12));
+                    .isApprox(Eigen::Vector3d(0.0, -0.05, 0.12), 1e-12));
     // The base column does not move with the joints.
     EXPECT_TRUE(
         poses.front().isApprox(mount * wam.linkGeometry().front().shapes.front().origin, 1e-12));

@@ -91,6 +91,33 @@ TEST(CollisionWorld, RejectsDegenerateHullsAndBadBoxes) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+TEST(CollisionWorld, AnAllowedContactIsIgnoredAndARemovedObstacleIsGone) {
+  const RobotModel wam = RobotModel::barrettWam();
+  const Eigen::VectorXd q = q7(0, 1.6, 0, 1.0, 0, 0, 0);  // through the table
+  CollisionWorld world = tableOnly();
+  std::string what;
+  ASSERT_TRUE(world.armCollides(wam, q, &what));
+  const std::string link = what.substr(0, what.find(" vs "));
+  // Allowing one link leaves the others (the hand goes through the table with several).
+  CollisionWorld allowed = world;
+  for (const auto& g : wam.linkGeometry()) allowed.allowContact(g.link, "table");
+  EXPECT_FALSE(allowed.armCollides(wam, q, &what)) << what;
+  CollisionWorld one = world;
+  one.allowContact(link, "table");
+  std::string other;
+  if (one.armCollides(wam, q, &other)) EXPECT_EQ(other.find(link + " vs"), std::string::npos);
+  EXPECT_TRUE(world.armCollides(wam, q));  // the original is unchanged
+  // add() appends, remove() takes away by name.
+  CollisionWorld two;
+  two.add(world);
+  two.add(two);
+  EXPECT_EQ(two.size(), 2);
+  EXPECT_TRUE(two.remove("table"));
+  EXPECT_EQ(two.size(), 1);
+  EXPECT_FALSE(two.remove("nothing"));
+  EXPECT_THROW(two.allowContact("", "table"), std::invalid_argument);
+}
+
 TEST(PathPlanner, FreeStraightSegmentIsReturnedDirectly) {
   const RobotModel wam = RobotModel::barrettWam();
   const CollisionWorld world = tableOnly();

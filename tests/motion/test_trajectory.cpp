@@ -112,5 +112,44 @@ TEST(TimeParametrize, ARepeatedWaypointTakesNoTimeAndBadInputThrows) {
   EXPECT_THROW(bad.validate(2), std::invalid_argument);
 }
 
+// A dense path (a contact segment's steps) is traversed in one motion, with no stop between
+// samples: far quicker than stopping at each, every joint within its limits, and the TCP's
+// speed bound (given as the path's length) kept.
+TEST(TimeAlongPath, OneMotionWithinTheLimitsAndTheCartesianSpeed) {
+  std::vector<Eigen::VectorXd> path;
+  for (int i = 0; i <= 30; ++i) path.push_back(vec({0.01 * i, -0.005 * i}));  // 31 samples
+  const TimingOptions o = unitLimits(2, 1.0, 2.0);
+  const TimedTrajectory stop_and_go = timeParametrize(path, o);
+  const TimedTrajectory one = timeAlongPath(path, o);
+  EXPECT_LT(one.durationS(), 0.5 * stop_and_go.durationS());
+  // Joint 0 moves 0.3 rad: a triangle at a = 2 (0.3 < v²/a = 0.5): T = 2·sqrt(0.3 / 2).
+  EXPECT_NEAR(one.durationS(), 2.0 * std::sqrt(0.3 / 2.0), 1e-3);
+  EXPECT_EQ(one.q.front(), path.front());
+  EXPECT_EQ(one.q.back(), path.back());
+  ASSERT_EQ(one.waypoint_t_s.size(), 2u);
+  for (std::size_t k = 1; k < one.q.size(); ++k) {
+    const double dt = one.t_s[k] - one.t_s[k - 1];
+    ASSERT_GT(dt, 0.0);
+    EXPECT_LE(std::abs(one.q[k][0] - one.q[k - 1][0]) / dt, 1.0 + 1e-6) << k;
+  }
+  // A TCP speed of 0.05 m/s over a 0.3 m path: at least 6 s.
+  const TimedTrajectory slow = timeAlongPath(path, o, 0.3, 0.05, 1.0);
+  EXPECT_GT(slow.durationS(), 6.0);
+  EXPECT_LT(slow.durationS(), 6.2);
+  EXPECT_THROW(timeAlongPath({}, o), std::invalid_argument);
+  EXPECT_THROW(timeAlongPath(path, o, -1.0), std::invalid_argument);
+  // A single sample takes no time.
+  EXPECT_EQ(timeAlongPath({path.front()}, o).durationS(), 0.0);
+}
+
+TEST(TimingOptionsFor, TheWamsUrdfVelocitiesAndTwiceThemAsAccelerations) {
+  const TimingOptions o = timingOptionsFor(kinematics::RobotModel::barrettWam());
+  ASSERT_EQ(o.max_velocity_rad_s.size(), 7u);
+  EXPECT_DOUBLE_EQ(o.max_velocity_rad_s[0], 2.0);
+  EXPECT_DOUBLE_EQ(o.max_velocity_rad_s[6], 3.0);
+  EXPECT_DOUBLE_EQ(o.max_acceleration_rad_s2[6], 6.0);
+  EXPECT_NO_THROW(o.validate(7));
+}
+
 }  // namespace
 }  // namespace tableclear::motion

@@ -45,6 +45,8 @@ struct ChainJoint {
                          ///< base link's frame for the first joint
   Eigen::Vector3d axis;  ///< unit rotation axis in the joint frame
   JointLimits limits;
+  double effort_nm = 0.0;       ///< <limit effort>: torque limit, N m (0: not given)
+  double velocity_rad_s = 0.0;  ///< <limit velocity>: speed limit, rad/s (0: not given)
 };
 
 /// A collision primitive of a link (a URDF <collision> element): what motion planning checks
@@ -60,13 +62,29 @@ struct CollisionShape {
   Pose origin = Pose::Identity();
 };
 
-/// The collision shapes of one link of the chain, base link to tip link.
+/// A link's mass properties (a URDF <inertial> element), for simulating the arm.
+struct LinkInertial {
+  double mass_kg = 0.0;
+  /// Centre of mass and principal-or-not axes of `inertia`, in the frame the link moves with.
+  Pose origin = Pose::Identity();
+  /// Inertia tensor about the centre of mass in `origin`'s axes, kg m².
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+};
+
+/// The collision shapes of one link: the chain's links base to tip, then the *tool* links — the
+/// links fixed (through fixed joints only) below the tip link, e.g. a gripper's palm and
+/// fingers. Tool links move with the tip; motion planning checks them like any link, and a
+/// simulator that models its own actuated gripper replaces them (sim/world.hpp).
 struct LinkGeometry {
   std::string link;  ///< URDF link name
   /// The frame it moves with: −1 the base link (the mount), k the frame of joint k (0-based)
   /// rotated by q_k — the link that joint moves.
   int frame = -1;
+  bool tool = false;  ///< a link fixed below the tip link
   std::vector<CollisionShape> shapes;
+  /// From the URDF's <inertial>, when the link has one (and a positive mass).
+  bool has_inertial = false;
+  LinkInertial inertial;
 };
 
 /// The gripper's tool centre point on the WAM: 0.12 m past the tool plate along the plate's +z,

@@ -47,6 +47,16 @@ class CollisionWorld {
   void addTableSlab(double x_min, double x_max, double y_min, double y_max,
                     const std::string& name = "table");
 
+  /// Lets arm link `link` touch obstacle `obstacle` in every later check (the contact an
+  /// action makes on purpose: a finger and the object it pushes or grasps). Names need not
+  /// exist yet. \throws std::invalid_argument for an empty name.
+  void allowContact(const std::string& link, const std::string& obstacle);
+  /// Appends every obstacle (and allowed contact) of `other`.
+  void add(const CollisionWorld& other);
+  /// Removes the obstacle called `name` (e.g. an object the gripper now carries); false when
+  /// there is none.
+  bool remove(const std::string& name);
+
   int size() const;
   const std::string& name(int index) const;
 
@@ -70,6 +80,13 @@ class CollisionWorld {
 bool segmentCollides(const kinematics::RobotModel& robot, const CollisionWorld& world,
                      const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, double resolution_rad,
                      std::string* what = nullptr);
+
+/// True when some straight segment of `path` (consecutive configurations) collides, checked
+/// as segmentCollides does; `what` then names the first collision and `failed_index` (when
+/// given) the index of the segment's first configuration.
+bool pathCollides(const kinematics::RobotModel& robot, const CollisionWorld& world,
+                  const std::vector<Eigen::VectorXd>& path, double resolution_rad,
+                  std::string* what = nullptr, int* failed_index = nullptr);
 
 struct PathPlannerOptions {
   /// Largest joint-space step (Euclidean norm of Δq, rad) between checked configurations.

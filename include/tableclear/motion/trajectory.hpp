@@ -12,6 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/kinematics/robot_model.hpp"
+
 namespace tableclear::motion {
 
 struct TimingOptions {
@@ -28,6 +30,11 @@ struct TimingOptions {
 /// wrist — chosen, not taken from a data sheet.
 TimingOptions wamTimingOptions();
 
+/// The limits of any arm: each joint's URDF <limit velocity> (1 rad/s where the URDF gives
+/// none) and an acceleration of twice that per second (full speed in 0.5 s) — chosen, as the
+/// URDF has no acceleration limits. For the WAM: 4, 4, 4, 4, 5, 5, 6 rad/s².
+TimingOptions timingOptionsFor(const kinematics::RobotModel& robot);
+
 /// A joint trajectory: q[i] at time t_s[i], t_s[0] = 0, increasing; the last sample is the
 /// path's last waypoint.
 struct TimedTrajectory {
@@ -43,5 +50,19 @@ struct TimedTrajectory {
 ///   values, or invalid options.
 TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
                                 const TimingOptions& options);
+
+/// A densely sampled path (a contact segment: one configuration per Cartesian step of ≤ 1 cm)
+/// traversed without stopping: one rest-to-rest trapezoid on the path parameter u ∈ [0, n]
+/// (piece i = [i, i + 1], joints linear in u on each piece), its peak speed and acceleration
+/// bounded so that every joint on every piece keeps its limits, and — when `max_speed_mps`
+/// and `max_accel_mps2` are positive — so that a path `length_m` long (the TCP's travel,
+/// spread evenly over the pieces) keeps a Cartesian speed and acceleration. The acceleration
+/// at the joins of the pieces (u̇² times the change of direction) is not bounded: it is small
+/// where the pieces follow a smooth curve, as the steps of a straight TCP line do.
+/// `waypoint_t_s` holds the start and the end only.
+/// \throws as timeParametrize; std::invalid_argument for a negative length or speed.
+TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
+                              const TimingOptions& options, double length_m = 0.0,
+                              double max_speed_mps = 0.0, double max_accel_mps2 = 0.0);
 
 }  // namespace tableclear::motion

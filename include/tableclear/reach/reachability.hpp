@@ -4,17 +4,21 @@
 /// action must have an inverse-kinematics solution within the joint limits, each seeded from the
 /// previous one, starting from the arm's current configuration. A two-finger grasp is symmetric,
 /// so the whole action may also be done with the gripper turned by π about its approach axis;
-/// both are tried. ArmOracle answers the planner's backtracking with it.
+/// both are tried. ArmOracle answers the planner's backtracking with it. With
+/// MotionOptions::plan_paths (arm_motion.hpp) the check is the whole motion: collision-free
+/// free paths and contact segments along the straight line.
 
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "tableclear/core/object_model.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
+#include "tableclear/reach/arm_motion.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
 namespace tableclear::reach {
@@ -23,6 +27,7 @@ struct ReachOptions {
   kinematics::IkOptions ik;
   geometry::WaypointOptions waypoints;
   bool allow_flip = true;  ///< also try the gripper turned by π about its approach axis
+  MotionOptions motion;    ///< plan_paths: check the whole motion, not IK only
 };
 
 struct ActionReach {
@@ -30,10 +35,31 @@ struct ActionReach {
   bool flipped = false;                 ///< solved with the gripper turned by π
   std::vector<Eigen::VectorXd> joints;  ///< one configuration per waypoint, when reachable
   int failed_waypoint = -1;             ///< first waypoint without a solution (unflipped try)
-  std::string why;                      ///< e.g. "waypoint 3 (final): not reachable"
+  /// e.g. "no_ik: waypoint 3 (final): not reachable" — the reason (motionFailureName) first.
+  std::string why;
+  MotionFailure failure = MotionFailure::kNone;
+  /// With MotionOptions::plan_paths, when reachable: the executed motion, in order (for a
+  /// push, not the grasp after it, whose waypoints are checked by IK only).
+  std::vector<MotionSegment> segments;
+  int paths_planned = 0;        ///< free-segment planner calls (both tries, every IK goal)
+  int path_failures = 0;        ///< of those, without a path
+  std::vector<double> path_ms;  ///< time of each planner call
   int ik_calls = 0;
   double time_ms = 0.0;
 };
+
+/// An action's waypoints reached by the whole motion (arm_motion.hpp): for a grasp (3
+/// waypoints: approach, grasp, post-grasp) home → post-grasp, open, → approach → grasp, close,
+/// → post-grasp, → drop, open, → home; for a push (5: pre-push, pushing, midway, final,
+/// post-push) close, home → pre-push, → … → post-push, → home; `checked` (the grasp after a
+/// push) by IK only, seeded from the end of the push. `world` holds every obstacle but the
+/// fixed ones (the perceived objects); `target` names the object acted on in it.
+/// \pre options.motion.plan_paths
+ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkWorkspace& workspace,
+                            bool grasp, const std::vector<geometry::Waypoint>& waypoints,
+                            const std::vector<geometry::Waypoint>& checked,
+                            const motion::CollisionWorld& objects, const std::string& target,
+                            const Eigen::VectorXd& start, const ReachOptions& options);
 
 /// Solves the waypoints in order. \param[in] start configuration the arm starts from
 ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWorkspace& workspace,
@@ -46,8 +72,12 @@ ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWo
 class ArmOracle : public symbolic::ReachabilityOracle {
  public:
   /// Keeps references to `robot`, `result` and `table`: they must outlive the oracle.
+  /// \param[in] objects the perceived objects, as the state's (their hulls are the obstacles
+  ///   when options.motion.plan_paths; unused otherwise)
+  /// \param[in] start where the arm is (empty: its home)
   ArmOracle(const kinematics::RobotModel& robot, const geometry::StateResult& result,
-            const TablePlane& table, ReachOptions options = {});
+            const TablePlane& table, ReachOptions options = {},
+            const std::vector<ObjectModel>& objects = {}, Eigen::VectorXd start = {});
 
   bool reachable(const symbolic::State& state, const symbolic::Action& action,
                  std::string* why) override;
@@ -55,6 +85,10 @@ class ArmOracle : public symbolic::ReachabilityOracle {
   /// The answer to the last query (joint waypoints when reachable).
   const ActionReach& last() const { return last_; }
   int queries() const { return queries_; }
+  /// Free-segment path planning over all queries (MotionOptions::plan_paths).
+  int pathsPlanned() const { return paths_planned_; }
+  int pathFailures() const { return path_failures_; }
+  const std::vector<double>& pathMs() const { return path_ms_; }
   double ikTimeMs() const { return ik_ms_; }
 
  private:
@@ -63,9 +97,15 @@ class ArmOracle : public symbolic::ReachabilityOracle {
   const TablePlane& table_;
   ReachOptions options_;
   kinematics::IkWorkspace workspace_;
+  Eigen::VectorXd start_;
+  motion::CollisionWorld objects_;  ///< the perceived hulls (plan_paths only)
+  std::vector<std::string> names_;  ///< obstacle name of each state object
   ActionReach last_;
   int queries_ = 0;
   double ik_ms_ = 0.0;
+  int paths_planned_ = 0;
+  int path_failures_ = 0;
+  std::vector<double> path_ms_;
 };
 
 }  // namespace tableclear::reach
