@@ -61,8 +61,8 @@ tableclear_test(test_perception
   LIBS tableclear_perception tableclear_geometry tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_perception tableclear)
 tableclear_test(test_sim
-  SOURCES sim/test_world.cpp
-  LIBS tableclear_sim tableclear_geometry tableclear_core)
+  SOURCES sim/test_world.cpp sim/test_arm.cpp
+  LIBS tableclear_sim tableclear_kinematics tableclear_geometry tableclear_core)
 tableclear_test(test_report
   SOURCES report/test_report.cpp report/test_render_cli.cpp
   LIBS tableclear_report nlohmann_json::nlohmann_json)

@@ -1,6 +1,7 @@
 add_library(tableclear_sim
   world.cpp
   model_builder.cpp
+  arm.cpp
   offscreen.cpp
   mujoco_errors.cpp)
 add_library(tableclear::sim ALIAS tableclear_sim)
@@ -9,7 +10,7 @@ target_include_directories(tableclear_sim PUBLIC
 # MuJoCo and OSMesa stay inside this module's .cpp files: public headers speak Eigen and our
 # types (tableclear/sim/world.hpp holds the World by pimpl).
 target_link_libraries(tableclear_sim
-  PUBLIC tableclear_core tableclear_geometry
+  PUBLIC tableclear_core tableclear_geometry tableclear_kinematics
   PRIVATE mujoco::mujoco ${TABLECLEAR_OSMESA_LIBRARY} tableclear_warnings)
 target_include_directories(tableclear_sim PRIVATE ${TABLECLEAR_OSMESA_INCLUDE_DIR})
 set_target_properties(tableclear_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -10,6 +10,7 @@
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/mesh.hpp"
+#include "tableclear/kinematics/robot_model.hpp"
 
 namespace tableclear::sim::detail {
 namespace {
@@ -95,6 +96,7 @@ std::string friction(double sliding) {
 
 std::string objectBodyName(int index) { return "obj" + std::to_string(index); }
 std::string objectTextureName(int index) { return "tex_obj" + std::to_string(index); }
+std::string armJointName(int index) { return "arm_j" + std::to_string(index); }
 
 Pose homePose(const Scene& scene, const SimOptions& options) {
   Pose home = Pose::Identity();
@@ -110,7 +112,9 @@ namespace {
 void writeHeader(Xml& x, const Scene& scene, const SimOptions& opt) {
   const Camera& cam = scene.camera;
   x << "<mujoco model=\"tableclear\">\n";
-  x << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n";
+  // The arm's bodies carry explicit <inertial>s (the URDF's), which "true" would override.
+  x << "  <compiler angle=\"radian\" inertiafromgeom=\"" << (opt.arm.robot ? "auto" : "true")
+    << "\"/>\n";
   x << "  <option";
   x.attr("timestep", opt.timestep_s);
   x << " integrator=\"Euler\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 -9.81\"/>\n";
@@ -263,23 +267,29 @@ void writeBin(Xml& x, const Scene& scene, const SimOptions& opt) {
   }
 }
 
-/// The gripper: a free body welded to a mocap target (both start at home), fingers on slide
-/// joints.
-void writeGripper(Xml& x, const Scene& scene, const SimOptions& opt) {
+/// Arm mode: contype 2, conaffinity 1. MuJoCo collides two geoms when either one's contype
+/// shares a bit with the other's conaffinity: 2 & 1 = 0 between two arm geoms, while the scene's
+/// contype 1 meets an arm geom's conaffinity 1. So arm geoms collide with everything but one
+/// another. Rendered with the scene (group 0) unless ArmSimOptions::visible_to_camera is false.
+void armGeomAttributes(Xml& x, const SimOptions& opt) {
+  x << " group=\"" << (opt.arm.visible_to_camera ? 0 : kGroupGripper)
+    << "\" contype=\"2\" conaffinity=\"1\"";
+}
+
+/// The palm and the two fingers on slide joints, in the frame of the enclosing gripper body
+/// (the gripper frame), each line prefixed by `indent`.
+void writeGripperParts(Xml& x, const SimOptions& opt, const std::string& indent) {
   const auto& g = opt.gripper;
-  g.validate();
-  const Pose home = homePose(scene, opt);
+  const bool arm = opt.arm.robot != nullptr;
   const double travel = 0.5 * (g.opening_m - g.closing_m);
   const double finger_y = 0.5 * (g.opening_m + g.finger_width_m);
   const double palm_h = g.height_m - g.finger_height_m;
-  x << "    <body name=\"" << kGripperTarget << "\" mocap=\"true\"";
-  x.pose(home);
-  x << "/>\n";
-  x << "    <body name=\"" << kGripperBody << "\"";
-  x.pose(home);
-  x << ">\n      <joint name=\"gripper_free\" type=\"free\"/>\n";
-  x << "      <geom name=\"palm\" type=\"box\" rgba=\"0.2 0.2 0.2 1\" group=\"" << kGroupGripper
-    << "\"";
+  x << indent << "<geom name=\"" << kPalmGeom << "\" type=\"box\" rgba=\"0.2 0.2 0.2 1\"";
+  if (arm) {
+    armGeomAttributes(x, opt);
+  } else {
+    x << " group=\"" << kGroupGripper << "\"";
+  }
   x.attr("size",
          Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.opening_m + g.finger_width_m, 0.5 * palm_h));
   x.attr("pos", Eigen::Vector3d(0, 0, -0.5 * (g.finger_height_m + palm_h)));
@@ -287,17 +297,193 @@ void writeGripper(Xml& x, const Scene& scene, const SimOptions& opt) {
   x << "/>\n";
   for (int side : {1, -1}) {
     const std::string name = side > 0 ? kFingerLeft : kFingerRight;
-    x << "      <body name=\"" << name << "\"";
+    x << indent << "<body name=\"" << name << "\"";
     x.attr("pos", Eigen::Vector3d(0, side * finger_y, 0));
-    x << ">\n        <joint name=\"" << name << "\" type=\"slide\" limited=\"true\" damping=\"50\"";
+    x << ">\n"
+      << indent << "  <joint name=\"" << name
+      << "\" type=\"slide\" limited=\"true\" damping=\"50\"";
     x.attr("axis", Eigen::Vector3d(0, -side, 0));  // positive joint motion closes
     x << " range=\"0 " << travel << "\"/>\n";
-    x << "        <geom name=\"" << name
-      << "\" type=\"box\" rgba=\"0.3 0.3 0.3 1\" condim=\"4\" group=\"" << kGroupGripper << "\"";
+    x << indent << "  <geom name=\"" << name
+      << "\" type=\"box\" rgba=\"0.3 0.3 0.3 1\" condim=\"4\"";
+    if (arm) {
+      armGeomAttributes(x, opt);  // the fingers do not collide with the arm's links either
+    } else {
+      x << " group=\"" << kGroupGripper << "\"";
+    }
     x.attr("size",
            Eigen::Vector3d(0.5 * g.depth_m, 0.5 * g.finger_width_m, 0.5 * g.finger_height_m));
     x.attr("mass", opt.finger_mass_kg).attr("friction", friction(opt.finger_friction));
-    x << "/>\n      </body>\n";
+    x << "/>\n" << indent << "</body>\n";
+  }
+}
+
+/// The floating gripper: a free body welded to a mocap target (both start at home), fingers on
+/// slide joints.
+void writeGripper(Xml& x, const Scene& scene, const SimOptions& opt) {
+  opt.gripper.validate();
+  const Pose home = homePose(scene, opt);
+  x << "    <body name=\"" << kGripperTarget << "\" mocap=\"true\"";
+  x.pose(home);
+  x << "/>\n";
+  x << "    <body name=\"" << kGripperBody << "\"";
+  x.pose(home);
+  x << ">\n      <joint name=\"gripper_free\" type=\"free\"/>\n";
+  writeGripperParts(x, opt, "      ");
+  x << "    </body>\n";
+}
+
+/// Mass, centre of mass and inertia about it, all in one body's frame.
+struct MassProperties {
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+
+  /// Adds a part of mass m, centre c and inertia I (about c, body axes): the parallel-axis sum.
+  void add(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& inertia_c) {
+    if (!(m > 0.0)) return;
+    const double total = mass + m;
+    const Eigen::Vector3d new_com = (mass * com + m * c) / total;
+    auto shifted = [&new_com](double mm, const Eigen::Vector3d& p, const Eigen::Matrix3d& i) {
+      const Eigen::Vector3d d = p - new_com;
+      return Eigen::Matrix3d(
+          i + mm * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+    };
+    inertia = shifted(mass, com, inertia) + shifted(m, c, inertia_c);
+    com = new_com;
+    mass = total;
+  }
+};
+
+/// A solid collision shape at kArmLinkDensity: mass and inertia about its centre, shape axes.
+void solidShape(const kinematics::CollisionShape& s, double* mass, Eigen::Matrix3d* inertia) {
+  using Type = kinematics::CollisionShape::Type;
+  const double rho = kArmLinkDensity;
+  Eigen::Vector3d diag = Eigen::Vector3d::Zero();
+  if (s.type == Type::kSphere) {
+    const double r = s.size.x();
+    *mass = rho * 4.0 / 3.0 * M_PI * r * r * r;
+    diag.setConstant(0.4 * *mass * r * r);
+  } else if (s.type == Type::kBox) {
+    const Eigen::Vector3d l = s.size;
+    *mass = rho * l.x() * l.y() * l.z();
+    diag = *mass / 12.0 *
+           Eigen::Vector3d(l.y() * l.y() + l.z() * l.z(), l.x() * l.x() + l.z() * l.z(),
+                           l.x() * l.x() + l.y() * l.y());
+  } else {
+    const double r = s.size.x();
+    const double h = s.size.z();
+    *mass = rho * M_PI * r * r * h;
+    const double side = *mass * (3.0 * r * r + h * h) / 12.0;
+    diag = Eigen::Vector3d(side, side, 0.5 * *mass * r * r);
+  }
+  *inertia = diag.asDiagonal();
+}
+
+/// The mass properties of the links that move with frame `frame` (tool links excluded): each
+/// link's URDF <inertial> when it has one, else its collision shapes as solids of
+/// kArmLinkDensity; several links of one frame are summed (parallel axes).
+MassProperties frameMass(const kinematics::RobotModel& robot, int frame) {
+  MassProperties mp;
+  for (const kinematics::LinkGeometry& link : robot.linkGeometry()) {
+    if (link.frame != frame || link.tool) continue;
+    if (link.has_inertial) {
+      const Eigen::Matrix3d r = link.inertial.origin.linear();
+      mp.add(link.inertial.mass_kg, link.inertial.origin.translation(),
+             r * link.inertial.inertia * r.transpose());
+      continue;
+    }
+    for (const kinematics::CollisionShape& s : link.shapes) {
+      double m = 0.0;
+      Eigen::Matrix3d i = Eigen::Matrix3d::Zero();
+      solidShape(s, &m, &i);
+      const Eigen::Matrix3d r = s.origin.linear();
+      mp.add(m, s.origin.translation(), r * i * r.transpose());
+    }
+  }
+  return mp;
+}
+
+/// The collision shapes of the (non-tool) links of frame `frame` as geoms; each is recorded in
+/// built->arm_geoms with its link.
+void writeLinkGeoms(Xml& x, const kinematics::RobotModel& robot, int frame, const SimOptions& opt,
+                    const std::string& indent, BuiltModel* built) {
+  using Type = kinematics::CollisionShape::Type;
+  for (const kinematics::LinkGeometry& link : robot.linkGeometry()) {
+    if (link.frame != frame || link.tool) continue;
+    for (const kinematics::CollisionShape& s : link.shapes) {
+      const std::string name = "arm_geom" + std::to_string(built->arm_geoms.size());
+      built->arm_geoms.push_back({name, link.link});
+      x << indent << "<geom name=\"" << name << "\"";
+      if (s.type == Type::kSphere) {
+        x << " type=\"sphere\"";
+        x.attr("size", s.size.x());
+      } else if (s.type == Type::kBox) {
+        x << " type=\"box\"";
+        x.attr("size", Eigen::Vector3d(0.5 * s.size));
+      } else {
+        x << " type=\"cylinder\" size=\"" << s.size.x() << ' ' << 0.5 * s.size.z() << '"';
+      }
+      x.pose(s.origin);
+      x << " rgba=\"0.6 0.6 0.62 1\"";
+      armGeomAttributes(x, opt);
+      x.attr("friction", friction(opt.object_friction));
+      x << "/>\n";
+    }
+  }
+}
+
+/// One moving body of the arm: joint k's hinge, its mass properties, its links' geoms.
+void writeArmJointBody(Xml& x, const kinematics::RobotModel& robot, int k, const SimOptions& opt,
+                       const std::string& indent, BuiltModel* built) {
+  const kinematics::ChainJoint& j = robot.joints()[static_cast<size_t>(k)];
+  x << indent << "<body name=\"arm_link" << k << "\"";
+  x.pose(j.origin);
+  x << ">\n" << indent << "  <joint name=\"" << armJointName(k) << "\" type=\"hinge\"";
+  x.attr("axis", j.axis);
+  x << " limited=\"true\" range=\"" << j.limits.lower << ' ' << j.limits.upper << '"';
+  x.attr("damping", opt.arm.joint_damping).attr("armature", kArmArmature);
+  x << "/>\n";
+  MassProperties mp = frameMass(robot, k);
+  if (!(mp.mass > 0.0)) {
+    // A body with neither an <inertial> nor shapes: a token mass, so that MuJoCo accepts it.
+    mp.mass = 1e-3;
+    mp.com.setZero();
+    mp.inertia = 1e-6 * Eigen::Matrix3d::Identity();
+    built->notes.push_back("arm: joint '" + j.name +
+                           "' moves no link with mass or shapes: given 1 g");
+  }
+  const Eigen::Matrix3d& i = mp.inertia;
+  x << indent << "  <inertial";
+  x.attr("pos", mp.com).attr("mass", mp.mass);
+  x << " fullinertia=\"" << i(0, 0) << ' ' << i(1, 1) << ' ' << i(2, 2) << ' ' << i(0, 1) << ' '
+    << i(0, 2) << ' ' << i(1, 2) << "\"/>\n";
+  writeLinkGeoms(x, robot, k, opt, indent + "  ", built);
+}
+
+/// The arm (SimOptions::arm.robot): a static base body at the mount, a chain of hinged bodies,
+/// and the simulator's gripper on the last at RobotModel::tipToTcp() (its frame the TCP).
+void writeArm(Xml& x, const SimOptions& opt, BuiltModel* built) {
+  opt.gripper.validate();
+  const kinematics::RobotModel& robot = *opt.arm.robot;
+  x << "    <body name=\"arm_base\"";
+  x.pose(robot.mount());
+  x << ">\n";
+  writeLinkGeoms(x, robot, -1, opt, "      ", built);
+  std::string indent = "      ";
+  for (int k = 0; k < robot.dof(); ++k) {
+    writeArmJointBody(x, robot, k, opt, indent, built);
+    indent += "  ";
+  }
+  x << indent << "<body name=\"" << kGripperBody << "\"";
+  x.pose(robot.tipToTcp());
+  x << ">\n";
+  writeGripperParts(x, opt, indent + "  ");
+  built->arm_geoms.push_back({kPalmGeom, kPalmLinkName});
+  x << indent << "</body>\n";
+  for (int k = robot.dof() - 1; k >= 0; --k) {
+    indent.resize(indent.size() - 2);
+    x << indent << "</body>\n";
   }
   x << "    </body>\n";
 }
@@ -421,8 +607,10 @@ void writeChessboard(Xml& x, const ChessboardTarget& b) {
 
 /// The weld of the gripper to its mocap target and the fingers' motors.
 void writeEqualityAndActuators(Xml& x, const SimOptions& opt) {
-  x << "  <equality>\n    <weld name=\"gripper_weld\" body1=\"" << kGripperBody << "\" body2=\""
-    << kGripperTarget << "\" solref=\"0.02 1\"/>\n  </equality>\n";
+  if (!opt.arm.robot) {
+    x << "  <equality>\n    <weld name=\"gripper_weld\" body1=\"" << kGripperBody << "\" body2=\""
+      << kGripperTarget << "\" solref=\"0.02 1\"/>\n  </equality>\n";
+  }
   x << "  <actuator>\n";
   for (const char* name : {kActuatorLeft, kActuatorRight}) {
     x << "    <motor name=\"" << name << "\" joint=\""
@@ -450,7 +638,11 @@ BuiltModel buildModel(const Scene& scene, const SimOptions& opt) {
   writeLightAndCamera(x, scene, cam_pose);
   writeFloorAndTable(x, scene, opt);
   writeBin(x, scene, opt);
-  writeGripper(x, scene, opt);
+  if (opt.arm.robot) {
+    writeArm(x, opt, &built);
+  } else {
+    writeGripper(x, scene, opt);
+  }
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
     writeObject(x, scene.objects[static_cast<size_t>(i)], i, hull_vertices[static_cast<size_t>(i)],
                 opt, &built);

@@ -1,7 +1,7 @@
 #pragma once
 /// \file model_builder.hpp
-/// (internal) The MJCF text of a World: table, bin, objects, gripper, camera. No MuJoCo types
-/// here, so the text can be built and inspected without compiling it.
+/// (internal) The MJCF text of a World: table, bin, objects, gripper (or arm), camera. No MuJoCo
+/// types here, so the text can be built and inspected without compiling it.
 
 #include <string>
 #include <vector>
@@ -38,9 +38,40 @@ inline constexpr int kMaxMeshSpheres = 256;
 
 std::string objectBodyName(int index);
 
+/// Arm mode (SimOptions::arm.robot) replaces the mocap target, the free gripper body and the
+/// weld by a body chain: "arm_base" (static, at RobotModel::mount(), the base link's shapes),
+/// then per chain joint k a body "arm_link<k>" at ChainJoint::origin with the hinge
+/// armJointName(k) (URDF axis and limits, ArmSimOptions::joint_damping, kArmArmature) and the
+/// collision shapes of the links of frame k as geoms (tool links skipped: the simulator's
+/// gripper replaces them). Each body's <inertial> (pos, mass, fullinertia in body axes) is the
+/// parallel-axis sum over its frame's links: a link's URDF <inertial> when it has one, else its
+/// shapes as solids of kArmLinkDensity (the WAM's tool plate, 64 g, joins link 7). The gripper
+/// body (kGripperBody: palm and fingers as in the floating gripper) is a child of the last link
+/// at RobotModel::tipToTcp(). Arm geoms, palm and fingers have contype 2 / conaffinity 1: they
+/// collide with the scene, never with one another; all are in group 0 (rendered) or, with
+/// ArmSimOptions::visible_to_camera false, kGroupGripper (hidden). The compiler's
+/// inertiafromgeom is "auto" (else the explicit inertials would be ignored); the floating
+/// gripper's model text is byte for byte what it was before the arm existed.
+std::string armJointName(int index);
+inline constexpr const char* kPalmGeom = "palm";
+/// The URDF link name reported for contacts of the simulator's palm (ArmContact::link).
+inline constexpr const char* kPalmLinkName = "gripper_palm";
+/// Armature of every arm joint, kg m²: a little rotor inertia on each dof keeps the wrist's
+/// tiny link inertias from making the mass matrix stiff.
+inline constexpr double kArmArmature = 0.01;
+/// Density of arm links without a URDF <inertial>, kg/m³ (their collision shapes' volume).
+inline constexpr double kArmLinkDensity = 1000.0;
+
+/// A geom of the arm that contacts are reported for (ArmContact): link geoms and the palm.
+struct ArmGeom {
+  std::string geom;  ///< MJCF geom name
+  std::string link;  ///< URDF link name (kPalmLinkName for the palm)
+};
+
 struct BuiltModel {
   std::string xml;
   std::vector<std::string> notes;  ///< e.g. "object 'x' (mesh) is simulated by its convex hull"
+  std::vector<ArmGeom> arm_geoms;  ///< arm mode only
 };
 
 /// The gripper's home pose: closing point at options.home_xyz from the robot base, approach

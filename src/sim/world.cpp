@@ -14,6 +14,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "arm.hpp"
 #include "model_builder.hpp"
 #include "mujoco_errors.hpp"
 #include "offscreen.hpp"
@@ -195,7 +196,15 @@ void ChessboardTarget::validate() const {
           "ChessboardTarget::square_m must be in (0.002, 1] m", square_m);
 }
 
+void ArmSimOptions::validate() const {
+  require(std::isfinite(servo_frequency_hz) && servo_frequency_hz > 0,
+          "ArmSimOptions::servo_frequency_hz must be > 0", servo_frequency_hz);
+  require(std::isfinite(joint_damping) && joint_damping >= 0,
+          "ArmSimOptions::joint_damping must be >= 0", joint_damping);
+}
+
 void SimOptions::validate() const {
+  arm.validate();
   gripper.validate();
   camera.validate();
   if (chessboard.enabled) chessboard.validate();
@@ -247,7 +256,8 @@ struct World::Impl {
   int act_left = -1;
   int act_right = -1;
   int camera = -1;
-  int chessboard_mocap = -1;  ///< SimOptions::chessboard only
+  int chessboard_mocap = -1;              ///< SimOptions::chessboard only
+  std::unique_ptr<detail::ArmServo> arm;  ///< SimOptions::arm.robot only
   Pose home = Pose::Identity();
   Pose commanded = Pose::Identity();  ///< where the gripper is told to be (before clamping)
   bool unstable = false;
@@ -303,6 +313,11 @@ struct World::Impl {
     data->ctrl[act_right] = u;
   }
 
+  int warningCount() const {
+    return data->warning[mjWARN_BADQACC].number + data->warning[mjWARN_BADQVEL].number +
+           data->warning[mjWARN_BADQPOS].number;
+  }
+
   /// One physics step with the gripper target at `desired`, kept within max_tracking_error_m
   /// of the gripper (a guarded move).
   void step(const Pose& desired) {
@@ -316,15 +331,28 @@ struct World::Impl {
     double* quat = data->mocap_quat + 4 * target_mocap;
     pos[0] = target.x(), pos[1] = target.y(), pos[2] = target.z();
     quat[0] = q.w(), quat[1] = q.x(), quat[2] = q.y(), quat[3] = q.z();
-    const int bad = data->warning[mjWARN_BADQACC].number + data->warning[mjWARN_BADQVEL].number +
-                    data->warning[mjWARN_BADQPOS].number;
+    const int bad = warningCount();
     mj_step(model, data);
-    if (data->warning[mjWARN_BADQACC].number + data->warning[mjWARN_BADQVEL].number +
-            data->warning[mjWARN_BADQPOS].number !=
-        bad) {
-      unstable = true;
-    }
+    if (warningCount() != bad) unstable = true;
   }
+
+  /// One physics step of the arm towards its commanded state (computed torque, ArmServo).
+  void armStep() {
+    const int bad = warningCount();
+    mj_step1(model, data);
+    arm->applyTorque(model, data);
+    mj_step2(model, data);
+    if (warningCount() != bad) unstable = true;
+  }
+
+  /// Arm scripts (executeArm): each step, then settle_after_s holding the last command.
+  void runArmScript(const std::vector<ArmMotion>& script, ArmTracking* tracking);
+  void runArmTrajectory(const ArmMotion& m, double script_t0, ArmTracking* tracking);
+  void holdArm(double seconds, double script_t0, ArmTracking* tracking);
+  /// push()/grasp()/executeArm's outcome: per-object before/after, moved, fell, in_bin.
+  void fillOutcome(const std::vector<ObjectPose>& before, ActionOutcome* out) const;
+  /// A grasp's status: kNotInBin unless the target ended in the bin (kDone outcomes only).
+  static void judgeGrasp(int target, ActionOutcome* out);
 
   void hold(double seconds) {
     const long n = std::lround(seconds / options.timestep_s);
@@ -473,8 +501,14 @@ World::Impl::Impl(const Scene& input, const SimOptions& opt) : scene(input), opt
     object_qpos.push_back(model->jnt_qposadr[model->body_jntadr[body]]);
   }
   gripper_body = id(mjOBJ_BODY, detail::kGripperBody);
-  gripper_qpos = model->jnt_qposadr[model->body_jntadr[gripper_body]];
-  target_mocap = model->body_mocapid[id(mjOBJ_BODY, detail::kGripperTarget)];
+  if (options.arm.robot) {
+    std::vector<std::string> names;
+    for (const auto& o : scene.objects) names.push_back(o.name);
+    arm = std::make_unique<detail::ArmServo>(model, options, built.arm_geoms, object_body, names);
+  } else {
+    gripper_qpos = model->jnt_qposadr[model->body_jntadr[gripper_body]];
+    target_mocap = model->body_mocapid[id(mjOBJ_BODY, detail::kGripperTarget)];
+  }
   act_left = id(mjOBJ_ACTUATOR, detail::kActuatorLeft);
   act_right = id(mjOBJ_ACTUATOR, detail::kActuatorRight);
   camera = id(mjOBJ_CAMERA, detail::kCamera);
@@ -490,18 +524,28 @@ World::Impl::Impl(const Scene& input, const SimOptions& opt) : scene(input), opt
   }
 
   // The arm holds its tool up: cancel the weight of the gripper's bodies (applied at their
-  // centres of mass), so the weld only has to follow the target.
-  for (const char* name : {detail::kGripperBody, detail::kFingerLeft, detail::kFingerRight}) {
-    const int b = id(mjOBJ_BODY, name);
-    data->xfrc_applied[6 * b + 2] = -model->opt.gravity[2] * model->body_mass[b];
+  // centres of mass), so the weld only has to follow the target. (A simulated arm carries its
+  // gripper's weight itself: qfrc_bias holds it.)
+  if (!arm) {
+    for (const char* name : {detail::kGripperBody, detail::kFingerLeft, detail::kFingerRight}) {
+      const int b = id(mjOBJ_BODY, name);
+      data->xfrc_applied[6 * b + 2] = -model->opt.gravity[2] * model->body_mass[b];
+    }
   }
 
   home = detail::homePose(scene, options);
   commanded = home;
   setFingers(true);  // parked closed, as a push needs them
   try {
+    if (arm) arm->place(data, arm->robot().home());
     mj_forward(model, data);
-    for (int k = 0; k < options.settle_steps; ++k) step(commanded);
+    for (int k = 0; k < options.settle_steps; ++k) {
+      if (arm) {
+        armStep();
+      } else {
+        step(commanded);
+      }
+    }
   } catch (const detail::MujocoError& e) {
     throw InputError(ExitCode::kInvalidContent,
                      "sim: MuJoCo failed while settling scene '" + scene.name + "': " + e.what());
@@ -530,6 +574,14 @@ ActionOutcome World::Impl::execute(const std::vector<Op>& ops, int target) {
     }
   }
   collectWarnings();
+  fillOutcome(before, &out);
+  out.sim_seconds = data->time - sim0;
+  out.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+void World::Impl::fillOutcome(const std::vector<ObjectPose>& before, ActionOutcome* out) const {
   const std::vector<ObjectPose> after = objects();
   for (size_t i = 0; i < after.size(); ++i) {
     ActionOutcome::Object o;
@@ -540,15 +592,86 @@ ActionOutcome World::Impl::execute(const std::vector<Op>& ops, int target) {
     o.placement_before = before[i].placement;
     o.placement_after = after[i].placement;
     const int index = static_cast<int>(i);
-    if (o.moved_m > options.moved_threshold_m) out.moved.push_back(index);
-    if (o.placement_after == Placement::kFell) out.fell.push_back(index);
-    if (o.placement_after == Placement::kInBin) out.in_bin.push_back(index);
-    out.objects.push_back(std::move(o));
+    if (o.moved_m > options.moved_threshold_m) out->moved.push_back(index);
+    if (o.placement_after == Placement::kFell) out->fell.push_back(index);
+    if (o.placement_after == Placement::kInBin) out->in_bin.push_back(index);
+    out->objects.push_back(std::move(o));
   }
-  out.sim_seconds = data->time - sim0;
-  out.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return out;
+}
+
+void World::Impl::judgeGrasp(int target, ActionOutcome* out) {
+  if (out->status != ActionStatus::kDone) return;
+  if (target < 0) {
+    out->status = ActionStatus::kNotInBin;
+    out->message = "no object on the table to grasp";
+  } else if (out->objects[static_cast<size_t>(target)].placement_after != Placement::kInBin) {
+    out->status = ActionStatus::kNotInBin;
+    out->message = "object '" + out->objects[static_cast<size_t>(target)].name + "' ended " +
+                   placementName(out->objects[static_cast<size_t>(target)].placement_after) +
+                   ", not in the bin";
+  }
+}
+
+// Arm scripts. A trajectory step is sampled at the physics step, t_k = min(k·dt, T), k = 0 … n,
+// n = ⌈T/dt⌉: q_d(t_k) is the interpolation, q̇_d(t_k) = (q_d(t_k) − q_d(t_{k−1}))/dt its backward
+// difference (0 at k = 0: a trajectory starts at rest) and q̈_d the forward difference of q̇_d.
+// Physics step k, from t_{k−1} to t_k, servoes on q_d(t_{k−1}), q̇_d(t_{k−1}) with the
+// feed-forward (q̇_d(t_k) − q̇_d(t_{k−1}))/dt: with MuJoCo's semi-implicit Euler that lands a
+// perfectly modelled arm on q_d(t_k) exactly (commanding q_d(t_k) instead would make the arm
+// run one step ahead, an error of dt·q̇ whatever the gains). After the step the arm holds its last
+// sample with q̇_d = q̈_d = 0 (a trajectory is expected to end at rest). Tracking errors and
+// contacts are observed after every physics step of the script (not of the settling after it).
+
+void World::Impl::runArmTrajectory(const ArmMotion& m, double script_t0, ArmTracking* tracking) {
+  const double dt = options.timestep_s;
+  const double total = m.t_s.back();
+  const long n = static_cast<long>(std::ceil(total / dt - 1e-9));
+  detail::TrajectorySampler sampler(m);
+  const int dof = arm->dof();
+  Eigen::VectorXd q(dof), q_next(dof), v = Eigen::VectorXd::Zero(dof), v_next(dof);
+  sampler.at(0.0, &q);
+  for (long k = 1; k <= n; ++k) {
+    sampler.at(std::min(static_cast<double>(k) * dt, total), &q_next);
+    v_next = (q_next - q) / dt;
+    arm->command(q, v, (v_next - v) / dt);
+    armStep();
+    arm->command(q_next, v_next, Eigen::VectorXd::Zero(dof));  // what q now is compared with
+    arm->observe(data, data->time - script_t0, tracking);
+    q.swap(q_next);
+    v.swap(v_next);
+  }
+  arm->command(m.q.back(), Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof));
+  tracking->motion_s += static_cast<double>(n) * dt;
+}
+
+void World::Impl::holdArm(double seconds, double script_t0, ArmTracking* tracking) {
+  arm->hold();
+  const long n = std::lround(seconds / options.timestep_s);
+  for (long k = 0; k < n; ++k) {
+    armStep();
+    if (tracking) arm->observe(data, data->time - script_t0, tracking);
+  }
+}
+
+void World::Impl::runArmScript(const std::vector<ArmMotion>& script, ArmTracking* tracking) {
+  const double t0 = data->time;
+  for (const ArmMotion& m : script) {
+    arm->beginStep(m.label);
+    switch (m.kind) {
+      case ArmMotion::Kind::kTrajectory:
+        runArmTrajectory(m, t0, tracking);
+        break;
+      case ArmMotion::Kind::kOpenFingers:
+      case ArmMotion::Kind::kCloseFingers:
+        setFingers(m.kind == ArmMotion::Kind::kCloseFingers);
+        holdArm(m.seconds, t0, tracking);
+        break;
+      case ArmMotion::Kind::kHold:
+        holdArm(m.seconds, t0, tracking);
+        break;
+    }
+  }
+  holdArm(options.settle_after_s, t0, nullptr);
 }
 
 World::World(const Scene& scene, const SimOptions& options)
@@ -557,7 +680,13 @@ World::~World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
+namespace {
+constexpr const char* kUseExecuteArm =
+    "the world simulates an arm: use executeArm (the arm needs joint trajectories)";
+}  // namespace
+
 ActionOutcome World::push(const std::vector<geometry::Waypoint>& waypoints) {
+  if (impl_->arm) throw std::logic_error("World::push: " + std::string(kUseExecuteArm));
   checkWaypoints(waypoints, 5, "push");
   const SimOptions& o = impl_->options;
   std::vector<Op> ops;
@@ -574,6 +703,7 @@ ActionOutcome World::push(const std::vector<geometry::Waypoint>& waypoints) {
 }
 
 ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {
+  if (impl_->arm) throw std::logic_error("World::grasp: " + std::string(kUseExecuteArm));
   checkWaypoints(waypoints, 3, "grasp");
   const SimOptions& o = impl_->options;
   const Pose& approach = waypoints[0].pose;
@@ -613,18 +743,57 @@ ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {
   ops.push_back(fingersOp(true, 0.0));
   ops.push_back(holdOp(o.settle_after_s));
   ActionOutcome out = impl_->execute(ops, target);
-  if (out.status == ActionStatus::kDone) {
-    if (target < 0) {
-      out.status = ActionStatus::kNotInBin;
-      out.message = "no object on the table to grasp";
-    } else if (out.objects[static_cast<size_t>(target)].placement_after != Placement::kInBin) {
-      out.status = ActionStatus::kNotInBin;
-      out.message = "object '" + out.objects[static_cast<size_t>(target)].name + "' ended " +
-                    placementName(out.objects[static_cast<size_t>(target)].placement_after) +
-                    ", not in the bin";
+  Impl::judgeGrasp(target, &out);
+  return out;
+}
+
+ActionOutcome World::executeArm(const std::vector<ArmMotion>& script, bool grasp,
+                                const Eigen::Vector3d& target_xyz) {
+  Impl& w = *impl_;
+  if (!w.arm) {
+    throw std::logic_error("World::executeArm: the world has no arm (SimOptions::arm.robot)");
+  }
+  detail::checkArmScript(script, w.arm->dof());
+  if (!target_xyz.allFinite()) {
+    throw std::invalid_argument("World::executeArm: target_xyz " + vec3(target_xyz) +
+                                " is not finite");
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double sim0 = w.data->time;
+  ActionOutcome out;
+  const std::vector<ObjectPose> before = w.objects();
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < before.size(); ++i) {
+    if (before[i].placement != Placement::kOnTable) continue;
+    const double d = (before[i].com - target_xyz).norm();
+    if (d < best) best = d, out.target = static_cast<int>(i);
+  }
+  const double planned = detail::armScriptDuration(script);
+  if (planned > w.options.max_action_sim_s) {
+    out.status = ActionStatus::kTimeLimit;
+    out.message = "the motion would take " + std::to_string(planned) +
+                  " s, more than max_action_sim_s = " + std::to_string(w.options.max_action_sim_s);
+  } else {
+    w.unstable = false;
+    w.runArmScript(script, &out.arm);
+    if (w.unstable) {
+      out.status = ActionStatus::kUnstable;
+      out.message = "the simulation diverged (MuJoCo reset its state): poses are not physical";
     }
   }
+  w.collectWarnings();
+  w.fillOutcome(before, &out);
+  if (grasp) Impl::judgeGrasp(out.target, &out);
+  out.sim_seconds = w.data->time - sim0;
+  out.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
+}
+
+bool World::hasArm() const { return impl_->arm != nullptr; }
+
+Eigen::VectorXd World::armConfiguration() const {
+  return impl_->arm ? impl_->arm->configuration(impl_->data) : Eigen::VectorXd();
 }
 
 void World::render(DepthFrame* depth, RgbImage* rgb) {

@@ -55,6 +55,7 @@
 #include "tableclear/core/scene.hpp"
 #include "tableclear/geometry/gripper.hpp"
 #include "tableclear/geometry/waypoints.hpp"
+#include "tableclear/kinematics/robot_model.hpp"
 
 namespace tableclear::sim {
 
@@ -95,8 +96,76 @@ struct ChessboardTarget {
 /// Height of the printed face above the board frame's origin (the black squares' top), m.
 inline constexpr double kChessboardFaceZ = 0.0021;
 
+/// The arm (issue 16): instead of the floating gripper, a serial arm built from a RobotModel
+/// (its URDF): one body per link of the chain, hinge joints with the URDF's axes and limits,
+/// each link's <inertial> mass and inertia (links without one get their collision shapes'
+/// volume at 1000 kg/m³), viscous joint damping, and the collision shapes of every chain link
+/// as geoms. The model's *tool* links (LinkGeometry::tool: the gripper fixed below the tip) are
+/// replaced by the simulator's actuated two-finger gripper (the same palm, fingers and force
+/// limits as the floating one), mounted on the tip link so that its frame is the robot's TCP
+/// (RobotModel::tipToTcp()). The arm stands at RobotModel::mount() and starts at
+/// RobotModel::home().
+///
+/// Control: computed torque, τ = M(q)·(q̈_d + K_p·e + K_d·ė) + c(q, q̇) (gravity and Coriolis,
+/// MuJoCo's qfrc_bias), e = q_d − q, with K_p = ω², K_d = 2ω (critically damped, ω = 2π ·
+/// servo_frequency_hz), each joint's torque clamped to its URDF effort limit (when given). So a
+/// blocked arm presses with at most its joints' torque limits, not arbitrarily hard.
+///
+/// Arm geoms never collide with each other (self-collision is motion planning's job); they
+/// collide with everything else. They are rendered like the scene (the camera sees the arm)
+/// unless `visible_to_camera` is false.
+struct ArmSimOptions {
+  /// The arm to simulate; null: the floating gripper (a free body welded to a mocap target).
+  std::shared_ptr<const kinematics::RobotModel> robot;
+  double servo_frequency_hz = 5.0;  ///< ω/2π of the computed-torque loop
+  double joint_damping = 1.0;       ///< viscous damping of every arm joint, N m s/rad
+  bool visible_to_camera = true;    ///< false: the arm is hidden from every render
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+/// One step of an arm script (World::executeArm).
+struct ArmMotion {
+  enum class Kind {
+    kTrajectory,    ///< follow t_s / q
+    kOpenFingers,   ///< command the fingers open, then wait `seconds`
+    kCloseFingers,  ///< command the fingers closed (grip_force_n), then wait `seconds`
+    kHold,          ///< hold the last commanded configuration for `seconds`
+  };
+  Kind kind = Kind::kHold;
+  /// Names the step in contact reports, e.g. "home -> pre-push".
+  std::string label;
+  /// kTrajectory: sample times (s, from 0, increasing) and joint configurations (robot dof),
+  /// linearly interpolated between samples; the desired velocity and acceleration are the
+  /// finite differences of that interpolation. The first sample should be where the previous
+  /// step ended.
+  std::vector<double> t_s;
+  std::vector<Eigen::VectorXd> q;
+  double seconds = 0.0;  ///< kOpenFingers, kCloseFingers, kHold
+};
+
+/// A contact of an arm link (not a finger) with anything, as it began.
+struct ArmContact {
+  std::string link;     ///< URDF link name, or "gripper_palm" for the simulator's palm
+  std::string other;    ///< object name (Scene), "table", "bin", "floor"
+  std::string step;     ///< ArmMotion::label of the step during which it began
+  double time_s = 0.0;  ///< since the start of the script
+};
+
+/// How the arm followed a script.
+struct ArmTracking {
+  double max_joint_error_rad = 0.0;  ///< largest |q_d − q| of any joint at any step
+  double max_tcp_error_m = 0.0;      ///< largest distance of the TCP from where q_d puts it
+  double motion_s = 0.0;             ///< simulated duration of the kTrajectory steps
+  /// Each (link, other) pair once per script step in which it touched (a new contact after
+  /// a step boundary is reported again).
+  std::vector<ArmContact> contacts;
+};
+
 /// Physical and motion parameters; every field has a documented default.
 struct SimOptions {
+  /// The arm (ArmSimOptions); the default, robot = null, is the floating gripper.
+  ArmSimOptions arm;
   geometry::GripperParams gripper;  ///< finger and palm dimensions (gripper.hpp)
   CameraOptions camera;
   /// Stereo matching needs texture, which the plain colours of the default model lack: when
@@ -207,7 +276,10 @@ struct ActionOutcome {
   std::vector<int> in_bin;  ///< Placement::kInBin now
   /// Grasp: the object aimed at (centre of mass nearest the "grasp" waypoint's closing point,
   /// among those not yet in the bin or fallen); −1 for a push or when there is none.
+  /// executeArm: the object on the table whose centre of mass is nearest `target_xyz`.
   int target = -1;
+  /// executeArm only: how the arm followed the script.
+  ArmTracking arm;
   double sim_seconds = 0.0;   ///< simulated time the action took
   double wall_seconds = 0.0;  ///< real time it took (not deterministic, unlike the rest)
   bool succeeded() const { return status == ActionStatus::kDone; }
@@ -262,6 +334,22 @@ class World {
   ///   grasp, post-grasp.
   /// \throws std::invalid_argument as push().
   ActionOutcome grasp(const std::vector<geometry::Waypoint>& waypoints);
+
+  /// Runs an arm script (SimOptions::arm.robot must be set): each step in order, then
+  /// SimOptions::settle_after_s at rest; the outcome as push()/grasp() give it, plus `arm`.
+  /// \param[in] grasp true when the script is a grasp: the status is then kNotInBin unless
+  ///   the target ends in the bin (as grasp())
+  /// \param[in] target_xyz where the object acted on is (scene frame): the target is the
+  ///   object on the table whose centre of mass is nearest it
+  /// \throws std::logic_error without an arm; std::invalid_argument for a trajectory step with
+  ///   no samples, sizes other than the robot's dof, decreasing times or non-finite values.
+  ///   A script longer than SimOptions::max_action_sim_s is not run (kTimeLimit).
+  ActionOutcome executeArm(const std::vector<ArmMotion>& script, bool grasp,
+                           const Eigen::Vector3d& target_xyz);
+  /// True when the world simulates an arm (SimOptions::arm.robot).
+  bool hasArm() const;
+  /// The arm's joint configuration now (empty without an arm).
+  Eigen::VectorXd armConfiguration() const;
 
   /// Every object of the scene, in Scene::objects order, including those in the bin or fallen.
   std::vector<ObjectPose> objects() const;
