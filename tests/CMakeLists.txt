@@ -51,10 +51,11 @@ tableclear_test(test_motion
   SOURCES motion/test_motion.cpp motion/test_trajectory.cpp motion/test_cartesian.cpp
   LIBS tableclear_motion)
 tableclear_test(test_reach
-  SOURCES reach/test_reachability.cpp reach/test_reach_json.cpp
+  SOURCES reach/test_reachability.cpp reach/test_reach_json.cpp reach/test_arm_motion.cpp
   LIBS tableclear_reach)
 tableclear_test(test_pipeline
   SOURCES pipeline/test_loop.cpp pipeline/test_decision.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
+    pipeline/test_run_arm.cpp
   LIBS tableclear_pipeline)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp

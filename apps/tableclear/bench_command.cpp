@@ -43,6 +43,7 @@ struct BenchArgs {
   int jobs = 0;  // 0 = one per hardware thread
   std::string out_dir = "out/bench";
   std::string physics = "mujoco";
+  std::string arm = "wam";
   std::string perception = "point-cloud";
   std::uint32_t seed = 1;
   double stack_fraction = 0.1;
@@ -146,9 +147,9 @@ std::string commandLine(const BenchArgs& a, int jobs) {
       c += fmt::format(" --min-across {:g}", a.min_across_m);
   }
   c += fmt::format(
-      " --strategies {} --jobs {} --out {} --physics {} --perception {} --seed {} --max-iterations "
-      "{}",
-      a.strategies, jobs, a.out_dir, a.physics, a.perception, a.seed, a.max_iterations);
+      " --strategies {} --jobs {} --out {} --physics {} --arm {} --perception {} --seed {} "
+      "--max-iterations {}",
+      a.strategies, jobs, a.out_dir, a.physics, a.arm, a.perception, a.seed, a.max_iterations);
   if (a.no_noise) c += " --no-noise";
   return c;
 }
@@ -161,6 +162,7 @@ int runBench(const BenchArgs& args) {
   pipeline::ExperimentOptions options;
   options.strategies = parseStrategies(args.strategies);
   options.physics = pipeline::physicsFromName(args.physics);
+  options.arm = pipeline::armFromName(args.arm);
   options.perception = pipeline::perceptionSourceFromName(args.perception);
   options.seed = args.seed;
   options.max_iterations = args.max_iterations;
@@ -198,7 +200,7 @@ int runBench(const BenchArgs& args) {
 
   report::ExperimentInfo info;
   info.command = commandLine(args, options.jobs);
-  info.physics = args.physics;
+  info.physics = args.physics + (args.physics == "mujoco" ? ", arm " + args.arm : "");
   info.perception = args.perception;
   info.scenes =
       args.scenes_dir.empty()
@@ -263,6 +265,11 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option("--physics", args->physics, "mujoco or kinematic (objects moved by decree, fast)")
       ->capture_default_str()
       ->check(CLI::IsMember(environmentKinds()));
+  cmd->add_option("--arm", args->arm,
+                  "wam (motion planned and simulated joint by joint) or floating (a gripper "
+                  "without an arm; faster)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wam", "floating"}));
   cmd->add_option("--perception", args->perception, "point-cloud or ground-truth")
       ->capture_default_str()
       ->check(CLI::IsMember({"point-cloud", "ground-truth"}));

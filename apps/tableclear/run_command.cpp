@@ -1,6 +1,7 @@
 // `tableclear run`: the closed loop (observe, perceive, state, plan, reach, execute, repeat) on
 // a simulated table — the main job.
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -35,6 +36,7 @@ struct RunArgs {
   std::string strategy = "planner";
   std::string perception = "point-cloud";
   std::string physics = "mujoco";
+  std::string arm = "wam";  // wam (motion planned, joints simulated) or floating
   bool no_noise = false;
   std::string sensor = "depth";  // depth (Kinect-like camera) or stereo (the thesis's rig)
   StereoSensorArgs stereo;
@@ -80,10 +82,15 @@ int runRun(const RunArgs& args) {
     throw InputError(ExitCode::kUsage,
                      "--sensor stereo needs --physics mujoco (the rig's images are rendered)");
   }
+  const pipeline::ArmKind arm_kind = pipeline::armFromName(args.arm);
+  if (arm_kind == pipeline::ArmKind::kWam) robot.requireCollisionGeometry();
+  const auto arm = arm_kind == pipeline::ArmKind::kWam && args.physics == "mujoco"
+                       ? std::make_shared<const kinematics::RobotModel>(robot)
+                       : nullptr;
   std::unique_ptr<pipeline::Environment> env =
       args.sensor == "stereo"
-          ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet)
-          : makeEnvironment(args.physics, scene, noise, args.quiet);
+          ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet, arm)
+          : makeEnvironment(args.physics, scene, noise, args.quiet, arm);
 
   pipeline::RunSettings settings;
   settings.strategy = pipeline::strategyFromName(args.strategy);
@@ -91,7 +98,8 @@ int runRun(const RunArgs& args) {
   settings.seed = args.seed;
   settings.max_iterations = args.max_iterations;
   settings.no_progress_limit = args.no_progress;
-  pipeline::LoopOptions options = pipeline::loopOptionsFor(settings);
+  settings.arm = arm_kind;
+  pipeline::LoopOptions options = pipeline::loopOptionsFor(settings, scene);
   // A stereo frame is already downscaled: perception may have to thin it less.
   if (args.sensor == "stereo") {
     options.perception.decimation =
@@ -155,6 +163,7 @@ int runRun(const RunArgs& args) {
   info.strategy = args.strategy;
   info.perception = args.perception == "ground-truth" ? "ground_truth" : "point_cloud";
   info.seed = args.seed;
+  info.arm = arm ? std::string("wam7") : std::string("floating");
   const std::string summary = pipeline::summaryJson(run, info);
   writeFileAtomically((out / "trace.jsonl").string(), trace);
   writeFileAtomically((out / "summary.json").string(), summary);
@@ -191,6 +200,18 @@ int runRun(const RunArgs& args) {
         run.times.perception_ms / n, run.times.state_ms / n, run.times.planning_ms / n,
         run.times.reachability_ms / n, run.times.decisionMs() / n, run.times.execution_sim_s,
         run.times.execution_ms / 1000.0);
+    if (run.arm) {
+      std::vector<double> ms;
+      for (const auto& r : run.records)
+        if (r.action) ms.push_back(r.times.motion_planning_ms);
+      std::sort(ms.begin(), ms.end());
+      fmt::print(
+          "arm: {} paths planned ({} without a path), path planning {:.1f} ms per action "
+          "(median); robot motion {:.1f} s ({:.1f} s per action); {} unplanned arm contacts\n",
+          run.motion.paths_planned, run.motion.path_failures, ms.empty() ? 0.0 : ms[ms.size() / 2],
+          run.arm_motion_s, run.arm_motion_s / std::max(1, run.actions),
+          run.unplanned_arm_contacts);
+    }
     fmt::print("wrote {} and {}\n", (out / "summary.json").string(),
                (out / "trace.jsonl").string());
   }
@@ -230,6 +251,13 @@ Command addRunCommand(CLI::App& app) {
          "mujoco (contacts, slips, collateral pushes) or kinematic (objects moved by decree, fast)")
       ->capture_default_str()
       ->check(CLI::IsMember(environmentKinds()));
+  cmd->add_option("--arm", args->arm,
+                  "wam (the arm: each action's motion planned collision-free against the "
+                  "table, the bin, the camera mount and the perceived objects, then simulated "
+                  "joint by joint) or floating (a gripper without an arm follows the waypoints; "
+                  "IK checked only: faster)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"wam", "floating"}));
   cmd->add_option("--time-limit", args->time_limit_s,
                   "stop (exit 20, stop 'cancelled') once this many seconds of wall time have "
                   "passed, between "

@@ -15,15 +15,17 @@ std::vector<std::string> environmentKinds() {
           pipeline::physicsName(pipeline::PhysicsKind::kKinematic)};
 }
 
-std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, const Scene& scene,
-                                                       const DepthNoiseOptions& noise, bool quiet) {
+std::unique_ptr<pipeline::Environment> makeEnvironment(
+    const std::string& kind, const Scene& scene, const DepthNoiseOptions& noise, bool quiet,
+    std::shared_ptr<const kinematics::RobotModel> arm) {
   pipeline::PhysicsKind physics;
   try {
     physics = pipeline::physicsFromName(kind);
   } catch (const std::invalid_argument&) {
     throw InputError(ExitCode::kUsage, "physics '" + kind + "' is not available in this build");
   }
-  std::unique_ptr<pipeline::Environment> env = pipeline::makeEnvironment(physics, scene, noise);
+  std::unique_ptr<pipeline::Environment> env =
+      pipeline::makeEnvironment(physics, scene, noise, std::move(arm));
   if (const auto* sim_env = dynamic_cast<const pipeline::SimEnvironment*>(env.get());
       sim_env && !quiet) {
     for (const auto& note : sim_env->world().notes()) std::printf("sim: %s\n", note.c_str());
@@ -31,10 +33,9 @@ std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, 
   return env;
 }
 
-std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene,
-                                                             const DepthNoiseOptions& noise,
-                                                             const StereoSensorArgs& args,
-                                                             unsigned seed, bool quiet) {
+std::unique_ptr<pipeline::Environment> makeStereoEnvironment(
+    const Scene& scene, const DepthNoiseOptions& noise, const StereoSensorArgs& args, unsigned seed,
+    bool quiet, std::shared_ptr<const kinematics::RobotModel> arm) {
   const pipeline::StereoRigOptions rig;
   stereo::StereoCalibration calibration;
   if (!args.calib_dir.empty()) {
@@ -61,6 +62,7 @@ std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene,
   match.downscale = args.downscale;
   sim::SimOptions options;
   options.camera.noise = noise;
+  options.arm.robot = std::move(arm);
   auto env =
       std::make_unique<pipeline::StereoSimEnvironment>(scene, options, rig, calibration, match);
   if (!quiet) {

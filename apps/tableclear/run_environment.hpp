@@ -15,8 +15,10 @@ namespace tableclear::cli {
 std::vector<std::string> environmentKinds();
 
 /// \param[in] noise the camera's noise model (its seed included)
-std::unique_ptr<pipeline::Environment> makeEnvironment(const std::string& kind, const Scene& scene,
-                                                       const DepthNoiseOptions& noise, bool quiet);
+/// \param[in] arm the arm to simulate (null: the floating gripper)
+std::unique_ptr<pipeline::Environment> makeEnvironment(
+    const std::string& kind, const Scene& scene, const DepthNoiseOptions& noise, bool quiet,
+    std::shared_ptr<const kinematics::RobotModel> arm = nullptr);
 
 /// `run --sensor stereo`: the rig of pipeline/stereo_sim_environment.hpp on the MuJoCo world.
 struct StereoSensorArgs {
@@ -28,9 +30,8 @@ struct StereoSensorArgs {
 
 /// \param[in] seed seeds the chessboard poses (and, through noise, nothing else: stereo depth
 ///   has no noise model, its errors are the matcher's)
-std::unique_ptr<pipeline::Environment> makeStereoEnvironment(const Scene& scene,
-                                                             const DepthNoiseOptions& noise,
-                                                             const StereoSensorArgs& args,
-                                                             unsigned seed, bool quiet);
+std::unique_ptr<pipeline::Environment> makeStereoEnvironment(
+    const Scene& scene, const DepthNoiseOptions& noise, const StereoSensorArgs& args, unsigned seed,
+    bool quiet, std::shared_ptr<const kinematics::RobotModel> arm = nullptr);
 
 }  // namespace tableclear::cli

@@ -388,17 +388,23 @@ void RobotModel::requireCollisionGeometry() const {
            "' without a collision shape, needed to check the arm for collisions: " + names);
 }
 
-void RobotModel::collisionPoses(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                std::vector<Pose>* out) const {
+void RobotModel::jointFrames(const Eigen::Ref<const Eigen::VectorXd>& q,
+                             std::vector<Pose>* frames) const {
   assert(q.size() == dof());
-  // frames[k + 1]: the scene-frame pose of joint k's rotated frame; frames[0]: the mount.
-  std::vector<Pose> frames(joints_.size() + 1);
-  frames[0] = mount_;
+  frames->resize(joints_.size() + 1);
+  (*frames)[0] = mount_;
   for (std::size_t k = 0; k < joints_.size(); ++k) {
     const ChainJoint& j = joints_[k];
-    frames[k + 1] =
-        frames[k] * j.origin * Eigen::AngleAxisd(q[static_cast<Eigen::Index>(k)], j.axis);
+    (*frames)[k + 1] =
+        (*frames)[k] * j.origin * Eigen::AngleAxisd(q[static_cast<Eigen::Index>(k)], j.axis);
   }
+}
+
+void RobotModel::collisionPoses(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                std::vector<Pose>* out) const {
+  // frames[k + 1]: the scene-frame pose of joint k's rotated frame; frames[0]: the mount.
+  std::vector<Pose> frames;
+  jointFrames(q, &frames);
   out->clear();
   for (const LinkGeometry& g : link_geometry_) {
     for (const CollisionShape& shape : g.shapes) {

@@ -25,6 +25,9 @@ struct CollisionWorld::Impl {
   };
   std::vector<Obstacle> obstacles;
   std::vector<std::pair<std::string, std::string>> allowed;  ///< (link, obstacle) may touch
+  /// Objects carried by the gripper: `pose` is their pose in the TCP frame (identity: the
+  /// vertices were given in it), `bounds` unused.
+  std::vector<Obstacle> attached;
 };
 
 /// The arm's FCL shapes, built once per robot, and scratch poses: checks configurations of one
@@ -49,8 +52,12 @@ class ArmChecker {
   };
   const kinematics::RobotModel& robot_;
   const CollisionWorld::Impl& world_;
+  bool attachedCollides(std::string* what);
+
   std::vector<ArmShape> shapes_;
   std::vector<Pose> poses_;
+  std::vector<Pose> frames_;  ///< joint frames (RobotModel::jointFrames)
+  std::vector<char> holds_;   ///< per shape: a tool link (never checked against attached)
   /// allowed_[i * obstacles + k]: shape i may touch obstacle k (CollisionWorld::allowContact).
   std::vector<char> allowed_;
 };

@@ -18,6 +18,9 @@ void CartesianOptions::validate() const {
   };
   positive(step_m, "step_m");
   positive(step_rad, "step_rad");
+  if (!(limit_escape >= 0.0 && limit_escape < 1.0))
+    throw std::invalid_argument("CartesianOptions::limit_escape must be in [0, 1), got " +
+                                std::to_string(limit_escape));
   positive(max_joint_step_rad, "max_joint_step_rad");
   ik.validate();
 }
@@ -55,7 +58,19 @@ CartesianResult cartesianSegment(const kinematics::RobotModel& robot,
     Pose target = Pose::Identity();
     target.linear() = r0.slerp(s, r1).toRotationMatrix();
     target.translation() = p0 + s * (p1 - p0);
-    const kinematics::IkResult r = kinematics::solveIk(robot, target, q, ik, workspace);
+    kinematics::IkResult r = kinematics::solveIk(robot, target, q, ik, workspace);
+    if (r.status != kinematics::IkStatus::kSolved) {
+      // Stuck at a joint limit, most often: the least-squares step from the last solution
+      // has no null-space motion to leave it. Seeding from a point a little towards the
+      // middle of every joint's range lets the redundant arm slide away from the limit while
+      // staying on the same branch (the joint-jump check below still applies).
+      Eigen::VectorXd seed = q;
+      for (int j = 0; j < robot.dof(); ++j) {
+        const kinematics::JointLimits& l = robot.limits()[static_cast<std::size_t>(j)];
+        seed[j] += options.limit_escape * (0.5 * (l.lower + l.upper) - q[j]);
+      }
+      r = kinematics::solveIk(robot, target, seed, ik, workspace);
+    }
     char where[96];
     std::snprintf(where, sizeof where, "step %d of %d (%.3f m along)", i, steps, s * length);
     if (r.status != kinematics::IkStatus::kSolved) {

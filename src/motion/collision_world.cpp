@@ -74,13 +74,16 @@ CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
-void CollisionWorld::addConvex(const std::string& name,
-                               const std::vector<Eigen::Vector3d>& vertices) {
+namespace {
+
+CollisionWorld::Impl::Obstacle convexObstacle(const std::string& name,
+                                              const std::vector<Eigen::Vector3d>& vertices,
+                                              const char* who) {
   requireName(name);
   std::string why;
   const TriangleMesh hull = convexHull(vertices, &why);
   if (hull.empty())
-    throw std::invalid_argument("CollisionWorld::addConvex: obstacle '" + name +
+    throw std::invalid_argument(std::string("CollisionWorld::") + who + ": obstacle '" + name +
                                 "' spans no volume (" + why + ")");
   auto points = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
   auto faces = std::make_shared<std::vector<int>>();
@@ -88,7 +91,19 @@ void CollisionWorld::addConvex(const std::string& name,
   for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
   auto g = std::make_shared<fcl::Convexd>(points, static_cast<int>(hull.triangles.size()), faces);
   g->computeLocalAABB();
-  impl_->obstacles.push_back({name, g, Pose::Identity(), hull.bounds()});
+  return {name, g, Pose::Identity(), hull.bounds()};
+}
+
+}  // namespace
+
+void CollisionWorld::addConvex(const std::string& name,
+                               const std::vector<Eigen::Vector3d>& vertices) {
+  impl_->obstacles.push_back(convexObstacle(name, vertices, "addConvex"));
+}
+
+void CollisionWorld::attachToTool(const std::string& name,
+                                  const std::vector<Eigen::Vector3d>& vertices) {
+  impl_->attached.push_back(convexObstacle(name, vertices, "attachToTool"));
 }
 
 void CollisionWorld::addBox(const std::string& name, const Pose& pose,
@@ -127,6 +142,8 @@ void CollisionWorld::add(const CollisionWorld& other) {
                           other.impl_->obstacles.end());
   impl_->allowed.insert(impl_->allowed.end(), other.impl_->allowed.begin(),
                         other.impl_->allowed.end());
+  impl_->attached.insert(impl_->attached.end(), other.impl_->attached.begin(),
+                         other.impl_->attached.end());
 }
 
 bool CollisionWorld::remove(const std::string& name) {
@@ -153,10 +170,13 @@ ArmChecker::ArmChecker(const kinematics::RobotModel& robot, const CollisionWorld
                        double padding_m)
     : robot_(robot), world_(world.impl()) {
   robot.requireCollisionGeometry();
-  for (const auto& link : robot.linkGeometry())
-    for (const auto& shape : link.shapes)
+  for (const auto& link : robot.linkGeometry()) {
+    for (const auto& shape : link.shapes) {
       shapes_.push_back(
           {armGeometry(shape, padding_m), boundingRadius(shape) + padding_m, &link.link});
+      holds_.push_back(link.tool ? 1 : 0);
+    }
+  }
   const std::size_t n = world_.obstacles.size();
   allowed_.assign(shapes_.size() * n, 0);
   for (const auto& [link, obstacle] : world_.allowed)
@@ -166,8 +186,38 @@ ArmChecker::ArmChecker(const kinematics::RobotModel& robot, const CollisionWorld
           allowed_[i * n + k] = 1;
 }
 
+bool ArmChecker::attachedCollides(std::string* what) {
+  const Pose tcp = frames_.back() * robot_.tipToTcp();
+  fcl::CollisionRequestd request;
+  for (const auto& carried : world_.attached) {
+    const Pose pose = tcp * carried.pose;
+    for (const auto& obstacle : world_.obstacles) {
+      fcl::CollisionResultd result;
+      if (fcl::collide(carried.geometry.get(), pose, obstacle.geometry.get(), obstacle.pose,
+                       request, result) > 0) {
+        if (what) *what = "carried " + carried.name + " vs " + obstacle.name;
+        return true;
+      }
+    }
+    for (std::size_t i = 0; i < shapes_.size(); ++i) {
+      if (holds_[i]) continue;
+      fcl::CollisionResultd result;
+      if (fcl::collide(carried.geometry.get(), pose, shapes_[i].geometry.get(), poses_[i], request,
+                       result) > 0) {
+        if (what) *what = "carried " + carried.name + " vs " + *shapes_[i].link;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 bool ArmChecker::collides(const Eigen::VectorXd& q, std::string* what) {
   robot_.collisionPoses(q, &poses_);
+  if (!world_.attached.empty()) {
+    robot_.jointFrames(q, &frames_);
+    if (attachedCollides(what)) return true;
+  }
   fcl::CollisionRequestd request;
   for (std::size_t i = 0; i < shapes_.size(); ++i) {
     const Eigen::Vector3d c = poses_[i].translation();

@@ -95,7 +95,8 @@ struct RungTry {
   geometry::StateResult state;
   symbolic::BacktrackingResult planned;
   std::vector<std::string> barred_texts;
-  std::vector<Eigen::VectorXd> joints;  ///< the oracle's last answer
+  reach::ActionReach reach;  ///< the oracle's last answer
+  MotionStats motion;
   double state_ms = 0.0;
   double planning_ms = 0.0;
   double ik_ms = 0.0;
@@ -117,7 +118,9 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
   dropBlockersOfInfeasiblePushes(t.state.state);
   t.state_ms = msSince(t0);
 
-  reach::ArmOracle oracle(robot, t.state, view.table, options.reach);
+  reach::ReachOptions reach = options.reach;
+  reach.motion.push_may_shove = !options.ladder[rung].gripper_path_blocks_push;
+  reach::ArmOracle oracle(robot, t.state, view.table, reach, view.objects, view.arm_q);
   t0 = Clock::now();
   if (options.strategy == Strategy::kReactive) {
     ReactiveOptions reactive;
@@ -130,7 +133,11 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
   const double total_ms = msSince(t0);
   t.ik_ms = oracle.ikTimeMs();
   t.planning_ms = total_ms - oracle.ikTimeMs();
-  t.joints = oracle.last().joints;
+  t.reach = oracle.last();
+  t.motion.paths_planned = oracle.pathsPlanned();
+  t.motion.path_failures = oracle.pathFailures();
+  t.motion.path_ms = oracle.pathMs();
+  for (double ms : t.motion.path_ms) t.motion.total_ms += ms;
   return t;
 }
 
@@ -240,13 +247,15 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
       d.state_ms += t.state_ms;
       d.planning_ms += t.planning_ms;
       d.reachability_ms += t.ik_ms;
+      d.motion_stats += t.motion;
       d.rung = static_cast<int>(rung);
       for (const auto& b : t.planned.backtracks) d.backtracks.push_back(b);
       d.state = std::move(t.state);
       d.planned = std::move(t.planned);
       has_action = hasAction(d.planned);
       if (has_action) {
-        d.checked_joints = std::move(t.joints);
+        d.checked_joints = t.reach.joints;
+        d.motion = std::move(t.reach);
         break;
       }
       if (d.planned.result.status == symbolic::PlanStatus::kTimeout) {

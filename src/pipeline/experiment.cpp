@@ -92,13 +92,29 @@ PerceptionSource perceptionSourceFromName(const std::string& name) {
                               "' (expected point-cloud or ground-truth)");
 }
 
-std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene,
-                                             const DepthNoiseOptions& noise) {
-  if (kind == PhysicsKind::kKinematic) return std::make_unique<KinematicEnvironment>(scene, noise);
-  return std::make_unique<SimEnvironment>(scene, sim::SimOptions{}, noise);
+const char* armName(ArmKind kind) { return kind == ArmKind::kWam ? "wam" : "floating"; }
+
+ArmKind armFromName(const std::string& name) {
+  if (name == "wam") return ArmKind::kWam;
+  if (name == "floating") return ArmKind::kFloating;
+  throw std::invalid_argument("unknown arm '" + name + "' (expected wam or floating)");
 }
 
-LoopOptions loopOptionsFor(const RunSettings& settings) {
+kinematics::RobotModel sceneRobot(const Scene& scene) {
+  return kinematics::RobotModel::barrettWam(
+      poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+}
+
+std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene,
+                                             const DepthNoiseOptions& noise,
+                                             std::shared_ptr<const kinematics::RobotModel> arm) {
+  if (kind == PhysicsKind::kKinematic) return std::make_unique<KinematicEnvironment>(scene, noise);
+  sim::SimOptions options;
+  options.arm.robot = std::move(arm);
+  return std::make_unique<SimEnvironment>(scene, options, noise);
+}
+
+LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene) {
   LoopOptions options;
   options.perception_source = settings.perception;
   options.strategy = settings.strategy;
@@ -106,6 +122,10 @@ LoopOptions loopOptionsFor(const RunSettings& settings) {
   options.max_iterations = settings.max_iterations;
   options.no_progress_limit = settings.no_progress_limit;
   options.reach.ik.seed = settings.seed;
+  if (settings.arm == ArmKind::kWam) {
+    options.reach.motion = reach::motionOptionsFor(scene, sim::SimOptions{}.bin_wall_m);
+    options.reach.motion.path.seed = settings.seed;
+  }
   return options;
 }
 
@@ -195,19 +215,22 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
                                  const ExperimentOptions& options) {
   const auto t0 = Clock::now();
   const Scene& scene = es.scene;
-  const kinematics::RobotModel robot = kinematics::RobotModel::barrettWam(
-      poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+  const kinematics::RobotModel robot = sceneRobot(scene);
   DepthNoiseOptions noise;
   noise.enabled = options.noise;
   noise.seed = options.seed;
-  std::unique_ptr<Environment> env = makeEnvironment(options.physics, scene, noise);
+  std::unique_ptr<Environment> env = makeEnvironment(
+      options.physics, scene, noise,
+      options.arm == ArmKind::kWam ? std::make_shared<const kinematics::RobotModel>(robot)
+                                   : nullptr);
 
   RunSettings settings;
   settings.strategy = strategy;
   settings.perception = options.perception;
   settings.seed = options.seed;
   settings.max_iterations = options.max_iterations;
-  LoopOptions loop_options = loopOptionsFor(settings);
+  settings.arm = options.arm;
+  LoopOptions loop_options = loopOptionsFor(settings, scene);
   std::string trace;
   loop_options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };
   const RunResult run = runLoop(*env, robot, loop_options);
@@ -221,6 +244,8 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
     info.perception =
         options.perception == PerceptionSource::kGroundTruth ? "ground_truth" : "point_cloud";
     info.seed = options.seed;
+    info.arm = options.physics == PhysicsKind::kMujoco && options.arm == ArmKind::kWam ? "wam7"
+                                                                                       : "floating";
     const fs::path dir = fs::path(options.runs_dir) / (es.id + "__" + row.strategy);
     std::error_code ec;
     fs::create_directories(dir, ec);

@@ -56,7 +56,7 @@ DepthFrame KinematicEnvironment::observe() {
 ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
                                               const ObjectModel& target,
                                               const std::vector<geometry::Waypoint>& waypoints,
-                                              const std::vector<Eigen::VectorXd>& /*joints*/) {
+                                              const reach::ActionReach& /*plan*/) {
   ExecutionReport report;
   const int index = matchObject(scene_, target);
   if (index < 0) {

@@ -20,6 +20,7 @@ double msSince(Clock::time_point t0) {
 PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
                                   const DepthFrame& frame) {
   PerceivedView out;
+  if (const std::optional<Eigen::VectorXd> q = env.armConfiguration()) out.arm_q = *q;
   out.intrinsics = frame.intrinsics;
   out.camera_to_scene = frame.camera_to_scene;
   out.points = static_cast<std::size_t>(std::count_if(frame.depth_m.begin(), frame.depth_m.end(),
@@ -86,6 +87,9 @@ IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d,
   rec.action = d.action;
   rec.action_text = std::move(d.action_text);
   rec.waypoints = std::move(d.waypoints);
+  rec.segments = d.motion.segments;
+  rec.motion = std::move(d.motion_stats);
+  rec.times.motion_planning_ms = rec.motion.total_ms;
   return rec;
 }
 
@@ -170,12 +174,21 @@ void LoopOptions::validate() const {
   reach.ik.validate();
 }
 
+MotionStats& MotionStats::operator+=(const MotionStats& o) {
+  paths_planned += o.paths_planned;
+  path_failures += o.path_failures;
+  path_ms.insert(path_ms.end(), o.path_ms.begin(), o.path_ms.end());
+  total_ms += o.total_ms;
+  return *this;
+}
+
 StageTimes& StageTimes::operator+=(const StageTimes& o) {
   observe_ms += o.observe_ms;
   perception_ms += o.perception_ms;
   state_ms += o.state_ms;
   planning_ms += o.planning_ms;
   reachability_ms += o.reachability_ms;
+  motion_planning_ms += o.motion_planning_ms;
   execution_ms += o.execution_ms;
   execution_sim_s += o.execution_sim_s;
   return *this;
@@ -225,7 +238,8 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   Decision decision = decide(seen, memory_, robot_, options_);
   const std::string message = seen.message;
   const std::optional<symbolic::Action> action = decision.action;
-  std::vector<Eigen::VectorXd> joints = decision.joints;
+  reach::ActionReach plan = decision.motion;
+  plan.joints = decision.joints;  // the executed waypoints' (a push's checked grasp cut off)
   const std::size_t target = action ? static_cast<std::size_t>(action->object) : 0;
   const ObjectModel target_model = action ? seen.objects[target] : ObjectModel{};
   IterationRecord rec = recordOf(memory_.iteration, std::move(seen), std::move(decision), options_);
@@ -236,6 +250,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   if (!action) {
     run_.records.push_back(std::move(rec));
     run_.times += run_.records.back().times;
+    run_.motion += run_.records.back().motion;
     if (options_.on_iteration) options_.on_iteration(run_.records.back());
     run_.iterations = memory_.iteration;
     Step s = stopWith(StopReason::kNothingActionable, message);
@@ -245,7 +260,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
 
   // --- execute the first action
   t0 = Clock::now();
-  rec.outcome = env_.execute(*action, target_model, rec.waypoints, joints);
+  rec.outcome = env_.execute(*action, target_model, rec.waypoints, plan);
   rec.times.execution_ms = msSince(t0);
   rec.times.execution_sim_s = rec.outcome.sim_s;
 
@@ -257,11 +272,15 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
     ++run_.pushes;
   }
   for (const auto& n : rec.outcome.removed) run_.removed.push_back(n);
+  run_.arm = run_.arm || rec.outcome.arm.used;
+  run_.unplanned_arm_contacts += static_cast<int>(rec.outcome.arm.contacts.size());
+  run_.arm_motion_s += rec.outcome.arm.motion_s;
   for (const auto& n : rec.outcome.fell_off_table) run_.fell_off_table.push_back(n);
   remember(memory_, rec, options_);
 
   run_.records.push_back(std::move(rec));
   run_.times += run_.records.back().times;
+  run_.motion += run_.records.back().motion;
   run_.iterations = memory_.iteration;
   if (options_.on_iteration) options_.on_iteration(run_.records.back());
   return Step{std::nullopt, &run_.records.back()};

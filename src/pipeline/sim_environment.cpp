@@ -3,6 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tableclear/kinematics/ik.hpp"
+#include "tableclear/motion/trajectory.hpp"
 
 namespace tableclear::pipeline {
 
@@ -11,6 +17,71 @@ sim::SimOptions withNoise(sim::SimOptions options, const DepthNoiseOptions& nois
   options.camera.noise = noise;
   return options;
 }
+/// The TCP's travel along a contact segment's configurations.
+double tcpTravel(const kinematics::RobotModel& robot, const std::vector<Eigen::VectorXd>& path) {
+  kinematics::IkWorkspace workspace(robot);
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    length += (kinematics::forwardKinematics(robot, path[i], workspace).translation() -
+               kinematics::forwardKinematics(robot, path[i - 1], workspace).translation())
+                  .norm();
+  }
+  return length;
+}
+
+sim::ArmMotion trajectoryStep(const motion::TimedTrajectory& t, std::string label) {
+  sim::ArmMotion m;
+  m.kind = sim::ArmMotion::Kind::kTrajectory;
+  m.label = std::move(label);
+  m.t_s = t.t_s;
+  m.q = t.q;
+  return m;
+}
+
+/// The script the simulated arm runs for a planned motion: each free path timed rest to rest
+/// at every waypoint within the joints' limits, each contact segment timed as one motion at
+/// SimOptions::speed_mps / accel_mps2 (and the joints' limits), a dwell after each, the fingers
+/// given finger_time_s.
+std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
+                                      const std::vector<reach::MotionSegment>& segments,
+                                      const sim::SimOptions& o) {
+  const motion::TimingOptions timing = motion::timingOptionsFor(robot);
+  std::vector<sim::ArmMotion> script;
+  for (const reach::MotionSegment& seg : segments) {
+    const std::string label =
+        std::string(reach::segmentKindName(seg.kind)) + " " + seg.from + " -> " + seg.to;
+    switch (seg.kind) {
+      case reach::MotionSegment::Kind::kFree:
+        script.push_back(trajectoryStep(motion::timeParametrize(seg.path, timing), label));
+        break;
+      case reach::MotionSegment::Kind::kContact:
+        script.push_back(
+            trajectoryStep(motion::timeAlongPath(seg.path, timing, tcpTravel(robot, seg.path),
+                                                 o.speed_mps, o.accel_mps2),
+                           label));
+        break;
+      case reach::MotionSegment::Kind::kOpenFingers:
+      case reach::MotionSegment::Kind::kCloseFingers: {
+        sim::ArmMotion m;
+        m.kind = seg.kind == reach::MotionSegment::Kind::kOpenFingers
+                     ? sim::ArmMotion::Kind::kOpenFingers
+                     : sim::ArmMotion::Kind::kCloseFingers;
+        m.label = std::string(reach::segmentKindName(seg.kind)) + " at " + seg.from;
+        // Closing at home (after a drop, before a push) waits for nothing.
+        m.seconds = seg.from == "home" ? 0.0 : o.finger_time_s;
+        script.push_back(std::move(m));
+        continue;
+      }
+    }
+    sim::ArmMotion hold;
+    hold.kind = sim::ArmMotion::Kind::kHold;
+    hold.label = "dwell at " + seg.to;
+    hold.seconds = o.dwell_s;
+    script.push_back(std::move(hold));
+  }
+  return script;
+}
+
 }  // namespace
 
 SimEnvironment::SimEnvironment(const Scene& scene, const sim::SimOptions& options,
@@ -28,17 +99,54 @@ DepthFrame SimEnvironment::observe() {
   return frame;
 }
 
-ExecutionReport SimEnvironment::execute(const symbolic::Action& action,
-                                        const ObjectModel& /*target*/,
+ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const ObjectModel& target,
                                         const std::vector<geometry::Waypoint>& waypoints,
-                                        const std::vector<Eigen::VectorXd>& /*joints*/) {
-  const sim::ActionOutcome outcome = action.kind == symbolic::Action::Kind::kGrasp
-                                         ? world_.grasp(waypoints)
-                                         : world_.push(waypoints);
+                                        const reach::ActionReach& plan) {
+  const bool grasp = action.kind == symbolic::Action::Kind::kGrasp;
+  sim::ActionOutcome outcome;
+  if (world_.hasArm()) {
+    if (plan.segments.empty()) {
+      throw std::invalid_argument(
+          "SimEnvironment: the simulated arm executes planned motions only: turn on "
+          "reach::MotionOptions::plan_paths (or simulate the floating gripper)");
+    }
+    // The object acted on: for a grasp the one nearest the closing point (as the floating
+    // gripper's grasp judges it), for a push the one nearest the perceived centroid.
+    const Eigen::Vector3d aim = grasp && waypoints.size() >= 2
+                                    ? Eigen::Vector3d(waypoints[1].pose.translation())
+                                    : target.centroid;
+    outcome = world_.executeArm(
+        armScript(*world_.options().arm.robot, plan.segments, world_.options()), grasp, aim);
+  } else {
+    outcome = grasp ? world_.grasp(waypoints) : world_.push(waypoints);
+  }
   ExecutionReport report;
+  if (world_.hasArm()) {
+    report.arm.used = true;
+    report.arm.motion_s = outcome.arm.motion_s;
+    report.arm.max_joint_error_rad = outcome.arm.max_joint_error_rad;
+    report.arm.max_tcp_error_m = outcome.arm.max_tcp_error_m;
+    const std::string target_name =
+        outcome.target >= 0 ? outcome.objects[static_cast<std::size_t>(outcome.target)].name : "";
+    for (const sim::ArmContact& c : outcome.arm.contacts) {
+      // Planned: the palm against the object acted on, from the descent to the lift (the
+      // contact segments and the dwells and finger moves between them;
+      // reach::MotionOptions::contact_links), and against any object in a push planned to
+      // shove (reach::ActionReach::gripper_may_shove). The sim reports no finger contacts.
+      const bool during_contact = c.step.rfind("free ", 0) != 0;
+      const bool object = c.other != "table" && c.other != "bin" && c.other != "floor";
+      if (c.link == "gripper_palm" && during_contact &&
+          (c.other == target_name || (plan.gripper_may_shove && object)))
+        continue;
+      report.arm.contacts.push_back(c.link + " vs " + c.other + " (" + c.step + ")");
+    }
+    for (int i : outcome.moved)
+      if (i != outcome.target)
+        report.moved_untargeted.push_back(outcome.objects[static_cast<std::size_t>(i)].name);
+  }
   report.completed = outcome.status != sim::ActionStatus::kTimeLimit &&
                      outcome.status != sim::ActionStatus::kUnstable;
-  report.grasp_succeeded = action.kind == symbolic::Action::Kind::kGrasp && outcome.succeeded();
+  report.grasp_succeeded = grasp && outcome.succeeded();
   report.message = std::string(sim::actionStatusName(outcome.status)) +
                    (outcome.message.empty() ? std::string() : ": " + outcome.message);
   for (int i : outcome.moved)

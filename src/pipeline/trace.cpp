@@ -1,5 +1,6 @@
 #include "tableclear/pipeline/trace.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -31,10 +32,59 @@ Json facts(const symbolic::State& s) {
 
 Json names(const std::vector<std::string>& v) { return Json(v); }
 
+/// The reason a backtracked action's motion failed: the prefix of its why ("no_ik",
+/// "path_blocked", "contact_segment_collides"), or "" for an oracle that gives none.
+std::string reasonOf(const std::string& why) {
+  for (auto f : {reach::MotionFailure::kNoIk, reach::MotionFailure::kPathBlocked,
+                 reach::MotionFailure::kContactSegmentCollides}) {
+    const std::string name = reach::motionFailureName(f);
+    if (why.rfind(name + ":", 0) == 0) return name;
+  }
+  return "";
+}
+
+Json joints(const Eigen::VectorXd& q) { return std::vector<double>(q.data(), q.data() + q.size()); }
+
+/// A motion segment: its kind, ends, planner and path, subsampled to at most 8 configurations
+/// (the first and the last kept).
+Json segmentJson(const reach::MotionSegment& seg) {
+  Json j{{"kind", reach::segmentKindName(seg.kind)}, {"from", seg.from}, {"to", seg.to}};
+  if (seg.kind == reach::MotionSegment::Kind::kFree ||
+      seg.kind == reach::MotionSegment::Kind::kContact) {
+    j["planner"] = seg.planner;
+    j["configurations"] = seg.path.size();
+    Json path = Json::array();
+    const std::size_t n = seg.path.size();
+    const std::size_t keep = std::min<std::size_t>(n, 8);
+    for (std::size_t k = 0; k < keep; ++k)
+      path.push_back(joints(seg.path[keep > 1 ? k * (n - 1) / (keep - 1) : 0]));
+    j["path"] = path;
+    j["times_ms"] = {{"planning", seg.planning_ms}};
+  }
+  return j;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+/// The median over the iterations that executed an action of the time their reachability
+/// checks spent planning paths (every action proposed, backtracked ones included).
+double medianPathPlanningMs(const RunResult& run) {
+  std::vector<double> ms;
+  for (const IterationRecord& r : run.records)
+    if (r.action) ms.push_back(r.times.motion_planning_ms);
+  return median(ms);
+}
+
 void strip(nlohmann::json& j) {
   if (j.is_object()) {
     j.erase("times_ms");
     j.erase("timings_s");
+    j.erase("path_planning_ms_median");
     for (auto& [key, value] : j.items()) strip(value);
   } else if (j.is_array()) {
     for (auto& value : j) strip(value);
@@ -82,7 +132,9 @@ std::string traceLine(const IterationRecord& r) {
                {"expanded", r.plan.expanded}};
   Json backtracks = Json::array();
   for (const auto& b : r.backtracks)
-    backtracks.push_back({{"action", symbolic::toString(b.action, r.state)}, {"why", b.reason}});
+    backtracks.push_back({{"action", symbolic::toString(b.action, r.state)},
+                          {"reason", reasonOf(b.reason)},
+                          {"why", b.reason}});
   j["backtracks"] = backtracks;
   j["dropped_from_goal"] = names(r.dropped_from_goal);
   if (!r.revisits.empty()) {
@@ -99,6 +151,11 @@ std::string traceLine(const IterationRecord& r) {
       waypoints.push_back(w);
     }
     j["action"] = {{"text", r.action_text}, {"waypoints", waypoints}};
+    if (!r.segments.empty()) {
+      Json segments = Json::array();
+      for (const auto& seg : r.segments) segments.push_back(segmentJson(seg));
+      j["action"]["motion"] = segments;
+    }
     j["outcome"] = {{"completed", r.outcome.completed},
                     {"grasp_succeeded", r.outcome.grasp_succeeded},
                     {"moved", names(r.outcome.moved)},
@@ -106,6 +163,13 @@ std::string traceLine(const IterationRecord& r) {
                     {"fell_off_table", names(r.outcome.fell_off_table)},
                     {"sim_s", r.outcome.sim_s},
                     {"message", r.outcome.message}};
+    if (r.outcome.arm.used) {
+      j["outcome"]["arm"] = {{"motion_s", r.outcome.arm.motion_s},
+                             {"max_joint_error_rad", r.outcome.arm.max_joint_error_rad},
+                             {"max_tcp_error_m", r.outcome.arm.max_tcp_error_m},
+                             {"unplanned_contacts", names(r.outcome.arm.contacts)},
+                             {"moved_untargeted", names(r.outcome.moved_untargeted)}};
+    }
     if (!r.outcome.on_table_after.empty()) {
       Json truth = Json::array();
       for (const auto& t : r.outcome.on_table_after) {
@@ -116,11 +180,14 @@ std::string traceLine(const IterationRecord& r) {
   } else {
     j["action"] = nullptr;
   }
+  if (r.motion.paths_planned > 0)
+    j["paths"] = {{"planned", r.motion.paths_planned}, {"failed", r.motion.path_failures}};
   j["times_ms"] = {{"observe", r.times.observe_ms},
                    {"perception", r.times.perception_ms},
                    {"state", r.times.state_ms},
                    {"planning", r.times.planning_ms},
                    {"reachability", r.times.reachability_ms},
+                   {"motion_planning", r.times.motion_planning_ms},
                    {"execution", r.times.execution_ms},
                    {"decision", r.times.decisionMs()}};
   return j.dump();
@@ -147,12 +214,19 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["dropped_from_goal"] = names(run.dropped_from_goal);
   j["fell_off_table"] = names(run.fell_off_table);
   j["removed"] = names(run.removed);
+  j["arm"] = {{"model", info.arm},
+              {"paths_planned", run.motion.paths_planned},
+              {"path_failures", run.motion.path_failures},
+              {"unplanned_contacts", run.unplanned_arm_contacts},
+              {"path_planning_ms_median", medianPathPlanningMs(run)},
+              {"motion_time_s", run.arm_motion_s}};
   const double n = std::max(1, static_cast<int>(run.records.size()));
   j["timings_s"] = {{"observation", run.times.observe_ms / 1000.0},
                     {"perception", run.times.perception_ms / 1000.0},
                     {"state", run.times.state_ms / 1000.0},
                     {"planning", run.times.planning_ms / 1000.0},
                     {"reachability", run.times.reachability_ms / 1000.0},
+                    {"motion_planning", run.times.motion_planning_ms / 1000.0},
                     {"execution_sim", run.times.execution_sim_s},
                     {"execution_wall", run.times.execution_ms / 1000.0},
                     {"decision_per_iteration", run.times.decisionMs() / 1000.0 / n}};

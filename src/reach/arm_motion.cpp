@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -91,6 +91,12 @@ class MotionTry {
       }
       any_ik = true;
       const motion::PathResult path = motion::planPath(*robot_, world, q_, q_goal, m.path);
+      // A goal posture in collision is an IK candidate rejected, not a path search.
+      if (path.status == motion::PathResult::Status::kGoalInCollision) {
+        ++out_->goals_in_collision;
+        last = path.message;
+        continue;
+      }
       ++out_->paths_planned;
       out_->path_ms.push_back(path.planning_ms);
       if (path.status == motion::PathResult::Status::kSolved) {
@@ -119,9 +125,9 @@ class MotionTry {
   /// drift to another arm posture of the redundant arm).
   void retrace(const std::string& to) {
     if (failed()) return;
-    const auto last = std::find_if(segments_.rbegin(), segments_.rend(), [](const MotionSegment& s) {
-      return s.kind == MotionSegment::Kind::kContact;
-    });
+    const auto last = std::find_if(
+        segments_.rbegin(), segments_.rend(),
+        [](const MotionSegment& s) { return s.kind == MotionSegment::Kind::kContact; });
     MotionSegment s = *last;
     std::reverse(s.path.begin(), s.path.end());
     s.from = s.to;
@@ -222,12 +228,17 @@ struct ActionWorlds {
 };
 
 ActionWorlds worldsFor(const motion::CollisionWorld& objects, const std::string& target,
-                       const MotionOptions& options) {
+                       const MotionOptions& options, bool grasp) {
   ActionWorlds w;
   w.all = options.fixed;
   w.all.add(objects);
   w.contact = w.all;
   for (const std::string& link : options.contact_links) w.contact.allowContact(link, target);
+  if (!grasp && options.push_may_shove) {
+    for (int i = 0; i < objects.size(); ++i)
+      for (const std::string& link : options.contact_links)
+        w.contact.allowContact(link, objects.name(i));
+  }
   w.without_target = w.all;
   w.without_target.remove(target);
   return w;
@@ -258,35 +269,57 @@ void freeThen(MotionTry& t, const std::string& from, const std::string& to, cons
   t = std::move(*furthest);
 }
 
-/// Gripper poses to open over the bin, best first: the post-grasp orientation at drop_xyz
-/// (z no lower than the post-grasp height), then with the approach axis tilted away from the
-/// robot by 20° and 40° (which brings the wrist back towards the shoulder: a bin at the edge
-/// of the workspace is reached tilted), each also turned by 90° about the vertical.
+/// Gripper poses to open over the bin, best first: the post-grasp orientation at drop_xyz,
+/// then with the approach axis tilted away from the robot by 20° and 40° (which brings the
+/// wrist back towards the shoulder: a bin at the edge of the workspace is reached tilted), each
+/// also turned by 90° about the vertical; all of these at drop_xyz's height, then 0.1 m and
+/// 0.2 m higher (a long object hanging from the fingers must clear the rim: the carried
+/// object's collision check decides).
 std::vector<Pose> dropPoses(const Pose& post, const Eigen::Vector3d& drop_xyz,
                             const kinematics::RobotModel& robot) {
-  Pose drop = post;
-  drop.translation() = Eigen::Vector3d(drop_xyz.x(), drop_xyz.y(),
-                                       std::max(drop_xyz.z(), post.translation().z()));
-  Eigen::Vector3d out = drop.translation() - robot.shoulder();
+  Eigen::Vector3d out = drop_xyz - robot.shoulder();
   out.z() = 0.0;
-  const Eigen::Vector3d tilt_axis =
-      out.norm() > 1e-9 ? Eigen::Vector3d::UnitZ().cross(out.normalized()) : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d tilt_axis = out.norm() > 1e-9
+                                        ? Eigen::Vector3d::UnitZ().cross(out.normalized())
+                                        : Eigen::Vector3d::UnitY();
   std::vector<Pose> poses;
-  for (double yaw : {0.0, 0.5 * M_PI}) {
-    for (double tilt_deg : {0.0, 20.0, 40.0}) {
-      Pose p = drop;
-      p.linear() = Eigen::AngleAxisd(-tilt_deg * M_PI / 180.0, tilt_axis).toRotationMatrix() *
-                   Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                   drop.linear();
-      poses.push_back(p);
+  for (double raise : {0.0, 0.1, 0.2}) {
+    for (double yaw : {0.0, 0.5 * M_PI}) {
+      for (double tilt_deg : {0.0, 20.0, 40.0}) {
+        Pose p = post;
+        p.translation() = drop_xyz + Eigen::Vector3d(0, 0, raise);
+        p.linear() = Eigen::AngleAxisd(-tilt_deg * M_PI / 180.0, tilt_axis).toRotationMatrix() *
+                     Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                     post.linear();
+        poses.push_back(p);
+      }
     }
   }
   return poses;
 }
 
+/// The world while the grasped object is carried: without it as an obstacle, with it attached
+/// to the gripper as it was held at `grasp` (its hull in the TCP frame there). A hull that
+/// spans no volume is carried unchecked.
+motion::CollisionWorld carrying(const ActionWorlds& w, const std::string& target,
+                                const std::vector<Eigen::Vector3d>& hull, const Pose& grasp) {
+  motion::CollisionWorld world = w.without_target;
+  if (hull.size() < 4) return world;
+  std::vector<Eigen::Vector3d> in_tcp;
+  in_tcp.reserve(hull.size());
+  const Pose to_tcp = grasp.inverse();
+  for (const auto& v : hull) in_tcp.push_back(to_tcp * v);
+  try {
+    world.attachToTool(target, in_tcp);
+  } catch (const std::invalid_argument&) {
+  }
+  return world;
+}
+
 void planGrasp(MotionTry& t, const std::vector<Pose>& p,
                const std::vector<geometry::Waypoint>& waypoints, const ActionWorlds& w,
-               const Eigen::Vector3d& drop_xyz, const Eigen::VectorXd& home, int attempts) {
+               const motion::CollisionWorld& carried, const Eigen::Vector3d& drop_xyz,
+               const Eigen::VectorXd& home, int attempts) {
   const std::string& approach = waypoints[0].name;
   const std::string& grasp = waypoints[1].name;
   const std::string& post = waypoints[2].name;
@@ -305,7 +338,7 @@ void planGrasp(MotionTry& t, const std::vector<Pose>& p,
   } else {
     t.contactThrough(grasp, {p[2]}, {post}, w.contact);
   }
-  t.freeToAny(post, "drop", dropPoses(p[2], drop_xyz, t.robot()), w.without_target);
+  t.freeToAny(post, "drop", dropPoses(p[2], drop_xyz, t.robot()), carried);
   t.fingers(false, "drop");
   t.freeTo("drop", "home", Pose::Identity(), w.without_target, &home);
   t.fingers(true, "home");
@@ -411,13 +444,14 @@ ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkW
                             bool grasp, const std::vector<geometry::Waypoint>& waypoints,
                             const std::vector<geometry::Waypoint>& checked,
                             const motion::CollisionWorld& objects, const std::string& target,
+                            const std::vector<Eigen::Vector3d>& target_hull,
                             const Eigen::VectorXd& start, const ReachOptions& options) {
   if (waypoints.size() != (grasp ? 3u : 5u))
     throw std::invalid_argument("reachWithMotion: a " + std::string(grasp ? "grasp" : "push") +
                                 " has " + (grasp ? "3" : "5") + " waypoints, got " +
                                 std::to_string(waypoints.size()));
   const auto t0 = Clock::now();
-  const ActionWorlds worlds = worldsFor(objects, target, options.motion);
+  const ActionWorlds worlds = worldsFor(objects, target, options.motion, grasp);
   ActionReach out;
   for (int attempt = 0; attempt < (options.allow_flip ? 2 : 1); ++attempt) {
     const bool flip = attempt == 1;
@@ -425,8 +459,8 @@ ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkW
     for (const auto& w : waypoints) poses.push_back(flip ? flippedAboutApproach(w.pose) : w.pose);
     MotionTry t(robot, workspace, options, start, &out);
     if (grasp) {
-      planGrasp(t, poses, waypoints, worlds, options.motion.drop_xyz, robot.home(),
-                options.motion.goal_ik_attempts);
+      planGrasp(t, poses, waypoints, worlds, carrying(worlds, target, target_hull, poses[1]),
+                options.motion.drop_xyz, robot.home(), options.motion.goal_ik_attempts);
     } else {
       planPush(t, poses, waypoints, worlds, robot.home(), options.motion.goal_ik_attempts);
     }
@@ -436,6 +470,7 @@ ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkW
     if (ok) {
       out.reachable = true;
       out.flipped = flip;
+      out.gripper_may_shove = !grasp && options.motion.push_may_shove;
       out.segments = std::move(t.segments());
       out.failure = MotionFailure::kNone;
       out.why.clear();

@@ -98,6 +98,7 @@ ArmOracle::ArmOracle(const kinematics::RobotModel& robot, const geometry::StateR
   if (options_.motion.plan_paths) {
     options_.motion.validate();
     objects_ = objectObstacles(objects, &names_);
+    for (const ObjectModel& o : objects) hulls_.push_back(o.hull.vertices);
   }
 }
 
@@ -115,8 +116,9 @@ bool ArmOracle::reachable(const symbolic::State& state, const symbolic::Action& 
     const std::string target = index < names_.size()          ? names_[index]
                                : index < state.objects.size() ? state.objects[index].name
                                                               : std::string();
-    last_ = reachWithMotion(robot_, workspace_, grasp, waypoints, checked, objects_, target, start_,
-                            options_);
+    static const std::vector<Eigen::Vector3d> kNone;
+    last_ = reachWithMotion(robot_, workspace_, grasp, waypoints, checked, objects_, target,
+                            index < hulls_.size() ? hulls_[index] : kNone, start_, options_);
   } else {
     last_ = reachWaypoints(robot_, workspace_, waypoints, start_, options_);
   }

@@ -61,14 +61,22 @@ struct Stage {
   const char* key;
   const char* label;
   const char* colour;
-  double pipeline::StageTimes::*ms;
+  double (*ms)(const pipeline::StageTimes&);
 };
-const std::array<Stage, 5> kStages = {{
-    {"observe", "observation", "#9e9e9e", &pipeline::StageTimes::observe_ms},
-    {"perception", "perception", "#1f77b4", &pipeline::StageTimes::perception_ms},
-    {"state", "state", "#ff7f0e", &pipeline::StageTimes::state_ms},
-    {"planning", "planning", "#2ca02c", &pipeline::StageTimes::planning_ms},
-    {"reachability", "reachability (IK)", "#d62728", &pipeline::StageTimes::reachability_ms},
+const std::array<Stage, 6> kStages = {{
+    {"observe", "observation", "#9e9e9e",
+     [](const pipeline::StageTimes& t) { return t.observe_ms; }},
+    {"perception", "perception", "#1f77b4",
+     [](const pipeline::StageTimes& t) { return t.perception_ms; }},
+    {"state", "state", "#ff7f0e", [](const pipeline::StageTimes& t) { return t.state_ms; }},
+    {"planning", "planning", "#2ca02c",
+     [](const pipeline::StageTimes& t) { return t.planning_ms; }},
+    {"reachability", "reachability (IK)", "#d62728",
+     [](const pipeline::StageTimes& t) {
+       return std::max(0.0, t.reachability_ms - t.motion_planning_ms);
+     }},
+    {"motion", "path planning", "#8c564b",
+     [](const pipeline::StageTimes& t) { return t.motion_planning_ms; }},
 }};
 
 /// Stacked bars of the decision stages per iteration (thesis Fig. 7.7), hand-written SVG.
@@ -78,7 +86,7 @@ std::string timeChartSvg(const std::vector<IterationSection>& its) {
   double max_total = 0;
   for (const auto& it : its) {
     double t = 0;
-    for (const auto& s : kStages) t += it.times.*s.ms;
+    for (const auto& s : kStages) t += s.ms(it.times);
     max_total = std::max(max_total, t);
   }
   // A round axis maximum: 1, 2 or 5 × 10^k.
@@ -114,7 +122,7 @@ std::string timeChartSvg(const std::vector<IterationSection>& its) {
     double base = 0;
     out += fmt::format("<g class=\"bar\" id=\"bar-{}\">\n", its[i].iteration);
     for (const auto& s : kStages) {
-      const double v = its[i].times.*s.ms;
+      const double v = s.ms(its[i].times);
       const double y0 = top + plot_h - plot_h * base / axis;
       const double y1 = top + plot_h - plot_h * (base + v) / axis;
       out += fmt::format(
@@ -163,6 +171,13 @@ std::string outcomeText(const pipeline::IterationRecord& r) {
   if (!o.fell_off_table.empty()) t += "; FELL OFF THE TABLE: " + join(o.fell_off_table);
   if (!o.progress()) t += "; nothing moved";
   t += fmt::format("; {:.1f} s simulated", o.sim_s);
+  if (o.arm.used) {
+    t += fmt::format("; arm moved {:.1f} s, tracking within {:.1f} mm, ", o.arm.motion_s,
+                     1000.0 * o.arm.max_tcp_error_m);
+    t += o.arm.contacts.empty() ? std::string("no unplanned arm contact")
+                                : "UNPLANNED ARM CONTACTS: " + join(o.arm.contacts);
+    if (!o.moved_untargeted.empty()) t += "; also moved " + join(o.moved_untargeted);
+  }
   if (!o.message.empty() && o.message != "done") t += " (" + o.message + ")";
   return t;
 }
@@ -170,10 +185,10 @@ std::string outcomeText(const pipeline::IterationRecord& r) {
 std::string timesText(const pipeline::StageTimes& t) {
   return fmt::format(
       "observation {:.1f} ms, perception {:.1f} ms, state {:.2f} ms, planning {:.3f} ms, "
-      "reachability {:.2f} ms "
+      "reachability {:.2f} ms (of which path planning {:.2f} ms) "
       "(decision {:.1f} ms); execution {:.0f} ms wall, {:.1f} s simulated",
-      t.observe_ms, t.perception_ms, t.state_ms, t.planning_ms, t.reachability_ms, t.decisionMs(),
-      t.execution_ms, t.execution_sim_s);
+      t.observe_ms, t.perception_ms, t.state_ms, t.planning_ms, t.reachability_ms,
+      t.motion_planning_ms, t.decisionMs(), t.execution_ms, t.execution_sim_s);
 }
 
 const char kStyle[] =

@@ -170,7 +170,9 @@ void ArmServo::applyTorque(const mjModel* m, mjData* d) {
   for (int k = 0; k < dof(); ++k) {
     const size_t i = static_cast<size_t>(k);
     const int v = dof_[i];
-    double tau = force_[static_cast<size_t>(v)] + d->qfrc_bias[v];
+    // The joint's viscous damping is part of the model, so it is compensated like gravity:
+    // without this the light wrist joints lag their targets by ~0.02 rad on a 3 s move.
+    double tau = force_[static_cast<size_t>(v)] + d->qfrc_bias[v] + m->dof_damping[v] * d->qvel[v];
     if (effort_[i] > 0.0) tau = std::clamp(tau, -effort_[i], effort_[i]);
     d->qfrc_applied[v] = tau;
   }

@@ -16,6 +16,9 @@
 namespace tableclear::motion {
 namespace {
 
+using kinematics::IkOptions;
+using kinematics::IkStatus;
+using kinematics::IkWorkspace;
 using kinematics::RobotModel;
 
 Eigen::VectorXd q7(double a, double b, double c, double d, double e, double f, double g) {
@@ -116,6 +119,37 @@ TEST(CollisionWorld, AnAllowedContactIsIgnoredAndARemovedObstacleIsGone) {
   EXPECT_EQ(two.size(), 1);
   EXPECT_FALSE(two.remove("nothing"));
   EXPECT_THROW(two.allowContact("", "table"), std::invalid_argument);
+}
+
+TEST(CollisionWorld, ACarriedObjectMovesWithTheToolAndHitsWhatTheGripperClears) {
+  const RobotModel wam = RobotModel::barrettWam();
+  IkWorkspace ws(wam);
+  // The TCP 8 cm above the table, pointing down.
+  Pose down = Pose::Identity();
+  down.linear() << -1, 0, 0, 0, 1, 0, 0, 0, -1;
+  down.translation() = Eigen::Vector3d(0.6, 0.0, 0.08);
+  const auto ik = kinematics::solveIk(wam, down, wam.home(), IkOptions{}, ws);
+  ASSERT_EQ(ik.status, IkStatus::kSolved);
+  CollisionWorld world = tableOnly();
+  std::string what;
+  EXPECT_FALSE(world.armCollides(wam, ik.q, &what)) << what;
+  // A 12 cm tall box held at its top (TCP frame: +z points down into the table).
+  std::vector<Eigen::Vector3d> box;
+  for (double x : {-0.02, 0.02})
+    for (double y : {-0.02, 0.02})
+      for (double z : {-0.01, 0.11}) box.emplace_back(x, y, z);
+  world.attachToTool("held", box);
+  EXPECT_TRUE(world.armCollides(wam, ik.q, &what));
+  EXPECT_EQ(what, "carried held vs table");
+  // Carried into the arm itself: a slab reaching back along the forearm.
+  CollisionWorld empty;
+  std::vector<Eigen::Vector3d> slab;
+  for (double x : {-0.5, 0.5})
+    for (double y : {-0.5, 0.5})
+      for (double z : {-0.6, -0.3}) slab.emplace_back(x, y, z);
+  empty.attachToTool("slab", slab);
+  EXPECT_TRUE(empty.armCollides(wam, ik.q, &what));
+  EXPECT_EQ(what.rfind("carried slab vs wam_", 0), 0u) << what;
 }
 
 TEST(PathPlanner, FreeStraightSegmentIsReturnedDirectly) {

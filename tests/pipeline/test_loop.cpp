@@ -189,9 +189,9 @@ class StuckPushEnvironment : public Environment {
   std::optional<Scene> groundTruth() const override { return inner_.groundTruth(); }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
-                          const std::vector<Eigen::VectorXd>& joints) override {
+                          const reach::ActionReach& plan) override {
     if (action.kind == symbolic::Action::Kind::kGrasp)
-      return inner_.execute(action, target, waypoints, joints);
+      return inner_.execute(action, target, waypoints, plan);
     ExecutionReport report;
     report.moved.push_back(target.name);
     return report;

@@ -59,7 +59,8 @@ void expectCollisionFree(const World& w, const ActionReach& r) {
     if (s.path.size() < 2) continue;
     std::string what;
     const bool free = s.kind == MotionSegment::Kind::kFree;
-    EXPECT_FALSE(motion::pathCollides(w.robot, free ? w.all() : without_target, s.path, 0.01, &what))
+    EXPECT_FALSE(
+        motion::pathCollides(w.robot, free ? w.all() : without_target, s.path, 0.01, &what))
         << s.from << " -> " << s.to << ": " << what;
   }
 }
@@ -80,17 +81,17 @@ TEST(ArmMotion, AvoidsATallObjectTheStraightInterpolationWouldSweep) {
   EXPECT_TRUE(motion::segmentCollides(w.robot, w.objects, w.robot.home(), ik.q, 0.01, &what));
   EXPECT_NE(what.find("vs tall"), std::string::npos) << what;
 
-  const ActionReach r =
-      reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", w.robot.home(), w.options);
+  const ActionReach r = reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", {},
+                                        w.robot.home(), w.options);
   ASSERT_TRUE(r.reachable) << r.why;
   EXPECT_EQ(r.failure, MotionFailure::kNone);
   ASSERT_EQ(r.joints.size(), 3u);
   // home → post-grasp, open, descend, close, lift, → drop, open, → home, close.
   std::vector<std::string> kinds;
   for (const auto& s : r.segments) kinds.push_back(segmentKindName(s.kind));
-  EXPECT_EQ(kinds, (std::vector<std::string>{"free", "open_fingers", "contact", "close_fingers",
-                                             "contact", "free", "open_fingers", "free",
-                                             "close_fingers"}));
+  EXPECT_EQ(kinds,
+            (std::vector<std::string>{"free", "open_fingers", "contact", "close_fingers", "contact",
+                                      "free", "open_fingers", "free", "close_fingers"}));
   expectCollisionFree(w, r);
   // It ends at home, and the lift retraces the descent.
   EXPECT_TRUE(r.segments[7].path.back().isApprox(w.robot.home(), 1e-12));
@@ -105,12 +106,12 @@ TEST(ArmMotion, AGoalInsideAnObstacleIsPathBlocked) {
   w.objects.addBox("tall", at({0.6, 0.2, 0.225}), {0.08, 0.08, 0.45});
   w.objects.addBox("target", at({0.6, 0.3, 0.04}), {0.05, 0.05, 0.08});
   kinematics::IkWorkspace ws(w.robot);
-  const ActionReach r = reachWithMotion(w.robot, ws, true, graspAt({0.6, 0.3, 0.06}), {},
-                                        w.objects, "target", w.robot.home(), w.options);
+  const ActionReach r = reachWithMotion(w.robot, ws, true, graspAt({0.6, 0.3, 0.06}), {}, w.objects,
+                                        "target", {}, w.robot.home(), w.options);
   EXPECT_FALSE(r.reachable);
   EXPECT_EQ(r.failure, MotionFailure::kPathBlocked);
   EXPECT_EQ(r.why.rfind("path_blocked: home -> post-grasp", 0), 0u) << r.why;
-  EXPECT_GT(r.path_failures, 0);
+  EXPECT_GT(r.goals_in_collision, 0);
 }
 
 TEST(ArmMotion, AShelfOverTheTargetMakesTheDescentCollide) {
@@ -118,8 +119,8 @@ TEST(ArmMotion, AShelfOverTheTargetMakesTheDescentCollide) {
   w.objects.addBox("shelf", at({0.6, 0.0, 0.25}), {0.2, 0.2, 0.01});
   w.objects.addBox("target", at({0.6, 0.0, 0.04}), {0.05, 0.05, 0.08});
   kinematics::IkWorkspace ws(w.robot);
-  const ActionReach r = reachWithMotion(w.robot, ws, true, graspAt({0.6, 0.0, 0.06}), {},
-                                        w.objects, "target", w.robot.home(), w.options);
+  const ActionReach r = reachWithMotion(w.robot, ws, true, graspAt({0.6, 0.0, 0.06}), {}, w.objects,
+                                        "target", {}, w.robot.home(), w.options);
   EXPECT_FALSE(r.reachable);
   EXPECT_EQ(r.failure, MotionFailure::kContactSegmentCollides) << r.why;
   EXPECT_NE(r.why.find("post-grasp -> approach"), std::string::npos) << r.why;
@@ -133,11 +134,12 @@ TEST(ArmMotion, OnlyTheGripperMayTouchTheTarget) {
   w.objects.addBox("target", at({0.6, 0.0, 0.04}), {0.04, 0.076, 0.08});
   kinematics::IkWorkspace ws(w.robot);
   const auto wp = graspAt({0.6, 0.0, 0.06});
-  ActionReach r =
-      reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", w.robot.home(), w.options);
+  ActionReach r = reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", {},
+                                  w.robot.home(), w.options);
   EXPECT_TRUE(r.reachable) << r.why;
   w.options.motion.contact_links.clear();
-  r = reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", w.robot.home(), w.options);
+  r = reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", {}, w.robot.home(),
+                      w.options);
   EXPECT_FALSE(r.reachable);
   EXPECT_EQ(r.failure, MotionFailure::kContactSegmentCollides) << r.why;
   EXPECT_NE(r.why.find("gripper_finger"), std::string::npos) << r.why;
@@ -146,8 +148,8 @@ TEST(ArmMotion, OnlyTheGripperMayTouchTheTarget) {
 TEST(ArmMotion, OutOfReachIsNoIk) {
   World w;
   kinematics::IkWorkspace ws(w.robot);
-  const ActionReach r = reachWithMotion(w.robot, ws, true, graspAt({1.3, 0.0, 0.06}), {},
-                                        w.objects, "target", w.robot.home(), w.options);
+  const ActionReach r = reachWithMotion(w.robot, ws, true, graspAt({1.3, 0.0, 0.06}), {}, w.objects,
+                                        "target", {}, w.robot.home(), w.options);
   EXPECT_FALSE(r.reachable);
   EXPECT_EQ(r.failure, MotionFailure::kNoIk);
   EXPECT_EQ(r.why.rfind("no_ik: ", 0), 0u) << r.why;
@@ -160,13 +162,14 @@ TEST(ArmMotion, APushIsPlannedAndEndsAtHome) {
   const double y = 0.15;
   w.objects.addBox("target", at({0.6, y, 0.04}), {0.05, 0.05, 0.08});
   // The gripper 6 cm deep, 1 cm behind the box (−x side), pushing it 10 cm along +x.
-  std::vector<geometry::Waypoint> wp = {
-      {"pre-push", down({0.535, y, 0.33})}, {"pushing", down({0.535, y, 0.03})},
-      {"midway", down({0.585, y, 0.03})},   {"final", down({0.635, y, 0.03})},
-      {"post-push", down({0.635, y, 0.33})}};
+  std::vector<geometry::Waypoint> wp = {{"pre-push", down({0.535, y, 0.33})},
+                                        {"pushing", down({0.535, y, 0.03})},
+                                        {"midway", down({0.585, y, 0.03})},
+                                        {"final", down({0.635, y, 0.03})},
+                                        {"post-push", down({0.635, y, 0.33})}};
   kinematics::IkWorkspace ws(w.robot);
-  const ActionReach r =
-      reachWithMotion(w.robot, ws, false, wp, {}, w.objects, "target", w.robot.home(), w.options);
+  const ActionReach r = reachWithMotion(w.robot, ws, false, wp, {}, w.objects, "target", {},
+                                        w.robot.home(), w.options);
   ASSERT_TRUE(r.reachable) << r.why;
   std::vector<std::string> kinds;
   for (const auto& s : r.segments) kinds.push_back(segmentKindName(s.kind));
@@ -182,10 +185,10 @@ TEST(ArmMotion, TheSameInputsGiveTheSameMotion) {
   w.objects.addBox("target", at({0.75, -0.3, 0.04}), {0.05, 0.05, 0.08});
   kinematics::IkWorkspace ws(w.robot);
   const auto wp = graspAt({0.75, -0.3, 0.06});
-  const ActionReach a =
-      reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", w.robot.home(), w.options);
-  const ActionReach b =
-      reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", w.robot.home(), w.options);
+  const ActionReach a = reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", {},
+                                        w.robot.home(), w.options);
+  const ActionReach b = reachWithMotion(w.robot, ws, true, wp, {}, w.objects, "target", {},
+                                        w.robot.home(), w.options);
   ASSERT_EQ(a.segments.size(), b.segments.size());
   for (std::size_t i = 0; i < a.segments.size(); ++i) {
     ASSERT_EQ(a.segments[i].path.size(), b.segments[i].path.size()) << i;

@@ -182,6 +182,10 @@ class RobotModel {
   /// Scene-frame pose of every collision shape at q, in linkGeometry() order (link by link,
   /// shape by shape); `out` is resized. \pre q.size() == dof()
   void collisionPoses(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Pose>* out) const;
+  /// Scene-frame poses of the joint frames at q: out[0] the mount, out[k + 1] joint k's frame
+  /// rotated by q_k (what LinkGeometry::frame k moves with); `out` is resized to dof() + 1.
+  /// The TCP is out->back() · tipToTcp(). \pre q.size() == dof()
+  void jointFrames(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Pose>* out) const;
 
  private:
   RobotModel() = default;

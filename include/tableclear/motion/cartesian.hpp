@@ -22,7 +22,11 @@ struct CartesianOptions {
   double step_m = 0.01;             ///< TCP travel per step, at most
   double step_rad = 0.05;           ///< TCP rotation per step, at most
   double max_joint_step_rad = 0.2;  ///< largest change of any joint between two steps
-  kinematics::IkOptions ik;         ///< max_restarts is ignored (0: continuity)
+  /// When a step's IK from the last solution fails, it is tried once more from a seed this
+  /// fraction of the way from the last solution to the middle of the joint ranges (0: no
+  /// retry; in [0, 1)).
+  double limit_escape = 0.1;
+  kinematics::IkOptions ik;  ///< max_restarts is ignored (0: continuity)
   /// \throws std::invalid_argument naming the first bad field.
   void validate() const;
 };

@@ -6,8 +6,10 @@
 /// types.
 ///
 /// What is checked: every collision shape of the arm (RobotModel::linkGeometry(), gripper
-/// included) against every obstacle of a CollisionWorld. Arm-vs-arm self collision is NOT
-/// checked (the joint limits are relied on); obstacles never collide with each other.
+/// included) and every object attached to the tool (CollisionWorld::attachToTool) against
+/// every obstacle of a CollisionWorld, and attached objects against the arm's links.
+/// Arm-vs-arm self collision is NOT checked (the joint limits are relied on); obstacles never
+/// collide with each other.
 ///
 /// Metric: joint-space paths are checked at configurations spaced at most `resolution_rad`
 /// apart in the Euclidean norm of q (the same rule as OMPL's discrete motion validator).
@@ -51,6 +53,12 @@ class CollisionWorld {
   /// action makes on purpose: a finger and the object it pushes or grasps). Names need not
   /// exist yet. \throws std::invalid_argument for an empty name.
   void allowContact(const std::string& link, const std::string& obstacle);
+  /// Attaches the convex hull of `vertices` (in the TCP frame) to the gripper: an object it
+  /// carries. From then on every check moves it with the TCP and checks it against every
+  /// obstacle and against the arm's own links — all but the tool links that hold it
+  /// (LinkGeometry::tool). It is not padded. \throws std::invalid_argument as addConvex.
+  void attachToTool(const std::string& name, const std::vector<Eigen::Vector3d>& vertices);
+
   /// Appends every obstacle (and allowed contact) of `other`.
   void add(const CollisionWorld& other);
   /// Removes the obstacle called `name` (e.g. an object the gripper now carries); false when

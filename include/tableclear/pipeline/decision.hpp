@@ -39,6 +39,9 @@ struct PerceivedView {
   /// push_view_border_px). Absent: no view constraint.
   std::optional<CameraIntrinsics> intrinsics;
   Pose camera_to_scene = Pose::Identity();
+  /// Where the arm was (Environment::armConfiguration; empty: at home): the motion of the
+  /// next action starts there.
+  Eigen::VectorXd arm_q;
 };
 
 /// What the loop remembers between iterations — all the state its rules read. Starts empty.
@@ -81,7 +84,11 @@ struct Decision {
   std::vector<Eigen::VectorXd> checked_joints;
   double state_ms = 0.0;         ///< all rungs tried
   double planning_ms = 0.0;      ///< planner calls, without IK
-  double reachability_ms = 0.0;  ///< IK of the proposed actions
+  double reachability_ms = 0.0;  ///< IK (and motion planning) of the proposed actions
+  /// The reachability check's answer for `action` (its motion segments when planned).
+  reach::ActionReach motion;
+  /// Free-segment path planning over every action proposed (all rungs tried).
+  MotionStats motion_stats;
 };
 
 /// Stop rule, part 1 (loop.hpp), before planning: cleared, the iteration limit, no progress,

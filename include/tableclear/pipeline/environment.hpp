@@ -13,6 +13,7 @@
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/geometry/waypoints.hpp"
+#include "tableclear/reach/reachability.hpp"
 #include "tableclear/symbolic/state.hpp"
 
 namespace tableclear::pipeline {
@@ -33,6 +34,19 @@ struct ExecutionReport {
     double tilt_deg = 0.0;  ///< between the object's z axis and the table normal (toppled objects)
   };
   std::vector<TruePose> on_table_after;
+  /// Moved objects other than the one acted on (environments that can tell; names as `moved`).
+  std::vector<std::string> moved_untargeted;
+  /// How the arm executed it (environments with an arm; `used` false otherwise).
+  struct Arm {
+    bool used = false;
+    double motion_s = 0.0;             ///< time the arm moved (the trajectories)
+    double max_joint_error_rad = 0.0;  ///< tracking error, worst joint, worst moment
+    double max_tcp_error_m = 0.0;
+    /// Contacts of an arm link (not a finger) with anything: "wam_link3 vs box (home ->
+    /// pre-push)". None were planned: each is a failure of the motion's collision model.
+    std::vector<std::string> contacts;
+  };
+  Arm arm;
   double sim_s = 0.0;    ///< simulated time the action took
   double wall_ms = 0.0;  ///< wall time of simulating it
   std::string message;
@@ -50,11 +64,15 @@ class Environment {
   /// returns nullopt). Used for the `ground_truth` perception source and for the stop rule.
   virtual std::optional<Scene> groundTruth() const { return std::nullopt; }
   /// Executes `action` on the perceived object `target` through `waypoints` (gripper poses,
-  /// scene frame; for a push the five push waypoints only). `joints` are the arm
-  /// configurations IK found for them.
+  /// scene frame; for a push the five push waypoints only). `plan` is what the reachability
+  /// check found: `plan.joints` the arm configurations at the waypoints and, when motion was
+  /// planned (reach::MotionOptions::plan_paths), `plan.segments` the whole motion to execute.
   virtual ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                                   const std::vector<geometry::Waypoint>& waypoints,
-                                  const std::vector<Eigen::VectorXd>& joints) = 0;
+                                  const reach::ActionReach& plan) = 0;
+  /// Where the arm is now (the start of the next action's motion); nullopt: at its home
+  /// configuration, or no arm.
+  virtual std::optional<Eigen::VectorXd> armConfiguration() const { return std::nullopt; }
 };
 
 }  // namespace tableclear::pipeline

@@ -42,9 +42,25 @@ const char* perceptionSourceName(PerceptionSource source);
 /// \throws std::invalid_argument for another name.
 PerceptionSource perceptionSourceFromName(const std::string& name);
 
-/// The environment of `kind` on `scene`, its camera noised by `noise` (its seed included).
-std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene,
-                                             const DepthNoiseOptions& noise);
+/// What executes the actions (issue 16).
+enum class ArmKind {
+  kWam,       ///< the 7-DoF WAM, its motion planned collision-free and simulated joint by joint
+  kFloating,  ///< a gripper without an arm that follows the waypoints (IK checked, not moved)
+};
+/// "wam", "floating".
+const char* armName(ArmKind kind);
+/// \throws std::invalid_argument for another name.
+ArmKind armFromName(const std::string& name);
+
+/// The robot of `scene`: the WAM mounted at Scene::robot.
+kinematics::RobotModel sceneRobot(const Scene& scene);
+
+/// The environment of `kind` on `scene`, its camera noised by `noise` (its seed included),
+/// with the arm `arm` simulated (MuJoCo only: the kinematic environment moves objects by
+/// decree); null: the floating gripper.
+std::unique_ptr<Environment> makeEnvironment(
+    PhysicsKind kind, const Scene& scene, const DepthNoiseOptions& noise,
+    std::shared_ptr<const kinematics::RobotModel> arm = nullptr);
 
 /// The handful of settings that tell one run from another; everything else is LoopOptions'
 /// defaults.
@@ -56,10 +72,13 @@ struct RunSettings {
   std::uint32_t seed = 1;
   int max_iterations = kDefaultMaxIterations;
   int no_progress_limit = kDefaultNoProgressLimit;
+  /// kWam: the reachability check plans the whole motion against the scene's table, bin and
+  /// camera mount (reach::motionOptionsFor) and the perceived objects.
+  ArmKind arm = ArmKind::kWam;
 };
 
 /// LoopOptions' defaults with `settings` applied: the one place a run's options are assembled.
-LoopOptions loopOptionsFor(const RunSettings& settings);
+LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene);
 
 /// One scene of an experiment.
 struct ExperimentScene {
@@ -110,6 +129,7 @@ struct ExperimentOptions {
   std::vector<Strategy> strategies = {Strategy::kPlanner, Strategy::kGraspOnly,
                                       Strategy::kReactive};
   PhysicsKind physics = PhysicsKind::kMujoco;
+  ArmKind arm = ArmKind::kWam;
   PerceptionSource perception = PerceptionSource::kPointCloud;
   std::uint32_t seed = 1;  ///< every run's seed (RunSettings::seed and the camera noise)
   int max_iterations = kDefaultMaxIterations;

@@ -20,12 +20,23 @@
 
 namespace tableclear::pipeline {
 
+/// Free-space path planning of the reachability checks (reach::MotionOptions::plan_paths).
+struct MotionStats {
+  int paths_planned = 0;
+  int path_failures = 0;
+  std::vector<double> path_ms;  ///< each planner call's time
+  double total_ms = 0.0;        ///< of those calls (a part of StageTimes::reachability_ms)
+  MotionStats& operator+=(const MotionStats& o);
+};
+
 struct StageTimes {
   double observe_ms = 0.0;       ///< rendering / capturing the depth image
   double perception_ms = 0.0;    ///< depth image → object models
   double state_ms = 0.0;         ///< facts, push lengths and costs (all rungs tried)
   double planning_ms = 0.0;      ///< planner calls, without IK
-  double reachability_ms = 0.0;  ///< IK of the actions the planner proposed
+  double reachability_ms = 0.0;  ///< IK (and motion planning) of the actions the planner proposed
+  /// Of reachability_ms: the free-segment path planner's calls (reach::MotionOptions::plan_paths).
+  double motion_planning_ms = 0.0;
   double execution_ms = 0.0;     ///< wall time of executing the action (simulation)
   double execution_sim_s = 0.0;  ///< simulated time of the action
   /// perception + state + planning + reachability: the time to decide on an action.
@@ -60,6 +71,9 @@ struct IterationRecord {
   std::string action_text;                    ///< e.g. "(push o1 dir2)"
   std::vector<geometry::Waypoint> waypoints;  ///< of the executed action
   std::vector<Eigen::VectorXd> joints;        ///< IK solutions of those waypoints
+  /// The executed motion (when planned): free paths and contact segments, in order.
+  std::vector<reach::MotionSegment> segments;
+  MotionStats motion;  ///< path planning of every action checked in this iteration
   ExecutionReport outcome;
   StageTimes times;
 };
@@ -81,7 +95,11 @@ struct RunResult {
   /// Perception's one-line summary of the observation that stopped the loop (what it kept and
   /// what it dropped, and why): the first thing to read when objects remain that it did not see.
   std::string final_perception;
-  StageTimes times;  ///< sums over all iterations
+  StageTimes times;                ///< sums over all iterations
+  MotionStats motion;              ///< sums over all iterations
+  int unplanned_arm_contacts = 0;  ///< ExecutionReport::Arm::contacts, all actions
+  double arm_motion_s = 0.0;       ///< ExecutionReport::Arm::motion_s, all actions
+  bool arm = false;                ///< some action was executed by an arm
 };
 
 }  // namespace tableclear::pipeline

@@ -3,7 +3,9 @@
 /// The loop's Environment on the MuJoCo world (sim/world.hpp): observations are rendered
 /// depth images with the Kinect-like noise of core/depth_camera.hpp (seeded, a new seed per
 /// observation), actions are executed with real contacts, and the outcome is what physics
-/// says: slips, collateral pushes, objects falling.
+/// says: slips, collateral pushes, objects falling. With an arm (SimOptions::arm.robot) the
+/// action's planned motion (ActionReach::segments) is timed (motion/trajectory.hpp) and
+/// executed joint by joint; without one, the floating gripper follows the waypoints.
 
 #include <cstdint>
 #include <optional>
@@ -27,8 +29,12 @@ class SimEnvironment : public Environment {
   std::optional<Scene> groundTruth() const override { return world_.currentScene(); }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
-                          const std::vector<Eigen::VectorXd>& joints) override;
+                          const reach::ActionReach& plan) override;
 
+  std::optional<Eigen::VectorXd> armConfiguration() const override {
+    if (!world_.hasArm()) return std::nullopt;
+    return world_.armConfiguration();
+  }
   const sim::World& world() const { return world_; }
   /// For rendering extra views (RGB for reports): rendering changes neither the physics nor
   /// the depth noise sequence.

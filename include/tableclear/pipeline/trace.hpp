@@ -22,13 +22,20 @@ struct RunInfo {
   std::string strategy;    ///< "planner", "grasp-only", …
   std::string perception;  ///< "point_cloud" or "ground_truth"
   unsigned seed = 0;
+  std::string arm = "floating";  ///< "floating", or the arm's model ("wam7")
 };
 
 /// summary.json: {"format":"tableclear-run/1","scene":…,"cleared":…,"stop":…,
 /// "objects_total":N,"objects_removed":N,"actions":N,"pushes":N,"grasps":N,"failed_grasps":N,
 /// "backtracks":N,"iterations":N,"dropped_from_goal":[…],"fell_off_table":[…],"removed":[…],
+/// "arm":{"model","paths_planned","path_failures","unplanned_contacts",
+/// "path_planning_ms_median","motion_time_s"} (paths_planned: free-segment planner calls,
+/// path_failures: those without a path, path_planning_ms_median: over the iterations that
+/// executed an action, the time their reachability checks spent planning paths; motion_time_s:
+/// the arm's trajectories' simulated duration, all actions),
 /// "timings_s":{"observation":…,"perception":…,"state":…,"planning":…,"reachability":…,
-/// "execution_sim":…,"execution_wall":…,"decision_per_iteration":…}}, pretty-printed.
+/// "motion_planning":…,"execution_sim":…,"execution_wall":…,"decision_per_iteration":…}},
+/// pretty-printed.
 std::string summaryJson(const RunResult& run, const RunInfo& info);
 
 /// `json_text` (one document or JSON lines) with every `times_ms` and `timings_s` member

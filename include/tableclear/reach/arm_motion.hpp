@@ -51,13 +51,17 @@ struct MotionOptions {
   motion::CartesianOptions cartesian;
   /// IK solutions tried for a free segment's goal: the first seeded from where the arm is,
   /// the others from configurations drawn (seeded by path.seed) within the joint limits.
-  int goal_ik_attempts = 20;
+  int goal_ik_attempts = 40;
   /// The arm links allowed to touch the target during a contact segment: the fingers, and the
   /// palm, whose lower face is where the closing region ends: a grasp's closing point is
   /// StateOptions::grasp_depth_m (half the finger length) below the object's top, which puts
   /// the palm on the top, and a push puts the whole closed gripper against the object's side.
   std::vector<std::string> contact_links{"gripper_finger_left", "gripper_finger_right",
                                          "gripper_palm"};
+  /// A push's contact segments may also shove other objects with the gripper (not the arm):
+  /// set per rung of the relaxation ladder from its gripper_path_blocks_push (a rung that lets
+  /// the gripper's swept path meet neighbours accepts moving them along).
+  bool push_may_shove = false;
   /// Joint-space resolution of the contact segments' collision checks, rad.
   double contact_resolution_rad = 0.02;
   /// \throws std::invalid_argument naming the first bad field.

@@ -41,8 +41,12 @@ struct ActionReach {
   /// With MotionOptions::plan_paths, when reachable: the executed motion, in order (for a
   /// push, not the grasp after it, whose waypoints are checked by IK only).
   std::vector<MotionSegment> segments;
-  int paths_planned = 0;        ///< free-segment planner calls (both tries, every IK goal)
-  int path_failures = 0;        ///< of those, without a path
+  int paths_planned = 0;       ///< free-segment planner calls (both tries, every IK goal)
+  int path_failures = 0;       ///< of those, without a path
+  int goals_in_collision = 0;  ///< IK goals rejected before planning: the arm collides there
+  /// The push's contact segments let the gripper touch other objects (MotionOptions::
+  /// push_may_shove): what an executor should not count as an unplanned contact.
+  bool gripper_may_shove = false;
   std::vector<double> path_ms;  ///< time of each planner call
   int ik_calls = 0;
   double time_ms = 0.0;
@@ -52,13 +56,16 @@ struct ActionReach {
 /// waypoints: approach, grasp, post-grasp) home → post-grasp, open, → approach → grasp, close,
 /// → post-grasp, → drop, open, → home; for a push (5: pre-push, pushing, midway, final,
 /// post-push) close, home → pre-push, → … → post-push, → home; `checked` (the grasp after a
-/// push) by IK only, seeded from the end of the push. `world` holds every obstacle but the
-/// fixed ones (the perceived objects); `target` names the object acted on in it.
+/// push) by IK only, seeded from the end of the push. `objects` holds every obstacle but the
+/// fixed ones (the perceived objects); `target` names the object acted on in it, and
+/// `target_hull` (scene frame) is what a grasp carries from the lift to the bin, attached to
+/// the gripper (empty: nothing is attached).
 /// \pre options.motion.plan_paths
 ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkWorkspace& workspace,
                             bool grasp, const std::vector<geometry::Waypoint>& waypoints,
                             const std::vector<geometry::Waypoint>& checked,
                             const motion::CollisionWorld& objects, const std::string& target,
+                            const std::vector<Eigen::Vector3d>& target_hull,
                             const Eigen::VectorXd& start, const ReachOptions& options);
 
 /// Solves the waypoints in order. \param[in] start configuration the arm starts from
@@ -98,8 +105,9 @@ class ArmOracle : public symbolic::ReachabilityOracle {
   ReachOptions options_;
   kinematics::IkWorkspace workspace_;
   Eigen::VectorXd start_;
-  motion::CollisionWorld objects_;  ///< the perceived hulls (plan_paths only)
-  std::vector<std::string> names_;  ///< obstacle name of each state object
+  motion::CollisionWorld objects_;                   ///< the perceived hulls (plan_paths only)
+  std::vector<std::string> names_;                   ///< obstacle name of each state object
+  std::vector<std::vector<Eigen::Vector3d>> hulls_;  ///< hull vertices of each state object
   ActionReach last_;
   int queries_ = 0;
   double ik_ms_ = 0.0;

@@ -33,8 +33,9 @@
 ///    SimOptions::max_tracking_error_m of the gripper, which bounds how hard a blocked gripper
 ///    presses (a guarded move: ≈ 10 N with the defaults) instead of crushing what blocks it.
 ///
-/// The gripper is never seen by the camera: its geoms are in a geom group the renderer hides,
-/// and between actions it is parked at SimOptions::home_xyz.
+/// The floating gripper is never seen by the camera: its geoms are in a geom group the renderer
+/// hides, and between actions it is parked at SimOptions::home_xyz. (The arm is seen: see
+/// ArmSimOptions.)
 ///
 /// Determinism: MuJoCo is single-threaded and the model text is written with round-trip
 /// precision, so the same Scene, options and calls give bit-identical poses and times.
@@ -106,8 +107,9 @@ inline constexpr double kChessboardFaceZ = 0.0021;
 /// (RobotModel::tipToTcp()). The arm stands at RobotModel::mount() and starts at
 /// RobotModel::home().
 ///
-/// Control: computed torque, τ = M(q)·(q̈_d + K_p·e + K_d·ė) + c(q, q̇) (gravity and Coriolis,
-/// MuJoCo's qfrc_bias), e = q_d − q, with K_p = ω², K_d = 2ω (critically damped, ω = 2π ·
+/// Control: computed torque, τ = M(q)·(q̈_d + K_p·e + K_d·ė) + c(q, q̇) + D·q̇ (gravity and
+/// Coriolis, MuJoCo's qfrc_bias, and the joints' own damping D compensated), e = q_d − q, with
+/// K_p = ω², K_d = 2ω (critically damped, ω = 2π ·
 /// servo_frequency_hz), each joint's torque clamped to its URDF effort limit (when given). So a
 /// blocked arm presses with at most its joints' torque limits, not arbitrarily hard.
 ///
