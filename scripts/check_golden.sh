@@ -3,9 +3,9 @@
 # thesis scenes and a generated 10-object scene, MuJoCo physics and point-cloud perception (the
 # main job's defaults) — and compares trace.jsonl and summary.json, with their timing keys
 # removed, byte for byte with the ones stored in tests/golden/.
-# They were recorded with the commit before the issue-15 redesign (84f4c5a); a change that is
-# meant to keep behaviour must keep them. A change meant to alter behaviour re-records them with
-# --update and says why in its commit.
+# They were re-recorded for issue 16 (the arm in the loop, the thesis's camera pose): a change
+# that is meant to keep behaviour must keep them. A change meant to alter behaviour re-records
+# them with --update and says why in its commit.
 #
 # Usage: scripts/check_golden.sh [BUILD_DIR] [--update] [--only NAME]
 #   BUILD_DIR  holds apps/tableclear/tableclear (default: build)
@@ -71,7 +71,7 @@ for r in "${runs[@]}"; do
       echo "check_golden: $name $kind: identical ($(wc -l < "$want") lines)"
     else
       status=1
-      line=$(cmp "$got" "$want" | sed -n 's/.* line \([0-9]*\)$/\1/p')
+      line=$(cmp "$got" "$want" | sed -n 's/.* line \([0-9]*\)$/\1/p' || true)
       echo "check_golden: $name $kind: DIFFERS from line ${line:-?} (exit code $(cat "$work/$name.rc"))"
       python3 - "$got" "$want" "${line:-1}" <<'PY'
 import json, sys

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Writes a trace.jsonl or summary.json without its timing keys (times_ms, timings_s, and any
-key ending in _ms under them), one compact JSON document per line, keys in their original order.
+"""Writes a trace.jsonl or summary.json without its timing keys (times_ms, timings_s, and the
+arm block's path_planning_ms_median), one compact JSON document per line, keys in their
+original order.
 
 With the timings removed two runs with the same seed are byte-identical: this is what the golden
 trace check (scripts/check_golden.sh) compares. Usage: strip_timings.py IN OUT
@@ -8,7 +9,7 @@ trace check (scripts/check_golden.sh) compares. Usage: strip_timings.py IN OUT
 import json
 import sys
 
-TIMING_KEYS = {"times_ms", "timings_s"}
+TIMING_KEYS = {"times_ms", "timings_s", "path_planning_ms_median"}
 
 
 def strip(value):

@@ -70,7 +70,8 @@ tableclear_test(test_report
 add_dependencies(test_report tableclear)
 tableclear_test(test_stereo
   SOURCES stereo/test_stereo.cpp stereo/test_stereo_cli.cpp
-  LIBS tableclear_pipeline tableclear_stereo tableclear_perception tableclear_sim tableclear_core)
+  LIBS tableclear_pipeline tableclear_stereo tableclear_perception tableclear_sim tableclear_core
+    nlohmann_json::nlohmann_json)
 add_dependencies(test_stereo tableclear)
 
 # Golden traces: the main job's runs on fixed seeds (default scene, four thesis scenes, a

@@ -67,6 +67,7 @@ int exitCodeOf(const pipeline::RunResult& run) {
 int runRun(const RunArgs& args) {
   const Scene scene = args.scene_path.empty() ? defaultScene() : readScene(args.scene_path);
   const kinematics::RobotModel robot = sceneRobot(scene, args.robot);
+  pipeline::requireArmReachesTable(robot, scene);
   // Fail on an unwritable output folder before spending minutes in simulation.
   std::filesystem::path out(args.out_dir);
   std::error_code ec;

@@ -130,12 +130,21 @@ TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
 }
 
 TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
-                              const TimingOptions& options, double length_m, double max_speed_mps,
+                              const TimingOptions& options,
+                              const std::vector<double>& piece_lengths_m, double max_speed_mps,
                               double max_accel_mps2) {
   if (path.empty()) throw std::invalid_argument("timeAlongPath: the path has no waypoint");
-  if (!(length_m >= 0.0) || !(max_speed_mps >= 0.0) || !(max_accel_mps2 >= 0.0) ||
-      !std::isfinite(length_m) || !std::isfinite(max_speed_mps) || !std::isfinite(max_accel_mps2))
-    throw std::invalid_argument("timeAlongPath: length, speed and acceleration must be >= 0");
+  if (!(max_speed_mps >= 0.0) || !(max_accel_mps2 >= 0.0) || !std::isfinite(max_speed_mps) ||
+      !std::isfinite(max_accel_mps2))
+    throw std::invalid_argument("timeAlongPath: speed and acceleration must be >= 0");
+  if (!piece_lengths_m.empty() && piece_lengths_m.size() + 1 != path.size())
+    throw std::invalid_argument("timeAlongPath: piece_lengths_m needs one length per piece");
+  double longest = 0.0;
+  for (double l : piece_lengths_m) {
+    if (!(l >= 0.0) || !std::isfinite(l))
+      throw std::invalid_argument("timeAlongPath: piece lengths must be finite and >= 0");
+    longest = std::max(longest, l);
+  }
   const int dof = static_cast<int>(path.front().size());
   options.validate(dof);
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -160,8 +169,8 @@ TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
       a = std::min(a, options.max_acceleration_rad_s2[static_cast<std::size_t>(j)] / d);
     }
   }
-  if (length_m > 0.0 && max_speed_mps > 0.0) v = std::min(v, max_speed_mps * pieces / length_m);
-  if (length_m > 0.0 && max_accel_mps2 > 0.0) a = std::min(a, max_accel_mps2 * pieces / length_m);
+  if (longest > 0.0 && max_speed_mps > 0.0) v = std::min(v, max_speed_mps / longest);
+  if (longest > 0.0 && max_accel_mps2 > 0.0) a = std::min(a, max_accel_mps2 / longest);
   if (!std::isfinite(v) || !std::isfinite(a) || path.size() < 2) {  // no motion, no time
     out.waypoint_t_s.push_back(0.0);
     return out;

@@ -120,6 +120,8 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
 
   reach::ReachOptions reach = options.reach;
   reach.motion.push_may_shove = !options.ladder[rung].gripper_path_blocks_push;
+  reach.motion.grasp_may_touch =
+      options.ladder[rung].grasp_clearance_m < options.ladder.front().grasp_clearance_m;
   reach::ArmOracle oracle(robot, t.state, view.table, reach, view.objects, view.arm_q);
   t0 = Clock::now();
   if (options.strategy == Strategy::kReactive) {

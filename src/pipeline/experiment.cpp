@@ -5,6 +5,7 @@
 #include <cctype>
 #include <chrono>
 #include <filesystem>
+#include <locale>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -103,6 +104,24 @@ ArmKind armFromName(const std::string& name) {
 kinematics::RobotModel sceneRobot(const Scene& scene) {
   return kinematics::RobotModel::barrettWam(
       poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
+}
+
+void requireArmReachesTable(const kinematics::RobotModel& robot, const Scene& scene) {
+  const Eigen::Vector3d shoulder = robot.shoulder();
+  const Eigen::Vector2d half = 0.5 * scene.table.size;
+  const Eigen::Vector2d nearest =
+      shoulder.head<2>().cwiseMax(scene.table.center - half).cwiseMin(scene.table.center + half);
+  const double distance = (Eigen::Vector3d(nearest.x(), nearest.y(), 0.0) - shoulder).norm();
+  if (distance > robot.reachRadius()) {
+    std::ostringstream s;
+    s.imbue(std::locale::classic());
+    s.precision(3);
+    s << "the arm (" << robot.source() << ", " << robot.baseLink() << " -> " << robot.tipLink()
+      << ") cannot reach the table: its tool reaches at most " << robot.reachRadius()
+      << " m from its shoulder at (" << shoulder.x() << ", " << shoulder.y() << ", " << shoulder.z()
+      << "), the nearest point of the table top is " << distance << " m away";
+    throw InputError(ExitCode::kInvalidContent, s.str());
+  }
 }
 
 std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene,
@@ -216,6 +235,7 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   const auto t0 = Clock::now();
   const Scene& scene = es.scene;
   const kinematics::RobotModel robot = sceneRobot(scene);
+  requireArmReachesTable(robot, scene);
   DepthNoiseOptions noise;
   noise.enabled = options.noise;
   noise.seed = options.seed;

@@ -17,16 +17,47 @@ sim::SimOptions withNoise(sim::SimOptions options, const DepthNoiseOptions& nois
   options.camera.noise = noise;
   return options;
 }
-/// The TCP's travel along a contact segment's configurations.
-double tcpTravel(const kinematics::RobotModel& robot, const std::vector<Eigen::VectorXd>& path) {
+/// The TCP's travel on each piece of a path.
+std::vector<double> tcpPieces(const kinematics::RobotModel& robot,
+                              const std::vector<Eigen::VectorXd>& path) {
   kinematics::IkWorkspace workspace(robot);
-  double length = 0.0;
+  std::vector<double> pieces;
+  Eigen::Vector3d last =
+      kinematics::forwardKinematics(robot, path.front(), workspace).translation();
   for (std::size_t i = 1; i < path.size(); ++i) {
-    length += (kinematics::forwardKinematics(robot, path[i], workspace).translation() -
-               kinematics::forwardKinematics(robot, path[i - 1], workspace).translation())
-                  .norm();
+    const Eigen::Vector3d p =
+        kinematics::forwardKinematics(robot, path[i], workspace).translation();
+    pieces.push_back((p - last).norm());
+    last = p;
   }
-  return length;
+  return pieces;
+}
+
+/// A free path timed segment by segment, each straight joint segment rest to rest (the path
+/// bends at its waypoints) within the joints' limits and the TCP's transfer speed and
+/// acceleration: each segment is cut into pieces of at most 0.02 rad so that the TCP's speed
+/// is bounded where it is fastest, not on average.
+motion::TimedTrajectory timeFreePath(const kinematics::RobotModel& robot,
+                                     const std::vector<Eigen::VectorXd>& path,
+                                     const motion::TimingOptions& timing,
+                                     const sim::SimOptions& o) {
+  motion::TimedTrajectory out;
+  out.t_s.push_back(0.0);
+  out.q.push_back(path.front());
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const int n = std::max(1, static_cast<int>(std::ceil((path[k] - path[k - 1]).norm() / 0.02)));
+    std::vector<Eigen::VectorXd> dense;
+    for (int i = 0; i <= n; ++i)
+      dense.push_back(path[k - 1] + (path[k] - path[k - 1]) * (static_cast<double>(i) / n));
+    const motion::TimedTrajectory piece = motion::timeAlongPath(
+        dense, timing, tcpPieces(robot, dense), o.transfer_speed_mps, o.accel_mps2);
+    const double t0 = out.t_s.back();
+    for (std::size_t i = 1; i < piece.t_s.size(); ++i) {
+      out.t_s.push_back(t0 + piece.t_s[i]);
+      out.q.push_back(piece.q[i]);
+    }
+  }
+  return out;
 }
 
 sim::ArmMotion trajectoryStep(const motion::TimedTrajectory& t, std::string label) {
@@ -39,9 +70,9 @@ sim::ArmMotion trajectoryStep(const motion::TimedTrajectory& t, std::string labe
 }
 
 /// The script the simulated arm runs for a planned motion: each free path timed rest to rest
-/// at every waypoint within the joints' limits, each contact segment timed as one motion at
-/// SimOptions::speed_mps / accel_mps2 (and the joints' limits), a dwell after each, the fingers
-/// given finger_time_s.
+/// at every waypoint within the joints' limits and SimOptions::transfer_speed_mps, each
+/// contact segment timed as one motion at SimOptions::speed_mps (both at accel_mps2, as the
+/// floating gripper moves), a dwell after each, the fingers given finger_time_s.
 std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
                                       const std::vector<reach::MotionSegment>& segments,
                                       const sim::SimOptions& o) {
@@ -52,11 +83,11 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
         std::string(reach::segmentKindName(seg.kind)) + " " + seg.from + " -> " + seg.to;
     switch (seg.kind) {
       case reach::MotionSegment::Kind::kFree:
-        script.push_back(trajectoryStep(motion::timeParametrize(seg.path, timing), label));
+        script.push_back(trajectoryStep(timeFreePath(robot, seg.path, timing, o), label));
         break;
       case reach::MotionSegment::Kind::kContact:
         script.push_back(
-            trajectoryStep(motion::timeAlongPath(seg.path, timing, tcpTravel(robot, seg.path),
+            trajectoryStep(motion::timeAlongPath(seg.path, timing, tcpPieces(robot, seg.path),
                                                  o.speed_mps, o.accel_mps2),
                            label));
         break;
@@ -133,7 +164,9 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
       // contact segments and the dwells and finger moves between them;
       // reach::MotionOptions::contact_links), and against any object in a push planned to
       // shove (reach::ActionReach::gripper_may_shove). The sim reports no finger contacts.
-      const bool during_contact = c.step.rfind("free ", 0) != 0;
+      // (And the palm against the object it carries, on the way to the bin.)
+      const bool during_contact =
+          c.step.rfind("free home ", 0) != 0 && c.step.rfind("free drop ", 0) != 0;
       const bool object = c.other != "table" && c.other != "bin" && c.other != "floor";
       if (c.link == "gripper_palm" && during_contact &&
           (c.other == target_name || (plan.gripper_may_shove && object)))

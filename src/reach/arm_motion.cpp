@@ -234,7 +234,7 @@ ActionWorlds worldsFor(const motion::CollisionWorld& objects, const std::string&
   w.all.add(objects);
   w.contact = w.all;
   for (const std::string& link : options.contact_links) w.contact.allowContact(link, target);
-  if (!grasp && options.push_may_shove) {
+  if (grasp ? options.grasp_may_touch : options.push_may_shove) {
     for (int i = 0; i < objects.size(); ++i)
       for (const std::string& link : options.contact_links)
         w.contact.allowContact(link, objects.name(i));
@@ -470,7 +470,8 @@ ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkW
     if (ok) {
       out.reachable = true;
       out.flipped = flip;
-      out.gripper_may_shove = !grasp && options.motion.push_may_shove;
+      out.gripper_may_shove =
+          grasp ? options.motion.grasp_may_touch : options.motion.push_may_shove;
       out.segments = std::move(t.segments());
       out.failure = MotionFailure::kNone;
       out.why.clear();

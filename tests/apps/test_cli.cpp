@@ -417,6 +417,37 @@ TEST_F(Cli, RunBadInputFailsCleanly) {
   EXPECT_EQ(r.code, 34) << r.output;
 }
 
+// The arm's own bad input (issue 16): a URDF whose links have no collision shapes cannot be
+// planned for (named, exit 33; fine with --arm floating, which checks IK only), and a chain
+// too short to reach the table is refused at once, not planned for until nothing is left.
+TEST_F(Cli, RunWithAnArmThatCannotBeCheckedOrCannotReachFailsCleanly) {
+  const std::string bare = write("bare.urdf", R"(<robot name="r">
+    <link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <link name="arm"/>
+    <link name="tip"><collision><geometry><box size="0.05 0.05 0.05"/></geometry></collision></link>
+    <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+      <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    <joint name="j2" type="revolute"><parent link="arm"/><child link="tip"/>
+      <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  </robot>)");
+  const std::string robot = " --urdf " + bare + " --base-link base --tip-link tip";
+  CliRun r = runCli("run --physics kinematic --out " + path("a") + robot);
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("'arm' (no <collision> element)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("a/summary.json")));
+  // The WAM mounted 1 m behind the scene origin: the table (from x = 0.15 m) is 1.2 m from its
+  // shoulder, beyond its 1.04 m reach.
+  const std::string far_scene = write(
+      "far.json",
+      R"({"format":"tableclear-scene/1","name":"far","table":{"center":[0.75,0],"size":[1.2,1.0]},
+      "robot":{"base_xyz":[-1.0,0,0]},"objects":[
+      {"name":"a","shape":"box","size":[0.05,0.05,0.05],"xyz":[0.6,0.0,0.025]}]})");
+  r = runCli("run " + far_scene + " --physics kinematic --arm floating --out " + path("b"));
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("cannot reach the table"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("b/summary.json")));
+}
+
 TEST_F(Cli, HelpListsExitCodes) {
   const CliRun r = runCli("--help");
   EXPECT_EQ(r.code, 0);

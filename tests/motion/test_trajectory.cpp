@@ -132,12 +132,18 @@ TEST(TimeAlongPath, OneMotionWithinTheLimitsAndTheCartesianSpeed) {
     ASSERT_GT(dt, 0.0);
     EXPECT_LE(std::abs(one.q[k][0] - one.q[k - 1][0]) / dt, 1.0 + 1e-6) << k;
   }
-  // A TCP speed of 0.05 m/s over a 0.3 m path: at least 6 s.
-  const TimedTrajectory slow = timeAlongPath(path, o, 0.3, 0.05, 1.0);
+  // A TCP speed of 0.05 m/s over a 0.3 m path (30 pieces of 1 cm): at least 6 s.
+  const std::vector<double> cm(30, 0.01);
+  const TimedTrajectory slow = timeAlongPath(path, o, cm, 0.05, 1.0);
   EXPECT_GT(slow.durationS(), 6.0);
   EXPECT_LT(slow.durationS(), 6.2);
+  // The longest piece sets the bound: one 2 cm piece halves the speed everywhere.
+  std::vector<double> uneven = cm;
+  uneven[7] = 0.02;
+  EXPECT_GT(timeAlongPath(path, o, uneven, 0.05, 1.0).durationS(), 11.9);
   EXPECT_THROW(timeAlongPath({}, o), std::invalid_argument);
-  EXPECT_THROW(timeAlongPath(path, o, -1.0), std::invalid_argument);
+  EXPECT_THROW(timeAlongPath(path, o, {0.1}), std::invalid_argument);
+  EXPECT_THROW(timeAlongPath(path, o, cm, -1.0), std::invalid_argument);
   // A single sample takes no time.
   EXPECT_EQ(timeAlongPath({path.front()}, o).durationS(), 0.0);
 }

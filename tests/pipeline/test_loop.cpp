@@ -130,10 +130,11 @@ INSTANTIATE_TEST_SUITE_P(BothPerceptions, LoopRuns,
                          });
 
 TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
-  // The default camera sees y ±0.27 m at the top of a 4 cm box: a 12 x 4 cm box lying along x
+  // The overhead camera sees y ±0.27 m at the top of a 4 cm box: a 12 x 4 cm box lying along x
   // at y = 0.27 reaches past the image's edge by half. Perception drops it as seen in part;
   // with nothing else on the table the loop perceives again keeping it and grasps it.
-  const Scene scene = sceneOf({box("edge", 0.6, 0.27, {0.12, 0.04, 0.04})});
+  Scene scene = sceneOf({box("edge", 0.6, 0.27, {0.12, 0.04, 0.04})});
+  scene.camera = test::overheadCamera();
   auto run = [&](bool act_on_clipped) {
     KinematicEnvironment env(scene);
     LoopOptions options;

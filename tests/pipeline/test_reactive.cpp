@@ -240,8 +240,10 @@ TEST(ReactiveLoop, AStackIsClearedTopFirst) {
 }
 
 TEST(ReactiveLoop, UsesTheSameRelaxationLadder) {
-  // simple5_1 is deadlocked at the strictest rung: no action at all there.
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple5_1.json");
+  // simple5_1 seen from straight above is deadlocked at the strictest rung: no action at all
+  // there.
+  Scene scene = readScene(kShared + "/scenes/thesis/simple5_1.json");
+  scene.camera = test::overheadCamera();
   const LoopRun run = runWith(scene, Strategy::kReactive);
   EXPECT_TRUE(run.result.cleared) << run.trace;
   ASSERT_FALSE(run.result.records.empty());

@@ -36,8 +36,8 @@ ArmRun runArm(const Scene& scene, PerceptionSource perception = PerceptionSource
   const kinematics::RobotModel robot = sceneRobot(scene);
   DepthNoiseOptions noise;
   noise.seed = seed;
-  std::unique_ptr<Environment> env = makeEnvironment(
-      physics, scene, noise, std::make_shared<const kinematics::RobotModel>(robot));
+  std::unique_ptr<Environment> env =
+      makeEnvironment(physics, scene, noise, std::make_shared<const kinematics::RobotModel>(robot));
   settings.arm = ArmKind::kWam;
   settings.perception = perception;
   settings.seed = seed;
@@ -88,8 +88,8 @@ void printFigures(const char* name, const ArmRun& run) {
 // planned motion does not touch it. Grasp-only, and the box (8 cm) too wide for the gripper:
 // the target's grasp is the one action, the box stays.
 TEST(RunArm, ATallObjectBetweenTheBaseAndTheTargetIsNotTouched) {
-  const Scene scene = sceneOf({box("tall", 0.2, 0.0, {0.08, 0.08, 0.45}),
-                               box("target", 0.75, -0.3, {0.05, 0.05, 0.08})});
+  const Scene scene = sceneOf(
+      {box("tall", 0.2, 0.0, {0.08, 0.08, 0.45}), box("target", 0.75, -0.3, {0.05, 0.05, 0.08})});
   RunSettings settings;
   settings.strategy = Strategy::kGraspOnly;
   const ArmRun run =
@@ -120,14 +120,13 @@ TEST(RunArm, AnActionWhosePathsAreAllBlockedIsBacktracked) {
   bool blocked = false;
   for (const IterationRecord& r : run.result.records)
     for (const auto& b : r.backtracks)
-      blocked = blocked || (b.action.object >= 0 &&
-                            r.state.objects[static_cast<std::size_t>(b.action.object)].name ==
-                                "small" &&
-                            b.reason.rfind("path_blocked: ", 0) == 0);
+      blocked =
+          blocked || (b.action.object >= 0 &&
+                      r.state.objects[static_cast<std::size_t>(b.action.object)].name == "small" &&
+                      b.reason.rfind("path_blocked: ", 0) == 0);
   EXPECT_TRUE(blocked) << run.trace;
   EXPECT_NE(run.trace.find("\"reason\":\"path_blocked\""), std::string::npos);
-  EXPECT_EQ(run.result.dropped_from_goal, (std::vector<std::string>{"small", "tall"}))
-      << run.trace;
+  EXPECT_EQ(run.result.dropped_from_goal, (std::vector<std::string>{"small", "tall"})) << run.trace;
 }
 
 TEST(RunArm, TheDefaultSceneIsClearedWithTheArm) {

@@ -335,14 +335,17 @@ TEST(ArmSim, DeterministicBitForBit) {
 }
 
 TEST(ArmSim, TheCameraSeesTheArmUnlessHidden) {
-  // The arm over (0.6, 0), right below the default camera (0.7 m above that point): the centre
-  // pixel sees the arm (the gripper's top is 0.33 m above the table, the wrist above it; measured
-  // depth 0.16 m) when it is visible, the table (0.7 m) when it is hidden.
+  // The arm over (0.6, 0), right below a camera 0.7 m above that point: the centre pixel sees
+  // the arm (the gripper's top is 0.33 m above the table, the wrist above it; measured depth
+  // 0.16 m) when it is visible, the table (0.7 m) when it is hidden.
   for (bool visible : {true, false}) {
     SimOptions o = armOptions();
     o.arm.visible_to_camera = visible;
     o.camera.noise.enabled = false;
-    World world(sceneWith({}), o);
+    Scene scene = sceneWith({});
+    scene.camera.xyz = {0.6, 0.0, 0.7};
+    scene.camera.look_at = {0.6, 0.0, 0.0};
+    World world(scene, o);
     homeToAbove(world);
     const DepthFrame depth = world.renderDepth();
     const int u = depth.intrinsics.width / 2;

@@ -211,10 +211,15 @@ TEST(SimCamera, BackgroundIsNaNAndTheGripperIsNotSeen) {
 TEST(SimCamera, ImageRowsStartAtTheTop) {
   // A tall box placed towards the image's top (−y of the optical frame, in the scene): its top
   // face must appear in the top half of the depth image, and the mirrored row must see the table.
-  const Pose camera = cameraPose(Camera{});
+  Camera overhead;  // straight down from 0.7 m, the image's rows along scene y
+  overhead.xyz = {0.6, 0.0, 0.7};
+  overhead.look_at = {0.6, 0.0, 0.0};
+  const Pose camera = cameraPose(overhead);
   const Eigen::Vector3d up = -camera.linear().col(1);
   const Eigen::Vector3d centre = Eigen::Vector3d(0.75, 0.0, 0.1) + 0.15 * up;
-  World world(oneObjectScene(box("tall", {0.06, 0.06, 0.2}, centre)));
+  Scene scene = oneObjectScene(box("tall", {0.06, 0.06, 0.2}, centre));
+  scene.camera = overhead;
+  World world(scene);
   const DepthFrame depth = world.renderDepth();
   const CameraIntrinsics& k = depth.intrinsics;
   const Eigen::Vector3d top =

@@ -233,7 +233,9 @@ namespace tableclear {
 namespace {
 
 TEST(SimRig, RenderViewFromTheSceneCameraIsTheExactDepthOfRender) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  scene.camera.xyz = {0.6, 0.0, 0.7};  // straight down: the vertical rig's baseline along y
+  scene.camera.look_at = {0.6, 0.0, 0.0};
   sim::SimOptions options;
   options.camera.noise.enabled = false;
   sim::World world(scene, options);

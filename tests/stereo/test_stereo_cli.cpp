@@ -10,8 +10,10 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "tableclear/core/io.hpp"
 #include "tableclear/perception/cloud.hpp"
 #include "temp_dir.hpp"
 
@@ -153,10 +155,16 @@ TEST_F(StereoCli, BadInputGetsItsExitCodeAndWritesNothing) {
   EXPECT_FALSE(fs::exists(tmp.file("run/summary.json")));
 }
 
+// The rig mounted straight above the workspace, 0.7 m up (where the scenes' default camera was
+// until issue 16): from the thesis's oblique Kinect pose, the default now, its matching loses
+// one of the three objects (docs/stereo.md).
 TEST_F(StereoCli, ThesisSceneIsClearedWithTheStereoRig) {
   test::TempDir tmp;
+  nlohmann::json scene = nlohmann::json::parse(readTextFile(kThesis + "simple3_1.json"));
+  scene["camera"] = {{"xyz", {0.6, 0.0, 0.7}}, {"look_at", {0.6, 0.0, 0.0}}};
+  std::ofstream(tmp.file("overhead.json")) << scene.dump();
   const test::CliRun r =
-      runCli("run " + kThesis + "simple3_1.json --sensor stereo --out " + tmp.file("run"));
+      runCli("run " + tmp.file("overhead.json") + " --sensor stereo --out " + tmp.file("run"));
   std::printf("%s", r.output.c_str());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("CLEARED"), std::string::npos);

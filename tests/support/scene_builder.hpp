@@ -31,6 +31,15 @@ inline SceneObject cylinder(const std::string& name, double x, double y, double 
   return o;
 }
 
+/// The default camera until issue 16: 0.7 m straight above (0.6, 0). Tests whose geometry is
+/// that of a straight-down view (depth = height, image axes along scene axes) use it.
+inline Camera overheadCamera() {
+  Camera c;
+  c.xyz = {0.6, 0.0, 0.7};
+  c.look_at = {0.6, 0.0, 0.0};
+  return c;
+}
+
 inline Scene sceneOf(std::initializer_list<SceneObject> objects, const std::string& name = "test") {
   Scene s;
   s.name = name;

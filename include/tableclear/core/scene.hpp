@@ -45,12 +45,14 @@ struct Table {
   bool contains(const Eigen::Vector2d& xy, double margin = 0.0) const;
 };
 
-/// Pinhole camera looking from `xyz` at `look_at`. Default: 0.7 m above the table, looking
-/// straight down (as in the thesis) at (0.6, 0): the middle of the arm's workspace rather than
-/// of the table: the wider image axis runs along x, so it sees x 0.21–0.99 m, y ±0.29 m,
-/// where the WAM can act.
+/// Pinhole camera looking from `xyz` at `look_at`. Default: where the thesis's Kinect was
+/// (§1.4: t = [0.9015, −0.0594, 0.7252] m in the robot's base frame, "on top of the table
+/// pointing downward"), aimed at (0.6, 0), the middle of the arm's workspace: 22° from the
+/// vertical, back towards the robot. (Until issue 16 the default stood straight above
+/// (0.6, 0) at 0.7 m; with the arm in the loop a sensor there is in the way of the forearm of
+/// nearly every top-down grasp under it, and the thesis's own sensor was not there.)
 struct Camera {
-  Eigen::Vector3d xyz{0.6, 0.0, 0.7};
+  Eigen::Vector3d xyz{0.9015, -0.0594, 0.7252};
   Eigen::Vector3d look_at{0.6, 0.0, 0.0};
   int width = 640;
   int height = 480;

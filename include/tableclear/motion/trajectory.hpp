@@ -51,18 +51,22 @@ struct TimedTrajectory {
 TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
                                 const TimingOptions& options);
 
-/// A densely sampled path (a contact segment: one configuration per Cartesian step of ≤ 1 cm)
-/// traversed without stopping: one rest-to-rest trapezoid on the path parameter u ∈ [0, n]
-/// (piece i = [i, i + 1], joints linear in u on each piece), its peak speed and acceleration
-/// bounded so that every joint on every piece keeps its limits, and — when `max_speed_mps`
-/// and `max_accel_mps2` are positive — so that a path `length_m` long (the TCP's travel,
-/// spread evenly over the pieces) keeps a Cartesian speed and acceleration. The acceleration
-/// at the joins of the pieces (u̇² times the change of direction) is not bounded: it is small
-/// where the pieces follow a smooth curve, as the steps of a straight TCP line do.
-/// `waypoint_t_s` holds the start and the end only.
-/// \throws as timeParametrize; std::invalid_argument for a negative length or speed.
+/// A densely sampled path (a contact segment: one configuration per Cartesian step of ≤ 1 cm;
+/// or one straight joint segment cut into small pieces) traversed without stopping: one
+/// rest-to-rest trapezoid on the path parameter u ∈ [0, n] (piece i = [i, i + 1], joints
+/// linear in u on each piece), its peak speed and acceleration bounded so that every joint on
+/// every piece keeps its limits, and — when `piece_lengths_m` (the TCP's travel on each piece)
+/// and a positive `max_speed_mps` / `max_accel_mps2` are given — so that the TCP on the
+/// longest piece keeps that speed and acceleration (a piece is short enough that its speed
+/// barely varies along it). The acceleration at the joins of the pieces (u̇² times the change
+/// of direction) is not bounded: it is small where the pieces follow a smooth curve, as the
+/// steps of a straight TCP line or of one joint segment do. `waypoint_t_s` holds the start and
+/// the end only.
+/// \throws as timeParametrize; std::invalid_argument for negative lengths, speed or
+///   acceleration, or piece_lengths_m of a size other than path.size() − 1 (when not empty).
 TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
-                              const TimingOptions& options, double length_m = 0.0,
+                              const TimingOptions& options,
+                              const std::vector<double>& piece_lengths_m = {},
                               double max_speed_mps = 0.0, double max_accel_mps2 = 0.0);
 
 }  // namespace tableclear::motion

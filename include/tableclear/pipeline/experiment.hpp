@@ -55,6 +55,11 @@ ArmKind armFromName(const std::string& name);
 /// The robot of `scene`: the WAM mounted at Scene::robot.
 kinematics::RobotModel sceneRobot(const Scene& scene);
 
+/// \throws InputError (kInvalidContent) when no point of the table top is within the arm's
+///   reach (RobotModel::reachRadius() of its shoulder): a chain too short, or mounted too far,
+///   for any action — said at once, rather than found by planning that nothing is reachable.
+void requireArmReachesTable(const kinematics::RobotModel& robot, const Scene& scene);
+
 /// The environment of `kind` on `scene`, its camera noised by `noise` (its seed included),
 /// with the arm `arm` simulated (MuJoCo only: the kinematic environment moves objects by
 /// decree); null: the floating gripper.

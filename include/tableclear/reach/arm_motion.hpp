@@ -51,7 +51,7 @@ struct MotionOptions {
   motion::CartesianOptions cartesian;
   /// IK solutions tried for a free segment's goal: the first seeded from where the arm is,
   /// the others from configurations drawn (seeded by path.seed) within the joint limits.
-  int goal_ik_attempts = 40;
+  int goal_ik_attempts = 150;
   /// The arm links allowed to touch the target during a contact segment: the fingers, and the
   /// palm, whose lower face is where the closing region ends: a grasp's closing point is
   /// StateOptions::grasp_depth_m (half the finger length) below the object's top, which puts
@@ -62,6 +62,10 @@ struct MotionOptions {
   /// set per rung of the relaxation ladder from its gripper_path_blocks_push (a rung that lets
   /// the gripper's swept path meet neighbours accepts moving them along).
   bool push_may_shove = false;
+  /// A grasp's contact segments may let the fingers brush other objects: set per rung from its
+  /// grasp clearance (a rung whose clearance is below the ladder's first accepts a grasp that
+  /// tight, and the perceived hulls of touching objects overlap by the sensor's noise).
+  bool grasp_may_touch = false;
   /// Joint-space resolution of the contact segments' collision checks, rad.
   double contact_resolution_rad = 0.02;
   /// \throws std::invalid_argument naming the first bad field.

@@ -44,8 +44,8 @@ struct ActionReach {
   int paths_planned = 0;       ///< free-segment planner calls (both tries, every IK goal)
   int path_failures = 0;       ///< of those, without a path
   int goals_in_collision = 0;  ///< IK goals rejected before planning: the arm collides there
-  /// The push's contact segments let the gripper touch other objects (MotionOptions::
-  /// push_may_shove): what an executor should not count as an unplanned contact.
+  /// The contact segments let the gripper touch other objects (MotionOptions::push_may_shove,
+  /// grasp_may_touch): what an executor should not count as an unplanned contact.
   bool gripper_may_shove = false;
   std::vector<double> path_ms;  ///< time of each planner call
   int ik_calls = 0;
