@@ -172,11 +172,11 @@ TEST(ArmSim, FollowsAJointTrajectory) {
       "error %.3g m\n",
       out.arm.max_joint_error_rad, out.arm.max_tcp_error_m, final_error);
   EXPECT_LT(final_error, 0.005);
-  // Measured with the default servo (5 Hz) and joint damping (1 N m s/rad): 0.0236 rad (the
-  // light wrist, J6, lags by the viscous torque the computed torque does not model), TCP
-  // 1.0 mm; final TCP error 0.1 µm.
-  EXPECT_LT(out.arm.max_joint_error_rad, 0.03);
-  EXPECT_LT(out.arm.max_tcp_error_m, 0.002);
+  // Measured with the default servo (5 Hz) and joint damping (1 N m s/rad), the damping
+  // compensated: 5.1e-5 rad, TCP 2.3 µm; final TCP error 0.1 µm. (Without the compensation the
+  // light wrist, J6, lagged by 0.024 rad.)
+  EXPECT_LT(out.arm.max_joint_error_rad, 1e-3);
+  EXPECT_LT(out.arm.max_tcp_error_m, 1e-4);
   EXPECT_NEAR(out.arm.motion_s, 3.0, 1e-9);
   EXPECT_TRUE(out.arm.contacts.empty())
       << out.arm.contacts.front().link << " touched " << out.arm.contacts.front().other;
