@@ -146,10 +146,12 @@ int runRun(const RunArgs& args) {
       if (sim_env) run_report->addCameraImage(sim_env->world().renderRgb());
     };
     capture();
-    options.on_iteration = [&run_report, capture,
+    options.on_iteration = [&run_report, capture, sim_env,
                             print = options.on_iteration](const pipeline::IterationRecord& r) {
       if (print) print(r);
       run_report->addIteration(r);
+      if (sim_env && r.action && sim_env->lastActionImage())
+        run_report->addActionImage(*sim_env->lastActionImage());
       capture();
     };
   }

@@ -78,6 +78,7 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
                                       const sim::SimOptions& o) {
   const motion::TimingOptions timing = motion::timingOptionsFor(robot);
   std::vector<sim::ArmMotion> script;
+  bool seen_contact = false, first_contact = false;
   for (const reach::MotionSegment& seg : segments) {
     const std::string label =
         std::string(reach::segmentKindName(seg.kind)) + " " + seg.from + " -> " + seg.to;
@@ -86,6 +87,8 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
         script.push_back(trajectoryStep(timeFreePath(robot, seg.path, timing, o), label));
         break;
       case reach::MotionSegment::Kind::kContact:
+        first_contact = !seen_contact;
+        seen_contact = true;
         script.push_back(
             trajectoryStep(motion::timeAlongPath(seg.path, timing, tcpPieces(robot, seg.path),
                                                  o.speed_mps, o.accel_mps2),
@@ -108,6 +111,8 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
     hold.kind = sim::ArmMotion::Kind::kHold;
     hold.label = "dwell at " + seg.to;
     hold.seconds = o.dwell_s;
+    hold.snapshot = first_contact;  // the arm at the object, for the report
+    first_contact = false;
     script.push_back(std::move(hold));
   }
   return script;
@@ -135,6 +140,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
                                         const reach::ActionReach& plan) {
   const bool grasp = action.kind == symbolic::Action::Kind::kGrasp;
   sim::ActionOutcome outcome;
+  action_snapshot_.reset();
   if (world_.hasArm()) {
     if (plan.segments.empty()) {
       throw std::invalid_argument(
@@ -152,6 +158,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
     outcome = grasp ? world_.grasp(waypoints) : world_.push(waypoints);
   }
   ExecutionReport report;
+  if (!outcome.snapshots.empty()) action_snapshot_ = std::move(outcome.snapshots.front());
   if (world_.hasArm()) {
     report.arm.used = true;
     report.arm.motion_s = outcome.arm.motion_s;

@@ -322,6 +322,14 @@ void RunReport::addCameraImage(const sim::RgbImage& image) {
   if (initial_camera_.empty()) initial_camera_ = pending_camera_;
 }
 
+void RunReport::addActionImage(const sim::RgbImage& image) {
+  if (sections_.empty()) return;
+  const auto bytes =
+      encodeRgb(image, options_.camera_max_width_px, options_.camera_jpeg, options_.jpeg_quality);
+  sections_.back().action_data_uri =
+      dataUri(options_.camera_jpeg ? "image/jpeg" : "image/png", bytes);
+}
+
 void RunReport::addIteration(const pipeline::IterationRecord& r) {
   IterationSection sec;
   sec.iteration = r.iteration;
@@ -511,6 +519,13 @@ std::string RunReport::html() const {
           "src=\"{}\"><figcaption>camera "
           "before the observation</figcaption></figure>\n",
           sec.iteration, sec.camera_data_uri);
+    }
+    if (!sec.action_data_uri.empty()) {
+      out += fmt::format(
+          "<figure><img id=\"action-{}\" class=\"camera\" alt=\"the arm during the action\" "
+          "src=\"{}\"><figcaption>the arm during the action (at the object)</figcaption>"
+          "</figure>\n",
+          sec.iteration, sec.action_data_uri);
     }
     out += fmt::format(
         "<figure><img id=\"segmentation-{}\" class=\"segmentation\" alt=\"perceived objects\" "

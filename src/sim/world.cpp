@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -346,7 +347,9 @@ struct World::Impl {
   }
 
   /// Arm scripts (executeArm): each step, then settle_after_s holding the last command.
-  void runArmScript(const std::vector<ArmMotion>& script, ArmTracking* tracking);
+  /// `snapshot` renders the image of a step marked ArmMotion::snapshot.
+  void runArmScript(const std::vector<ArmMotion>& script, ArmTracking* tracking,
+                    const std::function<void()>& snapshot = {});
   void runArmTrajectory(const ArmMotion& m, double script_t0, ArmTracking* tracking);
   void holdArm(double seconds, double script_t0, ArmTracking* tracking);
   /// push()/grasp()/executeArm's outcome: per-object before/after, moved, fell, in_bin.
@@ -653,7 +656,8 @@ void World::Impl::holdArm(double seconds, double script_t0, ArmTracking* trackin
   }
 }
 
-void World::Impl::runArmScript(const std::vector<ArmMotion>& script, ArmTracking* tracking) {
+void World::Impl::runArmScript(const std::vector<ArmMotion>& script, ArmTracking* tracking,
+                               const std::function<void()>& snapshot) {
   const double t0 = data->time;
   for (const ArmMotion& m : script) {
     arm->beginStep(m.label);
@@ -670,6 +674,7 @@ void World::Impl::runArmScript(const std::vector<ArmMotion>& script, ArmTracking
         holdArm(m.seconds, t0, tracking);
         break;
     }
+    if (m.snapshot && snapshot) snapshot();
   }
   holdArm(options.settle_after_s, t0, nullptr);
 }
@@ -775,7 +780,7 @@ ActionOutcome World::executeArm(const std::vector<ArmMotion>& script, bool grasp
                   " s, more than max_action_sim_s = " + std::to_string(w.options.max_action_sim_s);
   } else {
     w.unstable = false;
-    w.runArmScript(script, &out.arm);
+    w.runArmScript(script, &out.arm, [this, &out] { out.snapshots.push_back(renderRgb()); });
     if (w.unstable) {
       out.status = ActionStatus::kUnstable;
       out.message = "the simulation diverged (MuJoCo reset its state): poses are not physical";

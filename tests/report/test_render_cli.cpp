@@ -124,7 +124,11 @@ TEST_F(RenderCli, RunReportOfTheDefaultSceneWorksInABrowser) {
   const auto summary = nlohmann::json::parse(tableclear::readTextFile(path("run/summary.json")));
   const int iterations = summary["iterations"].get<int>();
   EXPECT_EQ(count(html, "class=\"iteration\""), static_cast<std::size_t>(iterations));
-  EXPECT_EQ(count(html, "class=\"camera\""), static_cast<std::size_t>(iterations) + 2);
+  // A camera image per iteration, the initial one twice (summary and first iteration), and one
+  // of the arm during each action.
+  const int actions = summary["actions"].get<int>();
+  EXPECT_EQ(count(html, "class=\"camera\""), static_cast<std::size_t>(iterations + 2 + actions));
+  EXPECT_EQ(count(html, "id=\"action-"), static_cast<std::size_t>(actions));
   EXPECT_NE(html.find("<td data-key=\"actions\">" + std::to_string(summary["actions"].get<int>()) +
                       "</td>"),
             std::string::npos);
@@ -151,7 +155,8 @@ TEST_F(RenderCli, RunReportOfTheDefaultSceneWorksInABrowser) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(dom.output, m, std::regex("data-images-ok=\"([0-9]+)\"")))
       << "the page's script did not run";
-  EXPECT_EQ(std::stoi(m[1]), 2 * iterations + 2) << "every camera and segmentation image decoded";
+  EXPECT_EQ(std::stoi(m[1]), 2 * iterations + 2 + actions)
+      << "every camera, action and segmentation image decoded";
   EXPECT_NE(dom.output.find("data-images-bad=\"0\""), std::string::npos);
   // Chromium logs every console message of the page as "…:CONSOLE(…)" (all at level INFO); the
   // page writes none unless something is wrong.

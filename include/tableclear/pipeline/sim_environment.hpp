@@ -35,6 +35,9 @@ class SimEnvironment : public Environment {
     if (!world_.hasArm()) return std::nullopt;
     return world_.armConfiguration();
   }
+  /// The scene camera's image during the last action (the arm at the end of its first straight
+  /// segment, at the object), when the arm executed it; for reports.
+  const std::optional<sim::RgbImage>& lastActionImage() const { return action_snapshot_; }
   const sim::World& world() const { return world_; }
   /// For rendering extra views (RGB for reports): rendering changes neither the physics nor
   /// the depth noise sequence.
@@ -43,6 +46,7 @@ class SimEnvironment : public Environment {
  private:
   sim::World world_;
   std::vector<sim::Placement> placements_;  ///< per scene object, after the last action
+  std::optional<sim::RgbImage> action_snapshot_;
 };
 
 }  // namespace tableclear::pipeline

@@ -50,6 +50,7 @@ struct RunReportOptions {
 struct IterationSection {
   int iteration = 0;
   std::string camera_data_uri;        ///< empty when no image was given
+  std::string action_data_uri;        ///< the arm during the action; empty when none was given
   std::string segmentation_data_uri;  ///< PNG of the perceived objects
   std::string state_svg;              ///< inline SVG
   pipeline::StageTimes times;
@@ -67,6 +68,9 @@ class RunReport {
   void addCameraImage(const sim::RgbImage& image);
   /// One loop iteration (call from LoopOptions::on_iteration). Renders its views at once.
   void addIteration(const pipeline::IterationRecord& record);
+  /// The camera's image during the last added iteration's action (the arm at work; from
+  /// pipeline::SimEnvironment::lastActionImage()). Before any iteration it is ignored.
+  void addActionImage(const sim::RgbImage& image);
   /// The run's outcome and how it was set up (summary, initial plan vs executed).
   void setResult(const pipeline::RunResult& run, const pipeline::RunInfo& info);
 

@@ -144,6 +144,9 @@ struct ArmMotion {
   std::vector<double> t_s;
   std::vector<Eigen::VectorXd> q;
   double seconds = 0.0;  ///< kOpenFingers, kCloseFingers, kHold
+  /// Render the scene camera's colour image when this step ends (ActionOutcome::snapshots):
+  /// the arm at work, for reports. Physics and the depth noise sequence are unchanged.
+  bool snapshot = false;
 };
 
 /// A contact of an arm link (not a finger) with anything, as it began.
@@ -282,6 +285,8 @@ struct ActionOutcome {
   int target = -1;
   /// executeArm only: how the arm followed the script.
   ArmTracking arm;
+  /// executeArm only: the images of the steps marked ArmMotion::snapshot, in order.
+  std::vector<RgbImage> snapshots;
   double sim_seconds = 0.0;   ///< simulated time the action took
   double wall_seconds = 0.0;  ///< real time it took (not deterministic, unlike the rest)
   bool succeeded() const { return status == ActionStatus::kDone; }
