@@ -204,14 +204,10 @@ int runRun(const RunArgs& args) {
         run.times.reachability_ms / n, run.times.decisionMs() / n, run.times.execution_sim_s,
         run.times.execution_ms / 1000.0);
     if (run.arm) {
-      std::vector<double> ms;
-      for (const auto& r : run.records)
-        if (r.action) ms.push_back(r.times.motion_planning_ms);
-      std::sort(ms.begin(), ms.end());
       fmt::print(
           "arm: {} paths planned ({} without a path), path planning {:.1f} ms per action "
           "(median); robot motion {:.1f} s ({:.1f} s per action); {} unplanned arm contacts\n",
-          run.motion.paths_planned, run.motion.path_failures, ms.empty() ? 0.0 : ms[ms.size() / 2],
+          run.motion.paths_planned, run.motion.path_failures, pipeline::medianPathPlanningMs(run),
           run.arm_motion_s, run.arm_motion_s / std::max(1, run.actions),
           run.unplanned_arm_contacts);
     }

@@ -55,6 +55,33 @@ void requirePositive(const std::vector<double>& values, int dof, const char* wha
   }
 }
 
+/// \throws std::invalid_argument, naming `who` and the `item` (waypoint, sample) at fault,
+///   for an empty path, entries of other sizes or non-finite ones, or invalid options.
+void checkPath(const std::vector<Eigen::VectorXd>& path, const TimingOptions& options,
+               const char* who, const char* item) {
+  if (path.empty()) throw std::invalid_argument(std::string(who) + ": the path has no waypoint");
+  const int dof = static_cast<int>(path.front().size());
+  options.validate(dof);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i].size() != dof || !path[i].allFinite()) {
+      throw std::invalid_argument(std::string(who) + ": " + item + " " + std::to_string(i) +
+                                  " must have " + std::to_string(dof) + " finite entries");
+    }
+  }
+}
+
+/// Tightens the bounds on the speed `v` and acceleration `a` of a path parameter that moves
+/// the joints by `delta` per unit: joint j moves at |delta_j| times it.
+void tightenForJoints(const Eigen::VectorXd& delta, const TimingOptions& options, double* v,
+                      double* a) {
+  for (Eigen::Index j = 0; j < delta.size(); ++j) {
+    const double d = std::abs(delta[j]);
+    if (d == 0.0) continue;
+    *v = std::min(*v, options.max_velocity_rad_s[static_cast<std::size_t>(j)] / d);
+    *a = std::min(*a, options.max_acceleration_rad_s2[static_cast<std::size_t>(j)] / d);
+  }
+}
+
 }  // namespace
 
 void TimingOptions::validate(int dof) const {
@@ -85,15 +112,7 @@ TimingOptions timingOptionsFor(const kinematics::RobotModel& robot) {
 
 TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
                                 const TimingOptions& options) {
-  if (path.empty()) throw std::invalid_argument("timeParametrize: the path has no waypoint");
-  const int dof = static_cast<int>(path.front().size());
-  options.validate(dof);
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    if (path[i].size() != dof || !path[i].allFinite()) {
-      throw std::invalid_argument("timeParametrize: waypoint " + std::to_string(i) + " must have " +
-                                  std::to_string(dof) + " finite entries");
-    }
-  }
+  checkPath(path, options, "timeParametrize", "waypoint");
   TimedTrajectory out;
   out.t_s.push_back(0.0);
   out.q.push_back(path.front());
@@ -105,12 +124,7 @@ TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
     // acceleration of s are bounded by the tightest joint.
     double v = std::numeric_limits<double>::infinity();
     double a = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < dof; ++j) {
-      const double d = std::abs(delta[j]);
-      if (d == 0.0) continue;
-      v = std::min(v, options.max_velocity_rad_s[static_cast<std::size_t>(j)] / d);
-      a = std::min(a, options.max_acceleration_rad_s2[static_cast<std::size_t>(j)] / d);
-    }
+    tightenForJoints(delta, options, &v, &a);
     if (!std::isfinite(v)) {  // a repeated waypoint: no motion, no time
       out.waypoint_t_s.push_back(t0);
       continue;
@@ -133,7 +147,7 @@ TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
                               const TimingOptions& options,
                               const std::vector<double>& piece_lengths_m, double max_speed_mps,
                               double max_accel_mps2) {
-  if (path.empty()) throw std::invalid_argument("timeAlongPath: the path has no waypoint");
+  checkPath(path, options, "timeAlongPath", "sample");
   if (!(max_speed_mps >= 0.0) || !(max_accel_mps2 >= 0.0) || !std::isfinite(max_speed_mps) ||
       !std::isfinite(max_accel_mps2))
     throw std::invalid_argument("timeAlongPath: speed and acceleration must be >= 0");
@@ -145,14 +159,6 @@ TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
       throw std::invalid_argument("timeAlongPath: piece lengths must be finite and >= 0");
     longest = std::max(longest, l);
   }
-  const int dof = static_cast<int>(path.front().size());
-  options.validate(dof);
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    if (path[i].size() != dof || !path[i].allFinite()) {
-      throw std::invalid_argument("timeAlongPath: sample " + std::to_string(i) + " must have " +
-                                  std::to_string(dof) + " finite entries");
-    }
-  }
   TimedTrajectory out;
   out.t_s.push_back(0.0);
   out.q.push_back(path.front());
@@ -161,14 +167,8 @@ TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
   // Bounds on u̇ and ü (pieces per second), normalised to s = u / n ∈ [0, 1] for Trapezoid.
   double v = std::numeric_limits<double>::infinity();
   double a = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 1; k < path.size(); ++k) {
-    for (int j = 0; j < dof; ++j) {
-      const double d = std::abs(path[k][j] - path[k - 1][j]);
-      if (d == 0.0) continue;
-      v = std::min(v, options.max_velocity_rad_s[static_cast<std::size_t>(j)] / d);
-      a = std::min(a, options.max_acceleration_rad_s2[static_cast<std::size_t>(j)] / d);
-    }
-  }
+  for (std::size_t k = 1; k < path.size(); ++k)
+    tightenForJoints(path[k] - path[k - 1], options, &v, &a);
   if (longest > 0.0 && max_speed_mps > 0.0) v = std::min(v, max_speed_mps / longest);
   if (longest > 0.0 && max_accel_mps2 > 0.0) a = std::min(a, max_accel_mps2 / longest);
   if (!std::isfinite(v) || !std::isfinite(a) || path.size() < 2) {  // no motion, no time

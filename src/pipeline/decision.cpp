@@ -139,7 +139,6 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
   t.motion.paths_planned = oracle.pathsPlanned();
   t.motion.path_failures = oracle.pathFailures();
   t.motion.path_ms = oracle.pathMs();
-  for (double ms : t.motion.path_ms) t.motion.total_ms += ms;
   return t;
 }
 

@@ -89,7 +89,7 @@ IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d,
   rec.waypoints = std::move(d.waypoints);
   rec.segments = d.motion.segments;
   rec.motion = std::move(d.motion_stats);
-  rec.times.motion_planning_ms = rec.motion.total_ms;
+  rec.times.motion_planning_ms = rec.motion.totalMs();
   return rec;
 }
 
@@ -178,8 +178,13 @@ MotionStats& MotionStats::operator+=(const MotionStats& o) {
   paths_planned += o.paths_planned;
   path_failures += o.path_failures;
   path_ms.insert(path_ms.end(), o.path_ms.begin(), o.path_ms.end());
-  total_ms += o.total_ms;
   return *this;
+}
+
+double MotionStats::totalMs() const {
+  double total = 0.0;
+  for (double ms : path_ms) total += ms;
+  return total;
 }
 
 StageTimes& StageTimes::operator+=(const StageTimes& o) {

@@ -71,15 +71,6 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-/// The median over the iterations that executed an action of the time their reachability
-/// checks spent planning paths (every action proposed, backtracked ones included).
-double medianPathPlanningMs(const RunResult& run) {
-  std::vector<double> ms;
-  for (const IterationRecord& r : run.records)
-    if (r.action) ms.push_back(r.times.motion_planning_ms);
-  return median(ms);
-}
-
 void strip(nlohmann::json& j) {
   if (j.is_object()) {
     j.erase("times_ms");
@@ -191,6 +182,13 @@ std::string traceLine(const IterationRecord& r) {
                    {"execution", r.times.execution_ms},
                    {"decision", r.times.decisionMs()}};
   return j.dump();
+}
+
+double medianPathPlanningMs(const RunResult& run) {
+  std::vector<double> ms;
+  for (const IterationRecord& r : run.records)
+    if (r.action) ms.push_back(r.times.motion_planning_ms);
+  return median(ms);
 }
 
 std::string summaryJson(const RunResult& run, const RunInfo& info) {

@@ -29,13 +29,6 @@ Pose translated(const Eigen::Vector3d& xyz) {
   return p;
 }
 
-/// The same pose with the gripper turned by π about its approach (z) axis.
-Pose flippedAboutApproach(const Pose& p) {
-  Pose out = p;
-  out.linear() = p.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return out;
-}
-
 /// One try at an action's motion (one gripper orientation): the segments appended as they
 /// are planned; the first failure stops it.
 class MotionTry {

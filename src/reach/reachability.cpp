@@ -7,16 +7,12 @@
 #include <utility>
 
 namespace tableclear::reach {
-namespace {
 
-/// The same grasp with the gripper turned by π about its approach (z) axis.
 Pose flippedAboutApproach(const Pose& p) {
   Pose out = p;
   out.linear() = p.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return out;
 }
-
-}  // namespace
 
 ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWorkspace& workspace,
                            const std::vector<geometry::Waypoint>& waypoints,

@@ -68,18 +68,14 @@ void expectArmClean(const ArmRun& run) {
 }
 
 void printFigures(const char* name, const ArmRun& run) {
-  std::vector<double> ms;  // path planning per executed action
-  for (const IterationRecord& r : run.result.records)
-    if (r.action) ms.push_back(r.times.motion_planning_ms);
-  std::sort(ms.begin(), ms.end());
   std::printf(
       "[ figures ] %s with the arm: cleared %d, %zu removed, %d actions, %zu fell, %d paths "
       "planned (%d failed), path planning %.1f ms per action (median), robot motion %.1f s, %d "
       "unplanned arm contacts\n",
       name, run.result.cleared, run.result.removed.size(), run.result.actions,
       run.result.fell_off_table.size(), run.result.motion.paths_planned,
-      run.result.motion.path_failures, ms.empty() ? 0.0 : ms[ms.size() / 2],
-      run.result.arm_motion_s, run.result.unplanned_arm_contacts);
+      run.result.motion.path_failures, medianPathPlanningMs(run.result), run.result.arm_motion_s,
+      run.result.unplanned_arm_contacts);
 }
 
 // A 45 cm box in front of the base, between it and a target at the far right, seen exactly

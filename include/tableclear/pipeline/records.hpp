@@ -25,7 +25,8 @@ struct MotionStats {
   int paths_planned = 0;
   int path_failures = 0;
   std::vector<double> path_ms;  ///< each planner call's time
-  double total_ms = 0.0;        ///< of those calls (a part of StageTimes::reachability_ms)
+  /// The time of those calls (a part of StageTimes::reachability_ms).
+  double totalMs() const;
   MotionStats& operator+=(const MotionStats& o);
 };
 

@@ -38,6 +38,11 @@ struct RunInfo {
 /// pretty-printed.
 std::string summaryJson(const RunResult& run, const RunInfo& info);
 
+/// summary.json's arm.path_planning_ms_median: over the iterations that executed an action,
+/// the median of the time their reachability checks spent planning paths (every action
+/// proposed, backtracked ones included); 0 with none.
+double medianPathPlanningMs(const RunResult& run);
+
 /// `json_text` (one document or JSON lines) with every `times_ms` and `timings_s` member
 /// removed, re-serialised compactly, one document per line.
 std::string timingFreeJson(const std::string& json_text);

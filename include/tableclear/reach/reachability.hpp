@@ -68,6 +68,10 @@ ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkW
                             const std::vector<Eigen::Vector3d>& target_hull,
                             const Eigen::VectorXd& start, const ReachOptions& options);
 
+/// The same gripper pose turned by π about its approach (z) axis: a two-finger grasp is
+/// symmetric, so an action may be done either way (ReachOptions::allow_flip).
+Pose flippedAboutApproach(const Pose& p);
+
 /// Solves the waypoints in order. \param[in] start configuration the arm starts from
 ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWorkspace& workspace,
                            const std::vector<geometry::Waypoint>& waypoints,
