@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -21,27 +22,123 @@ namespace {
 /// What the merge rule needs of a segment: its footprint (2D convex hull in table coordinates)
 /// and its height range above the table.
 struct SegmentShape {
+  std::vector<cv::Point2f> flat;  ///< every point in table coordinates
+  std::vector<float> heights;     ///< and its height above the table
   std::vector<cv::Point2f> hull;
   double area = 0.0;
+  double width = 0.0;  ///< across: the shorter side of the footprint's minimum-area rectangle
   double min_height = 0.0, max_height = 0.0;
+  /// A face of an object seen from the side rather than an object: narrower than anything the
+  /// gripper could close on, and standing up (taller than wide).
+  bool wall(const PerceptionOptions& o) const {
+    return width < o.wall_max_width_m && max_height - min_height > width;
+  }
 };
 
 SegmentShape shapeOf(const CloudT& cloud, const Segment& s, const TablePlane& table,
                      const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
-  std::vector<cv::Point2f> flat;
-  flat.reserve(s.members.size());
   SegmentShape shape;
+  shape.flat.reserve(s.members.size());
+  shape.heights.reserve(s.members.size());
   shape.min_height = 1e300, shape.max_height = -1e300;
   for (const auto i : s.members) {
     const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
-    flat.emplace_back(static_cast<float>(p.dot(e1)), static_cast<float>(p.dot(e2)));
+    shape.flat.emplace_back(static_cast<float>(p.dot(e1)), static_cast<float>(p.dot(e2)));
     const double h = table.signedDistance(p);
+    shape.heights.push_back(static_cast<float>(h));
     shape.min_height = std::min(shape.min_height, h);
     shape.max_height = std::max(shape.max_height, h);
   }
-  cv::convexHull(flat, shape.hull);
+  cv::convexHull(shape.flat, shape.hull);
   shape.area = shape.hull.size() >= 3 ? cv::contourArea(shape.hull) : 0.0;
+  if (shape.hull.size() >= 3) {
+    const cv::RotatedRect r = cv::minAreaRect(shape.hull);
+    shape.width = std::min(r.size.width, r.size.height);
+  }
   return shape;
+}
+
+/// Signed area of a polygon (positive when counter-clockwise).
+double signedArea(const std::vector<cv::Point2f>& p) {
+  double a = 0.0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+    const cv::Point2f& u = p[i];
+    const cv::Point2f& v = p[(i + 1) % n];
+    a += static_cast<double>(u.x) * v.y - static_cast<double>(v.x) * u.y;
+  }
+  return 0.5 * a;
+}
+
+/// Area of the intersection of two convex polygons: `a` clipped by every edge of `b`
+/// (Sutherland–Hodgman). cv::intersectConvexConvex returns 0 for a polygon whose edges run
+/// along the other's boundary — the side face of a cylinder seen obliquely, whose footprint is a
+/// sliver at the rim of its top's — which is the case this merge exists for.
+std::vector<cv::Point2f> overlapPolygon(std::vector<cv::Point2f> a, std::vector<cv::Point2f> b) {
+  if (a.size() < 3 || b.size() < 3) return {};
+  if (signedArea(a) < 0) std::reverse(a.begin(), a.end());
+  if (signedArea(b) < 0) std::reverse(b.begin(), b.end());
+  for (std::size_t k = 0; k < b.size() && !a.empty(); ++k) {
+    const cv::Point2d p(b[k]), q(b[(k + 1) % b.size()]);
+    const auto side = [&](const cv::Point2f& x) {
+      return (q.x - p.x) * (x.y - p.y) - (q.y - p.y) * (x.x - p.x);  // > 0: left (inside)
+    };
+    std::vector<cv::Point2f> out;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const cv::Point2f& u = a[i];
+      const cv::Point2f& v = a[(i + 1) % a.size()];
+      const double su = side(u), sv = side(v);
+      if (su >= 0) out.push_back(u);
+      if ((su >= 0) != (sv >= 0)) {
+        const double t = su / (su - sv);
+        out.emplace_back(static_cast<float>(u.x + t * (v.x - u.x)),
+                         static_cast<float>(u.y + t * (v.y - u.y)));
+      }
+    }
+    a = std::move(out);
+  }
+  if (a.size() < 3) a.clear();
+  return a;
+}
+
+/// The q-quantile (0–1) of the heights of `shape`'s points inside `region`; nullopt when none is.
+std::optional<float> heightQuantileIn(const SegmentShape& shape,
+                                      const std::vector<cv::Point2f>& region, double q) {
+  std::vector<float> inside;
+  for (std::size_t k = 0; k < shape.flat.size(); ++k) {
+    if (cv::pointPolygonTest(region, shape.flat[k], false) >= 0) inside.push_back(shape.heights[k]);
+  }
+  if (inside.empty()) return std::nullopt;
+  const auto at = inside.begin() + static_cast<std::ptrdiff_t>(
+                                       std::lround(q * static_cast<double>(inside.size() - 1)));
+  std::nth_element(inside.begin(), at, inside.end());
+  return *at;
+}
+
+/// Over their overlap, nearly all of `upper`'s points lie more than stack_tolerance_m above
+/// nearly all of `lower`'s (10th against 90th percentile): two objects, one over the other
+/// (a box leaning on a lower one), not one object cut in two (a mug's inner and outer wall,
+/// a top and its side face, whose heights there interleave or meet).
+bool apartInHeight(const SegmentShape& lower, const SegmentShape& upper,
+                   const std::vector<cv::Point2f>& overlap, const PerceptionOptions& o) {
+  const std::optional<float> lo = heightQuantileIn(lower, overlap, 0.9);
+  const std::optional<float> hi = heightQuantileIn(upper, overlap, 0.1);
+  return lo && hi && *hi > *lo + o.stack_tolerance_m;
+}
+
+/// Distance between two convex footprints (0 when they overlap), from each one's vertices to
+/// the other's outline.
+double footprintGap(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b) {
+  if (a.size() < 3 || b.size() < 3) return std::numeric_limits<double>::infinity();
+  double gap = std::numeric_limits<double>::infinity();
+  for (const auto* pair : {&a, &b}) {
+    const std::vector<cv::Point2f>& from = *pair;
+    const std::vector<cv::Point2f>& to = pair == &a ? b : a;
+    for (const auto& p : from) {
+      const double d = cv::pointPolygonTest(to, p, true);  // > 0 inside
+      gap = std::min(gap, std::max(0.0, -d));
+    }
+  }
+  return gap;
 }
 
 /// Segments in order of centroid x, then y.
@@ -53,7 +150,7 @@ void sortByCentroid(std::vector<Segment>* segments) {
 }
 
 /// The pair of segments to merge: the largest overlap fraction, at least merge_overlap_fraction,
-/// of two segments not stacked; best = 0 when there is none.
+/// of two segments neither stacked nor one leaning on the other; best = 0 when there is none.
 struct MergePair {
   double best = 0.0;
   std::size_t i = 0, j = 0;
@@ -69,12 +166,19 @@ MergePair bestMergePair(const std::vector<SegmentShape>& shapes, const Perceptio
       if (smaller <= 0) continue;
       const SegmentShape& lower = a.max_height <= b.max_height ? a : b;
       const SegmentShape& upper = a.max_height <= b.max_height ? b : a;
-      std::vector<cv::Point2f> inter;
-      const double area = cv::intersectConvexConvex(a.hull, b.hull, inter, true);
-      const double fraction = std::min(1.0, std::abs(area) / smaller);
-      if (upper.min_height >= lower.max_height - o.stack_tolerance_m) continue;  // stacked
-      if (fraction >= o.merge_overlap_fraction && fraction > pair.best)
-        pair.best = fraction, pair.i = i, pair.j = j;
+      const std::vector<cv::Point2f> overlap = overlapPolygon(a.hull, b.hull);
+      if (overlap.empty()) continue;
+      const double fraction = std::min(1.0, std::abs(signedArea(overlap)) / smaller);
+      if (fraction < o.merge_overlap_fraction || fraction <= pair.best) continue;
+      // Stacked: the upper one starts where the lower one ends, and rises above it. A top face
+      // split from its side faces (seen obliquely) starts where they end too, but does not rise
+      // above them.
+      if (upper.min_height >= lower.max_height - o.stack_tolerance_m &&
+          upper.max_height > lower.max_height + o.stack_tolerance_m) {
+        continue;
+      }
+      if (apartInHeight(lower, upper, overlap, o)) continue;  // leaning on it
+      pair.best = fraction, pair.i = i, pair.j = j;
     }
   }
   return pair;
@@ -158,6 +262,43 @@ std::vector<Segment> collectSegments(const CloudT& candidates,
   return kept;
 }
 
+/// Merges segment j into segment i (centroid weighted by points), keeping `shapes` in step.
+void mergeInto(std::size_t i, std::size_t j, const CloudT& cloud, const TablePlane& table,
+               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, std::vector<Segment>* segments,
+               std::vector<SegmentShape>* shapes) {
+  Segment& keep = (*segments)[i];
+  Segment& gone = (*segments)[j];
+  const double wa = static_cast<double>(keep.members.size()),
+               wb = static_cast<double>(gone.members.size());
+  keep.centroid = (wa * keep.centroid + wb * gone.centroid) / (wa + wb);
+  keep.members.insert(keep.members.end(), gone.members.begin(), gone.members.end());
+  std::sort(keep.members.begin(), keep.members.end());
+  (*shapes)[i] = shapeOf(cloud, keep, table, e1, e2);
+  segments->erase(segments->begin() + static_cast<std::ptrdiff_t>(j));
+  shapes->erase(shapes->begin() + static_cast<std::ptrdiff_t>(j));
+}
+
+/// The wall (SegmentShape::wall) to merge and where: the wall and the segment nearest to it
+/// within wall_merge_gap_m whose top is at least as high as the wall's (less stack_tolerance_m),
+/// smallest wall first; nullopt when none is left.
+std::optional<std::pair<std::size_t, std::size_t>> wallToMerge(
+    const std::vector<SegmentShape>& shapes, const std::vector<Segment>& segments,
+    const PerceptionOptions& o) {
+  std::optional<std::pair<std::size_t, std::size_t>> best;
+  std::size_t best_size = std::numeric_limits<std::size_t>::max();
+  for (std::size_t w = 0; w < shapes.size(); ++w) {
+    if (!shapes[w].wall(o) || segments[w].members.size() >= best_size) continue;
+    double nearest = o.wall_merge_gap_m;
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      if (k == w || shapes[k].max_height < shapes[w].max_height - o.stack_tolerance_m) continue;
+      const double gap = footprintGap(shapes[w].hull, shapes[k].hull);
+      if (gap <= nearest) nearest = gap, best = std::make_pair(k, w);
+    }
+    if (best && best->second == w) best_size = segments[w].members.size();
+  }
+  return best;
+}
+
 int mergeOverlappingSegments(const CloudT& cloud, const TablePlane& table,
                              const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                              const PerceptionOptions& o, std::vector<Segment>* segments) {
@@ -168,16 +309,17 @@ int mergeOverlappingSegments(const CloudT& cloud, const TablePlane& table,
   for (;;) {
     const MergePair pair = bestMergePair(shapes, o);
     if (pair.best <= 0.0) break;
-    Segment& keep = (*segments)[pair.i];
-    Segment& gone = (*segments)[pair.j];
-    const double wa = static_cast<double>(keep.members.size()),
-                 wb = static_cast<double>(gone.members.size());
-    keep.centroid = (wa * keep.centroid + wb * gone.centroid) / (wa + wb);
-    keep.members.insert(keep.members.end(), gone.members.begin(), gone.members.end());
-    std::sort(keep.members.begin(), keep.members.end());
-    segments->erase(segments->begin() + static_cast<std::ptrdiff_t>(pair.j));
-    shapes.erase(shapes.begin() + static_cast<std::ptrdiff_t>(pair.j));
-    shapes[pair.i] = shapeOf(cloud, keep, table, e1, e2);
+    mergeInto(pair.i, pair.j, cloud, table, e1, e2, segments, &shapes);
+    ++merges;
+  }
+  // Side faces the sensor sees steeply come out apart from their object's top: a face whose
+  // depth changes fast across the image loses pixels at the depth jumps, so the gap between
+  // them leaves the supervoxels unconnected.
+  while (o.wall_merge_gap_m > 0) {
+    const auto wall = wallToMerge(shapes, *segments, o);
+    if (!wall) break;
+    const std::size_t into = wall->first, gone = wall->second;
+    mergeInto(into, gone, cloud, table, e1, e2, segments, &shapes);
     ++merges;
   }
   if (merges > 0) sortByCentroid(segments);

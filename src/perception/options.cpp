@@ -61,6 +61,8 @@ const std::vector<NamedField>& fields() {
       {"min_object_width_m", &O::min_object_width_m},
       {"merge_overlap_fraction", &O::merge_overlap_fraction},
       {"stack_tolerance_m", &O::stack_tolerance_m},
+      {"wall_max_width_m", &O::wall_max_width_m},
+      {"wall_merge_gap_m", &O::wall_merge_gap_m},
 
       {"table_edge_margin_m", &O::table_edge_margin_m},
       {"image_border_px", &O::image_border_px},
@@ -161,6 +163,10 @@ void PerceptionOptions::validate() const {
           "image_border_fraction must be in [0, 1]", image_border_fraction);
   require(stack_tolerance_m >= 0 && stack_tolerance_m < 1, "stack_tolerance_m must be in [0, 1) m",
           stack_tolerance_m);
+  require(wall_max_width_m >= 0 && wall_max_width_m < 1, "wall_max_width_m must be in [0, 1) m",
+          wall_max_width_m);
+  require(wall_merge_gap_m >= 0 && wall_merge_gap_m < 1,
+          "wall_merge_gap_m must be in [0, 1) m (0: never merge)", wall_merge_gap_m);
   require(table_edge_margin_m >= 0 && table_edge_margin_m < 1,
           "table_edge_margin_m must be in [0, 1) m", table_edge_margin_m);
 }

@@ -12,6 +12,7 @@
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/symbolic/planner.hpp"
 
 namespace tableclear::geometry {
 namespace {
@@ -385,6 +386,81 @@ TEST(StateGenerator, RejectsBadOptionsAndDuplicateNames) {
 TEST(StateGenerator, EmptySceneGivesEmptyState) {
   const auto g = generate(sceneOf({}));
   EXPECT_EQ(g.r.state.numObjects(), 0);
+}
+
+// The box of issue 17: 6 × 15 × 7 cm, tilted 30°, its lower edge on the table and its bottom
+// face on the top edge of a 6 cm tall box. As an oblique sensor sees them: the leaning box's
+// top and upper end faces, and the support's whole top, also the part under the overhang
+// (seen from the side).
+// Each projection then falls inside the other's footprint.
+struct Leaning {
+  TablePlane table;
+  std::vector<ObjectModel> models;
+};
+
+Leaning leaningModels() {
+  const double tilt = 30.0 * M_PI / 180.0, y0 = -0.08, h = 0.06;
+  const double support_edge = y0 + h / std::tan(tilt);
+  const SceneObject lean = test::leaningBox("leaning", 0.6, y0, {0.06, 0.15, 0.07}, tilt);
+  const Eigen::Vector3d along = lean.pose.linear().col(1), up = lean.pose.linear().col(2);
+  std::vector<Eigen::Vector3d> lean_top, support_top;
+  for (double s = -0.075; s <= 0.075 + 1e-9; s += 0.005) {
+    for (double t = -0.03; t <= 0.03 + 1e-9; t += 0.005) {
+      lean_top.push_back(lean.pose.translation() + s * along + 0.035 * up +
+                         t * Eigen::Vector3d::UnitX());
+    }
+  }
+  // Its upper end face (facing up the slope, 60° from the vertical) is over the support.
+  for (double u = -0.035; u <= 0.035 + 1e-9; u += 0.005) {
+    for (double t = -0.03; t <= 0.03 + 1e-9; t += 0.005) {
+      lean_top.push_back(lean.pose.translation() + 0.075 * along + u * up +
+                         t * Eigen::Vector3d::UnitX());
+    }
+  }
+  for (double y = support_edge; y <= support_edge + 0.06 + 1e-9; y += 0.005) {
+    for (double x = 0.57; x <= 0.63 + 1e-9; x += 0.005) support_top.emplace_back(x, y, h);
+  }
+  Leaning l;
+  l.models.push_back(*buildObjectModel("leaning", lean_top, l.table));
+  l.models.push_back(*buildObjectModel("support", support_top, l.table));
+  return l;
+}
+
+TEST(StateGenerator, BoxLeaningOnALowerOneIsOnIt) {
+  const Leaning l = leaningModels();
+  Generated g;
+  g.r = generateState(l.models, l.table);
+  EXPECT_EQ(g.on(), (Facts2{{"leaning", "support"}}));
+  // Each projection falls inside the other's footprint: the thesis's rule alone says nothing,
+  // the height over the overlap decides (6–7.5 cm of the leaning box over the 6 cm top).
+  StateOptions thesis_rule_only;
+  thesis_rule_only.on_height_margin_m = 1.0;
+  g.r = generateState(l.models, l.table, thesis_rule_only);
+  EXPECT_TRUE(g.on().empty());
+  // The support is neither pushed nor grasped before the leaning box is gone.
+  g.r = generateState(l.models, l.table);
+  const symbolic::PlanResult p = symbolic::plan(g.r.state);
+  ASSERT_EQ(p.status, symbolic::PlanStatus::kSolved);
+  const int leaning = g.index("leaning"), support = g.index("support");
+  bool leaning_gone = false;
+  for (const auto& a : p.plan) {
+    if (a.object == support) EXPECT_TRUE(leaning_gone) << symbolic::toString(a, g.r.state);
+    if (a.object == leaning && a.kind == symbolic::Action::Kind::kGrasp) leaning_gone = true;
+  }
+  EXPECT_TRUE(leaning_gone);
+  std::string why;
+  symbolic::State s = g.r.state;
+  EXPECT_FALSE(symbolic::applyAction(s, symbolic::Action::grasp(support), &why));
+  for (int d = 0; d < symbolic::kNumDirections; ++d) {
+    EXPECT_FALSE(symbolic::applyAction(s, symbolic::Action::push(support, d), &why));
+  }
+}
+
+TEST(StateGenerator, BoxesSideBySideOfDifferentHeightsStandOnTheTable) {
+  // Touching, one taller: their footprints meet along an edge, and neither is on the other.
+  const auto g = generate(sceneOf(
+      {box("low", 0.6, 0.0, {0.06, 0.06, 0.04}), box("tall", 0.6, 0.06, {0.06, 0.06, 0.12})}));
+  EXPECT_TRUE(g.on().empty());
 }
 
 }  // namespace

@@ -580,3 +580,90 @@ TEST(Perception, OptionsFromJsonNameTheBadKey) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- oblique views (issue 17)
+
+namespace {
+
+/// `scene` seen by `camera` (the scene's own when null) with the Kinect-like noise of `seed`.
+PerceptionResult perceiveFrom(Scene scene, const Camera* camera, std::uint32_t seed) {
+  if (camera) scene.camera = *camera;
+  DepthNoiseOptions noise;
+  noise.seed = seed;
+  const DepthFrame frame = renderDepth(scene, noise);
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
+  PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = FrameSource::kCameraPose;
+  input.camera_to_scene = frame.camera_to_scene;
+  return perception::perceive(input);
+}
+
+/// The perceived object whose footprint overlaps `truth`'s the most, and that overlap.
+std::pair<int, double> bestMatch(const ObjectModel& truth, const PerceptionResult& seen) {
+  std::pair<int, double> best{-1, 0.0};
+  for (size_t j = 0; j < seen.objects.size(); ++j) {
+    const double iou = footprintIoU(truth.footprint, seen.objects[j].footprint);
+    if (iou > best.second) best = {static_cast<int>(j), iou};
+  }
+  return best;
+}
+
+TEST(Perception, TallObjectsSeenObliquelyAreOneSegmentEach) {
+  // Cartons and bottles 22–26 cm tall from the thesis's sensor pose (22° off the vertical,
+  // 0.8 m away): their side faces, seen steeply, used to come out apart from their tops.
+  using test::box;
+  using test::cylinder;
+  const Scene scene = test::sceneOf({box("carton", 0.6, -0.12, {0.07, 0.10, 0.22}),
+                                     cylinder("bottle", 0.55, 0.02, 0.035, 0.26),
+                                     cylinder("can", 0.7, 0.12, 0.033, 0.12)});
+  const Camera overhead = test::overheadCamera();
+  const PerfectPerceptionResult truth = perceiveGroundTruth(scene);
+  for (const Camera* camera : {static_cast<const Camera*>(nullptr), &overhead}) {
+    for (std::uint32_t seed : {1u, 2u, 3u}) {  // consecutive frames of one static scene
+      const PerceptionResult seen = perceiveFrom(scene, camera, seed);
+      ASSERT_EQ(seen.status, PerceptionStatus::kOk);
+      EXPECT_EQ(seen.objects.size(), 3u)
+          << (camera ? "overhead" : "oblique") << " seed " << seed << ": " << seen.message;
+      for (const auto& t : truth.models) {
+        EXPECT_GE(bestMatch(t, seen).second, 0.5) << t.name << " seed " << seed;
+      }
+    }
+  }
+  // One carton alone, seen from farther and lower (1.1 m, 40° off the vertical).
+  Camera far;
+  far.xyz = {1.3, 0.0, 0.85};
+  far.look_at = {0.6, 0.0, 0.0};
+  const Scene carton = test::sceneOf({box("carton", 0.6, 0.0, {0.07, 0.10, 0.25})});
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    EXPECT_EQ(perceiveFrom(carton, &far, seed).objects.size(), 1u) << "seed " << seed;
+  }
+}
+
+TEST(Perception, ABoxLeaningOnALowerOneIsOnItSeenObliquely) {
+  // Issue 17's case: 6 × 15 × 7 cm tilted 30°, one edge on a 6 cm tall box, one on the table.
+  const double tilt = 30.0 * M_PI / 180.0, y0 = -0.08, h = 0.06;
+  const Scene scene =
+      test::sceneOf({test::leaningBox("leaning", 0.6, y0, {0.06, 0.15, 0.07}, tilt),
+                     test::box("support", 0.6, y0 + h / std::tan(tilt) + 0.03, {0.06, 0.06, h})});
+  const PerfectPerceptionResult truth = perceiveGroundTruth(scene);
+  const Camera overhead = test::overheadCamera();
+  for (const Camera* camera : {static_cast<const Camera*>(nullptr), &overhead}) {
+    for (std::uint32_t seed : {1u, 2u}) {
+      const PerceptionResult seen = perceiveFrom(scene, camera, seed);
+      ASSERT_EQ(seen.objects.size(), 2u) << seen.message;
+      const int leaning = bestMatch(truth.models[0], seen).first;
+      const int support = bestMatch(truth.models[1], seen).first;
+      ASSERT_GE(leaning, 0);
+      ASSERT_GE(support, 0);
+      ASSERT_NE(leaning, support);
+      const auto state = geometry::generateState(seen.objects, seen.table).state;
+      bool on = false;
+      for (const auto& f : state.on) on = on || (f.top == leaning && f.bottom == support);
+      EXPECT_TRUE(on) << (camera ? "overhead" : "oblique") << " seed " << seed;
+      EXPECT_EQ(state.on.size(), 1u);
+    }
+  }
+}
+
+}  // namespace

@@ -2,6 +2,7 @@
 // Hand-built scenes for tests: boxes and cylinders on the default table (x 0.15..1.35,
 // y −0.5..0.5, top at z = 0).
 
+#include <cmath>
 #include <string>
 
 #include "tableclear/core/scene.hpp"
@@ -28,6 +29,24 @@ inline SceneObject cylinder(const std::string& name, double x, double y, double 
   o.radius = radius;
   o.length = length;
   o.pose = poseFromXyzRpy({x, y, z_bottom + 0.5 * length}, {0, 0, 0});
+  return o;
+}
+
+/// A box of `size` (x across, y along its slope, z thick) tilted by `tilt` rad about the x
+/// axis, rising towards +y, its lower bottom edge on the table along x at (x, y0). Its bottom
+/// face is at height h over y0 + h / tan(tilt): a support of height h with its near top edge
+/// there holds it.
+inline SceneObject leaningBox(const std::string& name, double x, double y0, Eigen::Vector3d size,
+                              double tilt) {
+  SceneObject o;
+  o.name = name;
+  o.shape = ShapeType::kBox;
+  o.size = size;
+  const Eigen::Vector3d up_slope(0.0, std::cos(tilt), std::sin(tilt));
+  const Eigen::Vector3d thickness(0.0, -std::sin(tilt), std::cos(tilt));
+  const Eigen::Vector3d centre =
+      Eigen::Vector3d(x, y0, 0.0) + 0.5 * size.y() * up_slope + 0.5 * size.z() * thickness;
+  o.pose = poseFromXyzRpy(centre, {tilt, 0, 0});
   return o;
 }
 

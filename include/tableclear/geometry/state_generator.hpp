@@ -9,7 +9,14 @@
 ///  - on(A, B): with P_X the table projection of X's surface points and C_X its convex hull,
 ///    on(A, B) ⇔ |P_A ∩ C_B| ≥ th(A) and |P_B ∩ C_A| < th(B), th(X) = max(on_min_points,
 ///    on_min_fraction·|P_X|). A fraction instead of the thesis's 100 points keeps the rule
-///    independent of the sensor's point density.
+///    independent of the sensor's point density. Where that says nothing because both
+///    projections fall inside the other's hull (a box leaning on a lower one: it covers part of
+///    the support's footprint and reaches down to the table beside it), the object whose surface
+///    points over the other's footprint are higher (medians, by more than on_height_margin_m)
+///    is on the other. Where neither projection falls inside the other's footprint (seen from
+///    above, the part of the support under a leaning object is hidden), an object whose surface
+///    is tilted (≥ on_lean_min_tilt_deg) and rises to within on_lean_gap_m of another's
+///    footprint, not below that one's top there, is on it.
 ///  - block_grasp(B, A): the open gripper at A's grasp pose is closer than grasp_clearance_m to
 ///    B's hull (or collides). The support of A (on(A, B)) is exempt: the fingers closing around
 ///    A from above may touch what A stands on, and counting it would make every stack unsolvable.
@@ -64,7 +71,16 @@ struct StateOptions {
   double push_cost_safe_distance_m = 0.05;  ///< n in ceil(exp(k·(n − d_min)))
   double on_min_fraction = 0.1;             ///< see the on rule above
   int on_min_points = 5;                    ///< see the on rule above
-  double table_margin_m = 0.0;              ///< a pushed object must stay this far inside the table
+  /// When each projection falls inside the other's footprint (a leaning object), the one whose
+  /// surface over the overlap is higher by more than this is on the other (see the on rule).
+  double on_height_margin_m = 0.01;
+  /// Seen from above, what a leaning object hides of its support is not seen, so their
+  /// footprints meet without overlapping: an object whose surface is tilted by at least
+  /// on_lean_min_tilt_deg and rises to within on_lean_gap_m of another's footprint, not below
+  /// that one's top there, rests on it (see the on rule). 0 = off.
+  double on_lean_gap_m = 0.02;
+  double on_lean_min_tilt_deg = 15.0;
+  double table_margin_m = 0.0;  ///< a pushed object must stay this far inside the table
   /// The arm's workspace for pushes (DESIGN.md: "a push that would leave the table or the
   /// workspace is infeasible"): no footprint point of a pushed object may end farther than
   /// workspace_radius_m from workspace_center, measured in the table plane. Default: unbounded.

@@ -119,10 +119,21 @@ struct PerceptionOptions {
   double min_object_width_m = 0.015;
   /// LCCP cuts an object at its concavities (a mug's inner wall, its handle). Segments whose
   /// footprints overlap by at least this fraction of the smaller footprint are merged into one
-  /// object, unless one stands on the other (> 1 = never merge).
+  /// object, unless one stands on the other (> 1 = never merge). Seen obliquely, the same holds
+  /// for a side face and its top.
   double merge_overlap_fraction = 0.2;
-  /// "Stands on": its lowest point at most this far below the other's highest point.
+  /// "Stands on": its lowest point at most this far below the other's highest point, and its
+  /// highest point more than this above the other's (a top face split from its own side faces
+  /// starts where they end too, but does not rise above them).
   double stack_tolerance_m = 0.01;
+  /// A segment narrower than this across and taller than wide is a face of an object seen from
+  /// the side (a wall), not an object: nothing that narrow is graspable (the gripper closes to
+  /// 3 cm), and seen steeply a face loses pixels at its depth jumps, so that its supervoxels do
+  /// not connect to its object's top. It joins the nearest segment within wall_merge_gap_m
+  /// whose top is as high as its own (within stack_tolerance_m). On the oblique thesis camera
+  /// bottles and cartons 25 cm tall otherwise came out as a top and a separate side.
+  double wall_max_width_m = 0.03;
+  double wall_merge_gap_m = 0.015;  ///< 0 = walls are never merged
   /// Objects whose footprint comes closer than this to the table outline are dropped: they are
   /// at the edge of the table or of the view, seen in part, or stand beside the table (walls,
   /// furniture) rather than on it (0 = keep them).
