@@ -5,11 +5,22 @@
 
 namespace tableclear::symbolic {
 
+namespace {
+
+bool contains(const std::vector<ObjectId>& v, ObjectId x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+}  // namespace
+
 bool unactionable(const State& s, ObjectId o) {
   const auto& info = s.objects.at(static_cast<size_t>(o));
-  const bool grasp_known_bad =
-      !info.grasp_feasible || std::find(s.ik_unfeasible_grasp.begin(), s.ik_unfeasible_grasp.end(),
-                                        o) != s.ik_unfeasible_grasp.end();
+  if (info.ambiguous && !contains(s.singulated, o)) {
+    // Its grasp waits for its singulation, and it has no push (State::validate).
+    return !info.grasp_feasible || !info.singulate_feasible ||
+           contains(s.ik_unfeasible_singulate, o);
+  }
+  const bool grasp_known_bad = !info.grasp_feasible || contains(s.ik_unfeasible_grasp, o);
   if (!grasp_known_bad) return false;
   for (int d = 0; d < kNumDirections; ++d) {
     const bool flagged =
@@ -33,6 +44,11 @@ std::vector<ObjectId> removableObjects(const State& state) {
         continue;
       }
       if (pushed[static_cast<size_t>(o)]) continue;
+      if (applyAction(s, Action::singulate(o))) {
+        pushed[static_cast<size_t>(o)] = 1;
+        changed = true;
+        continue;
+      }
       for (int d = 0; d < kNumDirections; ++d) {
         if (applyAction(s, Action::push(o, d))) {
           pushed[static_cast<size_t>(o)] = 1;
@@ -47,6 +63,20 @@ std::vector<ObjectId> removableObjects(const State& state) {
     if (std::find(s.removed.begin(), s.removed.end(), o) != s.removed.end()) result.push_back(o);
   }
   return result;
+}
+
+void addIkFlag(State& state, const Action& action) {
+  switch (action.kind) {
+    case Action::Kind::kGrasp:
+      state.ik_unfeasible_grasp.push_back(action.object);
+      break;
+    case Action::Kind::kPush:
+      state.ik_unfeasible_dir.push_back({action.object, action.dir});
+      break;
+    case Action::Kind::kSingulate:
+      state.ik_unfeasible_singulate.push_back(action.object);
+      break;
+  }
 }
 
 BacktrackingResult planWithBacktracking(State state, ReachabilityOracle& oracle,
@@ -90,11 +120,7 @@ BacktrackingResult planWithBacktracking(State state, ReachabilityOracle& oracle,
       break;
     }
     out.backtracks.push_back({first, why});
-    if (first.kind == Action::Kind::kGrasp) {
-      state.ik_unfeasible_grasp.push_back(first.object);
-    } else {
-      state.ik_unfeasible_dir.push_back({first.object, first.dir});
-    }
+    addIkFlag(state, first);
     state.canonicalize();
     if (static_cast<int>(out.backtracks.size()) >= options.max_backtracks) {
       out.result = PlanResult{};

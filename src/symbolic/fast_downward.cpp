@@ -302,9 +302,11 @@ std::vector<Action> parseSasPlan(const std::string& text, const State& state,
         dir_name = object.substr(dash + 1);
         object.resize(dash);
       }
-    } else if (head == "grasp" || head == "push") {
-      kind = head == "grasp" ? Action::Kind::kGrasp : Action::Kind::kPush;
-      const size_t want = kind == Action::Kind::kGrasp ? 2 : 3;
+    } else if (head == "grasp" || head == "push" || head == "singulate") {
+      kind = head == "grasp"       ? Action::Kind::kGrasp
+             : head == "singulate" ? Action::Kind::kSingulate
+                                   : Action::Kind::kPush;
+      const size_t want = kind == Action::Kind::kPush ? 3 : 2;
       if (tokens.size() != want) {
         fail(ExitCode::kMalformedFile, "'" + head + "' takes " + std::to_string(want - 1) +
                                            " argument" + (want == 2 ? "" : "s") + ", got " +
@@ -313,12 +315,17 @@ std::vector<Action> parseSasPlan(const std::string& text, const State& state,
       object = tokens[1];
       if (kind == Action::Kind::kPush) dir_name = tokens[2];
     } else {
-      fail(ExitCode::kMalformedFile, "unknown action '" + tokens[0] + "', expected grasp or push");
+      fail(ExitCode::kMalformedFile,
+           "unknown action '" + tokens[0] + "', expected grasp, push or singulate");
     }
     const auto it = objects.find(toLower(object));
     if (it == objects.end()) fail(ExitCode::kInvalidContent, "unknown object '" + object + "'");
     if (kind == Action::Kind::kGrasp) {
       plan.push_back(Action::grasp(it->second));
+      continue;
+    }
+    if (kind == Action::Kind::kSingulate) {
+      plan.push_back(Action::singulate(it->second));
       continue;
     }
     const DirectionId d = directionFromName(dir_name);

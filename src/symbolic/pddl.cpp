@@ -36,10 +36,15 @@ constexpr const char* kDomainText =
     (ik_unfeasible_dir ?o - obj ?d - direction)
     (grasp_infeasible ?o - obj)
     (push_infeasible ?o - obj ?d - direction)
+    (ambiguous ?o - obj)
+    (singulated ?o - obj)
+    (singulate_infeasible ?o - obj)
+    (ik_unfeasible_singulate ?o - obj)
   )
   (:functions
     (total-cost) - number
     (push-cost ?o - obj ?d - direction) - number
+    (singulate-cost ?o - obj) - number
   )
 
   (:action grasp
@@ -47,6 +52,7 @@ constexpr const char* kDomainText =
     :precondition (and
       (not (removed ?o))
       (not (grasp_infeasible ?o))
+      (or (not (ambiguous ?o)) (singulated ?o))
       (not (ik_unfeasible_grasp ?o))
       (not (exists (?x - obj) (on ?x ?o)))
       (not (exists (?x - obj) (block_grasp ?x ?o)))
@@ -90,6 +96,38 @@ constexpr const char* kDomainText =
         )
       )
       (increase (total-cost) (push-cost ?o ?d))
+    )
+  )
+
+  (:action singulate
+    :parameters (?o - obj)
+    :precondition (and
+      (not (removed ?o))
+      (ambiguous ?o)
+      (not (singulated ?o))
+      (not (singulate_infeasible ?o))
+      (not (ik_unfeasible_singulate ?o))
+      (not (exists (?x - obj) (on ?x ?o)))
+      (not (exists (?x - obj) (on ?o ?x)))
+    )
+    :effect (and
+      (singulated ?o)
+      (not (ik_unfeasible_grasp ?o))
+      (not (ik_unfeasible_singulate ?o))
+      (forall (?e - direction) (not (ik_unfeasible_dir ?o ?e)))
+      (forall (?x - obj)
+        (and
+          (not (block_grasp ?o ?x))
+          (not (block_grasp ?x ?o))
+          (forall (?e - direction)
+            (and
+              (not (block_push ?o ?x ?e))
+              (not (block_push ?x ?o ?e))
+            )
+          )
+        )
+      )
+      (increase (total-cost) (singulate-cost ?o))
     )
   )
 )
@@ -441,6 +479,7 @@ class ProblemReader : private SexpReader {
     info.name = name.atom;
     state_.objects.push_back(info);
     cost_line_.emplace_back();
+    singulation_.emplace_back();
   }
 
   int resolve(const Node& arg, Kind kind) const {
@@ -464,6 +503,7 @@ class ProblemReader : private SexpReader {
         readFact(fact, pred);
       }
     }
+    applySingulations();
     // No push-cost at all is the thesis's style (Listing 3.2: costs live in its grounded domain):
     // every push costs 1 until applyGroundedDomain says otherwise, and info says so. Some but
     // not all is an error: Fast Downward rejects an action whose cost is undefined, so such a
@@ -527,6 +567,19 @@ class ProblemReader : private SexpReader {
       checkArity(fact, 2);
       const ObjectId o = obj(1);
       state_.objects[static_cast<size_t>(o)].push_feasible[static_cast<size_t>(dir(2))] = false;
+    } else if (pred == "ambiguous") {
+      checkArity(fact, 1);
+      singulation_[static_cast<size_t>(obj(1))].ambiguous_line = fact.line;
+    } else if (pred == "singulate_infeasible") {
+      checkArity(fact, 1);
+      singulation_[static_cast<size_t>(obj(1))].infeasible = true;
+    } else if (pred == "singulated") {
+      checkArity(fact, 1);
+      state_.singulated.push_back(obj(1));
+      singulation_[static_cast<size_t>(state_.singulated.back())].singulated_line = fact.line;
+    } else if (pred == "ik_unfeasible_singulate") {
+      checkArity(fact, 1);
+      state_.ik_unfeasible_singulate.push_back(obj(1));
     } else {
       invalid(fact.items[0].line, "unknown predicate '" + fact.items[0].atom + "'");
     }
@@ -543,6 +596,10 @@ class ProblemReader : private SexpReader {
       checkArity(fn, 0);
       if (value.atom != "0")
         invalid(value.line, "total-cost starts at '" + value.atom + "', expected 0");
+      return;
+    }
+    if (name == "singulate-cost") {
+      readSingulateCost(fact, fn, value);
       return;
     }
     if (name != "push-cost")
@@ -562,13 +619,50 @@ class ProblemReader : private SexpReader {
     slot = cost;
   }
 
-  int parseCost(const Node& value) const {
+  int parseCost(const Node& value, const char* function = "push-cost") const {
     const std::optional<int> cost = parsePositiveInt(value.atom);
     if (!cost) {
-      invalid(value.line, "push-cost '" + value.atom + "', expected an integer in 1 ... " +
+      invalid(value.line, std::string(function) + " '" + value.atom +
+                              "', expected an integer in 1 ... " +
                               std::to_string(std::numeric_limits<int>::max()));
     }
     return *cost;
+  }
+
+  void readSingulateCost(const Node& fact, const Node& fn, const Node& value) {
+    checkArity(fn, 1);
+    const ObjectId o = resolve(fn.items[1], Kind::kObj);
+    const int cost = parseCost(value, "singulate-cost");
+    Singulation& s = singulation_[static_cast<size_t>(o)];
+    if (s.cost_line != 0 && s.cost != cost) {
+      invalid(fact.line, "singulate-cost of " + fn.items[1].atom +
+                             " is set again with another value (first on line " +
+                             std::to_string(s.cost_line) + ")");
+    }
+    s.cost_line = fact.line;
+    s.cost = cost;
+  }
+
+  // The singulation facts of each object into its ObjectInfo (state.hpp): only an ambiguous
+  // object has a singulation, a cost for it, or can be singulated.
+  void applySingulations() {
+    for (size_t o = 0; o < singulation_.size(); ++o) {
+      const Singulation& s = singulation_[o];
+      ObjectInfo& info = state_.objects[o];
+      const bool ambiguous = s.ambiguous_line != 0;
+      if (!ambiguous && (s.cost_line != 0 || s.singulated_line != 0)) {
+        invalid(s.cost_line != 0 ? s.cost_line : s.singulated_line,
+                (s.cost_line != 0 ? "singulate-cost of " : "singulated ") + info.name +
+                    ", which is not (ambiguous " + info.name + ")");
+      }
+      if (!ambiguous) continue;
+      info.ambiguous = true;
+      info.singulate_feasible = !s.infeasible;
+      if (info.singulate_feasible && s.cost_line == 0) {
+        invalid(s.ambiguous_line, "missing (= (singulate-cost " + info.name + ") N)");
+      }
+      info.singulate_cost = s.cost;
+    }
   }
 
   void readGoal(const Node& section) {
@@ -722,6 +816,15 @@ class ProblemReader : private SexpReader {
 
   std::map<std::string, Symbol> symbols_;  // lower-cased PDDL name -> object or direction
   std::vector<std::array<int, kNumDirections>> cost_line_;  // 0 = not defined yet
+  /// What the problem says about each object's singulation (lines: 0 = not said).
+  struct Singulation {
+    int ambiguous_line = 0;
+    int singulated_line = 0;
+    bool infeasible = false;
+    int cost_line = 0;
+    int cost = 1;
+  };
+  std::vector<Singulation> singulation_;
   State state_;
   ProblemInfo info_;
 };
@@ -776,15 +879,18 @@ class DomainReader : private SexpReader {
   }
 
   /// tableclear's own lifted domain (writeDomain): named table-clearing, with exactly the
-  /// actions grasp and push, both with parameters.
+  /// actions grasp, push and singulate (or grasp and push, before issue 17), all with
+  /// parameters.
   bool isOwnLiftedDomain() const {
-    if (toLower(name_) != kDomainName || actions_.size() != 2) return false;
+    if (toLower(name_) != kDomainName) return false;
     std::set<std::string> names;
     for (const ActionDef& a : actions_) {
       if (!a.lifted()) return false;
       names.insert(toLower(a.name->atom));
     }
-    return names == std::set<std::string>{"grasp", "push"};
+    if (names.size() != actions_.size()) return false;
+    return names == std::set<std::string>{"grasp", "push"} ||
+           names == std::set<std::string>{"grasp", "push", "singulate"};
   }
 
   bool isGrounded() const {
@@ -944,6 +1050,29 @@ std::vector<std::string> pddlObjectNames(const State& state) {
   return names;
 }
 
+namespace {
+
+// Only for ambiguous objects, so that a problem without one reads as before issue 17: the
+// singulate action is then never instantiated, and Fast Downward needs no singulate-cost.
+void writeSingulations(const State& state, const std::vector<std::string>& names,
+                       std::ostringstream& out) {
+  for (ObjectId o = 0; o < state.numObjects(); ++o) {
+    const ObjectInfo& info = state.objects[static_cast<size_t>(o)];
+    if (!info.ambiguous) continue;
+    const std::string& nm = names[static_cast<size_t>(o)];
+    out << "    (ambiguous " << nm << ")\n";
+    out << "    (= (singulate-cost " << nm << ") " << info.singulate_cost << ")\n";
+    if (!info.singulate_feasible) out << "    (singulate_infeasible " << nm << ")\n";
+  }
+  for (ObjectId o : state.singulated)
+    out << "    (singulated " << names[static_cast<size_t>(o)] << ")\n";
+  for (ObjectId o : state.ik_unfeasible_singulate) {
+    out << "    (ik_unfeasible_singulate " << names[static_cast<size_t>(o)] << ")\n";
+  }
+}
+
+}  // namespace
+
 std::string writeProblem(const State& input, const std::string& problem_name) {
   input.validate();
   State state = input;
@@ -995,6 +1124,7 @@ std::string writeProblem(const State& input, const std::string& problem_name) {
       }
     }
   }
+  writeSingulations(state, names, out);
   out << "  )\n";
   const std::vector<ObjectId> goal = state.goalObjects();
   if (goal.empty()) {

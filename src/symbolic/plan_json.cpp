@@ -32,8 +32,9 @@ class Reader : public JsonReader {
     return it->second;
   }
 
-  /// "(grasp NAME)" or "(push NAME dirK)".
+  /// "(grasp NAME)", "(push NAME dirK)" or "(singulate NAME)".
   Action action(const json& a, const std::string& key) const {
+    static const char* kExpected = "\"(grasp NAME)\", \"(push NAME dirK)\" or \"(singulate NAME)\"";
     if (!a.is_string()) throw bad(key, "an action such as \"(grasp o1)\"");
     std::string t = a.get<std::string>();
     for (char& ch : t) {
@@ -42,12 +43,13 @@ class Reader : public JsonReader {
     std::istringstream in(t);
     std::string verb, obj, dir, extra;
     in >> verb >> obj >> dir >> extra;
-    if (!extra.empty() || obj.empty()) throw bad(key, "\"(grasp NAME)\" or \"(push NAME dirK)\"");
+    if (!extra.empty() || obj.empty()) throw bad(key, kExpected);
     const ObjectId o = object(obj, key);
     if (verb == "grasp" && dir.empty()) return Action::grasp(o);
+    if (verb == "singulate" && dir.empty()) return Action::singulate(o);
     if (verb == "push" && directionFromName(dir) >= 0)
       return Action::push(o, directionFromName(dir));
-    throw bad(key, "\"(grasp NAME)\" or \"(push NAME dirK)\"");
+    throw bad(key, kExpected);
   }
 
   std::vector<ObjectId> names(const json& doc, const char* key) const {

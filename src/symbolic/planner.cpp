@@ -31,8 +31,14 @@ struct Compiled {
   std::vector<char> ik_grasp;  ///< ik_unfeasible_grasp (deleted by pushing o)
   std::vector<std::array<char, kNumDirections>> push_ok;  ///< feasible and no ik flag
   std::vector<std::array<int, kNumDirections>> cost;
-  std::vector<int> min_push;    ///< cheapest push ignoring blockers; kInf if none possible
-  std::vector<char> self_loop;  ///< direct grasp impossible until o is pushed
+  /// Ambiguous and not singulated before the plan: grasped only after singulate(o).
+  std::vector<char> needs_singulation;
+  std::vector<char> singulate_ok;  ///< singulate(o) exists and has no ik flag
+  std::vector<int> singulate_cost;
+  /// Cheapest push ignoring blockers (for an object that needs singulation, the singulation);
+  /// kInf if none possible.
+  std::vector<int> min_push;
+  std::vector<char> self_loop;  ///< direct grasp impossible until o is pushed (or singulated)
   std::vector<char> never;      ///< can never be removed
 
   explicit Compiled(const State& s) : n(s.numObjects()) {
@@ -69,6 +75,7 @@ struct Compiled {
     for (ObjectId o : s.ik_unfeasible_grasp) ik_grasp[static_cast<size_t>(o)] = 1;
     for (const auto& f : s.ik_unfeasible_dir)
       push_ok[static_cast<size_t>(f.object)][static_cast<size_t>(f.dir)] = 0;
+    compileSingulations(s);
     min_push.assign(static_cast<size_t>(n), kInf);
     self_loop.assign(static_cast<size_t>(n), 0);
     never.assign(static_cast<size_t>(n), 0);
@@ -79,12 +86,32 @@ struct Compiled {
           if (push_ok[i][static_cast<size_t>(d)])
             min_push[i] = std::min(min_push[i], cost[i][static_cast<size_t>(d)]);
         }
+        // An ambiguous object has no push (State::validate): its singulation is its push.
+        if (singulate_ok[i]) min_push[i] = std::min(min_push[i], singulate_cost[i]);
       }
       // A blocker removed before the plan can never be handled: only pushing o clears it.
-      self_loop[i] = ik_grasp[i] || (grasp_blockers[i] & removed0) != 0;
+      self_loop[i] = ik_grasp[i] || (grasp_blockers[i] & removed0) != 0 || needs_singulation[i];
       // A top removed before the plan keeps its on fact forever.
-      never[i] = !grasp_ok[i] || (tops[i] & removed0) != 0;
+      never[i] = !grasp_ok[i] || (tops[i] & removed0) != 0 ||
+                 (needs_singulation[i] && min_push[i] >= kInf);
     }
+  }
+
+  void compileSingulations(const State& s) {
+    needs_singulation.assign(static_cast<size_t>(n), 0);
+    singulate_ok.assign(static_cast<size_t>(n), 0);
+    singulate_cost.assign(static_cast<size_t>(n), 1);
+    for (int o = 0; o < n; ++o) {
+      const auto& info = s.objects[static_cast<size_t>(o)];
+      needs_singulation[static_cast<size_t>(o)] = info.ambiguous;
+      singulate_ok[static_cast<size_t>(o)] = info.ambiguous && info.singulate_feasible;
+      singulate_cost[static_cast<size_t>(o)] = info.singulate_cost;
+    }
+    for (ObjectId o : s.singulated) {
+      needs_singulation[static_cast<size_t>(o)] = 0;
+      singulate_ok[static_cast<size_t>(o)] = 0;
+    }
+    for (ObjectId o : s.ik_unfeasible_singulate) singulate_ok[static_cast<size_t>(o)] = 0;
   }
 };
 
@@ -117,7 +144,15 @@ class Search {
     if (!present(k, o) || !c_.grasp_ok[i]) return false;
     if ((c_.tops[i] & ~k.removed) != 0) return false;
     if (has(k.pushed, o)) return true;  // pushing o deleted every block_grasp(·, o) and its ik flag
+    if (c_.needs_singulation[i]) return false;
     return !c_.ik_grasp[i] && (c_.grasp_blockers[i] & ~(k.removed | k.pushed)) == 0;
+  }
+
+  /// singulate(o) applies: o needs it, it exists, o stands on nothing and nothing on it.
+  bool singulateApplicable(const Key& k, int o) const {
+    const size_t i = static_cast<size_t>(o);
+    if (!present(k, o) || has(k.pushed, o) || !c_.singulate_ok[i]) return false;
+    return c_.bottoms[i] == 0 && (c_.tops[i] & ~k.removed) == 0;
   }
 
   /// Cheapest applicable push direction of o, or −1.
@@ -300,6 +335,14 @@ class Search {
           generate(id, node.g + 1, Action::grasp(o), k, open, result);
           continue;
         }
+        if (c_.needs_singulation[static_cast<size_t>(o)]) {  // its only push (State::validate)
+          if (!singulateApplicable(node.key, o)) continue;
+          Key k = node.key;
+          k.pushed |= bit(o);
+          generate(id, node.g + c_.singulate_cost[static_cast<size_t>(o)], Action::singulate(o), k,
+                   open, result);
+          continue;
+        }
         const int d = bestPush(node.key, o);
         if (d < 0) continue;
         Key k = node.key;
@@ -381,13 +424,15 @@ const char* planStatusName(PlanStatus status) {
 std::string toString(const Action& action, const State& state) {
   const std::string& name = state.objects.at(static_cast<size_t>(action.object)).name;
   if (action.kind == Action::Kind::kGrasp) return "(grasp " + name + ")";
+  if (action.kind == Action::Kind::kSingulate) return "(singulate " + name + ")";
   return "(push " + name + " " + directionName(action.dir) + ")";
 }
 
 int actionCost(const Action& action, const State& state) {
   if (action.kind == Action::Kind::kGrasp) return 1;
-  return state.objects.at(static_cast<size_t>(action.object))
-      .push_cost.at(static_cast<size_t>(action.dir));
+  const ObjectInfo& info = state.objects.at(static_cast<size_t>(action.object));
+  if (action.kind == Action::Kind::kSingulate) return info.singulate_cost;
+  return info.push_cost.at(static_cast<size_t>(action.dir));
 }
 
 void PlannerOptions::validate() const {
@@ -467,8 +512,12 @@ PlanResult plan(const State& state, const PlannerOptions& options) {
       if (in(o)) sub.ik_unfeasible_grasp.push_back(at(o));
     for (const auto& f : state.ik_unfeasible_dir)
       if (in(f.object)) sub.ik_unfeasible_dir.push_back({at(f.object), f.dir});
+    for (ObjectId o : state.ik_unfeasible_singulate)
+      if (in(o)) sub.ik_unfeasible_singulate.push_back(at(o));
     for (ObjectId o : state.removed)
       if (in(o)) sub.removed.push_back(at(o));
+    for (ObjectId o : state.singulated)
+      if (in(o)) sub.singulated.push_back(at(o));
 
     PlannerOptions sub_options = options;
     const auto used = std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -518,6 +567,7 @@ bool applyAction(State& s, const Action& a, std::string* why) {
   }
   if (a.kind == Action::Kind::kGrasp) {
     if (!info.grasp_feasible) return fail("the gripper does not fit");
+    if (info.ambiguous && !contains(s.singulated, o)) return fail("ambiguous, not singulated");
     if (contains(s.ik_unfeasible_grasp, o)) return fail("ik_unfeasible_grasp");
     for (const auto& f : s.block_grasp) {
       if (f.blocked == o)
@@ -530,23 +580,37 @@ bool applyAction(State& s, const Action& a, std::string* why) {
     eraseIf(s.block_push, [&](const BlockPush& f) { return f.blocker == o; });
     return true;
   }
-  if (a.dir < 0 || a.dir >= kNumDirections) return fail("direction out of range");
-  if (!info.push_feasible[static_cast<size_t>(a.dir)]) return fail("push infeasible");
-  for (const auto& f : s.ik_unfeasible_dir) {
-    if (f.object == o && f.dir == a.dir) return fail("ik_unfeasible_dir");
-  }
-  for (const auto& f : s.block_push) {
-    if (f.pushed == o && f.dir == a.dir) {
-      return fail("block_push by " + s.objects[static_cast<size_t>(f.blocker)].name);
+  if (a.kind == Action::Kind::kSingulate) {
+    if (!info.ambiguous) return fail("not ambiguous");
+    if (contains(s.singulated, o)) return fail("already singulated");
+    if (!info.singulate_feasible) return fail("singulation infeasible");
+    if (contains(s.ik_unfeasible_singulate, o)) return fail("ik_unfeasible_singulate");
+  } else {
+    if (a.dir < 0 || a.dir >= kNumDirections) return fail("direction out of range");
+    if (!info.push_feasible[static_cast<size_t>(a.dir)]) return fail("push infeasible");
+    for (const auto& f : s.ik_unfeasible_dir) {
+      if (f.object == o && f.dir == a.dir) return fail("ik_unfeasible_dir");
+    }
+    for (const auto& f : s.block_push) {
+      if (f.pushed == o && f.dir == a.dir) {
+        return fail("block_push by " + s.objects[static_cast<size_t>(f.blocker)].name);
+      }
     }
   }
   for (const auto& f : s.on) {
     if (f.top == o) return fail("it is on another object");
   }
+  // A push and a singulation delete the same facts; a singulation also its own ik flag, and
+  // adds singulated(o).
   eraseIf(s.block_grasp, [&](const BlockGrasp& f) { return f.blocker == o || f.blocked == o; });
   eraseIf(s.block_push, [&](const BlockPush& f) { return f.blocker == o || f.pushed == o; });
   eraseIf(s.ik_unfeasible_grasp, [&](ObjectId x) { return x == o; });
   eraseIf(s.ik_unfeasible_dir, [&](const IkUnfeasibleDir& f) { return f.object == o; });
+  if (a.kind == Action::Kind::kSingulate) {
+    eraseIf(s.ik_unfeasible_singulate, [&](ObjectId x) { return x == o; });
+    s.singulated.push_back(o);
+    std::sort(s.singulated.begin(), s.singulated.end());
+  }
   return true;
 }
 

@@ -26,6 +26,27 @@ std::string dirText(DirectionId d) {
   return (d >= 0 && d < kNumDirections) ? kDirectionNames[d] : std::to_string(d);
 }
 
+// The singulation fields of one object (state.hpp: ambiguous objects have no push, the others
+// no singulation).
+void checkSingulation(int i, const ObjectInfo& info) {
+  const std::string who = "objects[" + std::to_string(i) + "] (\"" + info.name + "\")";
+  if (info.singulate_cost < 1) {
+    fail(who + " has singulate_cost = " + std::to_string(info.singulate_cost) + ", expected >= 1");
+  }
+  if (info.ambiguous) {
+    for (DirectionId d = 0; d < kNumDirections; ++d) {
+      if (info.push_feasible[static_cast<size_t>(d)]) {
+        fail(who + " is ambiguous but push " + kDirectionNames[d] +
+             " is feasible (an ambiguous object is only singulated)");
+      }
+    }
+  } else if (info.singulate_feasible || info.singulate_cost != 1) {
+    fail(who + " is not ambiguous but has singulate_feasible = " +
+         (info.singulate_feasible ? "true" : "false") +
+         " and singulate_cost = " + std::to_string(info.singulate_cost) + ", expected false and 1");
+  }
+}
+
 }  // namespace
 
 const char* directionName(DirectionId d) {
@@ -59,7 +80,9 @@ void State::canonicalize() {
   sortUnique(block_push);
   sortUnique(ik_unfeasible_grasp);
   sortUnique(ik_unfeasible_dir);
+  sortUnique(ik_unfeasible_singulate);
   sortUnique(removed);
+  sortUnique(singulated);
 }
 
 void State::validate() const {
@@ -78,6 +101,7 @@ void State::validate() const {
              ", expected >= 1");
       }
     }
+    checkSingulation(i, info);
   }
 
   auto checkObject = [n](ObjectId id, const std::string& fact) {
@@ -135,8 +159,19 @@ void State::validate() const {
     checkObject(f.object, fact);
     checkDir(f.dir, fact);
   }
+  for (size_t i = 0; i < ik_unfeasible_singulate.size(); ++i) {
+    checkObject(ik_unfeasible_singulate[i],
+                single("ik_unfeasible_singulate", i, ik_unfeasible_singulate[i]));
+  }
   for (size_t i = 0; i < removed.size(); ++i) {
     checkObject(removed[i], single("removed", i, removed[i]));
+  }
+  for (size_t i = 0; i < singulated.size(); ++i) {
+    const std::string fact = single("singulated", i, singulated[i]);
+    checkObject(singulated[i], fact);
+    if (!objects[static_cast<size_t>(singulated[i])].ambiguous) {
+      fail(fact + ": only an ambiguous object can be singulated");
+    }
   }
 }
 
@@ -147,7 +182,9 @@ bool operator==(const State& a, const State& b) {
   cb.canonicalize();
   return ca.objects == cb.objects && ca.on == cb.on && ca.block_grasp == cb.block_grasp &&
          ca.block_push == cb.block_push && ca.ik_unfeasible_grasp == cb.ik_unfeasible_grasp &&
-         ca.ik_unfeasible_dir == cb.ik_unfeasible_dir && ca.removed == cb.removed;
+         ca.ik_unfeasible_dir == cb.ik_unfeasible_dir &&
+         ca.ik_unfeasible_singulate == cb.ik_unfeasible_singulate && ca.removed == cb.removed &&
+         ca.singulated == cb.singulated;
 }
 
 bool operator<(const On& a, const On& b) {

@@ -141,5 +141,62 @@ TEST(Backtracking, RemovableObjectsFixpoint) {
   EXPECT_TRUE(removableObjects(s).empty());
 }
 
+// The singulation push (issue 17): a two-box segment o1 too wide to grasp, beside a free o0.
+State ambiguousPair() {
+  State s;
+  for (const char* n : {"o0", "o1"}) s.objects.push_back(ObjectInfo{n});
+  ObjectInfo& pair = s.objects[1];
+  pair.ambiguous = true;
+  pair.push_feasible = {false, false, false, false};
+  pair.singulate_feasible = true;
+  pair.singulate_cost = 2;
+  return s;
+}
+
+TEST(Backtracking, AnUnreachableSingulationIsFlaggedAndItsObjectLeavesTheGoal) {
+  State s = ambiguousPair();
+  s.objects[0].in_goal = false;  // so that the singulation is the plan's first action
+  ScriptedOracle oracle([](const Action& a) { return a.kind != Action::Kind::kSingulate; });
+  const BacktrackingResult r = planWithBacktracking(s, oracle);
+  ASSERT_EQ(r.result.status, PlanStatus::kSolved) << r.result.message;
+  ASSERT_EQ(r.backtracks.size(), 1u);
+  EXPECT_EQ(toString(r.backtracks[0].action, s), "(singulate o1)");
+  EXPECT_EQ(r.state.ik_unfeasible_singulate, std::vector<ObjectId>{1});
+  EXPECT_EQ(r.unactionable, std::vector<ObjectId>{1});
+  EXPECT_TRUE(r.result.plan.empty());
+}
+
+TEST(Backtracking, AReachableSingulationIsPlannedWithTheGraspAfterIt) {
+  const State s = ambiguousPair();
+  ScriptedOracle oracle([](const Action&) { return true; });
+  const BacktrackingResult r = planWithBacktracking(s, oracle);
+  ASSERT_EQ(r.result.status, PlanStatus::kSolved);
+  EXPECT_TRUE(r.backtracks.empty());
+  EXPECT_EQ(r.result.cost, 4);
+  // The object grasped at once first, then the singulation and the grasp of its part.
+  EXPECT_EQ(names(r.result.plan, s),
+            (std::vector<std::string>{"(grasp o0)", "(singulate o1)", "(grasp o1)"}));
+}
+
+TEST(Backtracking, RemovableObjectsAndUnactionableCountTheSingulation) {
+  State s = ambiguousPair();
+  EXPECT_EQ(removableObjects(s), (std::vector<ObjectId>{0, 1}));
+  EXPECT_FALSE(unactionable(s, 1));
+  s.ik_unfeasible_singulate = {1};
+  EXPECT_TRUE(unactionable(s, 1));
+  EXPECT_EQ(removableObjects(s), (std::vector<ObjectId>{0}));
+  s.singulated = {1};  // singulated already: its grasp is what is left
+  EXPECT_FALSE(unactionable(s, 1));
+  s.ik_unfeasible_grasp = {1};
+  EXPECT_TRUE(unactionable(s, 1));
+  State t;
+  addIkFlag(t, Action::grasp(3));
+  addIkFlag(t, Action::push(4, 2));
+  addIkFlag(t, Action::singulate(5));
+  EXPECT_EQ(t.ik_unfeasible_grasp, std::vector<ObjectId>{3});
+  EXPECT_EQ(t.ik_unfeasible_dir.size(), 1u);
+  EXPECT_EQ(t.ik_unfeasible_singulate, std::vector<ObjectId>{5});
+}
+
 }  // namespace
 }  // namespace tableclear::symbolic

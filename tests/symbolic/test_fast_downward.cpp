@@ -75,6 +75,9 @@ TEST(ParseSasPlan, LiftedAndGroundedNames) {
   EXPECT_TRUE(parseSasPlan("; cost = 0 (unit cost)\n", s, "sas_plan", &cost).empty());
   EXPECT_EQ(cost, 0);
   EXPECT_TRUE(parseSasPlan("", s, "sas_plan").empty());
+  // The singulation push (issue 17).
+  EXPECT_EQ(parseSasPlan("(singulate o2)\n(Grasp o2)\n", s, "sas_plan"),
+            (std::vector<Action>{Action::singulate(2), Action::grasp(2)}));
 }
 
 TEST(ParseSasPlan, NamesWithDashesAndRenamedObjects) {
@@ -107,6 +110,8 @@ TEST(ParseSasPlan, ErrorsNameTheLine) {
       {"(fly-o0)", kM, "unknown action 'fly-o0'"},
       {"(push o1)", kM, "'push' takes 2 arguments, got 1"},
       {"(grasp o1 o2)", kM, "'grasp' takes 1 argument, got 2"},
+      {"(singulate o1 dir1)", kM, "'singulate' takes 1 argument, got 2"},
+      {"(singulate o9)", kI, "unknown object 'o9'"},
       {"(push-o1)", kM, "names no direction"},
       {"; cost = many", kM, "unreadable cost comment"},
       {"(grasp o9)", kI, "unknown object 'o9'"},

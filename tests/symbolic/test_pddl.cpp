@@ -160,6 +160,10 @@ TEST(PddlDomain, IsBalancedAndDeclaresWhatTheActionsUse) {
       {"ik_unfeasible_dir", {"obj", "direction"}},
       {"grasp_infeasible", {"obj"}},
       {"push_infeasible", {"obj", "direction"}},
+      {"ambiguous", {"obj"}},
+      {"singulated", {"obj"}},
+      {"singulate_infeasible", {"obj"}},
+      {"ik_unfeasible_singulate", {"obj"}},
   };
   const Sexp* preds = findSection(root, ":predicates");
   ASSERT_NE(preds, nullptr);
@@ -181,11 +185,12 @@ TEST(PddlDomain, IsBalancedAndDeclaresWhatTheActionsUse) {
   for (const Sexp& f : fns->items) {
     if (f.is_list) functions[head(f)] = (f.items.size() - 1) / 3;
   }
-  EXPECT_EQ(functions, (std::map<std::string, size_t>{{"total-cost", 0}, {"push-cost", 2}}));
+  EXPECT_EQ(functions, (std::map<std::string, size_t>{
+                           {"total-cost", 0}, {"push-cost", 2}, {"singulate-cost", 1}}));
 
   // Every atom in a precondition or effect names a declared predicate with the right arity
   // and uses only bound variables.
-  const std::set<std::string> connectives = {"and", "not", "exists", "forall", "increase"};
+  const std::set<std::string> connectives = {"and", "or", "not", "exists", "forall", "increase"};
   std::map<std::string, std::vector<std::string>> actions;  // name -> parameter names
   for (size_t n = 0; const Sexp* action = findSection(root, ":action", n); ++n) {
     ASSERT_GE(action->items.size(), 8u);
@@ -217,7 +222,7 @@ TEST(PddlDomain, IsBalancedAndDeclaresWhatTheActionsUse) {
       if (h == "increase") {
         EXPECT_EQ(head(s.items[1]), "total-cost") << name;
         if (s.items[2].is_list) {
-          EXPECT_EQ(head(s.items[2]), "push-cost") << name;
+          EXPECT_EQ(head(s.items[2]), name == "singulate" ? "singulate-cost" : "push-cost") << name;
           for (size_t i = 1; i < s.items[2].items.size(); ++i) {
             EXPECT_TRUE(b.count(s.items[2].items[i].atom)) << name;
           }
@@ -240,8 +245,8 @@ TEST(PddlDomain, IsBalancedAndDeclaresWhatTheActionsUse) {
       }
     }
   }
-  EXPECT_EQ(actions, (std::map<std::string, std::vector<std::string>>{{"grasp", {"?o"}},
-                                                                      {"push", {"?o", "?d"}}}));
+  EXPECT_EQ(actions, (std::map<std::string, std::vector<std::string>>{
+                         {"grasp", {"?o"}}, {"push", {"?o", "?d"}}, {"singulate", {"?o"}}}));
 }
 
 TEST(PddlDomain, StatesTheActionSemantics) {
@@ -257,16 +262,21 @@ TEST(PddlDomain, StatesTheActionSemantics) {
   }
   const size_t grasp = flat.find("(:action grasp");
   const size_t push = flat.find("(:action push");
+  const size_t singulate = flat.find("(:action singulate");
   ASSERT_NE(grasp, std::string::npos);
   ASSERT_NE(push, std::string::npos);
+  ASSERT_NE(singulate, std::string::npos);
   ASSERT_LT(grasp, push);
+  ASSERT_LT(push, singulate);
   const std::string g = flat.substr(grasp, push - grasp);
-  const std::string p = flat.substr(push);
+  const std::string p = flat.substr(push, singulate - push);
+  const std::string u = flat.substr(singulate);
   for (const char* lit :
        {"(not (removed ?o))", "(not (grasp_infeasible ?o))", "(not (ik_unfeasible_grasp ?o))",
-        "(not (exists (?x - obj) (on ?x ?o)))", "(not (exists (?x - obj) (block_grasp ?x ?o)))",
-        "(removed ?o)", "(not (on ?o ?x))", "(not (block_grasp ?o ?x))",
-        "(forall (?d - direction) (not (block_push ?o ?x ?d)))", "(increase (total-cost) 1)"}) {
+        "(or (not (ambiguous ?o)) (singulated ?o))", "(not (exists (?x - obj) (on ?x ?o)))",
+        "(not (exists (?x - obj) (block_grasp ?x ?o)))", "(removed ?o)", "(not (on ?o ?x))",
+        "(not (block_grasp ?o ?x))", "(forall (?d - direction) (not (block_push ?o ?x ?d)))",
+        "(increase (total-cost) 1)"}) {
     EXPECT_NE(g.find(lit), std::string::npos) << "grasp lacks " << lit;
   }
   for (const char* lit :
@@ -278,6 +288,18 @@ TEST(PddlDomain, StatesTheActionSemantics) {
         "(increase (total-cost) (push-cost ?o ?d))"}) {
     EXPECT_NE(p.find(lit), std::string::npos) << "push lacks " << lit;
   }
+  // The singulation: a push's preconditions without block_push, its deletes, and singulated.
+  for (const char* lit :
+       {"(not (removed ?o))", "(ambiguous ?o)", "(not (singulated ?o))",
+        "(not (singulate_infeasible ?o))", "(not (ik_unfeasible_singulate ?o))",
+        "(not (exists (?x - obj) (on ?x ?o)))", "(not (exists (?x - obj) (on ?o ?x)))",
+        "(singulated ?o)", "(not (ik_unfeasible_grasp ?o))",
+        "(forall (?e - direction) (not (ik_unfeasible_dir ?o ?e)))", "(not (block_grasp ?o ?x))",
+        "(not (block_grasp ?x ?o))", "(not (block_push ?o ?x ?e))", "(not (block_push ?x ?o ?e))",
+        "(increase (total-cost) (singulate-cost ?o))"}) {
+    EXPECT_NE(u.find(lit), std::string::npos) << "singulate lacks " << lit;
+  }
+  EXPECT_EQ(u.find("block_push ?x ?o ?d"), std::string::npos) << "no block_push precondition";
   // Grasping must not touch the ik flags, nor pushing add anything.
   EXPECT_EQ(g.find("ik_unfeasible_dir"), std::string::npos);
   EXPECT_EQ(countOccurrences(p, "(removed ?o)"), 1);  // only inside the precondition's not
@@ -781,6 +803,118 @@ TEST(PddlRead, AnyDomainNameIsAcceptedAndReported) {
   EXPECT_EQ(s.numObjects(), 0);
   EXPECT_EQ(info.domain_name, "blocks");
   EXPECT_EQ(info.problem_name, "t");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The singulation push (issue 17).
+
+/// Marks some objects of `s` ambiguous (their pushes infeasible, State::validate), with random
+/// singulations, singulated facts and ik flags; `rng` is separate from the one that made `s`.
+State withAmbiguousObjects(State s, std::mt19937& rng) {
+  for (ObjectInfo& info : s.objects) {
+    if (rng() % 3 != 0) continue;
+    info.ambiguous = true;
+    info.push_feasible = {false, false, false, false};
+    info.singulate_feasible = rng() % 4 != 0;
+    info.singulate_cost = 1 + static_cast<int>(rng() % 150);
+  }
+  for (ObjectId o = 0; o < s.numObjects(); ++o) {
+    if (!s.objects[static_cast<size_t>(o)].ambiguous) continue;
+    if (rng() % 4 == 0) s.singulated.push_back(o);
+    if (rng() % 4 == 0) s.ik_unfeasible_singulate.push_back(o);
+  }
+  return s;
+}
+
+TEST(PddlSingulation, AProblemWithoutAmbiguousObjectsSaysNothingOfSingulations) {
+  const std::string text = writeProblem(listing32());
+  EXPECT_EQ(text.find("singulat"), std::string::npos) << text;
+  EXPECT_EQ(text.find("ambiguous"), std::string::npos) << text;
+}
+
+TEST(PddlSingulation, AmbiguousObjectsAndTheirFactsAreWritten) {
+  State s = listing32();
+  s.objects[2].ambiguous = true;
+  s.objects[2].push_feasible = {false, false, false, false};
+  s.objects[2].singulate_feasible = true;
+  s.objects[2].singulate_cost = 7;
+  s.objects[4].ambiguous = true;
+  s.objects[4].push_feasible = {false, false, false, false};
+  s.singulated = {2};
+  s.ik_unfeasible_singulate = {4};
+  const std::string text = writeProblem(s);
+  for (const char* line :
+       {"    (ambiguous o2)\n", "    (= (singulate-cost o2) 7)\n", "    (ambiguous o4)\n",
+        "    (= (singulate-cost o4) 1)\n", "    (singulate_infeasible o4)\n",
+        "    (singulated o2)\n", "    (ik_unfeasible_singulate o4)\n"}) {
+    EXPECT_NE(text.find(line), std::string::npos) << line << " in\n" << text;
+  }
+  EXPECT_EQ(text.find("(singulate_infeasible o2)"), std::string::npos);
+  EXPECT_EQ(readProblem(text), s);
+}
+
+TEST(PddlSingulation, RandomStatesWithAmbiguousObjectsRoundTripExactly) {
+  std::mt19937 rng(20240611u);
+  std::mt19937 ambiguity(17u);
+  int ambiguous = 0, singulated = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const State s = withAmbiguousObjects(randomState(rng), ambiguity);
+    ASSERT_NO_THROW(s.validate()) << "trial " << trial;
+    for (const ObjectInfo& info : s.objects) ambiguous += info.ambiguous;
+    singulated += static_cast<int>(s.singulated.size());
+    const std::string text = writeProblem(s, "trial-" + std::to_string(trial));
+    State back;
+    try {
+      back = readProblem(text, "trial.pddl");
+    } catch (const InputError& e) {
+      FAIL() << "trial " << trial << ": " << e.what() << "\n" << text;
+    }
+    ASSERT_EQ(back, s) << "trial " << trial << "\n" << text;
+    ASSERT_EQ(writeProblem(back, "trial-" + std::to_string(trial)), text) << "trial " << trial;
+  }
+  EXPECT_GT(ambiguous, 1500);
+  EXPECT_GT(singulated, 300);
+}
+
+TEST(PddlSingulation, BadSingulationFactsAreReported) {
+  const std::string ambiguous_a =
+      "    (ambiguous a) (push_infeasible a dir1) (push_infeasible a dir2) (push_infeasible a "
+      "dir3) (push_infeasible a dir4)";
+  struct Case {
+    std::string fact7;
+    std::string says;
+  };
+  const Case cases[] = {
+      {ambiguous_a, "case.pddl:7: missing (= (singulate-cost a) N)"},
+      {"(= (singulate-cost a) 3)", "case.pddl:7: singulate-cost of a, which is not (ambiguous a)"},
+      {"(singulated a)", "case.pddl:7: singulated a, which is not (ambiguous a)"},
+      {"(= (singulate-cost a) 0)", "case.pddl:7: singulate-cost '0', expected an integer"},
+      {"(= (singulate-cost a dir1) 2)", "case.pddl:7: 'singulate-cost' takes 1 argument, got 2"},
+      {"(ambiguous a b)", "case.pddl:7: 'ambiguous' takes 1 argument, got 2"},
+      {"(ambiguous a) (= (singulate-cost a) 2)", "push dir1 is feasible"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = readError(baseProblem(c.fact7));
+    EXPECT_EQ(e.code(), ExitCode::kInvalidContent) << c.fact7;
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << c.fact7 << ": " << e.what();
+  }
+  // An ambiguous object whose singulation is infeasible needs no cost.
+  const State s = readProblem(baseProblem(ambiguous_a + " (singulate_infeasible a)"), "case.pddl");
+  EXPECT_TRUE(s.objects[0].ambiguous);
+  EXPECT_FALSE(s.objects[0].singulate_feasible);
+}
+
+TEST(PddlSingulation, TheDomainBeforeIssue17IsStillOurOwn) {
+  // applyGroundedDomain accepts tableclear's lifted domain, with or without singulate.
+  State s = listing32();
+  const State before = s;
+  applyGroundedDomain(writeDomain(), "domain.pddl", s);
+  EXPECT_EQ(s, before);
+  std::string old_domain = writeDomain();
+  old_domain.erase(old_domain.find("  (:action singulate"));
+  old_domain += ")\n";
+  applyGroundedDomain(old_domain, "old-domain.pddl", s);
+  EXPECT_EQ(s, before);
 }
 
 }  // namespace

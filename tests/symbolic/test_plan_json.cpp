@@ -65,6 +65,22 @@ TEST(PlanJson, BacktracksAndDroppedObjectsRoundTrip) {
   EXPECT_EQ(planToJson(back, b.state), text);
 }
 
+TEST(PlanJson, ASingulationRoundTrips) {
+  State s = figure33();
+  s.objects[2].ambiguous = true;
+  s.objects[2].push_feasible = {false, false, false, false};
+  s.objects[2].singulate_feasible = true;
+  s.objects[2].singulate_cost = 3;
+  const PlanResult r = plan(s);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  PlanDocument doc = planDocument(r, "tableclear");
+  doc.backtracking =
+      PlanDocumentBacktracking{{{Action::singulate(2), "no_ik: waypoint 1"}}, {}, {}};
+  const std::string text = planToJson(doc, s);
+  EXPECT_NE(text.find("\"(singulate o2)\""), std::string::npos) << text;
+  EXPECT_EQ(planFromJson(text, "p.json", s), doc);
+}
+
 TEST(PlanJson, AFailedPlanKeepsItsStatusAndMessage) {
   State s = figure33();
   s.objects[2].grasp_feasible = false;
@@ -95,7 +111,8 @@ TEST(PlanJson, BadDocumentsNameTheJsonPath) {
        "p.json: plan[0]: expected an object of the state (there is no 'zz')"},
       {R"J({"format":"tableclear-plan/1","plan":["(grasp o1)", "(push o1)"]})J",
        ExitCode::kInvalidContent,
-       "p.json: plan[1]: expected \"(grasp NAME)\" or \"(push NAME dirK)\""},
+       "p.json: plan[1]: expected \"(grasp NAME)\", \"(push NAME dirK)\" or \"(singulate "
+       "NAME)\""},
       {R"J({"format":"tableclear-plan/1","plan":[3]})J", ExitCode::kInvalidContent,
        "p.json: plan[0]: expected an action such as \"(grasp o1)\""},
       {R"J({"format":"tableclear-plan/1"})J", ExitCode::kInvalidContent,

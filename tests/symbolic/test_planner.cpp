@@ -124,9 +124,10 @@ struct Literal {
   std::set<std::tuple<int, int, int>> bp;
   std::set<int> ikg, removed;
   std::set<std::pair<int, int>> ikd;
+  std::set<int> iks, singulated;  // issue 17
   bool operator<(const Literal& o) const {
-    return std::tie(on, bg, bp, ikg, removed, ikd) <
-           std::tie(o.on, o.bg, o.bp, o.ikg, o.removed, o.ikd);
+    return std::tie(on, bg, bp, ikg, removed, ikd, iks, singulated) <
+           std::tie(o.on, o.bg, o.bp, o.ikg, o.removed, o.ikd, o.iks, o.singulated);
   }
 };
 
@@ -138,6 +139,8 @@ Literal literalOf(const State& s) {
   for (int o : s.ik_unfeasible_grasp) l.ikg.insert(o);
   for (const auto& f : s.ik_unfeasible_dir) l.ikd.insert({f.object, f.dir});
   for (int o : s.removed) l.removed.insert(o);
+  for (int o : s.ik_unfeasible_singulate) l.iks.insert(o);
+  for (int o : s.singulated) l.singulated.insert(o);
   return l;
 }
 
@@ -150,6 +153,7 @@ bool literalApply(const State& task, Literal& l, const Action& a) {
     if (y == o) return false;
   if (a.kind == Action::Kind::kGrasp) {
     if (!info.grasp_feasible || l.ikg.count(o)) return false;
+    if (info.ambiguous && !l.singulated.count(o)) return false;
     for (const auto& [x, y] : l.bg)
       if (y == o) return false;
     l.removed.insert(o);
@@ -161,11 +165,21 @@ bool literalApply(const State& task, Literal& l, const Action& a) {
       it = std::get<0>(*it) == o ? l.bp.erase(it) : std::next(it);
     return true;
   }
-  if (!info.push_feasible[static_cast<size_t>(a.dir)] || l.ikd.count({o, a.dir})) return false;
-  for (const auto& [x, y, d] : l.bp)
-    if (y == o && d == a.dir) return false;
+  if (a.kind == Action::Kind::kSingulate) {
+    // The PDDL singulate: ambiguous(o), not singulated, feasible, no ik flag; no block_push.
+    if (!info.ambiguous || !info.singulate_feasible || l.singulated.count(o) || l.iks.count(o))
+      return false;
+  } else {
+    if (!info.push_feasible[static_cast<size_t>(a.dir)] || l.ikd.count({o, a.dir})) return false;
+    for (const auto& [x, y, d] : l.bp)
+      if (y == o && d == a.dir) return false;
+  }
   for (const auto& [x, y] : l.on)
     if (x == o) return false;
+  if (a.kind == Action::Kind::kSingulate) {
+    l.singulated.insert(o);
+    l.iks.erase(o);
+  }
   for (auto it = l.bg.begin(); it != l.bg.end();)
     it = (it->first == o || it->second == o) ? l.bg.erase(it) : std::next(it);
   for (auto it = l.bp.begin(); it != l.bp.end();) {
@@ -199,7 +213,7 @@ int exhaustiveOptimum(const State& task) {
     if (best[l] < g) continue;
     if (literalGoal(task, l)) return g;
     for (int o = 0; o < task.numObjects(); ++o) {
-      std::vector<Action> actions{Action::grasp(o)};
+      std::vector<Action> actions{Action::grasp(o), Action::singulate(o)};
       for (int d = 0; d < kNumDirections; ++d) actions.push_back(Action::push(o, d));
       for (const auto& a : actions) {
         Literal next = l;
@@ -340,6 +354,206 @@ TEST(Planner, SameTaskSamePlan) {
     ASSERT_EQ(a.plan.size(), b.plan.size());
     for (size_t k = 0; k < a.plan.size(); ++k) ASSERT_EQ(a.plan[k], b.plan[k]);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The singulation push (issue 17).
+
+/// Object o of `s` made ambiguous: no push (State::validate), a singulation of `cost`.
+void makeAmbiguous(State& s, ObjectId o, int cost = 1, bool feasible = true) {
+  ObjectInfo& info = s.objects[static_cast<size_t>(o)];
+  info.ambiguous = true;
+  info.push_feasible = {false, false, false, false};
+  info.singulate_feasible = feasible;
+  info.singulate_cost = cost;
+}
+
+TEST(PlannerSingulation, ALoneAmbiguousObjectIsSingulatedThenGrasped) {
+  State s = namedState(1);
+  makeAmbiguous(s, 0, 5);
+  const PlanResult r = plan(s);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  EXPECT_EQ(r.plan, (std::vector<Action>{Action::singulate(0), Action::grasp(0)}));
+  EXPECT_EQ(r.cost, 6);
+  EXPECT_EQ(toString(r.plan[0], s), "(singulate o0)");
+  EXPECT_EQ(actionCost(r.plan[0], s), 5);
+  std::string why;
+  EXPECT_TRUE(validatePlan(s, r.plan, &why)) << why;
+  // Already singulated (an earlier action of the same plan): grasped at once.
+  s.singulated = {0};
+  EXPECT_EQ(plan(s).plan, (std::vector<Action>{Action::grasp(0)}));
+}
+
+TEST(PlannerSingulation, AnAmbiguousObjectWithSomethingOnItIsSingulatedAfterThatIsRemoved) {
+  State s = namedState(2);
+  makeAmbiguous(s, 0, 3);
+  s.on = {{1, 0}};
+  const PlanResult r = plan(s);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  EXPECT_EQ(r.plan,
+            (std::vector<Action>{Action::grasp(1), Action::singulate(0), Action::grasp(0)}));
+  EXPECT_EQ(r.cost, 5);
+  std::string why;
+  EXPECT_TRUE(validatePlan(s, r.plan, &why)) << why;
+  // Singulating first is refused: something stands on it.
+  State t = s;
+  EXPECT_FALSE(applyAction(t, Action::singulate(0), &why));
+  EXPECT_NE(why.find("on it"), std::string::npos) << why;
+}
+
+TEST(PlannerSingulation, ASingulationDeletesWhatAPushDeletes) {
+  State s = namedState(3);
+  makeAmbiguous(s, 0, 2);
+  s.block_grasp = {{0, 1}, {2, 0}};
+  s.block_push = {{0, 2, 1}, {1, 0, 0}};
+  s.ik_unfeasible_grasp = {0};
+  s.ik_unfeasible_singulate = {};
+  std::string why;
+  EXPECT_FALSE(applyAction(s, Action::grasp(0), &why));
+  EXPECT_NE(why.find("ambiguous, not singulated"), std::string::npos) << why;
+  ASSERT_TRUE(applyAction(s, Action::singulate(0), &why)) << why;
+  EXPECT_TRUE(s.block_grasp.empty());
+  EXPECT_TRUE(s.block_push.empty());
+  EXPECT_TRUE(s.ik_unfeasible_grasp.empty());
+  EXPECT_EQ(s.singulated, std::vector<ObjectId>{0});
+  EXPECT_FALSE(applyAction(s, Action::singulate(0), &why));  // once
+  EXPECT_NE(why.find("already singulated"), std::string::npos) << why;
+  EXPECT_TRUE(applyAction(s, Action::grasp(0), &why)) << why;
+  // Refusals: not ambiguous, infeasible, ik flag.
+  State t = namedState(2);
+  makeAmbiguous(t, 1, 1, false);
+  EXPECT_FALSE(applyAction(t, Action::singulate(0), &why));
+  EXPECT_NE(why.find("not ambiguous"), std::string::npos) << why;
+  EXPECT_FALSE(applyAction(t, Action::singulate(1), &why));
+  EXPECT_NE(why.find("singulation infeasible"), std::string::npos) << why;
+  makeAmbiguous(t, 1, 1, true);
+  t.ik_unfeasible_singulate = {1};
+  EXPECT_FALSE(applyAction(t, Action::singulate(1), &why));
+  EXPECT_NE(why.find("ik_unfeasible_singulate"), std::string::npos) << why;
+  EXPECT_EQ(plan(t).status, PlanStatus::kUnsolvable);
+}
+
+TEST(PlannerSingulation, AnAmbiguousObjectWithoutASingulationIsUnsolvable) {
+  State s = namedState(2);
+  makeAmbiguous(s, 1, 1, false);
+  EXPECT_EQ(plan(s).status, PlanStatus::kUnsolvable);
+  // Standing on another object it cannot be singulated either.
+  State t = namedState(2);
+  makeAmbiguous(t, 1);
+  t.on = {{1, 0}};
+  EXPECT_EQ(plan(t).status, PlanStatus::kUnsolvable);
+}
+
+TEST(PlannerSingulation, ASingulationThatUnblocksIsWorthItsCost) {
+  // o1 (ambiguous, out of the goal) blocks o0's grasp and every push of o0: singulating it (cost
+  // 4) deletes the blocks, as a push would.
+  State s = namedState(2);
+  makeAmbiguous(s, 1, 4);
+  s.objects[1].in_goal = false;
+  s.block_grasp = {{1, 0}};
+  for (int d = 0; d < 4; ++d) s.block_push.push_back({1, 0, d});
+  const PlanResult r = plan(s);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  EXPECT_EQ(r.plan, (std::vector<Action>{Action::singulate(1), Action::grasp(0)}));
+  EXPECT_EQ(r.cost, 5);
+}
+
+TEST(PlannerSingulation, ValidateKeepsAmbiguityApartFromPushes) {
+  State s = namedState(2);
+  s.objects[0].ambiguous = true;  // pushes still feasible
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  makeAmbiguous(s, 0);
+  EXPECT_NO_THROW(s.validate());
+  s.objects[0].singulate_cost = 0;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  s.objects[0].singulate_cost = 1;
+  s.objects[1].singulate_feasible = true;  // not ambiguous
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  s.objects[1].singulate_feasible = false;
+  s.singulated = {1};  // not ambiguous
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  s.singulated = {0};
+  s.ik_unfeasible_singulate = {2};  // out of range
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+}
+
+/// randomTask with about a third of its objects ambiguous (separate generator, so randomTask's
+/// own sequence is unchanged), some singulations infeasible or ik-flagged, a few done already.
+State randomAmbiguousTask(std::mt19937& rng, std::mt19937& ambiguity, int n) {
+  State s = randomTask(rng, n);
+  auto chance = [&](double p) {
+    return std::uniform_real_distribution<double>(0, 1)(ambiguity) < p;
+  };
+  for (ObjectId o = 0; o < n; ++o) {
+    if (!chance(0.35)) continue;
+    const int cost = chance(0.5) ? 1 : 1 + std::uniform_int_distribution<int>(0, 20)(ambiguity);
+    makeAmbiguous(s, o, cost, !chance(0.1));
+    if (chance(0.05)) s.ik_unfeasible_singulate.push_back(o);
+    if (chance(0.05)) s.singulated.push_back(o);
+  }
+  s.canonicalize();
+  return s;
+}
+
+TEST(PlannerSingulation, OptimalAgainstExhaustiveSearchOnRandomTasksWithAmbiguousObjects) {
+  std::mt19937 rng(20261717);
+  std::mt19937 ambiguity(4);
+  int solved = 0, unsolvable = 0, with_singulation = 0;
+  PlannerOptions blind;
+  blind.heuristic = PlannerOptions::Heuristic::kBlind;
+  for (int trial = 0; trial < 2500; ++trial) {
+    const int n = 1 + trial % 7;
+    const State task = randomAmbiguousTask(rng, ambiguity, n);
+    ASSERT_NO_THROW(task.validate()) << "trial " << trial;
+    const int optimum = exhaustiveOptimum(task);
+    const PlanResult r = plan(task);
+    const PlanResult b = plan(task, blind);
+    ASSERT_NE(r.status, PlanStatus::kTimeout) << "trial " << trial;
+    ASSERT_EQ(r.status, b.status) << "trial " << trial;
+    if (optimum < 0) {
+      ASSERT_EQ(r.status, PlanStatus::kUnsolvable) << "trial " << trial << " cost " << r.cost;
+      ++unsolvable;
+      continue;
+    }
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << "trial " << trial << " optimum " << optimum;
+    ASSERT_EQ(r.cost, optimum) << "trial " << trial;
+    ASSERT_EQ(b.cost, optimum) << "trial " << trial;
+    Literal l = literalOf(task);
+    for (const auto& a : r.plan) {
+      ASSERT_TRUE(literalApply(task, l, a)) << "trial " << trial << ": " << toString(a, task);
+      with_singulation += a.kind == Action::Kind::kSingulate;
+    }
+    ASSERT_TRUE(literalGoal(task, l)) << "trial " << trial;
+    std::string why;
+    ASSERT_TRUE(validatePlan(task, r.plan, &why)) << "trial " << trial << ": " << why;
+    ++solved;
+  }
+  EXPECT_GT(solved, 700);
+  EXPECT_GT(unsolvable, 100);
+  EXPECT_GT(with_singulation, 500);
+}
+
+TEST(PlannerSingulation, HeuristicSearchMatchesUniformCostSearchWithAmbiguousObjects) {
+  std::mt19937 rng(1717);
+  std::mt19937 ambiguity(71);
+  PlannerOptions blind;
+  blind.heuristic = PlannerOptions::Heuristic::kBlind;
+  int solved = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    State task = chainTask(rng, 8 + trial % 7, 0.3 + 0.1 * (trial % 4));
+    for (ObjectId o = 0; o < task.numObjects(); ++o) {
+      if (ambiguity() % 4 == 0) makeAmbiguous(task, o, 1 + static_cast<int>(ambiguity() % 30));
+    }
+    const PlanResult a = plan(task), b = plan(task, blind);
+    ASSERT_EQ(a.status, b.status) << "trial " << trial;
+    if (a.status != PlanStatus::kSolved) continue;
+    ASSERT_EQ(a.cost, b.cost) << "trial " << trial;
+    EXPECT_LE(a.expanded, b.expanded) << "trial " << trial;
+    std::string why;
+    ASSERT_TRUE(validatePlan(task, a.plan, &why)) << why;
+    ++solved;
+  }
+  EXPECT_GT(solved, 80);
 }
 
 }  // namespace

@@ -108,7 +108,7 @@ TEST(State, EmptyGoalDiffersFromFullGoal) {
 
 TEST(State, EqualityNoticesEveryField) {
   const State base = threeObjects();
-  std::vector<State> variants(12, base);
+  std::vector<State> variants(17, base);
   variants[0].objects[1].name = "B";
   variants[1].objects[2].grasp_feasible = false;
   variants[2].objects[0].push_feasible[3] = false;
@@ -121,6 +121,19 @@ TEST(State, EqualityNoticesEveryField) {
   variants[9].removed = {2};
   variants[10].objects[1].in_goal = false;
   for (ObjectInfo& info : variants[11].objects) info.in_goal = false;
+  // The singulation fields (issue 17).
+  for (int v = 12; v <= 16; ++v) {
+    variants[static_cast<size_t>(v)].objects[0].ambiguous = true;
+    variants[static_cast<size_t>(v)].objects[0].push_feasible = {false, false, false, false};
+  }
+  variants[13].objects[0].singulate_feasible = true;
+  variants[14].objects[0].singulate_cost = 3;
+  variants[15].singulated = {0};
+  variants[16].ik_unfeasible_singulate = {0};
+  EXPECT_NE(variants[12], variants[13]);
+  EXPECT_NE(variants[12], variants[14]);
+  EXPECT_NE(variants[12], variants[15]);
+  EXPECT_NE(variants[12], variants[16]);
   for (size_t i = 0; i < variants.size(); ++i) {
     EXPECT_NE(variants[i], base) << "variant " << i;
   }
@@ -222,6 +235,22 @@ TEST(State, ValidateNamesTheBadFact) {
       {"empty name", [](State& s) { s.objects[1].name.clear(); }, "objects[1] has an empty name"},
       {"duplicate name", [](State& s) { s.objects[2].name = "a"; }, "objects[2] repeats"},
       {"cost", [](State& s) { s.objects[0].push_cost[2] = 0; }, "push_cost[dir3] = 0"},
+      {"ambiguous with a push", [](State& s) { s.objects[1].ambiguous = true; },
+       "objects[1] (\"b\") is ambiguous but push dir1 is feasible"},
+      {"singulation of an object that is not ambiguous",
+       [](State& s) { s.objects[2].singulate_feasible = true; },
+       "objects[2] (\"c\") is not ambiguous"},
+      {"singulate_cost",
+       [](State& s) {
+         s.objects[0].ambiguous = true;
+         s.objects[0].push_feasible = {false, false, false, false};
+         s.objects[0].singulate_cost = 0;
+       },
+       "singulate_cost = 0"},
+      {"ik singulate", [](State& s) { s.ik_unfeasible_singulate = {9}; },
+       "ik_unfeasible_singulate[0] = 9"},
+      {"singulated, not ambiguous", [](State& s) { s.singulated = {1}; },
+       "singulated[0] = 1: only an ambiguous object"},
   };
   for (const Case& c : cases) {
     State s = threeObjects();

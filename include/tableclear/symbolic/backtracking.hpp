@@ -3,17 +3,20 @@
 /// Lazy reachability (thesis §3.5, Algorithm 2) and sub-goals.
 ///
 /// Plan on the facts alone; ask the oracle (inverse kinematics, in the end) about the first
-/// action only; if the arm cannot do it, record `ik_unfeasible_grasp o` or
-/// `ik_unfeasible_dir o d` and plan again, until the first action is reachable or no plan exists.
+/// action only; if the arm cannot do it, record `ik_unfeasible_grasp o`, `ik_unfeasible_dir o d`
+/// or `ik_unfeasible_singulate o` and plan again, until the first action is reachable or no plan
+/// exists.
 ///
-/// Sub-goal rule, when no plan exists. Because every action only deletes facts, an object can be
-/// cleared together with the others exactly when it can be cleared on its own: the objects that
-/// are removable are those removed by the fixpoint "apply any applicable grasp, else any
-/// applicable push of a not yet pushed object, until nothing applies" (order does not matter).
-/// Every goal object outside that set leaves the goal, and the rest is planned for. The result
-/// names them in two groups: `unactionable` (all five of its actions are known infeasible: the
-/// gripper does not fit or ik_unfeasible_grasp, and each push infeasible or ik_unfeasible_dir)
-/// and `uncleared` (every way to it runs through an object that cannot be moved).
+/// Sub-goal rule, when no plan exists. Because every action only deletes facts (a singulation's
+/// singulated(o) only enables a grasp), an object can be cleared together with the others exactly
+/// when it can be cleared on its own: the objects that are removable are those removed by the
+/// fixpoint "apply any applicable grasp, else any applicable singulation or push of a not yet
+/// pushed object, until nothing applies" (order does not matter). Every goal object outside that
+/// set leaves the goal, and the rest is planned for. The result names them in two groups:
+/// `unactionable` (all its actions are known infeasible: the gripper does not fit or
+/// ik_unfeasible_grasp, and each push infeasible or ik_unfeasible_dir; for an ambiguous object
+/// not yet singulated, its singulation infeasible or ik_unfeasible_singulate) and `uncleared`
+/// (every way to it runs through an object that cannot be moved).
 
 #include <string>
 #include <vector>
@@ -56,8 +59,12 @@ struct BacktrackingResult {
 /// The goal objects that can be cleared (sorted): the fixpoint of the sub-goal rule above.
 std::vector<ObjectId> removableObjects(const State& state);
 
-/// True if all five actions of `o` are known to be infeasible in `state`.
+/// True if all actions of `o` are known to be infeasible in `state` (see above).
 bool unactionable(const State& state, ObjectId o);
+
+/// Records that the arm cannot do `action`: ik_unfeasible_grasp, ik_unfeasible_dir or
+/// ik_unfeasible_singulate (not canonicalised).
+void addIkFlag(State& state, const Action& action);
 
 /// Algorithm 2 with sub-goals. \throws std::invalid_argument as plan() does.
 BacktrackingResult planWithBacktracking(State state, ReachabilityOracle& oracle,

@@ -37,13 +37,13 @@ std::vector<std::string> fastDownwardCommand(const FastDownwardOptions& options,
 
 /// Parses a sas_plan file: one "(action args…)" per line, ';' comments (the last one says
 /// "; cost = N (general cost)"). Action names are matched case-insensitively against the
-/// problem's PDDL object names (pddlObjectNames) in both the lifted form "(push o0 dir1)" and
-/// the thesis's grounded form "(push-o0-dir1)" / "(grasp-o0)".
+/// problem's PDDL object names (pddlObjectNames) in both the lifted form "(push o0 dir1)",
+/// "(grasp o0)", "(singulate o0)" and the thesis's grounded form "(push-o0-dir1)" / "(grasp-o0)".
 /// Blank lines are skipped; leading/trailing whitespace and CRLF are accepted. An object name may
 /// contain '-': in "push-NAME-dirK" the direction is what follows the last '-'.
 /// \param[out] reported_cost the cost from the comment, or −1 if absent
 /// \throws InputError "SOURCE:LINE: ...": kMalformedFile for a line that is neither an action
-///   nor a comment, an action other than grasp/push, a wrong number of arguments or an
+///   nor a comment, an action other than grasp/push/singulate, a wrong number of arguments or an
 ///   unreadable cost comment; kInvalidContent for an unknown object or direction (as
 ///   readProblem).
 std::vector<Action> parseSasPlan(const std::string& text, const State& state,

@@ -9,6 +9,15 @@
 /// problem's init. So plans read `(push o0 dir1)` exactly as the thesis writes them, and only the
 /// problem changes from one observation to the next.
 ///
+/// The singulation push (issue 17, planner.hpp) is `(singulate ?o)`: static `(ambiguous ?o)`
+/// and `(singulate_infeasible ?o)`, its ik flag `(ik_unfeasible_singulate ?o)`, its cost
+/// `(singulate-cost ?o)`, and the fluent `(singulated ?o)` it adds, which grasp requires of an
+/// ambiguous object: `(or (not (ambiguous ?o)) (singulated ?o))`. A problem writes these facts
+/// (and a singulate-cost) for ambiguous objects only, so a problem without one is the same text
+/// as before, and Fast Downward never instantiates a singulation without its cost. readProblem
+/// requires a singulate-cost for an ambiguous object whose singulation is feasible, and rejects
+/// a singulate-cost or a singulated fact for an object that is not ambiguous.
+///
 /// Object names: the state's names are used as PDDL names when every one is a valid PDDL name
 /// (letter first, then letters, digits, '-' or '_'), all distinct ignoring case and none is a
 /// direction name; otherwise every object is written as o0, o1, … and a comment
@@ -82,8 +91,9 @@ State readProblem(const std::string& text, const std::string& source, ProblemInf
 /// Action names are matched case-insensitively against pddlObjectNames(state); an object name
 /// may contain '-' (the direction is what follows the last '-'). The domain name is not compared
 /// with the problem's (Listing 3.2 names another domain than Listing 3.1).
-/// tableclear's own lifted domain (writeDomain: domain table-clearing, actions grasp and push
-/// with parameters) is accepted and changes nothing, since its problems carry the costs.
+/// tableclear's own lifted domain (writeDomain: domain table-clearing, actions grasp, push and
+/// singulate with parameters; or grasp and push, as written before issue 17) is accepted and
+/// changes nothing, since its problems carry the costs.
 /// \param[in] source name for error messages (a path)
 /// \param[in,out] state the problem's state; unchanged when this throws
 /// \throws InputError "SOURCE:LINE: ..." with kMalformedFile for syntax errors (unbalanced
