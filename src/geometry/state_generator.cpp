@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -313,50 +314,19 @@ struct Reach {
   double farthest = 0.0;
 };
 
-/// One push of one object being evaluated (thesis Algorithm 4): the pushed object, its
-/// direction, the set BO of the objects already known to block it, and where it is now.
-struct PushContext {
-  const Workspace& ws;
+/// Where a moved object may go (a pushed object, or a singulation's end part): the table
+/// outline, the workspace ring and the view, each relative to where the object is now.
+struct MoveLimits {
   const StateOptions& options;
   const TablePlane& table;
-  int a;
-  symbolic::DirectionId d;
   const ObjectModel& model;
-  const GraspInfo& grasp;
-  Eigen::Vector3d dir;
-  std::vector<char> known;  // BO
   Reach reach_now;
   int out_of_view_now = 0;
-  bool inside_now = false;
 
-  PushContext(const Workspace& w, int object, symbolic::DirectionId direction)
-      : ws(w),
-        options(w.options),
-        table(w.table),
-        a(object),
-        d(direction),
-        model(w.models[static_cast<size_t>(object)]),
-        grasp(w.grasps[static_cast<size_t>(object)]),
-        dir(pushDirection(model, direction)),
-        known(static_cast<size_t>(w.size()), 0) {
-    known[static_cast<size_t>(a)] = 1;
+  MoveLimits(const StateOptions& o, const TablePlane& t, const ObjectModel& m)
+      : options(o), table(t), model(m) {
     reach_now = reachAt(Eigen::Vector3d::Zero());
     out_of_view_now = options.in_view ? outOfView(Eigen::Vector3d::Zero()) : 0;
-    inside_now = insideWorkspace(reach_now);
-  }
-
-  /// A graspable at `offset`, ignoring the objects in BO.
-  bool graspableAt(const Eigen::Vector3d& offset) const {
-    Pose pose = grasp.pose;
-    pose.translation() += offset;
-    const PlacedGripper gripper(ws.open_gripper, pose);
-    for (int b = 0; b < ws.size(); ++b) {
-      if (known[static_cast<size_t>(b)]) continue;
-      if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) < options.grasp_clearance_m) {
-        return false;
-      }
-    }
-    return true;
   }
 
   Reach reachAt(const Eigen::Vector3d& offset) const {
@@ -398,10 +368,63 @@ struct PushContext {
     return r.centroid >= options.workspace_min_radius_m && r.farthest <= options.workspace_radius_m;
   }
 
+  /// Why a step to `offset` is infeasible (table, workspace, view), or kFeasible.
+  PushStatus step(const Eigen::Vector3d& offset) const {
+    if (stepLeavesTable(offset)) return PushStatus::kLeavesTable;
+    if (leavesWorkspace(reachAt(offset))) return PushStatus::kLeavesWorkspace;
+    if (stepLeavesView(offset)) return PushStatus::kLeavesView;
+    return PushStatus::kFeasible;
+  }
+};
+
+/// One push of one object being evaluated (thesis Algorithm 4): the pushed object, its
+/// direction, the set BO of the objects already known to block it, and where it is now.
+struct PushContext {
+  const Workspace& ws;
+  const StateOptions& options;
+  const TablePlane& table;
+  int a;
+  symbolic::DirectionId d;
+  const ObjectModel& model;
+  const GraspInfo& grasp;
+  Eigen::Vector3d dir;
+  std::vector<char> known;  // BO
+  MoveLimits limits;
+  bool inside_now = false;
+
+  PushContext(const Workspace& w, int object, symbolic::DirectionId direction)
+      : ws(w),
+        options(w.options),
+        table(w.table),
+        a(object),
+        d(direction),
+        model(w.models[static_cast<size_t>(object)]),
+        grasp(w.grasps[static_cast<size_t>(object)]),
+        dir(pushDirection(model, direction)),
+        known(static_cast<size_t>(w.size()), 0),
+        limits(w.options, w.table, model) {
+    known[static_cast<size_t>(a)] = 1;
+    inside_now = limits.insideWorkspace(limits.reach_now);
+  }
+
+  /// A graspable at `offset`, ignoring the objects in BO.
+  bool graspableAt(const Eigen::Vector3d& offset) const {
+    Pose pose = grasp.pose;
+    pose.translation() += offset;
+    const PlacedGripper gripper(ws.open_gripper, pose);
+    for (int b = 0; b < ws.size(); ++b) {
+      if (known[static_cast<size_t>(b)]) continue;
+      if (ws.gripperClearance(gripper, b, options.grasp_clearance_m) < options.grasp_clearance_m) {
+        return false;
+      }
+    }
+    return true;
+  }
+
   /// The push ends where A is graspable and, when it lies outside the workspace now, back
   /// inside it: a grasp beside the arm's base or beyond its reach fails however free A is.
   bool pushDone(const Eigen::Vector3d& offset, const Reach& reach) const {
-    return graspableAt(offset) && (inside_now || insideWorkspace(reach));
+    return graspableAt(offset) && (inside_now || limits.insideWorkspace(reach));
   }
 
   /// Translates A in push_step_m steps until pushDone; every object its hull hits on the way
@@ -410,15 +433,15 @@ struct PushContext {
   PushStatus slide(int* steps, std::vector<symbolic::BlockPush>* block_push) {
     const int max_steps =
         static_cast<int>(std::floor(options.push_max_length_m / options.push_step_m + 1e-9));
-    bool done = pushDone(Eigen::Vector3d::Zero(), reach_now);
+    bool done = pushDone(Eigen::Vector3d::Zero(), limits.reach_now);
     while (!done) {
       ++*steps;
       if (*steps > max_steps) return PushStatus::kTooLong;
       const Eigen::Vector3d offset = (*steps * options.push_step_m) * dir;
-      if (stepLeavesTable(offset)) return PushStatus::kLeavesTable;
-      const Reach reach = reachAt(offset);
-      if (leavesWorkspace(reach)) return PushStatus::kLeavesWorkspace;
-      if (stepLeavesView(offset)) return PushStatus::kLeavesView;
+      if (limits.stepLeavesTable(offset)) return PushStatus::kLeavesTable;
+      const Reach reach = limits.reachAt(offset);
+      if (limits.leavesWorkspace(reach)) return PushStatus::kLeavesWorkspace;
+      if (limits.stepLeavesView(offset)) return PushStatus::kLeavesView;
       for (int b = 0; b < ws.size(); ++b) {
         if (!known[static_cast<size_t>(b)] && ws.hullsCollide(a, offset, b)) {
           known[static_cast<size_t>(b)] = 1;
@@ -514,6 +537,187 @@ PushInfo evaluatePush(const Workspace& ws, int a, symbolic::DirectionId d,
   return push;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The singulation push of an ambiguous segment (issue 17; state_generator.hpp).
+
+bool isAmbiguous(const ObjectModel& model, const GraspInfo& grasp, const StateOptions& o) {
+  const double wide = o.gripper.opening_m + o.ambiguous_width_margin_m;
+  return o.singulation && !grasp.fits && model.box.size.x() > wide && model.box.size.y() > wide;
+}
+
+/// Distance along axis1 from the segment's box centre to the inner boundary of an end part.
+double endBoundary(const ObjectModel& model, const StateOptions& o) {
+  return (0.5 - o.singulation_end_fraction) * model.box.size.x();
+}
+
+/// The end part of a segment: its top points beyond endBoundary towards end `end` of axis1,
+/// modelled as perception models an object.
+std::optional<ObjectModel> endPart(const ObjectModel& model, const TablePlane& table, int end,
+                                   const StateOptions& o) {
+  const Eigen::Vector3d center = model.box.pose.translation();
+  const double boundary = endBoundary(model, o);
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& p : model.top_points) {
+    if (end * (p - center).dot(model.axis1) >= boundary) points.push_back(p);
+  }
+  return buildObjectModel(model.name + (end > 0 ? ":end+" : ":end-"), std::move(points), table);
+}
+
+/// One candidate singulation: segment a, its end part, the push direction.
+struct SingulationCandidate {
+  const Workspace& ws;
+  int a;
+  const ObjectModel& model;
+  const ObjectModel& part;
+  int end;
+  Eigen::Vector3d dir;
+  Shape part_shape;
+  MoveLimits limits;
+
+  SingulationCandidate(const Workspace& w, int object, const ObjectModel& end_part, int which,
+                       const Eigen::Vector3d& direction)
+      : ws(w),
+        a(object),
+        model(w.models[static_cast<size_t>(object)]),
+        part(end_part),
+        end(which),
+        dir(direction),
+        part_shape(convexShape(end_part.hull)),
+        limits(w.options, w.table, end_part) {}
+
+  /// The closed gripper, fingers in line with dir, beside the end part; the final pose after
+  /// the part's travel.
+  PushInfo place() const {
+    const StateOptions& o = ws.options;
+    const GripperParams& gp = o.gripper;
+    const TablePlane& table = ws.table;
+    PushInfo push;
+    push.direction = dir;
+    push.length_m = model.box.size.y() + o.singulation_margin_m;
+    const Eigen::Vector3d c = table.project(model.box.pose.translation());
+    double behind = 0.0;  // extent of the part behind the segment's centre along −dir
+    for (const auto& v : part.hull.vertices) behind = std::max(behind, (c - v).dot(dir));
+    double top = 0.0;
+    for (const auto& v : model.hull.vertices) top = std::max(top, table.signedDistance(v));
+    const double closing = std::max(top + o.push_table_clearance_m - 0.5 * gp.finger_height_m,
+                                    0.5 * gp.finger_height_m + o.push_table_clearance_m);
+    const double along = end * (endBoundary(model, o) + 0.5 * gp.depth_m);
+    const double front = 0.5 * gp.closing_m + gp.finger_width_m;  // front finger's face
+    const Eigen::Vector3d z = -table.normal;
+    push.pushing_pose = Pose::Identity();
+    push.pushing_pose.linear() << dir.cross(z), dir, z;
+    push.pushing_pose.translation() = c + along * model.axis1 -
+                                      (behind + o.pushing_offset_m + front) * dir +
+                                      closing * table.normal;
+    push.final_pose = push.pushing_pose;
+    push.final_pose.translation() += (push.length_m + o.pushing_offset_m) * dir;
+    return push;
+  }
+
+  bool partHits(const Eigen::Vector3d& offset, int b, double margin) const {
+    Eigen::AlignedBox3d moved = part.hull.bounds();
+    moved.translate(offset);
+    if (!boundsWithin(moved, ws.bounds[static_cast<size_t>(b)], margin)) return false;
+    Pose shift = Pose::Identity();
+    shift.translation() = offset;
+    if (margin <= 0.0) {
+      return collide(part_shape, shift, ws.hulls[static_cast<size_t>(b)], Pose::Identity());
+    }
+    return distance(part_shape, shift, ws.hulls[static_cast<size_t>(b)], Pose::Identity()) < margin;
+  }
+
+  /// kBlocked when the part (on its way, and at its final place by grasp_clearance_m) or the
+  /// gripper (at the pushing pose and on its way) hits another object; the part's limits.
+  PushStatus check(const PushInfo& push) const {
+    const StateOptions& o = ws.options;
+    const double step = o.push_step_m;
+    const int steps = static_cast<int>(std::ceil(push.length_m / step - 1e-9));
+    for (int k = 1; k <= steps; ++k) {
+      const Eigen::Vector3d offset = std::min(k * step, push.length_m) * dir;
+      const PushStatus limit = limits.step(offset);
+      if (limit != PushStatus::kFeasible) return limit;
+      for (int b = 0; b < ws.size(); ++b) {
+        if (b != a && partHits(offset, b, 0.0)) return PushStatus::kBlocked;
+      }
+    }
+    for (int b = 0; b < ws.size(); ++b) {
+      if (b != a && partHits(push.length_m * dir, b, o.grasp_clearance_m))
+        return PushStatus::kBlocked;
+    }
+    const double travel = push.length_m + o.pushing_offset_m;
+    for (double t = 0.0; t < travel + 0.5 * step; t += step) {
+      Pose at = push.pushing_pose;
+      at.translation() += std::min(t, travel) * dir;
+      const PlacedGripper gripper(ws.closed_gripper, at);
+      for (int b = 0; b < ws.size(); ++b) {
+        if (b != a && ws.gripperCollides(gripper, b)) return PushStatus::kBlocked;
+      }
+    }
+    return PushStatus::kFeasible;
+  }
+
+  SingulationInfo evaluate() const {
+    SingulationInfo out;
+    out.end = end;
+    out.part_centroid = part.centroid;
+    out.push = place();
+    out.push.status = check(out.push);
+    if (!out.push.feasible()) {
+      out.push.cost = 1;
+      return out;
+    }
+    const PlacedGripper gripper(ws.closed_gripper, out.push.pushing_pose);
+    double c = ws.options.push_cost_safe_distance_m;
+    for (int b = 0; b < ws.size() && c > 0.0; ++b) {
+      if (b != a) c = std::min(c, ws.gripperClearance(gripper, b, c));
+    }
+    out.push.clearance_m = c;
+    out.push.cost = pushCost(c, ws.options);
+    return out;
+  }
+};
+
+/// The singulation of ambiguous segment a: of the four candidates, the feasible one with the
+/// largest clearance (the first on a tie); with none feasible, the first candidate (its status
+/// says why).
+SingulationInfo evaluateSingulation(const Workspace& ws, int a) {
+  const ObjectModel& model = ws.models[static_cast<size_t>(a)];
+  std::optional<SingulationInfo> best, first;
+  for (int end : {1, -1}) {
+    const std::optional<ObjectModel> part = endPart(model, ws.table, end, ws.options);
+    if (!part) continue;
+    for (const Eigen::Vector3d& dir :
+         {Eigen::Vector3d(model.axis2), Eigen::Vector3d(-model.axis2)}) {
+      const SingulationInfo candidate = SingulationCandidate(ws, a, *part, end, dir).evaluate();
+      if (!first) first = candidate;
+      if (candidate.feasible() && (!best || candidate.push.clearance_m > best->push.clearance_m)) {
+        best = candidate;
+      }
+    }
+  }
+  if (best) return *best;
+  if (first) return *first;
+  SingulationInfo none;  // no end part could be modelled
+  none.push.status = PushStatus::kGripperDoesNotFit;
+  return none;
+}
+
+/// Ambiguous segments: their singulation, and the symbolic view (state.hpp).
+void singulationFacts(const Workspace& ws, StateResult* result) {
+  for (int a = 0; a < ws.size(); ++a) {
+    const auto i = static_cast<size_t>(a);
+    if (!isAmbiguous(ws.models[i], ws.grasps[i], ws.options)) continue;
+    ObjectState& object = result->objects[i];
+    object.ambiguous = true;
+    object.singulation = evaluateSingulation(ws, a);
+    symbolic::ObjectInfo& info = result->state.objects[i];
+    info.ambiguous = true;
+    info.grasp_feasible = true;  // its parts, once singulated
+    info.singulate_feasible = object.singulation.feasible();
+    info.singulate_cost = info.singulate_feasible ? object.singulation.push.cost : 1;
+  }
+}
+
 }  // namespace
 
 void StateOptions::validate() const {
@@ -549,6 +753,12 @@ void StateOptions::validate() const {
         "in (0, 1]");
   check(on_min_points >= 1, "on_min_points", on_min_points, ">= 1");
   check(table_margin_m >= 0, "table_margin_m", table_margin_m, ">= 0");
+  check(ambiguous_width_margin_m >= 0 && std::isfinite(ambiguous_width_margin_m),
+        "ambiguous_width_margin_m", ambiguous_width_margin_m, ">= 0");
+  check(singulation_margin_m >= 0 && std::isfinite(singulation_margin_m), "singulation_margin_m",
+        singulation_margin_m, ">= 0");
+  check(singulation_end_fraction > 0 && singulation_end_fraction <= 0.5, "singulation_end_fraction",
+        singulation_end_fraction, "in (0, 0.5]");
 }
 
 const char* pushStatusName(PushStatus status) {
@@ -569,6 +779,10 @@ const char* pushStatusName(PushStatus status) {
       return "repeats_a_cycle";
     case PushStatus::kNotAllowed:
       return "not_allowed";
+    case PushStatus::kBlocked:
+      return "blocked";
+    case PushStatus::kTooManySingulations:
+      return "too_many_singulations";
   }
   return "?";
 }
@@ -639,6 +853,7 @@ StateResult generateState(const std::vector<ObjectModel>& models, const TablePla
       info.push_cost[static_cast<size_t>(d)] = push.cost;
     }
   }
+  if (options.singulation) singulationFacts(ws, &result);
   result.timings.block_push_ms = msSince(t0);
   result.timings.total_ms = msSince(t_start);
   result.state.canonicalize();
@@ -666,6 +881,47 @@ void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir
                                       static_cast<std::size_t>(f.dir) == dir;
                              }),
               facts.end());
+}
+
+namespace {
+
+ObjectState& ambiguousObject(StateResult& result, std::size_t object, const char* caller) {
+  if (object >= result.objects.size() || object >= result.state.objects.size()) {
+    throw std::invalid_argument(std::string(caller) + ": object " + std::to_string(object) +
+                                " out of range");
+  }
+  if (!result.objects[object].ambiguous || !result.state.objects[object].ambiguous) {
+    throw std::invalid_argument(std::string(caller) + ": object " + std::to_string(object) +
+                                " is not ambiguous");
+  }
+  return result.objects[object];
+}
+
+}  // namespace
+
+void markSingulationInfeasible(StateResult& result, std::size_t object, PushStatus status) {
+  ObjectState& o = ambiguousObject(result, object, "markSingulationInfeasible");
+  if (status == PushStatus::kFeasible)
+    throw std::invalid_argument("markSingulationInfeasible: status must not be feasible");
+  o.singulation.push.status = status;
+  symbolic::ObjectInfo& info = result.state.objects[object];
+  info.singulate_feasible = false;
+  info.singulate_cost = 1;
+}
+
+void dropAmbiguity(StateResult& result, std::size_t object) {
+  ObjectState& o = ambiguousObject(result, object, "dropAmbiguity");
+  o.ambiguous = false;
+  o.singulation.push.status = PushStatus::kTooManySingulations;
+  symbolic::ObjectInfo& info = result.state.objects[object];
+  info.ambiguous = false;
+  info.singulate_feasible = false;
+  info.singulate_cost = 1;
+  info.grasp_feasible = o.grasp.fits;
+  const auto id = static_cast<symbolic::ObjectId>(object);
+  for (auto* facts : {&result.state.singulated, &result.state.ik_unfeasible_singulate}) {
+    facts->erase(std::remove(facts->begin(), facts->end(), id), facts->end());
+  }
 }
 
 }  // namespace tableclear::geometry

@@ -1,6 +1,7 @@
 #include "tableclear/geometry/state_json.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 #include <utility>
@@ -110,9 +111,44 @@ class Reader : public JsonReader {
       d.size = vec3(o, "size", key);
       if (d.size && (d.size->array() < 0).any()) throw bad(key + ".size", "non-negative lengths");
       d.grasp_position = vec3(o, "grasp_position", key);
+      readSingulation(o, key, info, d);
       index_[name] = static_cast<int>(out.state.objects.size());
       out.state.objects.push_back(info);
       out.objects.push_back(d);
+    }
+  }
+
+  /// "ambiguous" and "singulation" of an object (state.hpp: only an ambiguous object has one).
+  void readSingulation(const json& o, const std::string& key, symbolic::ObjectInfo& info,
+                       StateDocumentObject& d) const {
+    info.ambiguous = boolean(o, "ambiguous", key).value_or(false);
+    const auto it = o.find("singulation");
+    if (it == o.end()) return;
+    const std::string path = key + ".singulation";
+    if (!info.ambiguous) throw bad(path, "no singulation for an object that is not ambiguous");
+    if (!it->is_object()) throw bad(path, "an object");
+    const json& j = *it;
+    info.singulate_feasible = boolean(j, "feasible", path).value_or(false);
+    if (const auto c = j.find("cost"); c != j.end()) {
+      if (!c->is_number_integer() || c->get<long long>() < 1 || c->get<long long>() > 1000000000)
+        throw bad(path + ".cost", "an integer >= 1");
+      info.singulate_cost = c->get<int>();
+    }
+    StateDocumentSingulation g;
+    g.status = string(j, "status", path);
+    if (const auto e = j.find("end"); e != j.end()) {
+      if (!e->is_number_integer() || std::abs(e->get<long long>()) > 1)
+        throw bad(path + ".end", "1, -1 or 0");
+      g.end = e->get<int>();
+    }
+    g.direction = vec3(j, "direction", path);
+    g.length_m = number(j, "length_m", path, true);
+    g.clearance_m = number(j, "clearance_m", path, false);
+    g.pushing_position = vec3(j, "pushing_position", path);
+    g.part_centroid = vec3(j, "part_centroid", path);
+    if (g.status || g.end || g.direction || g.length_m || g.clearance_m || g.pushing_position ||
+        g.part_centroid) {
+      d.singulation = std::move(g);
     }
   }
 
@@ -202,10 +238,16 @@ class Reader : public JsonReader {
 
 }  // namespace
 
+bool operator==(const StateDocumentSingulation& a, const StateDocumentSingulation& b) {
+  return a.status == b.status && a.end == b.end && a.direction == b.direction &&
+         a.length_m == b.length_m && a.clearance_m == b.clearance_m &&
+         a.pushing_position == b.pushing_position && a.part_centroid == b.part_centroid;
+}
+
 bool operator==(const StateDocumentObject& a, const StateDocumentObject& b) {
   return a.width_m == b.width_m && a.points == b.points && a.centroid == b.centroid &&
          a.top_centroid == b.top_centroid && a.axis1 == b.axis1 && a.axis2 == b.axis2 &&
-         a.size == b.size && a.grasp_position == b.grasp_position;
+         a.size == b.size && a.grasp_position == b.grasp_position && a.singulation == b.singulation;
 }
 
 bool operator==(const StateDocumentPush& a, const StateDocumentPush& b) {
@@ -247,6 +289,16 @@ StateDocument stateDocument(const std::string& scene, const std::vector<ObjectMo
     d.axis2 = m.axis2;
     d.size = m.box.size;
     d.grasp_position = o.grasp.pose.translation();
+    if (o.ambiguous) {
+      const SingulationInfo& si = o.singulation;
+      d.singulation = StateDocumentSingulation{pushStatusName(si.push.status),
+                                               si.end,
+                                               si.push.direction,
+                                               si.push.length_m,
+                                               si.push.clearance_m,
+                                               si.push.pushing_pose.translation(),
+                                               si.part_centroid};
+    }
     doc.objects.push_back(d);
     for (int k = 0; k < symbolic::kNumDirections; ++k) {
       const PushInfo& p = o.pushes[static_cast<std::size_t>(k)];
@@ -293,6 +345,24 @@ std::string stateToJson(const StateDocument& document) {
     if (d.axis2) o["axis2"] = vec(*d.axis2);
     if (d.size) o["size"] = vec(*d.size);
     if (d.grasp_position) o["grasp_position"] = vec(*d.grasp_position);
+    if (s.objects[i].ambiguous) o["ambiguous"] = true;
+    if (s.objects[i].ambiguous && d.singulation) {
+      const StateDocumentSingulation& g = *d.singulation;
+      ojson j;
+      j["feasible"] = s.objects[i].singulate_feasible;
+      j["cost"] = s.objects[i].singulate_cost;
+      if (g.status) j["status"] = *g.status;
+      if (g.end) j["end"] = *g.end;
+      if (g.direction) j["direction"] = vec(*g.direction);
+      if (g.length_m) j["length_m"] = *g.length_m;
+      if (g.clearance_m) j["clearance_m"] = *g.clearance_m;
+      if (g.pushing_position) j["pushing_position"] = vec(*g.pushing_position);
+      if (g.part_centroid) j["part_centroid"] = vec(*g.part_centroid);
+      o["singulation"] = std::move(j);
+    } else if (s.objects[i].ambiguous) {
+      o["singulation"] = {{"feasible", s.objects[i].singulate_feasible},
+                          {"cost", s.objects[i].singulate_cost}};
+    }
     objects.push_back(std::move(o));
   }
   doc["objects"] = std::move(objects);

@@ -45,6 +45,14 @@ std::vector<Waypoint> actionWaypoints(const StateResult& result, const symbolic:
   }
   const ObjectState& object = result.objects[static_cast<size_t>(action.object)];
   if (action.kind == symbolic::Action::Kind::kGrasp) return graspWaypoints(object.grasp, table, o);
+  if (action.kind == symbolic::Action::Kind::kSingulate) {
+    // Its part's grasp comes after the next observation, as a new object's.
+    if (!object.ambiguous) {
+      throw std::invalid_argument("actionWaypoints: object " + std::to_string(action.object) +
+                                  " is not ambiguous: it has no singulation");
+    }
+    return pushWaypoints(object.singulation.push, table, o);
+  }
   const PushInfo& push = object.pushes.at(static_cast<size_t>(action.dir));
   std::vector<Waypoint> out = pushWaypoints(push, table, o);
   for (Waypoint w : graspWaypoints(graspAfterPush(object.grasp, push), table, o)) {

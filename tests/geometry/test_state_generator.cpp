@@ -12,6 +12,7 @@
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/geometry/waypoints.hpp"
 
 namespace tableclear::geometry {
 namespace {
@@ -385,6 +386,129 @@ TEST(StateGenerator, RejectsBadOptionsAndDuplicateNames) {
 TEST(StateGenerator, EmptySceneGivesEmptyState) {
   const auto g = generate(sceneOf({}));
   EXPECT_EQ(g.r.state.numObjects(), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ambiguous segments and the singulation push (issue 17). A single 10 × 9 cm box stands in for
+// the segment perception makes of two touching 5 × 9 cm boxes (ground truth models each scene
+// object on its own).
+
+StateOptions singulating() {
+  StateOptions o;
+  o.singulation = true;
+  return o;
+}
+
+const Eigen::Vector3d kSegment(0.10, 0.09, 0.06);
+
+TEST(StateGeneratorSingulation, AWideSegmentIsAmbiguousAndSingulatedAcrossOneEnd) {
+  const Scene scene = sceneOf({box("pair", 0.6, 0.0, kSegment)});
+  // Off by default (DESIGN.md): just too wide.
+  EXPECT_FALSE(generate(scene).object("pair").ambiguous);
+  EXPECT_FALSE(generate(scene).r.state.objects[0].grasp_feasible);
+  const auto g = generate(scene, singulating());
+  const ObjectState& o = g.object("pair");
+  const symbolic::ObjectInfo& info = g.r.state.objects[0];
+  ASSERT_TRUE(o.ambiguous);
+  EXPECT_FALSE(o.grasp.fits);
+  EXPECT_TRUE(info.ambiguous);
+  EXPECT_TRUE(info.grasp_feasible);  // its parts, once singulated
+  EXPECT_TRUE(info.singulate_feasible);
+  EXPECT_EQ(info.singulate_cost, 1);  // nothing near the gripper
+  EXPECT_NO_THROW(g.r.state.validate());
+  for (const auto& p : o.pushes) EXPECT_EQ(p.status, PushStatus::kGripperDoesNotFit);
+  // axis1 = +x (the 10 cm side), axis2 = +y. First candidate: the +x end, pushed along +y.
+  const SingulationInfo& si = o.singulation;
+  ASSERT_TRUE(si.feasible());
+  EXPECT_EQ(si.end, 1);
+  EXPECT_NEAR(si.push.direction.y(), 1.0, 1e-6);
+  EXPECT_NEAR(si.push.length_m, 0.09 + 0.04, 1e-6);  // the width across + the margin
+  EXPECT_NEAR(si.push.clearance_m, 0.05, 1e-9);
+  // The end third: x from 0.6167 to 0.65.
+  EXPECT_NEAR(si.part_centroid.x(), 0.6 + 0.05 - 0.1 / 6.0, 2e-3);
+  // The gripper covers x 0.6167 … 0.6767 (depth 6 cm across the push), its front finger 5 cm
+  // short of the segment's −y side (y = −0.045), fingers in line with the push, the fingers'
+  // top 5 mm above the segment's top.
+  const Pose& at = si.push.pushing_pose;
+  EXPECT_NEAR(at.translation().x(), 0.6 + 0.05 - 0.1 / 3.0 + 0.03, 1e-3);
+  EXPECT_NEAR(at.translation().y(), -0.045 - 0.05 - 0.045, 1e-3);
+  EXPECT_NEAR(at.translation().z(), 0.06 + 0.005 - 0.0225, 1e-3);
+  EXPECT_NEAR(at.linear().col(1).y(), 1.0, 1e-6);   // closing direction along the push
+  EXPECT_NEAR(at.linear().col(2).z(), -1.0, 1e-6);  // approach down
+  EXPECT_NEAR((si.push.final_pose.translation() - at.translation()).norm(), 0.13 + 0.05, 1e-6);
+  // Its waypoints are a push's five.
+  const auto w = actionWaypoints(g.r, symbolic::Action::singulate(0), g.seen.table);
+  ASSERT_EQ(w.size(), 5u);
+  EXPECT_EQ(w[0].name, "pre-push");
+  EXPECT_EQ(w[1].name, "pushing");
+  EXPECT_EQ(w[3].name, "final");
+  EXPECT_EQ(w[4].name, "post-push");
+  EXPECT_TRUE(w[1].pose.isApprox(at));
+}
+
+TEST(StateGeneratorSingulation, OnlyTooWideSegmentsAreAmbiguous) {
+  const auto g = generate(sceneOf({box("fits", 0.5, -0.3, {0.09, 0.06, 0.05}),
+                                   box("thin", 0.5, 0.0, {0.15, 0.02, 0.05}),
+                                   box("wide", 0.5, 0.3, {0.12, 0.08, 0.05})}),
+                          singulating());
+  EXPECT_FALSE(g.object("fits").ambiguous);
+  EXPECT_FALSE(g.object("thin").ambiguous);  // narrower than the closed gripper: not ambiguous
+  EXPECT_TRUE(g.object("wide").ambiguous);
+  StateOptions margin = singulating();
+  margin.ambiguous_width_margin_m = 0.02;
+  EXPECT_FALSE(generate(sceneOf({box("wide", 0.5, 0.3, {0.12, 0.08, 0.05})}), margin)
+                   .object("wide")
+                   .ambiguous);
+}
+
+TEST(StateGeneratorSingulation, ANeighbourBlocksTheSingulationsNearIt) {
+  // A box beyond the +x end's +y side: the +x end's part pushed along +y runs into it, and the
+  // gripper pushing it along −y stands in it. The −x end pushed along +y is free and clear.
+  const auto g = generate(
+      sceneOf({box("pair", 0.6, 0.0, kSegment), box("near", 0.65, 0.13, {0.05, 0.05, 0.05})}),
+      singulating());
+  const SingulationInfo& si = g.object("pair").singulation;
+  ASSERT_TRUE(si.feasible());
+  EXPECT_EQ(si.end, -1);
+  EXPECT_NEAR(si.push.direction.y(), 1.0, 1e-6);
+  EXPECT_NEAR(si.push.clearance_m, 0.05, 1e-9);
+  EXPECT_STREQ(pushStatusName(PushStatus::kBlocked), "blocked");
+}
+
+TEST(StateGeneratorSingulation, ASingulationThatLeavesTheWorkspaceIsInfeasible) {
+  StateOptions options = singulating();
+  options.workspace_center = Eigen::Vector3d(0.6, 0.0, 0.0);
+  options.workspace_radius_m = 0.1;  // every part moved 13 cm ends beyond it
+  const auto g = generate(sceneOf({box("pair", 0.6, 0.0, kSegment)}), options);
+  const ObjectState& o = g.object("pair");
+  ASSERT_TRUE(o.ambiguous);
+  EXPECT_EQ(o.singulation.push.status, PushStatus::kLeavesWorkspace);
+  EXPECT_FALSE(g.r.state.objects[0].singulate_feasible);
+  EXPECT_EQ(g.r.state.objects[0].singulate_cost, 1);
+  EXPECT_NO_THROW(g.r.state.validate());
+}
+
+TEST(StateGeneratorSingulation, TheLoopMayBarOrDropASingulation) {
+  auto g = generate(sceneOf({box("pair", 0.6, 0.0, kSegment), box("x", 0.5, 0.3, kSegment)}),
+                    singulating());
+  markSingulationInfeasible(g.r, 0, PushStatus::kNotAllowed);
+  EXPECT_EQ(g.r.objects[0].singulation.push.status, PushStatus::kNotAllowed);
+  EXPECT_TRUE(g.r.state.objects[0].ambiguous);
+  EXPECT_FALSE(g.r.state.objects[0].singulate_feasible);
+  dropAmbiguity(g.r, 1);
+  EXPECT_FALSE(g.r.objects[1].ambiguous);
+  EXPECT_EQ(g.r.objects[1].singulation.push.status, PushStatus::kTooManySingulations);
+  EXPECT_FALSE(g.r.state.objects[1].ambiguous);
+  EXPECT_FALSE(g.r.state.objects[1].grasp_feasible);
+  EXPECT_NO_THROW(g.r.state.validate());
+  EXPECT_THROW(dropAmbiguity(g.r, 1), std::invalid_argument);  // no longer ambiguous
+  EXPECT_THROW(markSingulationInfeasible(g.r, 0, PushStatus::kFeasible), std::invalid_argument);
+  EXPECT_THROW(markSingulationInfeasible(g.r, 5, PushStatus::kBlocked), std::invalid_argument);
+  EXPECT_THROW(actionWaypoints(g.r, symbolic::Action::singulate(1), g.seen.table),
+               std::invalid_argument);
+  StateOptions bad = singulating();
+  bad.singulation_end_fraction = 0.7;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -149,5 +149,38 @@ TEST(StateJson, BadDocumentsNameTheJsonPath) {
   }
 }
 
+TEST(StateJson, AnAmbiguousObjectAndItsSingulationRoundTrip) {
+  const Scene scene = sceneOf(
+      {box("pair", 0.6, 0.0, {0.10, 0.09, 0.06}), box("single", 0.6, 0.3, {0.05, 0.09, 0.06})});
+  const PerfectPerceptionResult seen = perceiveGroundTruth(scene);
+  StateOptions options;
+  options.singulation = true;
+  const StateResult result = generateState(seen.models, seen.table, options);
+  ASSERT_TRUE(result.state.objects[0].ambiguous);
+  const StateDocument doc = stateDocument(scene.name, seen.models, result, seen.unseen, 0.0);
+  const std::string text = stateToJson(doc);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["objects"][0]["ambiguous"], true);
+  EXPECT_EQ(j["objects"][0]["singulation"]["feasible"], true);
+  EXPECT_EQ(j["objects"][0]["singulation"]["status"], "feasible");
+  EXPECT_EQ(j["objects"][0]["singulation"]["end"], 1);
+  EXPECT_FALSE(j["objects"][1].contains("ambiguous"));  // written only when true
+  EXPECT_FALSE(j["objects"][1].contains("singulation"));
+  const StateDocument back = stateFromJson(text, "s.json");
+  EXPECT_EQ(back, doc);
+  EXPECT_EQ(back.state, result.state);
+  EXPECT_EQ(stateToJson(back), text);
+  // A singulation for an object that is not ambiguous is refused.
+  nlohmann::json bad = j;
+  bad["objects"][1]["singulation"] = {{"feasible", true}, {"cost", 2}};
+  try {
+    stateFromJson(bad.dump(), "s.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.json: objects[1].singulation"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace tableclear::geometry

@@ -28,6 +28,29 @@
 ///    but at least finger_height/2 + push_table_clearance_m above the table. (Reading the 5 cm
 ///    as the distance of the closing point instead, the fingers come 2 cm from A: on the thesis
 ///    scenes that made comparison1 unsolvable as well as simple5_1, and raised push costs.)
+///  - ambiguous (issue 17; with StateOptions::singulation): a model whose grasp does not fit
+///    because it is wider than the gripper opens (both box extents above opening_m +
+///    ambiguous_width_margin_m) — a size beyond any single object the gripper could take, so
+///    most likely several objects seen as one segment (two touching boxes of one colour and
+///    height). Such an object has no push (none makes it graspable); its grasp becomes one of
+///    its parts' once it is singulated (symbolic::ObjectInfo::ambiguous, grasp_feasible true).
+///  - singulation push: separates one end of an ambiguous segment from the rest. The part
+///    model is the segment's top points within singulation_end_fraction of its length from one
+///    end of axis1. The closed gripper, fingers in line with the push (closing direction along
+///    it, so that only depth_m = 6 cm of it is across the push), stands beside the segment,
+///    pushing_offset_m short of that part, covering the segment's axis1 from the end part's
+///    inner boundary outwards, and pushes across (±axis2) by the segment's width across +
+///    singulation_margin_m: two objects side by side along axis1 are then apart. Of the four
+///    candidates (two ends × two senses, in the order +axis1 end then −axis1 end, dir3 = +axis2
+///    then dir4 = −axis2) those are infeasible whose gripper (at the pushing pose or swept in
+///    push_step_m steps to the final pose) or moved part (in push_step_m steps, and at its final
+///    place closer than grasp_clearance_m) hits another object (kBlocked), or whose moved part
+///    leaves the table, the workspace or the view (as a push's, same rules). The feasible one
+///    with the largest clearance (the closed gripper at the pushing pose to every other object,
+///    capped at push_cost_safe_distance_m; the first in that order on a tie) is the singulation;
+///    its cost is the push cost rule on that clearance. The fingers' top stays
+///    push_table_clearance_m above the segment's top, so that the palm, ahead of the front
+///    finger, passes over the part.
 
 #include <array>
 #include <functional>
@@ -99,15 +122,25 @@ struct StateOptions {
   /// Two touching objects, each blocking the other's grasp across, are often free the other way.
   /// Off by default (DESIGN.md); the loop turns it on.
   bool turned_grasps = false;
+  /// Ambiguous segments and their singulation push (see above). Off by default: DESIGN.md's
+  /// state has neither; the loop turns it on (LoopOptions::max_singulations).
+  bool singulation = false;
+  /// A segment is ambiguous when both its box extents exceed the gripper opening by more.
+  double ambiguous_width_margin_m = 0.0;
+  /// The singulation pushes the end part this much beyond the segment's width across.
+  double singulation_margin_m = 0.04;
+  /// The end part: this fraction of the segment's length along axis1, in (0, 0.5].
+  double singulation_end_fraction = 1.0 / 3.0;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
 
-/// Why a push is infeasible.
+/// Why a push (or a singulation push) is infeasible.
 /// kRepeatsACycle and kNotAllowed are never set by generateState: the loop sets them through
 /// markPushInfeasible — kRepeatsACycle on a push that, from the same view, led back to that view
 /// before (LoopOptions::revisit_tolerance_m), kNotAllowed on every push when the strategy
-/// allows none (grasp-only).
+/// allows none (grasp-only). kBlocked (the gripper or the moved part hits another object) is a
+/// singulation's only; kTooManySingulations is set by the loop through dropAmbiguity.
 enum class PushStatus {
   kFeasible,
   kGripperDoesNotFit,
@@ -116,7 +149,9 @@ enum class PushStatus {
   kLeavesWorkspace,
   kLeavesView,
   kRepeatsACycle,
-  kNotAllowed
+  kNotAllowed,
+  kBlocked,
+  kTooManySingulations
 };
 const char* pushStatusName(PushStatus status);
 
@@ -141,9 +176,23 @@ struct PushInfo {
   bool feasible() const { return status == PushStatus::kFeasible; }
 };
 
+/// The singulation push of an ambiguous object (see above).
+struct SingulationInfo {
+  /// Direction (±axis2), length (the part's travel), poses (fingers in line with the push),
+  /// clearance, cost and status; pushWaypoints gives its five waypoints.
+  PushInfo push;
+  /// The end of axis1 whose part is pushed: +1 or −1 (0 when no candidate could be modelled).
+  int end = 0;
+  /// The end part's centroid before the push (scene frame): where the object pushed is.
+  Eigen::Vector3d part_centroid = Eigen::Vector3d::Zero();
+  bool feasible() const { return push.feasible(); }
+};
+
 struct ObjectState {
   GraspInfo grasp;
   std::array<PushInfo, symbolic::kNumDirections> pushes;
+  bool ambiguous = false;  ///< see above; then `singulation` is set
+  SingulationInfo singulation;
 };
 
 struct StateTimings {
@@ -173,6 +222,18 @@ GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const Stat
 /// \throws std::invalid_argument for an index out of range or status kFeasible.
 void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir,
                         PushStatus status);
+
+/// Marks the singulation of object `object` infeasible with `status` (not kFeasible), in the
+/// geometric view and the symbolic one (singulate_feasible false, cost 1); the object stays
+/// ambiguous. \throws std::invalid_argument for an index out of range, an object that is not
+/// ambiguous, or status kFeasible.
+void markSingulationInfeasible(StateResult& result, std::size_t object, PushStatus status);
+
+/// Takes ambiguous object `object` for one object after all (the loop, after
+/// LoopOptions::max_singulations singulations at its place): not ambiguous, no singulation
+/// (status kTooManySingulations), its grasp as GraspInfo::fits says (so it does not fit).
+/// \throws std::invalid_argument for an index out of range or an object that is not ambiguous.
+void dropAmbiguity(StateResult& result, std::size_t object);
 
 /// Computes the full state. Deterministic; no allocation-heavy work beyond the hull shapes.
 /// \throws std::invalid_argument if options are invalid or two models share a name.

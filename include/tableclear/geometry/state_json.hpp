@@ -11,6 +11,10 @@
 ///  "pushes":[{"object":…,"dir":"dir1","direction":[…],"length_m":…,"cost":…,"clearance_m":…,
 ///             "feasible":true,"status":"feasible",…,"pushing_position":[…]}…],
 ///  "unseen":["name: reason"…],
+///  (an ambiguous object, issue 17, also has "ambiguous":true and "singulation":{"feasible":…,
+///   "cost":…,"status":…,"end":±1,"direction":[…],"length_m":…,"clearance_m":…,
+///   "pushing_position":[…],"part_centroid":[…]}; neither key is written for the others, so a
+///   document without an ambiguous object reads as before)
 ///  "timings_ms":{"models":…,"on":…,"block_grasp":…,"block_push":…,"total":…}}
 ///
 /// The symbolic content (names, graspable, each push's feasibility and cost, the facts) lives
@@ -30,6 +34,18 @@
 
 namespace tableclear::geometry {
 
+/// The geometry of an ambiguous object's singulation push (its feasibility and cost are in
+/// StateDocument::state).
+struct StateDocumentSingulation {
+  std::optional<std::string> status;  ///< pushStatusName
+  std::optional<int> end;             ///< +1 or −1: the end of axis1 whose part is pushed
+  std::optional<Eigen::Vector3d> direction;
+  std::optional<double> length_m;  ///< ≥ 0
+  std::optional<double> clearance_m;
+  std::optional<Eigen::Vector3d> pushing_position;
+  std::optional<Eigen::Vector3d> part_centroid;
+};
+
 /// What a state document says about one object besides its symbolic part (scene frame, m).
 struct StateDocumentObject {
   std::optional<double> width_m;      ///< width across the grasp (GraspInfo::width_m)
@@ -40,6 +56,8 @@ struct StateDocumentObject {
   std::optional<Eigen::Vector3d> axis2;
   std::optional<Eigen::Vector3d> size;  ///< full lengths of the oriented box (≥ 0)
   std::optional<Eigen::Vector3d> grasp_position;
+  /// An ambiguous object's singulation (only for one: ObjectInfo::ambiguous).
+  std::optional<StateDocumentSingulation> singulation;
 };
 
 /// One entry of `pushes`: push `dir` of `object` (its feasibility and cost are in
@@ -77,6 +95,7 @@ struct StateDocument {
   StateDocumentTimings timings;
 };
 
+bool operator==(const StateDocumentSingulation& a, const StateDocumentSingulation& b);
 bool operator==(const StateDocumentObject& a, const StateDocumentObject& b);
 bool operator==(const StateDocumentPush& a, const StateDocumentPush& b);
 bool operator==(const StateDocumentTimings& a, const StateDocumentTimings& b);

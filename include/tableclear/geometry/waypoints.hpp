@@ -35,8 +35,10 @@ std::vector<Waypoint> pushWaypoints(const PushInfo& push, const TablePlane& tabl
 GraspInfo graspAfterPush(const GraspInfo& grasp, const PushInfo& push);
 
 /// Waypoints of a planner action on the objects of `result` (for a push: the push, then the
-/// grasp at the pushed pose, as the thesis checks both before pushing).
-/// \throws std::invalid_argument for an object index out of range.
+/// grasp at the pushed pose, as the thesis checks both before pushing; for a singulation: its
+/// push's five waypoints only, since its parts are grasped after the next observation).
+/// \throws std::invalid_argument for an object index out of range, or a singulation of an
+///   object that is not ambiguous.
 std::vector<Waypoint> actionWaypoints(const StateResult& result, const symbolic::Action& action,
                                       const TablePlane& table, const WaypointOptions& options = {});
 
