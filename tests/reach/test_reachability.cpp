@@ -114,5 +114,38 @@ TEST(Reachability, ObjectBeyondReachLeavesTheGoalAndTheRestIsCleared) {
   EXPECT_LE(backtracks, 5u);  // the grasp, then each feasible push direction
 }
 
+// The singulation push (issue 17) is checked as a push: its five waypoints, the close, the free
+// paths and the contact segment along them, the target allowed to be touched.
+TEST(Reachability, ASingulationIsCheckedAsAPush) {
+  // Two touching 5 × 9 cm boxes seen as one 10 × 9 cm segment, off the camera's axis.
+  const Scene scene = sceneOf({box("pair", 0.6, 0.15, {0.10, 0.09, 0.06})});
+  World w{scene, perceiveGroundTruth(scene), {}};
+  geometry::StateOptions state;
+  state.singulation = true;
+  w.result = geometry::generateState(w.seen.models, w.seen.table, state);
+  ASSERT_TRUE(w.result.state.objects[0].singulate_feasible);
+  const auto robot = kinematics::RobotModel::barrettWam();
+  const symbolic::Action singulate = symbolic::Action::singulate(0);
+  // IK only: the five waypoints.
+  ArmOracle ik(robot, w.result, w.seen.table);
+  std::string why;
+  ASSERT_TRUE(ik.reachable(w.result.state, singulate, &why)) << why;
+  EXPECT_EQ(ik.last().joints.size(), 5u);
+  // The whole motion.
+  ReachOptions options;
+  options.motion = motionOptionsFor(scene);
+  ArmOracle oracle(robot, w.result, w.seen.table, options, w.seen.models);
+  ASSERT_TRUE(oracle.reachable(w.result.state, singulate, &why)) << why;
+  const ActionReach& r = oracle.last();
+  EXPECT_EQ(r.joints.size(), 5u);
+  std::vector<std::string> kinds;
+  for (const auto& seg : r.segments) kinds.push_back(segmentKindName(seg.kind));
+  EXPECT_EQ(kinds, (std::vector<std::string>{"close_fingers", "free", "contact", "free"}));
+  // The planner's backtracking flags an unreachable singulation as ik_unfeasible_singulate.
+  symbolic::State far = w.result.state;
+  symbolic::addIkFlag(far, singulate);
+  EXPECT_EQ(far.ik_unfeasible_singulate, std::vector<symbolic::ObjectId>{0});
+}
+
 }  // namespace
 }  // namespace tableclear::reach
