@@ -178,12 +178,13 @@ int runRun(const RunArgs& args) {
 
   if (!args.quiet) {
     fmt::print(
-        "\n{}: {} of {} objects removed in {} actions ({} pushes, {} grasps, {} failed), {} "
+        "\n{}: {} of {} objects removed in {} actions ({} pushes, {}{} grasps, {} failed), {} "
         "backtracks, "
         "{} iterations\n",
         run.cleared ? "CLEARED"
                     : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
-        run.removed.size(), scene.objects.size(), run.actions, run.pushes, run.grasps,
+        run.removed.size(), scene.objects.size(), run.actions, run.pushes,
+        run.singulations > 0 ? fmt::format("{} singulations, ", run.singulations) : "", run.grasps,
         run.failed_grasps, run.backtracks, run.iterations);
     if (!run.fell_off_table.empty()) {
       std::string names;

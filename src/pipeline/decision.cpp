@@ -32,6 +32,25 @@ void disallowPushes(geometry::StateResult& s) {
   }
 }
 
+/// The singulations of the view's ambiguous segments: none when no push is allowed; a segment
+/// singulated LoopOptions::max_singulations times at its place is one object after all.
+void limitSingulations(const PerceivedView& view, const LoopMemory& memory,
+                       const LoopOptions& options, bool pushes_allowed, geometry::StateResult& s) {
+  for (std::size_t o = 0; o < s.objects.size(); ++o) {
+    if (!s.objects[o].ambiguous) continue;
+    if (singulationsAt(memory, view.objects[o], options) >= options.max_singulations) {
+      geometry::dropAmbiguity(s, o);
+    } else if (!pushes_allowed) {
+      geometry::markSingulationInfeasible(s, o, geometry::PushStatus::kNotAllowed);
+    }
+  }
+}
+
+Eigen::Vector2d tableExtents(const ObjectModel& o) {
+  const double a = o.box.size.x(), b = o.box.size.y();
+  return {std::max(a, b), std::min(a, b)};
+}
+
 /// A push the cycle rule bars: object `object` of the current view, along `direction`.
 struct BarredPush {
   std::size_t object;
@@ -113,7 +132,9 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
   state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
   auto t0 = Clock::now();
   t.state = geometry::generateState(view.objects, view.table, state_options);
-  if (!options.allow_pushes || options.strategy == Strategy::kGraspOnly) disallowPushes(t.state);
+  const bool pushes_allowed = options.allow_pushes && options.strategy != Strategy::kGraspOnly;
+  if (!pushes_allowed) disallowPushes(t.state);
+  limitSingulations(view, memory, options, pushes_allowed, t.state);
   t.barred_texts = barPushesIn(barred, t.state);
   dropBlockersOfInfeasiblePushes(t.state.state);
   t.state_ms = msSince(t0);
@@ -166,6 +187,20 @@ void setAction(const PerceivedView& view, const LoopOptions& options, Decision& 
 
 }  // namespace
 
+int singulationsAt(const LoopMemory& memory, const ObjectModel& segment,
+                   const LoopOptions& options) {
+  const Eigen::Vector2d extents = tableExtents(segment);
+  int count = 0;
+  for (const LoopMemory::Singulation& s : memory.singulations) {
+    const bool same_size =
+        (extents - s.extents).cwiseAbs().maxCoeff() <= options.singulation_match_m;
+    const bool near =
+        (segment.centroid - s.centroid).norm() <= s.length_m + options.singulation_match_m;
+    if (same_size && near) count = std::max(count, s.count);
+  }
+  return count;
+}
+
 std::vector<std::size_t> matchViews(const std::vector<Eigen::Vector3d>& now,
                                     const std::vector<Eigen::Vector3d>& then, double tolerance_m) {
   if (now.empty() || now.size() != then.size()) return {};
@@ -212,6 +247,7 @@ geometry::StateOptions viewStateOptions(const PerceivedView& view,
     };
   }
   s.width_tolerance_m = std::max(s.width_tolerance_m, options.grasp_width_tolerance_m);
+  s.singulation = s.singulation || options.max_singulations > 0;
   s.turned_grasps = s.turned_grasps || options.turned_grasps;
   if (options.push_workspace_radius_m > 0 || options.push_workspace_min_radius_m > 0) {
     s.workspace_center = robot.shoulder();
@@ -289,6 +325,16 @@ void remember(LoopMemory& memory, const IterationRecord& record, const LoopOptio
     const std::size_t cap = options.ladder.size() >= 2 ? options.ladder.size() - 2 : 0;
     memory.first_rung =
         std::max(memory.first_rung, std::min(static_cast<std::size_t>(record.rung) + 1, cap));
+  }
+  if (action.kind == symbolic::Action::Kind::kSingulate) {
+    const auto o = static_cast<std::size_t>(action.object);
+    LoopMemory::Singulation s;
+    s.iteration = record.iteration;
+    s.centroid = record.objects[o].centroid;
+    s.extents = tableExtents(record.objects[o]);
+    s.length_m = record.geometry[o].singulation.push.length_m;
+    s.count = singulationsAt(memory, record.objects[o], options) + 1;
+    memory.singulations.push_back(s);
   }
   if (action.kind == symbolic::Action::Kind::kPush) {
     LoopMemory::PushedView view;

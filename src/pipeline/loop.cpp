@@ -169,6 +169,10 @@ void LoopOptions::validate() const {
   if (stall_pushes < 0) throw std::invalid_argument("LoopOptions::stall_pushes must be >= 0");
   if (!(revisit_tolerance_m >= 0))
     throw std::invalid_argument("LoopOptions::revisit_tolerance_m must be >= 0");
+  if (max_singulations < 0)
+    throw std::invalid_argument("LoopOptions::max_singulations must be >= 0");
+  if (!(singulation_match_m >= 0))
+    throw std::invalid_argument("LoopOptions::singulation_match_m must be >= 0");
   if (perception_source == PerceptionSource::kPointCloud) perception.validate();
   ground_truth_perception.validate();
   reach.ik.validate();
@@ -246,7 +250,13 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   reach::ActionReach plan = decision.motion;
   plan.joints = decision.joints;  // the executed waypoints' (a push's checked grasp cut off)
   const std::size_t target = action ? static_cast<std::size_t>(action->object) : 0;
-  const ObjectModel target_model = action ? seen.objects[target] : ObjectModel{};
+  ObjectModel target_model = action ? seen.objects[target] : ObjectModel{};
+  if (action && action->kind == symbolic::Action::Kind::kSingulate) {
+    // What the singulation pushes is its end part (and, for the environment, the object there).
+    const Eigen::Vector3d part = decision.state.objects[target].singulation.part_centroid;
+    target_model.centroid = part;
+    target_model.top_centroid.head<2>() = part.head<2>();
+  }
   IterationRecord rec = recordOf(memory_.iteration, std::move(seen), std::move(decision), options_);
   rec.times.observe_ms = observe_ms;
   rec.times.perception_ms = perception_ms;
@@ -273,6 +283,8 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   if (action->kind == symbolic::Action::Kind::kGrasp) {
     ++run_.grasps;
     if (!rec.outcome.grasp_succeeded) ++run_.failed_grasps;
+  } else if (action->kind == symbolic::Action::Kind::kSingulate) {
+    ++run_.singulations;
   } else {
     ++run_.pushes;
   }

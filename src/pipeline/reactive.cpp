@@ -54,7 +54,12 @@ bool chooseAction(const State& state, std::uint32_t seed, Action& chosen) {
       if (grasp_blocker) addPushes(state, b, pushes);
     }
     if (pushes.empty()) addPushes(state, t, pushes);
-    if (pushes.empty()) continue;
+    if (pushes.empty()) {
+      // An ambiguous target (issue 17) has no push: its singulation makes its parts graspable.
+      if (!applicable(state, Action::singulate(t))) continue;
+      chosen = Action::singulate(t);
+      return true;
+    }
     std::sort(pushes.begin(), pushes.end());
     chosen = Action::push(std::get<1>(pushes.front()), std::get<2>(pushes.front()));
     return true;
@@ -139,11 +144,7 @@ symbolic::BacktrackingResult reactiveDecision(State state, symbolic::Reachabilit
       return finish();
     }
     out.backtracks.push_back({action, why});
-    if (action.kind == Action::Kind::kGrasp) {
-      state.ik_unfeasible_grasp.push_back(action.object);
-    } else {
-      state.ik_unfeasible_dir.push_back({action.object, action.dir});
-    }
+    symbolic::addIkFlag(state, action);
     state.canonicalize();
     if (static_cast<int>(out.backtracks.size()) >= options.max_backtracks) {
       out.result.status = symbolic::PlanStatus::kTimeout;

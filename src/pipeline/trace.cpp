@@ -23,11 +23,44 @@ Json facts(const symbolic::State& s) {
   for (auto o : s.ik_unfeasible_grasp) ikg.push_back(name(o));
   for (const auto& f : s.ik_unfeasible_dir)
     ikd.push_back({name(f.object), symbolic::directionName(f.dir)});
-  return Json{{"on", on},
-              {"block_grasp", grasp},
-              {"block_push", push},
-              {"ik_unfeasible_grasp", ikg},
-              {"ik_unfeasible_dir", ikd}};
+  Json out{{"on", on},
+           {"block_grasp", grasp},
+           {"block_push", push},
+           {"ik_unfeasible_grasp", ikg},
+           {"ik_unfeasible_dir", ikd}};
+  // Issue 17's facts only where there are some, so that other traces read as before.
+  if (!s.ik_unfeasible_singulate.empty()) {
+    Json iks = Json::array();
+    for (auto o : s.ik_unfeasible_singulate) iks.push_back(name(o));
+    out["ik_unfeasible_singulate"] = iks;
+  }
+  return out;
+}
+
+/// An object's singulation in the trace's objects (only for an ambiguous object, or one taken
+/// for one object after LoopOptions::max_singulations).
+void addSingulation(const geometry::ObjectState& g, Json& object) {
+  const geometry::PushInfo& p = g.singulation.push;
+  if (g.ambiguous) {
+    object["ambiguous"] = true;
+    object["singulation"] = {{"status", geometry::pushStatusName(p.status)},
+                             {"end", g.singulation.end},
+                             {"length_m", p.length_m},
+                             {"cost", p.cost}};
+  } else if (p.status == geometry::PushStatus::kTooManySingulations) {
+    object["singulation"] = {{"status", geometry::pushStatusName(p.status)}};
+  }
+}
+
+/// The executed singulation's push geometry (trace.hpp).
+Json singulationJson(const geometry::SingulationInfo& s) {
+  return Json{{"end", s.end},
+              {"direction", vec(s.push.direction)},
+              {"length_m", s.push.length_m},
+              {"clearance_m", s.push.clearance_m},
+              {"cost", s.push.cost},
+              {"pushing_position", vec(s.push.pushing_pose.translation())},
+              {"part_centroid", vec(s.part_centroid)}};
 }
 
 Json names(const std::vector<std::string>& v) { return Json(v); }
@@ -106,6 +139,7 @@ std::string traceLine(const IterationRecord& r) {
                           {"cost", p.cost}});
       }
       object["pushes"] = pushes;
+      addSingulation(g, object);
     }
     objects.push_back(object);
   }
@@ -142,6 +176,11 @@ std::string traceLine(const IterationRecord& r) {
       waypoints.push_back(w);
     }
     j["action"] = {{"text", r.action_text}, {"waypoints", waypoints}};
+    const auto target = static_cast<std::size_t>(r.action->object);
+    if (r.action->kind == symbolic::Action::Kind::kSingulate && target < r.geometry.size()) {
+      j["action"]["kind"] = "singulate";
+      j["action"]["singulation"] = singulationJson(r.geometry[target].singulation);
+    }
     if (!r.segments.empty()) {
       Json segments = Json::array();
       for (const auto& seg : r.segments) segments.push_back(segmentJson(seg));
@@ -205,6 +244,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["objects_removed"] = run.removed.size();
   j["actions"] = run.actions;
   j["pushes"] = run.pushes;
+  if (run.singulations > 0) j["singulations"] = run.singulations;
   j["grasps"] = run.grasps;
   j["failed_grasps"] = run.failed_grasps;
   j["backtracks"] = run.backtracks;

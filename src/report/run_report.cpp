@@ -164,6 +164,8 @@ std::string outcomeText(const pipeline::IterationRecord& r) {
   };
   if (r.action->kind == symbolic::Action::Kind::kGrasp)
     t += o.grasp_succeeded ? "grasp succeeded" : "GRASP FAILED";
+  else if (r.action->kind == symbolic::Action::Kind::kSingulate)
+    t += o.completed ? "singulation done" : "singulation not completed";
   else
     t += o.completed ? "push done" : "push not completed";
   if (!o.removed.empty()) t += "; removed " + join(o.removed);
@@ -359,6 +361,9 @@ void RunReport::addIteration(const pipeline::IterationRecord& r) {
     StateView view =
         stateView(r.objects, table, geometry::generateState(r.objects, table, so), so.gripper);
     view.state = s;  // the loop's facts, ik flags and goal
+    // The loop's singulations (its state options and LoopOptions::max_singulations).
+    for (std::size_t i = 0; i < r.geometry.size() && i < view.objects.size(); ++i)
+      view.objects[i].singulation = singulationView(r.geometry[i]);
     view.plan = r.plan.plan;
     if (r.plan.plan.empty())
       view.plan_note = r.plan.status == symbolic::PlanStatus::kSolved
@@ -403,8 +408,8 @@ void RunReport::addIteration(const pipeline::IterationRecord& r) {
   }
   const std::string outcome = outcomeText(r);
   const bool good =
-      r.action && (r.action->kind == symbolic::Action::Kind::kPush ? r.outcome.completed
-                                                                   : r.outcome.grasp_succeeded);
+      r.action && (r.action->kind == symbolic::Action::Kind::kGrasp ? r.outcome.grasp_succeeded
+                                                                    : r.outcome.completed);
   body += fmt::format(
       "<p class=\"action\">action: <code>{}</code> &rarr; <span class=\"{}\">{}</span></p>\n",
       xmlEscape(r.action ? r.action_text : std::string("(nothing to do)")), good ? "ok" : "bad",
@@ -453,6 +458,8 @@ std::string RunReport::html() const {
     row("objects_total", "objects in the scene", std::to_string(info_.objects_total));
     row("actions", "actions", std::to_string(run_.actions));
     row("pushes", "pushes", std::to_string(run_.pushes));
+    if (run_.singulations > 0)
+      row("singulations", "singulation pushes", std::to_string(run_.singulations));
     row("grasps", "grasps", std::to_string(run_.grasps));
     row("failed_grasps", "failed grasps", std::to_string(run_.failed_grasps));
     row("backtracks", "backtracks", std::to_string(run_.backtracks));

@@ -30,6 +30,7 @@ const Colour kBlockGrasp{214, 39, 40};
 const Colour kBlockPush{31, 119, 180};
 const Colour kOn{44, 160, 44};
 const Colour kHighlight{255, 176, 0};
+const Colour kSingulate{0, 140, 130};
 
 Colour objectFill(std::size_t i) {
   static const std::array<Colour, 10> palette = {
@@ -116,6 +117,20 @@ void TopViewOptions::validate() const {
   if (!(margin_m >= 0)) throw std::invalid_argument("TopViewOptions: margin_m must be >= 0");
 }
 
+std::optional<SingulationView> singulationView(const geometry::ObjectState& o) {
+  if (!o.ambiguous) return std::nullopt;
+  SingulationView s;
+  const geometry::PushInfo& p = o.singulation.push;
+  s.from = xy(o.singulation.part_centroid);
+  const Eigen::Vector2d dir = xy(p.direction);
+  s.direction = dir.norm() > 1e-9 ? Eigen::Vector2d(dir.normalized()) : Eigen::Vector2d::UnitX();
+  s.length_m = p.length_m;
+  s.cost = p.cost;
+  s.feasible = p.feasible();
+  s.status = geometry::pushStatusName(p.status);
+  return s;
+}
+
 StateView stateView(const std::vector<ObjectModel>& models, const TablePlane& table,
                     const geometry::StateResult& result, const geometry::GripperParams& gripper) {
   if (models.size() != result.objects.size() || models.size() != result.state.objects.size()) {
@@ -143,6 +158,7 @@ StateView stateView(const std::vector<ObjectModel>& models, const TablePlane& ta
     o.grasp_xy = xy(os.grasp.pose.translation());
     const Eigen::Vector2d closing = xy(os.grasp.pose.linear().col(1));
     o.grasp_closing = closing.norm() > 1e-9 ? closing.normalized() : xy(m.axis2);
+    o.singulation = singulationView(os);
     for (int d = 0; d < symbolic::kNumDirections; ++d) {
       const geometry::PushInfo& p = os.pushes[static_cast<std::size_t>(d)];
       PushView& pv = o.pushes[static_cast<std::size_t>(d)];
@@ -280,7 +296,12 @@ struct Painter {
 
   bool firstIs(symbolic::Action::Kind k, int o, int d) const {
     return first && first->kind == k && first->object == o &&
-           (k == symbolic::Action::Kind::kGrasp || first->dir == d);
+           (k != symbolic::Action::Kind::kPush || first->dir == d);
+  }
+
+  bool hasSingulation() const {
+    return std::any_of(v.objects.begin(), v.objects.end(),
+                       [](const ObjectView& o) { return o.singulation.has_value(); });
   }
 
   void table() {
@@ -364,6 +385,40 @@ struct Painter {
   void pushes() {
     for (std::size_t i = 0; i < size(); ++i) {
       for (int d = 0; d < symbolic::kNumDirections; ++d) push(i, d);
+    }
+  }
+
+  /// An ambiguous object's singulation: a push arrow in its own colour from the end part.
+  void singulations() {
+    for (std::size_t i = 0; i < size(); ++i) {
+      const ObjectView& o = v.objects[i];
+      if (!o.singulation) continue;
+      const SingulationView& s = *o.singulation;
+      const bool feasible = s.feasible && state().objects[i].singulate_feasible;
+      const bool planned = firstIs(symbolic::Action::Kind::kSingulate, static_cast<int>(i), 0);
+      std::string cls = "singulate";
+      if (!feasible) cls += " infeasible";
+      if (planned) cls += " planned";
+      c.beginGroup(pre + "singulate-" + o.name, cls);
+      const Eigen::Vector2d a = f.px(s.from);
+      const Eigen::Vector2d b = f.px(s.from + (feasible ? s.length_m : 0.02) * s.direction);
+      if (planned) c.arrow({a, b}, kHighlight, 5.0, 0.0, 14.0);
+      c.arrow({a, b}, feasible ? kSingulate : kPushInfeasible, 2.0, feasible ? 0.0 : 3.0, 9.0);
+      std::string text = "sing";
+      if (feasible) {
+        text += " " + cm(s.length_m);
+        const int cost = state().objects[i].singulate_cost;
+        if (cost > 1) text += fmt::format(" c{}", cost);
+      } else {
+        text += " x";
+      }
+      const Eigen::Vector2d dir_px =
+          (b - a).norm() > 1e-9 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d(1, 0);
+      const double half_w = 0.5 * 0.55 * 9.0 * static_cast<double>(text.size());
+      const Eigen::Vector2d label =
+          b + Eigen::Vector2d((half_w + 4.0) * dir_px.x(), 8.0 * dir_px.y() + 3.5);
+      c.text(label, text, 9.0, feasible ? kSingulate : kPushInfeasible, true, false, true);
+      c.endGroup();
     }
   }
 
@@ -472,14 +527,15 @@ struct Painter {
       double dash;
       double width;
     };
-    const std::array<std::array<Key, 3>, 2> keys = {{
-        {{{"block_grasp B->A", kBlockGrasp, 0.0, 1.8},
-          {"block_push B->A dK", kBlockPush, 5.0, 1.4},
-          {"on top->bottom", kOn, 0.0, 2.5}}},
-        {{{"push dK length cost", kPush, 0.0, 1.3},
-          {"grasp: open gripper", kGrasp, 3.0, 1.5},
-          {"first action", kHighlight, 0.0, 5.0}}},
-    }};
+    std::vector<std::vector<Key>> keys = {
+        {{"block_grasp B->A", kBlockGrasp, 0.0, 1.8},
+         {"block_push B->A dK", kBlockPush, 5.0, 1.4},
+         {"on top->bottom", kOn, 0.0, 2.5}},
+        {{"push dK length cost", kPush, 0.0, 1.3},
+         {"grasp: open gripper", kGrasp, 3.0, 1.5},
+         {"first action", kHighlight, 0.0, 5.0}},
+    };
+    if (hasSingulation()) keys.push_back({{"singulate: end part pushed", kSingulate, 0.0, 2.0}});
     const double col_w = width / 3.0;
     for (const auto& row : keys) {
       y += line_px;
@@ -506,7 +562,10 @@ Canvas draw(const StateView& v, const TopViewOptions& opt) {
   }
   const Layout l = layout(v, opt);
   const std::vector<std::string> caption = captionLines(v, l.width);
-  const int legend_rows = opt.legend ? 2 : 0;
+  const bool singulation = std::any_of(v.objects.begin(), v.objects.end(), [](const ObjectView& o) {
+    return o.singulation.has_value();
+  });
+  const int legend_rows = opt.legend ? (singulation ? 3 : 2) : 0;
   const int line_px = 16;
   const int footer =
       opt.legend ? 10 + line_px * (legend_rows + static_cast<int>(caption.size())) : 0;
@@ -517,6 +576,7 @@ Canvas draw(const StateView& v, const TopViewOptions& opt) {
   painter.objects();
   painter.grasps();
   painter.pushes();
+  painter.singulations();
   painter.relations();
   painter.labels();
   if (opt.legend) painter.legend(l.width, l.pic_height, line_px, caption);

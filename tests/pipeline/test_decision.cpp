@@ -255,5 +255,60 @@ TEST(LoopStepper, ATerminationConditionStopsBetweenIterations) {
   EXPECT_EQ(at_once.actions, 0);
 }
 
+// The singulation push (issue 17): a 10 × 9 cm segment (one box standing in for two touching
+// ones, as perfect perception models each object alone) is singulated, not given up; the
+// memory's singulations at its place bound how often.
+TEST(Decide, ASegmentTooWideToGraspIsSingulated) {
+  const PerceivedView view = viewOf(sceneOf({box("pair", 0.6, 0.15, {0.10, 0.09, 0.06})}));
+  const Decision d = decide(view, firstIteration(), wam(), groundTruthOptions());
+  ASSERT_TRUE(d.action.has_value());
+  EXPECT_EQ(d.action->kind, symbolic::Action::Kind::kSingulate);
+  EXPECT_EQ(d.action_text, "(singulate pair)");
+  EXPECT_EQ(d.waypoints.size(), 5u);
+  EXPECT_EQ(d.joints.size(), 5u);
+  EXPECT_TRUE(d.state.objects[0].ambiguous);
+  // Grasp-only (no push at all): no singulation either, and nothing to do.
+  LoopOptions grasp_only = groundTruthOptions();
+  grasp_only.strategy = Strategy::kGraspOnly;
+  const Decision g = decide(view, firstIteration(), wam(), grasp_only);
+  EXPECT_FALSE(g.action.has_value());
+  EXPECT_EQ(g.state.objects[0].singulation.push.status, geometry::PushStatus::kNotAllowed);
+  // max_singulations 0: state generation as DESIGN.md, the segment merely too wide.
+  LoopOptions off = groundTruthOptions();
+  off.max_singulations = 0;
+  const Decision o = decide(view, firstIteration(), wam(), off);
+  EXPECT_FALSE(o.action.has_value());
+  EXPECT_FALSE(o.state.objects[0].ambiguous);
+}
+
+TEST(Decide, ASegmentSingulatedTwiceAtItsPlaceIsOneObjectAfterAll) {
+  const LoopOptions options = groundTruthOptions();
+  const PerceivedView view = viewOf(sceneOf({box("pair", 0.6, 0.15, {0.10, 0.09, 0.06})}));
+  LoopMemory memory = firstIteration();
+  // Two singulations of a segment of that size, the last 12 cm away (it moved whole).
+  LoopMemory::Singulation s;
+  s.centroid = Eigen::Vector3d(0.6, 0.03, 0.03);
+  s.extents = Eigen::Vector2d(0.10, 0.09);
+  s.length_m = 0.13;
+  s.count = 1;
+  memory.singulations.push_back(s);
+  EXPECT_EQ(singulationsAt(memory, view.objects[0], options), 1);
+  ASSERT_TRUE(decide(view, memory, wam(), options).action.has_value());  // once more
+  s.count = 2;
+  memory.singulations.push_back(s);
+  EXPECT_EQ(singulationsAt(memory, view.objects[0], options), 2);
+  const Decision d = decide(view, memory, wam(), options);
+  EXPECT_FALSE(d.action.has_value());
+  EXPECT_FALSE(d.state.objects[0].ambiguous);
+  EXPECT_EQ(d.state.objects[0].singulation.push.status, geometry::PushStatus::kTooManySingulations);
+  EXPECT_EQ(d.dropped_from_goal, std::vector<std::string>{"pair"});
+  // A segment of another size there (the parts of a split pair) does not count them.
+  const PerceivedView part = viewOf(sceneOf({box("part", 0.6, 0.15, {0.05, 0.09, 0.06})}));
+  EXPECT_EQ(singulationsAt(memory, part.objects[0], options), 0);
+  // Nor one far away.
+  const PerceivedView far = viewOf(sceneOf({box("pair", 0.6, -0.3, {0.10, 0.09, 0.06})}));
+  EXPECT_EQ(singulationsAt(memory, far.objects[0], options), 0);
+}
+
 }  // namespace
 }  // namespace tableclear::pipeline

@@ -60,6 +60,17 @@ struct LoopMemory {
     Eigen::Vector3d direction = Eigen::Vector3d::Zero();
   };
   std::vector<PushedView> pushed_views;  ///< in iteration order
+  /// A segment singulated (LoopOptions::max_singulations): where it was, its box extents on
+  /// the table (sorted, larger first), the push length, and the singulations at its place so
+  /// far, this one included.
+  struct Singulation {
+    int iteration = 0;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    Eigen::Vector2d extents = Eigen::Vector2d::Zero();
+    double length_m = 0.0;
+    int count = 1;
+  };
+  std::vector<Singulation> singulations;  ///< in iteration order
 };
 
 /// What decide() chose, with everything the trace records about how.
@@ -75,7 +86,8 @@ struct Decision {
   bool barred_pushes_released = false;         ///< nothing was actionable with them barred
   std::vector<std::string> dropped_from_goal;  ///< perceived names, sorted
   /// The action to execute (the plan's first), its waypoints and the IK solutions for them.
-  /// For a push only the five push waypoints (the grasp at the new pose was checked, not done).
+  /// For a push only the five push waypoints (the grasp at the new pose was checked, not done);
+  /// a singulation has just its five.
   std::optional<symbolic::Action> action;
   std::string action_text;
   std::vector<geometry::Waypoint> waypoints;
@@ -113,6 +125,11 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
 /// The memory after an executed iteration `record` (its action and outcome): idle actions, the
 /// stall rule's rung, the cycle rule's views.
 void remember(LoopMemory& memory, const IterationRecord& record, const LoopOptions& options);
+
+/// The singulations made so far at the place of `segment` (LoopOptions::singulation_match_m):
+/// the largest count of the remembered singulations it matches, 0 for none.
+int singulationsAt(const LoopMemory& memory, const ObjectModel& segment,
+                   const LoopOptions& options);
 
 /// For each object of `now`, the index of the object of `then` within `tolerance_m` of it, one
 /// to one (nearest first); empty unless every object of both views is matched.

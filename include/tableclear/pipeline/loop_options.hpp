@@ -122,6 +122,19 @@ struct LoopOptions {
   /// not barred: a grasp that slipped may hold the next time. When nothing at all is
   /// actionable with them barred, they are allowed again. 0 = off.
   double revisit_tolerance_m = 0.02;
+  /// The singulation push (issue 17; geometry/state_generator.hpp): a segment wider than the
+  /// gripper opens is taken to be several objects seen as one (ambiguous) and may be
+  /// singulated — one end pushed away from the rest — instead of stopping as
+  /// nothing_actionable. A really big single object would be singulated for ever: after this
+  /// many singulations of a segment at its place it is taken for one object (not ambiguous;
+  /// geometry::dropAmbiguity), so the stop can be nothing_actionable. 0 = no singulation
+  /// (state generation as DESIGN.md). Grasp-only (and allow_pushes false) allows none.
+  int max_singulations = 2;
+  /// A segment is "at the place" of an earlier singulation when its box extents on the table
+  /// are each within this of the singulated segment's and its centroid within the
+  /// singulation's push length plus this of where that segment was (a single object pushed
+  /// whole moves by the push length; two objects split are no longer one such segment).
+  double singulation_match_m = 0.03;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
   /// Throws std::invalid_argument naming the bad field.

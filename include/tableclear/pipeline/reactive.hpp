@@ -14,11 +14,12 @@
 ///     blockers, cheapest first (then blocker index, then direction).
 ///  4. If there is none, push t itself when that makes it graspable: its applicable pushes,
 ///     cheapest first — a push deletes every block_grasp fact with t in either role and t's ik
-///     flags, so t is graspable after it unless something stands on it.
+///     flags, so t is graspable after it unless something stands on it. An ambiguous t (issue
+///     17) has no push: its singulation, when applicable, takes that place.
 ///  5. If t has no action at all, take the next target of step 1.
 /// The chosen action is checked with the oracle; when the arm cannot do it, the matching ik
-/// flag (ik_unfeasible_grasp / ik_unfeasible_dir) is added, the rejection is recorded as a
-/// backtrack, and the decision starts again at step 1.
+/// flag (ik_unfeasible_grasp / ik_unfeasible_dir / ik_unfeasible_singulate) is added, the
+/// rejection is recorded as a backtrack, and the decision starts again at step 1.
 ///
 /// Nothing to do is not an error: the result is then kSolved with an empty plan and every
 /// remaining goal object dropped (unactionable when all its five actions are known infeasible,

@@ -85,6 +85,7 @@ struct RunResult {
   int iterations = 0;
   int actions = 0;
   int pushes = 0;
+  int singulations = 0;  ///< singulation pushes (issue 17), not counted in `pushes`
   int grasps = 0;
   int failed_grasps = 0;  ///< grasps after which the object was not in the bin
   int backtracks = 0;

@@ -14,6 +14,12 @@ namespace tableclear::pipeline {
 /// One line of trace.jsonl (no trailing newline): observation summary, perceived objects,
 /// facts, the rung of the clearance ladder, plan, backtracks, dropped objects, the executed
 /// action with its waypoints and joint configurations, its outcome and the time of each stage.
+/// Issue 17's keys appear only where they apply, so other traces read as before: an ambiguous
+/// object has "ambiguous":true and "singulation":{"status","end","length_m","cost"} (one taken
+/// for one object after LoopOptions::max_singulations: "singulation":{"status":
+/// "too_many_singulations"}); the facts "ik_unfeasible_singulate" when there are some; an
+/// executed singulation "action":{…,"kind":"singulate","singulation":{"end","direction",
+/// "length_m","clearance_m","cost","pushing_position","part_centroid"}}.
 std::string traceLine(const IterationRecord& record);
 
 struct RunInfo {
@@ -26,7 +32,8 @@ struct RunInfo {
 };
 
 /// summary.json: {"format":"tableclear-run/1","scene":…,"cleared":…,"stop":…,
-/// "objects_total":N,"objects_removed":N,"actions":N,"pushes":N,"grasps":N,"failed_grasps":N,
+/// "objects_total":N,"objects_removed":N,"actions":N,"pushes":N,"singulations":N (only when
+/// some were made),"grasps":N,"failed_grasps":N,
 /// "backtracks":N,"iterations":N,"dropped_from_goal":[…],"fell_off_table":[…],"removed":[…],
 /// "arm":{"model","paths_planned","path_failures","unplanned_contacts",
 /// "path_planning_ms_median","motion_time_s"} (paths_planned: free-segment planner calls,

@@ -21,6 +21,9 @@
 ///    from the blocker (block_*) or the top object (on) to the other; the block_push facts of
 ///    one (B, A) pair share one arrow labelled with their directions ("d1,d3"): it is drawn in
 ///    the first fact's group, the others' groups are empty;
+///  - `<g id="singulate-NAME" class="singulate [infeasible] [planned]">`: an ambiguous
+///    object's singulation push (issue 17), drawn like a push but in its own colour, from the
+///    end part it pushes, labelled "sing LENGTH [cCOST]" ("sing x" when infeasible);
 ///  - `<g id="first-action" class="highlight">`: the plan's first action, when there is a plan.
 /// With TopViewOptions::id_prefix every id starts with the prefix (several views in one page).
 
@@ -49,6 +52,19 @@ struct PushView {
   std::string status;  ///< geometry::pushStatusName, or empty
 };
 
+/// An ambiguous object's singulation push (issue 17), on the table plane.
+struct SingulationView {
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();  ///< the end part's centroid
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();
+  double length_m = 0.0;
+  int cost = 1;
+  bool feasible = false;
+  std::string status;  ///< geometry::pushStatusName
+};
+
+/// The view of object `o`'s singulation; none when it is not ambiguous.
+std::optional<SingulationView> singulationView(const geometry::ObjectState& o);
+
 /// One object as drawn.
 struct ObjectView {
   std::string name;
@@ -61,6 +77,7 @@ struct ObjectView {
   Eigen::Vector2d grasp_xy = Eigen::Vector2d::Zero();        ///< the closing point
   Eigen::Vector2d grasp_closing = Eigen::Vector2d::UnitY();  ///< fingers close along this (unit)
   std::array<PushView, symbolic::kNumDirections> pushes;
+  std::optional<SingulationView> singulation;  ///< ambiguous objects only
 };
 
 /// Everything a top view shows.
