@@ -27,7 +27,7 @@ struct LoopRun {
 };
 
 LoopRun runScene(const Scene& scene, Strategy strategy = Strategy::kPlanner,
-        PhysicsKind physics = PhysicsKind::kMujoco) {
+                 PhysicsKind physics = PhysicsKind::kMujoco) {
   const kinematics::RobotModel robot = sceneRobot(scene);
   DepthNoiseOptions noise;
   noise.seed = 1;
@@ -105,8 +105,8 @@ TEST(Singulation, TheReactiveBaselineSingulatesToo) {
 // one cannot even be singulated without leaving the camera's view.
 TEST(Singulation, ABigSingleBoxEndsAsNothingActionable) {
   const LoopOptions defaults;
-  for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.14, 0.12, 0.05),
-                                      Eigen::Vector3d(0.20, 0.20, 0.05)}) {
+  for (const Eigen::Vector3d& size :
+       {Eigen::Vector3d(0.14, 0.12, 0.05), Eigen::Vector3d(0.20, 0.20, 0.05)}) {
     const LoopRun r = runScene(sceneOf({box("big", 0.6, 0.0, size)}, "big_box"));
     EXPECT_EQ(r.result.stop, StopReason::kNothingActionable) << r.trace;
     EXPECT_LE(r.result.singulations, defaults.max_singulations) << r.trace;
