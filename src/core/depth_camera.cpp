@@ -1,5 +1,6 @@
 #include "tableclear/core/depth_camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -164,21 +165,33 @@ void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise) {
   }
 }
 
-DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraIntrinsics& intrinsics,
-                       const DepthNoiseOptions& noise) {
-  intrinsics.validate();
-  noise.validate();
-  DepthFrame frame;
-  frame.intrinsics = intrinsics;
-  frame.camera_to_scene = cameraPose(camera);
+namespace {
+
+/// What each pixel's ray hits: the exact depth (NaN: nothing), and the shaded colour in [0, 1]
+/// (black where nothing is hit).
+struct RayCastImage {
+  std::vector<double> depth;
+  std::vector<Eigen::Vector3f> colour;
+};
+
+RayCastImage castRays(const Scene& scene, const Camera& camera, const Pose& camera_to_scene,
+                      const CameraIntrinsics& intrinsics, const RenderColourOptions& colour) {
   const int w = intrinsics.width, h = intrinsics.height;
   const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
-  frame.depth_m.assign(n, kNaN);
-
+  RayCastImage out;
+  out.depth.assign(n, std::numeric_limits<double>::quiet_NaN());
+  if (colour.enabled) out.colour.assign(n, Eigen::Vector3f::Zero());
   const SceneRaycaster caster(scene);
-  const Eigen::Matrix3d r = frame.camera_to_scene.linear();
-  const Eigen::Vector3d origin = frame.camera_to_scene.translation();
-  std::vector<double> exact(n, std::numeric_limits<double>::quiet_NaN());
+  const Eigen::Matrix3d r = camera_to_scene.linear();
+  const Eigen::Vector3d origin = camera_to_scene.translation();
+  // The light: from the point looked at towards 1 m above the camera.
+  Eigen::Vector3d light = camera.xyz + Eigen::Vector3d::UnitZ() - camera.look_at;
+  light = light.norm() > 1e-9 ? light.normalized() : Eigen::Vector3d::UnitZ();
+  auto shade = [&](const Eigen::Vector3d& base, const Eigen::Vector3d& normal) {
+    const double lit = colour.ambient + (1.0 - colour.ambient) * std::max(0.0, normal.dot(light));
+    return Eigen::Vector3f((base * lit).cast<float>());
+  };
+  const Eigen::Vector3d table_rgb = Eigen::Vector3d::Constant(colour.table_grey);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const Eigen::Vector3d ray_cam((u - intrinsics.cx) / intrinsics.fx,
@@ -193,24 +206,90 @@ DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraInt
         if (scene.table.contains(p.head<2>())) t = tt;
       }
       const double max_t = std::isfinite(t) ? t : 1e9;
-      if (const auto hit = caster.cast(origin, dir, max_t)) t = std::min(t, hit->distance);
-      if (std::isfinite(t))
-        exact[static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u)] = t / norm;
+      int object = -1;
+      if (const auto hit = caster.cast(origin, dir, max_t); hit && hit->distance <= t) {
+        t = hit->distance;
+        object = hit->object;
+      }
+      if (!std::isfinite(t)) continue;
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u);
+      out.depth[i] = t / norm;
+      if (!colour.enabled) continue;
+      if (object < 0) {
+        out.colour[i] = shade(table_rgb, Eigen::Vector3d::UnitZ());
+      } else {
+        const Eigen::Vector3d base =
+            scene.objects[static_cast<size_t>(object)].rgba.head<3>().cwiseMax(0.0).cwiseMin(1.0);
+        out.colour[i] = shade(base, caster.normalAt(object, origin + t * dir, dir));
+      }
     }
   }
+  return out;
+}
 
-  for (size_t i = 0; i < n; ++i) {
-    if (std::isfinite(exact[i])) frame.depth_m[i] = static_cast<float>(exact[i]);
+/// 8-bit colour of every pixel, with the seeded colour noise when the noise model is on. Every
+/// pixel draws its three numbers, so the noise of one pixel does not depend on the others. The
+/// noise is the sum of four uniform bytes of one generator output, scaled to σ: nearly Gaussian,
+/// and several times cheaper than std::normal_distribution (which made colour cost more than
+/// the ray casting).
+std::vector<std::uint8_t> colourBytes(const std::vector<Eigen::Vector3f>& colour,
+                                      const DepthNoiseOptions& noise,
+                                      const RenderColourOptions& options) {
+  std::vector<std::uint8_t> rgb(3 * colour.size());
+  const bool noisy = noise.enabled && options.sigma_8bit > 0;
+  std::mt19937 rng(noise.seed ^ 0x9e3779b9u);  // not the depth noise's sequence
+  // Four bytes, each uniform on 0..255: mean 510, σ = 255·sqrt(4/12) (continuous approximation).
+  const double scale = options.sigma_8bit / (255.0 * std::sqrt(4.0 / 12.0));
+  for (size_t i = 0; i < colour.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      double x = 255.0 * colour[i][c];
+      if (noisy) {
+        const std::uint32_t r = rng();
+        const double sum =
+            static_cast<double>((r & 0xffu) + ((r >> 8) & 0xffu) + ((r >> 16) & 0xffu) + (r >> 24));
+        x += (sum - 510.0) * scale;
+      }
+      rgb[3 * i + static_cast<size_t>(c)] =
+          static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0, 255.0)));
+    }
+  }
+  return rgb;
+}
+
+}  // namespace
+
+void RenderColourOptions::validate() const {
+  require(table_grey >= 0 && table_grey <= 1, "RenderColourOptions::table_grey must be in [0, 1]",
+          table_grey);
+  require(ambient >= 0 && ambient <= 1, "RenderColourOptions::ambient must be in [0, 1]", ambient);
+  require(sigma_8bit >= 0 && sigma_8bit < 100,
+          "RenderColourOptions::sigma_8bit must be in [0, 100)", sigma_8bit);
+}
+
+DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraIntrinsics& intrinsics,
+                       const DepthNoiseOptions& noise, const RenderColourOptions& colour) {
+  intrinsics.validate();
+  noise.validate();
+  colour.validate();
+  DepthFrame frame;
+  frame.intrinsics = intrinsics;
+  frame.camera_to_scene = cameraPose(camera);
+  const RayCastImage image = castRays(scene, camera, frame.camera_to_scene, intrinsics, colour);
+  frame.depth_m.assign(image.depth.size(), kNaN);
+  for (size_t i = 0; i < image.depth.size(); ++i) {
+    if (std::isfinite(image.depth[i])) frame.depth_m[i] = static_cast<float>(image.depth[i]);
   }
   applyDepthNoise(frame, noise);
+  if (colour.enabled) frame.rgb = colourBytes(image.colour, noise, colour);
   return frame;
 }
 
-DepthFrame renderDepth(const Scene& scene, const DepthNoiseOptions& noise) {
+DepthFrame renderDepth(const Scene& scene, const DepthNoiseOptions& noise,
+                       const RenderColourOptions& colour) {
   return renderDepth(
       scene, scene.camera,
       CameraIntrinsics::fromFovy(scene.camera.width, scene.camera.height, scene.camera.fovy_deg),
-      noise);
+      noise, colour);
 }
 
 }  // namespace tableclear

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace tableclear {
@@ -58,11 +59,12 @@ std::optional<double> rayCylinder(const Eigen::Vector3d& o, const Eigen::Vector3
   return best;
 }
 
-/// Möller–Trumbore over every triangle.
+/// Möller–Trumbore over every triangle; `triangle` (if given) gets the index of the one hit.
 std::optional<double> rayMesh(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                              const TriangleMesh& mesh) {
+                              const TriangleMesh& mesh, std::size_t* triangle = nullptr) {
   double best = kInf;
-  for (const auto& t : mesh.triangles) {
+  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+    const auto& t = mesh.triangles[k];
     const Eigen::Vector3d& v0 = mesh.vertices[static_cast<size_t>(t[0])];
     const Eigen::Vector3d e1 = mesh.vertices[static_cast<size_t>(t[1])] - v0;
     const Eigen::Vector3d e2 = mesh.vertices[static_cast<size_t>(t[2])] - v0;
@@ -77,7 +79,10 @@ std::optional<double> rayMesh(const Eigen::Vector3d& o, const Eigen::Vector3d& d
     const double v = d.dot(q) * inv;
     if (v < 0 || u + v > 1) continue;
     const double dist = e2.dot(q) * inv;
-    if (dist > kMinDistance && dist < best) best = dist;
+    if (dist > kMinDistance && dist < best) {
+      best = dist;
+      if (triangle != nullptr) *triangle = k;
+    }
   }
   if (best == kInf) return std::nullopt;
   return best;
@@ -133,6 +138,50 @@ std::optional<double> SceneRaycaster::castObject(int i, const Eigen::Vector3d& o
       return rayMesh(o, d, object.mesh);
   }
   return std::nullopt;
+}
+
+Eigen::Vector3d SceneRaycaster::normalAt(int i, const Eigen::Vector3d& point,
+                                         const Eigen::Vector3d& direction) const {
+  const SceneObject& object = scene_->objects[static_cast<size_t>(i)];
+  const Pose& inv = inverse_poses_[static_cast<size_t>(i)];
+  const Eigen::Vector3d p = inv * point;
+  const Eigen::Vector3d d = inv.linear() * direction;
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  switch (object.shape) {
+    case ShapeType::kBox: {
+      // The face the point is nearest to, relative to the half extents.
+      const Eigen::Vector3d h = 0.5 * object.size;
+      Eigen::Index k = 0;
+      (p.cwiseAbs() - h).maxCoeff(&k);
+      n = Eigen::Vector3d::Zero();
+      n[k] = p[k] >= 0 ? 1.0 : -1.0;
+      break;
+    }
+    case ShapeType::kCylinder: {
+      const double radial = p.head<2>().norm();
+      const double to_cap = 0.5 * object.length - std::abs(p.z());
+      const double to_side = object.radius - radial;
+      if (to_cap <= to_side || radial < 1e-12) {
+        n = Eigen::Vector3d(0, 0, p.z() >= 0 ? 1.0 : -1.0);
+      } else {
+        n = Eigen::Vector3d(p.x() / radial, p.y() / radial, 0.0);
+      }
+      break;
+    }
+    case ShapeType::kMesh: {
+      std::size_t k = 0;
+      if (rayMesh(p - 0.01 * d, d, object.mesh, &k) && k < object.mesh.triangles.size()) {
+        const auto& t = object.mesh.triangles[k];
+        const Eigen::Vector3d& v0 = object.mesh.vertices[static_cast<size_t>(t[0])];
+        const Eigen::Vector3d c = (object.mesh.vertices[static_cast<size_t>(t[1])] - v0)
+                                      .cross(object.mesh.vertices[static_cast<size_t>(t[2])] - v0);
+        if (c.norm() > 0) n = c.normalized();
+      }
+      break;
+    }
+  }
+  if (n.dot(d) > 0) n = -n;
+  return object.pose.linear() * n;
 }
 
 std::optional<RayHit> SceneRaycaster::cast(const Eigen::Vector3d& origin,

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -173,6 +174,64 @@ TEST(DepthCamera, NoiseIsSeededDepthDependentAndDropsEdges) {
   EXPECT_LT(rms, 0.0025);
 }
 
+TEST(DepthCamera, ColourIsTheHitSurfacesShadedFromAboveAndReachesTheCloud) {
+  Scene scene = test::sceneOf({test::box("b", 0.6, 0.0, {0.1, 0.1, 0.05})});
+  scene.objects[0].rgba = {0.9, 0.2, 0.1, 1.0};
+  scene.table.size = {0.4, 0.4};  // the image's corners see nothing
+  scene.camera = test::overheadCamera();
+  DepthNoiseOptions exact;
+  exact.enabled = false;
+  const DepthFrame f = renderDepth(scene, exact);
+  const int w = f.intrinsics.width, h = f.intrinsics.height;
+  ASSERT_EQ(f.rgb.size(), 3u * static_cast<size_t>(w * h));
+  // Within 1 of 255 · colour · light (rounding).
+  auto near = [&](const DepthFrame& frame, size_t pixel, std::array<double, 3> expected) {
+    for (size_t k = 0; k < 3; ++k) {
+      if (std::abs(frame.rgb[3 * pixel + k] - 255 * expected[k]) > 1.0) return false;
+    }
+    return true;
+  };
+  // The light straight above an overhead camera: the box's top fully lit, the table its grey.
+  const size_t centre = static_cast<size_t>(h / 2 * w + w / 2);
+  EXPECT_TRUE(near(f, centre, {0.9, 0.2, 0.1}));
+  const size_t table = static_cast<size_t>(h / 2 * w + w / 2 + 150);  // 0.18 m along +x
+  EXPECT_TRUE(near(f, table, {0.55, 0.55, 0.55}));
+  EXPECT_TRUE(near(f, 0, {0, 0, 0}));  // no return: black
+  // Seen obliquely, a side face is darker than the top (the same red, less light).
+  Scene oblique = scene;
+  oblique.camera = Camera{};
+  oblique.table.size = {1.2, 1.0};
+  const DepthFrame o = renderDepth(oblique, exact);
+  std::set<int> reds;
+  for (size_t i = 0; i < o.depth_m.size(); ++i) {
+    if (o.rgb[3 * i] > 60 && o.rgb[3 * i] > 3 * o.rgb[3 * i + 2]) reds.insert(o.rgb[3 * i]);
+  }
+  ASSERT_GE(reds.size(), 2u);
+  EXPECT_GT(*reds.rbegin() - *reds.begin(), 40);
+
+  // Noise: seeded, small, independent of the depth noise; colour off leaves depth alone.
+  DepthNoiseOptions noise;
+  noise.seed = 5;
+  const DepthFrame a = renderDepth(scene, noise), b = renderDepth(scene, noise);
+  EXPECT_EQ(a.rgb, b.rgb);
+  RenderColourOptions no_colour;
+  no_colour.enabled = false;
+  const DepthFrame depth_only = renderDepth(scene, noise, no_colour);
+  EXPECT_TRUE(depth_only.rgb.empty());
+  EXPECT_EQ(0, std::memcmp(depth_only.depth_m.data(), a.depth_m.data(),
+                           a.depth_m.size() * sizeof(float)));  // NaN-safe equality
+  double sq = 0.0;
+  for (int k = 0; k < 3; ++k) sq += std::pow(a.rgb[3 * table + static_cast<size_t>(k)] - 140, 2);
+  EXPECT_LT(std::sqrt(sq / 3), 10.0);
+  noise.seed = 6;
+  EXPECT_NE(renderDepth(scene, noise).rgb, a.rgb);
+
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(f);
+  ASSERT_EQ(cloud.rgb.size(), cloud.points.size());
+  EXPECT_EQ(cloud.rgb[centre][0], f.rgb[3 * centre]);
+  EXPECT_EQ(cloud.rgb[centre][2], f.rgb[3 * centre + 2]);
+}
+
 // ---------------------------------------------------------------- pipeline on thesis scenes
 
 TEST(Perception, ThesisScenesGiveOneSegmentPerObject) {
@@ -268,7 +327,8 @@ TEST(Perception, FactsFromPerceivedObjectsAgreeWithGroundTruth) {
       "fact agreement over the thesis scenes: %.1f %% (%zu of %zu facts true on either side)\n",
       100 * rate, agree, total);
   // From straight above (the default camera until issue 16) ≥ 90 % agreed; from the thesis's
-  // sensor pose, 22° oblique, 88.9 %: the oblique view's segments are worse (issue 17).
+  // sensor pose, 22° oblique, 88.9 % on a grey cloud, 93.2 % since the virtual camera gives
+  // colour (issue 17: simple5_1's 5 cm cube comes out whole, IoU 0.82 → 0.92).
   EXPECT_GE(rate, 0.85);
 }
 

@@ -68,6 +68,23 @@ struct DepthNoiseOptions {
   void validate() const;
 };
 
+/// The colour the ray caster gives its frames (DepthFrame::rgb). Each pixel takes the colour of
+/// what its ray hits — an object's rgba, the table a neutral grey — shaded by one directional
+/// light from above the camera: c · (ambient + (1 − ambient) · max(0, n·l)), n the surface
+/// normal, l the unit vector from the camera's look_at point to 1 m above the camera. So tops
+/// are lit alike and side faces darker, as under a ceiling light. Pixels with no return are
+/// black. With DepthNoiseOptions::enabled each channel also gets nearly Gaussian noise (a sum of
+/// four uniforms) of σ `sigma_8bit` (8-bit units), from its own generator seeded by
+/// DepthNoiseOptions::seed: the depth noise is the same with or without colour.
+struct RenderColourOptions {
+  bool enabled = true;       ///< false: no colour (DepthFrame::rgb empty), a depth-only sensor
+  double table_grey = 0.55;  ///< the table's r = g = b, in [0, 1]
+  double ambient = 0.35;     ///< in [0, 1]: the light of a face turned away from the light
+  double sigma_8bit = 2.0;   ///< colour noise per channel, in 8-bit units
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
 /// One organised depth image. depth_m[v·width + u] is the depth (optical z, m) of pixel (u, v),
 /// NaN where there is no return.
 struct DepthFrame {
@@ -91,16 +108,18 @@ struct DepthFrame {
 /// does not match its intrinsics.
 void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise);
 
-/// Renders what a depth camera at `camera` sees of `scene`: every pixel's ray hits the nearest
-/// object, else the table top (z = 0 inside the table rectangle), else nothing (NaN).
+/// Renders what an RGB-D camera at `camera` sees of `scene`: every pixel's ray hits the nearest
+/// object, else the table top (z = 0 inside the table rectangle), else nothing (NaN); its colour
+/// is that surface's, shaded (RenderColourOptions; `colour.enabled = false` for depth only).
 /// \param[in] intrinsics image size and pinhole; use CameraIntrinsics::fromFovy(camera) for the
 ///   scene's own camera.
 /// Deterministic for a given seed.
 DepthFrame renderDepth(const Scene& scene, const Camera& camera, const CameraIntrinsics& intrinsics,
-                       const DepthNoiseOptions& noise = {});
+                       const DepthNoiseOptions& noise = {}, const RenderColourOptions& colour = {});
 
 /// Same, with the scene's own camera (Scene::camera: a scene file without one gets Camera's
-/// default, 0.7 m above (0.6, 0) looking down).
-DepthFrame renderDepth(const Scene& scene, const DepthNoiseOptions& noise = {});
+/// default, the thesis's Kinect pose).
+DepthFrame renderDepth(const Scene& scene, const DepthNoiseOptions& noise = {},
+                       const RenderColourOptions& colour = {});
 
 }  // namespace tableclear

@@ -33,6 +33,11 @@ class SceneRaycaster {
   /// Distance to object i along the ray, if it is hit.
   std::optional<double> castObject(int i, const Eigen::Vector3d& origin,
                                    const Eigen::Vector3d& direction) const;
+  /// Unit normal of object i's surface at `point`, a hit of the ray along `direction` (scene
+  /// frame), turned to face the ray: a box's face, a cylinder's side or cap, a mesh's triangle
+  /// (found by casting the ray `point − 0.01·direction` → `direction` again).
+  Eigen::Vector3d normalAt(int i, const Eigen::Vector3d& point,
+                           const Eigen::Vector3d& direction) const;
 
  private:
   const Scene* scene_;
