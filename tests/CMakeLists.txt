@@ -62,6 +62,11 @@ tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp
   LIBS tableclear_perception tableclear_geometry tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_perception tableclear)
+tableclear_test(test_evaluation
+  SOURCES perception/test_evaluation.cpp
+  LIBS tableclear_perception_evaluation tableclear_perception tableclear_core
+    nlohmann_json::nlohmann_json)
+add_dependencies(test_evaluation tableclear)
 tableclear_test(test_sim
   SOURCES sim/test_world.cpp sim/test_arm.cpp
   LIBS tableclear_sim tableclear_kinematics tableclear_geometry tableclear_core)

@@ -2,7 +2,7 @@
 # modules its commands need (commands.hpp; docs/cli.md, "Start-up"):
 #   tableclear           state, plan, reach, scene; --help, --version  (core, symbolic, geometry,
 #                        kinematics, reach: no PCL, VTK, MuJoCo, OSMesa or OpenCV)
-#   tableclear-perceive  perceive                                     (+ perception: PCL)
+#   tableclear-perceive  perceive, perception-bench                   (+ perception: PCL)
 #   tableclear-render    render                                       (+ report: OpenCV)
 #   tableclear-sim       run, bench, stereo                           (everything)
 # --as-needed keeps each program's DT_NEEDED list to the shared libraries it really calls.
@@ -26,8 +26,8 @@ tableclear_cli_program(tableclear
   SOURCES main.cpp state_command.cpp plan_command.cpp reach_command.cpp scene_command.cpp
   LIBS tableclear_reach)
 tableclear_cli_program(tableclear-perceive
-  SOURCES perceive_main.cpp perceive_command.cpp
-  LIBS tableclear_perception)
+  SOURCES perceive_main.cpp perceive_command.cpp perception_bench_command.cpp
+  LIBS tableclear_perception_evaluation tableclear_perception)
 tableclear_cli_program(tableclear-render
   SOURCES render_main.cpp render_command.cpp
   LIBS tableclear_report)

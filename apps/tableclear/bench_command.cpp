@@ -3,16 +3,12 @@
 // The harness is pipeline/experiment.hpp, the tables and plots report/experiment_report.hpp:
 // this file parses the arguments, draws the progress bar and prints the summary.
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -21,6 +17,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "run_environment.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
@@ -33,7 +30,6 @@ namespace tableclear::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 struct BenchArgs {
   std::string scenes_dir;
@@ -87,55 +83,6 @@ std::vector<pipeline::ExperimentScene> loadScenes(const BenchArgs& args) {
                                    args.seed, options);
 }
 
-std::string duration(double s) {
-  const long t = std::lround(std::max(0.0, s));
-  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60)
-                   : fmt::format("{}:{:02}", t / 60, t % 60);
-}
-
-/// The progress bar on stderr: redrawn in place on a terminal, one line per run otherwise.
-class Progress {
- public:
-  Progress(std::size_t total, bool quiet)
-      : total_(total), quiet_(quiet), tty_(::isatty(2) != 0), start_(Clock::now()) {
-    draw("");
-  }
-  void done(const std::string& what) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
-    draw(what);
-    if (done_ == total_ && tty_ && !quiet_) std::fputc('\n', stderr);
-  }
-
- private:
-  void draw(const std::string& what) {
-    if (quiet_) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const int width = 30;
-    const int filled = total_ ? static_cast<int>(width * done_ / total_) : width;
-    const std::string eta =
-        done_ ? duration(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_))
-              : "?";
-    const std::string bar = std::string(static_cast<std::size_t>(filled), '#') +
-                            std::string(static_cast<std::size_t>(width - filled), '.');
-    if (tty_) {
-      fmt::print(stderr, "\r[{}] {}/{} runs  elapsed {}  ETA {}  {:<40.40}", bar, done_, total_,
-                 duration(elapsed), eta, what);
-    } else if (done_ > 0) {
-      fmt::print(stderr, "[{}] {}/{} runs  elapsed {}  ETA {}  {}\n", bar, done_, total_,
-                 duration(elapsed), eta, what);
-    }
-    std::fflush(stderr);
-  }
-
-  std::mutex mutex_;
-  std::size_t total_;
-  std::size_t done_ = 0;
-  bool quiet_;
-  bool tty_;
-  Clock::time_point start_;
-};
-
 std::string commandLine(const BenchArgs& a, int jobs) {
   std::string c = "tableclear bench";
   if (!a.scenes_dir.empty()) {
@@ -185,7 +132,7 @@ int runBench(const BenchArgs& args) {
                "bench: {} scenes x {} strategies = {} runs, physics {}, {} worker threads\n",
                scenes.size(), options.strategies.size(), runs, args.physics, options.jobs);
   }
-  Progress progress(runs, args.quiet);
+  Progress progress(runs, "runs", args.quiet);
   const pipeline::ExperimentResult result =
       pipeline::runExperiment(scenes, options, [&progress](const pipeline::RunDone& done) {
         progress.done(

@@ -31,6 +31,11 @@ const std::vector<DispatchedCommand>& dispatchedCommands() {
        "Table plane and object models (tableclear-objects/1) from a depth observation: statistical "
        "outlier "
        "removal, RANSAC table, polygonal prism, supervoxels + LCCP"},
+      {"perception-bench", "tableclear-perceive",
+       "Perception benchmark: generated scenes (touching same-colour boxes, tall, toppled, stacks, "
+       "leaning, mixed) seen from overhead and oblique cameras, scored against ground truth "
+       "(precision, recall, over/under-segmentation, facts, stability, time); writes results.csv, "
+       "results.md, summary.json"},
       {"bench", "tableclear-sim",
        "Run every scene x strategy through the closed loop in parallel; write results.csv, "
        "results.md "

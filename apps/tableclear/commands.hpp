@@ -5,8 +5,9 @@
 // The CLI is one dispatcher and a few programs (docs/cli.md, "Start-up"): `tableclear` itself
 // runs the commands that need no perception, simulation or rendering libraries (state, plan,
 // reach, scene) and hands the others to the program of their group, as git does:
-// tableclear-perceive (PCL), tableclear-render (OpenCV), tableclear-sim (MuJoCo, OSMesa, PCL,
-// OpenCV: run, bench, stereo). Each program loads only what its commands need.
+// tableclear-perceive (PCL: perceive, perception-bench), tableclear-render (OpenCV), tableclear-sim
+// (MuJoCo, OSMesa, PCL, OpenCV: run, bench, stereo). Each program loads only what its commands
+// need.
 
 #include <functional>
 #include <vector>
@@ -23,6 +24,7 @@ Command addPlanCommand(CLI::App& app);
 Command addReachCommand(CLI::App& app);
 Command addRunCommand(CLI::App& app);
 Command addPerceiveCommand(CLI::App& app);
+Command addPerceptionBenchCommand(CLI::App& app);
 Command addSceneCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
@@ -35,7 +37,7 @@ struct DispatchedCommand {
   const char* program;
   const char* description;
 };
-/// perceive, render, run, bench, stereo.
+/// perceive, perception-bench, render, run, bench, stereo.
 const std::vector<DispatchedCommand>& dispatchedCommands();
 /// The description `tableclear --help` shows for `name` (also what the program registers).
 const char* describe(const char* name);
