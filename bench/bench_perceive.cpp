@@ -1,10 +1,12 @@
 // Perception per 640×480 frame: per stage (reported as counters, ms) and in total, on the
-// virtual camera's view of a thesis scene and on the real mug capture.
+// virtual camera's view of a thesis scene, of the default scene (the issue 17 target: ≤ 150 ms
+// from the oblique camera, the thesis's Kinect pose) and on the real mug capture.
 
 #include <string>
 
 #include <benchmark/benchmark.h>
 
+#include "tableclear/core/benchmark_scenes.hpp"
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/perception/cloud.hpp"
@@ -50,6 +52,34 @@ void BM_PerceiveVirtualCamera(benchmark::State& state) {
   run(state, input);
 }
 BENCHMARK(BM_PerceiveVirtualCamera)->Unit(benchmark::kMillisecond);
+
+/// The default scene (the main job's) seen by the ray caster with colour and Kinect-like noise
+/// (seed 1, as the kinematic environment's first observation) from a benchmark camera.
+void perceiveDefaultScene(benchmark::State& state, const std::string& camera_name) {
+  const Scene scene = defaultScene();
+  const Camera& camera = perceptionBenchmarkCamera(camera_name).camera;
+  DepthNoiseOptions noise;
+  noise.seed = 1;
+  const DepthFrame frame =
+      renderDepth(scene, camera,
+                  CameraIntrinsics::fromFovy(camera.width, camera.height, camera.fovy_deg), noise);
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
+  perception::PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = perception::FrameSource::kCameraPose;
+  input.camera_to_scene = frame.camera_to_scene;
+  run(state, input);
+}
+
+void BM_PerceiveDefaultSceneOblique(benchmark::State& state) {
+  perceiveDefaultScene(state, "oblique");
+}
+BENCHMARK(BM_PerceiveDefaultSceneOblique)->Unit(benchmark::kMillisecond);
+
+void BM_PerceiveDefaultSceneOverhead(benchmark::State& state) {
+  perceiveDefaultScene(state, "overhead");
+}
+BENCHMARK(BM_PerceiveDefaultSceneOverhead)->Unit(benchmark::kMillisecond);
 
 void BM_PerceiveRealMug(benchmark::State& state) {
   const perception::Cloud cloud = perception::readCloud(
