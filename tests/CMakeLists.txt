@@ -27,6 +27,7 @@ endfunction()
 tableclear_test(test_core
   SOURCES core/test_pose.cpp core/test_mesh.cpp core/test_mesh_io.cpp core/test_scene_io.cpp
           core/test_object_model.cpp core/test_random_scene.cpp core/test_objects_json.cpp
+          core/test_benchmark_scenes.cpp
   LIBS tableclear_core nlohmann_json::nlohmann_json)
 tableclear_test(test_symbolic
   SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp symbolic/test_planner.cpp
@@ -61,6 +62,11 @@ tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp
   LIBS tableclear_perception tableclear_geometry tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_perception tableclear)
+tableclear_test(test_evaluation
+  SOURCES perception/test_evaluation.cpp
+  LIBS tableclear_perception_evaluation tableclear_perception tableclear_core
+    nlohmann_json::nlohmann_json)
+add_dependencies(test_evaluation tableclear)
 tableclear_test(test_sim
   SOURCES sim/test_world.cpp sim/test_arm.cpp
   LIBS tableclear_sim tableclear_kinematics tableclear_geometry tableclear_core)
