@@ -180,12 +180,13 @@ int runRun(const RunArgs& args) {
     fmt::print(
         "\n{}: {} of {} objects removed in {} actions ({} pushes, {}{} grasps, {} failed), {} "
         "backtracks, "
-        "{} iterations\n",
+        "{} iterations{}\n",
         run.cleared ? "CLEARED"
                     : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
         run.removed.size(), scene.objects.size(), run.actions, run.pushes,
         run.singulations > 0 ? fmt::format("{} singulations, ", run.singulations) : "", run.grasps,
-        run.failed_grasps, run.backtracks, run.iterations);
+        run.failed_grasps, run.backtracks, run.iterations,
+        run.looks_again > 0 ? fmt::format(", looked again {} times", run.looks_again) : "");
     if (!run.fell_off_table.empty()) {
       std::string names;
       for (const auto& n : run.fell_off_table) names += " " + n;

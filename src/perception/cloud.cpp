@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
@@ -184,6 +186,35 @@ Cloud cloudFromDepthFrame(const DepthFrame& frame) {
       cloud.rgb[i] = {frame.rgb[3 * i], frame.rgb[3 * i + 1], frame.rgb[3 * i + 2]};
     }
   }
+  return cloud;
+}
+
+Cloud fuseViews(const std::vector<const DepthFrame*>& frames, int decimation) {
+  if (decimation < 1) {
+    throw std::invalid_argument("fuseViews: decimation must be >= 1, got " +
+                                std::to_string(decimation));
+  }
+  const bool colour = !frames.empty() && std::all_of(frames.begin(), frames.end(), [](auto* f) {
+    return f->rgb.size() == 3 * f->depth_m.size();
+  });
+  Cloud cloud;
+  for (const DepthFrame* f : frames) {
+    const int w = f->intrinsics.width, h = f->intrinsics.height;
+    for (int v = 0; v < h; v += decimation) {
+      for (int u = 0; u < w; u += decimation) {
+        const Eigen::Vector3f p = f->pointInCamera(u, v);
+        if (!p.allFinite()) continue;
+        cloud.points.push_back((f->camera_to_scene * p.cast<double>()).cast<float>());
+        if (colour) {
+          const std::size_t k = 3 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(w) +
+                                     static_cast<std::size_t>(u));
+          cloud.rgb.push_back({f->rgb[k], f->rgb[k + 1], f->rgb[k + 2]});
+        }
+      }
+    }
+  }
+  cloud.width = static_cast<int>(cloud.points.size());
+  cloud.height = 1;
   return cloud;
 }
 

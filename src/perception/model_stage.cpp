@@ -210,6 +210,114 @@ std::vector<Eigen::Vector3d> topSurface(const std::vector<Eigen::Vector3d>& pts,
   return top;
 }
 
+/// A cut of a segment's footprint between two of its notches: the line from `a` to `b`
+/// (table coordinates) and the fraction of the points on its left.
+struct NotchCut {
+  cv::Point2f a, b;
+  double left_fraction = 0.0;
+};
+
+/// The notches of a footprint: the convexity defects of the outline of its points rasterised at
+/// `cell` (closed by one cell, so that the sensor's sampling leaves no holes) at least
+/// `min_depth` deep, as points in table coordinates.
+std::vector<cv::Point2f> footprintNotches(const std::vector<cv::Point2f>& flat, double cell,
+                                          double min_depth) {
+  float u0 = 1e30f, v0 = 1e30f, u1 = -1e30f, v1 = -1e30f;
+  for (const auto& p : flat) {
+    u0 = std::min(u0, p.x), v0 = std::min(v0, p.y), u1 = std::max(u1, p.x), v1 = std::max(v1, p.y);
+  }
+  const int cols = static_cast<int>((u1 - u0) / cell) + 5,
+            rows = static_cast<int>((v1 - v0) / cell) + 5;
+  if (cols > 2000 || rows > 2000) return {};
+  cv::Mat mask = cv::Mat::zeros(rows, cols, CV_8UC1);
+  for (const auto& p : flat) {
+    mask.at<std::uint8_t>(static_cast<int>((p.y - v0) / cell) + 2,
+                          static_cast<int>((p.x - u0) / cell) + 2) = 255;
+  }
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty()) return {};
+  const auto& outline = *std::max_element(
+      contours.begin(), contours.end(),
+      [](const auto& x, const auto& y) { return cv::contourArea(x) < cv::contourArea(y); });
+  std::vector<int> hull;
+  cv::convexHull(outline, hull, false, false);
+  std::vector<cv::Vec4i> defects;
+  if (hull.size() >= 3 && outline.size() >= 4) cv::convexityDefects(outline, hull, defects);
+  std::vector<cv::Point2f> notches;
+  for (const auto& d : defects) {
+    if (d[3] / 256.0 * cell < min_depth) continue;
+    const cv::Point& q = outline[static_cast<std::size_t>(d[2])];
+    notches.emplace_back(u0 + static_cast<float>((q.x - 2 + 0.5) * cell),
+                         v0 + static_cast<float>((q.y - 2 + 0.5) * cell));
+  }
+  return notches;
+}
+
+/// The shortest cut between two notches that leaves at least a third of the points on each
+/// side; nullopt when there is none.
+std::optional<NotchCut> notchCut(const std::vector<cv::Point2f>& flat,
+                                 const std::vector<cv::Point2f>& notches) {
+  std::optional<NotchCut> best;
+  double best_length = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < notches.size(); ++i) {
+    for (std::size_t j = i + 1; j < notches.size(); ++j) {
+      const cv::Point2f a = notches[i], b = notches[j];
+      const double length = cv::norm(b - a);
+      if (!(length > 0) || length >= best_length) continue;
+      std::size_t left = 0;
+      for (const auto& p : flat) left += (b - a).cross(p - a) > 0 ? 1 : 0;
+      const double f = static_cast<double>(left) / static_cast<double>(flat.size());
+      if (f < 1.0 / 3.0 || f > 2.0 / 3.0) continue;
+      best = NotchCut{a, b, f};
+      best_length = length;
+    }
+  }
+  return best;
+}
+
+/// Touching objects of one colour and height make one segment that LCCP cannot cut (coplanar
+/// tops) and colour cannot either; where they are not aligned their joint footprint has a
+/// notch on either side of the seam. A segment wider than notch_split_width_m both ways (no
+/// single object the gripper could take) with two notches at least notch_min_depth_m deep is
+/// cut along the shortest line between two of them that leaves a third of its points or more
+/// on each side; the parts are cut again the same way. Returns how many cuts were made.
+int splitAtNotches(const CloudT& cloud, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                   const PerceptionOptions& o, std::vector<Segment>* segments) {
+  if (!(o.notch_split_width_m > 0)) return 0;
+  int cuts = 0;
+  for (std::size_t k = 0; k < segments->size(); ++k) {
+    Segment& s = (*segments)[k];
+    std::vector<cv::Point2f> flat;
+    for (const auto i : s.members) {
+      const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+      flat.emplace_back(static_cast<float>(p.dot(e1)), static_cast<float>(p.dot(e2)));
+    }
+    if (flat.size() < 3) continue;
+    const cv::RotatedRect r = cv::minAreaRect(flat);
+    if (std::min(r.size.width, r.size.height) <= o.notch_split_width_m) continue;
+    const auto cut = notchCut(flat, footprintNotches(flat, 0.004, o.notch_min_depth_m));
+    if (!cut) continue;
+    Segment left, right;
+    for (std::size_t m = 0; m < s.members.size(); ++m) {
+      Segment& side = (cut->b - cut->a).cross(flat[m] - cut->a) > 0 ? left : right;
+      side.members.push_back(s.members[m]);
+    }
+    for (Segment* part : {&left, &right}) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto i : part->members) c += cloud[i].getVector3fMap().cast<double>();
+      part->centroid = c / static_cast<double>(part->members.size());
+    }
+    s = std::move(left);
+    segments->push_back(std::move(right));
+    ++cuts;
+    --k;  // cut the left part again, if it has notches of its own
+  }
+  if (cuts > 0) sortByCentroid(segments);
+  return cuts;
+}
+
 /// Why a segment makes no object.
 enum class Drop { kNone, kImageBorder, kDegenerate, kThin, kTableEdge };
 
@@ -299,6 +407,44 @@ std::optional<std::pair<std::size_t, std::size_t>> wallToMerge(
   return best;
 }
 
+/// Whether `top` stands on `base`: starts where it ends (stack_tolerance_m) and rises above
+/// it, their footprints within wall_merge_gap_m of each other.
+bool standsOn(const SegmentShape& top, const SegmentShape& base, const PerceptionOptions& o) {
+  return top.min_height >= base.max_height - o.stack_tolerance_m &&
+         top.max_height > base.max_height + o.stack_tolerance_m &&
+         footprintGap(top.hull, base.hull) <= o.wall_merge_gap_m;
+}
+
+/// Two pieces of one stack's base to merge: an object on a larger one hides the middle of its
+/// top, and what is seen of the base's top can be two strips, one each side, unconnected. Two
+/// segments whose tops are at one height (within half stack_tolerance_m: one surface), on both
+/// of which one and the same segment stands, lying between them (the hull of the two covers
+/// half its footprint or more), are one base. nullopt when there are none.
+std::optional<std::pair<std::size_t, std::size_t>> basePiecesToMerge(
+    const std::vector<SegmentShape>& shapes, const PerceptionOptions& o) {
+  for (std::size_t a = 0; a < shapes.size(); ++a) {
+    for (std::size_t b = a + 1; b < shapes.size(); ++b) {
+      if (std::abs(shapes[a].max_height - shapes[b].max_height) > 0.5 * o.stack_tolerance_m) {
+        continue;
+      }
+      std::vector<cv::Point2f> both = shapes[a].hull, joint;
+      both.insert(both.end(), shapes[b].hull.begin(), shapes[b].hull.end());
+      cv::convexHull(both, joint);
+      for (std::size_t c = 0; c < shapes.size(); ++c) {
+        if (c == a || c == b || !standsOn(shapes[c], shapes[a], o) ||
+            !standsOn(shapes[c], shapes[b], o)) {
+          continue;
+        }
+        const std::vector<cv::Point2f> covered = overlapPolygon(shapes[c].hull, joint);
+        if (!covered.empty() && std::abs(signedArea(covered)) >= 0.5 * shapes[c].area) {
+          return std::make_pair(a, b);
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 int mergeOverlappingSegments(const CloudT& cloud, const TablePlane& table,
                              const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                              const PerceptionOptions& o, std::vector<Segment>* segments) {
@@ -322,6 +468,12 @@ int mergeOverlappingSegments(const CloudT& cloud, const TablePlane& table,
     mergeInto(into, gone, cloud, table, e1, e2, segments, &shapes);
     ++merges;
   }
+  while (o.merge_stack_base) {
+    const auto pieces = basePiecesToMerge(shapes, o);
+    if (!pieces) break;
+    mergeInto(pieces->first, pieces->second, cloud, table, e1, e2, segments, &shapes);
+    ++merges;
+  }
   if (merges > 0) sortByCentroid(segments);
   return merges;
 }
@@ -341,6 +493,7 @@ ModelStage modelStage(const SegmentStage& segments, const TableStage& table,
   std::vector<Segment> kept = collectSegments(candidates, segments.label, o);
   out.candidate_object.assign(candidates.size(), -1);
   out.merged = mergeOverlappingSegments(candidates, table.table, table.e1, table.e2, o, &kept);
+  out.notch_cuts = splitAtNotches(candidates, table.e1, table.e2, o, &kept);
   for (const auto& s : kept) {
     std::vector<Eigen::Vector3d> pts;
     std::optional<ObjectModel> model;

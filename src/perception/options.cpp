@@ -63,6 +63,9 @@ const std::vector<NamedField>& fields() {
       {"stack_tolerance_m", &O::stack_tolerance_m},
       {"wall_max_width_m", &O::wall_max_width_m},
       {"wall_merge_gap_m", &O::wall_merge_gap_m},
+      {"merge_stack_base", &O::merge_stack_base},
+      {"notch_split_width_m", &O::notch_split_width_m},
+      {"notch_min_depth_m", &O::notch_min_depth_m},
 
       {"table_edge_margin_m", &O::table_edge_margin_m},
       {"image_border_px", &O::image_border_px},
@@ -167,6 +170,10 @@ void PerceptionOptions::validate() const {
           wall_max_width_m);
   require(wall_merge_gap_m >= 0 && wall_merge_gap_m < 1,
           "wall_merge_gap_m must be in [0, 1) m (0: never merge)", wall_merge_gap_m);
+  require(notch_split_width_m >= 0 && notch_split_width_m < 1,
+          "notch_split_width_m must be in [0, 1) m (0: never cut)", notch_split_width_m);
+  require(notch_min_depth_m > 0 && notch_min_depth_m < 1, "notch_min_depth_m must be in (0, 1) m",
+          notch_min_depth_m);
   require(table_edge_margin_m >= 0 && table_edge_margin_m < 1,
           "table_edge_margin_m must be in [0, 1) m", table_edge_margin_m);
 }

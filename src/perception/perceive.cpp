@@ -57,6 +57,7 @@ std::string summary(const PerceptionResult& result, const stages::TableStage& ta
          (m.degenerate > 0 ? ", " + std::to_string(m.degenerate) + " degenerate segments dropped"
                            : "") +
          (m.merged > 0 ? ", " + std::to_string(m.merged) + " segments merged" : "") +
+         (m.notch_cuts > 0 ? ", " + std::to_string(m.notch_cuts) + " cut between notches" : "") +
          (m.thin > 0 ? ", " + std::to_string(m.thin) + " thin segments dropped" : "") +
          (m.cut > 0 ? ", " + std::to_string(m.cut) + " segments at the table's edge dropped" : "") +
          (m.clipped > 0 ? ", " + std::to_string(m.clipped) + " segments at the image's edge dropped"

@@ -136,6 +136,7 @@ struct ModelStage {
   std::vector<std::vector<Eigen::Vector3d>> object_points;  ///< each object's segment points
   std::vector<int> candidate_object;  ///< object index of every candidate, -1 for none
   int merged = 0;                     ///< merges of overlapping segments
+  int notch_cuts = 0;                 ///< cuts of too-wide segments between footprint notches
   int degenerate = 0;                 ///< segments without a model
   int thin = 0;                       ///< narrower than min_object_width_m
   int cut = 0;                        ///< closer than table_edge_margin_m to the table's outline

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/perception/cloud.hpp"
 
 namespace tableclear::pipeline {
 namespace {
@@ -57,6 +58,52 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
   out.table = std::move(r.table);
   out.objects = std::move(r.objects);
   return out;
+}
+
+/// How many perceived objects are wider than the gripper opens, both ways: they may be several
+/// objects seen as one (LoopOptions::look_again, geometry's ambiguous rule).
+std::size_t widerThanTheGripper(const std::vector<ObjectModel>& objects,
+                                const LoopOptions& options) {
+  const double wide = options.state.gripper.opening_m + options.state.ambiguous_width_margin_m;
+  return static_cast<std::size_t>(std::count_if(
+      objects.begin(), objects.end(),
+      [wide](const ObjectModel& m) { return m.box.size.x() > wide && m.box.size.y() > wide; }));
+}
+
+/// The auxiliary look-again (LoopOptions::look_again): when the first view has a segment that
+/// may be several objects and the environment has a second view, both views fused, perceived
+/// again; `seen` becomes that view when perception succeeds on it.
+LookAgain lookAgain(Environment& env, const LoopOptions& options, const DepthFrame& first,
+                    PerceivedView* seen) {
+  LookAgain look;
+  if (!options.look_again || options.perception_source != PerceptionSource::kPointCloud ||
+      seen->status != perception::PerceptionStatus::kOk) {
+    return look;
+  }
+  look.ambiguous_before = widerThanTheGripper(seen->objects, options);
+  if (look.ambiguous_before == 0) return look;
+  const auto t0 = Clock::now();
+  const std::optional<DepthFrame> second = env.observeAgain();
+  if (!second) return look;
+  look.taken = true;
+  look.objects_before = seen->objects.size();
+  look.points = static_cast<std::size_t>(std::count_if(
+      second->depth_m.begin(), second->depth_m.end(), [](float d) { return std::isfinite(d); }));
+  const perception::Cloud fused =
+      perception::fuseViews({&first, &*second}, std::max(1, options.perception.decimation));
+  perception::PerceptionInput input;
+  input.cloud = &fused;
+  input.frame = perception::FrameSource::kScene;
+  perception::PerceptionResult r = perception::perceive(input, options.perception);
+  if (r.status == perception::PerceptionStatus::kOk) {
+    seen->message = r.message + " (two views fused)";
+    seen->table = std::move(r.table);
+    seen->objects = std::move(r.objects);
+  }
+  look.objects_after = seen->objects.size();
+  look.ambiguous_after = widerThanTheGripper(seen->objects, options);
+  look.ms = msSince(t0);
+  return look;
 }
 
 /// The record of an iteration that planned, from its view and decision.
@@ -233,6 +280,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   const double observe_ms = msSince(t0);
   t0 = Clock::now();
   PerceivedView seen = perceiveObservation(env_, options_, frame);
+  const LookAgain look = lookAgain(env_, options_, frame, &seen);
   const double perception_ms = msSince(t0);
 
   // --- stop rule, part 1
@@ -260,6 +308,8 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   IterationRecord rec = recordOf(memory_.iteration, std::move(seen), std::move(decision), options_);
   rec.times.observe_ms = observe_ms;
   rec.times.perception_ms = perception_ms;
+  rec.look_again = look;
+  run_.looks_again += look.taken ? 1 : 0;
   run_.dropped_from_goal = rec.dropped_from_goal;
   run_.backtracks += static_cast<int>(rec.backtracks.size());
   if (!action) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/motion/trajectory.hpp"
 
@@ -122,8 +124,38 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
 
 SimEnvironment::SimEnvironment(const Scene& scene, const sim::SimOptions& options,
                                DepthNoiseOptions noise)
-    : world_(scene, withNoise(options, noise)) {
+    : world_(scene, withNoise(options, noise)),
+      second_camera_(turnedCamera(scene.camera, 0.5 * EIGEN_PI)),
+      noise_(noise) {
   for (const auto& o : world_.objects()) placements_.push_back(o.placement);
+}
+
+Camera turnedCamera(const Camera& camera, double angle_rad) {
+  Camera turned = camera;
+  const Eigen::Vector2d offset = camera.xyz.head<2>() - camera.look_at.head<2>();
+  turned.xyz.head<2>() =
+      camera.look_at.head<2>() + Eigen::Rotation2Dd(angle_rad).toRotationMatrix() * offset;
+  return turned;
+}
+
+std::optional<DepthFrame> SimEnvironment::observeAgain() {
+  if (!second_camera_) return std::nullopt;
+  sim::ViewCamera view;
+  view.optical_to_scene = cameraPose(*second_camera_);
+  view.width = second_camera_->width;
+  view.height = second_camera_->height;
+  view.fovy_deg = second_camera_->fovy_deg;
+  DepthFrame frame;
+  sim::RgbImage rgb;
+  world_.renderView(view, &frame, &rgb);  // exact depth: the sensor's noise is added here
+  frame.rgb = std::move(rgb.rgb);
+  if (noise_.enabled) {
+    DepthNoiseOptions noise = noise_;
+    noise.seed += 0x9E3779B9u + second_views_;  // a sequence of its own, apart from observe()'s
+    applyDepthNoise(frame, noise);
+  }
+  ++second_views_;
+  return frame;
 }
 
 DepthFrame SimEnvironment::observe() {

@@ -162,6 +162,14 @@ std::string traceLine(const IterationRecord& r) {
                           {"why", b.reason}});
   j["backtracks"] = backtracks;
   j["dropped_from_goal"] = names(r.dropped_from_goal);
+  if (r.look_again.taken) {
+    j["look_again"] = {{"objects_before", r.look_again.objects_before},
+                       {"ambiguous_before", r.look_again.ambiguous_before},
+                       {"objects_after", r.look_again.objects_after},
+                       {"ambiguous_after", r.look_again.ambiguous_after},
+                       {"second_view_points", r.look_again.points},
+                       {"ms", r.look_again.ms}};
+  }
   if (!r.revisits.empty()) {
     j["cycle"] = {{"repeats_iterations", r.revisits},
                   {"barred_pushes", names(r.barred_pushes)},
@@ -245,6 +253,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["actions"] = run.actions;
   j["pushes"] = run.pushes;
   if (run.singulations > 0) j["singulations"] = run.singulations;
+  if (run.looks_again > 0) j["looks_again"] = run.looks_again;
   j["grasps"] = run.grasps;
   j["failed_grasps"] = run.failed_grasps;
   j["backtracks"] = run.backtracks;

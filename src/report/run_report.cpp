@@ -382,6 +382,14 @@ void RunReport::addIteration(const pipeline::IterationRecord& r) {
       r.observed_points, perception::perceptionStatusName(r.perception_status), r.objects.size(),
       r.rung, r.grasp_clearance_m, r.path_blocks_push ? "" : ", pushes may shove others",
       r.gripper_path_blocks_push ? ", gripper path blocks pushes" : "");
+  if (r.look_again.taken) {
+    body += fmt::format(
+        "<p class=\"look-again\">looked again: {} of {} objects wider than the gripper opens in "
+        "the first view; the second view ({} depth points) fused with it gives {} objects, {} "
+        "that wide ({:.0f} ms)</p>\n",
+        r.look_again.ambiguous_before, r.look_again.objects_before, r.look_again.points,
+        r.look_again.objects_after, r.look_again.ambiguous_after, r.look_again.ms);
+  }
   body += fmt::format("<p>facts: {} on, {} block_grasp, {} block_push</p>\n", s.on.size(),
                       s.block_grasp.size(), s.block_push.size());
   std::string plan_text;
@@ -460,6 +468,8 @@ std::string RunReport::html() const {
     row("pushes", "pushes", std::to_string(run_.pushes));
     if (run_.singulations > 0)
       row("singulations", "singulation pushes", std::to_string(run_.singulations));
+    if (run_.looks_again > 0)
+      row("looks_again", "looked again (second view)", std::to_string(run_.looks_again));
     row("grasps", "grasps", std::to_string(run_.grasps));
     row("failed_grasps", "failed grasps", std::to_string(run_.failed_grasps));
     row("backtracks", "backtracks", std::to_string(run_.backtracks));

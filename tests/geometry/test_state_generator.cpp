@@ -12,8 +12,8 @@
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
-#include "tableclear/symbolic/planner.hpp"
 #include "tableclear/geometry/waypoints.hpp"
+#include "tableclear/symbolic/planner.hpp"
 
 namespace tableclear::geometry {
 namespace {
@@ -462,6 +462,8 @@ TEST(StateGenerator, BoxesSideBySideOfDifferentHeightsStandOnTheTable) {
   const auto g = generate(sceneOf(
       {box("low", 0.6, 0.0, {0.06, 0.06, 0.04}), box("tall", 0.6, 0.06, {0.06, 0.06, 0.12})}));
   EXPECT_TRUE(g.on().empty());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Ambiguous segments and the singulation push (issue 17). A single 10 × 9 cm box stands in for
 // the segment perception makes of two touching 5 × 9 cm boxes (ground truth models each scene

@@ -700,6 +700,45 @@ TEST(Perception, TallObjectsSeenObliquelyAreOneSegmentEach) {
   }
 }
 
+TEST(Perception, TouchingBoxesOfOneColourAndHeightAreCutBetweenTheNotchesOfTheirFootprint) {
+  // Two 5 × 9 × 6 cm boxes of one colour touching along their 9 cm sides, one 2 cm further
+  // along than the other: coplanar tops that neither LCCP nor colour can cut, but the joint
+  // footprint has a notch either side of the seam.
+  using test::box;
+  const Scene scene = test::sceneOf(
+      {box("a", 0.575, 0.14, {0.05, 0.09, 0.06}), box("b", 0.625, 0.16, {0.05, 0.09, 0.06})});
+  const PerfectPerceptionResult truth = perceiveGroundTruth(scene);
+  const Camera overhead = test::overheadCamera();
+  for (const Camera* camera : {static_cast<const Camera*>(nullptr), &overhead}) {
+    for (std::uint32_t seed : {1u, 2u}) {
+      const PerceptionResult seen = perceiveFrom(scene, camera, seed);
+      EXPECT_EQ(seen.objects.size(), 2u) << seen.message;
+      for (const auto& t : truth.models) EXPECT_GE(bestMatch(t, seen).second, 0.5) << t.name;
+    }
+  }
+  // Aligned, there is no notch: one segment, wider than the gripper opens (the loop singulates
+  // it, tests/pipeline/test_singulation.cpp).
+  const Scene aligned = test::sceneOf(
+      {box("a", 0.575, 0.15, {0.05, 0.09, 0.06}), box("b", 0.625, 0.15, {0.05, 0.09, 0.06})});
+  EXPECT_EQ(perceiveFrom(aligned, nullptr, 1).objects.size(), 1u);
+}
+
+TEST(Perception, TheBaseOfAStackSeenOnBothSidesOfWhatStandsOnItIsOneObject) {
+  // A 5 cm wide box across the middle of a 12 × 12 cm base: what is seen of the base's top is
+  // two strips, unconnected.
+  using test::box;
+  const Scene scene = test::sceneOf({box("base", 0.6, 0.0, {0.12, 0.12, 0.05}),
+                                     box("top", 0.6, 0.0, {0.05, 0.14, 0.05}, 0.0, 0.05)});
+  const Camera overhead = test::overheadCamera();
+  for (const Camera* camera : {static_cast<const Camera*>(nullptr), &overhead}) {
+    for (std::uint32_t seed : {1u, 2u}) {
+      const PerceptionResult seen = perceiveFrom(scene, camera, seed);
+      EXPECT_EQ(seen.objects.size(), 2u)
+          << (camera ? "overhead" : "oblique") << ": " << seen.message;
+    }
+  }
+}
+
 TEST(Perception, ABoxLeaningOnALowerOneIsOnItSeenObliquely) {
   // Issue 17's case: 6 × 15 × 7 cm tilted 30°, one edge on a 6 cm tall box, one on the table.
   const double tilt = 30.0 * M_PI / 180.0, y0 = -0.08, h = 0.06;

@@ -65,6 +65,15 @@ TEST(Singulation, TouchingSameColourBoxesAreSingulatedThenCleared) {
   ASSERT_EQ(first.objects.size(), 1u) << r.trace;
   EXPECT_GT(first.geometry[0].grasp.width_m, 0.07) << r.trace;
   EXPECT_TRUE(first.geometry[0].ambiguous) << r.trace;
+  // Before singulating, the loop looked again (LoopOptions::look_again): the second camera,
+  // from the side, fused with the first, cannot split two flush boxes of one colour either.
+  EXPECT_TRUE(first.look_again.taken) << r.trace;
+  EXPECT_EQ(first.look_again.ambiguous_before, 1u);
+  EXPECT_EQ(first.look_again.objects_after, 1u);
+  EXPECT_GT(first.look_again.points, 100000u);
+  EXPECT_NE(r.trace.find("\"look_again\""), std::string::npos);
+  EXPECT_GE(r.result.looks_again, 1);
+  EXPECT_NE(r.summary.find("\"looks_again\""), std::string::npos);
   ASSERT_TRUE(first.action.has_value());
   EXPECT_EQ(first.action->kind, symbolic::Action::Kind::kSingulate) << r.trace;
   EXPECT_EQ(first.action_text, "(singulate o0)");

@@ -49,4 +49,13 @@ Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics,
 /// The virtual camera's frame as an organised cloud in the camera optical frame.
 Cloud cloudFromDepthFrame(const DepthFrame& frame);
 
+/// Several views of one scene fused into one unorganised cloud in the scene frame (each frame
+/// moved by its camera_to_scene), for perceive() with FrameSource::kScene: the auxiliary
+/// "look again" of the loop, where a second camera sees what the first could not separate.
+/// Each image keeps every `decimation`-th pixel of every `decimation`-th row (as
+/// PerceptionOptions::decimation does for one organised view, which an unorganised cloud no
+/// longer gets); points without depth are left out. Colour is kept where every frame has it.
+/// 	hrows std::invalid_argument when decimation < 1.
+Cloud fuseViews(const std::vector<const DepthFrame*>& frames, int decimation);
+
 }  // namespace tableclear::perception

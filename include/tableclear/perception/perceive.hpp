@@ -134,6 +134,18 @@ struct PerceptionOptions {
   /// bottles and cartons 25 cm tall otherwise came out as a top and a separate side.
   double wall_max_width_m = 0.03;
   double wall_merge_gap_m = 0.015;  ///< 0 = walls are never merged
+  /// What is seen of a stack's base around the object on it can be two strips, unconnected:
+  /// two segments whose tops are at one height (stack_tolerance_m) and on both of which the
+  /// same segment stands (its footprint within wall_merge_gap_m of theirs) are merged.
+  bool merge_stack_base = true;
+  /// Touching objects of one colour and height are one segment that neither LCCP nor colour
+  /// can cut; where they are not aligned, their joint footprint has a notch on either side of
+  /// the seam (the table contact outline). A segment wider than this both ways (no single
+  /// object the gripper could take) with two notches at least notch_min_depth_m deep is cut
+  /// along the shortest line between two of them that leaves at least a third of its points on
+  /// each side, and its parts again. 0 = never.
+  double notch_split_width_m = 0.07;
+  double notch_min_depth_m = 0.008;
   /// Objects whose footprint comes closer than this to the table outline are dropped: they are
   /// at the edge of the table or of the view, seen in part, or stand beside the table (walls,
   /// furniture) rather than on it (0 = keep them).

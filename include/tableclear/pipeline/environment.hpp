@@ -60,6 +60,11 @@ class Environment {
   virtual ~Environment() = default;
   /// A depth image of the table now (camera_to_scene set), the arm out of view.
   virtual DepthFrame observe() = 0;
+  /// A second view of the table now, from another viewpoint (a second fixed camera, or one on
+  /// the wrist), for what the first view cannot separate: the loop's auxiliary "look again"
+  /// (loop.hpp), fused with observe()'s frame before segmenting. nullopt (the default): the
+  /// environment has no second view.
+  virtual std::optional<DepthFrame> observeAgain() { return std::nullopt; }
   /// The objects still on the table, from ground truth (a simulator knows it; a real robot
   /// returns nullopt). Used for the `ground_truth` perception source and for the stop rule.
   virtual std::optional<Scene> groundTruth() const { return std::nullopt; }

@@ -130,6 +130,15 @@ struct LoopOptions {
   /// geometry::dropAmbiguity), so the stop can be nothing_actionable. 0 = no singulation
   /// (state generation as DESIGN.md). Grasp-only (and allow_pushes false) allows none.
   int max_singulations = 2;
+  /// The thesis's auxiliary "look again" (§7: "an auxiliary action that allows to grab
+  /// another image"): when a perceived segment is wider than the gripper opens (both box
+  /// extents above opening_m + ambiguous_width_margin_m: it may be several objects) and the
+  /// environment has a second view (Environment::observeAgain), that view is fused with the
+  /// first (perception::fuseViews) and the iteration perceives and plans on both. Once per
+  /// iteration, before planning; it costs a frame and a perception, and no motion. A
+  /// segment the second view cannot split either is then singulated. Point-cloud perception
+  /// only.
+  bool look_again = true;
   /// A segment is "at the place" of an earlier singulation when its box extents on the table
   /// are each within this of the singulated segment's and its centroid within the
   /// singulation's push length plus this of where that segment was (a single object pushed

@@ -46,9 +46,23 @@ struct StageTimes {
 };
 
 /// Everything one iteration saw, decided and did (one line of trace.jsonl).
+/// The auxiliary "look again" of an iteration (LoopOptions::look_again): a second view fused
+/// with the first before segmenting, because the first showed a segment that may be several
+/// objects.
+struct LookAgain {
+  bool taken = false;
+  std::size_t objects_before = 0;    ///< in the first view alone
+  std::size_t ambiguous_before = 0;  ///< of them, wider than the gripper opens
+  std::size_t objects_after = 0;     ///< in the fused views (the ones planned on)
+  std::size_t ambiguous_after = 0;
+  std::size_t points = 0;  ///< finite depth pixels of the second view
+  double ms = 0.0;         ///< observing and perceiving again
+};
+
 struct IterationRecord {
   int iteration = 0;                ///< from 1
   std::size_t observed_points = 0;  ///< finite depth pixels
+  LookAgain look_again;
   perception::PerceptionStatus perception_status = perception::PerceptionStatus::kOk;
   std::vector<ObjectModel> objects;  ///< perceived, named o0, o1, … (or ground-truth names)
   symbolic::State
@@ -86,6 +100,7 @@ struct RunResult {
   int actions = 0;
   int pushes = 0;
   int singulations = 0;  ///< singulation pushes (issue 17), not counted in `pushes`
+  int looks_again = 0;   ///< iterations that looked again (LoopOptions::look_again)
   int grasps = 0;
   int failed_grasps = 0;  ///< grasps after which the object was not in the bin
   int backtracks = 0;

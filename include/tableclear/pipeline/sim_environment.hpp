@@ -26,6 +26,14 @@ class SimEnvironment : public Environment {
   SimEnvironment(const Scene& scene, const sim::SimOptions& options, DepthNoiseOptions noise);
 
   DepthFrame observe() override;
+  /// The second camera's frame (secondCamera()), with the same noise model on its own seed
+  /// sequence; nullopt when it is turned off.
+  std::optional<DepthFrame> observeAgain() override;
+  /// The second fixed camera of observeAgain(). Default: the scene camera turned 90° about the
+  /// vertical through the point it looks at (counter-clockwise seen from above), at the same
+  /// height — it sees from the side what the first sees from the front. nullopt: none.
+  const std::optional<Camera>& secondCamera() const { return second_camera_; }
+  void setSecondCamera(std::optional<Camera> camera) { second_camera_ = std::move(camera); }
   std::optional<Scene> groundTruth() const override { return world_.currentScene(); }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
@@ -47,6 +55,12 @@ class SimEnvironment : public Environment {
   sim::World world_;
   std::vector<sim::Placement> placements_;  ///< per scene object, after the last action
   std::optional<sim::RgbImage> action_snapshot_;
+  std::optional<Camera> second_camera_;
+  DepthNoiseOptions noise_;
+  std::uint32_t second_views_ = 0;  ///< second-camera frames so far (their noise seeds)
 };
+
+/// The scene camera turned `angle_rad` about the vertical through its look_at point.
+Camera turnedCamera(const Camera& camera, double angle_rad);
 
 }  // namespace tableclear::pipeline
