@@ -60,7 +60,8 @@ tableclear_test(test_pipeline
   LIBS tableclear_pipeline)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp
-  LIBS tableclear_perception tableclear_geometry tableclear_core nlohmann_json::nlohmann_json)
+  LIBS tableclear_perception_evaluation tableclear_perception tableclear_geometry tableclear_core
+    nlohmann_json::nlohmann_json)
 add_dependencies(test_perception tableclear)
 tableclear_test(test_evaluation
   SOURCES perception/test_evaluation.cpp

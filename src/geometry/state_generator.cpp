@@ -17,6 +17,12 @@
 #include <Eigen/Cholesky>
 
 namespace tableclear::geometry {
+
+bool widerThanTheGripper(const ObjectModel& model, const StateOptions& o) {
+  const double wide = o.gripper.opening_m + o.ambiguous_width_margin_m;
+  return model.box.size.x() > wide && model.box.size.y() > wide;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -643,8 +649,7 @@ PushInfo evaluatePush(const Workspace& ws, int a, symbolic::DirectionId d,
 // The singulation push of an ambiguous segment (issue 17; state_generator.hpp).
 
 bool isAmbiguous(const ObjectModel& model, const GraspInfo& grasp, const StateOptions& o) {
-  const double wide = o.gripper.opening_m + o.ambiguous_width_margin_m;
-  return o.singulation && !grasp.fits && model.box.size.x() > wide && model.box.size.y() > wide;
+  return o.singulation && !grasp.fits && widerThanTheGripper(model, o);
 }
 
 /// Distance along axis1 from the segment's box centre to the inner boundary of an end part.

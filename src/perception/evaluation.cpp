@@ -141,14 +141,13 @@ double visibleFraction(const SceneRaycaster& caster, int object, const ObjectMod
   return static_cast<double>(seen) / static_cast<double>(total);
 }
 
-/// Facts as strings in ground-truth names (tests/perception/test_perception.cpp's factSet): a
-/// perceived push direction becomes the truth's closest direction.
+/// factStrings on a generated state.
 std::set<std::string> factSet(const std::vector<ObjectModel>& models,
-                              const geometry::StateResult& r, const std::vector<std::string>& names,
+                              const geometry::StateResult& r,
                               const std::vector<ObjectModel>* truth_models) {
   std::set<std::string> facts;
   const auto& s = r.state;
-  auto nm = [&](int i) { return names[static_cast<std::size_t>(i)]; };
+  auto nm = [&](int i) { return models[static_cast<std::size_t>(i)].name; };
   for (const auto& f : s.on) facts.insert("on " + nm(f.top) + " " + nm(f.bottom));
   for (const auto& f : s.block_grasp)
     facts.insert("block_grasp " + nm(f.blocker) + " " + nm(f.blocked));
@@ -174,20 +173,16 @@ void scoreFacts(const PerfectPerceptionResult& truth, const PerceptionResult& se
                 const std::vector<int>& match, const std::vector<bool>& hidden,
                 PerceptionScore* score) {
   std::vector<ObjectModel> t_models, s_models;
-  std::vector<std::string> names;
   for (std::size_t i = 0; i < truth.models.size(); ++i) {
     if (match[i] < 0 || hidden[i]) continue;
     t_models.push_back(truth.models[i]);
     ObjectModel p = seen.objects[static_cast<std::size_t>(match[i])];
     p.name = t_models.back().name;
     s_models.push_back(std::move(p));
-    names.push_back(t_models.back().name);
   }
   if (t_models.empty()) return;
-  const auto f_truth =
-      factSet(t_models, geometry::generateState(t_models, truth.table), names, nullptr);
-  const auto f_seen =
-      factSet(s_models, geometry::generateState(s_models, seen.table), names, &t_models);
+  const auto f_truth = factStrings(t_models, truth.table);
+  const auto f_seen = factStrings(s_models, seen.table, &t_models);
   std::set<std::string> all = f_truth;
   all.insert(f_seen.begin(), f_seen.end());
   for (const auto& f : all) {
@@ -246,6 +241,11 @@ void scoreSegmentation(const Overlaps& o, const std::vector<int>& match,
 }
 
 }  // namespace
+
+std::set<std::string> factStrings(const std::vector<ObjectModel>& models, const TablePlane& table,
+                                  const std::vector<ObjectModel>* directions_of) {
+  return factSet(models, geometry::generateState(models, table), directions_of);
+}
 
 void ScoreOptions::validate() const {
   auto require = [](bool ok, const std::string& what, double v) {

@@ -62,12 +62,12 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
 
 /// How many perceived objects are wider than the gripper opens, both ways: they may be several
 /// objects seen as one (LoopOptions::look_again, geometry's ambiguous rule).
-std::size_t widerThanTheGripper(const std::vector<ObjectModel>& objects,
-                                const LoopOptions& options) {
-  const double wide = options.state.gripper.opening_m + options.state.ambiguous_width_margin_m;
-  return static_cast<std::size_t>(std::count_if(
-      objects.begin(), objects.end(),
-      [wide](const ObjectModel& m) { return m.box.size.x() > wide && m.box.size.y() > wide; }));
+std::size_t countWiderThanTheGripper(const std::vector<ObjectModel>& objects,
+                                     const LoopOptions& options) {
+  return static_cast<std::size_t>(
+      std::count_if(objects.begin(), objects.end(), [&options](const ObjectModel& m) {
+        return geometry::widerThanTheGripper(m, options.state);
+      }));
 }
 
 /// The auxiliary look-again (LoopOptions::look_again): when the first view has a segment that
@@ -80,7 +80,7 @@ LookAgain lookAgain(Environment& env, const LoopOptions& options, const DepthFra
       seen->status != perception::PerceptionStatus::kOk) {
     return look;
   }
-  look.ambiguous_before = widerThanTheGripper(seen->objects, options);
+  look.ambiguous_before = countWiderThanTheGripper(seen->objects, options);
   if (look.ambiguous_before == 0) return look;
   const auto t0 = Clock::now();
   const std::optional<DepthFrame> second = env.observeAgain();
@@ -101,7 +101,7 @@ LookAgain lookAgain(Environment& env, const LoopOptions& options, const DepthFra
     seen->objects = std::move(r.objects);
   }
   look.objects_after = seen->objects.size();
-  look.ambiguous_after = widerThanTheGripper(seen->objects, options);
+  look.ambiguous_after = countWiderThanTheGripper(seen->objects, options);
   look.ms = msSince(t0);
   return look;
 }

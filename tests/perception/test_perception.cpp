@@ -26,6 +26,7 @@
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/perception/cloud.hpp"
+#include "tableclear/perception/evaluation.hpp"
 #include "tableclear/perception/perceive.hpp"
 
 namespace {
@@ -257,35 +258,6 @@ TEST(Perception, ThesisScenesGiveOneSegmentPerObject) {
   }
 }
 
-/// Facts as strings in ground-truth names; push directions of a perceived object are mapped to
-/// the ground-truth direction closest to them (the principal axes may come out in another order
-/// or sense from noisy points).
-std::set<std::string> factSet(const std::vector<ObjectModel>& models,
-                              const geometry::StateResult& r, const std::vector<std::string>& names,
-                              const std::vector<ObjectModel>* truth_models) {
-  std::set<std::string> facts;
-  const auto& s = r.state;
-  auto nm = [&](int i) { return names[static_cast<size_t>(i)]; };
-  for (const auto& f : s.on) facts.insert("on " + nm(f.top) + " " + nm(f.bottom));
-  for (const auto& f : s.block_grasp)
-    facts.insert("block_grasp " + nm(f.blocker) + " " + nm(f.blocked));
-  for (const auto& f : s.block_push) {
-    int dir = f.dir;
-    if (truth_models != nullptr) {
-      const Eigen::Vector3d v =
-          geometry::pushDirection(models[static_cast<size_t>(f.pushed)], f.dir);
-      double best = -2;
-      for (int d = 0; d < symbolic::kNumDirections; ++d) {
-        const double c =
-            v.dot(geometry::pushDirection((*truth_models)[static_cast<size_t>(f.pushed)], d));
-        if (c > best) best = c, dir = d;
-      }
-    }
-    facts.insert("block_push " + nm(f.blocker) + " " + nm(f.pushed) + " " + std::to_string(dir));
-  }
-  return facts;
-}
-
 TEST(Perception, FactsFromPerceivedObjectsAgreeWithGroundTruth) {
   size_t agree = 0, total = 0;
   for (const auto& name : kThesisScenes) {
@@ -294,19 +266,15 @@ TEST(Perception, FactsFromPerceivedObjectsAgreeWithGroundTruth) {
     // Perceived models in ground-truth order and names; unmatched truth objects are left out
     // of both sides (the previous test already fails for them).
     std::vector<ObjectModel> truth, seen;
-    std::vector<std::string> names;
     for (size_t i = 0; i < run.truth.models.size(); ++i) {
       if (run.match[i] < 0) continue;
       truth.push_back(run.truth.models[i]);
       ObjectModel p = run.seen.objects[static_cast<size_t>(run.match[i])];
       p.name = truth.back().name;
       seen.push_back(std::move(p));
-      names.push_back(truth.back().name);
     }
-    const auto r_truth = geometry::generateState(truth, run.truth.table);
-    const auto r_seen = geometry::generateState(seen, run.seen.table);
-    const auto f_truth = factSet(truth, r_truth, names, nullptr);
-    const auto f_seen = factSet(seen, r_seen, names, &truth);
+    const auto f_truth = perception::factStrings(truth, run.truth.table);
+    const auto f_seen = perception::factStrings(seen, run.seen.table, &truth);
     std::set<std::string> all = f_truth;
     all.insert(f_seen.begin(), f_seen.end());
     size_t scene_agree = 0;

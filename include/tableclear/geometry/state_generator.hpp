@@ -224,6 +224,11 @@ struct StateResult {
   StateTimings timings;
 };
 
+/// Both box extents of `model` above the gripper's opening + ambiguous_width_margin_m: no single
+/// object the gripper could take (the size part of the ambiguous rule above; the loop's
+/// look-again asks it too).
+bool widerThanTheGripper(const ObjectModel& model, const StateOptions& options);
+
 /// Unit push direction d (0..3) of a model: dir1 = +axis1, dir2 = −axis1, dir3 = +axis2,
 /// dir4 = −axis2.
 Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d);

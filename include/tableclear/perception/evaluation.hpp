@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,14 @@ PerceptionScore scorePerception(const Scene& truth, const PerceptionResult& seen
 /// scene is scored many times).
 PerceptionScore scorePerception(const Scene& truth, const PerfectPerceptionResult& truth_models,
                                 const PerceptionResult& seen, const ScoreOptions& options = {});
+
+/// The facts (on, block_grasp, block_push) geometry::generateState finds for `models` on
+/// `table`, as strings in the models' names ("on a b", "block_grasp a b", "block_push a b 2").
+/// With `directions_of` (ground-truth models matched one to one with `models`), a push
+/// direction of model i is written as the direction of directions_of[i] closest to it: the
+/// principal axes of perceived points may come out in another order or sense.
+std::set<std::string> factStrings(const std::vector<ObjectModel>& models, const TablePlane& table,
+                                  const std::vector<ObjectModel>* directions_of = nullptr);
 
 /// Intersection over union of two convex footprints seen from above (z ignored), exact: the same
 /// quantity footprintIoU() (core/footprint.hpp) rasterises. 0 when either has < 3 points.
