@@ -56,7 +56,7 @@ tableclear_test(test_reach
   LIBS tableclear_reach)
 tableclear_test(test_pipeline
   SOURCES pipeline/test_loop.cpp pipeline/test_decision.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
-    pipeline/test_run_arm.cpp pipeline/test_singulation.cpp
+    pipeline/test_run_arm.cpp pipeline/test_singulation.cpp pipeline/test_push_prediction.cpp
   LIBS tableclear_pipeline)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp

@@ -137,8 +137,12 @@ int runBench(const BenchArgs& args) {
       pipeline::runExperiment(scenes, options, [&progress](const pipeline::RunDone& done) {
         progress.done(
             done.error.empty()
-                ? fmt::format("{} {}: {}", done.scene->id, done.row->strategy,
-                              done.row->cleared ? "cleared" : done.row->stop)
+                ? fmt::format(
+                      "{} {}: {}", done.scene->id, done.row->strategy,
+                      !done.row->cleared ? done.row->stop
+                      : done.row->success
+                          ? "cleared, all in the bin"
+                          : fmt::format("cleared, but {} on the floor: failed", done.row->fell_off))
                 : fmt::format("{} {}: {}", done.scene->id, done.row->strategy, done.error));
       });
   const std::vector<pipeline::ExperimentRow>& rows = result.rows;
@@ -168,13 +172,23 @@ int runBench(const BenchArgs& args) {
   for (const auto& e : result.errors)
     fmt::print(stderr, "tableclear: internal error in run {}\n", e);
   if (!args.quiet) {
-    std::map<std::string, std::pair<int, int>> cleared;  // strategy → (cleared, runs)
+    struct Tally {
+      int success = 0, runs = 0, fell_off = 0, objects = 0;
+    };
+    std::map<std::string, Tally> tally;
     for (const auto& r : rows) {
-      cleared[r.strategy].first += r.cleared ? 1 : 0;
-      cleared[r.strategy].second += 1;
+      Tally& t = tally[r.strategy];
+      t.success += r.success ? 1 : 0;
+      t.runs += 1;
+      t.fell_off += r.fell_off;
+      t.objects += r.objects;
     }
     for (const auto& s : strategies) {
-      fmt::print("{:<11} cleared {:>4} of {:>4} scenes\n", s, cleared[s].first, cleared[s].second);
+      const Tally& t = tally[s];
+      fmt::print(
+          "{:<11} cleared {:>4} of {:>4} scenes with every object in the bin; {} of {} "
+          "objects on the floor\n",
+          s, t.success, t.runs, t.fell_off, t.objects);
     }
     fmt::print("{} runs in {}; wrote {}, results.md, completion.svg, actions.svg and runs/\n",
                rows.size(), duration(result.wall_s), (out / "results.csv").string());

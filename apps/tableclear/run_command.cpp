@@ -49,7 +49,7 @@ struct RunArgs {
 int exitCodeOf(const pipeline::RunResult& run) {
   switch (run.stop) {
     case pipeline::StopReason::kCleared:
-      return static_cast<int>(ExitCode::kOk);
+      return static_cast<int>(run.success ? ExitCode::kOk : ExitCode::kObjectsFell);
     case pipeline::StopReason::kNothingActionable:
       return static_cast<int>(ExitCode::kNoSolution);
     case pipeline::StopReason::kNoProgress:
@@ -181,8 +181,9 @@ int runRun(const RunArgs& args) {
         "\n{}: {} of {} objects removed in {} actions ({} pushes, {}{} grasps, {} failed), {} "
         "backtracks, "
         "{} iterations{}\n",
-        run.cleared ? "CLEARED"
-                    : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
+        run.success   ? "CLEARED"
+        : run.cleared ? fmt::format("FAILED: {} fell on the floor", run.fell_off_table.size())
+                      : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
         run.removed.size(), scene.objects.size(), run.actions, run.pushes,
         run.singulations > 0 ? fmt::format("{} singulations, ", run.singulations) : "", run.grasps,
         run.failed_grasps, run.backtracks, run.iterations,

@@ -121,15 +121,29 @@ struct RungTry {
   double ik_ms = 0.0;
 };
 
+geometry::StateOptions rungStateOptions(const geometry::StateOptions& base_state,
+                                        const LoopOptions& options, std::size_t rung) {
+  geometry::StateOptions state_options = base_state;
+  state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
+  state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
+  state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+  return state_options;
+}
+
+reach::ReachOptions rungReachOptions(const LoopOptions& options, std::size_t rung) {
+  reach::ReachOptions reach = options.reach;
+  reach.motion.push_may_shove = !options.ladder[rung].gripper_path_blocks_push;
+  reach.motion.grasp_may_touch =
+      options.ladder[rung].grasp_clearance_m < options.ladder.front().grasp_clearance_m;
+  return reach;
+}
+
 RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
                 const kinematics::RobotModel& robot, const LoopOptions& options,
                 const geometry::StateOptions& base_state, std::size_t rung,
                 const std::vector<BarredPush>& barred) {
   RungTry t;
-  geometry::StateOptions state_options = base_state;
-  state_options.grasp_clearance_m = options.ladder[rung].grasp_clearance_m;
-  state_options.path_blocks_push = options.ladder[rung].path_blocks_push;
-  state_options.gripper_path_blocks_push = options.ladder[rung].gripper_path_blocks_push;
+  const geometry::StateOptions state_options = rungStateOptions(base_state, options, rung);
   auto t0 = Clock::now();
   t.state = geometry::generateState(view.objects, view.table, state_options);
   const bool pushes_allowed = options.allow_pushes && options.strategy != Strategy::kGraspOnly;
@@ -139,11 +153,8 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
   dropBlockersOfInfeasiblePushes(t.state.state);
   t.state_ms = msSince(t0);
 
-  reach::ReachOptions reach = options.reach;
-  reach.motion.push_may_shove = !options.ladder[rung].gripper_path_blocks_push;
-  reach.motion.grasp_may_touch =
-      options.ladder[rung].grasp_clearance_m < options.ladder.front().grasp_clearance_m;
-  reach::ArmOracle oracle(robot, t.state, view.table, reach, view.objects, view.arm_q);
+  reach::ArmOracle oracle(robot, t.state, view.table, rungReachOptions(options, rung), view.objects,
+                          view.arm_q);
   t0 = Clock::now();
   if (options.strategy == Strategy::kReactive) {
     ReactiveOptions reactive;
@@ -185,7 +196,58 @@ void setAction(const PerceivedView& view, const LoopOptions& options, Decision& 
   }
 }
 
+/// The lookahead (LoopOptions::prediction) on the accepted rung's state: when it chooses
+/// another first action, that action's reach replaces the plan's, and the plan becomes the
+/// choice followed by the symbolic plan from the state after it.
+void lookAhead(const PerceivedView& view, const LoopMemory& memory,
+               const kinematics::RobotModel& robot, const LoopOptions& options,
+               const geometry::StateOptions& base_state, Decision& d) {
+  const auto rung = static_cast<std::size_t>(d.rung);
+  geometry::StateOptions state_options = rungStateOptions(base_state, options, rung);
+  // A predicted object is lost from view where perception would drop it (cut by the image's
+  // border), not where a push is refused (the border plus a slack for sliding).
+  if (state_options.in_view)
+    state_options.in_view = inView(view, options.perception.image_border_px);
+  reach::ArmOracle oracle(robot, d.state, view.table, rungReachOptions(options, rung), view.objects,
+                          view.arm_q);
+  const symbolic::State& s = d.planned.state;
+  const ReachCheck reachable = [&oracle, &s](const symbolic::Action& a) {
+    std::string why;
+    return oracle.reachable(s, a, &why);
+  };
+  const std::uint32_t seed = options.prediction.seed * 2246822519u + options.seed * 3266489917u +
+                             static_cast<std::uint32_t>(memory.iteration);
+  d.lookahead =
+      lookahead(view.objects, view.table, d.state, s, state_options, options.reach.waypoints,
+                d.planned.result.plan.front(), options.prediction, seed, reachable);
+  d.reachability_ms += oracle.ikTimeMs();
+  d.lookahead.ms -= oracle.ikTimeMs();
+  if (!d.lookahead.changed) return;
+  const symbolic::Action chosen =
+      d.lookahead.candidates[static_cast<std::size_t>(d.lookahead.chosen)].action;
+  symbolic::State after = s;
+  symbolic::applyAction(after, chosen);
+  const symbolic::PlanResult rest = symbolic::plan(after, options.planning.planner);
+  symbolic::PlanResult& plan = d.planned.result;
+  plan.plan = {chosen};
+  plan.cost = symbolic::actionCost(chosen, s);
+  if (rest.status == symbolic::PlanStatus::kSolved) {
+    plan.plan.insert(plan.plan.end(), rest.plan.begin(), rest.plan.end());
+    plan.cost += rest.cost;
+  }
+  d.checked_joints = oracle.last().joints;
+  d.motion = oracle.last();
+}
+
 }  // namespace
+
+std::function<bool(const Eigen::Vector3d&)> inView(const PerceivedView& view, int border_px) {
+  if (!view.intrinsics) return {};
+  return [intrinsics = *view.intrinsics, border = static_cast<double>(border_px),
+          to_camera = view.camera_to_scene.inverse()](const Eigen::Vector3d& p) {
+    return intrinsics.projectsInside(to_camera * p, border);
+  };
+}
 
 int singulationsAt(const LoopMemory& memory, const ObjectModel& segment,
                    const LoopOptions& options) {
@@ -240,11 +302,7 @@ geometry::StateOptions viewStateOptions(const PerceivedView& view,
   geometry::StateOptions s = options.state;
   if (options.push_view_border_px > 0 &&
       options.perception_source == PerceptionSource::kPointCloud && view.intrinsics) {
-    s.in_view = [intrinsics = *view.intrinsics,
-                 border = static_cast<double>(options.push_view_border_px),
-                 to_camera = view.camera_to_scene.inverse()](const Eigen::Vector3d& p) {
-      return intrinsics.projectsInside(to_camera * p, border);
-    };
+    s.in_view = inView(view, options.push_view_border_px);
   }
   s.width_tolerance_m = std::max(s.width_tolerance_m, options.grasp_width_tolerance_m);
   s.singulation = s.singulation || options.max_singulations > 0;
@@ -306,6 +364,10 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
   for (auto o : d.planned.uncleared)
     d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
   std::sort(d.dropped_from_goal.begin(), d.dropped_from_goal.end());
+  if (has_action && options.prediction.enabled && options.strategy == Strategy::kPlanner &&
+      options.allow_pushes) {
+    lookAhead(view, memory, robot, options, base_state, d);
+  }
   if (has_action) setAction(view, options, d);
   return d;
 }

@@ -53,6 +53,7 @@ ExperimentRow rowOf(const Scene& scene, Strategy strategy, const RunResult& run)
   row.strategy = strategyName(strategy);
   row.objects = static_cast<int>(scene.objects.size());
   row.cleared = run.cleared;
+  row.success = run.success;
   row.actions = run.actions;
   row.pushes = run.pushes;
   row.grasps = run.grasps;
@@ -65,6 +66,9 @@ ExperimentRow rowOf(const Scene& scene, Strategy strategy, const RunResult& run)
   row.state_s = run.times.state_ms / 1000.0;
   row.planning_s = run.times.planning_ms / 1000.0;
   row.reachability_s = run.times.reachability_ms / 1000.0;
+  row.prediction_s = run.times.prediction_ms / 1000.0;
+  row.pushes_predicted = run.pushes_predicted;
+  row.first_actions_changed = run.first_actions_changed;
   row.execution_sim_s = run.times.execution_sim_s;
   row.stop = stopReasonName(run.stop);
   return row;

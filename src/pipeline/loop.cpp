@@ -117,6 +117,8 @@ IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d,
   rec.times.state_ms = d.state_ms;
   rec.times.planning_ms = d.planning_ms;
   rec.times.reachability_ms = d.reachability_ms;
+  rec.times.prediction_ms = d.lookahead.ms;
+  rec.lookahead = std::move(d.lookahead);
   rec.rung = d.rung;
   const LoopOptions::Rung& rung = options.ladder[static_cast<std::size_t>(d.rung)];
   rec.grasp_clearance_m = rung.grasp_clearance_m;
@@ -223,6 +225,7 @@ void LoopOptions::validate() const {
   if (perception_source == PerceptionSource::kPointCloud) perception.validate();
   ground_truth_perception.validate();
   reach.ik.validate();
+  prediction.validate();
 }
 
 MotionStats& MotionStats::operator+=(const MotionStats& o) {
@@ -244,6 +247,7 @@ StageTimes& StageTimes::operator+=(const StageTimes& o) {
   state_ms += o.state_ms;
   planning_ms += o.planning_ms;
   reachability_ms += o.reachability_ms;
+  prediction_ms += o.prediction_ms;
   motion_planning_ms += o.motion_planning_ms;
   execution_ms += o.execution_ms;
   execution_sim_s += o.execution_sim_s;
@@ -265,6 +269,7 @@ Loop::Step Loop::stopWith(StopReason reason, const std::string& final_perception
   run_.final_perception = final_perception;
   run_.stop = reason;
   run_.cleared = reason == StopReason::kCleared;
+  run_.success = run_.cleared && run_.fell_off_table.empty();
   result_ = reason;
   return Step{reason, nullptr};
 }
@@ -310,6 +315,9 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   rec.times.perception_ms = perception_ms;
   rec.look_again = look;
   run_.looks_again += look.taken ? 1 : 0;
+  run_.pushes_predicted += static_cast<int>(rec.lookahead.predictions.size());
+  run_.rollouts += rec.lookahead.rollouts;
+  run_.first_actions_changed += rec.lookahead.changed ? 1 : 0;
   run_.dropped_from_goal = rec.dropped_from_goal;
   run_.backtracks += static_cast<int>(rec.backtracks.size());
   if (!action) {

@@ -1,6 +1,7 @@
 #include "tableclear/pipeline/trace.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -115,6 +116,47 @@ void strip(nlohmann::json& j) {
   }
 }
 
+double rounded(double v) { return std::round(v * 1e4) / 1e4; }
+
+/// The lookahead of an iteration that rolled pushes out (LoopOptions::prediction).
+Json lookaheadJson(const Lookahead& look, const IterationRecord& r) {
+  auto name = [&r](std::size_t i) {
+    return i < r.objects.size() ? r.objects[i].name : std::to_string(i);
+  };
+  Json predictions = Json::array();
+  for (const PushPrediction& p : look.predictions) {
+    Json moved = Json::object();
+    for (std::size_t i = 0; i < p.p_moved.size(); ++i) {
+      if (p.p_moved[i] <= 0) continue;
+      moved[name(i)] = {{"p", rounded(p.p_moved[i])}, {"mean_xyz", vec(p.mean_displacement[i])}};
+    }
+    predictions.push_back({{"push", symbolic::toString(p.push, r.state)},
+                           {"rollouts", p.rollouts},
+                           {"p_target_graspable", rounded(p.p_target_graspable)},
+                           {"p_fell", rounded(p.p_fell)},
+                           {"p_left_workspace", rounded(p.p_left_workspace)},
+                           {"p_left_view", rounded(p.p_left_view)},
+                           {"risk", rounded(p.risk)},
+                           {"expected_cost_to_go", rounded(p.expected_cost_to_go)},
+                           {"moved", moved},
+                           {"error", p.error}});
+  }
+  Json candidates = Json::array();
+  for (const LookaheadCandidate& c : look.candidates) {
+    if (!c.predicted && !c.unreachable && candidates.size() >= 6) continue;
+    candidates.push_back({{"action", c.text},
+                          {"symbolic_value", rounded(c.symbolic_value)},
+                          {"value", std::isfinite(c.value) ? Json(rounded(c.value)) : Json()},
+                          {"predicted", c.predicted},
+                          {"risky", c.risky},
+                          {"unreachable", c.unreachable}});
+  }
+  const std::string chosen =
+      look.chosen >= 0 ? look.candidates[static_cast<std::size_t>(look.chosen)].text : "";
+  return {{"chosen", chosen},        {"changed", look.changed},  {"rollouts", look.rollouts},
+          {"message", look.message}, {"candidates", candidates}, {"predictions", predictions}};
+}
+
 }  // namespace
 
 std::string traceLine(const IterationRecord& r) {
@@ -170,6 +212,8 @@ std::string traceLine(const IterationRecord& r) {
                        {"second_view_points", r.look_again.points},
                        {"ms", r.look_again.ms}};
   }
+  if (!r.lookahead.predictions.empty() || r.lookahead.changed)
+    j["lookahead"] = lookaheadJson(r.lookahead, r);
   if (!r.revisits.empty()) {
     j["cycle"] = {{"repeats_iterations", r.revisits},
                   {"barred_pushes", names(r.barred_pushes)},
@@ -225,6 +269,7 @@ std::string traceLine(const IterationRecord& r) {
                    {"state", r.times.state_ms},
                    {"planning", r.times.planning_ms},
                    {"reachability", r.times.reachability_ms},
+                   {"prediction", r.times.prediction_ms},
                    {"motion_planning", r.times.motion_planning_ms},
                    {"execution", r.times.execution_ms},
                    {"decision", r.times.decisionMs()}};
@@ -246,6 +291,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["perception"] = info.perception;
   j["seed"] = info.seed;
   j["cleared"] = run.cleared;
+  j["success"] = run.success;
   j["stop"] = stopReasonName(run.stop);
   j["final_perception"] = run.final_perception;
   j["objects_total"] = info.objects_total;
@@ -254,6 +300,9 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["pushes"] = run.pushes;
   if (run.singulations > 0) j["singulations"] = run.singulations;
   if (run.looks_again > 0) j["looks_again"] = run.looks_again;
+  j["prediction"] = {{"pushes_predicted", run.pushes_predicted},
+                     {"rollouts", run.rollouts},
+                     {"first_actions_changed", run.first_actions_changed}};
   j["grasps"] = run.grasps;
   j["failed_grasps"] = run.failed_grasps;
   j["backtracks"] = run.backtracks;
@@ -273,6 +322,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
                     {"state", run.times.state_ms / 1000.0},
                     {"planning", run.times.planning_ms / 1000.0},
                     {"reachability", run.times.reachability_ms / 1000.0},
+                    {"prediction", run.times.prediction_ms / 1000.0},
                     {"motion_planning", run.times.motion_planning_ms / 1000.0},
                     {"execution_sim", run.times.execution_sim_s},
                     {"execution_wall", run.times.execution_ms / 1000.0},

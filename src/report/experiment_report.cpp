@@ -44,10 +44,14 @@ struct Cell {
   int grasps = 0;
   int failed_grasps = 0;
   int fell_off = 0;
-  int cleared_into_bin = 0;  ///< cleared with every object in the bin (none fell off the table)
-  std::vector<double> actions_cleared, actions_all, pushes, efficiency, perception, state, planning,
-      reach, execution, backtracks, wall;
-  double completion() const { return runs ? 100.0 * cleared / runs : 0.0; }
+  int objects = 0;  ///< in the scenes at the start, all runs
+  int success = 0;  ///< cleared with every object in the bin (none fell off the table)
+  /// Over the successful runs (strict: every object in the bin), as every action figure.
+  std::vector<double> actions_success, actions_all, pushes, efficiency, perception, state, planning,
+      reach, prediction, iterations, execution, backtracks, wall;
+  /// The headline completion: strict (issue 18), objects on the floor are failures.
+  double completion() const { return runs ? 100.0 * success / runs : 0.0; }
+  double floorShare() const { return objects ? 100.0 * fell_off / objects : 0.0; }
 };
 
 using Cells = std::map<std::pair<int, std::string>, Cell>;
@@ -61,10 +65,11 @@ Cells cellsOf(const std::vector<pipeline::ExperimentRow>& rows) {
     c.grasps += r.grasps;
     c.failed_grasps += r.failed_grasps;
     c.fell_off += r.fell_off;
-    c.cleared_into_bin += r.cleared && r.fell_off == 0 ? 1 : 0;
+    c.objects += r.objects;
+    c.success += r.success ? 1 : 0;
     c.actions_all.push_back(r.actions);
-    if (r.cleared) {
-      c.actions_cleared.push_back(r.actions);
+    if (r.success) {
+      c.actions_success.push_back(r.actions);
       if (r.actions > 0) c.efficiency.push_back(static_cast<double>(r.objects) / r.actions);
     }
     c.pushes.push_back(r.pushes);
@@ -72,6 +77,8 @@ Cells cellsOf(const std::vector<pipeline::ExperimentRow>& rows) {
     c.state.push_back(r.state_s);
     c.planning.push_back(r.planning_s);
     c.reach.push_back(r.reachability_s);
+    c.prediction.push_back(r.prediction_s);
+    c.iterations.push_back(r.iterations);
     c.execution.push_back(r.execution_sim_s);
     c.backtracks.push_back(r.backtracks);
     c.wall.push_back(r.wall_s);
@@ -201,16 +208,20 @@ std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows,
 
 std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows) {
   std::string out =
-      "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,"
+      "scene,strategy,objects,cleared,success,actions,pushes,grasps,failed_grasps,backtracks,"
+      "iterations,"
       "fell_off,"
-      "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop\n";
+      "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop,"
+      "prediction_s,pushes_predicted,first_actions_changed\n";
   for (const auto& r : rows) {
     out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}\n",
-        csvField(r.scene), csvField(r.strategy), r.objects, r.cleared ? 1 : 0, r.actions, r.pushes,
-        r.grasps, r.failed_grasps, r.backtracks, r.iterations, r.fell_off, r.perception_s,
-        r.state_s, r.planning_s, r.reachability_s, r.execution_sim_s, r.wall_s, r.removed,
-        csvField(r.stop));
+        "{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{},{:.4f}"
+        ",{},"
+        "{}\n",
+        csvField(r.scene), csvField(r.strategy), r.objects, r.cleared ? 1 : 0, r.success ? 1 : 0,
+        r.actions, r.pushes, r.grasps, r.failed_grasps, r.backtracks, r.iterations, r.fell_off,
+        r.perception_s, r.state_s, r.planning_s, r.reachability_s, r.execution_sim_s, r.wall_s,
+        r.removed, csvField(r.stop), r.prediction_s, r.pushes_predicted, r.first_actions_changed);
   }
   return out;
 }
@@ -226,7 +237,9 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows,
   // --- Table 7.1 layout: metrics down, object counts across, one line per strategy.
   md += "## Table 7.1, with the baselines beside the planner\n\n";
   md +=
-      "Actions: mean ± std over the runs that cleared the table (as the thesis's Table 7.1); "
+      "Completion is strict: every object in the bin (an object on the floor is a failure); "
+      "'no object on the table' counts the floor as gone. Actions and efficiency: mean ± std over "
+      "the successful runs (as the thesis's Table 7.1, which had no floor); "
       "times: mean ± std "
       "per run over all runs, summed over its iterations (perception = rendering + segmentation; "
       "planning = "
@@ -252,18 +265,23 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows,
     return v;
   };
   for (const auto& s : strategies) {
-    line("completion", s, [](const Cell& c) {
-      return fmt::format("{:.0f} % ({}/{})", c.completion(), c.cleared, c.runs);
+    line("completion (every object in the bin)", s, [](const Cell& c) {
+      return fmt::format("{:.0f} % ({}/{})", c.completion(), c.success, c.runs);
     });
   }
   for (const auto& s : strategies) {
-    line("completion, all in the bin", s, [](const Cell& c) {
-      return fmt::format("{:.0f} % ({}/{})", c.runs ? 100.0 * c.cleared_into_bin / c.runs : 0.0,
-                         c.cleared_into_bin, c.runs);
+    line("no object on the table (floor counted)", s, [](const Cell& c) {
+      return fmt::format("{:.0f} % ({}/{})", c.runs ? 100.0 * c.cleared / c.runs : 0.0, c.cleared,
+                         c.runs);
+    });
+  }
+  for (const auto& s : strategies) {
+    line("objects on the floor", s, [](const Cell& c) {
+      return fmt::format("{:.1f} % ({}/{})", c.floorShare(), c.fell_off, c.objects);
     });
   }
   for (const auto& s : strategies)
-    line("n° actions", s, [](const Cell& c) { return pm(stat(c.actions_cleared)); });
+    line("n° actions", s, [](const Cell& c) { return pm(stat(c.actions_success)); });
   md += "| n° actions | thesis (Table 7.1) |";
   for (int x : xs) {
     const auto it = kThesisActions.find(x);
@@ -287,6 +305,9 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows,
   for (const auto& s : strategies) {
     line("planning [s]", s, [&](const Cell& c) { return pm(stat(planning_total(c)), 3); });
   }
+  for (const auto& s : strategies) {
+    line("push prediction [s]", s, [](const Cell& c) { return pm(stat(c.prediction), 2); });
+  }
   for (const auto& s : strategies)
     line("execution [s, sim]", s, [](const Cell& c) { return pm(stat(c.execution)); });
   for (const auto& s : strategies)
@@ -306,7 +327,7 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows,
   // --- One line per (count, strategy), every column.
   md += "## Per object count and strategy\n\n";
   md +=
-      "| objects | strategy | runs | completion | actions (cleared) | actions (all) | pushes | "
+      "| objects | strategy | runs | completion | actions (successful) | actions (all) | pushes | "
       "grasp success | "
       "objects/actions | perception s | state s | planning s | reachability s | execution s (sim) "
       "| backtracks | "
@@ -321,7 +342,7 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows,
           "| {} | {} | {} | {:.0f} % | {} | {} | {:.2f} | {} | {} | {:.2f} | {:.3f} | {:.4f} | "
           "{:.3f} | {:.1f} | {:.2f} | "
           "{} | {:.1f} |\n",
-          x, s, c.runs, c.completion(), pm(stat(c.actions_cleared)), pm(stat(c.actions_all)),
+          x, s, c.runs, c.completion(), pm(stat(c.actions_success)), pm(stat(c.actions_all)),
           stat(c.pushes).mean,
           c.grasps ? fmt::format("{:.0f} %", 100.0 * (c.grasps - c.failed_grasps) / c.grasps)
                    : std::string("–"),
@@ -345,8 +366,8 @@ std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows,
   if (has_planner && strategies.size() > 1) {
     md += "## Against the planner, scene by scene\n\n";
     md +=
-        "On the scenes both cleared: mean actions of each. Then the scenes only one of the two "
-        "cleared.\n\n";
+        "On the scenes both cleared with every object in the bin: mean actions of each. Then the "
+        "scenes only one of the two cleared so.\n\n";
     md +=
         "| strategy | scenes both cleared | planner actions | its actions | planner fewer / equal "
         "/ more | "
@@ -362,13 +383,13 @@ std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows,
         const auto it = by.find({r.scene, s});
         if (it == by.end()) continue;
         const pipeline::ExperimentRow& o = *it->second;
-        if (r.cleared && o.cleared) {
+        if (r.success && o.success) {
           pa.push_back(r.actions);
           sa.push_back(o.actions);
           (r.actions < o.actions ? fewer : r.actions == o.actions ? equal : more) += 1;
-        } else if (r.cleared) {
+        } else if (r.success) {
           ++only_p;
-        } else if (o.cleared) {
+        } else if (o.success) {
           ++only_s;
         }
       }
@@ -387,9 +408,10 @@ std::string failedSection(const std::vector<pipeline::ExperimentRow>& rows) {
   // --- What did not clear.
   std::vector<const pipeline::ExperimentRow*> failed;
   for (const auto& r : rows) {
-    if (!r.cleared) failed.push_back(&r);
+    if (!r.success) failed.push_back(&r);
   }
-  md += fmt::format("## Runs that did not clear the table ({})\n\n", failed.size());
+  md += fmt::format("## Runs that failed: an object left on the table or on the floor ({})\n\n",
+                    failed.size());
   if (!failed.empty()) {
     md +=
         "Traces: `runs/<scene>__<strategy>/trace.jsonl`.\n\n| scene | strategy | objects | removed "
@@ -423,7 +445,7 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows,
 
 std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows,
                           const std::vector<std::string>& strategies) {
-  return linePlot(rows, strategies, "Table cleared", "completion rate", true,
+  return linePlot(rows, strategies, "Every object in the bin", "completion rate (strict)", true,
                   [](const Cell& c, bool& ok) {
                     ok = c.runs > 0;
                     return c.completion();
@@ -432,10 +454,10 @@ std::string completionSvg(const std::vector<pipeline::ExperimentRow>& rows,
 
 std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows,
                        const std::vector<std::string>& strategies) {
-  return linePlot(rows, strategies, "Actions to clear the table", "mean actions (cleared runs)",
+  return linePlot(rows, strategies, "Actions to clear the table", "mean actions (successful runs)",
                   false, [](const Cell& c, bool& ok) {
-                    ok = !c.actions_cleared.empty();
-                    return stat(c.actions_cleared).mean;
+                    ok = !c.actions_success.empty();
+                    return stat(c.actions_success).mean;
                   });
 }
 

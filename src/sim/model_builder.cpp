@@ -117,8 +117,9 @@ void writeHeader(Xml& x, const Scene& scene, const SimOptions& opt) {
     << "\"/>\n";
   x << "  <option";
   x.attr("timestep", opt.timestep_s);
-  x << " integrator=\"Euler\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 -9.81\"/>\n";
-  x << "  <size njmax=\"4000\" nconmax=\"1000\"/>\n";
+  x << " integrator=\"Euler\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 -9.81\""
+    << " iterations=\"" << opt.solver_iterations << "\"/>\n";
+  x << "  <size njmax=\"" << opt.max_constraints << "\" nconmax=\"" << opt.max_contacts << "\"/>\n";
   // extent = 1 makes visual.map.znear / zfar metres (MuJoCo scales them by the extent).
   x << "  <statistic extent=\"1\"";
   x.attr("center", Eigen::Vector3d(scene.table.center.x(), scene.table.center.y(), 0.0));

@@ -239,6 +239,10 @@ void SimOptions::validate() const {
   non_negative(drop_clearance_m, "drop_clearance_m");
   positive(moved_threshold_m, "moved_threshold_m");
   positive(max_action_sim_s, "max_action_sim_s");
+  require(max_constraints >= 100 && max_contacts >= 20 && solver_iterations >= 1,
+          "SimOptions::max_constraints >= 100, max_contacts >= 20, solver_iterations >= 1",
+          std::min({static_cast<double>(max_constraints), static_cast<double>(max_contacts),
+                    static_cast<double>(solver_iterations)}));
 }
 
 struct World::Impl {
@@ -356,6 +360,23 @@ struct World::Impl {
   void fillOutcome(const std::vector<ObjectPose>& before, ActionOutcome* out) const;
   /// A grasp's status: kNotInBin unless the target ended in the bin (kDone outcomes only).
   static void judgeGrasp(int target, ActionOutcome* out);
+
+  /// Puts the floating gripper (and its target) at `pose` at rest, at once.
+  void placeGripper(const Pose& pose) {
+    const Eigen::Quaterniond q(pose.linear());
+    double* qpos = data->qpos + gripper_qpos;
+    qpos[0] = pose.translation().x(), qpos[1] = pose.translation().y();
+    qpos[2] = pose.translation().z();
+    qpos[3] = q.w(), qpos[4] = q.x(), qpos[5] = q.y(), qpos[6] = q.z();
+    const int dof = model->body_dofadr[gripper_body];
+    for (int k = 0; k < 6; ++k) data->qvel[dof + k] = 0.0;
+    double* pos = data->mocap_pos + 3 * target_mocap;
+    double* quat = data->mocap_quat + 4 * target_mocap;
+    pos[0] = qpos[0], pos[1] = qpos[1], pos[2] = qpos[2];
+    quat[0] = q.w(), quat[1] = q.x(), quat[2] = q.y(), quat[3] = q.z();
+    commanded = pose;
+    mj_forward(model, data);
+  }
 
   void hold(double seconds) {
     const long n = std::lround(seconds / options.timestep_s);
@@ -705,6 +726,67 @@ ActionOutcome World::push(const std::vector<geometry::Waypoint>& waypoints) {
   ops.push_back(moveOp(impl_->home, o.transfer_speed_mps));
   ops.push_back(holdOp(o.settle_after_s));
   return impl_->execute(ops, -1);
+}
+
+ActionOutcome World::rolloutPush(const std::vector<geometry::Waypoint>& waypoints) {
+  if (impl_->arm) throw std::logic_error("World::rolloutPush: " + std::string(kUseExecuteArm));
+  checkWaypoints(waypoints, 5, "push");
+  impl_->placeGripper(waypoints[0].pose);
+  const SimOptions& o = impl_->options;
+  std::vector<Op> ops;
+  ops.push_back(fingersOp(true, 0.0));
+  ops.push_back(holdOp(o.dwell_s));
+  for (size_t i = 1; i < 5; ++i) {  // pushing, midway, final, post-push
+    ops.push_back(moveOp(waypoints[i].pose, o.speed_mps));
+    ops.push_back(holdOp(o.dwell_s));
+  }
+  ops.push_back(holdOp(o.settle_after_s));
+  return impl_->execute(ops, -1);
+}
+
+namespace {
+template <typename T>
+std::vector<double> copyOf(const T* p, int n) {
+  return std::vector<double>(p, p + n);
+}
+void copyInto(const std::vector<double>& v, double* p, int n, const char* what) {
+  if (static_cast<int>(v.size()) != n)
+    throw std::invalid_argument(std::string("World::restoreState: ") + what +
+                                " has another size: a state of another world");
+  std::copy(v.begin(), v.end(), p);
+}
+}  // namespace
+
+WorldState World::saveState() const {
+  const mjModel* m = impl_->model;
+  const mjData* d = impl_->data;
+  WorldState s;
+  s.qpos = copyOf(d->qpos, m->nq);
+  s.qvel = copyOf(d->qvel, m->nv);
+  s.act = copyOf(d->act, m->na);
+  s.ctrl = copyOf(d->ctrl, m->nu);
+  s.mocap_pos = copyOf(d->mocap_pos, 3 * m->nmocap);
+  s.mocap_quat = copyOf(d->mocap_quat, 4 * m->nmocap);
+  s.qacc_warmstart = copyOf(d->qacc_warmstart, m->nv);
+  s.time = d->time;
+  s.commanded = impl_->commanded;
+  return s;
+}
+
+void World::restoreState(const WorldState& s) {
+  const mjModel* m = impl_->model;
+  mjData* d = impl_->data;
+  copyInto(s.qpos, d->qpos, m->nq, "qpos");
+  copyInto(s.qvel, d->qvel, m->nv, "qvel");
+  copyInto(s.act, d->act, m->na, "act");
+  copyInto(s.ctrl, d->ctrl, m->nu, "ctrl");
+  copyInto(s.mocap_pos, d->mocap_pos, 3 * m->nmocap, "mocap_pos");
+  copyInto(s.mocap_quat, d->mocap_quat, 4 * m->nmocap, "mocap_quat");
+  copyInto(s.qacc_warmstart, d->qacc_warmstart, m->nv, "qacc_warmstart");
+  d->time = s.time;
+  impl_->commanded = s.commanded;
+  impl_->unstable = false;
+  mj_forward(impl_->model, d);
 }
 
 ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {

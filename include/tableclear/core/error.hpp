@@ -16,6 +16,7 @@ enum class ExitCode : int {
   kNoProgress = 11,        ///< run: the last actions moved nothing
   kIterationLimit = 12,    ///< run: the iteration limit came before a clear table
   kPerceptionFailed = 13,  ///< run: no table in the observation
+  kObjectsFell = 14,       ///< run: no object left on the table, but some fell to the floor
   kLimitReached = 20,      ///< a deadline or other limit stopped the work
   kUsage = 30,             ///< bad command line (unknown option, missing argument, bad value)
   kFileNotFound = 31,      ///< an input file does not exist or cannot be read

@@ -10,6 +10,7 @@
 ///   remember(memory, record, options)                → the memory after the action's outcome
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -101,6 +102,10 @@ struct Decision {
   reach::ActionReach motion;
   /// Free-segment path planning over every action proposed (all rungs tried).
   MotionStats motion_stats;
+  /// The lookahead on predicted push outcomes (LoopOptions::prediction), when it ran: it may
+  /// have replaced the plan's first action (then `planned.result.plan` starts with its choice,
+  /// followed by the symbolic plan from there).
+  Lookahead lookahead;
 };
 
 /// Stop rule, part 1 (loop.hpp), before planning: cleared, the iteration limit, no progress,
@@ -114,6 +119,10 @@ std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool tab
 geometry::StateOptions viewStateOptions(const PerceivedView& view,
                                         const kinematics::RobotModel& robot,
                                         const LoopOptions& options);
+
+/// Whether a point (scene frame) projects into the view's image at least `border_px` inside its
+/// border; empty (no constraint) without the view's camera.
+std::function<bool(const Eigen::Vector3d&)> inView(const PerceivedView& view, int border_px);
 
 /// The decision of one iteration: state generation and planning down the relaxation ladder from
 /// the stall rule's rung, with the cycle rule's pushes barred (released when nothing at all is

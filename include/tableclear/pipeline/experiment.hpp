@@ -111,8 +111,9 @@ std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int
 struct ExperimentRow {
   std::string scene;
   std::string strategy;
-  int objects = 0;  ///< in the scene at the start
-  bool cleared = false;
+  int objects = 0;       ///< in the scene at the start
+  bool cleared = false;  ///< no object left on the table (RunResult::cleared)
+  bool success = false;  ///< cleared with every object in the bin (RunResult::success)
   int actions = 0;
   int pushes = 0;
   int grasps = 0;
@@ -124,10 +125,13 @@ struct ExperimentRow {
   double state_s = 0.0;
   double planning_s = 0.0;
   double reachability_s = 0.0;
-  double execution_sim_s = 0.0;  ///< simulated time of the actions
-  double wall_s = 0.0;           ///< the whole run
-  int removed = 0;               ///< objects that ended in the bin
-  std::string stop;              ///< the loop's stop reason, or "error: …"
+  double prediction_s = 0.0;      ///< the lookahead's rollouts (StageTimes::prediction_ms)
+  int pushes_predicted = 0;       ///< pushes rolled out (RunResult::pushes_predicted)
+  int first_actions_changed = 0;  ///< by the lookahead (RunResult::first_actions_changed)
+  double execution_sim_s = 0.0;   ///< simulated time of the actions
+  double wall_s = 0.0;            ///< the whole run
+  int removed = 0;                ///< objects that ended in the bin
+  std::string stop;               ///< the loop's stop reason, or "error: …"
 };
 
 struct ExperimentOptions {

@@ -12,6 +12,7 @@
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/perception/perceive.hpp"
+#include "tableclear/pipeline/push_prediction.hpp"
 #include "tableclear/reach/reachability.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
@@ -144,6 +145,10 @@ struct LoopOptions {
   /// singulation's push length plus this of where that segment was (a single object pushed
   /// whole moves by the push length; two objects split are no longer one such segment).
   double singulation_match_m = 0.03;
+  /// Push outcomes predicted by physics and the lookahead that chooses the planner's first
+  /// action on them (issue 18; pipeline/push_prediction.hpp). The planner strategy only; its
+  /// seed is combined with `seed` and the iteration.
+  PredictionOptions prediction;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
   /// Throws std::invalid_argument naming the bad field.

@@ -36,12 +36,16 @@ struct StageTimes {
   double state_ms = 0.0;         ///< facts, push lengths and costs (all rungs tried)
   double planning_ms = 0.0;      ///< planner calls, without IK
   double reachability_ms = 0.0;  ///< IK (and motion planning) of the actions the planner proposed
+  /// The lookahead (LoopOptions::prediction): push rollouts, predicted states and their plans.
+  double prediction_ms = 0.0;
   /// Of reachability_ms: the free-segment path planner's calls (reach::MotionOptions::plan_paths).
   double motion_planning_ms = 0.0;
   double execution_ms = 0.0;     ///< wall time of executing the action (simulation)
   double execution_sim_s = 0.0;  ///< simulated time of the action
   /// perception + state + planning + reachability: the time to decide on an action.
-  double decisionMs() const { return perception_ms + state_ms + planning_ms + reachability_ms; }
+  double decisionMs() const {
+    return perception_ms + state_ms + planning_ms + reachability_ms + prediction_ms;
+  }
   StageTimes& operator+=(const StageTimes& o);
 };
 
@@ -63,6 +67,8 @@ struct IterationRecord {
   int iteration = 0;                ///< from 1
   std::size_t observed_points = 0;  ///< finite depth pixels
   LookAgain look_again;
+  /// How the first action was chosen on predicted push outcomes (LoopOptions::prediction).
+  Lookahead lookahead;
   perception::PerceptionStatus perception_status = perception::PerceptionStatus::kOk;
   std::vector<ObjectModel> objects;  ///< perceived, named o0, o1, … (or ground-truth names)
   symbolic::State
@@ -95,12 +101,19 @@ struct IterationRecord {
 
 struct RunResult {
   StopReason stop = StopReason::kCleared;
+  /// The table holds no object (stop kCleared): objects that fell to the floor count as gone.
   bool cleared = false;
+  /// The strict outcome (issue 18): cleared, and every object that left the table reached
+  /// the bin — none fell (fell_off_table empty). What a user calls a cleared table.
+  bool success = false;
   int iterations = 0;
   int actions = 0;
   int pushes = 0;
-  int singulations = 0;  ///< singulation pushes (issue 17), not counted in `pushes`
-  int looks_again = 0;   ///< iterations that looked again (LoopOptions::look_again)
+  int singulations = 0;           ///< singulation pushes (issue 17), not counted in `pushes`
+  int looks_again = 0;            ///< iterations that looked again (LoopOptions::look_again)
+  int pushes_predicted = 0;       ///< pushes rolled out by the lookahead, all iterations
+  int rollouts = 0;               ///< simulated pushes of those
+  int first_actions_changed = 0;  ///< iterations whose first action the lookahead changed
   int grasps = 0;
   int failed_grasps = 0;  ///< grasps after which the object was not in the bin
   int backtracks = 0;

@@ -217,6 +217,15 @@ struct SimOptions {
   /// and ends with ActionStatus::kTimeLimit.
   double max_action_sim_s = 300.0;
 
+  /// MuJoCo's constraint and contact capacity (<size njmax nconmax>): its data arena is sized
+  /// by them, and zeroing it is most of a World's construction (≈ 0.4 s at the defaults, which
+  /// the WAM's scenes need). Push prediction's small rollout worlds use less.
+  int max_constraints = 4000;
+  int max_contacts = 1000;
+  /// Newton solver iterations per step (MuJoCo's default 100): prediction's rollouts trade a
+  /// little accuracy of each step for speed.
+  int solver_iterations = 100;
+
   /// Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
 };
@@ -292,6 +301,15 @@ struct ActionOutcome {
   bool succeeded() const { return status == ActionStatus::kDone; }
 };
 
+/// The physical state of a World (World::saveState): every position, velocity, control and
+/// the gripper's command, to go back to with World::restoreState — so that one world can try
+/// several actions from the same start (push prediction's rollouts). Opaque to callers.
+struct WorldState {
+  std::vector<double> qpos, qvel, act, ctrl, mocap_pos, mocap_quat, qacc_warmstart;
+  double time = 0.0;
+  Pose commanded = Pose::Identity();
+};
+
 /// A simulated table scene. Not copyable (it owns MuJoCo's model, data and a GL context).
 class World {
  public:
@@ -333,6 +351,18 @@ class World {
   ///   frame poses, scene frame); names are not checked.
   /// \throws std::invalid_argument for a wrong count or a non-finite / far-away pose.
   ActionOutcome push(const std::vector<geometry::Waypoint>& waypoints);
+
+  /// The push alone, for prediction (pipeline/push_prediction.hpp): the floating gripper is
+  /// put at the pre-push pose (waypoints[0]) at once, closed, and follows pre-push → pushing →
+  /// midway → final → post-push as push() does; then SimOptions::settle_after_s. No transfer
+  /// from or back home: the outcome is the push's, in a fraction of push()'s simulated time.
+  /// \throws as push().
+  ActionOutcome rolloutPush(const std::vector<geometry::Waypoint>& waypoints);
+
+  /// The world's physical state now, and a return to it (bit-identical physics from there).
+  WorldState saveState() const;
+  /// \throws std::invalid_argument for a state saved from a world of another model.
+  void restoreState(const WorldState& state);
 
   /// Executes a grasp (DESIGN.md): home → post-grasp pose, open, approach, grasp, close (force
   /// SimOptions::grip_force_n), post-grasp, over the bin (Scene::bin, SimOptions::
