@@ -1,5 +1,6 @@
 // `tableclear scene generate`: a seeded cluttered scene (core/random_scene.hpp,
-// generateClutteredScene) written as a tableclear-scene/1 file.
+// generateClutteredScene) or, with --designed KIND, a designed one (core/designed_scenes.hpp)
+// written as a tableclear-scene/1 file.
 
 #include <filesystem>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "tableclear/core/designed_scenes.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/random_scene.hpp"
@@ -18,6 +20,7 @@ namespace {
 
 struct GenerateArgs {
   int objects = 5;
+  std::string designed;  ///< an arrangement's name, or empty for a cluttered scene
   std::uint32_t seed = 1;
   std::string out;
   double stack_fraction = 0.1;
@@ -25,14 +28,20 @@ struct GenerateArgs {
   bool quiet = false;
 };
 
-int runGenerate(const GenerateArgs& args) {
+Scene generate(const GenerateArgs& args) {
+  if (!args.designed.empty())
+    return generateDesignedScene(arrangementFromName(args.designed), args.seed);
   ClutterSceneOptions options;
   options.objects = args.objects;
   options.stack_fraction = args.stack_fraction;
   options.across_min_m = args.min_across_m;
+  return generateClutteredScene(args.seed, options);
+}
+
+int runGenerate(const GenerateArgs& args) {
   Scene scene;
   try {
-    scene = generateClutteredScene(args.seed, options);
+    scene = generate(args);
   } catch (const std::invalid_argument& e) {
     throw InputError(ExitCode::kUsage, e.what());
   } catch (const std::runtime_error& e) {
@@ -52,7 +61,7 @@ int runGenerate(const GenerateArgs& args) {
     for (const auto& o : scene.objects) {
       const double bottom =
           o.pose.translation().z() - 0.5 * (o.shape == ShapeType::kBox ? o.size.z() : o.length);
-      stacked += bottom > 1e-6 ? 1 : 0;
+      stacked += bottom > 1e-3 ? 1 : 0;  // designed scenes start 0.3 mm up
       cylinders += o.shape == ShapeType::kCylinder ? 1 : 0;
     }
     fmt::print("wrote {}: scene '{}', {} objects ({} cylinders, {} stacked)\n", args.out,
@@ -72,9 +81,14 @@ Command addSceneCommand(CLI::App& app) {
                                         "cylinders (3-7 cm across, 4-15 cm long), packed "
                                         "in front of the arm (x 0.35-0.85, y +-0.25, within 0.75 m "
                                         "of J1) with gaps of 0-2 cm; deterministic per seed");
-  gen->add_option("--objects", args->objects, "number of objects")
-      ->required()
-      ->check(CLI::Range(1, 64));
+  CLI::Option* objects =
+      gen->add_option("--objects", args->objects, "number of objects")->check(CLI::Range(1, 64));
+  CLI::Option* designed =
+      gen->add_option("--designed", args->designed,
+                      "a designed arrangement instead of clutter (5-8 objects): packed-block, "
+                      "long-across, near-edge or colliding-pair (docs/loop.md#designed-scenes)");
+  objects->excludes(designed);
+  designed->excludes(objects);
   gen->add_option("--seed", args->seed, "random seed (same seed, same scene)")
       ->capture_default_str();
   gen->add_option("--out", args->out, "tableclear-scene/1 file to write")->required();
@@ -88,7 +102,11 @@ Command addSceneCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.01, 0.07));
   gen->add_flag("-q,--quiet", args->quiet, "print nothing on success");
-  return [args] { return runGenerate(*args); };
+  return [args, objects, designed] {
+    if (objects->count() == 0 && designed->count() == 0)
+      throw InputError(ExitCode::kUsage, "scene generate: give --objects N or --designed KIND");
+    return runGenerate(*args);
+  };
 }
 
 }  // namespace tableclear::cli

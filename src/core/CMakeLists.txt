@@ -17,6 +17,7 @@ add_library(tableclear_core
   depth_camera.cpp
   perfect_perception.cpp
   random_scene.cpp
+  designed_scenes.cpp
   benchmark_scenes.cpp
   objects_json.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene_text.cpp)

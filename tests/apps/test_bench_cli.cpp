@@ -235,6 +235,26 @@ TEST_F(BenchCli, SceneGenerateIsDeterministic) {
   EXPECT_EQ(tableclear::readScene(path("d.json")).name, "clutter6_seed9");
 }
 
+TEST_F(BenchCli, SceneGenerateDesigned) {
+  for (const std::string kind : {"packed-block", "long-across", "near-edge", "colliding-pair"}) {
+    const CliRun r =
+        runCli("scene generate --designed " + kind + " --seed 3 --out " + path(kind + ".json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const tableclear::Scene s = tableclear::readScene(path(kind + ".json"));
+    EXPECT_EQ(s.name, "designed_" + kind + "_seed3");
+    EXPECT_GE(s.objects.size(), 5u);
+    EXPECT_LE(s.objects.size(), 8u);
+  }
+  const CliRun bad = runCli("scene generate --designed pyramid --out " + path("x.json"));
+  EXPECT_EQ(bad.code, 30);
+  EXPECT_NE(bad.output.find("'pyramid'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("colliding-pair"), std::string::npos) << bad.output;
+  EXPECT_EQ(runCli("scene generate --designed near-edge --objects 5 --out " + path("x.json")).code,
+            30);
+  EXPECT_EQ(runCli("scene generate --seed 3 --out " + path("x.json")).code, 30);  // neither
+  EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
 TEST_F(BenchCli, SceneGenerateBadInput) {
   EXPECT_EQ(runCli("scene generate --objects 0 --out " + path("x.json")).code, 30);
   EXPECT_EQ(runCli("scene generate --objects 3").code, 30);  // no --out
