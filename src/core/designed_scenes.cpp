@@ -109,19 +109,25 @@ Footprint graspZone(const Item& it) {
   return Footprint{it.fp.center, {std::min(0.03, it.fp.half.x()), it.fp.half.y()}, it.fp.yaw};
 }
 
+/// How far a loose object is put from the item it goes against, and from a bridge's middle.
+struct LooseGaps {
+  double min_m = 0.003, max_m = 0.015;  ///< from its anchor; ≥ 3 mm from every item
+  double bridge_m = 0.003;              ///< from the grasp zone of an item off the table
+};
+
 /// Puts `it` against a random item on the table (`anchors` of them, from the front of
-/// `items`), 3–15 mm from it and ≥ 3 mm from all (and ≥ `bridge_gap` from the grasp zone of
-/// items off the table); false when 400 tries fail.
+/// `items`), as `gaps` say; false when 400 tries fail.
 bool placeLoose(Uniform& u, const Frame& frame, std::vector<Item>& items, Item it, int anchors,
-                double bridge_gap = 0.003) {
+                const LooseGaps& gaps = {}) {
   for (int attempt = 0; attempt < 400; ++attempt) {
     const Footprint& anchor = items[static_cast<size_t>(u.index(anchors))].fp;
     const Eigen::Vector2d dir = along(u(-M_PI, M_PI));
     if (!it.cylinder) it.fp.yaw = u(-M_PI, M_PI);
-    it.fp.center = anchor.center + contactDistance(it.fp, anchor, dir, u(0.003, 0.015)) * dir;
+    it.fp.center =
+        anchor.center + contactDistance(it.fp, anchor, dir, u(gaps.min_m, gaps.max_m)) * dir;
     const bool clear = std::none_of(items.begin(), items.end(), [&](const Item& o) {
       return overlap(it.fp, o.fp, 0.003) ||
-             (o.bottom > 0.0 && overlap(it.fp, graspZone(o), bridge_gap));
+             (o.bottom > 0.0 && overlap(it.fp, graspZone(o), gaps.bridge_m));
     });
     if (frame.holds(it) && clear) {
       items.push_back(it);
@@ -190,7 +196,8 @@ bool bridge(Uniform& u, const Frame& frame, std::vector<Item>& items, const Eige
   std::vector<Item> group;
   for (double side : {-1.0, 1.0}) {
     // Along the bridge, across it: ≥ 7.5 mm of the support shows either side of the bridge.
-    const double a = u(0.04, 0.06), b = u(across + 0.015, 0.07);
+    // (≤ 6.5 cm: a support half hidden can measure wider than it is, and the gripper opens 7.)
+    const double a = u(0.04, 0.055), b = u(across + 0.015, 0.065);
     // The bridge's end covers the support's middle (its weight between the two middles) and
     // leaves 1–2.7 cm of it in view beyond its end.
     const double cover = u(0.5 * a + 0.003, 0.5 * a + 0.01);
@@ -225,8 +232,9 @@ bool longAcross(Uniform& u, const Frame& frame, std::vector<Item>& items) {
         mid + (u(0, 1) < 0.5 ? -1 : 1) * u(0.11, 0.14) * n + u(-0.03, 0.03) * along(yaw);
     if (!bridge(u, frame, items, c2, yaw + u(-0.15, 0.15))) return false;
   }
-  // Loose objects go against the supports or each other, 5 cm clear of a bridge's middle: its
-  // grasp is free from the start (a loose object at its side would block it, and the bridge would
+  // Loose objects go 1.5–3 cm from the supports or each other (the hard part here is the
+  // bridge, not clutter around it), 5 cm clear of a bridge's middle: its grasp is free from
+  // the start (a loose object at its side would block it, and the bridge would
   // block every push of that object: no plan).
   for (int i = 0; i < loose; ++i) {
     std::vector<Item> table;
@@ -238,7 +246,7 @@ bool longAcross(Uniform& u, const Frame& frame, std::vector<Item>& items) {
       if (it.bottom > 0.0) all.push_back(it);
     }
     if (!placeLoose(u, frame, all, looseItem(u, randomColour(u)), static_cast<int>(table.size()),
-                    0.05))
+                    LooseGaps{0.015, 0.03, 0.05}))
       return false;
     items.push_back(all.back());
   }

@@ -30,7 +30,8 @@ enum class Arrangement {
   /// is graspable at first: a finger cannot enter a 3 mm gap.
   kPackedBlock,
   /// One or two long boxes (0.18–0.25 m × 4–5 cm × 3 cm), each a bridge resting on two equal
-  /// supports (boxes 3–6 cm high, turned up to ±0.35 rad against it, showing beside and
+  /// supports (boxes 4–5.5 × 5.5–6.5 cm, 3–6 cm high, turned up to ±0.35 rad against it, showing
+  /// beside and
   /// beyond its ends), plus 2–3 (one bridge) or 0–2 (two) loose objects. The
   /// supports can be neither grasped nor pushed until their bridge is gone; loose objects keep
   /// 5 cm from a bridge, so that its grasp is free.
