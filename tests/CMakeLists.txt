@@ -72,7 +72,7 @@ tableclear_test(test_sim
   SOURCES sim/test_world.cpp sim/test_arm.cpp sim/test_designed_rest.cpp
   LIBS tableclear_sim tableclear_kinematics tableclear_geometry tableclear_core)
 tableclear_test(test_report
-  SOURCES report/test_report.cpp report/test_render_cli.cpp
+  SOURCES report/test_report.cpp report/test_render_cli.cpp report/test_experiment_report.cpp
   LIBS tableclear_report nlohmann_json::nlohmann_json)
 add_dependencies(test_report tableclear)
 tableclear_test(test_stereo

@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "run_environment.hpp"
+#include "tableclear/core/designed_scenes.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/random_scene.hpp"
@@ -34,6 +35,8 @@ namespace fs = std::filesystem;
 struct BenchArgs {
   std::string scenes_dir;
   int random = 0;
+  int designed = 0;  ///< designed scenes per arrangement of `arrangements`
+  std::string arrangements = "packed-block,long-across,near-edge,colliding-pair";
   std::string objects = "3..10";
   std::string strategies = "planner,grasp-only,reactive";
   int jobs = 0;  // 0 = one per hardware thread
@@ -73,26 +76,78 @@ std::vector<pipeline::Strategy> parseStrategies(const std::string& text) {
   return out;
 }
 
-/// Every scene, read or generated before any run starts, so that bad input leaves nothing behind.
+std::vector<Arrangement> parseArrangements(const std::string& text) {
+  std::vector<Arrangement> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    Arrangement a;
+    try {
+      a = arrangementFromName(item);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(ExitCode::kUsage, std::string("--arrangements: ") + e.what());
+    }
+    if (std::find(out.begin(), out.end(), a) != out.end())
+      throw InputError(ExitCode::kUsage, "--arrangements: '" + item + "' is listed twice");
+    out.push_back(a);
+  }
+  if (out.empty() || text.back() == ',')
+    throw InputError(ExitCode::kUsage, "--arrangements: expected a comma-separated list of " +
+                                           BenchArgs{}.arrangements);
+  return out;
+}
+
+/// Every scene, read or generated before any run starts, so that bad input leaves nothing behind:
+/// the folder's, or the random ones and then the designed ones.
 std::vector<pipeline::ExperimentScene> loadScenes(const BenchArgs& args) {
   if (!args.scenes_dir.empty()) return pipeline::sceneFolder(args.scenes_dir);
-  ClutterSceneOptions options;
-  options.stack_fraction = args.stack_fraction;
-  options.across_min_m = args.min_across_m;
-  return pipeline::generatedScenes(pipeline::parseObjectCounts(args.objects), args.random,
-                                   args.seed, options);
+  std::vector<pipeline::ExperimentScene> scenes;
+  if (args.random > 0) {
+    ClutterSceneOptions options;
+    options.stack_fraction = args.stack_fraction;
+    options.across_min_m = args.min_across_m;
+    scenes = pipeline::generatedScenes(pipeline::parseObjectCounts(args.objects), args.random,
+                                       args.seed, options);
+  }
+  if (args.designed > 0) {
+    for (auto& s :
+         pipeline::designedScenes(parseArrangements(args.arrangements), args.designed, args.seed))
+      scenes.push_back(std::move(s));
+  }
+  return scenes;
+}
+
+/// What results.md says of where the scenes came from.
+std::string scenesText(const BenchArgs& args, std::size_t scene_count) {
+  if (!args.scenes_dir.empty())
+    return fmt::format("{} files from {}", scene_count, args.scenes_dir);
+  std::string text;
+  if (args.random > 0) {
+    text = fmt::format(
+        "{} generated per object count {} (seed of scene i with n objects = {}·10⁶ + n·10³ + i, "
+        "stack fraction {:g}, objects {:g}-7 cm across)",
+        args.random, args.objects, args.seed, args.stack_fraction, 100 * args.min_across_m);
+  }
+  if (args.designed > 0) {
+    text += fmt::format(
+        "{}{} designed per arrangement of {} (seed of scene i of the arrangement with place k in "
+        "packed-block, long-across, near-edge, colliding-pair = {}·10⁶ + (100 + k)·10³ + i)",
+        text.empty() ? "" : "; ", args.designed, args.arrangements, args.seed);
+  }
+  return text;
 }
 
 std::string commandLine(const BenchArgs& a, int jobs) {
   std::string c = "tableclear bench";
   if (!a.scenes_dir.empty()) {
     c += " --scenes " + a.scenes_dir;
-  } else {
+  } else if (a.random > 0) {
     c += fmt::format(" --random {} --objects {} --stack-fraction {:g}", a.random, a.objects,
                      a.stack_fraction);
     if (a.min_across_m != ClutterSceneOptions{}.across_min_m)
       c += fmt::format(" --min-across {:g}", a.min_across_m);
   }
+  if (a.designed > 0)
+    c += fmt::format(" --designed {} --arrangements {}", a.designed, a.arrangements);
   c += fmt::format(
       " --strategies {} --jobs {} --out {} --physics {} --arm {} --perception {} --seed {} "
       "--max-iterations {}",
@@ -102,9 +157,10 @@ std::string commandLine(const BenchArgs& a, int jobs) {
 }
 
 int runBench(const BenchArgs& args) {
-  if (args.scenes_dir.empty() == (args.random == 0)) {
+  if (args.scenes_dir.empty() == (args.random == 0 && args.designed == 0)) {
     throw InputError(ExitCode::kUsage,
-                     "give either --scenes DIR or --random N (with --objects A..B), not both");
+                     "give either --scenes DIR or --random N (with --objects A..B) and/or "
+                     "--designed N, not both");
   }
   pipeline::ExperimentOptions options;
   options.strategies = parseStrategies(args.strategies);
@@ -149,14 +205,7 @@ int runBench(const BenchArgs& args) {
   info.command = commandLine(args, options.jobs);
   info.physics = args.physics + (args.physics == "mujoco" ? ", arm " + args.arm : "");
   info.perception = args.perception;
-  info.scenes =
-      args.scenes_dir.empty()
-          ? fmt::format(
-                "{} generated per object count {} (seed of scene i with n objects = {}·10⁶ + n·10³ "
-                "+ i, "
-                "stack fraction {:g}, objects {:g}-7 cm across)",
-                args.random, args.objects, args.seed, args.stack_fraction, 100 * args.min_across_m)
-          : fmt::format("{} files from {}", scenes.size(), args.scenes_dir);
+  info.scenes = scenesText(args, scenes.size());
   info.jobs = options.jobs;
   info.wall_s = result.wall_s;
   writeFileAtomically((out / "results.csv").string(), report::resultsCsv(rows));
@@ -192,6 +241,14 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option("--random", args->random,
                   "instead: N generated scenes per object count of --objects")
       ->check(CLI::Range(1, 999));
+  cmd->add_option("--designed", args->designed,
+                  "N designed scenes per arrangement of --arrangements (with or without "
+                  "--random); reported in columns of their own")
+      ->check(CLI::Range(1, 999));
+  cmd->add_option("--arrangements", args->arrangements,
+                  "comma-separated designed arrangements: packed-block, long-across, near-edge, "
+                  "colliding-pair")
+      ->capture_default_str();
   cmd->add_option("--objects", args->objects,
                   "object counts of the generated scenes: A..B, N, or a list such as 3..7,10")
       ->capture_default_str();

@@ -164,7 +164,7 @@ std::vector<ExperimentScene> sceneFolder(const std::string& folder) {
   if (files.empty())
     throw InputError(ExitCode::kFileNotFound, "--scenes: no .json scene files in " + folder);
   std::vector<ExperimentScene> scenes;
-  for (const auto& f : files) scenes.push_back({readScene(f.string()), ""});
+  for (const auto& f : files) scenes.push_back({readScene(f.string()), "", ""});
   assignIds(scenes);
   return scenes;
 }
@@ -206,9 +206,31 @@ std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int
     for (int i = 0; i < per_count; ++i) {
       options.objects = n;
       try {
-        scenes.push_back({generateClutteredScene(generatedSceneSeed(seed, n, i), options), ""});
+        scenes.push_back({generateClutteredScene(generatedSceneSeed(seed, n, i), options), "", ""});
       } catch (const std::exception& e) {
         throw InputError(ExitCode::kUsage, std::string("--random: ") + e.what());
+      }
+    }
+  }
+  assignIds(scenes);
+  return scenes;
+}
+
+std::uint32_t designedSceneSeed(std::uint32_t seed, Arrangement arrangement, int i) {
+  return seed * 1000000u + (100u + static_cast<std::uint32_t>(arrangement)) * 1000u +
+         static_cast<std::uint32_t>(i);
+}
+
+std::vector<ExperimentScene> designedScenes(const std::vector<Arrangement>& arrangements,
+                                            int per_arrangement, std::uint32_t seed) {
+  std::vector<ExperimentScene> scenes;
+  for (Arrangement a : arrangements) {
+    for (int i = 0; i < per_arrangement; ++i) {
+      try {
+        scenes.push_back(
+            {generateDesignedScene(a, designedSceneSeed(seed, a, i)), "", arrangementName(a)});
+      } catch (const std::exception& e) {
+        throw InputError(ExitCode::kUsage, std::string("--designed: ") + e.what());
       }
     }
   }
@@ -255,6 +277,7 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   loop_options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };
   const RunResult run = runLoop(*env, robot, loop_options);
   ExperimentRow row = rowOf(scene, strategy, run);
+  row.group = es.group;
 
   if (!options.runs_dir.empty()) {
     RunInfo info;
@@ -308,6 +331,7 @@ ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
         row.strategy = strategyName(work[i].strategy);
         row.objects = static_cast<int>(es.scene.objects.size());
         row.stop = std::string("error: ") + e.what();
+        row.group = es.group;
         errors[i] = es.id + " " + row.strategy + ": " + e.what();
       }
       if (on_run) {

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include <fmt/core.h>
 
+#include "tableclear/core/designed_scenes.hpp"
 #include "tableclear/report/xml.hpp"
 
 namespace tableclear::report {
@@ -50,12 +53,31 @@ struct Cell {
   double completion() const { return runs ? 100.0 * cleared / runs : 0.0; }
 };
 
-using Cells = std::map<std::pair<int, std::string>, Cell>;
+/// A column of the tables: the runs of one object count (scenes without a group), or of one
+/// group (designed scenes, by arrangement). Ordered: counts ascending, then the arrangements in
+/// enum order, then any other group by name.
+struct Column {
+  int rank = 0;       ///< the object count; 1000 + the arrangement's place; 2000 another group
+  std::string label;  ///< the count ("5") or the group ("packed-block")
+  bool isCount() const { return rank < 1000; }
+  bool operator<(const Column& o) const { return rank != o.rank ? rank < o.rank : label < o.label; }
+};
+
+Column columnOf(const pipeline::ExperimentRow& r) {
+  if (r.group.empty()) return {r.objects, std::to_string(r.objects)};
+  try {
+    return {1000 + static_cast<int>(arrangementFromName(r.group)), r.group};
+  } catch (const std::invalid_argument&) {
+    return {2000, r.group};
+  }
+}
+
+using Cells = std::map<std::pair<Column, std::string>, Cell>;
 
 Cells cellsOf(const std::vector<pipeline::ExperimentRow>& rows) {
   Cells cells;
   for (const auto& r : rows) {
-    Cell& c = cells[{r.objects, r.strategy}];
+    Cell& c = cells[{columnOf(r), r.strategy}];
     ++c.runs;
     c.cleared += r.cleared ? 1 : 0;
     c.grasps += r.grasps;
@@ -79,9 +101,18 @@ Cells cellsOf(const std::vector<pipeline::ExperimentRow>& rows) {
   return cells;
 }
 
+std::vector<Column> columns(const std::vector<pipeline::ExperimentRow>& rows) {
+  std::set<Column> s;
+  for (const auto& r : rows) s.insert(columnOf(r));
+  return {s.begin(), s.end()};
+}
+
+/// The object counts of the rows without a group: the x axis of the plots.
 std::vector<int> counts(const std::vector<pipeline::ExperimentRow>& rows) {
   std::set<int> s;
-  for (const auto& r : rows) s.insert(r.objects);
+  for (const auto& r : rows) {
+    if (r.group.empty()) s.insert(r.objects);
+  }
   return {s.begin(), s.end()};
 }
 
@@ -168,7 +199,7 @@ std::string linePlot(const std::vector<pipeline::ExperimentRow>& rows,
     std::string points;
     std::string marks;
     for (int x : xs) {
-      const auto it = cells.find({x, strategies[s]});
+      const auto it = cells.find({Column{x, std::to_string(x)}, strategies[s]});
       if (it == cells.end()) continue;
       bool ok = false;
       const double v = value(it->second, ok);
@@ -203,14 +234,14 @@ std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows) {
   std::string out =
       "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,"
       "fell_off,"
-      "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop\n";
+      "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop,group\n";
   for (const auto& r : rows) {
     out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}\n",
+        "{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{},{}\n",
         csvField(r.scene), csvField(r.strategy), r.objects, r.cleared ? 1 : 0, r.actions, r.pushes,
         r.grasps, r.failed_grasps, r.backtracks, r.iterations, r.fell_off, r.perception_s,
         r.state_s, r.planning_s, r.reachability_s, r.execution_sim_s, r.wall_s, r.removed,
-        csvField(r.stop));
+        csvField(r.stop), csvField(r.group));
   }
   return out;
 }
@@ -222,8 +253,9 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows,
                            const std::vector<std::string>& strategies) {
   std::string md;
   const Cells cells = cellsOf(rows);
-  const std::vector<int> xs = counts(rows);
-  // --- Table 7.1 layout: metrics down, object counts across, one line per strategy.
+  const std::vector<Column> xs = columns(rows);
+  // --- Table 7.1 layout: metrics down, object counts (then arrangements) across, one line per
+  // strategy.
   md += "## Table 7.1, with the baselines beside the planner\n\n";
   md +=
       "Actions: mean ± std over the runs that cleared the table (as the thesis's Table 7.1); "
@@ -233,13 +265,13 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows,
       "state generation + planner + IK, the thesis's planning subsystem; execution = simulated "
       "time).\n\n";
   md += "| | strategy |";
-  for (int x : xs) md += fmt::format(" {} objects |", x);
+  for (const Column& x : xs) md += " " + x.label + (x.isCount() ? " objects |" : " |");
   md += "\n|---|---|";
   for (std::size_t i = 0; i < xs.size(); ++i) md += "---|";
   md += "\n";
   auto line = [&](const std::string& metric, const std::string& strategy, auto text) {
     md += "| " + metric + " | " + strategy + " |";
-    for (int x : xs) {
+    for (const Column& x : xs) {
       const auto it = cells.find({x, strategy});
       md += " " + (it == cells.end() ? std::string("–") : text(it->second)) + " |";
     }
@@ -265,8 +297,8 @@ std::string table71Section(const std::vector<pipeline::ExperimentRow>& rows,
   for (const auto& s : strategies)
     line("n° actions", s, [](const Cell& c) { return pm(stat(c.actions_cleared)); });
   md += "| n° actions | thesis (Table 7.1) |";
-  for (int x : xs) {
-    const auto it = kThesisActions.find(x);
+  for (const Column& x : xs) {
+    const auto it = x.isCount() ? kThesisActions.find(x.rank) : kThesisActions.end();
     md += " " + (it == kThesisActions.end() ? std::string("–") : it->second) + " |";
   }
   md += "\n";
@@ -302,9 +334,12 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows,
                             const std::vector<std::string>& strategies) {
   std::string md;
   const Cells cells = cellsOf(rows);
-  const std::vector<int> xs = counts(rows);
-  // --- One line per (count, strategy), every column.
+  const std::vector<Column> xs = columns(rows);
+  // --- One line per (count or arrangement, strategy), every column.
   md += "## Per object count and strategy\n\n";
+  if (std::any_of(xs.begin(), xs.end(), [](const Column& x) { return !x.isCount(); })) {
+    md += "Designed scenes on lines of their own, by arrangement (objects: its name).\n\n";
+  }
   md +=
       "| objects | strategy | runs | completion | actions (cleared) | actions (all) | pushes | "
       "grasp success | "
@@ -312,7 +347,7 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows,
       "| backtracks | "
       "fell off | wall s |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (int x : xs) {
+  for (const Column& x : xs) {
     for (const auto& s : strategies) {
       const auto it = cells.find({x, s});
       if (it == cells.end()) continue;
@@ -321,7 +356,7 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows,
           "| {} | {} | {} | {:.0f} % | {} | {} | {:.2f} | {} | {} | {:.2f} | {:.3f} | {:.4f} | "
           "{:.3f} | {:.1f} | {:.2f} | "
           "{} | {:.1f} |\n",
-          x, s, c.runs, c.completion(), pm(stat(c.actions_cleared)), pm(stat(c.actions_all)),
+          x.label, s, c.runs, c.completion(), pm(stat(c.actions_cleared)), pm(stat(c.actions_all)),
           stat(c.pushes).mean,
           c.grasps ? fmt::format("{:.0f} %", 100.0 * (c.grasps - c.failed_grasps) / c.grasps)
                    : std::string("–"),
@@ -335,49 +370,65 @@ std::string perCountSection(const std::vector<pipeline::ExperimentRow>& rows,
   return md;
 }
 
-/// Each other strategy against the planner, scene by scene (empty without the planner).
+using RowsBy = std::map<std::pair<std::string, std::string>, const pipeline::ExperimentRow*>;
+
+/// One line of the paired table: strategy `s` against the planner on the planner's rows that
+/// `keep` accepts.
+template <class Keep>
+std::string pairedLine(const std::vector<pipeline::ExperimentRow>& rows, const RowsBy& by,
+                       const std::string& s, const std::string& label, Keep keep) {
+  std::vector<double> pa, sa;
+  int fewer = 0, equal = 0, more = 0, only_p = 0, only_s = 0;
+  for (const auto& r : rows) {
+    if (r.strategy != "planner" || !keep(r)) continue;
+    const auto it = by.find({r.scene, s});
+    if (it == by.end()) continue;
+    const pipeline::ExperimentRow& o = *it->second;
+    if (r.cleared && o.cleared) {
+      pa.push_back(r.actions);
+      sa.push_back(o.actions);
+      (r.actions < o.actions ? fewer : r.actions == o.actions ? equal : more) += 1;
+    } else if (r.cleared) {
+      ++only_p;
+    } else if (o.cleared) {
+      ++only_s;
+    }
+  }
+  return fmt::format("| {} | {} | {} | {} | {} / {} / {} | {} | {} |\n", label, pa.size(),
+                     pm(stat(pa), 2), pm(stat(sa), 2), fewer, equal, more, only_p, only_s);
+}
+
+/// Each other strategy against the planner, scene by scene (empty without the planner); with
+/// designed scenes, a line per arrangement after each strategy's line over all scenes.
 std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows,
                           const std::vector<std::string>& strategies) {
   std::string md;
-  // --- Paired: each other strategy against the planner, scene by scene.
   const bool has_planner =
       std::find(strategies.begin(), strategies.end(), "planner") != strategies.end();
-  if (has_planner && strategies.size() > 1) {
-    md += "## Against the planner, scene by scene\n\n";
-    md +=
-        "On the scenes both cleared: mean actions of each. Then the scenes only one of the two "
-        "cleared.\n\n";
-    md +=
-        "| strategy | scenes both cleared | planner actions | its actions | planner fewer / equal "
-        "/ more | "
-        "only planner cleared | only it cleared |\n|---|---|---|---|---|---|---|\n";
-    std::map<std::pair<std::string, std::string>, const pipeline::ExperimentRow*> by;
-    for (const auto& r : rows) by[{r.scene, r.strategy}] = &r;
-    for (const auto& s : strategies) {
-      if (s == "planner") continue;
-      std::vector<double> pa, sa;
-      int fewer = 0, equal = 0, more = 0, only_p = 0, only_s = 0;
-      for (const auto& r : rows) {
-        if (r.strategy != "planner") continue;
-        const auto it = by.find({r.scene, s});
-        if (it == by.end()) continue;
-        const pipeline::ExperimentRow& o = *it->second;
-        if (r.cleared && o.cleared) {
-          pa.push_back(r.actions);
-          sa.push_back(o.actions);
-          (r.actions < o.actions ? fewer : r.actions == o.actions ? equal : more) += 1;
-        } else if (r.cleared) {
-          ++only_p;
-        } else if (o.cleared) {
-          ++only_s;
-        }
-      }
-      md += fmt::format("| {} | {} | {} | {} | {} / {} / {} | {} | {} |\n", s, pa.size(),
-                        pm(stat(pa), 2), pm(stat(sa), 2), fewer, equal, more, only_p, only_s);
+  if (!has_planner || strategies.size() < 2) return md;
+  md += "## Against the planner, scene by scene\n\n";
+  md +=
+      "On the scenes both cleared: mean actions of each. Then the scenes only one of the two "
+      "cleared.\n\n";
+  md +=
+      "| strategy | scenes both cleared | planner actions | its actions | planner fewer / equal "
+      "/ more | "
+      "only planner cleared | only it cleared |\n|---|---|---|---|---|---|---|\n";
+  RowsBy by;
+  for (const auto& r : rows) by[{r.scene, r.strategy}] = &r;
+  std::vector<Column> groups = columns(rows);
+  groups.erase(
+      std::remove_if(groups.begin(), groups.end(), [](const Column& c) { return c.isCount(); }),
+      groups.end());
+  for (const auto& s : strategies) {
+    if (s == "planner") continue;
+    md += pairedLine(rows, by, s, s, [](const pipeline::ExperimentRow&) { return true; });
+    for (const Column& g : groups) {
+      md += pairedLine(rows, by, s, s + ", " + g.label,
+                       [&](const pipeline::ExperimentRow& r) { return r.group == g.label; });
     }
-    md += "\n";
   }
-
+  md += "\n";
   return md;
 }
 
@@ -396,7 +447,9 @@ std::string failedSection(const std::vector<pipeline::ExperimentRow>& rows) {
         "| fell off | stop |\n"
         "|---|---|---|---|---|---|\n";
     for (const pipeline::ExperimentRow* r : failed) {
-      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r->scene, r->strategy, r->objects,
+      const std::string objects = r->group.empty() ? std::to_string(r->objects)
+                                                   : fmt::format("{} ({})", r->objects, r->group);
+      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r->scene, r->strategy, objects,
                         r->removed, r->fell_off, r->stop);
     }
   }

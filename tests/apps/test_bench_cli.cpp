@@ -255,6 +255,38 @@ TEST_F(BenchCli, SceneGenerateDesigned) {
   EXPECT_FALSE(fs::exists(path("x.json")));
 }
 
+TEST_F(BenchCli, DesignedScenesAreReportedOnTheirOwn) {
+  const CliRun r = runCli(
+      "bench --designed 1 --arrangements near-edge --physics kinematic --perception ground-truth "
+      "--strategies planner --jobs 1 -q --out " +
+      path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::vector<std::string> header;
+  const auto rows = readCsv(path("out/results.csv"), &header);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(header.back(), "group");
+  EXPECT_EQ(rows[0].at("group"), "near-edge");
+  // The scene is the one `scene generate` writes for its seed: 1·10⁶ + (100 + 2)·10³ + 0.
+  EXPECT_EQ(rows[0].at("scene"), "designed_near-edge_seed1102000");
+  const std::string md = tableclear::readTextFile(path("out/results.md"));
+  EXPECT_NE(md.find("| | strategy | near-edge |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| near-edge | planner | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("--designed 1 --arrangements near-edge"), std::string::npos) << md;
+}
+
+TEST_F(BenchCli, DesignedBadInput) {
+  const CliRun bad = runCli("bench --designed 1 --arrangements near-edge,pile --out " + path("o"));
+  EXPECT_EQ(bad.code, 30);
+  EXPECT_NE(bad.output.find("'pile'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("packed-block"), std::string::npos) << bad.output;
+  EXPECT_EQ(runCli("bench --designed 1 --arrangements near-edge,near-edge --out " + path("o")).code,
+            30);
+  EXPECT_EQ(runCli("bench --designed 1 --scenes " + smallScenes() + " --out " + path("o")).code,
+            30);
+  EXPECT_EQ(runCli("bench --designed 0 --out " + path("o")).code, 30);
+  EXPECT_FALSE(fs::exists(path("o/results.csv")));
+}
+
 TEST_F(BenchCli, SceneGenerateBadInput) {
   EXPECT_EQ(runCli("scene generate --objects 0 --out " + path("x.json")).code, 30);
   EXPECT_EQ(runCli("scene generate --objects 3").code, 30);  // no --out

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/designed_scenes.hpp"
 #include "tableclear/core/random_scene.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
@@ -89,6 +90,9 @@ LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene);
 struct ExperimentScene {
   Scene scene;
   std::string id;  ///< unique, file-system safe: names runs/<id>__<strategy>/
+  /// The report's column for its runs: an arrangement's name ("packed-block") for a designed
+  /// scene; empty for any other (grouped by object count).
+  std::string group;
 };
 
 /// Every `.json` scene file of `folder`, sorted by name, with unique ids.
@@ -106,6 +110,17 @@ std::uint32_t generatedSceneSeed(std::uint32_t seed, int n, int i);
 /// \throws InputError (kUsage) when the generator cannot place the objects.
 std::vector<ExperimentScene> generatedScenes(const std::vector<int>& counts, int per_count,
                                              std::uint32_t seed, ClutterSceneOptions options = {});
+
+/// The seed of the i-th designed scene of `arrangement`: S·10⁶ + (100 + k)·10³ + i, k its
+/// place in enum order (packed-block 0 … colliding-pair 3); readable in its name, and apart
+/// from every generatedSceneSeed (counts are ≤ 64).
+std::uint32_t designedSceneSeed(std::uint32_t seed, Arrangement arrangement, int i);
+
+/// `per_arrangement` designed scenes (core/designed_scenes.hpp) of each arrangement, in the
+/// order given, seeded by designedSceneSeed, each with its arrangement's name as its group.
+/// \throws InputError (kUsage) when the generator fails.
+std::vector<ExperimentScene> designedScenes(const std::vector<Arrangement>& arrangements,
+                                            int per_arrangement, std::uint32_t seed);
 
 /// One run of one strategy on one scene. Times are sums over the run's iterations, in seconds.
 struct ExperimentRow {
@@ -128,6 +143,7 @@ struct ExperimentRow {
   double wall_s = 0.0;           ///< the whole run
   int removed = 0;               ///< objects that ended in the bin
   std::string stop;              ///< the loop's stop reason, or "error: …"
+  std::string group;             ///< ExperimentScene::group
 };
 
 struct ExperimentOptions {

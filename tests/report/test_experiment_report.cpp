@@ -1,0 +1,123 @@
+// The bench report (report/experiment_report.hpp) with designed scenes: rows carry their group
+// (an arrangement's name) into results.csv's last column and into results.md, where each group
+// is a column (Table 7.1 layout) or a line (the other tables) of its own, after the object
+// counts; the line plots over object counts leave the groups out.
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tableclear/report/experiment_report.hpp"
+
+namespace tableclear::report {
+namespace {
+
+pipeline::ExperimentRow row(const std::string& scene, const std::string& strategy, int objects,
+                            bool cleared, int actions, const std::string& group = "") {
+  pipeline::ExperimentRow r;
+  r.scene = scene;
+  r.strategy = strategy;
+  r.objects = objects;
+  r.cleared = cleared;
+  r.actions = actions;
+  r.grasps = objects;
+  r.removed = cleared ? objects : objects - 1;
+  r.stop = cleared ? "cleared" : "no_progress";
+  r.group = group;
+  return r;
+}
+
+/// Rows in a shuffled order: near-edge before packed-block, 7 objects before 5.
+std::vector<pipeline::ExperimentRow> mixedRows() {
+  return {row("ne", "planner", 6, true, 9, "near-edge"),
+          row("ne", "reactive", 6, false, 14, "near-edge"),
+          row("r7", "planner", 7, true, 10),
+          row("r7", "reactive", 7, true, 11),
+          row("pb", "planner", 8, true, 12, "packed-block"),
+          row("pb", "reactive", 8, true, 15, "packed-block"),
+          row("r5", "planner", 5, true, 6),
+          row("r5", "reactive", 5, true, 6)};
+}
+
+const std::vector<std::string> kStrategies = {"planner", "reactive"};
+
+TEST(ExperimentReport, CsvHasTheGroupAsItsLastColumn) {
+  const std::string csv = resultsCsv(mixedRows());
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header,
+            "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,"
+            "iterations,fell_off,perception_s,state_s,planning_s,reachability_s,execution_sim_s,"
+            "wall_s,removed,stop,group");
+  EXPECT_NE(csv.find("\nne,planner,6,1,9,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",cleared,near-edge\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",no_progress,near-edge\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",cleared,packed-block\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nr5,planner,5,1,6,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",cleared,\n"), std::string::npos) << "an empty group for random scenes";
+}
+
+TEST(ExperimentReport, MarkdownShowsEachArrangementOnItsOwn) {
+  const std::string md = resultsMarkdown(mixedRows(), kStrategies, ExperimentInfo{});
+  // Table 7.1 layout: counts ascending, then the arrangements in enum order.
+  EXPECT_NE(md.find("| | strategy | 5 objects | 7 objects | packed-block | near-edge |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| completion | reactive | 100 % (1/1) | 100 % (1/1) | 100 % (1/1) | 0 % "
+                    "(0/1) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| n° actions | planner | 6.0 ± 0.0 | 10.0 ± 0.0 | 12.0 ± 0.0 | 9.0 ± 0.0 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| n° actions | thesis (Table 7.1) | 8 ± 1 | 12 ± 3.46 | – | – |"),
+            std::string::npos)
+      << md;
+  // Per count (and arrangement): a line each, in the same order.
+  const auto pb = md.find("| packed-block | planner | 1 | 100 % | 12.0 ± 0.0 |");
+  const auto ne = md.find("| near-edge | reactive | 1 | 0 % | – | 14.0 ± 0.0 |");
+  const auto r7 = md.find("| 7 | planner | 1 | 100 % | 10.0 ± 0.0 |");
+  ASSERT_NE(pb, std::string::npos) << md;
+  ASSERT_NE(ne, std::string::npos) << md;
+  ASSERT_NE(r7, std::string::npos) << md;
+  EXPECT_LT(r7, pb);
+  EXPECT_LT(pb, ne);
+  // Paired: all scenes, then each arrangement.
+  EXPECT_NE(md.find("| reactive | 3 | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| reactive, packed-block | 1 | 12.00 ± 0.00 | 15.00 ± 0.00 | 1 / 0 / 0 | 0 "
+                    "| 0 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| reactive, near-edge | 0 | – | – | 0 / 0 / 0 | 1 | 0 |"), std::string::npos)
+      << md;
+  // Failed runs: the arrangement beside the object count.
+  EXPECT_NE(md.find("| ne | reactive | 6 (near-edge) | 5 | 0 | no_progress |"), std::string::npos)
+      << md;
+}
+
+TEST(ExperimentReport, WithoutGroupsNothingChanges) {
+  std::vector<pipeline::ExperimentRow> rows;
+  for (const auto& r : mixedRows()) {
+    if (r.group.empty()) rows.push_back(r);
+  }
+  const std::string md = resultsMarkdown(rows, kStrategies, ExperimentInfo{});
+  EXPECT_NE(md.find("| | strategy | 5 objects | 7 objects |\n"), std::string::npos) << md;
+  EXPECT_EQ(md.find("Designed scenes"), std::string::npos) << md;
+  EXPECT_EQ(md.find("reactive, "), std::string::npos) << md;
+}
+
+TEST(ExperimentReport, PlotsOverObjectCountsLeaveTheGroupsOut) {
+  for (const std::string& svg :
+       {completionSvg(mixedRows(), kStrategies), actionsSvg(mixedRows(), kStrategies)}) {
+    EXPECT_NE(svg.find("<polyline"), std::string::npos);
+    EXPECT_NE(svg.find("\"middle\">5</text>"), std::string::npos);
+    EXPECT_NE(svg.find("\"middle\">7</text>"), std::string::npos);
+    EXPECT_EQ(svg.find("\"middle\">6</text>"), std::string::npos)
+        << "near-edge's 6 objects plotted";
+    EXPECT_EQ(svg.find("\"middle\">8</text>"), std::string::npos)
+        << "packed-block's 8 objects plotted";
+  }
+}
+
+}  // namespace
+}  // namespace tableclear::report
