@@ -2,6 +2,7 @@
 // the expected rows on small kinematic scenes, one small MuJoCo case (and that parallel workers
 // give the same rows as one), generated scene files, bad input.
 
+#include <algorithm>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -233,6 +234,58 @@ TEST_F(BenchCli, SceneGenerateIsDeterministic) {
       runCli("scene generate --objects 6 --seed 9 --stack-fraction 0 --out " + path("d.json")).code,
       0);
   EXPECT_EQ(tableclear::readScene(path("d.json")).name, "clutter6_seed9");
+}
+
+TEST_F(BenchCli, SceneGenerateDesigned) {
+  for (const std::string kind : {"packed-block", "long-across", "near-edge", "colliding-pair"}) {
+    const CliRun r =
+        runCli("scene generate --designed " + kind + " --seed 3 --out " + path(kind + ".json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const tableclear::Scene s = tableclear::readScene(path(kind + ".json"));
+    EXPECT_EQ(s.name, "designed_" + kind + "_seed3");
+    EXPECT_GE(s.objects.size(), 5u);
+    EXPECT_LE(s.objects.size(), 8u);
+  }
+  const CliRun bad = runCli("scene generate --designed pyramid --out " + path("x.json"));
+  EXPECT_EQ(bad.code, 30);
+  EXPECT_NE(bad.output.find("'pyramid'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("colliding-pair"), std::string::npos) << bad.output;
+  EXPECT_EQ(runCli("scene generate --designed near-edge --objects 5 --out " + path("x.json")).code,
+            30);
+  EXPECT_EQ(runCli("scene generate --seed 3 --out " + path("x.json")).code, 30);  // neither
+  EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
+TEST_F(BenchCli, DesignedScenesAreReportedOnTheirOwn) {
+  const CliRun r = runCli(
+      "bench --designed 1 --arrangements near-edge --physics kinematic --perception ground-truth "
+      "--strategies planner --jobs 1 -q --out " +
+      path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::vector<std::string> header;
+  const auto rows = readCsv(path("out/results.csv"), &header);
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_NE(std::find(header.begin(), header.end(), "group"), header.end());
+  EXPECT_EQ(rows[0].at("group"), "near-edge");
+  // The scene is the one `scene generate` writes for its seed: 1·10⁶ + (100 + 2)·10³ + 0.
+  EXPECT_EQ(rows[0].at("scene"), "designed_near-edge_seed1102000");
+  const std::string md = tableclear::readTextFile(path("out/results.md"));
+  EXPECT_NE(md.find("| | strategy | near-edge |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| near-edge | planner | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("--designed 1 --arrangements near-edge"), std::string::npos) << md;
+}
+
+TEST_F(BenchCli, DesignedBadInput) {
+  const CliRun bad = runCli("bench --designed 1 --arrangements near-edge,pile --out " + path("o"));
+  EXPECT_EQ(bad.code, 30);
+  EXPECT_NE(bad.output.find("'pile'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("packed-block"), std::string::npos) << bad.output;
+  EXPECT_EQ(runCli("bench --designed 1 --arrangements near-edge,near-edge --out " + path("o")).code,
+            30);
+  EXPECT_EQ(runCli("bench --designed 1 --scenes " + smallScenes() + " --out " + path("o")).code,
+            30);
+  EXPECT_EQ(runCli("bench --designed 0 --out " + path("o")).code, 30);
+  EXPECT_FALSE(fs::exists(path("o/results.csv")));
 }
 
 TEST_F(BenchCli, SceneGenerateBadInput) {
