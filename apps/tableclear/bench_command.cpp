@@ -48,6 +48,8 @@ struct BenchArgs {
   double stack_fraction = 0.1;
   double min_across_m = ClutterSceneOptions{}.across_min_m;
   int max_iterations = pipeline::kDefaultMaxIterations;
+  std::string prediction = "on";
+  int rollouts = pipeline::PredictionOptions{}.rollouts;
   bool no_noise = false;
   bool quiet = false;
 };
@@ -153,6 +155,9 @@ std::string commandLine(const BenchArgs& a, int jobs) {
       "--max-iterations {}",
       a.strategies, jobs, a.out_dir, a.physics, a.arm, a.perception, a.seed, a.max_iterations);
   if (a.no_noise) c += " --no-noise";
+  if (a.prediction != "on") c += " --prediction " + a.prediction;
+  if (a.rollouts != pipeline::PredictionOptions{}.rollouts)
+    c += fmt::format(" --rollouts {}", a.rollouts);
   return c;
 }
 
@@ -169,6 +174,8 @@ int runBench(const BenchArgs& args) {
   options.perception = pipeline::perceptionSourceFromName(args.perception);
   options.seed = args.seed;
   options.max_iterations = args.max_iterations;
+  options.prediction = args.prediction == "on";
+  options.rollouts = args.rollouts;
   options.noise = !args.no_noise;
   options.jobs = args.jobs > 0 ? args.jobs
                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -297,6 +304,13 @@ Command addBenchCommand(CLI::App& app) {
   cmd->add_option("--max-iterations", args->max_iterations, "per run")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
+  cmd->add_option("--prediction", args->prediction,
+                  "the planner's lookahead on predicted push outcomes: on or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--rollouts", args->rollouts, "rollouts per predicted push")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar, no summary");
   return [args] { return runBench(*args); };

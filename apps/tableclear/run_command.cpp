@@ -32,6 +32,8 @@ struct RunArgs {
   std::string out_dir = "out/run";
   unsigned seed = 1;
   int max_iterations = kRunDefaults.max_iterations;
+  std::string prediction = kRunDefaults.prediction ? "on" : "off";
+  int rollouts = kRunDefaults.rollouts;
   int no_progress = kRunDefaults.no_progress_limit;
   std::string strategy = "planner";
   std::string perception = "point-cloud";
@@ -100,6 +102,9 @@ int runRun(const RunArgs& args) {
   settings.max_iterations = args.max_iterations;
   settings.no_progress_limit = args.no_progress;
   settings.arm = arm_kind;
+  // The kinematic world moves a pushed object alone, by decree: nothing for physics to predict.
+  settings.prediction = args.prediction == "on" && args.physics == "mujoco";
+  settings.rollouts = args.rollouts;
   pipeline::LoopOptions options = pipeline::loopOptionsFor(settings, scene);
   // A stereo frame is already downscaled: perception may have to thin it less.
   if (args.sensor == "stereo") {
@@ -235,6 +240,14 @@ Command addRunCommand(CLI::App& app) {
   cmd->add_option("--max-iterations", args->max_iterations, "stop after this many iterations")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
+  cmd->add_option("--prediction", args->prediction,
+                  "on: the planner chooses its first action on push outcomes predicted by MuJoCo "
+                  "rollouts (docs/loop.md#predicted-push-outcomes); off: the plan's first action")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--rollouts", args->rollouts, "rollouts per predicted push")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--no-progress", args->no_progress,
                   "stop after this many consecutive actions that moved nothing")
       ->capture_default_str()

@@ -145,6 +145,9 @@ LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene) {
   options.max_iterations = settings.max_iterations;
   options.no_progress_limit = settings.no_progress_limit;
   options.reach.ik.seed = settings.seed;
+  options.prediction.enabled = settings.prediction;
+  options.prediction.rollouts = settings.rollouts;
+  options.prediction.seed = settings.seed;
   if (settings.arm == ArmKind::kWam) {
     options.reach.motion = reach::motionOptionsFor(scene, sim::SimOptions{}.bin_wall_m);
     options.reach.motion.path.seed = settings.seed;
@@ -276,6 +279,9 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   settings.seed = options.seed;
   settings.max_iterations = options.max_iterations;
   settings.arm = options.arm;
+  // The kinematic world moves a pushed object alone, by decree: nothing for physics to predict.
+  settings.prediction = options.prediction && options.physics == PhysicsKind::kMujoco;
+  settings.rollouts = options.rollouts;
   LoopOptions loop_options = loopOptionsFor(settings, scene);
   std::string trace;
   loop_options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include <Eigen/Geometry>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "tableclear/core/mesh.hpp"
 #include "tableclear/sim/world.hpp"
@@ -112,7 +112,7 @@ struct Solid {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box
   double radius = 0.0;                             ///< cylinder
   double height = 0.0;
-  double yaw = 0.0;                                ///< box: of its x axis
+  double yaw = 0.0;                    ///< box: of its x axis
   std::vector<Eigen::Vector3d> local;  ///< footprint ring at the base, then at the top
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   double volume = 0.0;
@@ -251,8 +251,7 @@ Scene rolloutScene(const std::vector<ObjectModel>& objects, const TablePlane& ta
     // nominal yaw); a box and a cylinder are placed by their centre.
     Pose base = Pose::Identity();
     base.translation() = origin;
-    base.linear() =
-        Eigen::AngleAxisd(yaw - solid.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    base.linear() = Eigen::AngleAxisd(yaw - solid.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     o.pose = base;
     if (solid.shape != ShapeType::kMesh) {
       o.pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -274,7 +273,8 @@ double costToGo(const symbolic::State& state, const PredictionOptions& options) 
   const std::vector<symbolic::ObjectId> removable = symbolic::removableObjects(s);
   for (auto& o : s.objects) o.in_goal = false;
   for (symbolic::ObjectId o : removable) s.objects[static_cast<std::size_t>(o)].in_goal = true;
-  const double lost = options.unclearable_cost * static_cast<double>(goal.size() - removable.size());
+  const double lost =
+      options.unclearable_cost * static_cast<double>(goal.size() - removable.size());
   symbolic::PlannerOptions planner;
   planner.deadline = std::chrono::milliseconds(200);
   const symbolic::PlanResult r = symbolic::plan(s, planner);
@@ -386,8 +386,8 @@ ObjectModel movedModel(const ObjectModel& m, const Pose& delta) {
   planar.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d anchor = m.centroid;
   const Eigen::Vector3d moved_anchor = delta * anchor;
-  planar.translation() = Eigen::Vector3d(moved_anchor.x(), moved_anchor.y(), anchor.z()) -
-                         planar.linear() * anchor;
+  planar.translation() =
+      Eigen::Vector3d(moved_anchor.x(), moved_anchor.y(), anchor.z()) - planar.linear() * anchor;
   ObjectModel out = m;
   for (auto& p : out.top_points) p = planar * p;
   for (auto& p : out.projected_points) p = planar * p;
@@ -470,8 +470,8 @@ std::vector<std::size_t> PushPredictor::involved(std::size_t object,
   in[object] = 1;
   for (std::size_t j = 0; j < objects_.size(); ++j) {
     const Eigen::Vector2d p = objects_[j].centroid.head<2>();
-    const double u = std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0,
-                                1.0);
+    const double u =
+        std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
     const double d = (p - (a + u * (b - a))).norm();
     if (d <= radius(t) + radius(objects_[j]) + options_.involved_margin_m) in[j] = 1;
   }
@@ -615,7 +615,8 @@ std::vector<LookaheadCandidate> candidatesOf(const symbolic::State& s,
   for (int o = 0; o < s.numObjects(); ++o) {
     actions.push_back(symbolic::Action::grasp(o));
     actions.push_back(symbolic::Action::singulate(o));
-    for (int d = 0; d < symbolic::kNumDirections; ++d) actions.push_back(symbolic::Action::push(o, d));
+    for (int d = 0; d < symbolic::kNumDirections; ++d)
+      actions.push_back(symbolic::Action::push(o, d));
   }
   std::vector<LookaheadCandidate> out;
   for (const symbolic::Action& a : actions) {
@@ -649,9 +650,9 @@ int bestOpen(const std::vector<LookaheadCandidate>& c, const symbolic::Action& p
       continue;
     }
     const LookaheadCandidate& b = c[static_cast<std::size_t>(best)];
-    const bool better = c[i].value < b.value - 1e-9 ||
-                        (std::abs(c[i].value - b.value) <= 1e-9 && c[i].action == planned &&
-                         b.action != planned);
+    const bool better =
+        c[i].value < b.value - 1e-9 ||
+        (std::abs(c[i].value - b.value) <= 1e-9 && c[i].action == planned && b.action != planned);
     if (better) best = static_cast<int>(i);
   }
   return best;
@@ -683,8 +684,8 @@ Lookahead lookahead(const std::vector<ObjectModel>& objects, const TablePlane& t
   Lookahead look;
   look.used = true;
   look.candidates = candidatesOf(symbolic, options);
-  PushPredictor predictor(objects, table, state, state_options, waypoints, options,
-                          iteration_seed, &symbolic);
+  PushPredictor predictor(objects, table, state, state_options, waypoints, options, iteration_seed,
+                          &symbolic);
   int reach_checks = 0;
   for (;;) {
     const int b = bestOpen(look.candidates, planned_first);

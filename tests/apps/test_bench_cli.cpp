@@ -2,8 +2,8 @@
 // the expected rows on small kinematic scenes, one small MuJoCo case (and that parallel workers
 // give the same rows as one), generated scene files, bad input.
 
-#include <algorithm>
 #include <sys/wait.h>
+#include <algorithm>
 
 #include <cstdio>
 #include <filesystem>
@@ -91,9 +91,9 @@ class BenchCli : public ::testing::Test {
 };
 
 const char* kHeader =
-    "scene,strategy,objects,cleared,actions,pushes,grasps,failed_grasps,backtracks,iterations,fell_"
-    "off,"
-    "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop";
+    "scene,strategy,objects,cleared,success,actions,pushes,grasps,failed_grasps,backtracks,"
+    "iterations,fell_off,perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,"
+    "removed,stop,group,prediction_s,pushes_predicted,first_actions_changed";
 
 TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
   const CliRun r = runCli("bench --scenes " + smallScenes() +
@@ -118,6 +118,7 @@ TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
   for (std::size_t i = 0; i < 3; ++i) {  // separated: one grasp each, whatever the strategy
     EXPECT_EQ(rows[i].at("objects"), "3");
     EXPECT_EQ(rows[i].at("cleared"), "1") << rows[i].at("strategy");
+    EXPECT_EQ(rows[i].at("success"), "1") << rows[i].at("strategy");
     EXPECT_EQ(rows[i].at("actions"), "3");
     EXPECT_EQ(rows[i].at("grasps"), "3");
     EXPECT_EQ(rows[i].at("pushes"), "0");
@@ -138,11 +139,19 @@ TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
   const std::string md = tableclear::readTextFile(path("out/results.md"));
   EXPECT_NE(md.find("Table 7.1"), std::string::npos);
   // Columns by object count: the touching pair (2 objects), then the separated boxes (3).
-  EXPECT_NE(md.find("| completion | grasp-only | 0 % (0/1) | 100 % (1/1) |"), std::string::npos)
+  EXPECT_NE(
+      md.find("| completion (every object in the bin) | grasp-only | 0 % (0/1) | 100 % (1/1) |"),
+      std::string::npos)
       << md;
-  EXPECT_NE(md.find("| completion | planner | 100 % (1/1) | 100 % (1/1) |"), std::string::npos)
+  EXPECT_NE(
+      md.find("| completion (every object in the bin) | planner | 100 % (1/1) | 100 % (1/1) |"),
+      std::string::npos)
       << md;
-  EXPECT_NE(md.find("| completion, all in the bin | planner | 100 % (1/1) | 100 % (1/1) |"),
+  EXPECT_NE(
+      md.find("| no object on the table (floor counted) | planner | 100 % (1/1) | 100 % (1/1) |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| objects on the floor | planner | 0.0 % (0/2) | 0.0 % (0/3) |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| touching | grasp-only | 2 | 0 | 0 | nothing_actionable |"),

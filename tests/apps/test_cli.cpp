@@ -412,6 +412,12 @@ TEST_F(Cli, RunBadInputFailsCleanly) {
   EXPECT_FALSE(fs::exists(path("b")));
   r = runCli("run --strategy magic --out " + path("c"));
   EXPECT_EQ(r.code, 30) << r.output;
+  r = runCli("run --prediction maybe --out " + path("c"));
+  EXPECT_EQ(r.code, 30) << r.output;
+  EXPECT_NE(r.output.find("--prediction"), std::string::npos) << r.output;
+  r = runCli("run --rollouts 0 --out " + path("c"));
+  EXPECT_EQ(r.code, 30) << r.output;
+  EXPECT_FALSE(fs::exists(path("c")));
   write("file", "x");
   r = runCli("run --physics kinematic --out " + path("file"));
   EXPECT_EQ(r.code, 34) << r.output;

@@ -11,7 +11,10 @@
 
 #include "scene_builder.hpp"
 #include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/pipeline/kinematic_environment.hpp"
+#include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/push_prediction.hpp"
+#include "tableclear/pipeline/trace.hpp"
 #include "tableclear/sim/world.hpp"
 
 namespace tableclear::pipeline {
@@ -56,8 +59,7 @@ void setPush(View& v, std::size_t object, std::size_t dir, const Eigen::Vector3d
   geometry::PushInfo& p = v.state.objects[object].pushes[dir];
   const ObjectModel& m = v.objects[object];
   double behind = 0.0;
-  for (const auto& c : m.footprint)
-    behind = std::max(behind, -(c - m.centroid).dot(direction));
+  for (const auto& c : m.footprint) behind = std::max(behind, -(c - m.centroid).dot(direction));
   p.direction = direction;
   p.status = geometry::PushStatus::kFeasible;
   p.length_m = length_m;
@@ -72,10 +74,10 @@ void setPush(View& v, std::size_t object, std::size_t dir, const Eigen::Vector3d
 
 /// Two 5 cm cubes touching (1 mm apart) along x, and a third far away.
 Scene touchingPair() {
-  return sceneOf({box("rear", 0.55, 0.0, {0.05, 0.05, 0.05}),
-                  box("front", 0.601, 0.0, {0.05, 0.05, 0.05}),
-                  box("far", 0.6, -0.2, {0.04, 0.06, 0.04})},
-                 "touching_pair");
+  return sceneOf(
+      {box("rear", 0.55, 0.0, {0.05, 0.05, 0.05}), box("front", 0.601, 0.0, {0.05, 0.05, 0.05}),
+       box("far", 0.6, -0.2, {0.04, 0.06, 0.04})},
+      "touching_pair");
 }
 
 TEST(PushPrediction, RolloutWorldIsThePerceivedModels) {
@@ -126,8 +128,7 @@ TEST(PushPrediction, RolloutWorldIsThePerceivedModels) {
 
 TEST(PushPrediction, ATouchingNeighbourMovesAlong) {
   View v = viewOf(touchingPair());
-  const std::size_t rear = indexOf(v, "rear"), front = indexOf(v, "front"),
-                    far = indexOf(v, "far");
+  const std::size_t rear = indexOf(v, "rear"), front = indexOf(v, "front"), far = indexOf(v, "far");
   setPush(v, rear, 0, Eigen::Vector3d::UnitX(), 0.05);
   PredictionOptions options;
   PushPredictor predictor(v.objects, v.table, v.state, v.state_options, {}, options, 11);
@@ -230,6 +231,101 @@ TEST(PushPrediction, OptionsAreValidated) {
   o = {};
   o.risk_threshold = 1.5;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tableclear::pipeline
+
+// --- In the loop.
+
+namespace tableclear::pipeline {
+namespace {
+
+/// Two touching boxes, neither graspable before a push (test_loop's pair).
+Scene loopPair() {
+  return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),
+                  box("right", 0.55, -0.0325, {0.08, 0.06, 0.07})});
+}
+
+RunResult runWith(Environment& env, bool prediction, std::string* trace) {
+  LoopOptions options;
+  options.perception_source = PerceptionSource::kGroundTruth;
+  options.max_iterations = 8;
+  options.prediction.enabled = prediction;
+  options.on_iteration = [trace](const IterationRecord& r) { *trace += traceLine(r) + "\n"; };
+  return runLoop(env, kinematics::RobotModel::barrettWam(), options);
+}
+
+TEST(PushPredictionLoop, ThePlannerPredictsItsPushesAndTheTraceSaysSo) {
+  KinematicEnvironment env(loopPair());
+  std::string trace;
+  const RunResult run = runWith(env, true, &trace);
+  EXPECT_TRUE(run.success) << trace;
+  ASSERT_GE(run.pushes, 1);
+  EXPECT_GE(run.pushes_predicted, 1);
+  EXPECT_EQ(run.rollouts, run.pushes_predicted * PredictionOptions{}.rollouts);
+  const auto first_push =
+      std::find_if(run.records.begin(), run.records.end(), [](const IterationRecord& r) {
+        return r.action && r.action->kind == symbolic::Action::Kind::kPush;
+      });
+  ASSERT_NE(first_push, run.records.end());
+  EXPECT_TRUE(first_push->lookahead.used);
+  ASSERT_FALSE(first_push->lookahead.predictions.empty());
+  EXPECT_GT(first_push->times.prediction_ms, 0.0);
+  EXPECT_NE(trace.find("\"lookahead\""), std::string::npos);
+  EXPECT_NE(trace.find("\"expected_cost_to_go\""), std::string::npos);
+  const std::string summary = summaryJson(run, RunInfo{"pair", 2, "planner", "ground_truth", 1});
+  EXPECT_NE(summary.find("\"pushes_predicted\""), std::string::npos);
+
+  KinematicEnvironment off_env(loopPair());
+  std::string off_trace;
+  const RunResult off = runWith(off_env, false, &off_trace);
+  EXPECT_EQ(off.pushes_predicted, 0);
+  EXPECT_EQ(off_trace.find("\"lookahead\""), std::string::npos);
+}
+
+/// The kinematic world, except that the first grasped object is dropped on the floor on its
+/// way to the bin.
+class DroppingEnvironment : public Environment {
+ public:
+  explicit DroppingEnvironment(Scene scene) : inner_(std::move(scene)) {}
+  DepthFrame observe() override { return inner_.observe(); }
+  std::optional<Scene> groundTruth() const override { return inner_.groundTruth(); }
+  ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
+                          const std::vector<geometry::Waypoint>& waypoints,
+                          const reach::ActionReach& plan) override {
+    ExecutionReport report = inner_.execute(action, target, waypoints, plan);
+    if (!dropped_ && !report.removed.empty()) {
+      dropped_ = true;
+      report.fell_off_table = report.removed;
+      report.removed.clear();
+      report.grasp_succeeded = false;
+    }
+    return report;
+  }
+
+ private:
+  KinematicEnvironment inner_;
+  bool dropped_ = false;
+};
+
+TEST(StrictSuccess, AnObjectOnTheFloorIsAFailureNotAClearedTable) {
+  const Scene scene =
+      sceneOf({box("a", 0.5, 0.1, {0.04, 0.05, 0.05}), box("b", 0.6, -0.1, {0.04, 0.05, 0.05})});
+  DroppingEnvironment env(scene);
+  std::string trace;
+  const RunResult run = runWith(env, true, &trace);
+  EXPECT_TRUE(run.cleared) << "no object is left on the table";
+  EXPECT_FALSE(run.success) << "but one is on the floor";
+  EXPECT_EQ(run.fell_off_table.size(), 1u);
+  const std::string summary = summaryJson(run, RunInfo{"drop", 2, "planner", "ground_truth", 1});
+  EXPECT_NE(summary.find("\"cleared\": true"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"success\": false"), std::string::npos) << summary;
+
+  KinematicEnvironment fine(scene);
+  const RunResult ok = runWith(fine, true, &trace);
+  EXPECT_TRUE(ok.cleared);
+  EXPECT_TRUE(ok.success);
 }
 
 }  // namespace

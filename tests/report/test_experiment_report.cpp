@@ -65,9 +65,11 @@ TEST(ExperimentReport, MarkdownShowsEachArrangementOnItsOwn) {
   EXPECT_NE(md.find("| | strategy | 5 objects | 7 objects | packed-block | near-edge |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| completion | reactive | 100 % (1/1) | 100 % (1/1) | 100 % (1/1) | 0 % "
-                    "(0/1) |"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| completion (every object in the bin) | reactive | 100 % (1/1) | 100 % (1/1) | "
+              "100 % (1/1) | 0 % "
+              "(0/1) |"),
+      std::string::npos)
       << md;
   EXPECT_NE(md.find("| n° actions | planner | 6.0 ± 0.0 | 10.0 ± 0.0 | 12.0 ± 0.0 | 9.0 ± 0.0 |"),
             std::string::npos)

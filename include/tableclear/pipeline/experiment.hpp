@@ -81,6 +81,10 @@ struct RunSettings {
   /// kWam: the reachability check plans the whole motion against the scene's table, bin and
   /// camera mount (reach::motionOptionsFor) and the perceived objects.
   ArmKind arm = ArmKind::kWam;
+  /// The planner's lookahead on predicted push outcomes (LoopOptions::prediction) and its
+  /// rollouts per push.
+  bool prediction = true;
+  int rollouts = PredictionOptions{}.rollouts;
 };
 
 /// LoopOptions' defaults with `settings` applied: the one place a run's options are assembled.
@@ -147,7 +151,7 @@ struct ExperimentRow {
   double wall_s = 0.0;            ///< the whole run
   int removed = 0;                ///< objects that ended in the bin
   std::string stop;               ///< the loop's stop reason, or "error: …"
-  std::string group;               ///< ExperimentScene::group
+  std::string group;              ///< ExperimentScene::group
 };
 
 struct ExperimentOptions {
@@ -157,6 +161,8 @@ struct ExperimentOptions {
   ArmKind arm = ArmKind::kWam;
   PerceptionSource perception = PerceptionSource::kPointCloud;
   std::uint32_t seed = 1;  ///< every run's seed (RunSettings::seed and the camera noise)
+  bool prediction = true;  ///< RunSettings::prediction
+  int rollouts = PredictionOptions{}.rollouts;  ///< RunSettings::rollouts
   int max_iterations = kDefaultMaxIterations;
   bool noise = true;  ///< Kinect-like depth noise
   int jobs = 1;       ///< worker threads

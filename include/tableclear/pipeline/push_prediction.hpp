@@ -63,8 +63,8 @@ struct PredictionOptions {
   /// The planner strategy chooses its first action by the lookahead (LoopOptions::prediction).
   /// Off: the symbolic plan's first action, as the thesis. Grasp-only and reactive never use it.
   bool enabled = true;
-  int rollouts = 4;   ///< K, per push (sample 0 nominal, the others perturbed)
-  int threads = 0;    ///< 0: std::thread::hardware_concurrency(), at most `rollouts`
+  int rollouts = 4;    ///< K, per push (sample 0 nominal, the others perturbed)
+  int threads = 0;     ///< 0: std::thread::hardware_concurrency(), at most `rollouts`
   int max_pushes = 3;  ///< pushes rolled out per decision, at most
   /// Simulated are the pushed object and those within this of its swept path (footprint radii
   /// apart), with their stacks: objects farther away cannot be reached by a push of a few cm,
@@ -75,9 +75,9 @@ struct PredictionOptions {
   double density_kg_m3 = 700.0;  ///< nominal mass = prism volume × this, clamped below
   double mass_min_kg = 0.05;
   double mass_max_kg = 0.3;
-  double mass_spread = 0.5;           ///< relative half-range of the sampled mass
-  double position_sigma_m = 0.003;    ///< perception's error in an object's position, per axis
-  double yaw_sigma_deg = 2.0;         ///< and in its yaw
+  double mass_spread = 0.5;         ///< relative half-range of the sampled mass
+  double position_sigma_m = 0.003;  ///< perception's error in an object's position, per axis
+  double yaw_sigma_deg = 2.0;       ///< and in its yaw
   double footprint_inflation_m = 0.003;
   int max_footprint_vertices = 12;
   /// A push whose rollouts lose an object (off the table, out of the workspace or the view)
@@ -136,13 +136,13 @@ Scene rolloutScene(const std::vector<ObjectModel>& objects, const TablePlane& ta
 /// The first action chosen on predicted outcomes, and how.
 struct LookaheadCandidate {
   symbolic::Action action;
-  std::string text;                 ///< e.g. "(push o1 dir2)"
-  double symbolic_value = 0.0;      ///< cost(a) + optimal cost after a, symbolically
-  double value = 0.0;               ///< the value used: predicted for a rolled-out push
-  bool predicted = false;           ///< rolled out
-  bool risky = false;               ///< rolled out, risk above the threshold: infeasible
-  bool unreachable = false;         ///< the arm cannot do it (reach oracle)
-  int prediction = -1;              ///< index into Lookahead::predictions
+  std::string text;             ///< e.g. "(push o1 dir2)"
+  double symbolic_value = 0.0;  ///< cost(a) + optimal cost after a, symbolically
+  double value = 0.0;           ///< the value used: predicted for a rolled-out push
+  bool predicted = false;       ///< rolled out
+  bool risky = false;           ///< rolled out, risk above the threshold: infeasible
+  bool unreachable = false;     ///< the arm cannot do it (reach oracle)
+  int prediction = -1;          ///< index into Lookahead::predictions
 };
 
 struct Lookahead {
@@ -223,8 +223,8 @@ using ReachCheck = std::function<bool(const symbolic::Action&)>;
 Lookahead lookahead(const std::vector<ObjectModel>& objects, const TablePlane& table,
                     const geometry::StateResult& state, const symbolic::State& symbolic,
                     const geometry::StateOptions& state_options,
-                    const geometry::WaypointOptions& waypoints, const symbolic::Action& planned_first,
-                    const PredictionOptions& options, std::uint32_t iteration_seed,
-                    const ReachCheck& reachable);
+                    const geometry::WaypointOptions& waypoints,
+                    const symbolic::Action& planned_first, const PredictionOptions& options,
+                    std::uint32_t iteration_seed, const ReachCheck& reachable);
 
 }  // namespace tableclear::pipeline
