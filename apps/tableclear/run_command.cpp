@@ -187,7 +187,7 @@ int runRun(const RunArgs& args) {
         "backtracks, "
         "{} iterations{}\n",
         run.success   ? "CLEARED"
-        : run.cleared ? fmt::format("FAILED: {} fell on the floor", run.fell_off_table.size())
+        : run.cleared ? fmt::format("FAILED: {} on the floor", run.on_floor.size())
                       : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
         run.removed.size(), scene.objects.size(), run.actions, run.pushes,
         run.singulations > 0 ? fmt::format("{} singulations, ", run.singulations) : "", run.grasps,

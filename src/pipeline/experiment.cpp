@@ -60,7 +60,7 @@ ExperimentRow rowOf(const Scene& scene, Strategy strategy, const RunResult& run)
   row.failed_grasps = run.failed_grasps;
   row.backtracks = run.backtracks;
   row.iterations = run.iterations;
-  row.fell_off = static_cast<int>(run.fell_off_table.size());
+  row.fell_off = static_cast<int>(run.on_floor.size());
   row.removed = static_cast<int>(run.removed.size());
   row.perception_s = (run.times.observe_ms + run.times.perception_ms) / 1000.0;
   row.state_s = run.times.state_ms / 1000.0;

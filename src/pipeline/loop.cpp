@@ -269,7 +269,14 @@ Loop::Step Loop::stopWith(StopReason reason, const std::string& final_perception
   run_.final_perception = final_perception;
   run_.stop = reason;
   run_.cleared = reason == StopReason::kCleared;
-  run_.success = run_.cleared && run_.fell_off_table.empty();
+  // On the floor at the end: fell off the table and never reached the bin (an object that went
+  // over the edge and hung there can still be grasped from where it is).
+  run_.on_floor.clear();
+  for (const std::string& n : run_.fell_off_table) {
+    if (std::find(run_.removed.begin(), run_.removed.end(), n) == run_.removed.end())
+      run_.on_floor.push_back(n);
+  }
+  run_.success = run_.cleared && run_.on_floor.empty();
   result_ = reason;
   return Step{reason, nullptr};
 }

@@ -309,6 +309,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["iterations"] = run.iterations;
   j["dropped_from_goal"] = names(run.dropped_from_goal);
   j["fell_off_table"] = names(run.fell_off_table);
+  j["on_floor"] = names(run.on_floor);
   j["removed"] = names(run.removed);
   j["arm"] = {{"model", info.arm},
               {"paths_planned", run.motion.paths_planned},

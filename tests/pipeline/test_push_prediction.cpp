@@ -318,6 +318,7 @@ TEST(StrictSuccess, AnObjectOnTheFloorIsAFailureNotAClearedTable) {
   EXPECT_TRUE(run.cleared) << "no object is left on the table";
   EXPECT_FALSE(run.success) << "but one is on the floor";
   EXPECT_EQ(run.fell_off_table.size(), 1u);
+  EXPECT_EQ(run.on_floor, run.fell_off_table) << "and stayed there";
   const std::string summary = summaryJson(run, RunInfo{"drop", 2, "planner", "ground_truth", 1});
   EXPECT_NE(summary.find("\"cleared\": true"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"success\": false"), std::string::npos) << summary;

@@ -139,7 +139,7 @@ struct ExperimentRow {
   int failed_grasps = 0;
   int backtracks = 0;
   int iterations = 0;
-  int fell_off = 0;           ///< objects that left the table, not into the bin
+  int fell_off = 0;           ///< objects on the floor at the end (RunResult::on_floor)
   double perception_s = 0.0;  ///< observation (rendering) + segmentation
   double state_s = 0.0;
   double planning_s = 0.0;

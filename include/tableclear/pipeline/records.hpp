@@ -104,7 +104,7 @@ struct RunResult {
   /// The table holds no object (stop kCleared): objects that fell to the floor count as gone.
   bool cleared = false;
   /// The strict outcome (issue 18): cleared, and every object that left the table reached
-  /// the bin — none fell (fell_off_table empty). What a user calls a cleared table.
+  /// the bin — none is on the floor (on_floor empty). What a user calls a cleared table.
   bool success = false;
   int iterations = 0;
   int actions = 0;
@@ -118,7 +118,9 @@ struct RunResult {
   int failed_grasps = 0;  ///< grasps after which the object was not in the bin
   int backtracks = 0;
   std::vector<std::string> removed;         ///< environment names, in order
-  std::vector<std::string> fell_off_table;  ///< environment names
+  std::vector<std::string> fell_off_table;  ///< environment names: every object that fell
+  /// Of those, the ones that did not reach the bin afterwards (set when the loop stops).
+  std::vector<std::string> on_floor;
   std::vector<std::string>
       dropped_from_goal;  ///< at the last iteration that planned (perceived names)
   std::vector<IterationRecord> records;
