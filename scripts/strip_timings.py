@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes a trace.jsonl or summary.json without its timing keys (times_ms, timings_s, and the
-arm block's path_planning_ms_median), one compact JSON document per line, keys in their
+"""Writes a trace.jsonl or summary.json without its timing keys (times_ms, timings_s, the
+arm block's path_planning_ms_median and look_again's ms), one compact JSON document per line, keys in their
 original order.
 
 With the timings removed two runs with the same seed are byte-identical: this is what the golden
@@ -9,7 +9,8 @@ trace check (scripts/check_golden.sh) compares. Usage: strip_timings.py IN OUT
 import json
 import sys
 
-TIMING_KEYS = {"times_ms", "timings_s", "path_planning_ms_median"}
+# "ms": the wall time of an auxiliary step inside an iteration (look_again.ms).
+TIMING_KEYS = {"times_ms", "timings_s", "path_planning_ms_median", "ms"}
 
 
 def strip(value):

@@ -110,6 +110,7 @@ void strip(nlohmann::json& j) {
     j.erase("times_ms");
     j.erase("timings_s");
     j.erase("path_planning_ms_median");
+    j.erase("ms");  // look_again's wall time
     for (auto& [key, value] : j.items()) strip(value);
   } else if (j.is_array()) {
     for (auto& value : j) strip(value);

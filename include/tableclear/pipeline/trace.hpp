@@ -1,9 +1,10 @@
 #pragma once
 /// \file trace.hpp
 /// The loop's records as JSON documents: one `trace.jsonl` line per iteration and the run's
-/// `summary.json` (format `tableclear-run/1`). Timings live only under keys named `times_ms`
-/// and `timings_s`, so two runs with the same seed give documents that are identical once
-/// those keys are removed (timingFreeJson does that, for tests and diffs).
+/// `summary.json` (format `tableclear-run/1`). Timings live only under keys named `times_ms`,
+/// `timings_s`, `path_planning_ms_median` and `ms` (look_again's), so two runs with the same
+/// seed give documents that are identical once those keys are removed (timingFreeJson does
+/// that, for tests and diffs).
 
 #include <string>
 
@@ -50,8 +51,8 @@ std::string summaryJson(const RunResult& run, const RunInfo& info);
 /// proposed, backtracked ones included); 0 with none.
 double medianPathPlanningMs(const RunResult& run);
 
-/// `json_text` (one document or JSON lines) with every `times_ms` and `timings_s` member
-/// removed, re-serialised compactly, one document per line.
+/// `json_text` (one document or JSON lines) with every timing member (above) removed,
+/// re-serialised compactly, one document per line.
 std::string timingFreeJson(const std::string& json_text);
 
 }  // namespace tableclear::pipeline
