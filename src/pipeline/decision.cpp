@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "tableclear/pipeline/reactive.hpp"
 #include "tableclear/reach/reachability.hpp"
@@ -208,21 +209,28 @@ void lookAhead(const PerceivedView& view, const LoopMemory& memory,
   // border), not where a push is refused (the border plus a slack for sliding).
   if (state_options.in_view)
     state_options.in_view = inView(view, options.perception.image_border_px);
-  reach::ArmOracle oracle(robot, d.state, view.table, rungReachOptions(options, rung), view.objects,
-                          view.arm_q);
+  // The oracle (its collision world of the perceived hulls) is built only when the lookahead
+  // asks for the reach of an action other than the plan's: most iterations never do.
+  std::optional<reach::ArmOracle> oracle;
   const symbolic::State& s = d.planned.state;
-  const ReachCheck reachable = [&oracle, &s](const symbolic::Action& a) {
+  const ReachCheck reachable = [&](const symbolic::Action& a) {
+    if (!oracle) {
+      oracle.emplace(robot, d.state, view.table, rungReachOptions(options, rung), view.objects,
+                     view.arm_q);
+    }
     std::string why;
-    return oracle.reachable(s, a, &why);
+    return oracle->reachable(s, a, &why);
   };
   const std::uint32_t seed = options.prediction.seed * 2246822519u + options.seed * 3266489917u +
                              static_cast<std::uint32_t>(memory.iteration);
   d.lookahead =
       lookahead(view.objects, view.table, d.state, s, state_options, options.reach.waypoints,
                 d.planned.result.plan.front(), options.prediction, seed, reachable);
-  d.reachability_ms += oracle.ikTimeMs();
-  d.lookahead.ms -= oracle.ikTimeMs();
-  if (!d.lookahead.changed) return;
+  if (oracle) {
+    d.reachability_ms += oracle->ikTimeMs();
+    d.lookahead.ms -= oracle->ikTimeMs();
+  }
+  if (!d.lookahead.changed) return;  // a changed choice was checked: the oracle exists
   const symbolic::Action chosen =
       d.lookahead.candidates[static_cast<std::size_t>(d.lookahead.chosen)].action;
   symbolic::State after = s;
@@ -235,8 +243,8 @@ void lookAhead(const PerceivedView& view, const LoopMemory& memory,
     plan.plan.insert(plan.plan.end(), rest.plan.begin(), rest.plan.end());
     plan.cost += rest.cost;
   }
-  d.checked_joints = oracle.last().joints;
-  d.motion = oracle.last();
+  d.checked_joints = oracle->last().joints;
+  d.motion = oracle->last();
 }
 
 }  // namespace
