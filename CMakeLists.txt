@@ -49,6 +49,7 @@ add_subdirectory(src/motion)
 add_subdirectory(src/reach)
 add_subdirectory(src/perception)
 add_subdirectory(src/stereo)
+add_subdirectory(src/calibration)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/report)
 add_subdirectory(apps/tableclear)
@@ -68,12 +69,12 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(module core symbolic geometry kinematics motion reach perception perception_evaluation stereo pipeline sim report)
+foreach(module core symbolic geometry kinematics motion reach perception perception_evaluation stereo calibration calibration_sim pipeline sim report)
   set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
 endforeach()
 # The public headers are C++17 (std::optional, structured bindings): consumers compile as such.
 target_compile_features(tableclear_core PUBLIC cxx_std_17)
-install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_motion tableclear_reach tableclear_perception tableclear_perception_evaluation tableclear_stereo tableclear_pipeline tableclear_sim tableclear_report
+install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_motion tableclear_reach tableclear_perception tableclear_perception_evaluation tableclear_stereo tableclear_calibration tableclear_calibration_sim tableclear_pipeline tableclear_sim tableclear_report
         EXPORT tableclearTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

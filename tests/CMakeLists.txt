@@ -80,6 +80,10 @@ tableclear_test(test_stereo
   LIBS tableclear_pipeline tableclear_stereo tableclear_perception tableclear_sim tableclear_core
     nlohmann_json::nlohmann_json)
 add_dependencies(test_stereo tableclear)
+tableclear_test(test_calibration
+  SOURCES calibration/test_hand_eye.cpp 
+  LIBS tableclear_calibration_sim tableclear_calibration tableclear_core nlohmann_json::nlohmann_json)
+add_dependencies(test_calibration tableclear)
 
 # Golden traces: the main job's runs on fixed seeds (default scene, four thesis scenes, a
 # generated 10-object scene) must give the stored traces byte for byte, timings aside

@@ -184,6 +184,10 @@ Eigen::VectorXd ArmServo::configuration(const mjData* d) const {
   return q;
 }
 
+void ArmServo::writePositions(mjData* d, const Eigen::VectorXd& q) const {
+  for (int k = 0; k < dof(); ++k) d->qpos[qpos_[static_cast<size_t>(k)]] = q[k];
+}
+
 void ArmServo::beginStep(const std::string& label) {
   step_label_ = label;
   seen_.clear();

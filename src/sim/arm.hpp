@@ -66,6 +66,8 @@ class ArmServo {
   void applyTorque(const mjModel* m, mjData* d);
 
   Eigen::VectorXd configuration(const mjData* d) const;
+  /// Writes `q` into d->qpos only (no velocity, no command): a pose to render, not to simulate.
+  void writePositions(mjData* d, const Eigen::VectorXd& q) const;
 
   /// A new script step begins: contacts already reported are reported again in it.
   void beginStep(const std::string& label);

@@ -890,11 +890,11 @@ void World::render(DepthFrame* depth, RgbImage* rgb) {
   view.width = cam.width;
   view.height = cam.height;
   view.fovy_deg = cam.fovy_deg;
-  renderImpl(view, depth, rgb, /*scene_camera=*/true, nullptr);
+  renderImpl(view, depth, rgb, /*scene_camera=*/true, nullptr, nullptr);
 }
 
 void World::renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
-                       const Pose* chessboard_to_scene) {
+                       const Pose* chessboard_to_scene, const Eigen::VectorXd* arm_configuration) {
   const Camera& cam = impl_->scene.camera;
   require(view.width >= 1 && view.width <= cam.width,
           "ViewCamera::width must be in [1, the scene camera's width]", view.width);
@@ -912,11 +912,21 @@ void World::renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
     require(chessboard_to_scene->matrix().allFinite(),
             "renderView: the chessboard pose must be finite", 0.0);
   }
-  renderImpl(view, depth, rgb, /*scene_camera=*/false, chessboard_to_scene);
+  if (arm_configuration) {
+    if (!impl_->arm)
+      throw std::invalid_argument("renderView: an arm configuration, but the world has no arm");
+    require(arm_configuration->size() == impl_->arm->dof(),
+            "renderView: the arm configuration must have the robot's dof entries",
+            static_cast<double>(arm_configuration->size()));
+    require(arm_configuration->allFinite(), "renderView: the arm configuration must be finite",
+            0.0);
+  }
+  renderImpl(view, depth, rgb, /*scene_camera=*/false, chessboard_to_scene, arm_configuration);
 }
 
 void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb, bool scene_camera,
-                       const Pose* chessboard_to_scene) {
+                       const Pose* chessboard_to_scene,
+                       const Eigen::VectorXd* arm_configuration) {
   Impl& w = *impl_;
   const Camera& cam = w.scene.camera;
   if (!w.gl) {
@@ -937,6 +947,7 @@ void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
     mq[2] = q.y();
     mq[3] = q.z();
   }
+  if (w.arm && arm_configuration) w.arm->writePositions(w.render_data.get(), *arm_configuration);
   mj_kinematics(w.model, w.render_data.get());
   mj_camlight(w.model, w.render_data.get());
   // Another viewpoint: the scene camera moved (in the copy) to the view's pose. MuJoCo's camera

@@ -340,10 +340,15 @@ class World {
   /// exact depth (no noise; the depth noise sequence of renderDepth() does not advance).
   /// \param[in] chessboard_to_scene where the chessboard target is for this picture (needs
   ///   SimOptions::chessboard.enabled), or null to keep it out of sight. Physics is unchanged.
-  /// \throws std::invalid_argument for an image larger than Scene::camera's or a bad fovy, or a
-  ///   chessboard pose without the target; RenderError as render().
+  /// \param[in] arm_configuration the arm's joints for this picture (rad, size dof; needs an
+  ///   arm), or null for where the arm is: e.g. an arm holding a hand-eye calibration board.
+  ///   Only the picture moves the arm; physics is unchanged.
+  /// \throws std::invalid_argument for an image larger than Scene::camera's or a bad fovy, a
+  ///   chessboard pose without the target, or an arm configuration without an arm, of the wrong
+  ///   size or not finite; RenderError as render().
   void renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
-                  const Pose* chessboard_to_scene = nullptr);
+                  const Pose* chessboard_to_scene = nullptr,
+                  const Eigen::VectorXd* arm_configuration = nullptr);
 
   /// Executes a push: home → pre-push → pushing → midway → final → post-push → home, fingers
   /// closed, straight lines between the poses (SimOptions speeds).
@@ -401,7 +406,7 @@ class World {
 
  private:
   void renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb, bool scene_camera,
-                  const Pose* chessboard_to_scene);
+                  const Pose* chessboard_to_scene, const Eigen::VectorXd* arm_configuration);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,1 @@
+// `tableclear calibrate` end to end (filled in below).
