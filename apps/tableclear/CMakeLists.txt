@@ -4,11 +4,11 @@
 #                        kinematics, reach: no PCL, VTK, MuJoCo, OSMesa or OpenCV)
 #   tableclear-perceive  perceive, perception-bench                   (+ perception: PCL)
 #   tableclear-render    render                                       (+ report: OpenCV)
-#   tableclear-sim       run, bench, stereo                           (everything)
+#   tableclear-sim       run, bench, stereo, calibrate                (everything)
 # --as-needed keeps each program's DT_NEEDED list to the shared libraries it really calls.
 
 # What every program shares: the CLI's main (option parsing, exit codes) and scene → state.
-set(TABLECLEAR_CLI_COMMON cli_main.cpp scene_state.cpp)
+set(TABLECLEAR_CLI_COMMON cli_main.cpp scene_state.cpp camera_pose_file.cpp)
 add_library(tableclear_cli_common STATIC ${TABLECLEAR_CLI_COMMON})
 target_link_libraries(tableclear_cli_common
   PUBLIC tableclear_geometry tableclear_kinematics tableclear_symbolic tableclear_core CLI11::CLI11
@@ -33,7 +33,9 @@ tableclear_cli_program(tableclear-render
   LIBS tableclear_report)
 tableclear_cli_program(tableclear-sim
   SOURCES sim_main.cpp run_command.cpp run_environment.cpp bench_command.cpp stereo_command.cpp
-  LIBS tableclear_report tableclear_pipeline tableclear_stereo tableclear_perception)
+          calibrate_command.cpp
+  LIBS tableclear_report tableclear_pipeline tableclear_calibration_sim tableclear_calibration
+       tableclear_stereo tableclear_perception)
 # Building the dispatcher builds every program: `tableclear run` needs tableclear-sim beside it.
 add_dependencies(tableclear tableclear-perceive tableclear-render tableclear-sim)
 

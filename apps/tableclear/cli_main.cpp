@@ -46,6 +46,9 @@ const std::vector<DispatchedCommand>& dispatchedCommands() {
        "plan"},
       {"stereo", "tableclear-sim",
        "Stereo rig as a depth source: calibrate, match, simulate, compare"},
+      {"calibrate", "tableclear-sim",
+       "Camera-to-robot (hand-eye) calibration from images of a gripper-held chessboard and the "
+       "tool poses; or simulate such images with the WAM"},
   };
   return commands;
 }

@@ -6,7 +6,7 @@
 // runs the commands that need no perception, simulation or rendering libraries (state, plan,
 // reach, scene) and hands the others to the program of their group, as git does:
 // tableclear-perceive (PCL: perceive, perception-bench), tableclear-render (OpenCV), tableclear-sim
-// (MuJoCo, OSMesa, PCL, OpenCV: run, bench, stereo). Each program loads only what its commands
+// (MuJoCo, OSMesa, PCL, OpenCV: run, bench, stereo, calibrate). Each program loads only what its commands
 // need.
 
 #include <functional>
@@ -29,6 +29,7 @@ Command addSceneCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addStereoCommand(CLI::App& app);
+Command addCalibrateCommand(CLI::App& app);
 
 /// A command that runs in another program of the CLI: its name, the program, and the line
 /// `tableclear --help` shows for it.
@@ -37,7 +38,7 @@ struct DispatchedCommand {
   const char* program;
   const char* description;
 };
-/// perceive, perception-bench, render, run, bench, stereo.
+/// perceive, perception-bench, render, run, bench, stereo, calibrate.
 const std::vector<DispatchedCommand>& dispatchedCommands();
 /// The description `tableclear --help` shows for `name` (also what the program registers).
 const char* describe(const char* name);

@@ -13,6 +13,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "camera_pose_file.hpp"
 #include "commands.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
@@ -44,48 +45,6 @@ std::string lowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
-}
-
-Pose poseFrom7(const std::vector<double>& v, const std::string& what) {
-  for (double x : v) {
-    if (!std::isfinite(x))
-      throw InputError(ExitCode::kUsage, what + ": every number must be finite");
-  }
-  Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-  if (!(q.norm() > 1e-9))
-    throw InputError(ExitCode::kUsage, what + ": the quaternion must not be zero");
-  Pose pose = Pose::Identity();
-  pose.linear() = q.normalized().toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  return pose;
-}
-
-/// {"xyz": [x, y, z], "quaternion_xyzw": [qx, qy, qz, qw]} (the camera_to_scene of an objects
-/// document has the same shape).
-Pose readPoseFile(const std::string& path) {
-  const std::string text = readTextFile(path);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(ExitCode::kMalformedFile, path + ": not valid JSON (" + e.what() + ")");
-  }
-  if (doc.is_object() && doc.contains("camera_to_scene")) doc = doc["camera_to_scene"];
-  std::vector<double> v;
-  for (const auto& [key, n] : {std::pair<const char*, size_t>{"xyz", 3}, {"quaternion_xyzw", 4}}) {
-    if (!doc.is_object() || !doc.contains(key) || !doc[key].is_array() || doc[key].size() != n) {
-      throw InputError(
-          ExitCode::kInvalidContent,
-          path + ": key '" + key + "': expected an array of " + std::to_string(n) + " numbers");
-    }
-    for (const auto& x : doc[key]) {
-      if (!x.is_number()) {
-        throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "': expected numbers");
-      }
-      v.push_back(x.get<double>());
-    }
-  }
-  return poseFrom7(v, path);
 }
 
 void printSummary(const perception::PerceptionResult& r) {

@@ -7,8 +7,10 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <fmt/core.h>
 
+#include "camera_pose_file.hpp"
 #include "commands.hpp"
 #include "run_environment.hpp"
 #include "scene_state.hpp"
@@ -46,6 +48,7 @@ struct RunArgs {
   bool report = false;        // also DIR/report.html
   bool quiet = false;
   RobotArgs robot;
+  std::string camera_pose_file;  // perception is told this camera pose (a calibration's)
 };
 
 int exitCodeOf(const pipeline::RunResult& run) {
@@ -70,6 +73,8 @@ int runRun(const RunArgs& args) {
   const Scene scene = args.scene_path.empty() ? defaultScene() : readScene(args.scene_path);
   const kinematics::RobotModel robot = sceneRobot(scene, args.robot);
   pipeline::requireArmReachesTable(robot, scene);
+  std::optional<Pose> camera_pose;
+  if (!args.camera_pose_file.empty()) camera_pose = readPoseFile(args.camera_pose_file);
   // Fail on an unwritable output folder before spending minutes in simulation.
   std::filesystem::path out(args.out_dir);
   std::error_code ec;
@@ -92,8 +97,17 @@ int runRun(const RunArgs& args) {
                        : nullptr;
   std::unique_ptr<pipeline::Environment> env =
       args.sensor == "stereo"
-          ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet, arm)
-          : makeEnvironment(args.physics, scene, noise, args.quiet, arm);
+          ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet, arm,
+                                  camera_pose)
+          : makeEnvironment(args.physics, scene, noise, args.quiet, arm, camera_pose);
+  if (camera_pose && !args.quiet) {
+    const Pose truth = cameraPose(scene.camera);
+    fmt::print("camera pose from {}: {:.1f} mm and {:.3f} deg from the simulator's true pose\n",
+               args.camera_pose_file,
+               1000.0 * (camera_pose->translation() - truth.translation()).norm(),
+               Eigen::AngleAxisd(camera_pose->linear().transpose() * truth.linear()).angle() *
+                   180.0 / EIGEN_PI);
+  }
 
   pipeline::RunSettings settings;
   settings.strategy = pipeline::strategyFromName(args.strategy);
@@ -279,6 +293,9 @@ Command addRunCommand(CLI::App& app) {
                   "iterations — an action once started is finished (0 = no limit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--camera-pose-file", args->camera_pose_file,
+                  "perception uses this camera pose (e.g. `calibrate hand-eye --out`) instead of "
+                  "the simulator's true one; the camera still renders from its true pose");
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
   cmd->add_option("--sensor", args->sensor,
                   "depth (the Kinect-like camera) or stereo (two cameras 0.13 m apart, matched; "

@@ -17,7 +17,7 @@ std::vector<std::string> environmentKinds() {
 
 std::unique_ptr<pipeline::Environment> makeEnvironment(
     const std::string& kind, const Scene& scene, const DepthNoiseOptions& noise, bool quiet,
-    std::shared_ptr<const kinematics::RobotModel> arm) {
+    std::shared_ptr<const kinematics::RobotModel> arm, const std::optional<Pose>& camera_pose) {
   pipeline::PhysicsKind physics;
   try {
     physics = pipeline::physicsFromName(kind);
@@ -26,8 +26,16 @@ std::unique_ptr<pipeline::Environment> makeEnvironment(
   }
   std::unique_ptr<pipeline::Environment> env =
       pipeline::makeEnvironment(physics, scene, noise, std::move(arm));
-  if (const auto* sim_env = dynamic_cast<const pipeline::SimEnvironment*>(env.get());
-      sim_env && !quiet) {
+  auto* sim_env = dynamic_cast<pipeline::SimEnvironment*>(env.get());
+  if (camera_pose) {
+    if (!sim_env) {
+      throw InputError(ExitCode::kUsage,
+                       "--camera-pose-file needs --physics mujoco (the kinematic world's camera "
+                       "always reports its true pose)");
+    }
+    sim_env->setReportedCameraPose(*camera_pose);
+  }
+  if (sim_env && !quiet) {
     for (const auto& note : sim_env->world().notes()) std::printf("sim: %s\n", note.c_str());
   }
   return env;
@@ -35,7 +43,8 @@ std::unique_ptr<pipeline::Environment> makeEnvironment(
 
 std::unique_ptr<pipeline::Environment> makeStereoEnvironment(
     const Scene& scene, const DepthNoiseOptions& noise, const StereoSensorArgs& args, unsigned seed,
-    bool quiet, std::shared_ptr<const kinematics::RobotModel> arm) {
+    bool quiet, std::shared_ptr<const kinematics::RobotModel> arm,
+    const std::optional<Pose>& camera_pose) {
   const pipeline::StereoRigOptions rig;
   stereo::StereoCalibration calibration;
   if (!args.calib_dir.empty()) {
@@ -50,6 +59,9 @@ std::unique_ptr<pipeline::Environment> makeStereoEnvironment(
                        "stereo: calibration of the simulated rig failed: " + r.message);
     calibration = r.calibration;
   }
+  // Where the rig stands, as perception is told: the truth, or a hand-eye calibration's estimate
+  // (the images are rendered from the true pose either way).
+  if (camera_pose) calibration.camera1_to_scene = *camera_pose;
   if (!quiet) {
     std::printf(
         "stereo: %s rig, baseline %.4f m, %d chessboard views, reprojection error %.3f px%s\n",

@@ -2,10 +2,12 @@
 // The environments `tableclear run` can act in.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/pipeline/loop.hpp"
 
@@ -16,9 +18,13 @@ std::vector<std::string> environmentKinds();
 
 /// \param[in] noise the camera's noise model (its seed included)
 /// \param[in] arm the arm to simulate (null: the floating gripper)
+/// \param[in] camera_pose the camera pose perception is told (`run --camera-pose-file`: a
+///   calibrated estimate; SimEnvironment::setReportedCameraPose), or nullopt for the true one.
+///   \throws InputError kUsage with the kinematic world (its ray caster has no such option).
 std::unique_ptr<pipeline::Environment> makeEnvironment(
     const std::string& kind, const Scene& scene, const DepthNoiseOptions& noise, bool quiet,
-    std::shared_ptr<const kinematics::RobotModel> arm = nullptr);
+    std::shared_ptr<const kinematics::RobotModel> arm = nullptr,
+    const std::optional<Pose>& camera_pose = std::nullopt);
 
 /// `run --sensor stereo`: the rig of pipeline/stereo_sim_environment.hpp on the MuJoCo world.
 struct StereoSensorArgs {
@@ -30,8 +36,11 @@ struct StereoSensorArgs {
 
 /// \param[in] seed seeds the chessboard poses (and, through noise, nothing else: stereo depth
 ///   has no noise model, its errors are the matcher's)
+/// \param[in] camera_pose camera 1's pose in the scene (the rig's mounting, e.g. from a hand-eye
+///   calibration), or nullopt for the scene camera's true pose
 std::unique_ptr<pipeline::Environment> makeStereoEnvironment(
     const Scene& scene, const DepthNoiseOptions& noise, const StereoSensorArgs& args, unsigned seed,
-    bool quiet, std::shared_ptr<const kinematics::RobotModel> arm = nullptr);
+    bool quiet, std::shared_ptr<const kinematics::RobotModel> arm = nullptr,
+    const std::optional<Pose>& camera_pose = std::nullopt);
 
 }  // namespace tableclear::cli

@@ -164,6 +164,7 @@ DepthFrame SimEnvironment::observe() {
   sim::RgbImage rgb;
   world_.render(&frame, &rgb);
   frame.rgb = std::move(rgb.rgb);
+  if (reported_camera_pose_) frame.camera_to_scene = *reported_camera_pose_;
   return frame;
 }
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
@@ -25,7 +26,17 @@ class SimEnvironment : public Environment {
   /// \throws as sim::World's constructor
   SimEnvironment(const Scene& scene, const sim::SimOptions& options, DepthNoiseOptions noise);
 
+  /// The scene camera's frame; its camera_to_scene is the camera's true pose, or the one set by
+  /// setReportedCameraPose.
   DepthFrame observe() override;
+  /// What observe() tells perception the camera's pose is: an estimate (a hand-eye
+  /// calibration, `run --camera-pose-file`) instead of the simulator's truth, as a real camera
+  /// is known only by its calibration. The image is still rendered from the true pose, so a
+  /// wrong estimate misplaces what perception sees. nullopt (the default): the true pose. The
+  /// second camera (observeAgain) keeps its true pose.
+  void setReportedCameraPose(std::optional<Pose> camera_to_scene) {
+    reported_camera_pose_ = std::move(camera_to_scene);
+  }
   /// The second camera's frame (secondCamera()), with the same noise model on its own seed
   /// sequence; nullopt when it is turned off.
   std::optional<DepthFrame> observeAgain() override;
@@ -58,6 +69,7 @@ class SimEnvironment : public Environment {
   std::optional<Camera> second_camera_;
   DepthNoiseOptions noise_;
   std::uint32_t second_views_ = 0;  ///< second-camera frames so far (their noise seeds)
+  std::optional<Pose> reported_camera_pose_;
 };
 
 /// The scene camera turned `angle_rad` about the vertical through its look_at point.

@@ -1,0 +1,436 @@
+// `tableclear calibrate …`: camera-to-robot calibration (calibration/hand_eye.hpp, docs/cli.md).
+//   hand-eye  images of a gripper-held chessboard + the tool poses → the camera pose file that
+//             `perceive --camera-pose-file` and `run --camera-pose-file` read
+//   simulate  such images and poses from the simulated WAM, to try the flow (and the tests)
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "camera_pose_file.hpp"
+#include "commands.hpp"
+#include "scene_state.hpp"
+#include "tableclear/calibration/hand_eye.hpp"
+#include "tableclear/calibration/hand_eye_sim.hpp"
+#include "tableclear/core/error.hpp"
+#include "tableclear/core/io.hpp"
+#include "tableclear/core/json_reader.hpp"
+#include "tableclear/core/scene_io.hpp"
+
+namespace tableclear::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct CalibrateArgs {
+  std::string images, poses, board = "7x6", intrinsics, out, method = "auto", compare;
+  double square_m = 0.025;
+  // simulate
+  std::string scene_path;
+  int views = 12;
+  unsigned seed = 1;
+  double pose_noise_mm = 0.0;
+  double pose_noise_deg = 0.0;
+  bool quiet = false;
+};
+
+stereo::ChessboardOptions boardOf(const CalibrateArgs& a) {
+  stereo::ChessboardOptions b;
+  char x = 0;
+  std::istringstream s(a.board);
+  if (!(s >> b.cols >> x >> b.rows) || (x != 'x' && x != 'X') || !s.eof()) {
+    throw InputError(ExitCode::kUsage,
+                     "--board " + a.board + ": expected COLSxROWS inner corners, e.g. 7x6");
+  }
+  b.square_m = a.square_m;
+  return b;
+}
+
+bool isImageFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" ||
+         ext == ".tiff";
+}
+
+/// DIR: its image files, by name; otherwise a list file, one path per line (relative to the
+/// list's folder; blank lines and '#' comments skipped).
+std::vector<std::string> imagePaths(const std::string& where) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (fs::is_directory(where, ec)) {
+    for (const auto& e : fs::directory_iterator(where, ec)) {
+      if (e.is_regular_file() && isImageFile(e.path())) out.push_back(e.path().string());
+    }
+    std::sort(out.begin(), out.end());
+    if (out.empty()) throw InputError(ExitCode::kInvalidContent, where + ": holds no image file");
+    return out;
+  }
+  std::istringstream lines(readTextFile(where));
+  std::string line;
+  while (std::getline(lines, line)) {
+    line.erase(0, line.find_first_not_of(" \t\r"));
+    line.erase(line.find_last_not_of(" \t\r") + 1);
+    if (line.empty() || line[0] == '#') continue;
+    fs::path p(line);
+    if (p.is_relative()) p = fs::path(where).parent_path() / p;
+    out.push_back(p.string());
+  }
+  if (out.empty()) throw InputError(ExitCode::kInvalidContent, where + ": lists no image");
+  return out;
+}
+
+std::vector<double> numbers(const json& v, size_t n, const JsonReader& r, const std::string& key) {
+  if (!v.is_array() || v.size() != n) throw r.bad(key, "an array of " + std::to_string(n) + " numbers");
+  std::vector<double> out;
+  for (const auto& x : v) {
+    if (!x.is_number()) throw r.bad(key, "an array of " + std::to_string(n) + " numbers");
+    out.push_back(x.get<double>());
+    if (!std::isfinite(out.back())) throw r.bad(key, "finite numbers");
+  }
+  return out;
+}
+
+/// One entry of the poses file: "xyz" + "quaternion_xyzw", or "matrix" (4×4, rows).
+Pose toolPose(const json& e, const JsonReader& r, const std::string& key) {
+  Pose p = Pose::Identity();
+  if (e.contains("matrix")) {
+    const json& m = e["matrix"];
+    if (!m.is_array() || m.size() != 4) throw r.bad(key + ".matrix", "4 rows of 4 numbers");
+    for (size_t i = 0; i < 4; ++i) {
+      const std::vector<double> row = numbers(m[i], 4, r, key + ".matrix[" + std::to_string(i) + "]");
+      for (size_t j = 0; j < 4; ++j) p.matrix()(static_cast<int>(i), static_cast<int>(j)) = row[j];
+    }
+    const bool rigid = (p.linear().transpose() * p.linear()).isIdentity(1e-4) &&
+                       p.linear().determinant() > 0 &&
+                       p.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
+    if (!rigid) throw r.bad(key + ".matrix", "a rigid transform (rotation, translation; 0 0 0 1)");
+    return p;
+  }
+  if (!e.contains("xyz") || !e.contains("quaternion_xyzw"))
+    throw r.bad(key, "\"xyz\" and \"quaternion_xyzw\", or \"matrix\"");
+  const std::vector<double> t = numbers(e["xyz"], 3, r, key + ".xyz");
+  const std::vector<double> q = numbers(e["quaternion_xyzw"], 4, r, key + ".quaternion_xyzw");
+  const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+  if (!(quat.norm() > 1e-9)) throw r.bad(key + ".quaternion_xyzw", "a non-zero quaternion");
+  p.linear() = quat.normalized().toRotationMatrix();
+  p.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+  return p;
+}
+
+/// The poses file (docs/cli.md): {"poses": [{"image": NAME, pose}, …]} or the bare list; by the
+/// image's file name.
+std::map<std::string, Pose> readToolPoses(const std::string& path) {
+  const JsonReader r(path);
+  json doc = r.parse(readTextFile(path));
+  if (doc.is_object()) {
+    if (!doc.contains("poses")) throw r.bad("poses", "a list of tool poses");
+    doc = doc["poses"];
+  }
+  if (!doc.is_array() || doc.empty()) throw r.bad("poses", "a non-empty list of tool poses");
+  std::map<std::string, Pose> out;
+  for (size_t k = 0; k < doc.size(); ++k) {
+    const std::string key = "poses[" + std::to_string(k) + "]";
+    const json& e = doc[k];
+    if (!e.is_object() || !e.contains("image") || !e["image"].is_string())
+      throw r.bad(key + ".image", "the image's file name (a string)");
+    const std::string name = fs::path(e["image"].get<std::string>()).filename().string();
+    if (out.count(name)) throw r.bad(key + ".image", "one pose per image, '" + name + "' twice");
+    out[name] = toolPose(e, r, key);
+  }
+  return out;
+}
+
+/// --intrinsics: a JSON file (what `calibrate simulate` writes), a stereo calibration.yaml
+/// (its camera 1), or "fx,fy,cx,cy[,k1,k2,p1,p2,k3]" (the size is the images').
+stereo::CameraModel intrinsicsOf(const std::string& spec, int width, int height) {
+  stereo::CameraModel c;
+  c.width = width;
+  c.height = height;
+  std::error_code ec;
+  if (!fs::exists(spec, ec) && spec.find(',') != std::string::npos) {
+    std::vector<double> v;
+    std::istringstream s(spec);
+    std::string item;
+    while (std::getline(s, item, ',')) {
+      try {
+        size_t used = 0;
+        v.push_back(std::stod(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw InputError(ExitCode::kUsage, "--intrinsics " + spec + ": '" + item + "' is not a number");
+      }
+    }
+    if (v.size() != 4 && v.size() != 9)
+      throw InputError(ExitCode::kUsage, "--intrinsics " + spec +
+                                             ": expected fx,fy,cx,cy or fx,fy,cx,cy,k1,k2,p1,p2,k3");
+    c.K << v[0], 0, v[2], 0, v[1], v[3], 0, 0, 1;
+    for (size_t k = 4; k < v.size(); ++k) c.distortion[static_cast<int>(k - 4)] = v[k];
+    return c;
+  }
+  const std::string ext = fs::path(spec).extension().string();
+  if (ext == ".yaml" || ext == ".yml" || ext == ".xml") return stereo::loadCalibration(spec).camera1;
+  const JsonReader r(spec);
+  const json doc = r.parse(readTextFile(spec));
+  auto get = [&](const char* key) {
+    if (!doc.is_object() || !doc.contains(key) || !doc[key].is_number()) throw r.bad(key, "a number");
+    return doc[key].get<double>();
+  };
+  c.K << get("fx"), 0, get("cx"), 0, get("fy"), get("cy"), 0, 0, 1;
+  c.width = static_cast<int>(get("width"));
+  c.height = static_cast<int>(get("height"));
+  if (doc.contains("distortion")) {
+    const json& d = doc["distortion"];
+    if (!d.is_array() || d.size() > 5) throw r.bad("distortion", "up to 5 numbers k1 k2 p1 p2 k3");
+    for (size_t k = 0; k < d.size(); ++k) {
+      if (!d[k].is_number()) throw r.bad("distortion", "numbers");
+      c.distortion[static_cast<int>(k)] = d[k].get<double>();
+    }
+  }
+  return c;
+}
+
+double degBetween(const Pose& a, const Pose& b) {
+  return Eigen::AngleAxisd(Eigen::Matrix3d(a.linear().transpose() * b.linear())).angle() * 180.0 /
+         EIGEN_PI;
+}
+
+json reportJson(const calibration::HandEyeResult& r, const std::vector<std::string>& names,
+                const stereo::ChessboardOptions& board) {
+  json views = json::array();
+  for (size_t k = 0; k < r.views.size(); ++k) {
+    const auto& v = r.views[k];
+    json e = {{"image", fs::path(names[k]).filename().string()}, {"used", v.used}};
+    if (v.used) {
+      e["reprojection_rms_px"] = v.reprojection_rms_px;
+      e["translation_error_mm"] = v.translation_error_mm;
+      e["rotation_error_deg"] = v.rotation_error_deg;
+    } else {
+      e["reason"] = v.reason;
+    }
+    views.push_back(e);
+  }
+  json candidates = json::array();
+  for (const auto& c : r.candidates) {
+    candidates.push_back({{"method", calibration::handEyeMethodName(c.method)},
+                          {"reprojection_rms_px", c.reprojection_rms_px},
+                          {"camera_to_scene", poseJson(c.camera_to_scene)}});
+  }
+  return {{"method", calibration::handEyeMethodName(r.method)},
+          {"board", {{"cols", board.cols}, {"rows", board.rows}, {"square_m", board.square_m}}},
+          {"views_used", r.used.size()},
+          {"views_rejected", r.rejected.size()},
+          {"reprojection_rms_px", r.reprojection_rms_px},
+          {"translation_rms_mm", r.translation_rms_mm},
+          {"rotation_rms_deg", r.rotation_rms_deg},
+          {"board_to_gripper", poseJson(r.board_to_gripper)},
+          {"candidates", candidates},
+          {"views", views}};
+}
+
+void printResult(const calibration::HandEyeResult& r, const std::vector<std::string>& names,
+                 double ms) {
+  fmt::print("board found in {} of {} images", r.used.size(), r.views.size());
+  for (int k : r.rejected) {
+    fmt::print("\n  not used: {} ({})", fs::path(names[static_cast<size_t>(k)]).filename().string(),
+               r.views[static_cast<size_t>(k)].reason);
+  }
+  fmt::print("\n");
+  for (const auto& c : r.candidates) {
+    fmt::print("{:<12} reprojection {:.3f} px{}\n", calibration::handEyeMethodName(c.method),
+               c.reprojection_rms_px, c.method == r.method ? "  (kept)" : "");
+  }
+  const Eigen::Vector3d t = r.camera_to_scene.translation();
+  const Eigen::Vector3d z = r.camera_to_scene.linear().col(2);
+  fmt::print("camera at ({:.4f}, {:.4f}, {:.4f}) m looking along ({:.3f}, {:.3f}, {:.3f})\n", t.x(),
+             t.y(), t.z(), z.x(), z.y(), z.z());
+  const Eigen::Vector3d b = r.board_to_gripper.translation();
+  fmt::print("board in the gripper at ({:.4f}, {:.4f}, {:.4f}) m\n", b.x(), b.y(), b.z());
+  fmt::print(
+      "consistency: reprojection {:.3f} px RMS; each view's board pose vs the chain {:.2f} mm, "
+      "{:.3f} deg RMS; {:.0f} ms\n",
+      r.reprojection_rms_px, r.translation_rms_mm, r.rotation_rms_deg, ms);
+}
+
+int runHandEye(const CalibrateArgs& a) {
+  calibration::HandEyeOptions options;
+  options.board = boardOf(a);
+  try {
+    options.method = calibration::handEyeMethodFromName(a.method);
+    options.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(ExitCode::kUsage, std::string("--board/--square/--method: ") + e.what());
+  }
+  const std::vector<std::string> paths = imagePaths(a.images);
+  const std::map<std::string, Pose> by_name = readToolPoses(a.poses);
+  std::vector<stereo::Image> images;
+  std::vector<Pose> poses;
+  for (const std::string& p : paths) {
+    const std::string name = fs::path(p).filename().string();
+    const auto it = by_name.find(name);
+    if (it == by_name.end())
+      throw InputError(ExitCode::kInvalidContent, a.poses + ": no pose for the image " + name);
+    poses.push_back(it->second);
+    images.push_back(stereo::readImage(p));
+  }
+  if (by_name.size() != paths.size()) {
+    for (const auto& [name, pose] : by_name) {
+      const bool seen = std::any_of(paths.begin(), paths.end(), [&](const std::string& p) {
+        return fs::path(p).filename().string() == name;
+      });
+      if (!seen) {
+        throw InputError(ExitCode::kInvalidContent,
+                         a.poses + ": a pose for '" + name + "', which is not among the images of " +
+                             a.images);
+      }
+    }
+  }
+  const stereo::CameraModel camera = intrinsicsOf(a.intrinsics, images[0].width, images[0].height);
+  const auto t0 = std::chrono::steady_clock::now();
+  calibration::HandEyeResult r;
+  try {
+    r = calibration::calibrateHandEye(images, poses, camera, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(ExitCode::kInvalidContent, a.intrinsics + ": " + e.what());
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  writeFileAtomically(a.out, cameraPoseFileText(r.camera_to_scene, reportJson(r, paths, options.board)));
+  if (!a.quiet) {
+    printResult(r, paths, ms);
+    if (!a.compare.empty()) {
+      const Pose truth = readPoseFile(a.compare);
+      fmt::print("vs {}: {:.2f} mm, {:.3f} deg\n", a.compare,
+                 1000.0 * (r.camera_to_scene.translation() - truth.translation()).norm(),
+                 degBetween(r.camera_to_scene, truth));
+    }
+    fmt::print("wrote {}\n", a.out);
+  }
+  return 0;
+}
+
+json intrinsicsJson(const stereo::CameraModel& c) {
+  return {{"format", "tableclear-intrinsics/1"},
+          {"width", c.width},
+          {"height", c.height},
+          {"fx", c.K(0, 0)},
+          {"fy", c.K(1, 1)},
+          {"cx", c.K(0, 2)},
+          {"cy", c.K(1, 2)},
+          {"distortion", {0.0, 0.0, 0.0, 0.0, 0.0}}};
+}
+
+int runSimulate(const CalibrateArgs& a) {
+  const Scene scene = a.scene_path.empty() ? defaultScene() : readScene(a.scene_path);
+  const kinematics::RobotModel robot = sceneRobot(scene);
+  calibration::HandEyeSimOptions o;
+  o.views = a.views;
+  o.seed = a.seed;
+  o.board = boardOf(a);
+  o.pose_noise_m = 0.001 * a.pose_noise_mm;
+  o.pose_noise_deg = a.pose_noise_deg;
+  calibration::HandEyeSimData d;
+  try {
+    o.validate();
+    d = calibration::simulateHandEye(scene, robot, o);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(ExitCode::kUsage, std::string("calibrate simulate: ") + e.what());
+  }
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec || !fs::is_directory(a.out))
+    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + a.out);
+  json poses = json::array();
+  for (size_t k = 0; k < d.views.size(); ++k) {
+    const std::string name = fmt::format("view_{:02d}.png", k);
+    stereo::writePng((fs::path(a.out) / name).string(), d.views[k].image);
+    json e = poseJson(d.views[k].recorded_gripper_to_scene);
+    e["image"] = name;
+    e["joints_rad"] = std::vector<double>(d.views[k].q.data(), d.views[k].q.data() + d.views[k].q.size());
+    poses.push_back(e);
+  }
+  const fs::path out(a.out);
+  writeFileAtomically((out / "intrinsics.json").string(), intrinsicsJson(d.camera).dump(2) + "\n");
+  writeFileAtomically(
+      (out / "true_camera_pose.json").string(),
+      cameraPoseFileText(d.camera_to_scene,
+                         {{"note", "the simulator's true camera pose, to compare with"},
+                          {"board_to_gripper", poseJson(d.board_to_gripper)}}));
+  // The poses last: a folder with poses.json is complete.
+  const json doc = {{"format", "tableclear-tool-poses/1"},
+                    {"frame", "scene"},
+                    {"pose_noise_mm", a.pose_noise_mm},
+                    {"pose_noise_deg", a.pose_noise_deg},
+                    {"poses", poses}};
+  writeFileAtomically((out / "poses.json").string(), doc.dump(2) + "\n");
+  if (!a.quiet) {
+    fmt::print("{} views of a {}x{} board ({} m squares) held by the gripper; wrote {}/view_*.png, "
+               "poses.json, intrinsics.json, true_camera_pose.json\n",
+               d.views.size(), o.board.cols, o.board.rows, o.board.square_m, a.out);
+    fmt::print("next: tableclear calibrate hand-eye --images {0} --poses {0}/poses.json --board {1} "
+               "--square {2} --intrinsics {0}/intrinsics.json --out {0}/camera_pose.json "
+               "--compare {0}/true_camera_pose.json\n",
+               a.out, a.board, a.square_m);
+  }
+  return 0;
+}
+
+void addBoardOptions(CLI::App* c, CalibrateArgs* a) {
+  c->add_option("--board", a->board, "inner corners COLSxROWS (COLS + ROWS odd, e.g. 7x6)")
+      ->capture_default_str();
+  c->add_option("--square", a->square_m, "side of a square, m")->capture_default_str();
+  c->add_flag("-q,--quiet", a->quiet, "print nothing on success");
+}
+
+}  // namespace
+
+Command addCalibrateCommand(CLI::App& app) {
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand("calibrate", describe("calibrate"));
+  cmd->require_subcommand(1);
+  CLI::App* he = cmd->add_subcommand(
+      "hand-eye", "Camera pose in the robot's frame from images of a gripper-held chessboard");
+  he->add_option("--images", a->images, "folder of images, or a file listing them")->required();
+  he->add_option("--poses", a->poses, "tool poses, JSON (docs/cli.md), matched by image name")
+      ->required();
+  he->add_option("--intrinsics", a->intrinsics,
+                 "intrinsics.json, a stereo calibration.yaml, or fx,fy,cx,cy[,k1,k2,p1,p2,k3]")
+      ->required();
+  he->add_option("--out", a->out, "camera pose file to write (perceive/run --camera-pose-file)")
+      ->required();
+  he->add_option("--method", a->method, "auto, robot-world or hand-eye")->capture_default_str();
+  he->add_option("--compare", a->compare, "a camera pose file to print the difference from");
+  addBoardOptions(he, a.get());
+  CLI::App* sim = cmd->add_subcommand(
+      "simulate", "Images and tool poses of the simulated arm showing a chessboard to the camera");
+  sim->add_option("--out", a->out, "folder to write view_NN.png, poses.json, intrinsics.json")
+      ->required();
+  sim->add_option("--scene", a->scene_path, "scene (its camera and robot; default scene)");
+  sim->add_option("--views", a->views, "arm configurations")->capture_default_str();
+  sim->add_option("--seed", a->seed, "seeds the board poses and the noise")->capture_default_str();
+  sim->add_option("--pose-noise-mm", a->pose_noise_mm, "σ of the recorded tool positions, mm")
+      ->capture_default_str();
+  sim->add_option("--pose-noise-deg", a->pose_noise_deg, "σ of the recorded tool rotations, deg")
+      ->capture_default_str();
+  addBoardOptions(sim, a.get());
+  return [a, he, sim]() {
+    if (he->parsed()) return runHandEye(*a);
+    if (sim->parsed()) return runSimulate(*a);
+    return static_cast<int>(ExitCode::kUsage);
+  };
+}
+
+}  // namespace tableclear::cli
