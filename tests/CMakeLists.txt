@@ -81,7 +81,7 @@ tableclear_test(test_stereo
     nlohmann_json::nlohmann_json)
 add_dependencies(test_stereo tableclear)
 tableclear_test(test_calibration
-  SOURCES calibration/test_hand_eye.cpp 
+  SOURCES calibration/test_hand_eye.cpp calibration/test_calibrate_cli.cpp
   LIBS tableclear_calibration_sim tableclear_calibration tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_calibration tableclear)
 

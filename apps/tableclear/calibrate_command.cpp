@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -278,26 +279,20 @@ int runHandEye(const CalibrateArgs& a) {
   const std::map<std::string, Pose> by_name = readToolPoses(a.poses);
   std::vector<stereo::Image> images;
   std::vector<Pose> poses;
+  std::set<std::string> names;
   for (const std::string& p : paths) {
     const std::string name = fs::path(p).filename().string();
+    if (!names.insert(name).second)
+      throw InputError(ExitCode::kInvalidContent,
+                       a.images + ": two images named " + name + " (poses are matched by name)");
     const auto it = by_name.find(name);
     if (it == by_name.end())
       throw InputError(ExitCode::kInvalidContent, a.poses + ": no pose for the image " + name);
     poses.push_back(it->second);
     images.push_back(stereo::readImage(p));
   }
-  if (by_name.size() != paths.size()) {
-    for (const auto& [name, pose] : by_name) {
-      const bool seen = std::any_of(paths.begin(), paths.end(), [&](const std::string& p) {
-        return fs::path(p).filename().string() == name;
-      });
-      if (!seen) {
-        throw InputError(ExitCode::kInvalidContent,
-                         a.poses + ": a pose for '" + name + "', which is not among the images of " +
-                             a.images);
-      }
-    }
-  }
+  // Poses whose image is not among the images (a list that leaves some out) are not used.
+  const size_t unused_poses = by_name.size() - names.size();
   const stereo::CameraModel camera = intrinsicsOf(a.intrinsics, images[0].width, images[0].height);
   const auto t0 = std::chrono::steady_clock::now();
   calibration::HandEyeResult r;
@@ -311,6 +306,8 @@ int runHandEye(const CalibrateArgs& a) {
   writeFileAtomically(a.out, cameraPoseFileText(r.camera_to_scene, reportJson(r, paths, options.board)));
   if (!a.quiet) {
     printResult(r, paths, ms);
+    if (unused_poses > 0)
+      fmt::print("{} poses of {} name no image of {}: not used\n", unused_poses, a.poses, a.images);
     if (!a.compare.empty()) {
       const Pose truth = readPoseFile(a.compare);
       fmt::print("vs {}: {:.2f} mm, {:.3f} deg\n", a.compare,

@@ -6,6 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "tableclear/calibration/hand_eye.hpp"
 #include "tableclear/calibration/hand_eye_sim.hpp"
