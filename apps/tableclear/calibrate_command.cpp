@@ -15,8 +15,8 @@
 #include <system_error>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "camera_pose_file.hpp"
@@ -95,7 +95,8 @@ std::vector<std::string> imagePaths(const std::string& where) {
 }
 
 std::vector<double> numbers(const json& v, size_t n, const JsonReader& r, const std::string& key) {
-  if (!v.is_array() || v.size() != n) throw r.bad(key, "an array of " + std::to_string(n) + " numbers");
+  if (!v.is_array() || v.size() != n)
+    throw r.bad(key, "an array of " + std::to_string(n) + " numbers");
   std::vector<double> out;
   for (const auto& x : v) {
     if (!x.is_number()) throw r.bad(key, "an array of " + std::to_string(n) + " numbers");
@@ -112,7 +113,8 @@ Pose toolPose(const json& e, const JsonReader& r, const std::string& key) {
     const json& m = e["matrix"];
     if (!m.is_array() || m.size() != 4) throw r.bad(key + ".matrix", "4 rows of 4 numbers");
     for (size_t i = 0; i < 4; ++i) {
-      const std::vector<double> row = numbers(m[i], 4, r, key + ".matrix[" + std::to_string(i) + "]");
+      const std::vector<double> row =
+          numbers(m[i], 4, r, key + ".matrix[" + std::to_string(i) + "]");
       for (size_t j = 0; j < 4; ++j) p.matrix()(static_cast<int>(i), static_cast<int>(j)) = row[j];
     }
     const bool rigid = (p.linear().transpose() * p.linear()).isIdentity(1e-4) &&
@@ -172,22 +174,26 @@ stereo::CameraModel intrinsicsOf(const std::string& spec, int width, int height)
         v.push_back(std::stod(item, &used));
         if (used != item.size()) throw std::invalid_argument(item);
       } catch (const std::exception&) {
-        throw InputError(ExitCode::kUsage, "--intrinsics " + spec + ": '" + item + "' is not a number");
+        throw InputError(ExitCode::kUsage,
+                         "--intrinsics " + spec + ": '" + item + "' is not a number");
       }
     }
     if (v.size() != 4 && v.size() != 9)
-      throw InputError(ExitCode::kUsage, "--intrinsics " + spec +
-                                             ": expected fx,fy,cx,cy or fx,fy,cx,cy,k1,k2,p1,p2,k3");
+      throw InputError(
+          ExitCode::kUsage,
+          "--intrinsics " + spec + ": expected fx,fy,cx,cy or fx,fy,cx,cy,k1,k2,p1,p2,k3");
     c.K << v[0], 0, v[2], 0, v[1], v[3], 0, 0, 1;
     for (size_t k = 4; k < v.size(); ++k) c.distortion[static_cast<int>(k - 4)] = v[k];
     return c;
   }
   const std::string ext = fs::path(spec).extension().string();
-  if (ext == ".yaml" || ext == ".yml" || ext == ".xml") return stereo::loadCalibration(spec).camera1;
+  if (ext == ".yaml" || ext == ".yml" || ext == ".xml")
+    return stereo::loadCalibration(spec).camera1;
   const JsonReader r(spec);
   const json doc = r.parse(readTextFile(spec));
   auto get = [&](const char* key) {
-    if (!doc.is_object() || !doc.contains(key) || !doc[key].is_number()) throw r.bad(key, "a number");
+    if (!doc.is_object() || !doc.contains(key) || !doc[key].is_number())
+      throw r.bad(key, "a number");
     return doc[key].get<double>();
   };
   c.K << get("fx"), 0, get("cx"), 0, get("fy"), get("cy"), 0, 0, 1;
@@ -303,7 +309,8 @@ int runHandEye(const CalibrateArgs& a) {
   }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  writeFileAtomically(a.out, cameraPoseFileText(r.camera_to_scene, reportJson(r, paths, options.board)));
+  writeFileAtomically(a.out,
+                      cameraPoseFileText(r.camera_to_scene, reportJson(r, paths, options.board)));
   if (!a.quiet) {
     printResult(r, paths, ms);
     if (unused_poses > 0)
@@ -356,7 +363,8 @@ int runSimulate(const CalibrateArgs& a) {
     stereo::writePng((fs::path(a.out) / name).string(), d.views[k].image);
     json e = poseJson(d.views[k].recorded_gripper_to_scene);
     e["image"] = name;
-    e["joints_rad"] = std::vector<double>(d.views[k].q.data(), d.views[k].q.data() + d.views[k].q.size());
+    e["joints_rad"] =
+        std::vector<double>(d.views[k].q.data(), d.views[k].q.data() + d.views[k].q.size());
     poses.push_back(e);
   }
   const fs::path out(a.out);
@@ -374,13 +382,15 @@ int runSimulate(const CalibrateArgs& a) {
                     {"poses", poses}};
   writeFileAtomically((out / "poses.json").string(), doc.dump(2) + "\n");
   if (!a.quiet) {
-    fmt::print("{} views of a {}x{} board ({} m squares) held by the gripper; wrote {}/view_*.png, "
-               "poses.json, intrinsics.json, true_camera_pose.json\n",
-               d.views.size(), o.board.cols, o.board.rows, o.board.square_m, a.out);
-    fmt::print("next: tableclear calibrate hand-eye --images {0} --poses {0}/poses.json --board {1} "
-               "--square {2} --intrinsics {0}/intrinsics.json --out {0}/camera_pose.json "
-               "--compare {0}/true_camera_pose.json\n",
-               a.out, a.board, a.square_m);
+    fmt::print(
+        "{} views of a {}x{} board ({} m squares) held by the gripper; wrote {}/view_*.png, "
+        "poses.json, intrinsics.json, true_camera_pose.json\n",
+        d.views.size(), o.board.cols, o.board.rows, o.board.square_m, a.out);
+    fmt::print(
+        "next: tableclear calibrate hand-eye --images {0} --poses {0}/poses.json --board {1} "
+        "--square {2} --intrinsics {0}/intrinsics.json --out {0}/camera_pose.json "
+        "--compare {0}/true_camera_pose.json\n",
+        a.out, a.board, a.square_m);
   }
   return 0;
 }

@@ -6,8 +6,8 @@
 // runs the commands that need no perception, simulation or rendering libraries (state, plan,
 // reach, scene) and hands the others to the program of their group, as git does:
 // tableclear-perceive (PCL: perceive, perception-bench), tableclear-render (OpenCV), tableclear-sim
-// (MuJoCo, OSMesa, PCL, OpenCV: run, bench, stereo, calibrate). Each program loads only what its commands
-// need.
+// (MuJoCo, OSMesa, PCL, OpenCV: run, bench, stereo, calibrate). Each program loads only what its
+// commands need.
 
 #include <functional>
 #include <vector>

@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <Eigen/Geometry>
 
 #include "camera_pose_file.hpp"
 #include "commands.hpp"

@@ -4,5 +4,6 @@
 
 int main(int argc, char** argv) {
   using namespace tableclear::cli;
-  return runCli(argc, argv, {addRunCommand, addBenchCommand, addStereoCommand, addCalibrateCommand});
+  return runCli(argc, argv,
+                {addRunCommand, addBenchCommand, addStereoCommand, addCalibrateCommand});
 }

@@ -64,8 +64,8 @@ cv::Point2f at(const std::vector<cv::Point2f>& c, int cols, int rows, int i, int
 /// (board z towards it) and the interior square between corners (0, 0) and (1, 1) black.
 /// nullopt when no order satisfies both (a board seen from behind, or too blurred to tell).
 std::optional<std::vector<cv::Point2f>> boardOrder(const cv::Mat& grey,
-                                                   const std::vector<cv::Point2f>& found,
-                                                   int cols, int rows) {
+                                                   const std::vector<cv::Point2f>& found, int cols,
+                                                   int rows) {
   for (int order = 0; order < 4; ++order) {
     const cv::Point2f c00 = at(found, cols, rows, 0, 0, order);
     const cv::Point2f dx = at(found, cols, rows, 1, 0, order) - c00;
@@ -273,8 +273,8 @@ double chainRms(const HandEyeCandidate& c, const std::vector<Pose>& tools,
 }
 
 Camera cameraOf(const stereo::CameraModel& camera) {
-  require(camera.width > 0 && camera.height > 0, "hand-eye: the camera's width and height must be > 0",
-          camera.width);
+  require(camera.width > 0 && camera.height > 0,
+          "hand-eye: the camera's width and height must be > 0", camera.width);
   require(std::isfinite(camera.K(0, 0)) && camera.K(0, 0) > 0,
           "hand-eye: the camera's fx must be finite and > 0", camera.K(0, 0));
   require(std::isfinite(camera.K(1, 1)) && camera.K(1, 1) > 0,
@@ -290,9 +290,9 @@ Camera cameraOf(const stereo::CameraModel& camera) {
 void checkImages(const std::vector<stereo::Image>& images, const std::vector<Pose>& tools,
                  const stereo::CameraModel& camera) {
   if (images.size() != tools.size()) {
-    throw InputError(ExitCode::kInvalidContent,
-                     "hand-eye: " + std::to_string(images.size()) + " images but " +
-                         std::to_string(tools.size()) + " tool poses: there must be one per image");
+    throw InputError(ExitCode::kInvalidContent, "hand-eye: " + std::to_string(images.size()) +
+                                                    " images but " + std::to_string(tools.size()) +
+                                                    " tool poses: there must be one per image");
   }
   for (size_t k = 0; k < images.size(); ++k) {
     const stereo::Image& im = images[k];
@@ -349,7 +349,8 @@ const char* handEyeMethodName(HandEyeMethod method) {
 }
 
 HandEyeMethod handEyeMethodFromName(const std::string& name) {
-  for (HandEyeMethod m : {HandEyeMethod::kAuto, HandEyeMethod::kRobotWorld, HandEyeMethod::kHandEye})
+  for (HandEyeMethod m :
+       {HandEyeMethod::kAuto, HandEyeMethod::kRobotWorld, HandEyeMethod::kHandEye})
     if (name == handEyeMethodName(m)) return m;
   throw std::invalid_argument("hand-eye method '" + name +
                               "': expected auto, robot-world or hand-eye");
@@ -358,7 +359,8 @@ HandEyeMethod handEyeMethodFromName(const std::string& name) {
 void HandEyeOptions::validate() const {
   board.validate();
   require(board.cols >= 3 && board.rows >= 3,
-          "HandEyeOptions::board: at least 3 inner corners each way", std::min(board.cols, board.rows));
+          "HandEyeOptions::board: at least 3 inner corners each way",
+          std::min(board.cols, board.rows));
   if ((board.cols + board.rows) % 2 == 0) {
     throw std::invalid_argument(
         "HandEyeOptions::board: " + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
@@ -378,7 +380,8 @@ std::string rotationDegeneracy(const std::vector<Pose>& tools, const HandEyeOpti
   std::vector<Eigen::Vector3d> axes;
   for (size_t a = 0; a < tools.size(); ++a) {
     for (size_t b = a + 1; b < tools.size(); ++b) {
-      const Eigen::AngleAxisd rel(Eigen::Matrix3d(tools[a].linear().transpose() * tools[b].linear()));
+      const Eigen::AngleAxisd rel(
+          Eigen::Matrix3d(tools[a].linear().transpose() * tools[b].linear()));
       if (rel.angle() < options.min_rotation_deg * kDeg) continue;
       axes.push_back(rel.axis());
     }
@@ -427,15 +430,16 @@ HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
                      "hand-eye: the chessboard (" + std::to_string(options.board.cols) + "x" +
                          std::to_string(options.board.rows) + " inner corners) was found in " +
                          std::to_string(det.size()) + " of " + std::to_string(images.size()) +
-                         " images; at least " + std::to_string(options.min_views) +
-                         " are needed");
+                         " images; at least " + std::to_string(options.min_views) + " are needed");
   }
   if (const std::string why = rotationDegeneracy(tools, options); !why.empty())
     throw InputError(ExitCode::kInvalidContent, "hand-eye: " + why);
 
   const std::vector<cv::Point3f> points = boardPoints(options.board);
-  if (options.method != HandEyeMethod::kHandEye) r.candidates.push_back(solveRobotWorld(tools, det));
-  if (options.method != HandEyeMethod::kRobotWorld) r.candidates.push_back(solveHandEye(tools, det));
+  if (options.method != HandEyeMethod::kHandEye)
+    r.candidates.push_back(solveRobotWorld(tools, det));
+  if (options.method != HandEyeMethod::kRobotWorld)
+    r.candidates.push_back(solveHandEye(tools, det));
   size_t best = 0;
   for (size_t k = 0; k < r.candidates.size(); ++k) {
     HandEyeCandidate& c = r.candidates[k];

@@ -148,8 +148,8 @@ HandEyeSimData simulateHandEye(const Scene& scene, const kinematics::RobotModel&
   ik.max_restarts = 20;
   std::vector<Pose> frames;
   const Pose gripper_from_board = options.board_to_gripper.inverse();
-  for (int attempt = 0; attempt < 400 * options.views &&
-                        static_cast<int>(data.views.size()) < options.views;
+  for (int attempt = 0;
+       attempt < 400 * options.views && static_cast<int>(data.views.size()) < options.views;
        ++attempt) {
     const Pose board_in_cam = drawBoardInCamera(draw, k);
     if (!boardVisible(board_in_cam, data.camera_to_scene, k, options.board)) continue;

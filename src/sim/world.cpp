@@ -925,8 +925,7 @@ void World::renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
 }
 
 void World::renderImpl(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb, bool scene_camera,
-                       const Pose* chessboard_to_scene,
-                       const Eigen::VectorXd* arm_configuration) {
+                       const Pose* chessboard_to_scene, const Eigen::VectorXd* arm_configuration) {
   Impl& w = *impl_;
   const Camera& cam = w.scene.camera;
   if (!w.gl) {

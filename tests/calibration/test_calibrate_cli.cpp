@@ -49,7 +49,8 @@ class CalibrateCli : public ::testing::Test {
     dir_ = new fs::path(fs::temp_directory_path() /
                         ("tableclear_calibrate_cli_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
-    const CliRun r = runCli("calibrate simulate --out " + dir_->string() + " --views 10 --seed 4 -q");
+    const CliRun r =
+        runCli("calibrate simulate --out " + dir_->string() + " --views 10 --seed 4 -q");
     ASSERT_EQ(r.code, 0) << r.output;
   }
   static void TearDownTestSuite() {
@@ -59,8 +60,9 @@ class CalibrateCli : public ::testing::Test {
   static std::string in(const std::string& name) { return (*dir_ / name).string(); }
   static std::string handEye(const std::string& images, const std::string& poses,
                              const std::string& out, const std::string& extra = "") {
-    return "calibrate hand-eye --images " + images + " --poses " + poses + " --board 7x6 --square " +
-           "0.025 --intrinsics " + in("intrinsics.json") + " --out " + out + " " + extra;
+    return "calibrate hand-eye --images " + images + " --poses " + poses +
+           " --board 7x6 --square " + "0.025 --intrinsics " + in("intrinsics.json") + " --out " +
+           out + " " + extra;
   }
   static fs::path* dir_;
 };
@@ -69,8 +71,8 @@ fs::path* CalibrateCli::dir_ = nullptr;
 TEST_F(CalibrateCli, WritesACameraPoseFileWithin5mmAndHalfADegree) {
   TempDir t;
   const std::string out = t.file("camera_pose.json");
-  const CliRun r = runCli(handEye(dir_->string(), in("poses.json"), out,
-                                  "--compare " + in("true_camera_pose.json")));
+  const CliRun r = runCli(
+      handEye(dir_->string(), in("poses.json"), out, "--compare " + in("true_camera_pose.json")));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("board found in 10 of 10 images"), std::string::npos) << r.output;
   const json doc = readJson(out);
@@ -156,8 +158,9 @@ TEST_F(CalibrateCli, RunPerceivesWithTheGivenCameraPose) {
   json shifted = readJson(pose);
   shifted["xyz"][0] = shifted["xyz"][0].get<double>() + 0.03;
   writeText(t.file("shifted.json"), shifted.dump());
-  ASSERT_EQ(runCli(common + t.file("shifted") + " --camera-pose-file " + t.file("shifted.json")).code,
-            12);
+  ASSERT_EQ(
+      runCli(common + t.file("shifted") + " --camera-pose-file " + t.file("shifted.json")).code,
+      12);
   const auto a = firstCentroids(t.file("true"));
   const auto b = firstCentroids(t.file("calibrated"));
   const auto c = firstCentroids(t.file("shifted"));

@@ -39,8 +39,9 @@ const HandEyeSimData& simulated(std::uint32_t seed, double noise_m = 0.0, double
     o.seed = seed;
     o.pose_noise_m = noise_m;
     o.pose_noise_deg = noise_deg;
-    it = cache.emplace(key, simulateHandEye(defaultScene(), kinematics::RobotModel::barrettWam(), o))
-             .first;
+    it =
+        cache.emplace(key, simulateHandEye(defaultScene(), kinematics::RobotModel::barrettWam(), o))
+            .first;
   }
   return it->second;
 }
@@ -71,7 +72,8 @@ class HandEyeSeeds : public ::testing::TestWithParam<std::uint32_t> {};
 TEST_P(HandEyeSeeds, RecoversTheCameraPoseWithin5mmAndHalfADegree) {
   const HandEyeSimData& d = simulated(GetParam());
   ASSERT_EQ(d.views.size(), 12u);
-  for (HandEyeMethod m : {HandEyeMethod::kAuto, HandEyeMethod::kRobotWorld, HandEyeMethod::kHandEye}) {
+  for (HandEyeMethod m :
+       {HandEyeMethod::kAuto, HandEyeMethod::kRobotWorld, HandEyeMethod::kHandEye}) {
     HandEyeOptions o;
     o.method = m;
     const auto t0 = std::chrono::steady_clock::now();

@@ -44,10 +44,10 @@ struct HandEyeSimOptions {
 };
 
 struct HandEyeSimView {
-  stereo::Image image;               ///< r, g, b, the scene camera's size
-  Eigen::VectorXd q;                 ///< arm joints, rad
-  Pose gripper_to_scene;             ///< true TCP pose, FK(q)
-  Pose recorded_gripper_to_scene;    ///< with HandEyeSimOptions' noise (what a robot reports)
+  stereo::Image image;             ///< r, g, b, the scene camera's size
+  Eigen::VectorXd q;               ///< arm joints, rad
+  Pose gripper_to_scene;           ///< true TCP pose, FK(q)
+  Pose recorded_gripper_to_scene;  ///< with HandEyeSimOptions' noise (what a robot reports)
 };
 
 struct HandEyeSimData {
