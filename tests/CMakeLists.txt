@@ -82,7 +82,8 @@ tableclear_test(test_stereo
 add_dependencies(test_stereo tableclear)
 tableclear_test(test_calibration
   SOURCES calibration/test_hand_eye.cpp calibration/test_calibrate_cli.cpp
-  LIBS tableclear_calibration_sim tableclear_calibration tableclear_core nlohmann_json::nlohmann_json)
+  LIBS tableclear_calibration_sim tableclear_calibration tableclear_sim tableclear_core
+    nlohmann_json::nlohmann_json)
 add_dependencies(test_calibration tableclear)
 
 # Golden traces: the main job's runs on fixed seeds (default scene, four thesis scenes, a

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "tableclear/calibration/hand_eye_sim.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/scene_io.hpp"
+#include "tableclear/sim/world.hpp"
 
 namespace tableclear::calibration {
 namespace {
@@ -210,3 +212,43 @@ TEST(HandEyeSim, SameSeedSameViews) {
 
 }  // namespace
 }  // namespace tableclear::calibration
+
+namespace tableclear::sim {
+namespace {
+
+TEST(RenderViewArm, DrawsTheArmAtTheGivenJointsAndChecksThem) {
+  Scene scene = defaultScene();
+  scene.objects.clear();
+  SimOptions o;
+  o.settle_steps = 0;
+  o.arm.robot =
+      std::make_shared<const kinematics::RobotModel>(kinematics::RobotModel::barrettWam());
+  World world(scene, o);
+  ViewCamera view;
+  view.optical_to_scene = cameraPose(scene.camera);
+  view.width = scene.camera.width;
+  view.height = scene.camera.height;
+  view.fovy_deg = scene.camera.fovy_deg;
+  RgbImage home;
+  RgbImage reaching;
+  RgbImage again;
+  world.renderView(view, nullptr, &home);
+  // The arm reaching forward over the table, into the overhead camera's view.
+  Eigen::VectorXd q = kinematics::RobotModel::wamHome();
+  q << 0.0, 0.9, 0.0, 1.2, 0.0, 0.5, 0.0;
+  world.renderView(view, nullptr, &reaching, nullptr, &q);
+  world.renderView(view, nullptr, &again);
+  EXPECT_NE(home.rgb, reaching.rgb);  // the picture shows the arm where q puts it
+  EXPECT_EQ(home.rgb, again.rgb);     // and the world's arm did not move
+  EXPECT_EQ(world.armConfiguration(), kinematics::RobotModel::wamHome());
+  const Eigen::VectorXd short_q = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(world.renderView(view, nullptr, &again, nullptr, &short_q), std::invalid_argument);
+  Eigen::VectorXd nan_q = q;
+  nan_q[2] = std::nan("");
+  EXPECT_THROW(world.renderView(view, nullptr, &again, nullptr, &nan_q), std::invalid_argument);
+  World floating(scene, SimOptions{});
+  EXPECT_THROW(floating.renderView(view, nullptr, &again, nullptr, &q), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tableclear::sim
