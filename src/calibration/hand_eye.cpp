@@ -413,7 +413,12 @@ HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
   std::vector<Pose> tools;
   for (size_t k = 0; k < images.size(); ++k) {
     HandEyeView v;
-    std::optional<Detection> d = detect(images[k], options.board, cam, &v.reason);
+    std::optional<Detection> d;
+    try {
+      d = detect(images[k], options.board, cam, &v.reason);
+    } catch (const cv::Exception& e) {
+      v.reason = std::string("OpenCV failed on the image: ") + e.what();
+    }
     if (d) {
       v.used = true;
       v.pnp_rms_px = d->pnp_rms_px;
@@ -436,16 +441,29 @@ HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
     throw InputError(ExitCode::kInvalidContent, "hand-eye: " + why);
 
   const std::vector<cv::Point3f> points = boardPoints(options.board);
-  if (options.method != HandEyeMethod::kHandEye)
-    r.candidates.push_back(solveRobotWorld(tools, det));
-  if (options.method != HandEyeMethod::kRobotWorld)
-    r.candidates.push_back(solveHandEye(tools, det));
+  try {
+    if (options.method != HandEyeMethod::kHandEye)
+      r.candidates.push_back(solveRobotWorld(tools, det));
+    if (options.method != HandEyeMethod::kRobotWorld)
+      r.candidates.push_back(solveHandEye(tools, det));
+  } catch (const cv::Exception& e) {
+    throw InputError(ExitCode::kInvalidContent,
+                     std::string("hand-eye: OpenCV's solver failed on these views: ") + e.what());
+  }
   size_t best = 0;
   for (size_t k = 0; k < r.candidates.size(); ++k) {
     HandEyeCandidate& c = r.candidates[k];
-    c.reprojection_rms_px = chainRms(c, tools, det, points, cam);
-    if (!std::isfinite(c.reprojection_rms_px)) c.reprojection_rms_px = 1e300;
+    const bool finite =
+        c.camera_to_scene.matrix().allFinite() && c.board_to_gripper.matrix().allFinite();
+    c.reprojection_rms_px =
+        finite ? chainRms(c, tools, det, points, cam) : std::numeric_limits<double>::infinity();
+    if (!std::isfinite(c.reprojection_rms_px))
+      c.reprojection_rms_px = std::numeric_limits<double>::infinity();
     if (c.reprojection_rms_px < r.candidates[best].reprojection_rms_px) best = k;
+  }
+  if (!std::isfinite(r.candidates[best].reprojection_rms_px)) {
+    throw InputError(ExitCode::kInvalidContent,
+                     "hand-eye: no solver gave a finite camera pose from these views");
   }
   const HandEyeCandidate& kept = r.candidates[best];
   r.method = kept.method;
