@@ -38,6 +38,7 @@ using nlohmann::json;
 struct CalibrateArgs {
   std::string images, poses, board = "7x6", intrinsics, out, method = "auto", compare;
   double square_m = 0.025;
+  double max_error_px = calibration::HandEyeOptions{}.max_reprojection_px;
   // simulate
   std::string scene_path;
   int views = 12;
@@ -275,6 +276,7 @@ void printResult(const calibration::HandEyeResult& r, const std::vector<std::str
 int runHandEye(const CalibrateArgs& a) {
   calibration::HandEyeOptions options;
   options.board = boardOf(a);
+  options.max_reprojection_px = a.max_error_px;
   try {
     options.method = calibration::handEyeMethodFromName(a.method);
     options.validate();
@@ -303,7 +305,9 @@ int runHandEye(const CalibrateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   calibration::HandEyeResult r;
   try {
-    r = calibration::calibrateHandEye(images, poses, camera, options);
+    std::vector<std::string> view_names;
+    for (const std::string& p : paths) view_names.push_back(fs::path(p).filename().string());
+    r = calibration::calibrateHandEye(images, poses, camera, options, view_names);
   } catch (const std::invalid_argument& e) {
     throw InputError(ExitCode::kInvalidContent, a.intrinsics + ": " + e.what());
   }
@@ -419,6 +423,9 @@ Command addCalibrateCommand(CLI::App& app) {
   he->add_option("--out", a->out, "camera pose file to write (perceive/run --camera-pose-file)")
       ->required();
   he->add_option("--method", a->method, "auto, robot-world or hand-eye")->capture_default_str();
+  he->add_option("--max-error-px", a->max_error_px,
+                 "refuse a result that reprojects worse than this, px RMS (0: no limit)")
+      ->capture_default_str();
   he->add_option("--compare", a->compare, "a camera pose file to print the difference from");
   addBoardOptions(he, a.get());
   CLI::App* sim = cmd->add_subcommand(

@@ -334,6 +334,31 @@ void score(HandEyeResult* r, const std::vector<Pose>& tools, const std::vector<D
   r->rotation_rms_deg = std::sqrt(sr / n);
 }
 
+/// HandEyeOptions::max_reprojection_px, with the worst views named.
+void checkAgreement(const HandEyeResult& r, const HandEyeOptions& options,
+                    const std::vector<std::string>& names) {
+  if (options.max_reprojection_px <= 0 || r.reprojection_rms_px <= options.max_reprojection_px)
+    return;
+  std::vector<int> worst = r.used;
+  std::sort(worst.begin(), worst.end(), [&](int a, int b) {
+    return r.views[static_cast<size_t>(a)].reprojection_rms_px >
+           r.views[static_cast<size_t>(b)].reprojection_rms_px;
+  });
+  std::ostringstream s;
+  s.precision(3);
+  s << "hand-eye: the calibrated camera, gripper and board reproject the corners with "
+    << r.reprojection_rms_px << " px RMS (limit " << options.max_reprojection_px
+    << " px): the images and the tool poses do not agree. Worst views:";
+  for (size_t k = 0; k < worst.size() && k < 3; ++k) {
+    const auto i = static_cast<size_t>(worst[k]);
+    s << (k ? ", " : " ") << (i < names.size() ? names[i] : "view " + std::to_string(i)) << " "
+      << r.views[i].reprojection_rms_px << " px";
+  }
+  s << " (an image matched to the wrong pose? a pose recorded before the arm settled? a loose "
+       "board?)";
+  throw InputError(ExitCode::kInvalidContent, s.str());
+}
+
 }  // namespace
 
 const char* handEyeMethodName(HandEyeMethod method) {
@@ -372,6 +397,8 @@ void HandEyeOptions::validate() const {
           "HandEyeOptions::min_rotation_deg must be in (0, 90)", min_rotation_deg);
   require(std::isfinite(min_axis_angle_deg) && min_axis_angle_deg > 0 && min_axis_angle_deg < 90,
           "HandEyeOptions::min_axis_angle_deg must be in (0, 90)", min_axis_angle_deg);
+  require(!std::isnan(max_reprojection_px), "HandEyeOptions::max_reprojection_px must be a number",
+          max_reprojection_px);
 }
 
 std::string rotationDegeneracy(const std::vector<Pose>& tools, const HandEyeOptions& options) {
@@ -404,7 +431,8 @@ std::string rotationDegeneracy(const std::vector<Pose>& tools, const HandEyeOpti
 
 HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
                                const std::vector<Pose>& gripper_to_scene,
-                               const stereo::CameraModel& camera, const HandEyeOptions& options) {
+                               const stereo::CameraModel& camera, const HandEyeOptions& options,
+                               const std::vector<std::string>& view_names) {
   options.validate();
   const Camera cam = cameraOf(camera);
   checkImages(images, gripper_to_scene, camera);
@@ -471,6 +499,7 @@ HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
   r.board_to_gripper = kept.board_to_gripper;
   r.reprojection_rms_px = kept.reprojection_rms_px;
   score(&r, tools, det, points, cam);
+  checkAgreement(r, options, view_names);
   return r;
 }
 

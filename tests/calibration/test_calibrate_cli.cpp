@@ -114,6 +114,15 @@ TEST_F(CalibrateCli, BadInputGetsItsExitCodeAndNoOutput) {
   r = runCli(handEye(dir_->string(), t.file("scaled.json"), out));
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_NE(r.output.find("poses[0].matrix"), std::string::npos) << r.output;
+  // Two images' poses swapped (mislabelled): the result is refused, naming them: 33.
+  poses = readJson(in("poses.json"));
+  std::swap(poses["poses"][2]["image"], poses["poses"][6]["image"]);
+  writeText(t.file("swapped.json"), poses.dump());
+  r = runCli(handEye(dir_->string(), t.file("swapped.json"), out));
+  EXPECT_EQ(r.code, 33) << r.output;
+  EXPECT_NE(r.output.find("do not agree"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("view_02.png"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("view_06.png"), std::string::npos) << r.output;
   // Not JSON: 32; missing: 31; a board that looks the same turned by 180°: 30.
   writeText(t.file("broken.json"), "{\"poses\": [");
   EXPECT_EQ(runCli(handEye(dir_->string(), t.file("broken.json"), out)).code, 32);

@@ -121,14 +121,24 @@ TEST(HandEye, NoisyToolPosesStillGiveAGoodCameraPose) {
   EXPECT_GT(r.translation_rms_mm, 0.1);
 }
 
-TEST(HandEye, MislabelledPosesShowInTheResidual) {
+TEST(HandEye, MislabelledPosesAreRefusedNamingTheViews) {
   // Two poses swapped (images matched to the wrong poses): the result must not look good.
   const HandEyeSimData& d = simulated(1);
   std::vector<Pose> poses = posesOf(d);
   std::swap(poses[2], poses[7]);
-  const HandEyeResult r = calibrateHandEye(imagesOf(d), poses, d.camera, HandEyeOptions{});
-  EXPECT_GT(r.reprojection_rms_px, 5.0);
-  EXPECT_GT(r.translation_rms_mm, 5.0);
+  expectInputError([&] { calibrateHandEye(imagesOf(d), poses, d.camera, HandEyeOptions{}); },
+                   ExitCode::kInvalidContent, "do not agree. Worst views: view 2");
+  HandEyeOptions unlimited;
+  unlimited.max_reprojection_px = 0.0;
+  const HandEyeResult r = calibrateHandEye(imagesOf(d), poses, d.camera, unlimited);
+  EXPECT_GT(r.reprojection_rms_px, 10.0);
+  EXPECT_GT(r.translation_rms_mm, 10.0);
+  // The two swapped views are the worst.
+  for (size_t k = 0; k < r.views.size(); ++k) {
+    if (k == 2 || k == 7) continue;
+    EXPECT_LT(r.views[k].reprojection_rms_px, r.views[2].reprojection_rms_px);
+    EXPECT_LT(r.views[k].reprojection_rms_px, r.views[7].reprojection_rms_px);
+  }
 }
 
 TEST(HandEye, RejectsViewsWithoutTheBoardAndTooFewViews) {

@@ -58,6 +58,11 @@ struct HandEyeOptions {
   /// Hand-eye calibration needs rotations about at least two non-parallel axes.
   double min_rotation_deg = 5.0;
   double min_axis_angle_deg = 10.0;
+  /// The result is refused (InputError) when the chain reprojects the corners worse than this,
+  /// px RMS: the images and poses do not agree (mislabelled, a pose recorded before the arm
+  /// settled, a loose board). Two swapped poses of 12 give ≈ 80 px; tool poses with 1 mm and
+  /// 0.1° of noise ≈ 1.5 px. ≤ 0: no limit.
+  double max_reprojection_px = 10.0;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -102,13 +107,16 @@ struct HandEyeResult {
 /// gripper_to_scene[k]. Images are r, g, b or grey (stereo::Image), all of `camera`'s size; the
 /// camera's intrinsics and distortion (OpenCV's k1 k2 p1 p2 k3) are known beforehand (`stereo
 /// calibrate`, the maker's values, or the simulator's).
+/// \param[in] view_names names of the views for messages (e.g. the image files); empty: "view k"
 /// \throws InputError kInvalidContent: counts differ, an image is not the camera's size, fewer
-///   than min_views views show the board, or the tool rotations are degenerate (pure
-///   translations, or rotations about one axis only). \throws std::invalid_argument for invalid
-///   options or camera (non-positive focal length, no size).
+///   than min_views views show the board, the tool rotations are degenerate (pure
+///   translations, or rotations about one axis only), or the result reprojects worse than
+///   max_reprojection_px (the message names the worst views). \throws std::invalid_argument for
+///   invalid options or camera (non-positive focal length, no size).
 HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
                                const std::vector<Pose>& gripper_to_scene,
-                               const stereo::CameraModel& camera, const HandEyeOptions& options);
+                               const stereo::CameraModel& camera, const HandEyeOptions& options,
+                               const std::vector<std::string>& view_names = {});
 
 /// The tool rotations' degeneracy, as calibrateHandEye checks it: empty when the rotations
 /// span at least two non-parallel axes, else why not (a sentence).
