@@ -39,6 +39,7 @@ struct CalibrateArgs {
   std::string images, poses, board = "7x6", intrinsics, out, method = "auto", compare;
   double square_m = 0.025;
   double max_error_px = calibration::HandEyeOptions{}.max_reprojection_px;
+  bool refine = false;
   // simulate
   std::string scene_path;
   int views = 12;
@@ -238,6 +239,7 @@ json reportJson(const calibration::HandEyeResult& r, const std::vector<std::stri
                           {"camera_to_scene", poseJson(c.camera_to_scene)}});
   }
   return {{"method", calibration::handEyeMethodName(r.method)},
+          {"refined", r.refined},
           {"board", {{"cols", board.cols}, {"rows", board.rows}, {"square_m", board.square_m}}},
           {"views_used", r.used.size()},
           {"views_rejected", r.rejected.size()},
@@ -261,6 +263,10 @@ void printResult(const calibration::HandEyeResult& r, const std::vector<std::str
     fmt::print("{:<12} reprojection {:.3f} px{}\n", calibration::handEyeMethodName(c.method),
                c.reprojection_rms_px, c.method == r.method ? "  (kept)" : "");
   }
+  if (r.refined) {
+    fmt::print("refined      reprojection {:.3f} px  (Levenberg-Marquardt on both poses)\n",
+               r.reprojection_rms_px);
+  }
   const Eigen::Vector3d t = r.camera_to_scene.translation();
   const Eigen::Vector3d z = r.camera_to_scene.linear().col(2);
   fmt::print("camera at ({:.4f}, {:.4f}, {:.4f}) m looking along ({:.3f}, {:.3f}, {:.3f})\n", t.x(),
@@ -277,6 +283,7 @@ int runHandEye(const CalibrateArgs& a) {
   calibration::HandEyeOptions options;
   options.board = boardOf(a);
   options.max_reprojection_px = a.max_error_px;
+  options.refine = a.refine;
   try {
     options.method = calibration::handEyeMethodFromName(a.method);
     options.validate();
@@ -426,6 +433,9 @@ Command addCalibrateCommand(CLI::App& app) {
   he->add_option("--max-error-px", a->max_error_px,
                  "refuse a result that reprojects worse than this, px RMS (0: no limit)")
       ->capture_default_str();
+  he->add_flag("--refine", a->refine,
+               "Levenberg-Marquardt on the reprojection error after the solver: better only when "
+               "the tool poses are far more precise than the image (docs/cli.md)");
   he->add_option("--compare", a->compare, "a camera pose file to print the difference from");
   addBoardOptions(he, a.get());
   CLI::App* sim = cmd->add_subcommand(

@@ -272,6 +272,82 @@ double chainRms(const HandEyeCandidate& c, const std::vector<Pose>& tools,
   return std::sqrt(s / static_cast<double>(std::max<size_t>(1, n)));
 }
 
+/// Every corner's reprojection residual (u, v per corner, view by view) of a candidate.
+Eigen::VectorXd residuals(const HandEyeCandidate& c, const std::vector<Pose>& tools,
+                          const std::vector<Detection>& det, const std::vector<cv::Point3f>& points,
+                          const Camera& cam) {
+  Eigen::VectorXd r(static_cast<Eigen::Index>(2 * points.size() * tools.size()));
+  Eigen::Index i = 0;
+  for (size_t k = 0; k < tools.size(); ++k) {
+    const auto p = project(points, chain(c.camera_to_scene, tools[k], c.board_to_gripper), cam);
+    for (size_t j = 0; j < p.size(); ++j) {
+      r[i++] = p[j].x - det[k].corners[j].x;
+      r[i++] = p[j].y - det[k].corners[j].y;
+    }
+  }
+  return r;
+}
+
+/// The candidate moved by δ: camera_to_scene · exp(δ₀…₅), board_to_gripper · exp(δ₆…₁₁)
+/// (rotation vector, then translation, in each pose's own frame).
+HandEyeCandidate perturbed(const HandEyeCandidate& c, const Eigen::Matrix<double, 12, 1>& d) {
+  auto step = [](const Eigen::Matrix<double, 6, 1>& v) {
+    Pose p = Pose::Identity();
+    const double angle = v.head<3>().norm();
+    if (angle > 0) p.linear() = Eigen::AngleAxisd(angle, v.head<3>() / angle).toRotationMatrix();
+    p.translation() = v.tail<3>();
+    return p;
+  };
+  HandEyeCandidate out = c;
+  out.camera_to_scene = c.camera_to_scene * step(d.head<6>());
+  out.board_to_gripper = c.board_to_gripper * step(d.tail<6>());
+  return out;
+}
+
+/// Levenberg–Marquardt on the chain's reprojection error over both poses (12 parameters,
+/// forward-difference Jacobian), from the better solver's answer: the least-squares estimate in
+/// the image, where the detector's noise is. Stops after 30 steps or when a step gains < 1e-9.
+HandEyeCandidate refine(const HandEyeCandidate& start, const std::vector<Pose>& tools,
+                        const std::vector<Detection>& det, const std::vector<cv::Point3f>& points,
+                        const Camera& cam) {
+  HandEyeCandidate c = start;
+  Eigen::VectorXd r = residuals(c, tools, det, points, cam);
+  double cost = r.squaredNorm();
+  double lambda = 1e-3;
+  const double h = 1e-5;  // projectPoints works in float: 1e-5 rad moves a corner ≈ 0.005 px
+  for (int iter = 0; iter < 30; ++iter) {
+    Eigen::MatrixXd J(r.size(), 12);
+    for (int k = 0; k < 12; ++k) {
+      Eigen::Matrix<double, 12, 1> d = Eigen::Matrix<double, 12, 1>::Zero();
+      d[k] = h;
+      J.col(k) = (residuals(perturbed(c, d), tools, det, points, cam) - r) / h;
+    }
+    const Eigen::Matrix<double, 12, 12> A = J.transpose() * J;
+    const Eigen::Matrix<double, 12, 1> g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 10 && !improved; ++tries) {
+      Eigen::Matrix<double, 12, 12> damped = A;
+      damped.diagonal() *= 1.0 + lambda;
+      const Eigen::Matrix<double, 12, 1> d = damped.ldlt().solve(-g);
+      const HandEyeCandidate next = perturbed(c, d);
+      const Eigen::VectorXd rn = residuals(next, tools, det, points, cam);
+      if (rn.allFinite() && rn.squaredNorm() < cost) {
+        const double gain = cost - rn.squaredNorm();
+        c = next;
+        r = rn;
+        cost = rn.squaredNorm();
+        lambda = std::max(1e-9, lambda / 10);
+        improved = true;
+        if (gain < 1e-9 * cost) return c;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
+  }
+  return c;
+}
+
 Camera cameraOf(const stereo::CameraModel& camera) {
   require(camera.width > 0 && camera.height > 0,
           "hand-eye: the camera's width and height must be > 0", camera.width);
@@ -493,7 +569,15 @@ HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
     throw InputError(ExitCode::kInvalidContent,
                      "hand-eye: no solver gave a finite camera pose from these views");
   }
-  const HandEyeCandidate& kept = r.candidates[best];
+  HandEyeCandidate kept = r.candidates[best];
+  if (options.refine) {
+    HandEyeCandidate refined = refine(kept, tools, det, points, cam);
+    refined.reprojection_rms_px = chainRms(refined, tools, det, points, cam);
+    if (refined.reprojection_rms_px < kept.reprojection_rms_px) {
+      kept = refined;
+      r.refined = true;
+    }
+  }
   r.method = kept.method;
   r.camera_to_scene = kept.camera_to_scene;
   r.board_to_gripper = kept.board_to_gripper;

@@ -74,10 +74,14 @@ class HandEyeSeeds : public ::testing::TestWithParam<std::uint32_t> {};
 TEST_P(HandEyeSeeds, RecoversTheCameraPoseWithin5mmAndHalfADegree) {
   const HandEyeSimData& d = simulated(GetParam());
   ASSERT_EQ(d.views.size(), 12u);
-  for (HandEyeMethod m :
-       {HandEyeMethod::kAuto, HandEyeMethod::kRobotWorld, HandEyeMethod::kHandEye}) {
+  // The three solvers, then auto with refinement (HandEyeOptions::refine).
+  for (int variant = 0; variant < 4; ++variant) {
+    const HandEyeMethod m = variant == 1   ? HandEyeMethod::kRobotWorld
+                            : variant == 2 ? HandEyeMethod::kHandEye
+                                           : HandEyeMethod::kAuto;
     HandEyeOptions o;
     o.method = m;
+    o.refine = variant == 3;
     const auto t0 = std::chrono::steady_clock::now();
     const HandEyeResult r = calibrateHandEye(imagesOf(d), posesOf(d), d.camera, o);
     const double ms =
@@ -85,9 +89,9 @@ TEST_P(HandEyeSeeds, RecoversTheCameraPoseWithin5mmAndHalfADegree) {
     const double mm = distanceMm(r.camera_to_scene, d.camera_to_scene);
     const double deg = angleDeg(r.camera_to_scene, d.camera_to_scene);
     std::printf(
-        "seed %u %-11s: camera %.3f mm %.4f deg, board %.3f mm %.4f deg; %zu used, rms %.3f px, "
+        "seed %u %-11s%s: camera %.3f mm %.4f deg, board %.3f mm %.4f deg; %zu used, rms %.3f px, "
         "chain %.3f mm %.4f deg; %.0f ms\n",
-        GetParam(), handEyeMethodName(m), mm, deg,
+        GetParam(), handEyeMethodName(m), o.refine ? " refined" : "", mm, deg,
         distanceMm(r.board_to_gripper, d.board_to_gripper),
         angleDeg(r.board_to_gripper, d.board_to_gripper), r.used.size(), r.reprojection_rms_px,
         r.translation_rms_mm, r.rotation_rms_deg, ms);
@@ -98,6 +102,7 @@ TEST_P(HandEyeSeeds, RecoversTheCameraPoseWithin5mmAndHalfADegree) {
     EXPECT_GE(r.used.size(), 10u);
     EXPECT_EQ(r.used.size() + r.rejected.size(), d.views.size());
     EXPECT_LT(r.reprojection_rms_px, 1.0);
+    EXPECT_EQ(r.refined, o.refine);  // on exact data refinement always lowers the error
     if (m == HandEyeMethod::kAuto) {
       ASSERT_EQ(r.candidates.size(), 2u);
       for (const auto& c : r.candidates) EXPECT_LE(r.reprojection_rms_px, c.reprojection_rms_px);

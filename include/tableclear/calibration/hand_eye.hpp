@@ -63,6 +63,13 @@ struct HandEyeOptions {
   /// settled, a loose board). Two swapped poses of 12 give ≈ 80 px; tool poses with 1 mm and
   /// 0.1° of noise ≈ 1.5 px. ≤ 0: no limit.
   double max_reprojection_px = 10.0;
+  /// Refine the kept solver's answer by Levenberg–Marquardt on the chain's reprojection error
+  /// over both poses (kept only when it lowers that error). Off by default: it trusts the tool
+  /// poses completely, which pays only when they are far more precise than the corner detector.
+  /// Measured on simulated views: with exact tool poses it brings the camera from 0.17–0.19 mm
+  /// to 0.03–0.06 mm; with tool-pose noise of 0.5 mm and 0.05° it makes it worse (0.2–0.5 mm,
+  /// 0.02–0.03° → 0.6–1.6 mm, 0.2–0.3°), and with 1 mm and 0.1° it exceeds 0.5°.
+  bool refine = false;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -91,9 +98,10 @@ struct HandEyeResult {
   /// The board frame in the gripper frame.
   Pose board_to_gripper = Pose::Identity();
   HandEyeMethod method = HandEyeMethod::kRobotWorld;  ///< the solver kept
-  std::vector<HandEyeView> views;                     ///< one per input view
-  std::vector<int> used;                              ///< indices of the views used
-  std::vector<int> rejected;                          ///< … and of those that were not
+  bool refined = false;            ///< HandEyeOptions::refine ran and lowered the error
+  std::vector<HandEyeView> views;  ///< one per input view
+  std::vector<int> used;           ///< indices of the views used
+  std::vector<int> rejected;       ///< … and of those that were not
   /// Consistency of the result: every used corner reprojected through the chain (pixels, RMS),
   /// and the RMS over views of the difference between each view's own board pose (solvePnP) and
   /// the chain's (mm, degrees). On exact data these are ≈ the corner detector's noise.
