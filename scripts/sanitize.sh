@@ -21,7 +21,7 @@ fi
 start=$SECONDS
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
   -DTABLECLEAR_SANITIZE=ON -DTABLECLEAR_BUILD_TESTS=ON -DTABLECLEAR_BUILD_BENCHMARKS=OFF \
-  -DTABLECLEAR_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
+  -DTABLECLEAR_BUILD_EXAMPLES=OFF -DTABLECLEAR_BUILD_PYTHON=OFF "${launcher[@]}" >/dev/null
 # Only what the fast tests need: no PCL, OpenCV or MuJoCo code is compiled.
 cmake --build build-asan -j "$(nproc)" --target tableclear_fast_tests
 built=$SECONDS

@@ -6,3 +6,4 @@ target_include_directories(tableclear_geometry PUBLIC
 target_link_libraries(tableclear_geometry
   PUBLIC tableclear_core tableclear_symbolic
   PRIVATE fcl nlohmann_json::nlohmann_json tableclear_warnings)
+set_target_properties(tableclear_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -23,3 +23,4 @@ target_link_libraries(tableclear_perception_evaluation
   PUBLIC tableclear_perception tableclear_core
   PRIVATE tableclear_geometry ${OpenCV_LIBS} nlohmann_json::nlohmann_json fmt::fmt
           tableclear_warnings)
+set_target_properties(tableclear_perception PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -6,3 +6,4 @@ target_include_directories(tableclear_pipeline PUBLIC
 target_link_libraries(tableclear_pipeline
   PUBLIC tableclear_reach tableclear_sim tableclear_stereo tableclear_perception tableclear_geometry tableclear_kinematics tableclear_symbolic tableclear_core
   PRIVATE nlohmann_json::nlohmann_json tableclear_warnings)
+set_target_properties(tableclear_pipeline PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -8,3 +8,4 @@ target_include_directories(tableclear_reach PUBLIC
 target_link_libraries(tableclear_reach
   PUBLIC tableclear_motion tableclear_geometry tableclear_kinematics tableclear_symbolic tableclear_core
   PRIVATE nlohmann_json::nlohmann_json tableclear_warnings)
+set_target_properties(tableclear_reach PROPERTIES POSITION_INDEPENDENT_CODE ON)
