@@ -53,14 +53,15 @@ add_subdirectory(src/stereo)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/report)
 add_subdirectory(apps/tableclear)
-if(TABLECLEAR_BUILD_PYTHON)
-  add_subdirectory(python)
-endif()
 
 if(TABLECLEAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+# After enable_testing(): python/ registers the pytest suite.
+if(TABLECLEAR_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(TABLECLEAR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -101,6 +102,7 @@ if(TABLECLEAR_BUILD_TESTS)
       -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test -DCONFIG=$<CONFIG>
       -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
       -DC_COMPILER=${CMAKE_C_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+      -DPYTHON=$<$<BOOL:${TABLECLEAR_BUILD_PYTHON}>:${Python_EXECUTABLE}>
       -P ${PROJECT_SOURCE_DIR}/tests/package/consume.cmake)
   set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 900)
 endif()

@@ -155,3 +155,15 @@ def test_the_kinematic_simulation_from_python_is_the_clis(cli, tmp_path):
     assert (run.stop, run.actions, sorted(run.removed)) == (
         cli_summary["stop"], cli_summary["actions"], sorted(cli_summary["removed"]))
     assert timing_free(json.loads(loop.summary_json())) == timing_free(cli_summary)
+
+
+def test_the_mujoco_simulation_from_python_is_the_clis(shared, cli, tmp_path):
+    path = str(shared / "scenes/thesis/simple3_1.json")
+    scene = tableclear.load_scene(path)
+    loop = tableclear.Loop(tableclear.SimEnvironment(scene, physics="mujoco", arm="floating"))
+    run = loop.run()
+    assert run.success
+    cli("run", path, "--arm", "floating", "--out", tmp_path, "--quiet")
+    with open(tmp_path / "trace.jsonl") as f:
+        cli_trace = [timing_free(json.loads(line)) for line in f]
+    assert [timing_free(json.loads(t)) for t in loop.trace] == cli_trace

@@ -1,7 +1,8 @@
 # The package test (ctest: package_consumer), run with cmake -P from the top-level
 # CMakeLists.txt: install the build tree into WORK_DIR/prefix, then configure, build and run the
 # consumer project of this folder against that prefix only.
-# Variables: BUILD_DIR CONSUMER_DIR WORK_DIR CONFIG GENERATOR CXX_COMPILER C_COMPILER LAUNCHER.
+# Variables: BUILD_DIR CONSUMER_DIR WORK_DIR CONFIG GENERATOR CXX_COMPILER C_COMPILER LAUNCHER,
+# PYTHON (the bindings' interpreter; empty without them).
 cmake_minimum_required(VERSION 3.16)
 
 function(step what)
@@ -22,6 +23,15 @@ file(REMOVE_RECURSE ${WORK_DIR})
 step("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${CONFIG})
 if(NOT EXISTS ${prefix}/lib/cmake/tableclear/tableclearConfig.cmake)
   message(FATAL_ERROR "package test: no ${prefix}/lib/cmake/tableclear/tableclearConfig.cmake")
+endif()
+# The Python package, where the bindings were built: importable from the prefix alone.
+if(PYTHON)
+  file(GLOB python_dirs ${prefix}/lib/python3*/dist-packages)
+  if(NOT python_dirs)
+    message(FATAL_ERROR "package test: no ${prefix}/lib/python3*/dist-packages")
+  endif()
+  step("import the installed tableclear" ${CMAKE_COMMAND} -E env PYTHONPATH=${python_dirs}
+       ${PYTHON} -c "import tableclear, sys; assert tableclear.__file__.startswith('${prefix}'), tableclear.__file__; print(tableclear.__version__)")
 endif()
 
 # Only the prefix: no package registry, no build tree.
