@@ -32,7 +32,8 @@ tableclear_cli_program(tableclear-render
   SOURCES render_main.cpp render_command.cpp
   LIBS tableclear_report)
 tableclear_cli_program(tableclear-sim
-  SOURCES sim_main.cpp run_command.cpp run_environment.cpp bench_command.cpp stereo_command.cpp
+  SOURCES sim_main.cpp run_command.cpp run_environment.cpp bench_command.cpp bench_merge.cpp
+          stereo_command.cpp
   LIBS tableclear_report tableclear_pipeline tableclear_stereo tableclear_perception)
 # Building the dispatcher builds every program: `tableclear run` needs tableclear-sim beside it.
 add_dependencies(tableclear tableclear-perceive tableclear-render tableclear-sim)

@@ -1,21 +1,27 @@
 // `tableclear bench`: every scene × strategy through the closed loop, in parallel, and the
 // thesis's Table 7.1 with the baselines beside it (results.csv, results.md, two SVG plots).
 // The harness is pipeline/experiment.hpp, the tables and plots report/experiment_report.hpp:
-// this file parses the arguments, draws the progress bar and prints the summary.
+// this file parses the arguments, draws the progress bar and prints the summary. `--shard K/N`
+// runs one shard of the grid for a cluster; bench_merge.cpp joins the shards.
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/core.h>
 
+#include "bench.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 #include "run_environment.hpp"
@@ -52,7 +58,30 @@ struct BenchArgs {
   int rollouts = pipeline::PredictionOptions{}.rollouts;
   bool no_noise = false;
   bool quiet = false;
+  std::string shard;  ///< "K/N", empty: the whole grid
 };
+
+/// `--shard K/N` → {K, N}. \throws InputError (kUsage) naming the text unless 1 ≤ K ≤ N.
+std::pair<int, int> parseShard(const std::string& text) {
+  const auto bad = [&text](const std::string& why) {
+    return InputError(ExitCode::kUsage,
+                      "--shard: expected K/N with 1 <= K <= N (shard K of N), "
+                      "got '" +
+                          text + "'" + why);
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) throw bad("");
+  int k = 0, n = 0;
+  const auto number = [](const std::string& part, int& value) {
+    const char* end = part.data() + part.size();
+    const auto [ptr, ec] = std::from_chars(part.data(), end, value);
+    return !part.empty() && ec == std::errc() && ptr == end;
+  };
+  if (!number(text.substr(0, slash), k) || !number(text.substr(slash + 1), n)) throw bad("");
+  if (n < 1) throw bad(": N must be at least 1");
+  if (k < 1 || k > n) throw bad(fmt::format(": K must be 1 to {}", n));
+  return {k, n};
+}
 
 std::vector<pipeline::Strategy> parseStrategies(const std::string& text) {
   std::vector<pipeline::Strategy> out;
@@ -138,6 +167,8 @@ std::string scenesText(const BenchArgs& args, std::size_t scene_count) {
   return text;
 }
 
+/// The command that gives these rows, without `--out` (appended by the caller) and `--shard`: the
+/// shards' common command, which `bench merge` completes with its own `--out`.
 std::string commandLine(const BenchArgs& a, int jobs) {
   std::string c = "tableclear bench";
   if (!a.scenes_dir.empty()) {
@@ -151,14 +182,45 @@ std::string commandLine(const BenchArgs& a, int jobs) {
   if (a.designed > 0)
     c += fmt::format(" --designed {} --arrangements {}", a.designed, a.arrangements);
   c += fmt::format(
-      " --strategies {} --jobs {} --out {} --physics {} --arm {} --perception {} --seed {} "
+      " --strategies {} --jobs {} --physics {} --arm {} --perception {} --seed {} "
       "--max-iterations {}",
-      a.strategies, jobs, a.out_dir, a.physics, a.arm, a.perception, a.seed, a.max_iterations);
+      a.strategies, jobs, a.physics, a.arm, a.perception, a.seed, a.max_iterations);
   if (a.no_noise) c += " --no-noise";
   if (a.prediction != "on") c += " --prediction " + a.prediction;
   if (a.rollouts != pipeline::PredictionOptions{}.rollouts)
     c += fmt::format(" --rollouts {}", a.rollouts);
   return c;
+}
+
+/// What decides the rows, for the shards' manifests: every option but --jobs, --out, -q and
+/// --shard, the scene ids and a digest of the scenes themselves (a folder edited between shards
+/// gives a different digest). The digest is std::hash: the same for the same build, which is
+/// what shards of one bench run; a different build may give a different digest, and a refusal.
+std::map<std::string, std::string> benchFingerprint(
+    const BenchArgs& a, const std::vector<pipeline::ExperimentScene>& scenes) {
+  std::string ids, all;
+  for (const auto& s : scenes) {
+    ids += (ids.empty() ? "" : ",") + s.id;
+    all += sceneToJson(s.scene);
+  }
+  return {{"scenes", a.scenes_dir},
+          {"random", std::to_string(a.random)},
+          {"objects", a.random > 0 ? a.objects : ""},
+          {"stack_fraction", fmt::format("{}", a.stack_fraction)},
+          {"min_across_m", fmt::format("{}", a.min_across_m)},
+          {"designed", std::to_string(a.designed)},
+          {"arrangements", a.designed > 0 ? a.arrangements : ""},
+          {"strategies", a.strategies},
+          {"physics", a.physics},
+          {"arm", a.arm},
+          {"perception", a.perception},
+          {"seed", std::to_string(a.seed)},
+          {"max_iterations", std::to_string(a.max_iterations)},
+          {"prediction", a.prediction},
+          {"rollouts", std::to_string(a.rollouts)},
+          {"noise", a.no_noise ? "off" : "on"},
+          {"scene_ids", ids},
+          {"scene_digest", fmt::format("{:016x}", std::hash<std::string>{}(all))}};
 }
 
 int runBench(const BenchArgs& args) {
@@ -179,6 +241,8 @@ int runBench(const BenchArgs& args) {
   options.noise = !args.no_noise;
   options.jobs = args.jobs > 0 ? args.jobs
                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (!args.shard.empty())
+    std::tie(options.shard_index, options.shard_count) = parseShard(args.shard);
   const std::vector<pipeline::ExperimentScene> scenes = loadScenes(args);
 
   const fs::path out(args.out_dir);
@@ -189,11 +253,16 @@ int runBench(const BenchArgs& args) {
   }
   options.runs_dir = (out / "runs").string();
 
-  const std::size_t runs = scenes.size() * options.strategies.size();
+  const std::size_t cells = scenes.size() * options.strategies.size();
+  const std::size_t runs =
+      pipeline::shardCells(cells, options.shard_index, options.shard_count).size();
   if (!args.quiet) {
     fmt::print(stderr,
-               "bench: {} scenes x {} strategies = {} runs, physics {}, {} worker threads\n",
-               scenes.size(), options.strategies.size(), runs, args.physics, options.jobs);
+               "bench: {} scenes x {} strategies = {} runs{}, physics {}, {} worker threads\n",
+               scenes.size(), options.strategies.size(), cells,
+               args.shard.empty() ? std::string()
+                                  : fmt::format(", {} of them in shard {}", runs, args.shard),
+               args.physics, options.jobs);
   }
   Progress progress(runs, "runs", args.quiet);
   const pipeline::ExperimentResult result =
@@ -219,41 +288,69 @@ int runBench(const BenchArgs& args) {
   info.scenes = scenesText(args, scenes.size());
   info.jobs = options.jobs;
   info.wall_s = result.wall_s;
-  writeFileAtomically((out / "results.csv").string(), report::resultsCsv(rows));
-  writeFileAtomically((out / "results.md").string(),
-                      report::resultsMarkdown(rows, strategies, info));
-  writeFileAtomically((out / "completion.svg").string(), report::completionSvg(rows, strategies));
-  writeFileAtomically((out / "actions.svg").string(), report::actionsSvg(rows, strategies));
+  report::ExperimentInfo shown = info;
+  shown.command += " --out " + args.out_dir + (args.shard.empty() ? "" : " --shard " + args.shard);
+  writeBenchResults(out.string(), rows, strategies, shown);
+  if (!args.shard.empty()) {
+    report::ShardManifest shard;
+    shard.index = options.shard_index;
+    shard.count = options.shard_count;
+    shard.bench = benchFingerprint(args, scenes);
+    shard.cells = cells;
+    shard.strategies = strategies;
+    shard.info = info;
+    shard.rows = rows;
+    shard.row_cells = result.cells;
+    shard.errors = result.errors;
+    writeFileAtomically((out / "shard.json").string(), report::shardJson(shard));
+  }
 
   for (const auto& e : result.errors)
     fmt::print(stderr, "tableclear: internal error in run {}\n", e);
   if (!args.quiet) {
-    struct Tally {
-      int success = 0, runs = 0, fell_off = 0, objects = 0;
-    };
-    std::map<std::string, Tally> tally;
-    for (const auto& r : rows) {
-      Tally& t = tally[r.strategy];
-      t.success += r.success ? 1 : 0;
-      t.runs += 1;
-      t.fell_off += r.fell_off;
-      t.objects += r.objects;
-    }
-    for (const auto& s : strategies) {
-      const Tally& t = tally[s];
-      fmt::print(
-          "{:<11} cleared {:>4} of {:>4} scenes with every object in the bin; {} of {} "
-          "objects on the floor\n",
-          s, t.success, t.runs, t.fell_off, t.objects);
-    }
-    fmt::print("{} runs in {}; wrote {}, results.md, completion.svg, actions.svg and runs/\n",
-               rows.size(), duration(result.wall_s), (out / "results.csv").string());
+    printBenchTally(rows, strategies);
+    fmt::print("{} runs in {}; wrote {}, results.md, completion.svg, actions.svg{} and runs/\n",
+               rows.size(), duration(result.wall_s), (out / "results.csv").string(),
+               args.shard.empty() ? "" : ", shard.json");
   }
   return result.errors.empty() ? static_cast<int>(ExitCode::kOk)
                                : static_cast<int>(ExitCode::kInternal);
 }
 
 }  // namespace
+
+void writeBenchResults(const std::string& out_dir, const std::vector<pipeline::ExperimentRow>& rows,
+                       const std::vector<std::string>& strategies,
+                       const report::ExperimentInfo& info) {
+  const fs::path out(out_dir);
+  writeFileAtomically((out / "results.csv").string(), report::resultsCsv(rows));
+  writeFileAtomically((out / "results.md").string(),
+                      report::resultsMarkdown(rows, strategies, info));
+  writeFileAtomically((out / "completion.svg").string(), report::completionSvg(rows, strategies));
+  writeFileAtomically((out / "actions.svg").string(), report::actionsSvg(rows, strategies));
+}
+
+void printBenchTally(const std::vector<pipeline::ExperimentRow>& rows,
+                     const std::vector<std::string>& strategies) {
+  struct Tally {
+    int success = 0, runs = 0, fell_off = 0, objects = 0;
+  };
+  std::map<std::string, Tally> tally;
+  for (const auto& r : rows) {
+    Tally& t = tally[r.strategy];
+    t.success += r.success ? 1 : 0;
+    t.runs += 1;
+    t.fell_off += r.fell_off;
+    t.objects += r.objects;
+  }
+  for (const auto& s : strategies) {
+    const Tally& t = tally[s];
+    fmt::print(
+        "{:<11} cleared {:>4} of {:>4} scenes with every object in the bin; {} of {} "
+        "objects on the floor\n",
+        s, t.success, t.runs, t.fell_off, t.objects);
+  }
+}
 
 Command addBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
@@ -312,8 +409,13 @@ Command addBenchCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
+  cmd->add_option("--shard", args->shard,
+                  "K/N: run only shard K of N of the scene x strategy grid (cells i with i mod N "
+                  "= K-1), and write shard.json for `bench merge`");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar, no summary");
-  return [args] { return runBench(*args); };
+  const Command merge = addBenchMergeCommand(*cmd);
+  CLI::App* merge_cmd = cmd->get_subcommand("merge");
+  return [args, merge, merge_cmd] { return merge_cmd->parsed() ? merge() : runBench(*args); };
 }
 
 }  // namespace tableclear::cli

@@ -257,6 +257,22 @@ void ExperimentOptions::validate() const {
   if (max_iterations < 1)
     throw std::invalid_argument("ExperimentOptions::max_iterations must be >= 1");
   if (jobs < 1) throw std::invalid_argument("ExperimentOptions::jobs must be >= 1");
+  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
+    throw std::invalid_argument("ExperimentOptions: shard " + std::to_string(shard_index) + "/" +
+                                std::to_string(shard_count) + " is not 1 <= K <= N");
+  }
+}
+
+bool inShard(std::size_t cell, int shard_index, int shard_count) {
+  return cell % static_cast<std::size_t>(shard_count) == static_cast<std::size_t>(shard_index - 1);
+}
+
+std::vector<std::size_t> shardCells(std::size_t cells, int shard_index, int shard_count) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (inShard(i, shard_index, shard_count)) out.push_back(i);
+  }
+  return out;
 }
 
 ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
@@ -321,10 +337,16 @@ ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
     Strategy strategy;
   };
   std::vector<Job> work;
-  for (std::size_t s = 0; s < scenes.size(); ++s) {
-    for (Strategy st : options.strategies) work.push_back({s, st});
-  }
   ExperimentResult result;
+  for (std::size_t s = 0, cell = 0; s < scenes.size(); ++s) {
+    for (Strategy st : options.strategies) {
+      if (inShard(cell, options.shard_index, options.shard_count)) {
+        work.push_back({s, st});
+        result.cells.push_back(cell);
+      }
+      ++cell;
+    }
+  }
   result.rows.resize(work.size());
   std::vector<std::string> errors(work.size());
   std::atomic<std::size_t> next{0};

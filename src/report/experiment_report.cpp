@@ -8,8 +8,10 @@
 #include <string>
 
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
 
 #include "tableclear/core/designed_scenes.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/report/xml.hpp"
 
 namespace tableclear::report {
@@ -484,11 +486,17 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows,
                             const std::vector<std::string>& strategies,
                             const ExperimentInfo& info) {
   std::string md = "# tableclear bench\n\n";
-  md += fmt::format(
-      "- command: `{}`\n- physics: {}; perception: {}; scenes: {}\n- {} runs on {} worker threads, "
-      "{:.1f} s wall in all\n\n",
-      info.command, info.physics, info.perception, info.scenes, rows.size(), info.jobs,
-      info.wall_s);
+  md += fmt::format("- command: `{}`\n- physics: {}; perception: {}; scenes: {}\n", info.command,
+                    info.physics, info.perception, info.scenes);
+  if (info.shards > 1) {
+    md += fmt::format(
+        "- {} runs in {} shards, on up to {} worker threads each, {:.1f} s wall summed over the "
+        "shards\n\n",
+        rows.size(), info.shards, info.jobs, info.wall_s);
+  } else {
+    md += fmt::format("- {} runs on {} worker threads, {:.1f} s wall in all\n\n", rows.size(),
+                      info.jobs, info.wall_s);
+  }
   md += table71Section(rows, strategies);
   md += perCountSection(rows, strategies);
   md += pairedSection(rows, strategies);
@@ -512,6 +520,145 @@ std::string actionsSvg(const std::vector<pipeline::ExperimentRow>& rows,
                     ok = !c.actions_success.empty();
                     return stat(c.actions_success).mean;
                   });
+}
+
+}  // namespace tableclear::report
+
+namespace tableclear::report {
+namespace {
+
+constexpr const char* kShardFormat = "tableclear-bench-shard/1";
+
+/// A row under the names of results.csv's columns.
+nlohmann::json rowJson(const pipeline::ExperimentRow& r) {
+  return {{"scene", r.scene},
+          {"strategy", r.strategy},
+          {"objects", r.objects},
+          {"cleared", r.cleared},
+          {"success", r.success},
+          {"actions", r.actions},
+          {"pushes", r.pushes},
+          {"grasps", r.grasps},
+          {"failed_grasps", r.failed_grasps},
+          {"backtracks", r.backtracks},
+          {"iterations", r.iterations},
+          {"fell_off", r.fell_off},
+          {"perception_s", r.perception_s},
+          {"state_s", r.state_s},
+          {"planning_s", r.planning_s},
+          {"reachability_s", r.reachability_s},
+          {"execution_sim_s", r.execution_sim_s},
+          {"wall_s", r.wall_s},
+          {"removed", r.removed},
+          {"stop", r.stop},
+          {"group", r.group},
+          {"prediction_s", r.prediction_s},
+          {"pushes_predicted", r.pushes_predicted},
+          {"first_actions_changed", r.first_actions_changed}};
+}
+
+pipeline::ExperimentRow rowFromJson(const nlohmann::json& j) {
+  pipeline::ExperimentRow r;
+  j.at("scene").get_to(r.scene);
+  j.at("strategy").get_to(r.strategy);
+  j.at("objects").get_to(r.objects);
+  j.at("cleared").get_to(r.cleared);
+  j.at("success").get_to(r.success);
+  j.at("actions").get_to(r.actions);
+  j.at("pushes").get_to(r.pushes);
+  j.at("grasps").get_to(r.grasps);
+  j.at("failed_grasps").get_to(r.failed_grasps);
+  j.at("backtracks").get_to(r.backtracks);
+  j.at("iterations").get_to(r.iterations);
+  j.at("fell_off").get_to(r.fell_off);
+  j.at("perception_s").get_to(r.perception_s);
+  j.at("state_s").get_to(r.state_s);
+  j.at("planning_s").get_to(r.planning_s);
+  j.at("reachability_s").get_to(r.reachability_s);
+  j.at("execution_sim_s").get_to(r.execution_sim_s);
+  j.at("wall_s").get_to(r.wall_s);
+  j.at("removed").get_to(r.removed);
+  j.at("stop").get_to(r.stop);
+  j.at("group").get_to(r.group);
+  j.at("prediction_s").get_to(r.prediction_s);
+  j.at("pushes_predicted").get_to(r.pushes_predicted);
+  j.at("first_actions_changed").get_to(r.first_actions_changed);
+  return r;
+}
+
+}  // namespace
+
+std::string shardJson(const ShardManifest& shard) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t i = 0; i < shard.rows.size(); ++i) {
+    nlohmann::json row = rowJson(shard.rows[i]);
+    row["cell"] = shard.row_cells.at(i);
+    rows.push_back(std::move(row));
+  }
+  const nlohmann::json j = {{"format", kShardFormat},
+                            {"shard", shard.index},
+                            {"shards", shard.count},
+                            {"bench", shard.bench},
+                            {"cells", shard.cells},
+                            {"strategies", shard.strategies},
+                            {"info",
+                             {{"command", shard.info.command},
+                              {"physics", shard.info.physics},
+                              {"perception", shard.info.perception},
+                              {"scenes", shard.info.scenes},
+                              {"jobs", shard.info.jobs},
+                              {"wall_s", shard.info.wall_s}}},
+                            {"errors", shard.errors},
+                            {"rows", rows}};
+  return j.dump(1) + "\n";
+}
+
+ShardManifest shardFromJson(const std::string& text, const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(ExitCode::kMalformedFile, path + ": not JSON: " + e.what());
+  }
+  ShardManifest s;
+  try {
+    if (!j.is_object() || j.value("format", std::string()) != kShardFormat) {
+      throw InputError(ExitCode::kInvalidContent,
+                       path + ": not a bench shard manifest (format is not \"" +
+                           std::string(kShardFormat) + "\")");
+    }
+    j.at("shard").get_to(s.index);
+    j.at("shards").get_to(s.count);
+    j.at("bench").get_to(s.bench);
+    j.at("cells").get_to(s.cells);
+    j.at("strategies").get_to(s.strategies);
+    const nlohmann::json& info = j.at("info");
+    info.at("command").get_to(s.info.command);
+    info.at("physics").get_to(s.info.physics);
+    info.at("perception").get_to(s.info.perception);
+    info.at("scenes").get_to(s.info.scenes);
+    info.at("jobs").get_to(s.info.jobs);
+    info.at("wall_s").get_to(s.info.wall_s);
+    j.at("errors").get_to(s.errors);
+    for (const nlohmann::json& row : j.at("rows")) {
+      s.rows.push_back(rowFromJson(row));
+      s.row_cells.push_back(row.at("cell").get<std::size_t>());
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(ExitCode::kInvalidContent, path + ": " + e.what());
+  }
+  if (s.count < 1 || s.index < 1 || s.index > s.count) {
+    throw InputError(ExitCode::kInvalidContent,
+                     fmt::format("{}: shard {}/{} is not 1 <= K <= N", path, s.index, s.count));
+  }
+  for (std::size_t cell : s.row_cells) {
+    if (cell >= s.cells || !pipeline::inShard(cell, s.index, s.count)) {
+      throw InputError(ExitCode::kInvalidContent,
+                       fmt::format("{}: row of cell {} does not belong to shard {}/{} of {} cells",
+                                   path, cell, s.index, s.count, s.cells));
+    }
+  }
+  return s;
 }
 
 }  // namespace tableclear::report

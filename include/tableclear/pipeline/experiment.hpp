@@ -168,6 +168,10 @@ struct ExperimentOptions {
   int jobs = 1;       ///< worker threads
   /// Where each run's trace.jsonl and summary.json go (runs/<id>__<strategy>/); empty: nowhere.
   std::string runs_dir;
+  /// Shard K of N (`bench --shard K/N`, for a cluster): only the cells of inShard(…) run. Every
+  /// other option is the whole bench's, so a cell's row is the one the unsharded run gives.
+  int shard_index = 1;  ///< K, 1 ≤ K ≤ shard_count
+  int shard_count = 1;  ///< N ≥ 1
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -180,8 +184,19 @@ struct RunDone {
   std::string error;  ///< empty when the run ended by a stop rule
 };
 
+/// Whether cell `cell` of the grid (index in its fixed order: scene-major, strategies in the order
+/// given) belongs to shard K of N: cell mod N == K − 1. Round robin rather than blocks, so that
+/// every shard gets a mix of scenes (object counts, arrangements) and strategies, and the shards
+/// take about as long as one another.
+bool inShard(std::size_t cell, int shard_index, int shard_count);
+
+/// The grid's cells in shard K of N, ascending.
+std::vector<std::size_t> shardCells(std::size_t cells, int shard_index, int shard_count);
+
 struct ExperimentResult {
-  std::vector<ExperimentRow> rows;  ///< scene-major, strategies in the order given
+  /// Scene-major, strategies in the order given: the shard's cells only (all of them unsharded).
+  std::vector<ExperimentRow> rows;
+  std::vector<std::size_t> cells;   ///< rows[i]'s index in the whole grid
   std::vector<std::string> errors;  ///< "<id> <strategy>: what" for runs that threw
   double wall_s = 0.0;
 };
@@ -191,9 +206,9 @@ struct ExperimentResult {
 ExperimentRow runExperimentScene(const ExperimentScene& scene, Strategy strategy,
                                  const ExperimentOptions& options);
 
-/// Every scene × strategy on options.jobs threads. `on_run` (may be empty) is called after each
-/// run, from the worker thread that ran it, one call at a time. A run that throws gives a row
-/// with stop "error: …" and an entry in `errors`; the others go on.
+/// Every scene × strategy (those of options' shard) on options.jobs threads. `on_run` (may be
+/// empty) is called after each run, from the worker thread that ran it, one call at a time. A run
+/// that throws gives a row with stop "error: …" and an entry in `errors`; the others go on.
 ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
                                const ExperimentOptions& options,
                                const std::function<void(const RunDone&)>& on_run = {});
