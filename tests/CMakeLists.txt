@@ -42,7 +42,7 @@ tableclear_test(test_cli
   LIBS tableclear_symbolic tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_cli tableclear)
 tableclear_test(test_bench_cli
-  SOURCES apps/test_bench_cli.cpp
+  SOURCES apps/test_bench_cli.cpp apps/test_bench_shard.cpp
   LIBS tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_bench_cli tableclear)
 tableclear_test(test_kinematics

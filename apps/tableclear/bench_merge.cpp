@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include <fmt/core.h>
@@ -44,36 +45,39 @@ Shard readShard(const std::string& dir) {
   const fs::path manifest = fs::path(dir) / "shard.json";
   if (!fs::exists(manifest)) {
     throw InputError(ExitCode::kFileNotFound,
-                     dir + " is not a bench shard: it has no shard.json (written by `tableclear "
-                           "bench --shard K/N`)");
+                     dir +
+                         " is not a bench shard: it has no shard.json (written by `tableclear "
+                         "bench --shard K/N`)");
   }
   return {dir, report::shardFromJson(readTextFile(manifest.string()), manifest.string())};
 }
 
-/// \throws InputError (kInvalidContent) unless `b` is a shard of the bench `a` is a shard of.
+/// \throws InputError (kInvalidContent) unless `b` is a shard of the bench `a` is a shard of,
+///   naming every setting in which they differ. The command lines may differ in --jobs (it
+///   decides no row); results.md shows the first shard's.
 void requireSameBench(const Shard& a, const Shard& b) {
   const report::ShardManifest &x = a.manifest, &y = b.manifest;
-  const auto differ = [&](const std::string& what, const std::string& in_a,
-                          const std::string& in_b) {
-    return InputError(ExitCode::kInvalidContent,
-                      fmt::format("shards of different benches: {} and {} differ in {} ('{}' vs "
-                                  "'{}')",
-                                  a.dir, b.dir, what, in_a, in_b));
-  };
+  std::map<std::string, std::pair<std::string, std::string>> differ;
   if (x.count != y.count)
-    throw differ("the number of shards N", std::to_string(x.count), std::to_string(y.count));
-  for (const auto& [key, value] : x.bench) {
-    const auto it = y.bench.find(key);
-    if (it == y.bench.end() || it->second != value)
-      throw differ(key, value, it == y.bench.end() ? std::string("(none)") : it->second);
-  }
-  for (const auto& [key, value] : y.bench) {
-    if (!x.bench.count(key)) throw differ(key, "(none)", value);
+    differ["the number of shards N"] = {std::to_string(x.count), std::to_string(y.count)};
+  std::map<std::string, std::string> keys = x.bench;
+  keys.insert(y.bench.begin(), y.bench.end());
+  for (const auto& [key, unused] : keys) {
+    const auto in_x = x.bench.find(key), in_y = y.bench.find(key);
+    const std::string vx = in_x == x.bench.end() ? "(none)" : in_x->second;
+    const std::string vy = in_y == y.bench.end() ? "(none)" : in_y->second;
+    if (vx != vy) differ[key] = {vx, vy};
   }
   if (x.cells != y.cells)
-    throw differ("the number of runs", std::to_string(x.cells), std::to_string(y.cells));
-  if (x.strategies != y.strategies) throw differ("strategies", "", "");
-  if (x.info.command != y.info.command) throw differ("command", x.info.command, y.info.command);
+    differ["the number of runs"] = {std::to_string(x.cells), std::to_string(y.cells)};
+  if (differ.empty()) return;
+  std::string what;
+  for (const auto& [key, values] : differ)
+    what += fmt::format("{}{} ('{}' vs '{}')", what.empty() ? "" : ", ", key, values.first,
+                        values.second);
+  throw InputError(
+      ExitCode::kInvalidContent,
+      fmt::format("shards of different benches: {} and {} differ in {}", a.dir, b.dir, what));
 }
 
 /// \throws InputError (kUsage) unless `shards` are shards 1 … N of one bench, each once.
@@ -92,9 +96,10 @@ void requireEveryShardOnce(const std::vector<Shard>& shards) {
     if (!seen.count(k)) missing += fmt::format("{}{}/{}", missing.empty() ? "" : ", ", k, n);
   }
   if (!missing.empty()) {
-    throw InputError(ExitCode::kUsage, fmt::format("missing shard{} {} (given {} of {})",
-                                                   missing.find(',') == std::string::npos ? "" : "s",
-                                                   missing, shards.size(), n));
+    throw InputError(
+        ExitCode::kUsage,
+        fmt::format("missing shard{} {} (given {} of {})",
+                    missing.find(',') == std::string::npos ? "" : "s", missing, shards.size(), n));
   }
 }
 
@@ -138,9 +143,8 @@ int runMerge(const MergeArgs& args) {
   }
   for (std::size_t i = 1; i < shards.size(); ++i) requireSameBench(shards.front(), shards[i]);
   requireEveryShardOnce(shards);
-  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) {
-    return a.manifest.index < b.manifest.index;
-  });
+  std::sort(shards.begin(), shards.end(),
+            [](const Shard& a, const Shard& b) { return a.manifest.index < b.manifest.index; });
   const std::vector<pipeline::ExperimentRow> rows = mergedRows(shards);
 
   report::ExperimentInfo info = shards.front().manifest.info;
@@ -166,9 +170,8 @@ int runMerge(const MergeArgs& args) {
     fs::copy(runs, out / "runs", fs::copy_options::recursive | fs::copy_options::overwrite_existing,
              ec);
     if (ec) {
-      throw InputError(ExitCode::kOutputError,
-                       "cannot copy " + runs.string() + " into " + args.out_dir + ": " +
-                           ec.message());
+      throw InputError(ExitCode::kOutputError, "cannot copy " + runs.string() + " into " +
+                                                   args.out_dir + ": " + ec.message());
     }
   }
   const std::vector<std::string>& strategies = shards.front().manifest.strategies;
@@ -177,9 +180,10 @@ int runMerge(const MergeArgs& args) {
   for (const auto& e : errors) fmt::print(stderr, "tableclear: internal error in run {}\n", e);
   if (!args.quiet) {
     printBenchTally(rows, strategies);
-    fmt::print("{} runs from {} shards ({} of run time summed); wrote {}, results.md, "
-               "completion.svg, actions.svg and runs/\n",
-               rows.size(), shards.size(), duration(info.wall_s), (out / "results.csv").string());
+    fmt::print(
+        "{} runs from {} shards ({} of run time summed); wrote {}, results.md, "
+        "completion.svg, actions.svg and runs/\n",
+        rows.size(), shards.size(), duration(info.wall_s), (out / "results.csv").string());
   }
   return errors.empty() ? static_cast<int>(ExitCode::kOk) : static_cast<int>(ExitCode::kInternal);
 }
