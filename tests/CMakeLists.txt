@@ -91,3 +91,11 @@ set_tests_properties(golden_traces PROPERTIES TIMEOUT 1800 LABELS golden)
 # the offender); long functions are where the next change goes wrong.
 add_test(NAME function_length COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py --max 120)
 set_tests_properties(function_length PROPERTIES LABELS fast)
+
+# Issue 19: scripts/slurm_bench.sh on a single-node Slurm the test starts here (munged,
+# slurmctld, slurmd in a temporary folder, ports of their own): 2 shards and their merge equal an
+# unsharded bench, wall times aside. Skipped (77) where the daemons cannot start (not root, no
+# Slurm or MUNGE). About 15 s.
+add_test(NAME slurm_bench
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/test_slurm_bench.sh $<TARGET_FILE:tableclear> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_bench PROPERTIES TIMEOUT 900 LABELS slurm SKIP_RETURN_CODE 77)
