@@ -65,8 +65,9 @@ while [ $# -gt 0 ]; do
 done
 bench_args=("$@")
 
-[[ "$shards" =~ ^[1-9][0-9]*$ ]] && [ "$shards" -le 10000 ] ||
+if ! [[ "$shards" =~ ^[1-9][0-9]*$ ]] || [ "$shards" -gt 10000 ]; then
   die_usage "-n: expected a number of shards 1..10000, got '$shards'"
+fi
 [ -n "$out" ] || die_usage "-o OUT is required"
 [[ "$cpus" =~ ^[1-9][0-9]*$ ]] || die_usage "-c: expected a number of CPUs, got '$cpus'"
 [ ${#bench_args[@]} -gt 0 ] || die_usage "no bench arguments after -- (scenes: --scenes, --random or --designed)"
@@ -88,43 +89,56 @@ if [ -z "$binary" ]; then
     binary=$(command -v tableclear || true)
   fi
 fi
-[ -n "$binary" ] && [ -x "$binary" ] || die_usage "no tableclear binary (--binary PATH)"
+if [ -z "$binary" ] || [ ! -x "$binary" ]; then
+  die_usage "no tableclear binary${binary:+ at $binary} (--binary PATH)"
+fi
 binary=$(cd "$(dirname "$binary")" && pwd)/$(basename "$binary")
 
 mkdir -p "$out/slurm"
 out=$(cd "$out" && pwd)
 
-# The job scripts, written into OUT/slurm so that what ran can be read (and rerun) later.
+# The job scripts, written into OUT/slurm with their sbatch settings, so that what ran can be
+# read, and a shard rerun alone (sbatch --array=K OUT/slurm/shard.sbatch), later.
+directives() {  # the #SBATCH lines common to both jobs
+  printf '#SBATCH --chdir=%s\n' "$out"
+  [ -n "$partition" ] && printf '#SBATCH --partition=%s\n' "$partition"
+  local a
+  for a in "${sbatch_extra[@]}"; do printf '#SBATCH %s\n' "$a"; done
+}
 quoted_args=$(printf ' %q' "${bench_args[@]}")
-cat >"$out/slurm/shard.sbatch" <<EOF
-#!/usr/bin/env bash
-# Shard \$SLURM_ARRAY_TASK_ID of $shards of a tableclear bench (scripts/slurm_bench.sh).
-set -euo pipefail
-exec $(printf '%q' "$binary") bench$quoted_args -q \\
-  --shard "\$SLURM_ARRAY_TASK_ID/$shards" --out $(printf '%q' "$out")/shard-"\$SLURM_ARRAY_TASK_ID"
-EOF
+{
+  echo '#!/usr/bin/env bash'
+  echo "# Shard \$SLURM_ARRAY_TASK_ID of $shards of a tableclear bench (scripts/slurm_bench.sh)."
+  echo '#SBATCH --job-name=tableclear-bench'
+  echo "#SBATCH --cpus-per-task=$cpus"
+  echo "#SBATCH --time=$time_limit"
+  [ -n "$mem" ] && echo "#SBATCH --mem=$mem"
+  echo "#SBATCH --output=$out/slurm/shard-%a.log"
+  directives
+  echo 'set -euo pipefail'
+  echo "exec $(printf '%q' "$binary") bench$quoted_args -q \\"
+  echo "  --shard \"\$SLURM_ARRAY_TASK_ID/$shards\" --out $(printf '%q' "$out")/shard-\"\$SLURM_ARRAY_TASK_ID\""
+} >"$out/slurm/shard.sbatch"
 shard_dirs=$(for k in $(seq 1 "$shards"); do printf ' %q' "$out/shard-$k"; done)
-cat >"$out/slurm/merge.sbatch" <<EOF
-#!/usr/bin/env bash
-# Joins the $shards shards of a tableclear bench (scripts/slurm_bench.sh).
-set -euo pipefail
-exec $(printf '%q' "$binary") bench merge$shard_dirs --out $(printf '%q' "$out/merged")
-EOF
+{
+  echo '#!/usr/bin/env bash'
+  echo "# Joins the $shards shards of a tableclear bench (scripts/slurm_bench.sh)."
+  echo '#SBATCH --job-name=tableclear-merge'
+  echo '#SBATCH --cpus-per-task=1'
+  echo "#SBATCH --time=$merge_time"
+  echo "#SBATCH --output=$out/slurm/merge.log"
+  directives
+  echo 'set -euo pipefail'
+  echo "exec $(printf '%q' "$binary") bench merge$shard_dirs --out $(printf '%q' "$out/merged")"
+} >"$out/slurm/merge.sbatch"
 
-common=(--parsable --chdir="$out")
-[ -n "$partition" ] && common+=(--partition="$partition")
-common+=("${sbatch_extra[@]}")
-array_cmd=(sbatch "${common[@]}" --job-name=tableclear-bench --array="1-$shards"
-  --cpus-per-task="$cpus" --time="$time_limit" --output="$out/slurm/shard-%a.log")
-[ -n "$mem" ] && array_cmd+=(--mem="$mem")
-array_cmd+=("$out/slurm/shard.sbatch")
-
-merge_cmd=(sbatch "${common[@]}" --job-name=tableclear-merge --kill-on-invalid-dep=yes
-  --cpus-per-task=1 --time="$merge_time" --output="$out/slurm/merge.log")
+array_cmd=(sbatch --parsable --array="1-$shards" "$out/slurm/shard.sbatch")
+merge_cmd=(sbatch --parsable --kill-on-invalid-dep=yes)
 
 if [ "$dry_run" = 1 ]; then
   printf '%q ' "${array_cmd[@]}"; echo
   printf '%q ' "${merge_cmd[@]}" --dependency=afterok:ARRAY_JOB_ID "$out/slurm/merge.sbatch"; echo
+  echo "slurm_bench: job scripts in $out/slurm (shard.sbatch, merge.sbatch)" >&2
   exit 0
 fi
 
