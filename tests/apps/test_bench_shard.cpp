@@ -27,7 +27,7 @@ using tableclear::test::runShell;
 
 /// The columns of results.csv (and of results.md's tables) that are wall-clock times, and so
 /// differ from run to run: everything else is decided by the seed.
-const std::set<std::string> kTimingColumns = {"perception_s", "state_s",   "planning_s",
+const std::set<std::string> kTimingColumns = {"perception_s",   "state_s",      "planning_s",
                                               "reachability_s", "prediction_s", "wall_s"};
 const std::set<std::string> kTimingMdColumns = {"perception s", "state s", "planning s",
                                                 "reachability s", "wall s"};
@@ -139,8 +139,8 @@ TEST_F(BenchShard, ThreeShardsMergeToTheUnshardedRun) {
   const CliRun full = runIn("full", kBench + " --out out");
   ASSERT_EQ(full.code, 0) << full.output;
   for (int k = 1; k <= 3; ++k) {
-    const CliRun shard =
-        runIn("shards", kBench + " --shard " + std::to_string(k) + "/3 --out s" + std::to_string(k));
+    const CliRun shard = runIn(
+        "shards", kBench + " --shard " + std::to_string(k) + "/3 --out s" + std::to_string(k));
     ASSERT_EQ(shard.code, 0) << shard.output;
   }
   // The shards hold cells i with i mod 3 = K − 1 of the grid: 3, 3 and 2 of the 8 rows.
@@ -153,7 +153,8 @@ TEST_F(BenchShard, ThreeShardsMergeToTheUnshardedRun) {
     for (std::size_t i = static_cast<std::size_t>(k - 1); i + 1 < rows.size(); i += 3)
       expected.push_back(rows[i + 1]);
     EXPECT_EQ(shard_rows, expected) << "shard " << k;
-    const auto manifest = nlohmann::json::parse(read("shards/s" + std::to_string(k) + "/shard.json"));
+    const auto manifest =
+        nlohmann::json::parse(read("shards/s" + std::to_string(k) + "/shard.json"));
     EXPECT_EQ(manifest["format"], "tableclear-bench-shard/1");
     EXPECT_EQ(manifest["shard"], k);
     EXPECT_EQ(manifest["shards"], 3);
@@ -161,7 +162,8 @@ TEST_F(BenchShard, ThreeShardsMergeToTheUnshardedRun) {
   }
 
   // Out of order on the command line: the merge orders by the grid.
-  const CliRun merge = runIn("merged", "bench merge ../shards/s3 ../shards/s1 ../shards/s2 --out out");
+  const CliRun merge =
+      runIn("merged", "bench merge ../shards/s3 ../shards/s1 ../shards/s2 --out out");
   ASSERT_EQ(merge.code, 0) << merge.output;
   EXPECT_NE(merge.output.find("8 runs from 3 shards"), std::string::npos) << merge.output;
   const std::string a_csv = read("full/out/results.csv"), b_csv = read("merged/out/results.csv");
@@ -188,8 +190,8 @@ TEST_F(BenchShard, ThreeShardsMergeToTheUnshardedRun) {
 
 TEST_F(BenchShard, MergeRefusesWhatIsNotOneWholeBench) {
   for (int k = 1; k <= 3; ++k) {  // 2 cells: shard 3 of 3 is empty, and still a shard
-    const CliRun r = runIn(".", kTiny + " --shard " + std::to_string(k) + "/3 --out s" +
-                                    std::to_string(k));
+    const CliRun r =
+        runIn(".", kTiny + " --shard " + std::to_string(k) + "/3 --out s" + std::to_string(k));
     ASSERT_EQ(r.code, 0) << r.output;
   }
   ASSERT_EQ(runIn(".", kTiny + " --seed 2 --shard 3/3 --out seed2").code, 0);
@@ -238,8 +240,8 @@ TEST_F(BenchShard, MergeRefusesWhatIsNotOneWholeBench) {
 }
 
 TEST_F(BenchShard, BadShardValuesAreUsageErrors) {
-  for (const std::string bad : {"0/3", "4/3", "a/b", "1/0", "3", "1/3/", "-1/3", "/3", "1/", "1.5/3",
-                                " 1/3"}) {
+  for (const std::string bad :
+       {"0/3", "4/3", "a/b", "1/0", "3", "1/3/", "-1/3", "/3", "1/", "1.5/3", " 1/3"}) {
     const CliRun r = runIn(".", kTiny + " --shard '" + bad + "' --out out");
     EXPECT_EQ(r.code, 30) << bad << ": " << r.output;
     EXPECT_NE(r.output.find("--shard: expected K/N with 1 <= K <= N"), std::string::npos)

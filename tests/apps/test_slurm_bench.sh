@@ -159,7 +159,7 @@ echo "slurm up: $host, slurmctld port $ctld_port, slurmd port $slurmd_port ($SEC
 
 # --- The bench: 2 scenes x 2 strategies, cheap. First unsharded, written where the merge will
 # write (then moved aside), so that the command lines in results.md agree too.
-bench=(--random 1 --objects 3..4 --strategies planner,grasp-only --physics kinematic --arm floating
+bench=(--random 1 --objects 3..4 --strategies "planner,grasp-only" --physics kinematic --arm floating
   --perception ground-truth --jobs 1)
 cluster="$tmp/cluster"
 "$binary" bench "${bench[@]}" -q --out "$cluster/merged" || fail "the unsharded bench failed"
@@ -170,7 +170,7 @@ submitted=$(bash "$script" -n 2 -o "$cluster" -c 1 -t 0:10:00 \
 echo "$submitted"
 array_id=$(awk '/^array job /{print $3}' <<<"$submitted")
 merge_id=$(awk '/^merge job /{print $3}' <<<"$submitted")
-[ -n "$array_id" ] && [ -n "$merge_id" ] || fail "slurm_bench.sh printed no job ids"
+if [ -z "$array_id" ] || [ -z "$merge_id" ]; then fail "slurm_bench.sh printed no job ids"; fi
 jobs_submitted=("$array_id" "$merge_id")
 dependency=$(scontrol show job "$merge_id" | grep -o 'Dependency=[^ ]*')
 [[ "$dependency" == "Dependency=afterok:${array_id}"* ]] ||

@@ -1,13 +1,16 @@
 // The bench report (report/experiment_report.hpp) with designed scenes: rows carry their group
 // (an arrangement's name) into results.csv (after the stop) and into results.md, where each group
 // is a column (Table 7.1 layout) or a line (the other tables) of its own, after the object
-// counts; the line plots over object counts leave the groups out.
+// counts; the line plots over object counts leave the groups out. Shards (`bench --shard K/N`):
+// every cell in exactly one shard; shard.json gives its rows back exactly.
 
+#include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/report/experiment_report.hpp"
 
 namespace tableclear::report {
@@ -121,6 +124,105 @@ TEST(ExperimentReport, PlotsOverObjectCountsLeaveTheGroupsOut) {
     EXPECT_EQ(svg.find("\"middle\">8</text>"), std::string::npos)
         << "packed-block's 8 objects plotted";
   }
+}
+
+TEST(ExperimentShards, EveryCellIsInExactlyOneShard) {
+  for (std::size_t cells : {0u, 1u, 2u, 7u, 8u, 30u}) {
+    for (int n = 1; n <= 10; ++n) {
+      std::vector<int> owners(cells, 0);
+      for (int k = 1; k <= n; ++k) {
+        const std::vector<std::size_t> mine = pipeline::shardCells(cells, k, n);
+        // Round robin: shard sizes differ by at most one, cells ascending.
+        EXPECT_LE(mine.size(), (cells + static_cast<std::size_t>(n) - 1) / n);
+        EXPECT_GE(mine.size(), cells / n);
+        for (std::size_t i = 0; i < mine.size(); ++i) {
+          EXPECT_EQ(mine[i], static_cast<std::size_t>(k - 1) + i * static_cast<std::size_t>(n));
+          ++owners.at(mine[i]);
+        }
+      }
+      for (std::size_t c = 0; c < cells; ++c) EXPECT_EQ(owners[c], 1) << c << " of " << n;
+    }
+  }
+}
+
+TEST(ExperimentShards, ManifestGivesTheRowsBackExactly) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> time(0.0, 30.0);
+  ShardManifest shard;
+  shard.index = 2;
+  shard.count = 3;
+  shard.cells = 3000;
+  shard.bench = {{"seed", "1"}, {"physics", "mujoco"}};
+  shard.strategies = {"planner", "reactive"};
+  shard.info.command = "tableclear bench --random 2";
+  shard.info.wall_s = 12.5;
+  shard.errors = {"x planner: boom"};
+  for (std::size_t c = 1; c < shard.cells; c += 3) {  // thousand rows of random times
+    pipeline::ExperimentRow r =
+        row("s" + std::to_string(c), c % 2 ? "planner" : "reactive", static_cast<int>(c % 9) + 1,
+            c % 5 != 0, static_cast<int>(c % 13), c % 7 ? "" : "near-edge");
+    r.perception_s = time(rng);
+    r.state_s = time(rng) / 1000;
+    r.planning_s = time(rng) / 1e6;
+    r.reachability_s = time(rng);
+    r.prediction_s = time(rng);
+    r.execution_sim_s = time(rng);
+    r.wall_s = time(rng);
+    r.stop = c % 11 ? r.stop : "error: a \"quoted\", comma";
+    shard.rows.push_back(r);
+    shard.row_cells.push_back(c);
+  }
+  const ShardManifest back = shardFromJson(shardJson(shard), "shard.json");
+  EXPECT_EQ(back.index, 2);
+  EXPECT_EQ(back.count, 3);
+  EXPECT_EQ(back.cells, 3000u);
+  EXPECT_EQ(back.bench, shard.bench);
+  EXPECT_EQ(back.strategies, shard.strategies);
+  EXPECT_EQ(back.info.command, shard.info.command);
+  EXPECT_EQ(back.errors, shard.errors);
+  EXPECT_EQ(back.row_cells, shard.row_cells);
+  ASSERT_EQ(back.rows.size(), shard.rows.size());
+  for (std::size_t i = 0; i < shard.rows.size(); ++i) {
+    const auto &a = shard.rows[i], &b = back.rows[i];
+    EXPECT_EQ(a.perception_s, b.perception_s);  // exactly: full precision
+    EXPECT_EQ(a.state_s, b.state_s);
+    EXPECT_EQ(a.planning_s, b.planning_s);
+    EXPECT_EQ(a.execution_sim_s, b.execution_sim_s);
+    EXPECT_EQ(a.wall_s, b.wall_s);
+    EXPECT_EQ(a.stop, b.stop);
+    EXPECT_EQ(a.group, b.group);
+  }
+  // Every output made from the rows read back is the one made from the rows written.
+  EXPECT_EQ(resultsCsv(back.rows), resultsCsv(shard.rows));
+  EXPECT_EQ(resultsMarkdown(back.rows, shard.strategies, shard.info),
+            resultsMarkdown(shard.rows, shard.strategies, shard.info));
+}
+
+TEST(ExperimentShards, BadManifestsAreRefused) {
+  const auto code = [](const std::string& text) {
+    try {
+      shardFromJson(text, "m.json");
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("m.json"), std::string::npos) << e.what();
+      return static_cast<int>(e.code());
+    }
+    return 0;
+  };
+  ShardManifest ok;
+  ok.cells = 4;
+  ok.count = 2;
+  ok.rows = {row("a", "planner", 3, true, 3)};
+  ok.row_cells = {2};
+  EXPECT_EQ(code(shardJson(ok)), 0);
+  EXPECT_EQ(code("{ not json"), 32);
+  EXPECT_EQ(code(R"({"format": "tableclear-run/1"})"), 33);
+  EXPECT_EQ(code(R"({"format": "tableclear-bench-shard/1", "shard": 1})"), 33);  // keys missing
+  ShardManifest wrong_cell = ok;
+  wrong_cell.row_cells = {1};  // cell 1 belongs to shard 2 of 2
+  EXPECT_EQ(code(shardJson(wrong_cell)), 33);
+  ShardManifest out_of_range = ok;
+  out_of_range.index = 3;
+  EXPECT_EQ(code(shardJson(out_of_range)), 33);
 }
 
 }  // namespace
