@@ -58,7 +58,8 @@ struct BenchArgs {
   int rollouts = pipeline::PredictionOptions{}.rollouts;
   bool no_noise = false;
   bool quiet = false;
-  std::string shard;  ///< "K/N", empty: the whole grid
+  std::string shard;         ///< "K/N"
+  bool shard_given = false;  ///< false: the whole grid
 };
 
 /// `--shard K/N` → {K, N}. \throws InputError (kUsage) naming the text unless 1 ≤ K ≤ N.
@@ -241,8 +242,7 @@ int runBench(const BenchArgs& args) {
   options.noise = !args.no_noise;
   options.jobs = args.jobs > 0 ? args.jobs
                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  if (!args.shard.empty())
-    std::tie(options.shard_index, options.shard_count) = parseShard(args.shard);
+  if (args.shard_given) std::tie(options.shard_index, options.shard_count) = parseShard(args.shard);
   const std::vector<pipeline::ExperimentScene> scenes = loadScenes(args);
 
   const fs::path out(args.out_dir);
@@ -260,8 +260,8 @@ int runBench(const BenchArgs& args) {
     fmt::print(stderr,
                "bench: {} scenes x {} strategies = {} runs{}, physics {}, {} worker threads\n",
                scenes.size(), options.strategies.size(), cells,
-               args.shard.empty() ? std::string()
-                                  : fmt::format(", {} of them in shard {}", runs, args.shard),
+               !args.shard_given ? std::string()
+                                 : fmt::format(", {} of them in shard {}", runs, args.shard),
                args.physics, options.jobs);
   }
   Progress progress(runs, "runs", args.quiet);
@@ -289,9 +289,9 @@ int runBench(const BenchArgs& args) {
   info.jobs = options.jobs;
   info.wall_s = result.wall_s;
   report::ExperimentInfo shown = info;
-  shown.command += " --out " + args.out_dir + (args.shard.empty() ? "" : " --shard " + args.shard);
+  shown.command += " --out " + args.out_dir + (args.shard_given ? " --shard " + args.shard : "");
   writeBenchResults(out.string(), rows, strategies, shown);
-  if (!args.shard.empty()) {
+  if (args.shard_given) {
     report::ShardManifest shard;
     shard.index = options.shard_index;
     shard.count = options.shard_count;
@@ -311,7 +311,7 @@ int runBench(const BenchArgs& args) {
     printBenchTally(rows, strategies);
     fmt::print("{} runs in {}; wrote {}, results.md, completion.svg, actions.svg{} and runs/\n",
                rows.size(), duration(result.wall_s), (out / "results.csv").string(),
-               args.shard.empty() ? "" : ", shard.json");
+               args.shard_given ? ", shard.json" : "");
   }
   return result.errors.empty() ? static_cast<int>(ExitCode::kOk)
                                : static_cast<int>(ExitCode::kInternal);
@@ -409,13 +409,18 @@ Command addBenchCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
-  cmd->add_option("--shard", args->shard,
-                  "K/N: run only shard K of N of the scene x strategy grid (cells i with i mod N "
-                  "= K-1), and write shard.json for `bench merge`");
+  CLI::Option* shard = cmd->add_option(
+      "--shard", args->shard,
+      "K/N: run only shard K of N of the scene x strategy grid (cells i with i mod N "
+      "= K-1), and write shard.json for `bench merge`");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar, no summary");
   const Command merge = addBenchMergeCommand(*cmd);
   CLI::App* merge_cmd = cmd->get_subcommand("merge");
-  return [args, merge, merge_cmd] { return merge_cmd->parsed() ? merge() : runBench(*args); };
+  return [args, shard, merge, merge_cmd] {
+    if (merge_cmd->parsed()) return merge();
+    args->shard_given = shard->count() > 0;
+    return runBench(*args);
+  };
 }
 
 }  // namespace tableclear::cli

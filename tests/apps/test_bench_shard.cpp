@@ -241,7 +241,7 @@ TEST_F(BenchShard, MergeRefusesWhatIsNotOneWholeBench) {
 
 TEST_F(BenchShard, BadShardValuesAreUsageErrors) {
   for (const std::string bad :
-       {"0/3", "4/3", "a/b", "1/0", "3", "1/3/", "-1/3", "/3", "1/", "1.5/3", " 1/3"}) {
+       {"0/3", "4/3", "a/b", "1/0", "3", "1/3/", "-1/3", "/3", "1/", "1.5/3", "", " 1/3"}) {
     const CliRun r = runIn(".", kTiny + " --shard '" + bad + "' --out out");
     EXPECT_EQ(r.code, 30) << bad << ": " << r.output;
     EXPECT_NE(r.output.find("--shard: expected K/N with 1 <= K <= N"), std::string::npos)
