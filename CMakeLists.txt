@@ -5,6 +5,7 @@ project(tableclear VERSION 0.1.0 LANGUAGES C CXX)
 option(TABLECLEAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TABLECLEAR_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
 option(TABLECLEAR_BUILD_EXAMPLES "Build the example programs under examples/" OFF)
+option(TABLECLEAR_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
 option(TABLECLEAR_SANITIZE "Build everything with AddressSanitizer + UBSan (cmake/Sanitizers.cmake)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -59,6 +60,10 @@ if(TABLECLEAR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# After enable_testing(): python/ registers the pytest suite.
+if(TABLECLEAR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(TABLECLEAR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
@@ -98,6 +103,7 @@ if(TABLECLEAR_BUILD_TESTS)
       -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test -DCONFIG=$<CONFIG>
       -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
       -DC_COMPILER=${CMAKE_C_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+      -DPYTHON=$<$<BOOL:${TABLECLEAR_BUILD_PYTHON}>:${Python_EXECUTABLE}>
       -P ${PROJECT_SOURCE_DIR}/tests/package/consume.cmake)
   set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 900)
 endif()
