@@ -16,12 +16,13 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(TABLECLEAR_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 pybind11_add_module(tableclear_python MODULE
-  src/module.cpp src/bind_perception.cpp src/bind_scene.cpp src/bind_symbolic.cpp src/bind_loop.cpp)
+  src/module.cpp src/bind_perception.cpp src/bind_scene.cpp src/bind_symbolic.cpp src/bind_loop.cpp
+  src/bind_calibration.cpp)
 set_target_properties(tableclear_python PROPERTIES
   OUTPUT_NAME _tableclear
   LIBRARY_OUTPUT_DIRECTORY ${TABLECLEAR_PYTHON_DIR}/tableclear)
 target_compile_definitions(tableclear_python PRIVATE TABLECLEAR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(tableclear_python PRIVATE tableclear_pipeline tableclear_warnings)
+target_link_libraries(tableclear_python PRIVATE tableclear_pipeline tableclear_calibration tableclear_warnings)
 
 # The pure-Python part of the package, copied beside the extension at every build.
 set(TABLECLEAR_PY_SOURCES tableclear/__init__.py tableclear/errors.py)

@@ -37,5 +37,6 @@ void bindPerception(py::module_& m);
 void bindScene(py::module_& m);
 void bindSymbolic(py::module_& m);
 void bindLoop(py::module_& m);
+void bindCalibration(py::module_& m);
 
 }  // namespace tableclear::python

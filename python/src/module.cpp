@@ -113,4 +113,5 @@ PYBIND11_MODULE(_tableclear, m) {
   tp::bindScene(m);
   tp::bindSymbolic(m);
   tp::bindLoop(m);
+  tp::bindCalibration(m);
 }

@@ -17,12 +17,13 @@ import json as _json
 from . import errors
 from .errors import (Error, FileNotFound, InternalError, InvalidContent, MalformedFile,
                      OutputError, UsageError)
-from ._tableclear import (Action, ActionCommand, ExecutionReport, Frame, Intrinsics, Loop,
+from ._tableclear import (Action, ActionCommand, ExecutionReport, Frame, HandEyeResult,
+                          Intrinsics, Loop,
                           LoopOptions, Object, Perception, PerceptionOptions, Plan,
                           PlannerOptions, Reachability, Robot, Run, Scene, SceneObject,
                           SimEnvironment, State, StateOptions, Table, __version__, load_scene,
                           parse_scene, perceive, plan, random_scene, reach, read_cloud,
-                          render_depth, waypoints)
+                          render_depth, waypoints, calibrate_hand_eye, read_image)
 from . import _tableclear
 
 
@@ -51,6 +52,7 @@ Scene.document = property(_document)
 
 __all__ = [
     "Action", "ActionCommand", "Error", "ExecutionReport", "FileNotFound", "Frame",
+    "HandEyeResult", "calibrate_hand_eye", "read_image",
     "InternalError", "Intrinsics", "InvalidContent", "Loop", "LoopOptions", "MalformedFile",
     "Object", "OutputError", "Perception", "PerceptionOptions", "Plan", "PlannerOptions",
     "Reachability", "Robot", "Run", "Scene", "SceneObject", "SimEnvironment", "State",
