@@ -41,6 +41,11 @@ tableclear_test(test_cli
   SOURCES apps/test_cli.cpp
   LIBS tableclear_symbolic tableclear_core nlohmann_json::nlohmann_json)
 add_dependencies(test_cli tableclear)
+# Hostile input at every boundary of the real binary (issue 20): crashes, hangs, huge claims.
+tableclear_test(test_hostile_input
+  SOURCES apps/test_hostile_input.cpp
+  LIBS tableclear_core nlohmann_json::nlohmann_json)
+add_dependencies(test_hostile_input tableclear)
 tableclear_test(test_bench_cli
   SOURCES apps/test_bench_cli.cpp apps/test_bench_shard.cpp
   LIBS tableclear_core nlohmann_json::nlohmann_json)

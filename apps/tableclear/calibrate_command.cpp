@@ -199,6 +199,15 @@ stereo::CameraModel intrinsicsOf(const std::string& spec, int width, int height)
     return doc[key].get<double>();
   };
   c.K << get("fx"), 0, get("cx"), 0, get("fy"), get("cy"), 0, 0, 1;
+  // Range checks before the casts (1e300 as an int is undefined) and before the solver sees them:
+  // a bad value in a file is the file's content (33), not the command line.
+  for (const char* key : {"width", "height"}) {
+    const double v = get(key);
+    if (!(v >= 1 && v <= 8192 && v == std::floor(v))) throw r.bad(key, "an integer in [1, 8192]");
+  }
+  for (const char* key : {"fx", "fy"}) {
+    if (!(get(key) > 0)) throw r.bad(key, "a positive focal length in pixels");
+  }
   c.width = static_cast<int>(get("width"));
   c.height = static_cast<int>(get("height"));
   if (doc.contains("distortion")) {
@@ -364,10 +373,7 @@ int runSimulate(const CalibrateArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw InputError(ExitCode::kUsage, std::string("calibrate simulate: ") + e.what());
   }
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  if (ec || !fs::is_directory(a.out))
-    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + a.out);
+  const OutputFolder folder(a.out);  // removed again if still empty after a failure
   json poses = json::array();
   for (size_t k = 0; k < d.views.size(); ++k) {
     const std::string name = fmt::format("view_{:02d}.png", k);

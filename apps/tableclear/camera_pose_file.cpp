@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 #include "tableclear/core/io.hpp"
 
 namespace tableclear::cli {
@@ -26,12 +27,7 @@ Pose poseFrom7(const std::vector<double>& v, const std::string& what) {
 
 Pose readPoseFile(const std::string& path) {
   const std::string text = readTextFile(path);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(ExitCode::kMalformedFile, path + ": not valid JSON (" + e.what() + ")");
-  }
+  nlohmann::json doc = parseJson(text, path);
   if (doc.is_object() && doc.contains("camera_to_scene")) doc = doc["camera_to_scene"];
   std::vector<double> v;
   for (const auto& [key, n] : {std::pair<const char*, size_t>{"xyz", 3}, {"quaternion_xyzw", 4}}) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -115,12 +116,11 @@ int runPerceptionBench(const PerceptionBenchArgs& args) {
     throw InputError(ExitCode::kFileNotFound, "--real: " + args.real_dir + ": no such folder");
   }
   const fs::path out(args.out_dir);
-  for (const std::string& dir : {args.out_dir, args.debug_dir}) {
-    if (dir.empty()) continue;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-      throw InputError(ExitCode::kOutputError, "cannot create the output folder " + dir);
-  }
+  // Removed again if still empty after a failure.
+  std::optional<OutputFolder> out_folder;
+  std::optional<OutputFolder> debug_folder;
+  if (!args.out_dir.empty()) out_folder.emplace(args.out_dir);
+  if (!args.debug_dir.empty()) debug_folder.emplace(args.debug_dir);
   options.debug_dir = args.debug_dir;
   const int threads = options.threads > 0
                           ? options.threads

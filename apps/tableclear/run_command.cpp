@@ -76,12 +76,9 @@ int runRun(const RunArgs& args) {
   std::optional<Pose> camera_pose;
   if (!args.camera_pose_file.empty()) camera_pose = readPoseFile(args.camera_pose_file);
   // Fail on an unwritable output folder before spending minutes in simulation.
+  // The folder is removed again if it is still empty when the command fails.
   std::filesystem::path out(args.out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !std::filesystem::is_directory(out)) {
-    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + args.out_dir);
-  }
+  const OutputFolder out_folder(args.out_dir);
 
   DepthNoiseOptions noise;
   noise.enabled = !args.no_noise;

@@ -101,13 +101,6 @@ stereo::MatchOptions matchOptionsOf(const StereoArgs& a, bool downscale_given, b
   return m;
 }
 
-void makeFolder(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + dir);
-}
-
 Scene sceneOf(const std::string& path) { return path.empty() ? defaultScene() : readScene(path); }
 
 pipeline::StereoRigOptions rigOf(const StereoArgs& a) {
@@ -145,7 +138,7 @@ int runCalibrate(const StereoArgs& a) {
     r.calibration.camera1_to_scene = cameraPose(readScene(a.scene_path).camera);
   const stereo::StereoCalibration& c = r.calibration;
   // Previews first, calibration.yaml last: a folder with a calibration is a complete one.
-  makeFolder(a.out);
+  const OutputFolder folder(a.out);  // removed again if still empty after a failure
   const stereo::StereoMatcher matcher(c, stereo::MatchOptions{});
   std::vector<std::string> previews;
   for (size_t k = 0; k < r.used.size() && k < 3; ++k) {
@@ -227,7 +220,7 @@ int runRenderCalibration(const StereoArgs& a) {
   if (a.views < 1 || a.views > 200)
     throw InputError(ExitCode::kUsage, "--views must be in [1, 200]");
   const auto pairs = pipeline::renderCalibrationViews(scene, rigOf(a), board, a.views, a.seed);
-  makeFolder(a.out);
+  const OutputFolder folder(a.out);  // removed again if still empty after a failure
   std::string l;
   std::string r;
   for (size_t k = 0; k < pairs.size(); ++k) {
@@ -256,7 +249,7 @@ int runRenderScene(const StereoArgs& a) {
   options.textured = true;
   sim::World world(scene, options);
   const pipeline::StereoPair pair = pipeline::renderPair(world, scene, rigOf(a));
-  makeFolder(a.out);
+  const OutputFolder folder(a.out);  // removed again if still empty after a failure
   stereo::writePng((fs::path(a.out) / "left.png").string(), pair.image1);
   stereo::writePng((fs::path(a.out) / "right.png").string(), pair.image2);
   if (!a.quiet)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear {
 namespace {
@@ -151,12 +152,7 @@ std::string objectsToJson(const ObjectsDocument& document) {
 
 ObjectsDocument objectsFromJson(const std::string& text, const std::string& source,
                                 std::vector<std::string>* unseen) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(ExitCode::kMalformedFile, source + ": not valid JSON (" + e.what() + ")");
-  }
+  const json doc = parseJson(text, source);
   if (!doc.is_object()) {
     throw InputError(ExitCode::kInvalidContent, source + ": expected a JSON object");
   }

@@ -69,14 +69,18 @@ std::string element(const std::string& path, size_t index) {
 }
 
 /// Which numbers a key accepts; each comes with its wording for messages.
-enum class Range { kAny, kPositive, kUnit, kFovy };
+enum class Range { kAny, kCoordinate, kPositive, kSize, kUnit, kFovy };
 
 const char* rangeSuffix(Range range) {
   switch (range) {
     case Range::kAny:
       return "";
+    case Range::kCoordinate:
+      return " in [-100, 100] (m)";
     case Range::kPositive:
       return " > 0";
+    case Range::kSize:
+      return " in (0, 10] (m)";
     case Range::kUnit:
       return " in [0, 1]";
     case Range::kFovy:
@@ -91,8 +95,12 @@ bool inRange(double v, Range range) {
   switch (range) {
     case Range::kAny:
       return true;
+    case Range::kCoordinate:
+      return std::abs(v) <= kMaxCoordinateM;
     case Range::kPositive:
       return v > 0.0;
+    case Range::kSize:
+      return v > 0.0 && v <= kMaxSizeM;
     case Range::kUnit:
       return v >= 0.0 && v <= 1.0;
     case Range::kFovy:
@@ -115,7 +123,7 @@ class SceneReader {
       fail("format", std::string("expected \"") + kFormatTag + "\", got " + describe(format));
     }
     Scene scene;
-    scene.name = string(require(root, "", "name", "a string"), "name", false);
+    scene.name = name(require(root, "", "name", "a string"), "name", false);
     readTable(require(root, "", "table", "an object"), &scene.table);
     if (const json* camera = find(root, "camera")) readCamera(*camera, &scene.camera);
     if (const json* robot = find(root, "robot")) readRobot(*robot, &scene.robot);
@@ -123,6 +131,10 @@ class SceneReader {
 
     const json& objects = require(root, "", "objects", "an array");
     if (!objects.is_array()) fail("objects", "expected an array, got " + describe(objects));
+    if (objects.size() > kMaxSceneObjects) {
+      fail("objects", "expected at most " + std::to_string(kMaxSceneObjects) +
+                          " objects (the planner's limit), got " + describe(objects));
+    }
     std::map<std::string, size_t> first_index;
     for (size_t i = 0; i < objects.size(); ++i) {
       scene.objects.push_back(readObject(objects[i], i));
@@ -178,8 +190,9 @@ class SceneReader {
 
   int positiveInt(const json& value, const std::string& path) const {
     // The upper bound keeps the value well inside an int; no camera has a million pixels a row.
-    constexpr std::uint64_t kMax = 1000000;
-    const std::string expected = "expected an integer in [1, 1000000], got ";
+    constexpr std::uint64_t kMax = kMaxCameraPixels;
+    const std::string expected =
+        "expected an integer in [1, " + std::to_string(kMaxCameraPixels) + "], got ";
     if (value.is_number_unsigned()) {
       const std::uint64_t v = value.get<std::uint64_t>();
       if (v == 0 || v > kMax) fail(path, expected + describe(value));
@@ -204,6 +217,21 @@ class SceneReader {
     return value.get<std::string>();
   }
 
+  /// A scene's or an object's name: a string() of at most kMaxNameBytes, no control characters.
+  std::string name(const json& value, const std::string& path, bool non_empty) const {
+    std::string text = string(value, path, non_empty);
+    if (text.size() > kMaxNameBytes) {
+      fail(path, "expected a string of at most " + std::to_string(kMaxNameBytes) +
+                     " bytes, got " + std::to_string(text.size()) + " bytes");
+    }
+    // describe() escapes them, so the message itself is safe to print.
+    if (std::any_of(text.begin(), text.end(),
+                    [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+      fail(path, "expected a string without control characters, got " + describe(value));
+    }
+    return text;
+  }
+
   template <int N>
   Eigen::Matrix<double, N, 1> vector(const json& value, const std::string& path,
                                      Range range) const {
@@ -221,16 +249,16 @@ class SceneReader {
   void readTable(const json& table, Table* out) const {
     requireObject(table, "table");
     out->center =
-        vector<2>(require(table, "table", "center", "[x, y]"), "table.center", Range::kAny);
+        vector<2>(require(table, "table", "center", "[x, y]"), "table.center", Range::kCoordinate);
     out->size =
-        vector<2>(require(table, "table", "size", "[sx, sy]"), "table.size", Range::kPositive);
+        vector<2>(require(table, "table", "size", "[sx, sy]"), "table.size", Range::kSize);
   }
 
   void readCamera(const json& camera, Camera* out) const {
     requireObject(camera, "camera");
-    if (const json* v = find(camera, "xyz")) out->xyz = vector<3>(*v, "camera.xyz", Range::kAny);
+    if (const json* v = find(camera, "xyz")) out->xyz = vector<3>(*v, "camera.xyz", Range::kCoordinate);
     if (const json* v = find(camera, "look_at")) {
-      out->look_at = vector<3>(*v, "camera.look_at", Range::kAny);
+      out->look_at = vector<3>(*v, "camera.look_at", Range::kCoordinate);
     }
     if (const json* v = find(camera, "width")) out->width = positiveInt(*v, "camera.width");
     if (const json* v = find(camera, "height")) out->height = positiveInt(*v, "camera.height");
@@ -246,7 +274,7 @@ class SceneReader {
   void readRobot(const json& robot, Robot* out) const {
     requireObject(robot, "robot");
     if (const json* v = find(robot, "base_xyz")) {
-      out->base_xyz = vector<3>(*v, "robot.base_xyz", Range::kAny);
+      out->base_xyz = vector<3>(*v, "robot.base_xyz", Range::kCoordinate);
     }
     if (const json* v = find(robot, "base_rpy")) {
       out->base_rpy = vector<3>(*v, "robot.base_rpy", Range::kAny);
@@ -255,15 +283,15 @@ class SceneReader {
 
   void readBin(const json& bin, Bin* out) const {
     requireObject(bin, "bin");
-    if (const json* v = find(bin, "xyz")) out->xyz = vector<3>(*v, "bin.xyz", Range::kAny);
-    if (const json* v = find(bin, "size")) out->size = vector<3>(*v, "bin.size", Range::kPositive);
+    if (const json* v = find(bin, "xyz")) out->xyz = vector<3>(*v, "bin.xyz", Range::kCoordinate);
+    if (const json* v = find(bin, "size")) out->size = vector<3>(*v, "bin.size", Range::kSize);
   }
 
   SceneObject readObject(const json& object, size_t index) const {
     const std::string index_path = element("objects", index);
     requireObject(object, index_path);
     SceneObject out;
-    out.name = string(require(object, index_path, "name", "a non-empty string"),
+    out.name = name(require(object, index_path, "name", "a non-empty string"),
                       child(index_path, "name"), true);
     const std::string path = objectPath(index, out.name);
 
@@ -272,13 +300,13 @@ class SceneReader {
     if (shape_name == "box") {
       out.shape = ShapeType::kBox;
       out.size = vector<3>(require(object, path, "size", "[x, y, z]"), child(path, "size"),
-                           Range::kPositive);
+                           Range::kSize);
     } else if (shape_name == "cylinder") {
       out.shape = ShapeType::kCylinder;
       out.radius = number(require(object, path, "radius", "a number > 0"), child(path, "radius"),
-                          Range::kPositive);
+                          Range::kSize);
       out.length = number(require(object, path, "length", "a number > 0"), child(path, "length"),
-                          Range::kPositive);
+                          Range::kSize);
     } else if (shape_name == "mesh") {
       out.shape = ShapeType::kMesh;
       out.mesh_file =
@@ -299,7 +327,8 @@ class SceneReader {
     }
 
     const Eigen::Vector3d xyz =
-        vector<3>(require(object, path, "xyz", "[x, y, z]"), child(path, "xyz"), Range::kAny);
+        vector<3>(require(object, path, "xyz", "[x, y, z]"), child(path, "xyz"),
+                  Range::kCoordinate);
     Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
     if (const json* v = find(object, "rpy")) rpy = vector<3>(*v, child(path, "rpy"), Range::kAny);
     out.pose = poseFromXyzRpy(xyz, rpy);

@@ -95,7 +95,62 @@ class LogCapture : public console_bridge::OutputHandler {
   std::string text_;
 };
 
+/// Elements nested deeper than this are refused before TinyXML parses (it recurses once per level:
+/// 100k levels overflow the stack). A URDF is 3 deep (robot/link/collision/geometry/box: 5).
+constexpr int kMaxXmlDepth = 64;
+/// A URDF larger than this is refused before it is parsed (the WAM's is 20 kB).
+constexpr std::size_t kMaxUrdfBytes = 16u << 20;
+
+/// Deepest element nesting of `xml`, from a scan of its tags (comments, CDATA, <?…?> and <!…>
+/// skipped, '>' inside quoted attribute values ignored); stops counting past kMaxXmlDepth.
+int xmlDepth(const std::string& xml) {
+  int depth = 0;
+  int deepest = 0;
+  std::size_t i = 0;
+  const auto skipPast = [&](const char* end) {
+    const std::size_t at = xml.find(end, i);
+    i = at == std::string::npos ? xml.size() : at + std::char_traits<char>::length(end);
+  };
+  while ((i = xml.find('<', i)) != std::string::npos && deepest <= kMaxXmlDepth) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skipPast("-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skipPast("]]>");
+    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      skipPast(">");
+    } else {
+      const bool closing = xml.compare(i, 2, "</") == 0;
+      char quote = 0;
+      std::size_t j = i + 1;
+      for (; j < xml.size() && (quote != 0 || xml[j] != '>'); ++j) {
+        if (quote == 0 && (xml[j] == '"' || xml[j] == '\'')) {
+          quote = xml[j];
+        } else if (quote != 0 && xml[j] == quote) {
+          quote = 0;
+        }
+      }
+      const bool empty = j < xml.size() && xml[j - 1] == '/';
+      if (closing) {
+        --depth;
+      } else if (!empty) {
+        deepest = std::max(deepest, ++depth);
+      }
+      i = j;
+    }
+  }
+  return deepest;
+}
+
 urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source) {
+  if (xml.size() > kMaxUrdfBytes) {
+    fail(ExitCode::kMalformedFile, source,
+         std::to_string(xml.size()) + " bytes; a URDF may have at most " +
+             std::to_string(kMaxUrdfBytes) + " bytes");
+  }
+  if (xmlDepth(xml) > kMaxXmlDepth) {
+    fail(ExitCode::kMalformedFile, source,
+         "XML elements nested more than " + std::to_string(kMaxXmlDepth) + " deep");
+  }
 #ifdef TABLECLEAR_HAVE_TINYXML
   // Check well-formedness ourselves first: urdfdom would only say "failed", without the line.
   {

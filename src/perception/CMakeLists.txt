@@ -1,4 +1,4 @@
-add_library(tableclear_perception cloud.cpp perceive.cpp filter_stage.cpp table_stage.cpp segment_stage.cpp
+add_library(tableclear_perception cloud.cpp cloud_headers.cpp perceive.cpp filter_stage.cpp table_stage.cpp segment_stage.cpp
   model_stage.cpp options.cpp views.cpp)
 add_library(tableclear::perception ALIAS tableclear_perception)
 target_include_directories(tableclear_perception PUBLIC

@@ -69,6 +69,7 @@ Cloud readCloud(const std::string& path, bool verbose) {
     throw InputError(ExitCode::kUsage,
                      path + ": unknown cloud format '" + ext + "' (expected .pcd, .ply or .png)");
   }
+  checkCloudFile(path, ext == ".ply");  // before PCL: it crashes or over-allocates on bad headers
   pcl::PCLPointCloud2 blob;
   int rc = -1;
   try {
@@ -101,6 +102,8 @@ Cloud readCloud(const std::string& path, bool verbose) {
   if (blob.data.size() < n * blob.point_step) {
     throw InputError(ExitCode::kMalformedFile, path + ": data shorter than the header says");
   }
+  // fromPCLPointCloud2 dereferences the first point (UBSan: a null reference) when there is none.
+  if (n == 0) throw InputError(ExitCode::kInvalidContent, path + ": the cloud has no points");
 
   Cloud cloud;
   cloud.width = static_cast<int>(blob.width);

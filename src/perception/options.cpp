@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 #include "tableclear/perception/perceive.hpp"
 
 namespace tableclear::perception {
@@ -180,12 +181,7 @@ void PerceptionOptions::validate() const {
 
 PerceptionOptions perceptionOptionsFromJson(const std::string& text, const std::string& source,
                                             PerceptionOptions base) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(ExitCode::kMalformedFile, source + ": not valid JSON (" + e.what() + ")");
-  }
+  const json doc = parseJson(text, source);
   if (!doc.is_object())
     throw InputError(ExitCode::kInvalidContent, source + ": expected a JSON object of options");
   for (auto it = doc.begin(); it != doc.end(); ++it) {
@@ -217,8 +213,10 @@ void setPerceptionOption(PerceptionOptions* options, const std::string& key,
   json v;
   try {
     v = json::parse(value);
-  } catch (const json::parse_error&) {
-    throw InputError(ExitCode::kUsage, "--set " + key + ": '" + value + "' is not a JSON value");
+  } catch (const json::exception&) {
+    // parse_error, or out_of_range for a number such as 1e400 that overflows a double.
+    throw InputError(ExitCode::kUsage,
+                     "--set " + key + ": '" + value + "' is not a JSON value with finite numbers");
   }
   const std::string expected = assign(options, *f, v);
   if (!expected.empty())

@@ -12,6 +12,7 @@
 
 #include "tableclear/core/designed_scenes.hpp"
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 #include "tableclear/report/xml.hpp"
 
 namespace tableclear::report {
@@ -614,12 +615,7 @@ std::string shardJson(const ShardManifest& shard) {
 }
 
 ShardManifest shardFromJson(const std::string& text, const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(ExitCode::kMalformedFile, path + ": not JSON: " + e.what());
-  }
+  nlohmann::json j = parseJson(text, path);
   ShardManifest s;
   try {
     if (!j.is_object() || j.value("format", std::string()) != kShardFormat) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,8 @@
 #include <locale>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -161,9 +164,72 @@ std::string fileStorageText(const std::function<void(cv::FileStorage&)>& write) 
   return fs.releaseAndGetString();
 }
 
+/// YAML (or XML) nested deeper than this is refused before OpenCV parses it: its parser recurses
+/// once per level, and 100k levels overflow the stack. Our files are 2 deep.
+constexpr int kMaxYamlDepth = 64;
+/// A calibration or matcher file larger than this is refused unread (ours are ~2 kB).
+constexpr std::uintmax_t kMaxStorageBytes = 16u << 20;
+
+/// Deepest nesting of YAML `text`: indentation levels (a stack of indents), "- " sequence entries
+/// opened on one line, and flow brackets [ { outside quotes and comments; of XML, open tags. A
+/// cheap over-estimate is fine: real files are far below kMaxYamlDepth.
+int storageDepth(const std::string& text) {
+  std::vector<std::size_t> indents;
+  int flow = 0;
+  int deepest = 0;
+  std::size_t pos = 0;
+  while (pos < text.size() && deepest <= kMaxYamlDepth) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::size_t i = text.find_first_not_of(' ', pos);
+    if (i == std::string::npos || i > end) i = end;
+    const std::size_t indent = i - pos;
+    if (flow == 0 && i < end && text[i] != '#') {
+      while (!indents.empty() && indents.back() >= indent) indents.pop_back();
+      indents.push_back(indent);
+    }
+    int dashes = 0;
+    while (i + 1 < end && text[i] == '-' && text[i + 1] == ' ') {
+      ++dashes;
+      i = text.find_first_not_of(' ', i + 1);
+      if (i == std::string::npos || i > end) i = end;
+    }
+    char quote = 0;
+    for (; i < end; ++i) {
+      const char c = text[i];
+      if (quote != 0) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '#' && (i == pos || text[i - 1] == ' ')) {
+        break;
+      } else if (c == '[' || c == '{' || c == '<') {
+        deepest = std::max(deepest, static_cast<int>(indents.size()) + dashes + ++flow);
+      } else if ((c == ']' || c == '}' || c == '/') && flow > 0) {
+        --flow;  // '/': an XML "</" or "/>" closes a tag; over-counting only errs on the safe side
+      }
+    }
+    deepest = std::max(deepest, static_cast<int>(indents.size()) + dashes);
+    pos = end + 1;
+  }
+  return deepest;
+}
+
+constexpr const char* kCalibrationFormat = "tableclear-stereo-calibration/1";
+
 /// Opens FileStorage text (YAML or XML) read from `path`; errors name the file.
 cv::FileStorage openStorage(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::file_size(path, ec) > kMaxStorageBytes && !ec) {
+    throw InputError(ExitCode::kMalformedFile, path + ": larger than " +
+                                                   std::to_string(kMaxStorageBytes >> 20) +
+                                                   " MiB, too large for a calibration file");
+  }
   const std::string text = readTextFile(path);  // kFileNotFound
+  if (storageDepth(text) > kMaxYamlDepth) {
+    throw InputError(ExitCode::kMalformedFile, path + ": nested more than " +
+                                                   std::to_string(kMaxYamlDepth) + " levels deep");
+  }
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
@@ -206,7 +272,7 @@ int readInt(const cv::FileStorage& fs, const std::string& path, const char* key,
     throw InputError(ExitCode::kInvalidContent,
                      path + ": key '" + key + "' is missing or not an integer");
   }
-  const int v = static_cast<int>(n);
+  const int v = static_cast<int>(n);  // an integer node holds an int
   if (v < lo || v > hi) {
     throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "' must be in [" +
                                                     std::to_string(lo) + ", " + std::to_string(hi) +
@@ -378,8 +444,7 @@ void saveCalibration(const StereoCalibration& c, const std::string& dir) {
     throw InputError(ExitCode::kOutputError, "cannot create the calibration folder " + dir);
   }
   const std::string text = fileStorageText([&](cv::FileStorage& fs) {
-    fs << "format"
-       << "tableclear-stereo-calibration/1";
+    fs << "format" << kCalibrationFormat;
     fs << "image_width_1" << c.camera1.width << "image_height_1" << c.camera1.height;
     fs << "image_width_2" << c.camera2.width << "image_height_2" << c.camera2.height;
     fs << "K1" << eigenToMat(c.camera1.K) << "D1" << eigenToMat(c.camera1.distortion.transpose());
@@ -398,6 +463,12 @@ StereoCalibration loadCalibration(const std::string& dir_or_file) {
   if (std::filesystem::is_directory(path))
     path = (std::filesystem::path(path) / "calibration.yaml").string();
   cv::FileStorage fs = openStorage(path);
+  const cv::FileNode format = fs["format"];
+  if (!format.empty() &&
+      (!format.isString() || static_cast<std::string>(format) != kCalibrationFormat)) {
+    throw InputError(ExitCode::kInvalidContent, path + ": key 'format' must be \"" +
+                                                    std::string(kCalibrationFormat) + "\"");
+  }
   StereoCalibration c;
   c.camera1.width = readInt(fs, path, "image_width_1", 1, 100000);
   c.camera1.height = readInt(fs, path, "image_height_1", 1, 100000);
@@ -412,7 +483,12 @@ StereoCalibration loadCalibration(const std::string& dir_or_file) {
   c.camera1.rms_px = readReal(fs, path, "rms_1_px", 0.0);
   c.camera2.rms_px = readReal(fs, path, "rms_2_px", 0.0);
   c.rms_px = readReal(fs, path, "rms_stereo_px", 0.0);
-  c.views = static_cast<int>(readReal(fs, path, "views", 0.0));
+  // A range check before the cast: views: 1e300 as an int is undefined behaviour.
+  const double views = readReal(fs, path, "views", 0.0);
+  if (!(views >= 0 && views <= 1e6)) {
+    throw InputError(ExitCode::kInvalidContent, path + ": key 'views' must be in [0, 1000000]");
+  }
+  c.views = static_cast<int>(views);
   if (!fs["camera1_to_scene"].empty()) {
     c.camera1_to_scene.matrix() = matToEigen(readMat(fs, path, "camera1_to_scene", 4, 4));
   }

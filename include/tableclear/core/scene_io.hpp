@@ -7,11 +7,22 @@
 /// get the defaults documented in scene.hpp; anything wrong raises an InputError whose message
 /// names the file, the key (as a JSON path, e.g. `objects[2].size[1]`) and what was expected.
 
+#include <cstddef>
 #include <string>
 
 #include "tableclear/core/scene.hpp"
 
 namespace tableclear {
+
+/// Limits of a scene file's content (docs/cli.md, "Limits"); a file beyond one is kInvalidContent.
+/// They keep hostile files from reaching code that would hang or allocate without bound: the
+/// planner handles 64 objects, MuJoCo hangs on positions of 1e308, a 200000-pixel-wide camera
+/// allocates 40 GB, and names go into messages and onto the terminal.
+constexpr std::size_t kMaxSceneObjects = 64;
+constexpr std::size_t kMaxNameBytes = 256;  ///< names: no control characters either
+constexpr double kMaxCoordinateM = 100.0;   ///< |x|, |y|, |z| of every position, m
+constexpr double kMaxSizeM = 10.0;          ///< sizes, radii, lengths: in (0, 10] m
+constexpr int kMaxCameraPixels = 8192;      ///< camera width and height
 
 /// Reads and validates a scene file; mesh paths are resolved relative to the file's folder.
 /// \throws InputError kFileNotFound, kMalformedFile (not JSON), kInvalidContent (schema).

@@ -29,6 +29,19 @@ struct Cloud {
   std::size_t finiteCount() const;
 };
 
+/// At most this many points per cloud file (a 50 M point cloud is ~600 MB of binary PCD; a
+/// depth camera gives ~0.3-2 M). More is kInvalidContent.
+constexpr std::uint64_t kMaxCloudPoints = 50'000'000;
+
+/// Checks a PCD (`ply` false) or PLY file's header before PCL reads it: the magic first line, the
+/// required header lines (PCD: VERSION, FIELDS, SIZE, TYPE, COUNT (optional, default 1), WIDTH,
+/// HEIGHT, POINTS, DATA; PLY: ply, format, element vertex N, properties, end_header), counts that
+/// agree, and data that can hold them (ascii: at least one line per point; binary: points x
+/// point size bytes; binary_compressed: sizes that match the header and the file).
+/// \throws InputError kMalformedFile naming what is wrong, kInvalidContent for 0 points or more
+///   than kMaxCloudPoints, kFileNotFound when it cannot be read.
+void checkCloudFile(const std::string& path, bool ply);
+
 /// Reads a PCD or PLY file (by extension, case-insensitive), with or without colour (fields
 /// rgb or rgba), organised or not.
 /// \throws InputError kFileNotFound when the file is missing or unreadable, kMalformedFile when
