@@ -139,10 +139,10 @@ void checkPcd(const CloudBytes& file, const std::string& source) {
   const std::uint64_t width = one("WIDTH");
   const std::uint64_t height = one("HEIGHT");
   const std::uint64_t points = one("POINTS");
+  checkPointCount(points, source);
   if (width > kMaxCloudPoints || height > kMaxCloudPoints || width * height != points) {
     malformed(source, "PCD header: WIDTH x HEIGHT is not POINTS");
   }
-  checkPointCount(points, source);
   const auto& data = h.keys.at("DATA");
   const std::uint64_t left = file.left(h.data_offset);
   if (data.size() == 1 && data[0] == "ascii") {

@@ -249,8 +249,11 @@ void planCaption(const StateView& v, int width, std::vector<std::string>* captio
   while (start < steps.size()) {
     std::size_t end = std::min(steps.size(), start + chars);
     if (end < steps.size()) {
-      const std::size_t sp = steps.rfind(' ', end);
-      if (sp != std::string::npos && sp > start) end = sp;
+      // Back to the last space of this line only: rfind from `end` would scan to the text's
+      // start on a line without one (a 10 MB name: quadratic).
+      std::size_t sp = end;
+      while (sp > start && steps[sp] != ' ') --sp;
+      if (sp > start) end = sp;
     }
     caption->push_back("  " + steps.substr(start, end - start));
     start = end + (end < steps.size() && steps[end] == ' ' ? 1 : 0);

@@ -171,7 +171,7 @@ constexpr int kMaxYamlDepth = 64;
 constexpr std::uintmax_t kMaxStorageBytes = 16u << 20;
 
 /// Deepest nesting of YAML `text`: indentation levels (a stack of indents), "- " sequence entries
-/// opened on one line, and flow brackets [ { outside quotes and comments; of XML, open tags. A
+/// opened on one line (OpenCV recurses on "k: - - - x" too), and flow brackets [ { outside quotes and comments; of XML, open tags. A
 /// cheap over-estimate is fine: real files are far below kMaxYamlDepth.
 int storageDepth(const std::string& text) {
   std::vector<std::size_t> indents;
@@ -188,12 +188,7 @@ int storageDepth(const std::string& text) {
       while (!indents.empty() && indents.back() >= indent) indents.pop_back();
       indents.push_back(indent);
     }
-    int dashes = 0;
-    while (i + 1 < end && text[i] == '-' && text[i + 1] == ' ') {
-      ++dashes;
-      i = text.find_first_not_of(' ', i + 1);
-      if (i == std::string::npos || i > end) i = end;
-    }
+    int dashes = 0;  // "- " entries opened on this line ("- - x", also "k: - - x")
     char quote = 0;
     for (; i < end; ++i) {
       const char c = text[i];
@@ -203,6 +198,8 @@ int storageDepth(const std::string& text) {
         quote = c;
       } else if (c == '#' && (i == pos || text[i - 1] == ' ')) {
         break;
+      } else if (c == '-' && i + 1 < end && text[i + 1] == ' ' && (i == pos || text[i - 1] == ' ')) {
+        deepest = std::max(deepest, static_cast<int>(indents.size()) + ++dashes + flow);
       } else if (c == '[' || c == '{' || c == '<') {
         deepest = std::max(deepest, static_cast<int>(indents.size()) + dashes + ++flow);
       } else if ((c == ']' || c == '}' || c == '/') && flow > 0) {

@@ -147,7 +147,7 @@ TEST_F(Hostile, CalibrationYamlNested100kDeepIsMalformed) {
                      std::string(100000, ']') + "\n";
   write("flow.yaml", flow);
   std::string block = "%YAML:1.0\n---\n";
-  for (int i = 0; i < 100000; ++i) block += std::string(static_cast<size_t>(i % 2000), ' ') + "a:\n";
+  for (int i = 0; i < 100000; ++i) block += std::string(static_cast<size_t>(i % 100), ' ') + "a:\n";
   write("block.yaml", block);
   std::string dashes = "%YAML:1.0\n---\nK1: ";
   for (int i = 0; i < 100000; ++i) dashes += "- ";
@@ -193,7 +193,7 @@ TEST_F(Hostile, AnOverflowingNumberIsMalformedInEveryJsonReader) {
   write("state.json", R"({"format": "tableclear-state/1", "x": )" + big + "}");
   write("plan.json", R"({"format": "tableclear-plan/1", "x": )" + big + "}");
   write("pose.json", R"({"xyz": [)" + big + R"(, 0, 0], "quaternion_xyzw": [0, 0, 0, 1]})");
-  write("config.json", R"({"voxel_m": )" + big + "}");
+  write("config.json", R"({"downsample_leaf_m": )" + big + "}");
   write("cloud.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
                      "HEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n");
   const std::string out = " --json " + path("out.json");
@@ -208,7 +208,7 @@ TEST_F(Hostile, AnOverflowingNumberIsMalformedInEveryJsonReader) {
                  32, "range of a double");
   EXPECT_REFUSED(cli("perceive " + path("cloud.pcd") + " --config " + path("config.json") + out),
                  32, "range of a double");
-  EXPECT_REFUSED(cli("perceive " + path("cloud.pcd") + " --set voxel_m=1e400" + out), 30,
+  EXPECT_REFUSED(cli("perceive " + path("cloud.pcd") + " --set downsample_leaf_m=1e400" + out), 30,
                  "finite numbers");
   EXPECT_REFUSED(cli("perceive " + path("cloud.pcd") + " --camera-pose-file " + path("pose.json") +
                      out),
@@ -274,7 +274,10 @@ TEST_F(Hostile, AHugeCameraIsInvalidContentAndLeavesNoFolder) {
 
 TEST_F(Hostile, CameraIntrinsicsFromAFileAreContentErrors) {
   // calibrate simulate writes views and their poses; a bad intrinsics file is then 33, not 30.
-  ASSERT_EQ(cli("calibrate simulate -q --views 4 --out " + path("he")).code, 0);
+  // (Rendering maps more than cli()'s 2 GiB: this setup step runs without the limit.)
+  const CliRun made = runShell("timeout -s KILL 60 " + std::string(TABLECLEAR_CLI) +
+                               " calibrate simulate -q --views 4 --out " + path("he"));
+  ASSERT_EQ(made.code, 0) << made.output;
   write("intr.json", R"({"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 1e300,
                          "height": 480})");
   EXPECT_REFUSED(cli("calibrate hand-eye --images " + path("he") + " --poses " +

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/json_reader.hpp"
 #include "tableclear/core/objects_json.hpp"
 
 namespace tableclear {
@@ -179,3 +180,24 @@ TEST(ObjectsJson, BadDocumentsNameTheKey) {
 
 }  // namespace
 }  // namespace tableclear
+
+// Every JSON reader parses through parseJson: whatever nlohmann throws becomes an InputError.
+TEST(JsonReader, SyntaxErrorsAndOverflowingNumbersAreMalformedFiles) {
+  for (const char* text : {"{not json", "[1, 2", "{\"x\": 1e400}", "[-1e999]", ""}) {
+    try {
+      (void)tableclear::parseJson(text, "d.json");
+      ADD_FAILURE() << "parsed: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.code(), ExitCode::kMalformedFile) << text;
+      EXPECT_EQ(std::string(e.what()).rfind("d.json: ", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_EQ(tableclear::parseJson("{\"x\": 1e300}", "d.json")["x"].get<double>(), 1e300);
+  try {
+    (void)objectsFromJson("{\"format\": \"tableclear-objects/1\", \"table\": 1e400}", "o.json");
+    ADD_FAILURE() << "an overflowing number was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kMalformedFile);
+    EXPECT_NE(std::string(e.what()).find("range of a double"), std::string::npos) << e.what();
+  }
+}

@@ -583,3 +583,36 @@ TEST(UrdfLoader, BadToolOrMountThrows) {
 
 }  // namespace
 }  // namespace tableclear::kinematics
+
+// TinyXML recurses once per element level: a URDF nested 100k deep would overflow the stack, so
+// the nesting is bounded by a scan of the text before any parser sees it.
+TEST(RobotModelUrdf, DeeplyNestedOrHugeUrdfIsMalformedBeforeParsing) {
+  std::string xml = "<robot name='deep'>";
+  for (int i = 0; i < 100000; ++i) xml += "<a x='>'>";
+  for (int i = 0; i < 100000; ++i) xml += "</a>";
+  xml += "</robot>";
+  try {
+    (void)RobotModel::fromUrdfString(xml, "deep.urdf", "a", "b");
+    ADD_FAILURE() << "a 100k-deep URDF was parsed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kMalformedFile);
+    EXPECT_NE(std::string(e.what()).find("nested more than 64 deep"), std::string::npos)
+        << e.what();
+  }
+  // 60 levels, comments and self-closing tags in between: not refused for depth.
+  std::string ok = "<robot name='r'><!-- <a><a><a> -->";
+  for (int i = 0; i < 60; ++i) ok += "<a/><b>";
+  for (int i = 0; i < 60; ++i) ok += "</b>";
+  ok += "</robot>";
+  try {
+    (void)RobotModel::fromUrdfString(ok, "ok.urdf", "a", "b");
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("nested"), std::string::npos) << e.what();
+  }
+  try {
+    (void)RobotModel::fromUrdfString(std::string(17u << 20, ' '), "big.urdf", "a", "b");
+    ADD_FAILURE() << "a 17 MiB URDF was parsed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kMalformedFile) << e.what();
+  }
+}

@@ -195,6 +195,27 @@ TEST(StereoFiles, BadCalibrationFilesAreNamedErrors) {
   EXPECT_EQ(codeOf([&] { stereo::readImage(dir.file("missing.png")); }), ExitCode::kFileNotFound);
 }
 
+// OpenCV's YAML parser recurses per level: nesting is bounded before it parses.
+TEST(StereoFiles, DeeplyNestedYamlIsMalformedBeforeOpenCvParsesIt) {
+  test::TempDir dir;
+  std::ofstream(dir.file("flow.yaml"))
+      << "%YAML:1.0\n---\nK1: " << std::string(100000, '[') << std::string(100000, ']') << "\n";
+  std::string block = "%YAML:1.0\n---\n";
+  for (int i = 0; i < 100; ++i) block += std::string(static_cast<size_t>(i), ' ') + "a:\n";
+  std::ofstream(dir.file("block.yaml")) << block;
+  for (const char* f : {"flow.yaml", "block.yaml"}) {
+    EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file(f)); }), ExitCode::kMalformedFile)
+        << f;
+    EXPECT_EQ(codeOf([&] { stereo::loadMatchOptions(dir.file(f)); }), ExitCode::kMalformedFile)
+        << f;
+  }
+  // Comments and quoted brackets do not count.
+  std::ofstream(dir.file("quoted.yaml"))
+      << "%YAML:1.0\n---\n# [[[[[[\nalgorithm: \"" << std::string(100, '[') << "\"\n";
+  EXPECT_EQ(codeOf([&] { stereo::loadMatchOptions(dir.file("quoted.yaml")); }),
+            ExitCode::kInvalidContent);
+}
+
 TEST(StereoCalibration, TooFewBoardViewsIsAStatusNotACrash) {
   const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
   sim::World world(scene, sim::SimOptions{});
