@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 
 #include "tableclear/core/error.hpp"
-#include "tableclear/core/json_reader.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear::cli {
 

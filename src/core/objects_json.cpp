@@ -8,6 +8,7 @@
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/json_reader.hpp"
+#include "tableclear/core/scene_io.hpp"
 
 namespace tableclear {
 namespace {
@@ -174,6 +175,9 @@ ObjectsDocument objectsFromJson(const std::string& text, const std::string& sour
 
   const json& objects = member(doc, "objects", source, "");
   if (!objects.is_array()) bad(source, "objects", "an array");
+  if (objects.size() > kMaxSceneObjects) {
+    bad(source, "objects", "at most " + std::to_string(kMaxSceneObjects) + " objects");
+  }
   std::set<std::string> names;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string where = "objects[" + std::to_string(i) + "].";
@@ -182,6 +186,9 @@ ObjectsDocument objectsFromJson(const std::string& text, const std::string& sour
     const json& name = member(o, "name", source, where);
     if (!name.is_string() || name.get<std::string>().empty()) {
       bad(source, where + "name", "a non-empty string");
+    }
+    if (const std::string problem = nameProblem(name.get<std::string>()); !problem.empty()) {
+      throw InputError(ExitCode::kInvalidContent, source + ": " + where + "name: " + problem);
     }
     if (!names.insert(name.get<std::string>()).second) {
       bad(source, where + "name", "a name no other object has");

@@ -220,15 +220,8 @@ class SceneReader {
   /// A scene's or an object's name: a string() of at most kMaxNameBytes, no control characters.
   std::string name(const json& value, const std::string& path, bool non_empty) const {
     std::string text = string(value, path, non_empty);
-    if (text.size() > kMaxNameBytes) {
-      fail(path, "expected a string of at most " + std::to_string(kMaxNameBytes) +
-                     " bytes, got " + std::to_string(text.size()) + " bytes");
-    }
-    // describe() escapes them, so the message itself is safe to print.
-    if (std::any_of(text.begin(), text.end(),
-                    [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
-      fail(path, "expected a string without control characters, got " + describe(value));
-    }
+    // nameProblem() never repeats the name, so the message is safe to print.
+    if (const std::string problem = nameProblem(text); !problem.empty()) fail(path, problem);
     return text;
   }
 
@@ -250,13 +243,13 @@ class SceneReader {
     requireObject(table, "table");
     out->center =
         vector<2>(require(table, "table", "center", "[x, y]"), "table.center", Range::kCoordinate);
-    out->size =
-        vector<2>(require(table, "table", "size", "[sx, sy]"), "table.size", Range::kSize);
+    out->size = vector<2>(require(table, "table", "size", "[sx, sy]"), "table.size", Range::kSize);
   }
 
   void readCamera(const json& camera, Camera* out) const {
     requireObject(camera, "camera");
-    if (const json* v = find(camera, "xyz")) out->xyz = vector<3>(*v, "camera.xyz", Range::kCoordinate);
+    if (const json* v = find(camera, "xyz"))
+      out->xyz = vector<3>(*v, "camera.xyz", Range::kCoordinate);
     if (const json* v = find(camera, "look_at")) {
       out->look_at = vector<3>(*v, "camera.look_at", Range::kCoordinate);
     }
@@ -292,15 +285,15 @@ class SceneReader {
     requireObject(object, index_path);
     SceneObject out;
     out.name = name(require(object, index_path, "name", "a non-empty string"),
-                      child(index_path, "name"), true);
+                    child(index_path, "name"), true);
     const std::string path = objectPath(index, out.name);
 
     const json& shape = require(object, path, "shape", "\"box\", \"cylinder\" or \"mesh\"");
     const std::string shape_name = shape.is_string() ? shape.get<std::string>() : std::string();
     if (shape_name == "box") {
       out.shape = ShapeType::kBox;
-      out.size = vector<3>(require(object, path, "size", "[x, y, z]"), child(path, "size"),
-                           Range::kSize);
+      out.size =
+          vector<3>(require(object, path, "size", "[x, y, z]"), child(path, "size"), Range::kSize);
     } else if (shape_name == "cylinder") {
       out.shape = ShapeType::kCylinder;
       out.radius = number(require(object, path, "radius", "a number > 0"), child(path, "radius"),
@@ -326,9 +319,8 @@ class SceneReader {
            "expected \"box\", \"cylinder\" or \"mesh\", got " + describe(shape));
     }
 
-    const Eigen::Vector3d xyz =
-        vector<3>(require(object, path, "xyz", "[x, y, z]"), child(path, "xyz"),
-                  Range::kCoordinate);
+    const Eigen::Vector3d xyz = vector<3>(require(object, path, "xyz", "[x, y, z]"),
+                                          child(path, "xyz"), Range::kCoordinate);
     Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
     if (const json* v = find(object, "rpy")) rpy = vector<3>(*v, child(path, "rpy"), Range::kAny);
     out.pose = poseFromXyzRpy(xyz, rpy);
@@ -497,6 +489,18 @@ std::string wordAt(const std::string& text, size_t index) {
 }
 
 }  // namespace
+
+std::string nameProblem(const std::string& name) {
+  if (name.size() > kMaxNameBytes) {
+    return "expected a name of at most " + std::to_string(kMaxNameBytes) + " bytes, got " +
+           std::to_string(name.size()) + " bytes";
+  }
+  if (std::any_of(name.begin(), name.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+    return "expected a name without control characters, got " + dumpValue(json(name));
+  }
+  return "";
+}
 
 Scene parseScene(const std::string& json_text, const std::string& source,
                  const std::string& base_dir) {

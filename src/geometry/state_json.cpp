@@ -10,6 +10,7 @@
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/json_reader.hpp"
+#include "tableclear/core/scene_io.hpp"
 
 namespace tableclear::geometry {
 namespace {
@@ -87,6 +88,9 @@ class Reader : public JsonReader {
   void readObjects(const json& doc, StateDocument& out) {
     const auto it = doc.find("objects");
     if (it == doc.end() || !it->is_array()) throw bad("objects", "an array");
+    if (it->size() > kMaxSceneObjects) {
+      throw bad("objects", "at most " + std::to_string(kMaxSceneObjects) + " objects");
+    }
     for (std::size_t i = 0; i < it->size(); ++i) {
       const json& o = (*it)[i];
       const std::string key = "objects[" + std::to_string(i) + "]";
@@ -95,6 +99,9 @@ class Reader : public JsonReader {
       }
       const std::string name = o["name"];
       if (name.empty() || index_.count(name)) throw bad(key + ".name", "a unique non-empty name");
+      if (const std::string problem = nameProblem(name); !problem.empty()) {
+        throw InputError(ExitCode::kInvalidContent, source_ + ": " + key + ".name: " + problem);
+      }
       symbolic::ObjectInfo info;
       info.name = name;
       info.grasp_feasible = boolean(o, "graspable", key).value_or(true);

@@ -36,9 +36,8 @@ std::vector<std::string> words(const std::string& line) {
 
 /// `w` as a count. \throws kMalformedFile when it is not a non-negative integer.
 std::uint64_t count(const std::string& w, const std::string& source, const std::string& key) {
-  if (w.empty() || w.size() > 19 || !std::all_of(w.begin(), w.end(), [](char c) {
-        return c >= '0' && c <= '9';
-      })) {
+  if (w.empty() || w.size() > 19 ||
+      !std::all_of(w.begin(), w.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     malformed(source, key + ": '" + w + "' is not a count");
   }
   return std::stoull(w);
@@ -73,7 +72,8 @@ struct CloudBytes {
       in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
       const auto got = static_cast<std::size_t>(in.gcount());
       if (got == 0) break;
-      n += static_cast<std::uint64_t>(std::count(buf.begin(), buf.begin() + static_cast<long>(got), '\n'));
+      n += static_cast<std::uint64_t>(
+          std::count(buf.begin(), buf.begin() + static_cast<long>(got), '\n'));
       last = buf[got - 1];
     }
     return last == '\n' ? n : n + 1;
@@ -90,8 +90,9 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
   std::size_t pos = 0;
   while (true) {
     if (pos >= bytes.size() || pos > kMaxHeaderBytes) {
-      malformed(source, "no PCD header (expected lines VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
-                        "HEIGHT, POINTS and DATA)");
+      malformed(source,
+                "no PCD header (expected lines VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
+                "HEIGHT, POINTS and DATA)");
     }
     std::size_t end = bytes.find('\n', pos);
     if (end == std::string::npos) end = bytes.size();
@@ -155,12 +156,13 @@ void checkPcd(const CloudBytes& file, const std::string& source) {
     }
   } else if (data.size() == 1 && data[0] == "binary_compressed") {
     // Two uint32 (compressed size, uncompressed size), then the compressed bytes.
-    if (left < 8 || bytes.size() < h.data_offset + 8) malformed(source, "binary_compressed data without its sizes");
+    if (left < 8 || bytes.size() < h.data_offset + 8)
+      malformed(source, "binary_compressed data without its sizes");
     std::uint32_t sizes_le[2] = {0, 0};
     for (int k = 0; k < 2; ++k) {
       for (int b = 3; b >= 0; --b) {
-        sizes_le[k] = (sizes_le[k] << 8) |
-                      static_cast<unsigned char>(bytes[h.data_offset + 4 * k + b]);
+        sizes_le[k] =
+            (sizes_le[k] << 8) | static_cast<unsigned char>(bytes[h.data_offset + 4 * k + b]);
       }
     }
     if (sizes_le[0] > left - 8 || sizes_le[1] != points * point_bytes) {
@@ -174,8 +176,8 @@ void checkPcd(const CloudBytes& file, const std::string& source) {
 /// Bytes of a PLY scalar type, 0 when `t` is not one.
 std::uint64_t plyTypeBytes(const std::string& t) {
   static const std::map<std::string, std::uint64_t> kBytes = {
-      {"char", 1},  {"uchar", 1},  {"int8", 1},    {"uint8", 1},  {"short", 2},  {"ushort", 2},
-      {"int16", 2}, {"uint16", 2}, {"int", 4},     {"uint", 4},   {"int32", 4},  {"uint32", 4},
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
       {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   const auto it = kBytes.find(t);
   return it == kBytes.end() ? 0 : it->second;
@@ -219,8 +221,8 @@ void checkPly(const CloudBytes& file, const std::string& source) {
     } else if (w.empty() || w[0] == "comment" || w[0] == "obj_info") {
       continue;
     } else if (w[0] == "format") {
-      if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" &&
-                            w[1] != "binary_big_endian")) {
+      if (w.size() != 3 ||
+          (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) {
         malformed(source, "PLY header: bad format line");
       }
       format = w[1];
@@ -253,8 +255,8 @@ void checkPly(const CloudBytes& file, const std::string& source) {
     min_bytes += e.count * e.min_row_bytes;
   }
   if (format == "ascii" ? file.lines(pos) < rows : file.left(pos) < min_bytes) {
-    malformed(source, "data shorter than the header says (" + std::to_string(vertex->count) +
-                          " vertices)");
+    malformed(source,
+              "data shorter than the header says (" + std::to_string(vertex->count) + " vertices)");
   }
 }
 
@@ -267,7 +269,8 @@ void checkCloudFile(const std::string& path, bool ply) {
   file.size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(ExitCode::kFileNotFound, path + ": cannot be read");
   std::ifstream in(path, std::ios::binary);
-  file.head.resize(static_cast<std::size_t>(std::min<std::uint64_t>(file.size, kMaxHeaderBytes + 8)));
+  file.head.resize(
+      static_cast<std::size_t>(std::min<std::uint64_t>(file.size, kMaxHeaderBytes + 8)));
   in.read(file.head.data(), static_cast<std::streamsize>(file.head.size()));
   file.head.resize(static_cast<std::size_t>(in.gcount()));
   if (ply) {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -171,8 +171,9 @@ constexpr int kMaxYamlDepth = 64;
 constexpr std::uintmax_t kMaxStorageBytes = 16u << 20;
 
 /// Deepest nesting of YAML `text`: indentation levels (a stack of indents), "- " sequence entries
-/// opened on one line (OpenCV recurses on "k: - - - x" too), and flow brackets [ { outside quotes and comments; of XML, open tags. A
-/// cheap over-estimate is fine: real files are far below kMaxYamlDepth.
+/// opened on one line (OpenCV recurses on "k: - - - x" too), and flow brackets [ { outside quotes
+/// and comments; of XML, open tags. A cheap over-estimate is fine: real files are far below
+/// kMaxYamlDepth.
 int storageDepth(const std::string& text) {
   std::vector<std::size_t> indents;
   int flow = 0;
@@ -198,7 +199,8 @@ int storageDepth(const std::string& text) {
         quote = c;
       } else if (c == '#' && (i == pos || text[i - 1] == ' ')) {
         break;
-      } else if (c == '-' && i + 1 < end && text[i + 1] == ' ' && (i == pos || text[i - 1] == ' ')) {
+      } else if (c == '-' && i + 1 < end && text[i + 1] == ' ' &&
+                 (i == pos || text[i - 1] == ' ')) {
         deepest = std::max(deepest, static_cast<int>(indents.size()) + ++dashes + flow);
       } else if (c == '[' || c == '{' || c == '<') {
         deepest = std::max(deepest, static_cast<int>(indents.size()) + dashes + ++flow);
@@ -224,8 +226,8 @@ cv::FileStorage openStorage(const std::string& path) {
   }
   const std::string text = readTextFile(path);  // kFileNotFound
   if (storageDepth(text) > kMaxYamlDepth) {
-    throw InputError(ExitCode::kMalformedFile, path + ": nested more than " +
-                                                   std::to_string(kMaxYamlDepth) + " levels deep");
+    throw InputError(ExitCode::kMalformedFile,
+                     path + ": nested more than " + std::to_string(kMaxYamlDepth) + " levels deep");
   }
   cv::FileStorage fs;
   try {
@@ -463,8 +465,8 @@ StereoCalibration loadCalibration(const std::string& dir_or_file) {
   const cv::FileNode format = fs["format"];
   if (!format.empty() &&
       (!format.isString() || static_cast<std::string>(format) != kCalibrationFormat)) {
-    throw InputError(ExitCode::kInvalidContent, path + ": key 'format' must be \"" +
-                                                    std::string(kCalibrationFormat) + "\"");
+    throw InputError(ExitCode::kInvalidContent,
+                     path + ": key 'format' must be \"" + std::string(kCalibrationFormat) + "\"");
   }
   StereoCalibration c;
   c.camera1.width = readInt(fs, path, "image_width_1", 1, 100000);

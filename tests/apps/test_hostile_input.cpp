@@ -55,18 +55,21 @@ class Hostile : public ::testing::Test {
   }
   static std::string box(const std::string& name, const std::string& xyz = "[0.6, 0.1, 0.03]",
                          const std::string& size = "[0.06, 0.06, 0.06]") {
-    return R"({"name": ")" + name + R"(", "shape": "box", "xyz": )" + xyz + R"(, "size": )" +
-           size + "}";
+    return R"({"name": ")" + name + R"(", "shape": "box", "xyz": )" + xyz + R"(, "size": )" + size +
+           "}";
   }
   tableclear::test::TempDir dir_;
 };
 
-#define EXPECT_REFUSED(run, exit_code, words)                                 \
-  do {                                                                        \
-    const CliRun r_ = (run);                                                  \
-    EXPECT_EQ(r_.code, exit_code) << r_.output.substr(0, 2000);               \
-    EXPECT_NE(r_.output.find(words), std::string::npos) << r_.output.substr(0, 2000); \
-  } while (0)
+/// `r` exited with `code` and its output says `words`.
+::testing::AssertionResult refused(const CliRun& r, int code, const std::string& words) {
+  if (r.code == code && r.output.find(words) != std::string::npos) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure()
+         << "expected exit " << code << " and \"" << words << "\", got exit " << r.code << ":\n"
+         << r.output.substr(0, 2000);
+}
 
 // ------------------------------------------------------------------ 1. point clouds
 
@@ -75,8 +78,8 @@ TEST_F(Hostile, PcdWithoutAHeaderIsMalformedNotACrash) {
   write("four.pcd", "abcd");
   write("noheader.pcd", "0 0 0\n1 1 1\n");
   for (const char* f : {"empty.pcd", "four.pcd", "noheader.pcd"}) {
-    EXPECT_REFUSED(cli(std::string("perceive ") + path(f) + " --json " + path("out.json")), 32,
-                   "no PCD header");
+    EXPECT_TRUE(refused(cli(std::string("perceive ") + path(f) + " --json " + path("out.json")), 32,
+                        "no PCD header"));
   }
   EXPECT_TRUE(nothingNamed("out"));
 }
@@ -85,43 +88,49 @@ TEST_F(Hostile, PcdHeadersThatLieAreRefusedBeforePclReadsThem) {
   const std::string head = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   // POINTS disagrees with WIDTH x HEIGHT
   write("count.pcd", head + "WIDTH 3\nHEIGHT 1\nPOINTS 4\nDATA ascii\n0 0 0\n1 1 1\n2 2 2\n");
-  EXPECT_REFUSED(cli("perceive " + path("count.pcd")), 32, "WIDTH x HEIGHT is not POINTS");
+  EXPECT_TRUE(refused(cli("perceive " + path("count.pcd")), 32, "WIDTH x HEIGHT is not POINTS"));
   // 10^7 points claimed, 2 lines given
-  write("short.pcd", head + "WIDTH 10000000\nHEIGHT 1\nPOINTS 10000000\nDATA ascii\n0 0 0\n1 1 1\n");
-  EXPECT_REFUSED(cli("perceive " + path("short.pcd")), 32, "fewer data lines");
-  write("shortbin.pcd", head + "WIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n" +
-                            std::string(120, '\0'));
-  EXPECT_REFUSED(cli("perceive " + path("shortbin.pcd")), 32, "data shorter");
+  write("short.pcd",
+        head + "WIDTH 10000000\nHEIGHT 1\nPOINTS 10000000\nDATA ascii\n0 0 0\n1 1 1\n");
+  EXPECT_TRUE(refused(cli("perceive " + path("short.pcd")), 32, "fewer data lines"));
+  write("shortbin.pcd",
+        head + "WIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n" + std::string(120, '\0'));
+  EXPECT_TRUE(refused(cli("perceive " + path("shortbin.pcd")), 32, "data shorter"));
   write("huge.pcd", head + "WIDTH 60000000\nHEIGHT 1\nPOINTS 60000000\nDATA binary\n");
-  EXPECT_REFUSED(cli("perceive " + path("huge.pcd")), 33, "points per cloud");
+  EXPECT_TRUE(refused(cli("perceive " + path("huge.pcd")), 33, "points per cloud"));
   write("zero.pcd", head + "WIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
-  EXPECT_REFUSED(cli("perceive " + path("zero.pcd")), 33, "the cloud has no points");
-  write("nosize.pcd", "VERSION .7\nFIELDS x y z\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
-                      "DATA ascii\n0 0 0\n");
-  EXPECT_REFUSED(cli("perceive " + path("nosize.pcd")), 32, "no SIZE line");
+  EXPECT_TRUE(refused(cli("perceive " + path("zero.pcd")), 33, "the cloud has no points"));
+  write("nosize.pcd",
+        "VERSION .7\nFIELDS x y z\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+        "DATA ascii\n0 0 0\n");
+  EXPECT_TRUE(refused(cli("perceive " + path("nosize.pcd")), 32, "no SIZE line"));
 }
 
 TEST_F(Hostile, PlyClaimingABillionVerticesIsRefusedWithoutAllocatingThem) {
   const std::string body(15000 * 12, '\x01');  // 15k real float x, y, z vertices
-  write("billion.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
-                       "property float x\nproperty float y\nproperty float z\nend_header\n" +
-                           body);
-  EXPECT_REFUSED(cli("perceive " + path("billion.ply") + " --json " + path("out.json")), 33,
-                 "points per cloud");
-  write("short.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 20000\n"
-                     "property float x\nproperty float y\nproperty float z\nend_header\n" +
-                         body);
-  EXPECT_REFUSED(cli("perceive " + path("short.ply")), 32, "data shorter");
-  write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 3000\nproperty float x\n"
-                     "property float y\nproperty float z\nend_header\n0 0 0\n");
-  EXPECT_REFUSED(cli("perceive " + path("ascii.ply")), 32, "data shorter");
+  write("billion.ply",
+        "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+        "property float x\nproperty float y\nproperty float z\nend_header\n" +
+            body);
+  EXPECT_TRUE(refused(cli("perceive " + path("billion.ply") + " --json " + path("out.json")), 33,
+                      "points per cloud"));
+  write("short.ply",
+        "ply\nformat binary_little_endian 1.0\nelement vertex 20000\n"
+        "property float x\nproperty float y\nproperty float z\nend_header\n" +
+            body);
+  EXPECT_TRUE(refused(cli("perceive " + path("short.ply")), 32, "data shorter"));
+  write("ascii.ply",
+        "ply\nformat ascii 1.0\nelement vertex 3000\nproperty float x\n"
+        "property float y\nproperty float z\nend_header\n0 0 0\n");
+  EXPECT_TRUE(refused(cli("perceive " + path("ascii.ply")), 32, "data shorter"));
   write("noply.ply", "format ascii 1.0\n");
-  EXPECT_REFUSED(cli("perceive " + path("noply.ply")), 32, "not a PLY file");
+  EXPECT_TRUE(refused(cli("perceive " + path("noply.ply")), 32, "not a PLY file"));
   write("noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n");
-  EXPECT_REFUSED(cli("perceive " + path("noend.ply")), 32, "end_header");
-  write("zero.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n"
-                    "property float y\nproperty float z\nend_header\n");
-  EXPECT_REFUSED(cli("perceive " + path("zero.ply")), 33, "the cloud has no points");
+  EXPECT_TRUE(refused(cli("perceive " + path("noend.ply")), 32, "end_header"));
+  write("zero.ply",
+        "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n"
+        "property float y\nproperty float z\nend_header\n");
+  EXPECT_TRUE(refused(cli("perceive " + path("zero.ply")), 33, "the cloud has no points"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
@@ -134,17 +143,17 @@ TEST_F(Hostile, UrdfNested100kDeepIsMalformedNotAStackOverflow) {
   for (int i = 0; i < 100000; ++i) xml += "</a>";
   xml += "</robot>";
   write("deep.urdf", xml);
-  EXPECT_REFUSED(cli("reach --urdf " + path("deep.urdf") + " --base-link a --tip-link b --json " +
-                     path("out.json")),
-                 32, "nested more than 64 deep");
+  EXPECT_TRUE(refused(cli("reach --urdf " + path("deep.urdf") +
+                          " --base-link a --tip-link b --json " + path("out.json")),
+                      32, "nested more than 64 deep"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
 // ------------------------------------------------------------------ 3. calibration YAML
 
 TEST_F(Hostile, CalibrationYamlNested100kDeepIsMalformed) {
-  std::string flow = "%YAML:1.0\n---\nK1: " + std::string(100000, '[') +
-                     std::string(100000, ']') + "\n";
+  std::string flow =
+      "%YAML:1.0\n---\nK1: " + std::string(100000, '[') + std::string(100000, ']') + "\n";
   write("flow.yaml", flow);
   std::string block = "%YAML:1.0\n---\n";
   for (int i = 0; i < 100000; ++i) block += std::string(static_cast<size_t>(i % 100), ' ') + "a:\n";
@@ -153,35 +162,38 @@ TEST_F(Hostile, CalibrationYamlNested100kDeepIsMalformed) {
   for (int i = 0; i < 100000; ++i) dashes += "- ";
   write("dashes.yaml", dashes + "1\n");
   for (const char* f : {"flow.yaml", "block.yaml", "dashes.yaml"}) {
-    EXPECT_REFUSED(cli(std::string("stereo match l.png r.png --calib ") + path(f) + " --out " +
-                       path("out.pcd")),
-                   32, "levels deep");
+    EXPECT_TRUE(refused(cli(std::string("stereo match l.png r.png --calib ") + path(f) + " --out " +
+                            path("out.pcd")),
+                        32, "levels deep"));
   }
   EXPECT_TRUE(nothingNamed("out"));
 }
 
 TEST_F(Hostile, CalibrationWithHugeViewsOrAWrongFormatIsInvalidContent) {
   // A complete calibration, then one bad key.
-  const std::string mat3 = "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., "
-                           "320., 0., 500., 240., 0., 0., 1. ]\n";
-  const std::string good = "%YAML:1.0\n---\nimage_width_1: 640\nimage_height_1: 480\n"
-                           "image_width_2: 640\nimage_height_2: 480\nK1: " + mat3 + "K2: " + mat3 +
-                           "D1: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
-                           "   data: [ 0., 0., 0., 0., 0. ]\n"
-                           "D2: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
-                           "   data: [ 0., 0., 0., 0., 0. ]\n"
-                           "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
-                           "   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]\n"
-                           "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n"
-                           "   data: [ -0.1, 0., 0. ]\n";
+  const std::string mat3 =
+      "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., "
+      "320., 0., 500., 240., 0., 0., 1. ]\n";
+  const std::string good =
+      "%YAML:1.0\n---\nimage_width_1: 640\nimage_height_1: 480\n"
+      "image_width_2: 640\nimage_height_2: 480\nK1: " +
+      mat3 + "K2: " + mat3 +
+      "D1: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
+      "   data: [ 0., 0., 0., 0., 0. ]\n"
+      "D2: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
+      "   data: [ 0., 0., 0., 0., 0. ]\n"
+      "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+      "   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]\n"
+      "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n"
+      "   data: [ -0.1, 0., 0. ]\n";
   write("views.yaml", good + "views: 1e300\n");
-  EXPECT_REFUSED(cli("stereo match l.png r.png --calib " + path("views.yaml") + " --out " +
-                     path("out.pcd")),
-                 33, "'views'");
+  EXPECT_TRUE(refused(
+      cli("stereo match l.png r.png --calib " + path("views.yaml") + " --out " + path("out.pcd")),
+      33, "'views'"));
   write("format.yaml", good + "format: \"something-else/2\"\n");
-  EXPECT_REFUSED(cli("stereo match l.png r.png --calib " + path("format.yaml") + " --out " +
-                     path("out.pcd")),
-                 33, "'format'");
+  EXPECT_TRUE(refused(
+      cli("stereo match l.png r.png --calib " + path("format.yaml") + " --out " + path("out.pcd")),
+      33, "'format'"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
@@ -194,25 +206,28 @@ TEST_F(Hostile, AnOverflowingNumberIsMalformedInEveryJsonReader) {
   write("plan.json", R"({"format": "tableclear-plan/1", "x": )" + big + "}");
   write("pose.json", R"({"xyz": [)" + big + R"(, 0, 0], "quaternion_xyzw": [0, 0, 0, 1]})");
   write("config.json", R"({"downsample_leaf_m": )" + big + "}");
-  write("cloud.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
-                     "HEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n");
+  write("cloud.pcd",
+        "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+        "HEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n");
   const std::string out = " --json " + path("out.json");
-  EXPECT_REFUSED(cli("state --objects " + path("objects.json") + out), 32, "range of a double");
-  EXPECT_REFUSED(cli("plan --state " + path("state.json") + out), 32, "range of a double");
-  EXPECT_REFUSED(cli("render " + path("objects.json") + " --out " + path("out.svg")), 32,
-                 "range of a double");
-  EXPECT_REFUSED(cli("render " + path("state.json") + " --out " + path("out.svg")), 32,
-                 "range of a double");
-  EXPECT_REFUSED(cli("render " + kScene + " --plan " + path("plan.json") + " --out " +
-                     path("out.svg")),
-                 32, "range of a double");
-  EXPECT_REFUSED(cli("perceive " + path("cloud.pcd") + " --config " + path("config.json") + out),
-                 32, "range of a double");
-  EXPECT_REFUSED(cli("perceive " + path("cloud.pcd") + " --set downsample_leaf_m=1e400" + out), 30,
-                 "finite numbers");
-  EXPECT_REFUSED(cli("perceive " + path("cloud.pcd") + " --camera-pose-file " + path("pose.json") +
-                     out),
-                 32, "range of a double");
+  EXPECT_TRUE(
+      refused(cli("state --objects " + path("objects.json") + out), 32, "range of a double"));
+  EXPECT_TRUE(refused(cli("plan --state " + path("state.json") + out), 32, "range of a double"));
+  EXPECT_TRUE(refused(cli("render " + path("objects.json") + " --out " + path("out.svg")), 32,
+                      "range of a double"));
+  EXPECT_TRUE(refused(cli("render " + path("state.json") + " --out " + path("out.svg")), 32,
+                      "range of a double"));
+  EXPECT_TRUE(refused(
+      cli("render " + kScene + " --plan " + path("plan.json") + " --out " + path("out.svg")), 32,
+      "range of a double"));
+  EXPECT_TRUE(
+      refused(cli("perceive " + path("cloud.pcd") + " --config " + path("config.json") + out), 32,
+              "range of a double"));
+  EXPECT_TRUE(refused(cli("perceive " + path("cloud.pcd") + " --set downsample_leaf_m=1e400" + out),
+                      30, "finite numbers"));
+  EXPECT_TRUE(refused(
+      cli("perceive " + path("cloud.pcd") + " --camera-pose-file " + path("pose.json") + out), 32,
+      "range of a double"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
@@ -226,49 +241,56 @@ TEST_F(Hostile, AMillionObjectSceneIsRefusedAtReadTime) {
                "\",\"shape\":\"box\",\"xyz\":[0.6,0,0.03],\"size\":[0.06,0.06,0.06]}";
   }
   scene("million.json", objects + "]");
-  EXPECT_REFUSED(cli("state " + path("million.json") + " --json " + path("out.json")), 33,
-                 "at most 64 objects");
-  EXPECT_REFUSED(cli("render " + path("million.json") + " --out " + path("out.svg")), 33,
-                 "at most 64 objects");
+  EXPECT_TRUE(refused(cli("state " + path("million.json") + " --json " + path("out.json")), 33,
+                      "at most 64 objects"));
+  EXPECT_TRUE(refused(cli("render " + path("million.json") + " --out " + path("out.svg")), 33,
+                      "at most 64 objects"));
   std::string seventy = "[";
   for (int i = 0; i < 70; ++i) seventy += (i ? "," : "") + box("o" + std::to_string(i));
   scene("seventy.json", seventy + "]");
-  EXPECT_REFUSED(cli("plan --scene " + path("seventy.json") + " --json " + path("out.json")), 33,
-                 "at most 64 objects");
+  EXPECT_TRUE(refused(cli("plan --scene " + path("seventy.json") + " --json " + path("out.json")),
+                      33, "at most 64 objects"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
 TEST_F(Hostile, HugeOrEscapeCarryingNamesAreRefusedAndNotEchoedRaw) {
   scene("long.json", "[" + box(std::string(10 * 1024 * 1024, 'n')) + "]");
-  EXPECT_REFUSED(cli("render " + path("long.json") + " --out " + path("out.svg")), 33,
-                 "at most 256 bytes");
+  EXPECT_TRUE(refused(cli("render " + path("long.json") + " --out " + path("out.svg")), 33,
+                      "at most 256 bytes"));
   // ESC [ 2 J (clear screen) inside a name: refused, and the message shows it escaped.
   scene("escape.json", "[" + box("evil\\u001b[2J") + "]");
   const CliRun r = cli("state " + path("escape.json") + " --json " + path("out.json"));
   EXPECT_EQ(r.code, 33) << r.output;
   EXPECT_NE(r.output.find("control characters"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << r.output;
+  // the same for the perception and state documents
+  write("objects.json", R"({"format": "tableclear-objects/1", "table": {"normal": [0, 0, 1],
+    "d": 0, "hull": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}, "objects": [{"name": "a\u001b[2J",
+    "top_points": []}]})");
+  const CliRun o = cli("state --objects " + path("objects.json") + " --json " + path("out.json"));
+  EXPECT_EQ(o.code, 33) << o.output;
+  EXPECT_NE(o.output.find("control characters"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find('\x1b'), std::string::npos) << o.output;
   EXPECT_TRUE(nothingNamed("out"));
 }
 
 TEST_F(Hostile, CoordinatesAndSizesFarBeyondATableAreRefusedBeforeSimulation) {
   scene("far.json", "[" + box("a", "[1e308, 0, 0.03]") + "]");
-  EXPECT_REFUSED(cli("run " + path("far.json") + " --physics mujoco --max-iterations 1 --out " +
-                     path("out_far")),
-                 33, "in [-100, 100]");
+  EXPECT_TRUE(refused(cli("run " + path("far.json") +
+                          " --physics mujoco --max-iterations 1 --out " + path("out_far")),
+                      33, "in [-100, 100]"));
   scene("big.json", "[" + box("a", "[0.6, 0, 0.03]", "[1e300, 0.06, 0.06]") + "]");
-  EXPECT_REFUSED(cli("run " + path("big.json") + " --physics mujoco --max-iterations 1 --out " +
-                     path("out_big")),
-                 33, "in (0, 10]");
+  EXPECT_TRUE(refused(cli("run " + path("big.json") +
+                          " --physics mujoco --max-iterations 1 --out " + path("out_big")),
+                      33, "in (0, 10]"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
 TEST_F(Hostile, AHugeCameraIsInvalidContentAndLeavesNoFolder) {
-  scene("camera.json", "[" + box("a") + "]",
-        R"( "camera": {"width": 200000, "height": 200000},)");
-  EXPECT_REFUSED(cli("run " + path("camera.json") + " --max-iterations 1 --out " +
-                     path("out_run")),
-                 33, "camera.width");
+  scene("camera.json", "[" + box("a") + "]", R"( "camera": {"width": 200000, "height": 200000},)");
+  EXPECT_TRUE(
+      refused(cli("run " + path("camera.json") + " --max-iterations 1 --out " + path("out_run")),
+              33, "camera.width"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
@@ -280,16 +302,16 @@ TEST_F(Hostile, CameraIntrinsicsFromAFileAreContentErrors) {
   ASSERT_EQ(made.code, 0) << made.output;
   write("intr.json", R"({"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 1e300,
                          "height": 480})");
-  EXPECT_REFUSED(cli("calibrate hand-eye --images " + path("he") + " --poses " +
-                     path("he/poses.json") + " --intrinsics " + path("intr.json") + " --out " +
-                     path("out_he")),
-                 33, "width");
+  EXPECT_TRUE(refused(
+      cli("calibrate hand-eye --images " + path("he") + " --poses " + path("he/poses.json") +
+          " --intrinsics " + path("intr.json") + " --out " + path("out_he")),
+      33, "width"));
   write("intr2.json", R"({"fx": -5, "fy": 500, "cx": 320, "cy": 240, "width": 640,
                           "height": 480})");
-  EXPECT_REFUSED(cli("calibrate hand-eye --images " + path("he") + " --poses " +
-                     path("he/poses.json") + " --intrinsics " + path("intr2.json") + " --out " +
-                     path("out_he")),
-                 33, "fx");
+  EXPECT_TRUE(refused(
+      cli("calibrate hand-eye --images " + path("he") + " --poses " + path("he/poses.json") +
+          " --intrinsics " + path("intr2.json") + " --out " + path("out_he")),
+      33, "fx"));
   EXPECT_TRUE(nothingNamed("out"));
 }
 
@@ -301,7 +323,7 @@ TEST_F(Hostile, DevFullAsOutputIsAnOutputErrorAndTheDeviceStays) {
   if (::stat("/dev/full", &before) != 0 || !S_ISCHR(before.st_mode)) {
     GTEST_SKIP() << "no /dev/full character device here";
   }
-  EXPECT_REFUSED(cli("state " + kScene + " --json /dev/full"), 34, "/dev/full");
+  EXPECT_TRUE(refused(cli("state " + kScene + " --json /dev/full"), 34, "/dev/full"));
   struct stat after {};
   ASSERT_EQ(::stat("/dev/full", &after), 0);
   EXPECT_TRUE(S_ISCHR(after.st_mode)) << "/dev/full was replaced by a regular file";
@@ -332,9 +354,9 @@ TEST_F(Hostile, FailedRunsLeaveNoEmptyOutputFolder) {
   EXPECT_EQ(cli("run " + path("bad.json") + " --out " + path("out_a/deeper")).code, 32);
   EXPECT_EQ(cli("run " + path("far.json") + " --out " + path("out_b")).code, 33);
   // a failure after the folder was made (--sensor stereo is checked after it): still removed
-  EXPECT_EQ(cli("run " + kScene + " --sensor stereo --physics kinematic --out " + path("out_c"))
-                .code,
-            30);
+  EXPECT_EQ(
+      cli("run " + kScene + " --sensor stereo --physics kinematic --out " + path("out_c")).code,
+      30);
   EXPECT_TRUE(nothingNamed("out"));
   // a folder that existed before stays, even when empty
   fs::create_directories(path("mine"));

@@ -174,12 +174,14 @@ TEST(ObjectsJson, BadDocumentsNameTheKey) {
     ADD_FAILURE() << "accepted broken JSON";
   } catch (const InputError& e) {
     EXPECT_EQ(e.code(), ExitCode::kMalformedFile);
-    EXPECT_EQ(std::string(e.what()).rfind("o.json: not valid JSON", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("o.json: not JSON", 0), 0u) << e.what();
   }
 }
 
 }  // namespace
 }  // namespace tableclear
+
+namespace tableclear {
 
 // Every JSON reader parses through parseJson: whatever nlohmann throws becomes an InputError.
 TEST(JsonReader, SyntaxErrorsAndOverflowingNumbersAreMalformedFiles) {
@@ -201,3 +203,5 @@ TEST(JsonReader, SyntaxErrorsAndOverflowingNumbersAreMalformedFiles) {
     EXPECT_NE(std::string(e.what()).find("range of a double"), std::string::npos) << e.what();
   }
 }
+
+}  // namespace tableclear

@@ -372,7 +372,7 @@ TEST(SceneIo, BadInputNamesFileKeyAndExpectation) {
       {"table size zero",
        [](json& j) { j["table"]["size"][1] = 0; },
        ExitCode::kInvalidContent,
-       {"table.size[1]: expected a number > 0, got 0"}},
+       {"table.size[1]: expected a number in (0, 10] (m), got 0"}},
       {"missing objects",
        [](json& j) { j.erase("objects"); },
        ExitCode::kInvalidContent,
@@ -394,7 +394,8 @@ TEST(SceneIo, BadInputNamesFileKeyAndExpectation) {
       {"string size",
        [](json& j) { j["objects"][0]["size"] = "big"; },
        ExitCode::kInvalidContent,
-       {"objects[0] (\"a\").size: expected an array of 3 numbers > 0, got the string \"big\""}},
+       {"objects[0] (\"a\").size: expected an array of 3 numbers in (0, 10] (m), got the string "
+        "\"big\""}},
       {"short size",
        [](json& j) {
          j["objects"][0]["size"] = {0.1, 0.2};
@@ -404,15 +405,15 @@ TEST(SceneIo, BadInputNamesFileKeyAndExpectation) {
       {"negative size",
        [](json& j) { j["objects"][0]["size"][2] = -0.05; },
        ExitCode::kInvalidContent,
-       {"bad.json: objects[0] (\"a\").size[2]: expected a number > 0, got -0.05"}},
+       {"bad.json: objects[0] (\"a\").size[2]: expected a number in (0, 10] (m), got -0.05"}},
       {"boolean coordinate",
        [](json& j) { j["objects"][0]["xyz"][0] = true; },
        ExitCode::kInvalidContent,
-       {"objects[0] (\"a\").xyz[0]: expected a number, got true"}},
+       {"objects[0] (\"a\").xyz[0]: expected a number in [-100, 100] (m), got true"}},
       {"zero radius",
        [](json& j) { j["objects"][1]["radius"] = 0; },
        ExitCode::kInvalidContent,
-       {"objects[1] (\"b\").radius: expected a number > 0, got 0"}},
+       {"objects[1] (\"b\").radius: expected a number in (0, 10] (m), got 0"}},
       {"missing length",
        [](json& j) { j["objects"][1].erase("length"); },
        ExitCode::kInvalidContent,
@@ -476,7 +477,7 @@ TEST(SceneIo, BadInputNamesFileKeyAndExpectation) {
          j["bin"] = {{"size", {0.3, -0.3, 0.2}}};
        },
        ExitCode::kInvalidContent,
-       {"bin.size[1]: expected a number > 0, got -0.3"}},
+       {"bin.size[1]: expected a number in (0, 10] (m), got -0.3"}},
       {"robot not an object",
        [](json& j) {
          j["robot"] = {1, 2};

@@ -584,6 +584,8 @@ TEST(UrdfLoader, BadToolOrMountThrows) {
 }  // namespace
 }  // namespace tableclear::kinematics
 
+namespace tableclear::kinematics {
+
 // TinyXML recurses once per element level: a URDF nested 100k deep would overflow the stack, so
 // the nesting is bounded by a scan of the text before any parser sees it.
 TEST(RobotModelUrdf, DeeplyNestedOrHugeUrdfIsMalformedBeforeParsing) {
@@ -616,3 +618,5 @@ TEST(RobotModelUrdf, DeeplyNestedOrHugeUrdfIsMalformedBeforeParsing) {
     EXPECT_EQ(e.code(), ExitCode::kMalformedFile) << e.what();
   }
 }
+
+}  // namespace tableclear::kinematics

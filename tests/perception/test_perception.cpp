@@ -759,43 +759,46 @@ TEST(CloudHeaders, LyingOrMissingHeadersAreRefusedAndHonestOnesPass) {
   const std::string pcd = "# c\nVERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   const std::string floats(2 * 12, '\0');
   EXPECT_EQ(cloudHeaderCode(file("a.pcd", pcd + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n"
-                                               "1 1 1"),
+                                                "1 1 1"),
                             false),
             ExitCode::kOk);
-  EXPECT_EQ(cloudHeaderCode(file("b.pcd", pcd + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" +
-                                               floats),
-                            false),
+  EXPECT_EQ(cloudHeaderCode(
+                file("b.pcd", pcd + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" + floats), false),
             ExitCode::kOk);
   EXPECT_EQ(cloudHeaderCode(file("c.pcd", pcd + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" +
-                                               floats.substr(1)),
+                                              floats.substr(1)),
                             false),
             ExitCode::kMalformedFile);
   EXPECT_EQ(cloudHeaderCode(file("d.pcd", ""), false), ExitCode::kMalformedFile);
   EXPECT_EQ(cloudHeaderCode(file("e.pcd", "\x01\x02\x03\x04"), false), ExitCode::kMalformedFile);
-  EXPECT_EQ(cloudHeaderCode(file("f.pcd", pcd + "WIDTH 2\nHEIGHT 2\nPOINTS 2\nDATA ascii\n"),
-                            false),
-            ExitCode::kMalformedFile);
-  EXPECT_EQ(cloudHeaderCode(file("g.pcd", pcd + "WIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n"),
-                            false),
-            ExitCode::kInvalidContent);
+  EXPECT_EQ(
+      cloudHeaderCode(file("f.pcd", pcd + "WIDTH 2\nHEIGHT 2\nPOINTS 2\nDATA ascii\n"), false),
+      ExitCode::kMalformedFile);
+  EXPECT_EQ(
+      cloudHeaderCode(file("g.pcd", pcd + "WIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n"), false),
+      ExitCode::kInvalidContent);
   EXPECT_EQ(cloudHeaderCode(file("h.pcd", pcd + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA lzma\n"), false),
             ExitCode::kMalformedFile);
-  EXPECT_EQ(cloudHeaderCode(file("i.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\n"
-                                          "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n"),
+  EXPECT_EQ(cloudHeaderCode(file("i.pcd",
+                                 "VERSION .7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\n"
+                                 "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n"),
                             false),
             ExitCode::kMalformedFile);
-  const std::string ply = "ply\nformat binary_little_endian 1.0\ncomment c\nelement vertex 2\n"
-                          "property float x\nproperty float y\nproperty float z\n"
-                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string ply =
+      "ply\nformat binary_little_endian 1.0\ncomment c\nelement vertex 2\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   EXPECT_EQ(cloudHeaderCode(file("a.ply", ply + floats + std::string(1, '\0')), true),
             ExitCode::kOk);
   EXPECT_EQ(cloudHeaderCode(file("b.ply", ply + floats), true), ExitCode::kMalformedFile);
-  EXPECT_EQ(cloudHeaderCode(file("c.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000\n"
-                                          "property float x\nend_header\n0\n"),
+  EXPECT_EQ(cloudHeaderCode(file("c.ply",
+                                 "ply\nformat ascii 1.0\nelement vertex 1000000000\n"
+                                 "property float x\nend_header\n0\n"),
                             true),
             ExitCode::kInvalidContent);
-  EXPECT_EQ(cloudHeaderCode(file("d.ply", "ply\nformat ascii 1.0\nelement face 1\n"
-                                          "property float x\nend_header\n0\n"),
+  EXPECT_EQ(cloudHeaderCode(file("d.ply",
+                                 "ply\nformat ascii 1.0\nelement face 1\n"
+                                 "property float x\nend_header\n0\n"),
                             true),
             ExitCode::kMalformedFile);
   EXPECT_EQ(cloudHeaderCode(file("e.ply", "plyx\n"), true), ExitCode::kMalformedFile);

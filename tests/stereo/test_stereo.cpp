@@ -204,8 +204,7 @@ TEST(StereoFiles, DeeplyNestedYamlIsMalformedBeforeOpenCvParsesIt) {
   for (int i = 0; i < 100; ++i) block += std::string(static_cast<size_t>(i), ' ') + "a:\n";
   std::ofstream(dir.file("block.yaml")) << block;
   for (const char* f : {"flow.yaml", "block.yaml"}) {
-    EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file(f)); }), ExitCode::kMalformedFile)
-        << f;
+    EXPECT_EQ(codeOf([&] { stereo::loadCalibration(dir.file(f)); }), ExitCode::kMalformedFile) << f;
     EXPECT_EQ(codeOf([&] { stereo::loadMatchOptions(dir.file(f)); }), ExitCode::kMalformedFile)
         << f;
   }

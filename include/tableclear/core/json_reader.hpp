@@ -26,8 +26,10 @@ inline nlohmann::json parseJson(const std::string& text, const std::string& sour
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::out_of_range& e) {
     throw InputError(ExitCode::kMalformedFile,
-                     source + ": a number is out of the range of a double (every number must be "
-                              "finite): " + e.what());
+                     source +
+                         ": a number is out of the range of a double (every number must be "
+                         "finite): " +
+                         e.what());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(ExitCode::kMalformedFile, source + ": not JSON: " + e.what());
   }

@@ -24,6 +24,10 @@ constexpr double kMaxCoordinateM = 100.0;   ///< |x|, |y|, |z| of every position
 constexpr double kMaxSizeM = 10.0;          ///< sizes, radii, lengths: in (0, 10] m
 constexpr int kMaxCameraPixels = 8192;      ///< camera width and height
 
+/// Why `name` is not a valid object name (longer than kMaxNameBytes, or with a control
+/// character), or "" when it is. The documents with names (scene, objects/1, state/1) share it.
+std::string nameProblem(const std::string& name);
+
 /// Reads and validates a scene file; mesh paths are resolved relative to the file's folder.
 /// \throws InputError kFileNotFound, kMalformedFile (not JSON), kInvalidContent (schema).
 Scene readScene(const std::string& path);
