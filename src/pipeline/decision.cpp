@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/reactive.hpp"
 #include "tableclear/reach/reachability.hpp"
 
@@ -110,6 +111,35 @@ void dropBlockersOfInfeasiblePushes(symbolic::State& state) {
               facts.end());
 }
 
+/// The injected IK timeout (LoopOptions::ik_timeout_probability) in front of the planner's
+/// reachability oracle: a query that draws the fault is answered "not reachable" without
+/// asking IK, so the planner backtracks as it would on a real timeout. Draw k of a rung try
+/// is index stream + k: the same seed gives the same timeouts.
+class FaultyOracle : public symbolic::ReachabilityOracle {
+ public:
+  FaultyOracle(symbolic::ReachabilityOracle& inner, double p, std::uint32_t seed,
+               std::uint64_t stream)
+      : inner_(inner), p_(p), seed_(seed), stream_(stream) {}
+  bool reachable(const symbolic::State& state, const symbolic::Action& action,
+                 std::string* why) override {
+    if (faultFires(seed_, kFaultIkTimeout, stream_ + queries_++, p_)) {
+      ++timeouts_;
+      if (why) *why = std::string(kFaultIkTimeout) + ": IK timed out (injected fault)";
+      return false;
+    }
+    return inner_.reachable(state, action, why);
+  }
+  int timeouts() const { return timeouts_; }
+
+ private:
+  symbolic::ReachabilityOracle& inner_;
+  double p_;
+  std::uint32_t seed_;
+  std::uint64_t stream_;
+  std::uint64_t queries_ = 0;
+  int timeouts_ = 0;
+};
+
 /// The state and plan at one rung of the ladder.
 struct RungTry {
   geometry::StateResult state;
@@ -120,6 +150,7 @@ struct RungTry {
   double state_ms = 0.0;
   double planning_ms = 0.0;
   double ik_ms = 0.0;
+  int ik_timeouts = 0;  ///< injected (LoopOptions::ik_timeout_probability)
 };
 
 geometry::StateOptions rungStateOptions(const geometry::StateOptions& base_state,
@@ -142,7 +173,7 @@ reach::ReachOptions rungReachOptions(const LoopOptions& options, std::size_t run
 RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
                 const kinematics::RobotModel& robot, const LoopOptions& options,
                 const geometry::StateOptions& base_state, std::size_t rung,
-                const std::vector<BarredPush>& barred) {
+                const std::vector<BarredPush>& barred, int try_index) {
   RungTry t;
   const geometry::StateOptions state_options = rungStateOptions(base_state, options, rung);
   auto t0 = Clock::now();
@@ -156,15 +187,22 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
 
   reach::ArmOracle oracle(robot, t.state, view.table, rungReachOptions(options, rung), view.objects,
                           view.arm_q);
+  const std::uint64_t stream = (static_cast<std::uint64_t>(memory.iteration) << 32) +
+                               (static_cast<std::uint64_t>(try_index) << 20);
+  FaultyOracle faulty(oracle, options.ik_timeout_probability, options.fault_seed, stream);
+  symbolic::ReachabilityOracle& asked =
+      options.ik_timeout_probability > 0 ? static_cast<symbolic::ReachabilityOracle&>(faulty)
+                                         : oracle;
   t0 = Clock::now();
   if (options.strategy == Strategy::kReactive) {
     ReactiveOptions reactive;
     reactive.seed = options.seed * 2654435761u + static_cast<std::uint32_t>(memory.iteration);
     reactive.max_backtracks = options.planning.max_backtracks;
-    t.planned = reactiveDecision(t.state.state, oracle, reactive);
+    t.planned = reactiveDecision(t.state.state, asked, reactive);
   } else {
-    t.planned = symbolic::planWithBacktracking(t.state.state, oracle, options.planning);
+    t.planned = symbolic::planWithBacktracking(t.state.state, asked, options.planning);
   }
+  t.ik_timeouts = faulty.timeouts();
   const double total_ms = msSince(t0);
   t.ik_ms = oracle.ikTimeMs();
   t.planning_ms = total_ms - oracle.ikTimeMs();
@@ -338,6 +376,7 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
   // pushes are barred in turn).
   bool has_action = false;
   bool timed_out = false;
+  int tries = 0;
   for (int pass = 0; pass < 2 && !has_action && !timed_out; ++pass) {
     if (pass == 1) {
       if (barred.empty()) break;
@@ -345,7 +384,8 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
       d.barred_pushes_released = true;
     }
     for (std::size_t rung = memory.first_rung; rung < options.ladder.size(); ++rung) {
-      RungTry t = tryRung(view, memory, robot, options, base_state, rung, barred);
+      RungTry t = tryRung(view, memory, robot, options, base_state, rung, barred, tries++);
+      d.ik_timeouts += t.ik_timeouts;
       if (d.barred_pushes.empty()) d.barred_pushes = std::move(t.barred_texts);
       d.state_ms += t.state_ms;
       d.planning_ms += t.planning_ms;

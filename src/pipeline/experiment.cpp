@@ -130,11 +130,15 @@ void requireArmReachesTable(const kinematics::RobotModel& robot, const Scene& sc
 
 std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scene,
                                              const DepthNoiseOptions& noise,
-                                             std::shared_ptr<const kinematics::RobotModel> arm) {
-  if (kind == PhysicsKind::kKinematic) return std::make_unique<KinematicEnvironment>(scene, noise);
+                                             std::shared_ptr<const kinematics::RobotModel> arm,
+                                             const FaultOptions& faults) {
+  if (kind == PhysicsKind::kKinematic) {
+    return std::make_unique<KinematicEnvironment>(
+        scene, noise, geometry::StateOptions{}.pushing_offset_m, faults);
+  }
   sim::SimOptions options;
   options.arm.robot = std::move(arm);
-  return std::make_unique<SimEnvironment>(scene, options, noise);
+  return std::make_unique<SimEnvironment>(scene, options, noise, faults);
 }
 
 LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene) {
@@ -246,6 +250,7 @@ std::vector<ExperimentScene> designedScenes(const std::vector<Arrangement>& arra
 }
 
 void ExperimentOptions::validate() const {
+  faults.validate();
   if (strategies.empty()) throw std::invalid_argument("ExperimentOptions::strategies is empty");
   for (std::size_t i = 0; i < strategies.size(); ++i) {
     if (std::find(strategies.begin(), strategies.begin() + static_cast<std::ptrdiff_t>(i),
@@ -284,10 +289,13 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   DepthNoiseOptions noise;
   noise.enabled = options.noise;
   noise.seed = options.seed;
+  FaultOptions faults = options.faults;
+  faults.seed = runFaultSeed(options.faults.seed, es.id + "__" + strategyName(strategy));
   std::unique_ptr<Environment> env = makeEnvironment(
       options.physics, scene, noise,
       options.arm == ArmKind::kWam ? std::make_shared<const kinematics::RobotModel>(robot)
-                                   : nullptr);
+                                   : nullptr,
+      faults);
 
   RunSettings settings;
   settings.strategy = strategy;
@@ -299,11 +307,15 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   settings.prediction = options.prediction && options.physics == PhysicsKind::kMujoco;
   settings.rollouts = options.rollouts;
   LoopOptions loop_options = loopOptionsFor(settings, scene);
+  applyLoopFaults(loop_options, faults);
   std::string trace;
   loop_options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };
   const RunResult run = runLoop(*env, robot, loop_options);
   ExperimentRow row = rowOf(scene, strategy, run);
   row.group = es.group;
+  row.faults = faultSpec(options.faults);
+  for (const auto& [name, count] : run.faults)
+    row.faults_fired += (row.faults_fired.empty() ? "" : " ") + name + ":" + std::to_string(count);
 
   if (!options.runs_dir.empty()) {
     RunInfo info;

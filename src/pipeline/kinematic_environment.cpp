@@ -42,15 +42,27 @@ int matchObject(const Scene& scene, const ObjectModel& target) {
 }  // namespace
 
 KinematicEnvironment::KinematicEnvironment(Scene scene, DepthNoiseOptions noise,
-                                           double pushing_offset_m)
-    : scene_(std::move(scene)), noise_(noise), pushing_offset_m_(pushing_offset_m) {
+                                           double pushing_offset_m, FaultOptions faults)
+    : scene_(std::move(scene)),
+      noise_(faultyNoise(noise, faults)),
+      pushing_offset_m_(pushing_offset_m),
+      faults_(faults) {
   noise_.validate();
+  faults_.validate();
 }
 
 DepthFrame KinematicEnvironment::observe() {
   DepthNoiseOptions noise = noise_;
-  noise.seed = noise_.seed + observations_++;
-  return renderDepth(scene_, noise);
+  const std::uint32_t k = observations_++;
+  noise.seed = noise_.seed + k;
+  DepthFrame frame = renderDepth(scene_, noise);
+  frame.camera_to_scene = faultyCameraPose(frame.camera_to_scene, faults_);
+  last_observation_fault_.clear();
+  if (faultFires(faults_.seed, kFaultDroppedFrame, k, faults_.drop_probability)) {
+    dropFrame(frame);
+    last_observation_fault_ = kFaultDroppedFrame;
+  }
+  return frame;
 }
 
 ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
@@ -66,6 +78,11 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
   }
   const std::string name = scene_.objects[static_cast<std::size_t>(index)].name;
   if (action.kind == symbolic::Action::Kind::kGrasp) {
+    if (faultFires(faults_.seed, kFaultGraspSlip, grasps_++, faults_.slip_probability)) {
+      report.fault = kFaultGraspSlip;
+      report.message = "fault grasp_slip: the fingers closed above " + name + " and lifted nothing";
+      return report;
+    }
     scene_.objects.erase(scene_.objects.begin() + index);
     removed_.push_back(name);
     report.removed.push_back(name);
@@ -78,11 +95,13 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
     return std::find_if(waypoints.begin(), waypoints.end(),
                         [&](const geometry::Waypoint& w) { return w.name == n; });
   };
+  const bool stall =
+      faultFires(faults_.seed, kFaultPushStall, pushes_++, faults_.stall_probability);
   const auto from = find("pushing");
-  const auto to = find("final");
+  const auto to = find(stall ? "midway" : "final");
   if (from == waypoints.end() || to == waypoints.end()) {
     report.completed = false;
-    report.message = "push waypoints lack 'pushing' or 'final'";
+    report.message = "push waypoints lack 'pushing', 'midway' or 'final'";
     return report;
   }
   Eigen::Vector3d travel = to->pose.translation() - from->pose.translation();
@@ -118,6 +137,11 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
     scene_.objects.erase(scene_.objects.begin() + static_cast<std::ptrdiff_t>(i));
   }
   report.message = "pushed " + name + " by " + std::to_string(shift.norm()) + " m";
+  if (stall) {
+    report.fault = kFaultPushStall;
+    report.completed = false;
+    report.message = "fault push_stall: the gripper stopped at midway; " + report.message;
+  }
   return report;
 }
 

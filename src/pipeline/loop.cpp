@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/perception/cloud.hpp"
 
 namespace tableclear::pipeline {
@@ -58,6 +59,35 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
   out.table = std::move(r.table);
   out.objects = std::move(r.objects);
   return out;
+}
+
+/// An observation perception found a table in, or the last of the tries.
+struct Observation {
+  DepthFrame frame;
+  PerceivedView seen;
+  double observe_ms = 0.0;
+  double perception_ms = 0.0;
+  int retries = 0;                  ///< observations perception failed on before `frame`
+  std::vector<std::string> faults;  ///< injected into the observations (dropped frames)
+};
+
+/// Observe → perceive; when perception finds no table (a dropped or empty frame, a glitch),
+/// observe again, up to LoopOptions::perception_retries times, before stop rule 4 may stop.
+Observation observeUntilPerceived(Environment& env, const LoopOptions& options) {
+  Observation obs;
+  for (;;) {
+    auto t0 = Clock::now();
+    obs.frame = env.observe();
+    obs.observe_ms += msSince(t0);
+    if (std::string f = env.lastObservationFault(); !f.empty()) obs.faults.push_back(std::move(f));
+    t0 = Clock::now();
+    obs.seen = perceiveObservation(env, options, obs.frame);
+    obs.perception_ms += msSince(t0);
+    if (obs.seen.status == perception::PerceptionStatus::kOk ||
+        obs.retries >= options.perception_retries)
+      return obs;
+    ++obs.retries;
+  }
 }
 
 /// How many perceived objects are wider than the gripper opens, both ways: they may be several
@@ -212,6 +242,11 @@ void LoopOptions::validate() const {
     throw std::invalid_argument(
         "LoopOptions::push_workspace_min_radius_m must be >= 0 and below push_workspace_radius_m");
   }
+  if (perception_retries < 0)
+    throw std::invalid_argument("LoopOptions::perception_retries must be >= 0");
+  if (!(ik_timeout_probability >= 0 && ik_timeout_probability <= 1))
+    throw std::invalid_argument("LoopOptions::ik_timeout_probability must be in [0, 1], got " +
+                                std::to_string(ik_timeout_probability));
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
   if (no_progress_limit < 1)
     throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
@@ -286,14 +321,15 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   if (terminate && terminate()) return stopWith(StopReason::kCancelled, run_.final_perception);
   ++memory_.iteration;
 
-  // --- observe, perceive
+  // --- observe, perceive (looking again after a frame without a table), look again
+  Observation obs = observeUntilPerceived(env_, options_);
+  PerceivedView& seen = obs.seen;
+  std::vector<std::string>& faults = obs.faults;
   auto t0 = Clock::now();
-  const DepthFrame frame = env_.observe();
-  const double observe_ms = msSince(t0);
-  t0 = Clock::now();
-  PerceivedView seen = perceiveObservation(env_, options_, frame);
-  const LookAgain look = lookAgain(env_, options_, frame, &seen);
-  const double perception_ms = msSince(t0);
+  const LookAgain look = lookAgain(env_, options_, obs.frame, &seen);
+  const double observe_ms = obs.observe_ms;
+  const double perception_ms = obs.perception_ms + msSince(t0);
+  for (const std::string& f : faults) ++run_.faults[f];
 
   // --- stop rule, part 1
   const std::optional<Scene> truth = env_.groundTruth();
@@ -305,6 +341,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
 
   // --- state, plan and reach: the decision
   Decision decision = decide(seen, memory_, robot_, options_);
+  const int decision_ik_timeouts = decision.ik_timeouts;
   const std::string message = seen.message;
   const std::optional<symbolic::Action> action = decision.action;
   reach::ActionReach plan = decision.motion;
@@ -321,6 +358,10 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   rec.times.observe_ms = observe_ms;
   rec.times.perception_ms = perception_ms;
   rec.look_again = look;
+  rec.perception_retries = obs.retries;
+  for (int i = 0; i < decision_ik_timeouts; ++i) faults.emplace_back(kFaultIkTimeout);
+  if (decision_ik_timeouts > 0) run_.faults[kFaultIkTimeout] += decision_ik_timeouts;
+  rec.faults = faults;
   run_.looks_again += look.taken ? 1 : 0;
   run_.pushes_predicted += static_cast<int>(rec.lookahead.predictions.size());
   run_.rollouts += rec.lookahead.rollouts;
@@ -341,6 +382,10 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   // --- execute the first action
   t0 = Clock::now();
   rec.outcome = env_.execute(*action, target_model, rec.waypoints, plan);
+  if (!rec.outcome.fault.empty()) {
+    rec.faults.push_back(rec.outcome.fault);
+    ++run_.faults[rec.outcome.fault];
+  }
   rec.times.execution_ms = msSince(t0);
   rec.times.execution_sim_s = rec.outcome.sim_s;
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -120,13 +122,89 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
   return script;
 }
 
+/// A stalled push of the floating gripper: "final" moved back to "midway", and "post-push"
+/// with it (the gripper lifts off where it stopped).
+std::vector<geometry::Waypoint> stalledPush(std::vector<geometry::Waypoint> w) {
+  if (w.size() != 5) return w;
+  const Eigen::Vector3d back = w[2].pose.translation() - w[3].pose.translation();
+  w[3].pose = w[2].pose;
+  w[4].pose.translation() += back;
+  return w;
+}
+
+/// A stalled push of the arm: the contact segment (pre-push → pushing → midway → final →
+/// post-push, one joint path) cut where the TCP is nearest "midway", then every motion so far
+/// retraced backwards to where the arm started — continuous, and collision-free as the planned
+/// motion is.
+std::vector<reach::MotionSegment> stalledArmPush(const kinematics::RobotModel& robot,
+                                                 const std::vector<reach::MotionSegment>& segments,
+                                                 const Eigen::Vector3d& midway) {
+  const auto contact =
+      std::find_if(segments.begin(), segments.end(), [](const reach::MotionSegment& s) {
+        return s.kind == reach::MotionSegment::Kind::kContact && s.path.size() >= 2;
+      });
+  if (contact == segments.end()) return segments;
+  kinematics::IkWorkspace workspace(robot);
+  std::size_t cut = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < contact->path.size(); ++i) {
+    const double d =
+        (kinematics::forwardKinematics(robot, contact->path[i], workspace).translation() - midway)
+            .norm();
+    if (d < best) best = d, cut = i;
+  }
+  cut = std::max<std::size_t>(cut, 1);
+  std::vector<reach::MotionSegment> out(segments.begin(), contact);
+  reach::MotionSegment forward = *contact;
+  forward.path.resize(cut + 1);
+  forward.to = "midway (stalled)";
+  reach::MotionSegment back = forward;
+  std::reverse(back.path.begin(), back.path.end());
+  back.from = forward.to;
+  back.to = contact->from;
+  out.push_back(forward);
+  out.push_back(back);
+  for (auto it = std::make_reverse_iterator(contact); it != segments.rend(); ++it) {
+    if (it->kind != reach::MotionSegment::Kind::kFree &&
+        it->kind != reach::MotionSegment::Kind::kContact)
+      continue;
+    reach::MotionSegment r = *it;
+    std::reverse(r.path.begin(), r.path.end());
+    std::swap(r.from, r.to);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+/// A slipping grasp of the arm: the fingers open after the lift (the first trajectory after
+/// the fingers closed, and its dwell), so the object falls back onto the table.
+void slipAfterLift(std::vector<sim::ArmMotion>& script, double finger_time_s) {
+  const auto close = std::find_if(script.begin(), script.end(), [](const sim::ArmMotion& m) {
+    return m.kind == sim::ArmMotion::Kind::kCloseFingers && m.seconds > 0;
+  });
+  if (close == script.end()) return;
+  auto lift = std::find_if(close, script.end(), [](const sim::ArmMotion& m) {
+    return m.kind == sim::ArmMotion::Kind::kTrajectory;
+  });
+  if (lift == script.end()) return;
+  ++lift;
+  if (lift != script.end() && lift->kind == sim::ArmMotion::Kind::kHold) ++lift;
+  sim::ArmMotion open;
+  open.kind = sim::ArmMotion::Kind::kOpenFingers;
+  open.label = "fault grasp_slip: open after the lift";
+  open.seconds = finger_time_s;
+  script.insert(lift, std::move(open));
+}
+
 }  // namespace
 
 SimEnvironment::SimEnvironment(const Scene& scene, const sim::SimOptions& options,
-                               DepthNoiseOptions noise)
-    : world_(scene, withNoise(options, noise)),
+                               DepthNoiseOptions noise, FaultOptions faults)
+    : world_(scene, withNoise(options, faultyNoise(noise, faults))),
       second_camera_(turnedCamera(scene.camera, 0.5 * EIGEN_PI)),
-      noise_(noise) {
+      noise_(faultyNoise(noise, faults)),
+      faults_(faults) {
+  faults_.validate();
   for (const auto& o : world_.objects()) placements_.push_back(o.placement);
 }
 
@@ -165,6 +243,12 @@ DepthFrame SimEnvironment::observe() {
   world_.render(&frame, &rgb);
   frame.rgb = std::move(rgb.rgb);
   if (reported_camera_pose_) frame.camera_to_scene = *reported_camera_pose_;
+  frame.camera_to_scene = faultyCameraPose(frame.camera_to_scene, faults_);
+  last_observation_fault_.clear();
+  if (faultFires(faults_.seed, kFaultDroppedFrame, observations_++, faults_.drop_probability)) {
+    dropFrame(frame);
+    last_observation_fault_ = kFaultDroppedFrame;
+  }
   return frame;
 }
 
@@ -172,6 +256,10 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
                                         const std::vector<geometry::Waypoint>& waypoints,
                                         const reach::ActionReach& plan) {
   const bool grasp = action.kind == symbolic::Action::Kind::kGrasp;
+  const bool slip =
+      grasp && faultFires(faults_.seed, kFaultGraspSlip, grasps_++, faults_.slip_probability);
+  const bool stall = !grasp && waypoints.size() == 5 &&
+                     faultFires(faults_.seed, kFaultPushStall, pushes_++, faults_.stall_probability);
   sim::ActionOutcome outcome;
   action_snapshot_.reset();
   if (world_.hasArm()) {
@@ -185,10 +273,20 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
     const Eigen::Vector3d aim = grasp && waypoints.size() >= 2
                                     ? Eigen::Vector3d(waypoints[1].pose.translation())
                                     : target.centroid;
-    outcome = world_.executeArm(
-        armScript(*world_.options().arm.robot, plan.segments, world_.options()), grasp, aim);
+    const kinematics::RobotModel& robot = *world_.options().arm.robot;
+    std::vector<sim::ArmMotion> script = armScript(
+        robot,
+        stall ? stalledArmPush(robot, plan.segments, waypoints[2].pose.translation())
+              : plan.segments,
+        world_.options());
+    if (slip) slipAfterLift(script, world_.options().finger_time_s);
+    outcome = world_.executeArm(script, grasp, aim);
+  } else if (grasp) {
+    std::vector<geometry::Waypoint> w = waypoints;
+    if (slip && w.size() == 3) w[1] = w[0];  // the fingers close at the approach: above it
+    outcome = world_.grasp(w);
   } else {
-    outcome = grasp ? world_.grasp(waypoints) : world_.push(waypoints);
+    outcome = world_.push(stall ? stalledPush(waypoints) : waypoints);
   }
   ExecutionReport report;
   if (!outcome.snapshots.empty()) action_snapshot_ = std::move(outcome.snapshots.front());
@@ -246,6 +344,14 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
       report.on_table_after.push_back(
           {outcome.objects[i].name, after.translation(), std::acos(cos_tilt) * 180.0 / M_PI});
     }
+  }
+  if (slip || stall) {
+    report.fault = slip ? kFaultGraspSlip : kFaultPushStall;
+    report.message = "fault " + report.fault + ": " +
+                     (slip ? (world_.hasArm() ? "the fingers opened after the lift; "
+                                              : "the fingers closed above the object; ")
+                           : "the gripper stopped at midway and backed off; ") +
+                     report.message;
   }
   report.sim_s = outcome.sim_seconds;
   report.wall_ms = outcome.wall_seconds * 1000.0;

@@ -205,6 +205,9 @@ std::string traceLine(const IterationRecord& r) {
                           {"why", b.reason}});
   j["backtracks"] = backtracks;
   j["dropped_from_goal"] = names(r.dropped_from_goal);
+  // Injected faults (faults.hpp) only when some fired: fault-free traces are unchanged.
+  if (!r.faults.empty()) j["faults"] = names(r.faults);
+  if (r.perception_retries > 0) j["perception_retries"] = r.perception_retries;
   if (r.look_again.taken) {
     j["look_again"] = {{"objects_before", r.look_again.objects_before},
                        {"ambiguous_before", r.look_again.ambiguous_before},
@@ -246,6 +249,7 @@ std::string traceLine(const IterationRecord& r) {
                     {"fell_off_table", names(r.outcome.fell_off_table)},
                     {"sim_s", r.outcome.sim_s},
                     {"message", r.outcome.message}};
+    if (!r.outcome.fault.empty()) j["outcome"]["fault"] = r.outcome.fault;
     if (r.outcome.arm.used) {
       j["outcome"]["arm"] = {{"motion_s", r.outcome.arm.motion_s},
                              {"max_joint_error_rad", r.outcome.arm.max_joint_error_rad},
@@ -295,6 +299,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["success"] = run.success;
   j["stop"] = stopReasonName(run.stop);
   j["final_perception"] = run.final_perception;
+  if (!run.faults.empty()) j["faults_fired"] = run.faults;
   j["objects_total"] = info.objects_total;
   j["objects_removed"] = run.removed.size();
   j["actions"] = run.actions;

@@ -106,6 +106,9 @@ struct Decision {
   /// have replaced the plan's first action (then `planned.result.plan` starts with its choice,
   /// followed by the symbolic plan from there).
   Lookahead lookahead;
+  /// Reachability queries answered "IK timed out" by the injected fault
+  /// (LoopOptions::ik_timeout_probability), all rungs tried.
+  int ik_timeouts = 0;
 };
 
 /// Stop rule, part 1 (loop.hpp), before planning: cleared, the iteration limit, no progress,

@@ -50,6 +50,9 @@ struct ExecutionReport {
   double sim_s = 0.0;    ///< simulated time the action took
   double wall_ms = 0.0;  ///< wall time of simulating it
   std::string message;
+  /// The fault injected into this action (FaultOptions, faults.hpp): "grasp_slip",
+  /// "push_stall", or empty when none was. `message` then starts with "fault <name>: ".
+  std::string fault;
   /// True when the world changed: something moved or was removed.
   bool progress() const { return !moved.empty() || !removed.empty() || !fell_off_table.empty(); }
 };
@@ -60,6 +63,9 @@ class Environment {
   virtual ~Environment() = default;
   /// A depth image of the table now (camera_to_scene set), the arm out of view.
   virtual DepthFrame observe() = 0;
+  /// The fault injected into the last observe() (FaultOptions, faults.hpp): "dropped_frame",
+  /// or empty (the default: environments without fault injection).
+  virtual std::string lastObservationFault() const { return {}; }
   /// A second view of the table now, from another viewpoint (a second fixed camera, or one on
   /// the wrist), for what the first view cannot separate: the loop's auxiliary "look again"
   /// (loop.hpp), fused with observe()'s frame before segmenting. nullopt (the default): the

@@ -24,6 +24,7 @@
 #include "tableclear/core/scene.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/pipeline/environment.hpp"
+#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"
 
 namespace tableclear::pipeline {
@@ -63,10 +64,11 @@ void requireArmReachesTable(const kinematics::RobotModel& robot, const Scene& sc
 
 /// The environment of `kind` on `scene`, its camera noised by `noise` (its seed included),
 /// with the arm `arm` simulated (MuJoCo only: the kinematic environment moves objects by
-/// decree); null: the floating gripper.
+/// decree); null: the floating gripper; `faults` the environment's injected faults (faults.hpp;
+/// the IK timeout is the loop's: applyLoopFaults).
 std::unique_ptr<Environment> makeEnvironment(
     PhysicsKind kind, const Scene& scene, const DepthNoiseOptions& noise,
-    std::shared_ptr<const kinematics::RobotModel> arm = nullptr);
+    std::shared_ptr<const kinematics::RobotModel> arm = nullptr, const FaultOptions& faults = {});
 
 /// The handful of settings that tell one run from another; everything else is LoopOptions'
 /// defaults.
@@ -152,6 +154,9 @@ struct ExperimentRow {
   int removed = 0;                ///< objects that ended in the bin
   std::string stop;               ///< the loop's stop reason, or "error: …"
   std::string group;              ///< ExperimentScene::group
+  std::string faults = "none";    ///< the injected faults' spec (faultSpec), "none" without
+  /// How often each fired, "dropped_frame:2 grasp_slip:1" (RunResult::faults); empty: none did.
+  std::string faults_fired;
 };
 
 struct ExperimentOptions {
@@ -172,6 +177,9 @@ struct ExperimentOptions {
   /// other option is the whole bench's, so a cell's row is the one the unsharded run gives.
   int shard_index = 1;  ///< K, 1 ≤ K ≤ shard_count
   int shard_count = 1;  ///< N ≥ 1
+  /// Injected faults (faults.hpp; off by default). Each run's fault seed is runFaultSeed(
+  /// faults.seed, "<scene id>__<strategy>"): runs differ, and a run repeats in any shard.
+  FaultOptions faults;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };

@@ -15,6 +15,7 @@
 
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/scene.hpp"
+#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"
 
 namespace tableclear::pipeline {
@@ -24,11 +25,17 @@ class KinematicEnvironment : public Environment {
   /// \param[in] noise the camera's noise; its seed is advanced by one per observation
   /// \param[in] pushing_offset_m the gap between gripper and object at the pushing pose: a push
   ///   moves the object by the gripper's travel from "pushing" to "final" minus this gap
+  /// \param[in] faults injected faults (faults.hpp; all off by default): camera pose, depth
+  ///   noise, dropped frames; a slipping grasp leaves the object where it is, a stalled push
+  ///   ends at "midway" (the object moves by the travel from "pushing" to "midway" less the gap)
+  /// \throws std::invalid_argument for invalid noise or faults
   explicit KinematicEnvironment(
       Scene scene, DepthNoiseOptions noise = {},
-      double pushing_offset_m = geometry::StateOptions{}.pushing_offset_m);
+      double pushing_offset_m = geometry::StateOptions{}.pushing_offset_m,
+      FaultOptions faults = {});
 
   DepthFrame observe() override;
+  std::string lastObservationFault() const override { return last_observation_fault_; }
   std::optional<Scene> groundTruth() const override { return scene_; }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
@@ -43,6 +50,10 @@ class KinematicEnvironment : public Environment {
   double pushing_offset_m_;
   std::uint32_t observations_ = 0;
   std::vector<std::string> removed_;
+  FaultOptions faults_;
+  std::uint64_t grasps_ = 0;  ///< grasps executed (the slip fault's draws)
+  std::uint64_t pushes_ = 0;  ///< pushes executed (the stall fault's draws)
+  std::string last_observation_fault_;
 };
 
 }  // namespace tableclear::pipeline

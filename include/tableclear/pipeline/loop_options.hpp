@@ -149,6 +149,15 @@ struct LoopOptions {
   /// action on them (issue 18; pipeline/push_prediction.hpp). The planner strategy only; its
   /// seed is combined with `seed` and the iteration.
   PredictionOptions prediction;
+  /// Stop rule 4 (`perception_failed`) waits for this many more observations: when
+  /// perception finds no table (a dropped or empty frame, a glitch), the loop observes again,
+  /// up to this many times in the iteration, and stops only if every one fails. 0: stop at once.
+  int perception_retries = 3;
+  /// Injected fault (faults.hpp, FaultOptions::ik_timeout_probability): each reachability query
+  /// of the planner answers "not reachable: IK timed out" with this probability, seeded by
+  /// fault_seed, the iteration, the rung and the query's number. 0 (the default): off.
+  double ik_timeout_probability = 0.0;
+  std::uint32_t fault_seed = 1;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
   /// Throws std::invalid_argument naming the bad field.

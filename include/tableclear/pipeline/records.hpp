@@ -3,6 +3,7 @@
 /// What the loop writes down: per-stage times, one record per iteration (a line of
 /// trace.jsonl) and the run's result.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -96,6 +97,13 @@ struct IterationRecord {
   std::vector<reach::MotionSegment> segments;
   MotionStats motion;  ///< path planning of every action checked in this iteration
   ExecutionReport outcome;
+  /// Observations that perception failed on (no table) before the one planned on
+  /// (LoopOptions::perception_retries): the loop looked again.
+  int perception_retries = 0;
+  /// The faults injected during this iteration, in order (faults.hpp: "dropped_frame" per
+  /// dropped observation, "ik_timeout" per timed-out reachability query, and the action's own
+  /// "grasp_slip" / "push_stall"). Empty without fault injection.
+  std::vector<std::string> faults;
   StageTimes times;
 };
 
@@ -132,6 +140,9 @@ struct RunResult {
   int unplanned_arm_contacts = 0;  ///< ExecutionReport::Arm::contacts, all actions
   double arm_motion_s = 0.0;       ///< ExecutionReport::Arm::motion_s, all actions
   bool arm = false;                ///< some action was executed by an arm
+  /// How often each injected fault fired (faults.hpp names), all iterations, including the
+  /// dropped frames of an iteration that stopped.
+  std::map<std::string, int> faults;
 };
 
 }  // namespace tableclear::pipeline

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/sim/world.hpp"
 
@@ -23,12 +24,18 @@ class SimEnvironment : public Environment {
  public:
   /// \param[in] noise camera noise (replaces options.camera.noise); the k-th observation uses
   ///   seed + k
-  /// \throws as sim::World's constructor
-  SimEnvironment(const Scene& scene, const sim::SimOptions& options, DepthNoiseOptions noise);
+  /// \param[in] faults injected faults (faults.hpp; all off by default): the camera pose
+  ///   reported, the depth noise's σ, dropped frames, slipping grasps, stalled pushes (the IK
+  ///   timeout is the loop's: LoopOptions::ik_timeout_probability)
+  /// \throws as sim::World's constructor; std::invalid_argument for invalid faults
+  SimEnvironment(const Scene& scene, const sim::SimOptions& options, DepthNoiseOptions noise,
+                 FaultOptions faults = {});
 
   /// The scene camera's frame; its camera_to_scene is the camera's true pose, or the one set by
-  /// setReportedCameraPose.
+  /// setReportedCameraPose (either moved by the camera fault, FaultOptions::camera_offset_m).
+  /// A dropped frame (FaultOptions::drop_probability) has no valid depth.
   DepthFrame observe() override;
+  std::string lastObservationFault() const override { return last_observation_fault_; }
   /// What observe() tells perception the camera's pose is: an estimate (a hand-eye
   /// calibration, `run --camera-pose-file`) instead of the simulator's truth, as a real camera
   /// is known only by its calibration. The image is still rendered from the true pose, so a
@@ -70,6 +77,11 @@ class SimEnvironment : public Environment {
   DepthNoiseOptions noise_;
   std::uint32_t second_views_ = 0;  ///< second-camera frames so far (their noise seeds)
   std::optional<Pose> reported_camera_pose_;
+  FaultOptions faults_;
+  std::uint64_t observations_ = 0;  ///< observe() calls (the drop fault's draws)
+  std::uint64_t grasps_ = 0;        ///< grasps executed (the slip fault's draws)
+  std::uint64_t pushes_ = 0;        ///< pushes and singulations executed (the stall fault's)
+  std::string last_observation_fault_;
 };
 
 /// The scene camera turned `angle_rad` about the vertical through its look_at point.
