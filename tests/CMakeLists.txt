@@ -58,6 +58,17 @@ tableclear_test(test_pipeline
   SOURCES pipeline/test_loop.cpp pipeline/test_decision.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
     pipeline/test_run_arm.cpp pipeline/test_singulation.cpp pipeline/test_push_prediction.cpp
   LIBS tableclear_pipeline)
+# Injected faults (issue 20): their own executable, so that it builds and runs apart.
+tableclear_test(test_faults
+  SOURCES pipeline/test_faults.cpp
+  LIBS tableclear_pipeline)
+# The soak (issue 20, tests/soak/soak.cpp): consecutive runs in one process with faults, the
+# resident memory sampled. ctest runs a short one; the full one is
+# `build/tests/tableclear_soak --runs 500 --every 50` (docs/loop.md#faults).
+add_executable(tableclear_soak soak/soak.cpp)
+target_link_libraries(tableclear_soak PRIVATE tableclear_pipeline tableclear_warnings)
+add_test(NAME soak_short COMMAND tableclear_soak --runs 30 --every 10 --seed 1)
+set_tests_properties(soak_short PROPERTIES TIMEOUT 900 LABELS slow)
 tableclear_test(test_perception
   SOURCES perception/test_perception.cpp perception/test_perceive_cli.cpp
   LIBS tableclear_perception_evaluation tableclear_perception tableclear_geometry tableclear_core

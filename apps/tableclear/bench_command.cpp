@@ -58,6 +58,8 @@ struct BenchArgs {
   int rollouts = pipeline::PredictionOptions{}.rollouts;
   bool no_noise = false;
   bool quiet = false;
+  std::string faults = "none";  ///< injected faults (pipeline/faults.hpp)
+  std::uint32_t fault_seed = 1;
   std::string shard;         ///< "K/N"
   bool shard_given = false;  ///< false: the whole grid
 };
@@ -190,6 +192,7 @@ std::string commandLine(const BenchArgs& a, int jobs) {
   if (a.prediction != "on") c += " --prediction " + a.prediction;
   if (a.rollouts != pipeline::PredictionOptions{}.rollouts)
     c += fmt::format(" --rollouts {}", a.rollouts);
+  if (a.faults != "none") c += fmt::format(" --faults '{}' --fault-seed {}", a.faults, a.fault_seed);
   return c;
 }
 
@@ -204,7 +207,8 @@ std::map<std::string, std::string> benchFingerprint(
     ids += (ids.empty() ? "" : ",") + s.id;
     all += sceneToJson(s.scene);
   }
-  return {{"scenes", a.scenes_dir},
+  std::map<std::string, std::string> fingerprint{
+          {"scenes", a.scenes_dir},
           {"random", std::to_string(a.random)},
           {"objects", a.random > 0 ? a.objects : ""},
           {"stack_fraction", fmt::format("{}", a.stack_fraction)},
@@ -222,6 +226,11 @@ std::map<std::string, std::string> benchFingerprint(
           {"noise", a.no_noise ? "off" : "on"},
           {"scene_ids", ids},
           {"scene_digest", fmt::format("{:016x}", std::hash<std::string>{}(all))}};
+  if (a.faults != "none") {  // absent without faults: older manifests still match
+    fingerprint["faults"] = a.faults;
+    fingerprint["fault_seed"] = std::to_string(a.fault_seed);
+  }
+  return fingerprint;
 }
 
 int runBench(const BenchArgs& args) {
@@ -240,6 +249,7 @@ int runBench(const BenchArgs& args) {
   options.prediction = args.prediction == "on";
   options.rollouts = args.rollouts;
   options.noise = !args.no_noise;
+  options.faults = faultsFromArgs(args.faults, args.fault_seed);
   options.jobs = args.jobs > 0 ? args.jobs
                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   if (args.shard_given) std::tie(options.shard_index, options.shard_count) = parseShard(args.shard);
@@ -409,6 +419,10 @@ Command addBenchCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
+  cmd->add_option("--faults", args->faults, kFaultsHelp)->capture_default_str();
+  cmd->add_option("--fault-seed", args->fault_seed,
+                  "seeds the injected faults (each run's from it and the run's name)")
+      ->capture_default_str();
   CLI::Option* shard = cmd->add_option(
       "--shard", args->shard,
       "K/N: run only shard K of N of the scene x strategy grid (cells i with i mod N "

@@ -49,6 +49,8 @@ struct RunArgs {
   bool quiet = false;
   RobotArgs robot;
   std::string camera_pose_file;  // perception is told this camera pose (a calibration's)
+  std::string faults = "none";   // injected faults (pipeline/faults.hpp)
+  unsigned fault_seed = 1;
 };
 
 int exitCodeOf(const pipeline::RunResult& run) {
@@ -86,6 +88,11 @@ int runRun(const RunArgs& args) {
   DepthNoiseOptions noise;
   noise.enabled = !args.no_noise;
   noise.seed = args.seed;
+  const pipeline::FaultOptions faults = faultsFromArgs(args.faults, args.fault_seed);
+  if (args.sensor == "stereo" && faults.any()) {
+    throw InputError(ExitCode::kUsage,
+                     "--faults needs --sensor depth (the stereo rig has no fault injection)");
+  }
   if (args.sensor == "stereo" && args.physics != "mujoco") {
     throw InputError(ExitCode::kUsage,
                      "--sensor stereo needs --physics mujoco (the rig's images are rendered)");
@@ -99,7 +106,7 @@ int runRun(const RunArgs& args) {
       args.sensor == "stereo"
           ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet, arm,
                                   camera_pose)
-          : makeEnvironment(args.physics, scene, noise, args.quiet, arm, camera_pose);
+          : makeEnvironment(args.physics, scene, noise, args.quiet, arm, camera_pose, faults);
   if (camera_pose && !args.quiet) {
     const Pose truth = cameraPose(scene.camera);
     fmt::print("camera pose from {}: {:.1f} mm and {:.3f} deg from the simulator's true pose\n",
@@ -120,6 +127,7 @@ int runRun(const RunArgs& args) {
   settings.prediction = args.prediction == "on" && args.physics == "mujoco";
   settings.rollouts = args.rollouts;
   pipeline::LoopOptions options = pipeline::loopOptionsFor(settings, scene);
+  pipeline::applyLoopFaults(options, faults);
   // A stereo frame is already downscaled: perception may have to thin it less.
   if (args.sensor == "stereo") {
     options.perception.decimation =
@@ -186,6 +194,7 @@ int runRun(const RunArgs& args) {
   info.perception = args.perception == "ground-truth" ? "ground_truth" : "point_cloud";
   info.seed = args.seed;
   info.arm = arm ? std::string("wam7") : std::string("floating");
+  info.faults = pipeline::faultSpec(faults);
   const std::string summary = pipeline::summaryJson(run, info);
   writeFileAtomically((out / "trace.jsonl").string(), trace);
   writeFileAtomically((out / "summary.json").string(), summary);
@@ -297,6 +306,9 @@ Command addRunCommand(CLI::App& app) {
                   "perception uses this camera pose (e.g. `calibrate hand-eye --out`) instead of "
                   "the simulator's true one; the camera still renders from its true pose");
   cmd->add_flag("--no-noise", args->no_noise, "exact depth (no Kinect-like noise)");
+  cmd->add_option("--faults", args->faults, kFaultsHelp)->capture_default_str();
+  cmd->add_option("--fault-seed", args->fault_seed, "seeds every injected fault's random choices")
+      ->capture_default_str();
   cmd->add_option("--sensor", args->sensor,
                   "depth (the Kinect-like camera) or stereo (two cameras 0.13 m apart, matched; "
                   "docs/stereo.md)")

@@ -15,9 +15,28 @@ std::vector<std::string> environmentKinds() {
           pipeline::physicsName(pipeline::PhysicsKind::kKinematic)};
 }
 
+const char* const kFaultsHelp =
+    "inject faults (docs/loop.md#faults): none, default (camera=0.01,1;depth=2;drop=0.1;"
+    "slip=0.2;stall=0.2;ik_timeout=0.05), or a spec of those parts: camera=METRES,DEGREES "
+    "(reported camera pose off by up to), depth=SCALE (noise sigma times), drop=P (empty frame "
+    "per observation), slip=P (per grasp), stall=P (push stops at midway), ik_timeout=P (per "
+    "reachability query)";
+
+pipeline::FaultOptions faultsFromArgs(const std::string& spec, unsigned seed) {
+  pipeline::FaultOptions faults;
+  try {
+    faults = pipeline::parseFaultSpec(spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(ExitCode::kUsage, std::string("--faults: ") + e.what());
+  }
+  faults.seed = seed;
+  return faults;
+}
+
 std::unique_ptr<pipeline::Environment> makeEnvironment(
     const std::string& kind, const Scene& scene, const DepthNoiseOptions& noise, bool quiet,
-    std::shared_ptr<const kinematics::RobotModel> arm, const std::optional<Pose>& camera_pose) {
+    std::shared_ptr<const kinematics::RobotModel> arm, const std::optional<Pose>& camera_pose,
+    const pipeline::FaultOptions& faults) {
   pipeline::PhysicsKind physics;
   try {
     physics = pipeline::physicsFromName(kind);
@@ -25,7 +44,7 @@ std::unique_ptr<pipeline::Environment> makeEnvironment(
     throw InputError(ExitCode::kUsage, "physics '" + kind + "' is not available in this build");
   }
   std::unique_ptr<pipeline::Environment> env =
-      pipeline::makeEnvironment(physics, scene, noise, std::move(arm));
+      pipeline::makeEnvironment(physics, scene, noise, std::move(arm), faults);
   auto* sim_env = dynamic_cast<pipeline::SimEnvironment*>(env.get());
   if (camera_pose) {
     if (!sim_env) {

@@ -9,12 +9,19 @@
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
+#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"
 
 namespace tableclear::cli {
 
 /// "mujoco", "kinematic".
 std::vector<std::string> environmentKinds();
+
+/// `--faults none|default|SPEC` and `--fault-seed` (pipeline/faults.hpp).
+/// \throws InputError kUsage naming the bad part of the spec.
+pipeline::FaultOptions faultsFromArgs(const std::string& spec, unsigned seed);
+/// The help text of `--faults`, shared by run and bench.
+extern const char* const kFaultsHelp;
 
 /// \param[in] noise the camera's noise model (its seed included)
 /// \param[in] arm the arm to simulate (null: the floating gripper)
@@ -24,7 +31,8 @@ std::vector<std::string> environmentKinds();
 std::unique_ptr<pipeline::Environment> makeEnvironment(
     const std::string& kind, const Scene& scene, const DepthNoiseOptions& noise, bool quiet,
     std::shared_ptr<const kinematics::RobotModel> arm = nullptr,
-    const std::optional<Pose>& camera_pose = std::nullopt);
+    const std::optional<Pose>& camera_pose = std::nullopt,
+    const pipeline::FaultOptions& faults = {});
 
 /// `run --sensor stereo`: the rig of pipeline/stereo_sim_environment.hpp on the MuJoCo world.
 struct StereoSensorArgs {

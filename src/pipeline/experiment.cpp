@@ -325,6 +325,7 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
     info.perception =
         options.perception == PerceptionSource::kGroundTruth ? "ground_truth" : "point_cloud";
     info.seed = options.seed;
+    info.faults = row.faults;
     info.arm = options.physics == PhysicsKind::kMujoco && options.arm == ArmKind::kWam ? "wam7"
                                                                                        : "floating";
     const fs::path dir = fs::path(options.runs_dir) / (es.id + "__" + row.strategy);

@@ -98,18 +98,20 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
   const bool stall =
       faultFires(faults_.seed, kFaultPushStall, pushes_++, faults_.stall_probability);
   const auto from = find("pushing");
-  const auto to = find(stall ? "midway" : "final");
+  const auto to = find("final");
   if (from == waypoints.end() || to == waypoints.end()) {
     report.completed = false;
-    report.message = "push waypoints lack 'pushing', 'midway' or 'final'";
+    report.message = "push waypoints lack 'pushing' or 'final'";
     return report;
   }
   Eigen::Vector3d travel = to->pose.translation() - from->pose.translation();
   travel.z() = 0.0;
   const double travel_m = travel.norm();
+  // A stalled push (FaultOptions::stall_probability) moves the object half as far.
+  const double fraction = stall ? 0.5 : 1.0;
   const Eigen::Vector3d shift =
       travel_m > pushing_offset_m_
-          ? Eigen::Vector3d(travel * ((travel_m - pushing_offset_m_) / travel_m))
+          ? Eigen::Vector3d(travel * (fraction * (travel_m - pushing_offset_m_) / travel_m))
           : Eigen::Vector3d::Zero();
   // The pushed object carries what stands on it.
   const Eigen::AlignedBox3d pushed_box = bounds(scene_.objects[static_cast<std::size_t>(index)]);
@@ -140,7 +142,7 @@ ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
   if (stall) {
     report.fault = kFaultPushStall;
     report.completed = false;
-    report.message = "fault push_stall: the gripper stopped at midway; " + report.message;
+    report.message = "fault push_stall: the push stopped half-way; " + report.message;
   }
   return report;
 }

@@ -122,23 +122,36 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
   return script;
 }
 
-/// A stalled push of the floating gripper: "final" moved back to "midway", and "post-push"
-/// with it (the gripper lifts off where it stopped).
+/// Where a stalled push stops: on the way from "pushing" to "final" where the object has been
+/// pushed half its length — the gripper first closes the gap of pushing_offset_m (the state
+/// generator's default), then pushes; it stops after half of the rest.
+Eigen::Vector3d stallPoint(const std::vector<geometry::Waypoint>& w) {
+  const Eigen::Vector3d from = w[1].pose.translation();
+  const Eigen::Vector3d travel = w[3].pose.translation() - from;
+  const double t = travel.norm();
+  const double gap = std::min(t, geometry::StateOptions{}.pushing_offset_m);
+  return t > 0 ? Eigen::Vector3d(from + travel * ((gap + 0.5 * (t - gap)) / t)) : from;
+}
+
+/// A stalled push of the floating gripper: "midway" and "final" moved to the stall point, and
+/// "post-push" with them (the gripper lifts off where it stopped).
 std::vector<geometry::Waypoint> stalledPush(std::vector<geometry::Waypoint> w) {
   if (w.size() != 5) return w;
-  const Eigen::Vector3d back = w[2].pose.translation() - w[3].pose.translation();
-  w[3].pose = w[2].pose;
+  const Eigen::Vector3d stop = stallPoint(w);
+  const Eigen::Vector3d back = stop - w[3].pose.translation();
+  w[2].pose.translation() = 0.5 * (w[1].pose.translation() + stop);
+  w[3].pose.translation() = stop;
   w[4].pose.translation() += back;
   return w;
 }
 
 /// A stalled push of the arm: the contact segment (pre-push → pushing → midway → final →
-/// post-push, one joint path) cut where the TCP is nearest "midway", then every motion so far
+/// post-push, one joint path) cut where the TCP is nearest the stall point, then every motion so far
 /// retraced backwards to where the arm started — continuous, and collision-free as the planned
 /// motion is.
 std::vector<reach::MotionSegment> stalledArmPush(const kinematics::RobotModel& robot,
                                                  const std::vector<reach::MotionSegment>& segments,
-                                                 const Eigen::Vector3d& midway) {
+                                                 const Eigen::Vector3d& stop) {
   const auto contact =
       std::find_if(segments.begin(), segments.end(), [](const reach::MotionSegment& s) {
         return s.kind == reach::MotionSegment::Kind::kContact && s.path.size() >= 2;
@@ -149,7 +162,7 @@ std::vector<reach::MotionSegment> stalledArmPush(const kinematics::RobotModel& r
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < contact->path.size(); ++i) {
     const double d =
-        (kinematics::forwardKinematics(robot, contact->path[i], workspace).translation() - midway)
+        (kinematics::forwardKinematics(robot, contact->path[i], workspace).translation() - stop)
             .norm();
     if (d < best) best = d, cut = i;
   }
@@ -157,7 +170,7 @@ std::vector<reach::MotionSegment> stalledArmPush(const kinematics::RobotModel& r
   std::vector<reach::MotionSegment> out(segments.begin(), contact);
   reach::MotionSegment forward = *contact;
   forward.path.resize(cut + 1);
-  forward.to = "midway (stalled)";
+  forward.to = "stalled";
   reach::MotionSegment back = forward;
   std::reverse(back.path.begin(), back.path.end());
   back.from = forward.to;
@@ -276,7 +289,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
     const kinematics::RobotModel& robot = *world_.options().arm.robot;
     std::vector<sim::ArmMotion> script = armScript(
         robot,
-        stall ? stalledArmPush(robot, plan.segments, waypoints[2].pose.translation())
+        stall ? stalledArmPush(robot, plan.segments, stallPoint(waypoints))
               : plan.segments,
         world_.options());
     if (slip) slipAfterLift(script, world_.options().finger_time_s);
@@ -350,7 +363,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
     report.message = "fault " + report.fault + ": " +
                      (slip ? (world_.hasArm() ? "the fingers opened after the lift; "
                                               : "the fingers closed above the object; ")
-                           : "the gripper stopped at midway and backed off; ") +
+                           : "the push stopped half-way and the gripper backed off; ") +
                      report.message;
   }
   report.sim_s = outcome.sim_seconds;

@@ -299,6 +299,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["success"] = run.success;
   j["stop"] = stopReasonName(run.stop);
   j["final_perception"] = run.final_perception;
+  if (!info.faults.empty() && info.faults != "none") j["faults"] = info.faults;
   if (!run.faults.empty()) j["faults_fired"] = run.faults;
   j["objects_total"] = info.objects_total;
   j["objects_removed"] = run.removed.size();

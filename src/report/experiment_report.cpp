@@ -245,16 +245,16 @@ std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows) {
       "iterations,"
       "fell_off,"
       "perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,removed,stop,group,"
-      "prediction_s,pushes_predicted,first_actions_changed\n";
+      "prediction_s,pushes_predicted,first_actions_changed,faults,faults_fired\n";
   for (const auto& r : rows) {
     out += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{},{},"
-        "{:.4f},{},{}\n",
+        "{:.4f},{},{},{},{}\n",
         csvField(r.scene), csvField(r.strategy), r.objects, r.cleared ? 1 : 0, r.success ? 1 : 0,
         r.actions, r.pushes, r.grasps, r.failed_grasps, r.backtracks, r.iterations, r.fell_off,
         r.perception_s, r.state_s, r.planning_s, r.reachability_s, r.execution_sim_s, r.wall_s,
         r.removed, csvField(r.stop), csvField(r.group), r.prediction_s, r.pushes_predicted,
-        r.first_actions_changed);
+        r.first_actions_changed, csvField(r.faults), csvField(r.faults_fired));
   }
   return out;
 }
@@ -554,7 +554,9 @@ nlohmann::json rowJson(const pipeline::ExperimentRow& r) {
           {"group", r.group},
           {"prediction_s", r.prediction_s},
           {"pushes_predicted", r.pushes_predicted},
-          {"first_actions_changed", r.first_actions_changed}};
+          {"first_actions_changed", r.first_actions_changed},
+          {"faults", r.faults},
+          {"faults_fired", r.faults_fired}};
 }
 
 pipeline::ExperimentRow rowFromJson(const nlohmann::json& j) {
@@ -583,6 +585,9 @@ pipeline::ExperimentRow rowFromJson(const nlohmann::json& j) {
   j.at("prediction_s").get_to(r.prediction_s);
   j.at("pushes_predicted").get_to(r.pushes_predicted);
   j.at("first_actions_changed").get_to(r.first_actions_changed);
+  // Shards written before issue 20 have no fault columns: no faults were injected.
+  r.faults = j.value("faults", std::string("none"));
+  r.faults_fired = j.value("faults_fired", std::string());
   return r;
 }
 

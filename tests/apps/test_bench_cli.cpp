@@ -93,7 +93,7 @@ class BenchCli : public ::testing::Test {
 const char* kHeader =
     "scene,strategy,objects,cleared,success,actions,pushes,grasps,failed_grasps,backtracks,"
     "iterations,fell_off,perception_s,state_s,planning_s,reachability_s,execution_sim_s,wall_s,"
-    "removed,stop,group,prediction_s,pushes_predicted,first_actions_changed";
+    "removed,stop,group,prediction_s,pushes_predicted,first_actions_changed,faults,faults_fired";
 
 TEST_F(BenchCli, KinematicRowsOnSmallScenes) {
   const CliRun r = runCli("bench --scenes " + smallScenes() +

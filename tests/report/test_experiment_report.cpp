@@ -53,7 +53,7 @@ TEST(ExperimentReport, CsvHasTheGroupAfterTheStop) {
             "scene,strategy,objects,cleared,success,actions,pushes,grasps,failed_grasps,"
             "backtracks,iterations,fell_off,perception_s,state_s,planning_s,reachability_s,"
             "execution_sim_s,wall_s,removed,stop,group,prediction_s,pushes_predicted,"
-            "first_actions_changed");
+            "first_actions_changed,faults,faults_fired");
   EXPECT_NE(csv.find("\nne,planner,6,1,1,9,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",cleared,near-edge,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",no_progress,near-edge,"), std::string::npos) << csv;

@@ -39,8 +39,11 @@ struct FaultOptions {
   /// onto the table from the lift height); with the floating gripper and the kinematic world,
   /// the fingers close above the object and lift nothing.
   double slip_probability = 0.0;
-  /// Per push (singulations included): the gripper stops at the midway waypoint, between
-  /// "pushing" and "final", and backs off (the object moves about half the push).
+  /// Per push (singulations included): the push stops half-way — the gripper stops where the
+  /// object has been pushed half the push's length (past the gap of
+  /// StateOptions::pushing_offset_m) and backs off: the floating gripper lifts from there, the
+  /// arm retraces its motion back to where it started. The kinematic world moves the object
+  /// half as far.
   double stall_probability = 0.0;
   /// Per reachability query of the planner's (decision.cpp): the answer is "not reachable:
   /// IK timed out" whatever IK would have said.

@@ -27,7 +27,7 @@ class KinematicEnvironment : public Environment {
   ///   moves the object by the gripper's travel from "pushing" to "final" minus this gap
   /// \param[in] faults injected faults (faults.hpp; all off by default): camera pose, depth
   ///   noise, dropped frames; a slipping grasp leaves the object where it is, a stalled push
-  ///   ends at "midway" (the object moves by the travel from "pushing" to "midway" less the gap)
+  ///   moves the object half as far as the push would have
   /// \throws std::invalid_argument for invalid noise or faults
   explicit KinematicEnvironment(
       Scene scene, DepthNoiseOptions noise = {},

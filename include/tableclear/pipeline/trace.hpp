@@ -30,6 +30,8 @@ struct RunInfo {
   std::string perception;  ///< "point_cloud" or "ground_truth"
   unsigned seed = 0;
   std::string arm = "floating";  ///< "floating", or the arm's model ("wam7")
+  /// The injected faults' spec (faults.hpp: faultSpec); written as "faults" unless "none".
+  std::string faults = "none";
 };
 
 /// summary.json: {"format":"tableclear-run/1","scene":…,"cleared":…,"stop":…,

@@ -15,8 +15,9 @@ namespace tableclear::report {
 
 /// Header + one line per row, columns: scene, strategy, objects, cleared, actions, pushes,
 /// grasps, failed_grasps, backtracks, iterations, fell_off, perception_s, state_s, planning_s,
-/// reachability_s, execution_sim_s, wall_s, removed, stop, group (ExperimentRow::group; new
-/// columns go at the end).
+/// reachability_s, execution_sim_s, wall_s, removed, stop, group (ExperimentRow::group),
+/// prediction_s, pushes_predicted, first_actions_changed, faults (the injected faults' spec,
+/// "none" without), faults_fired ("grasp_slip:1 dropped_frame:2"; new columns go at the end).
 std::string resultsCsv(const std::vector<pipeline::ExperimentRow>& rows);
 
 /// Describes the experiment at the top of results.md.
