@@ -192,7 +192,8 @@ std::string commandLine(const BenchArgs& a, int jobs) {
   if (a.prediction != "on") c += " --prediction " + a.prediction;
   if (a.rollouts != pipeline::PredictionOptions{}.rollouts)
     c += fmt::format(" --rollouts {}", a.rollouts);
-  if (a.faults != "none") c += fmt::format(" --faults '{}' --fault-seed {}", a.faults, a.fault_seed);
+  if (a.faults != "none")
+    c += fmt::format(" --faults '{}' --fault-seed {}", a.faults, a.fault_seed);
   return c;
 }
 
@@ -208,24 +209,24 @@ std::map<std::string, std::string> benchFingerprint(
     all += sceneToJson(s.scene);
   }
   std::map<std::string, std::string> fingerprint{
-          {"scenes", a.scenes_dir},
-          {"random", std::to_string(a.random)},
-          {"objects", a.random > 0 ? a.objects : ""},
-          {"stack_fraction", fmt::format("{}", a.stack_fraction)},
-          {"min_across_m", fmt::format("{}", a.min_across_m)},
-          {"designed", std::to_string(a.designed)},
-          {"arrangements", a.designed > 0 ? a.arrangements : ""},
-          {"strategies", a.strategies},
-          {"physics", a.physics},
-          {"arm", a.arm},
-          {"perception", a.perception},
-          {"seed", std::to_string(a.seed)},
-          {"max_iterations", std::to_string(a.max_iterations)},
-          {"prediction", a.prediction},
-          {"rollouts", std::to_string(a.rollouts)},
-          {"noise", a.no_noise ? "off" : "on"},
-          {"scene_ids", ids},
-          {"scene_digest", fmt::format("{:016x}", std::hash<std::string>{}(all))}};
+      {"scenes", a.scenes_dir},
+      {"random", std::to_string(a.random)},
+      {"objects", a.random > 0 ? a.objects : ""},
+      {"stack_fraction", fmt::format("{}", a.stack_fraction)},
+      {"min_across_m", fmt::format("{}", a.min_across_m)},
+      {"designed", std::to_string(a.designed)},
+      {"arrangements", a.designed > 0 ? a.arrangements : ""},
+      {"strategies", a.strategies},
+      {"physics", a.physics},
+      {"arm", a.arm},
+      {"perception", a.perception},
+      {"seed", std::to_string(a.seed)},
+      {"max_iterations", std::to_string(a.max_iterations)},
+      {"prediction", a.prediction},
+      {"rollouts", std::to_string(a.rollouts)},
+      {"noise", a.no_noise ? "off" : "on"},
+      {"scene_ids", ids},
+      {"scene_digest", fmt::format("{:016x}", std::hash<std::string>{}(all))}};
   if (a.faults != "none") {  // absent without faults: older manifests still match
     fingerprint["faults"] = a.faults;
     fingerprint["fault_seed"] = std::to_string(a.fault_seed);

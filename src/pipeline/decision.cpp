@@ -190,9 +190,9 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
   const std::uint64_t stream = (static_cast<std::uint64_t>(memory.iteration) << 32) +
                                (static_cast<std::uint64_t>(try_index) << 20);
   FaultyOracle faulty(oracle, options.ik_timeout_probability, options.fault_seed, stream);
-  symbolic::ReachabilityOracle& asked =
-      options.ik_timeout_probability > 0 ? static_cast<symbolic::ReachabilityOracle&>(faulty)
-                                         : oracle;
+  symbolic::ReachabilityOracle& asked = options.ik_timeout_probability > 0
+                                            ? static_cast<symbolic::ReachabilityOracle&>(faulty)
+                                            : oracle;
   t0 = Clock::now();
   if (options.strategy == Strategy::kReactive) {
     ReactiveOptions reactive;

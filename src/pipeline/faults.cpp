@@ -170,12 +170,14 @@ Pose faultyCameraPose(const Pose& camera_to_scene, const FaultOptions& f) {
   if (f.camera_offset_m <= 0 && f.camera_offset_deg <= 0) return camera_to_scene;
   const Eigen::Vector3d shift_dir =
       unitVector(uniform(f.seed, "camera", 0), uniform(f.seed, "camera", 1));
-  const Eigen::Vector3d axis = unitVector(uniform(f.seed, "camera", 2), uniform(f.seed, "camera", 3));
+  const Eigen::Vector3d axis =
+      unitVector(uniform(f.seed, "camera", 2), uniform(f.seed, "camera", 3));
   const double shift_m = f.camera_offset_m * uniform(f.seed, "camera", 4);
   const double angle_rad = f.camera_offset_deg * M_PI / 180.0 * uniform(f.seed, "camera", 5);
   Pose reported = camera_to_scene;
   reported.translation() += shift_m * shift_dir;
-  reported.linear() = Eigen::AngleAxisd(angle_rad, axis).toRotationMatrix() * camera_to_scene.linear();
+  reported.linear() =
+      Eigen::AngleAxisd(angle_rad, axis).toRotationMatrix() * camera_to_scene.linear();
   return reported;
 }
 

@@ -6,8 +6,8 @@
 #include <stdexcept>
 
 #include "tableclear/core/perfect_perception.hpp"
-#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/perception/cloud.hpp"
+#include "tableclear/pipeline/faults.hpp"
 
 namespace tableclear::pipeline {
 namespace {

@@ -146,8 +146,8 @@ std::vector<geometry::Waypoint> stalledPush(std::vector<geometry::Waypoint> w) {
 }
 
 /// A stalled push of the arm: the contact segment (pre-push → pushing → midway → final →
-/// post-push, one joint path) cut where the TCP is nearest the stall point, then every motion so far
-/// retraced backwards to where the arm started — continuous, and collision-free as the planned
+/// post-push, one joint path) cut where the TCP is nearest the stall point, then every motion so
+/// far retraced backwards to where the arm started — continuous, and collision-free as the planned
 /// motion is.
 std::vector<reach::MotionSegment> stalledArmPush(const kinematics::RobotModel& robot,
                                                  const std::vector<reach::MotionSegment>& segments,
@@ -271,8 +271,9 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
   const bool grasp = action.kind == symbolic::Action::Kind::kGrasp;
   const bool slip =
       grasp && faultFires(faults_.seed, kFaultGraspSlip, grasps_++, faults_.slip_probability);
-  const bool stall = !grasp && waypoints.size() == 5 &&
-                     faultFires(faults_.seed, kFaultPushStall, pushes_++, faults_.stall_probability);
+  const bool stall =
+      !grasp && waypoints.size() == 5 &&
+      faultFires(faults_.seed, kFaultPushStall, pushes_++, faults_.stall_probability);
   sim::ActionOutcome outcome;
   action_snapshot_.reset();
   if (world_.hasArm()) {
@@ -288,9 +289,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
                                     : target.centroid;
     const kinematics::RobotModel& robot = *world_.options().arm.robot;
     std::vector<sim::ArmMotion> script = armScript(
-        robot,
-        stall ? stalledArmPush(robot, plan.segments, stallPoint(waypoints))
-              : plan.segments,
+        robot, stall ? stalledArmPush(robot, plan.segments, stallPoint(waypoints)) : plan.segments,
         world_.options());
     if (slip) slipAfterLift(script, world_.options().finger_time_s);
     outcome = world_.executeArm(script, grasp, aim);

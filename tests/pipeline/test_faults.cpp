@@ -27,7 +27,6 @@ namespace {
 using test::box;
 using test::sceneOf;
 
-
 kinematics::RobotModel robotOf(const Scene& scene) {
   return kinematics::RobotModel::barrettWam(
       poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));
@@ -269,7 +268,8 @@ TEST(LoopFaults, AnIkTimeoutMakesThePlannerBacktrack) {
   f.seed = 0;
   for (std::uint32_t s = 1; s < 10000 && f.seed == 0; ++s) {
     const std::uint64_t first = std::uint64_t{1} << 32;  // iteration 1, rung try 0, query 0
-    if (faultFires(s, kFaultIkTimeout, first, 0.5) && !faultFires(s, kFaultIkTimeout, first + 1, 0.5))
+    if (faultFires(s, kFaultIkTimeout, first, 0.5) &&
+        !faultFires(s, kFaultIkTimeout, first + 1, 0.5))
       f.seed = s;
   }
   ASSERT_NE(f.seed, 0u);

@@ -95,8 +95,7 @@ pipeline::FaultOptions randomFaults(std::mt19937& gen) {
 pipeline::RunResult soakRun(const Args& a, int i) {
   const int objects = 3 + i % 8;
   const std::uint32_t run_seed = a.seed * 100003u + static_cast<std::uint32_t>(i);
-  pipeline::ExperimentScene es =
-      pipeline::generatedScenes({objects}, 1, run_seed % 4000u).front();
+  pipeline::ExperimentScene es = pipeline::generatedScenes({objects}, 1, run_seed % 4000u).front();
   // Fewer pixels (the camera's field of view kept): the soak is about memory, and
   // perception on a VGA frame would make 500 runs take an hour on two cores.
   es.scene.camera.width = a.width;
@@ -164,9 +163,10 @@ int main(int argc, char** argv) {
   for (const auto& [name, k] : faults) std::printf(" %s %d", name.c_str(), k);
   std::printf("\n");
   const bool flat = last - first <= allowed;
-  std::printf("soak: %d runs, %d cleared; RSS %.1f MB after run %d, %.1f MB after run %d: %s "
-              "(allowed +%.1f MB)\n",
-              a.runs, cleared, first, samples.front().first, last, samples.back().first,
-              flat ? "flat" : "GROWING", allowed);
+  std::printf(
+      "soak: %d runs, %d cleared; RSS %.1f MB after run %d, %.1f MB after run %d: %s "
+      "(allowed +%.1f MB)\n",
+      a.runs, cleared, first, samples.front().first, last, samples.back().first,
+      flat ? "flat" : "GROWING", allowed);
   return flat ? 0 : 1;
 }

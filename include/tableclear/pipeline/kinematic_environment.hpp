@@ -29,10 +29,9 @@ class KinematicEnvironment : public Environment {
   ///   noise, dropped frames; a slipping grasp leaves the object where it is, a stalled push
   ///   moves the object half as far as the push would have
   /// \throws std::invalid_argument for invalid noise or faults
-  explicit KinematicEnvironment(
-      Scene scene, DepthNoiseOptions noise = {},
-      double pushing_offset_m = geometry::StateOptions{}.pushing_offset_m,
-      FaultOptions faults = {});
+  explicit KinematicEnvironment(Scene scene, DepthNoiseOptions noise = {},
+                                double pushing_offset_m = geometry::StateOptions{}.pushing_offset_m,
+                                FaultOptions faults = {});
 
   DepthFrame observe() override;
   std::string lastObservationFault() const override { return last_observation_fault_; }
