@@ -17,7 +17,9 @@
 ///   3. `no_progress`      — the last LoopOptions::no_progress_limit executed actions moved and
 ///                           removed nothing (pushes that move but remove nothing escalate the
 ///                           relaxation ladder instead: LoopOptions::stall_pushes);
-///   4. `perception_failed` — no table was found in the observation;
+///   4. `perception_failed` — no table was found in the observation, nor in any of the
+///                           LoopOptions::perception_retries observations taken again at once
+///                           (a dropped or empty frame makes the loop look again, bounded);
 ///   5. `nothing_actionable` — no object was seen although ground truth has some;
 /// after planning:
 ///   6. `nothing_actionable` — even at the most relaxed rung of the clearance ladder the plan
