@@ -257,11 +257,8 @@ int runBench(const BenchArgs& args) {
   const std::vector<pipeline::ExperimentScene> scenes = loadScenes(args);
 
   const fs::path out(args.out_dir);
-  std::error_code ec;
-  fs::create_directories(out / "runs", ec);
-  if (ec || !fs::is_directory(out / "runs")) {
-    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + args.out_dir);
-  }
+  // Removed again, with its parents this command made, if the bench fails before writing.
+  const OutputFolder out_folder((out / "runs").string());
   options.runs_dir = (out / "runs").string();
 
   const std::size_t cells = scenes.size() * options.strategies.size();

@@ -161,9 +161,8 @@ int runMerge(const MergeArgs& args) {
 
   const fs::path out(args.out_dir);
   std::error_code ec;
-  fs::create_directories(out / "runs", ec);
-  if (ec || !fs::is_directory(out / "runs"))
-    throw InputError(ExitCode::kOutputError, "cannot create the output folder " + args.out_dir);
+  // Removed again, with its parents this command made, if the merge fails before writing.
+  const OutputFolder out_folder((out / "runs").string());
   for (const Shard& s : shards) {  // each run's trace and summary, as the unsharded run has them
     const fs::path runs = fs::path(s.dir) / "runs";
     if (!fs::is_directory(runs)) continue;
