@@ -21,6 +21,7 @@
 
 #include "camera_pose_file.hpp"
 #include "commands.hpp"
+#include "path_list.hpp"
 #include "scene_state.hpp"
 #include "tableclear/calibration/hand_eye.hpp"
 #include "tableclear/calibration/hand_eye_sim.hpp"
@@ -82,18 +83,7 @@ std::vector<std::string> imagePaths(const std::string& where) {
     if (out.empty()) throw InputError(ExitCode::kInvalidContent, where + ": holds no image file");
     return out;
   }
-  std::istringstream lines(readTextFile(where));
-  std::string line;
-  while (std::getline(lines, line)) {
-    line.erase(0, line.find_first_not_of(" \t\r"));
-    line.erase(line.find_last_not_of(" \t\r") + 1);
-    if (line.empty() || line[0] == '#') continue;
-    fs::path p(line);
-    if (p.is_relative()) p = fs::path(where).parent_path() / p;
-    out.push_back(p.string());
-  }
-  if (out.empty()) throw InputError(ExitCode::kInvalidContent, where + ": lists no image");
-  return out;
+  return readPathList(where);
 }
 
 std::vector<double> numbers(const json& v, size_t n, const JsonReader& r, const std::string& key) {

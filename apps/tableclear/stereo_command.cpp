@@ -19,6 +19,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "path_list.hpp"
 #include "run_environment.hpp"
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/error.hpp"
@@ -76,23 +77,6 @@ stereo::ChessboardOptions boardOf(const StereoArgs& a) {
   return b;
 }
 
-/// One path per line (blank lines and '#' comments skipped), relative to the list's folder.
-std::vector<std::string> readList(const std::string& path) {
-  std::istringstream lines(readTextFile(path));
-  std::vector<std::string> out;
-  std::string line;
-  while (std::getline(lines, line)) {
-    line.erase(0, line.find_first_not_of(" \t\r"));
-    line.erase(line.find_last_not_of(" \t\r") + 1);
-    if (line.empty() || line[0] == '#') continue;
-    fs::path p(line);
-    if (p.is_relative()) p = fs::path(path).parent_path() / p;
-    out.push_back(p.string());
-  }
-  if (out.empty()) throw InputError(ExitCode::kInvalidContent, path + ": lists no image");
-  return out;
-}
-
 stereo::MatchOptions matchOptionsOf(const StereoArgs& a, bool downscale_given, bool algo_given) {
   stereo::MatchOptions m;
   if (!a.params.empty()) m = stereo::loadMatchOptions(a.params);
@@ -112,8 +96,8 @@ pipeline::StereoRigOptions rigOf(const StereoArgs& a) {
 
 int runCalibrate(const StereoArgs& a) {
   const stereo::ChessboardOptions board = boardOf(a);
-  const std::vector<std::string> left = readList(a.left_list);
-  const std::vector<std::string> right = readList(a.right_list);
+  const std::vector<std::string> left = readPathList(a.left_list);
+  const std::vector<std::string> right = readPathList(a.right_list);
   if (left.size() != right.size()) {
     throw InputError(ExitCode::kInvalidContent,
                      a.left_list + " lists " + std::to_string(left.size()) + " images, " +

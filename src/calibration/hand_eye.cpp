@@ -3,6 +3,7 @@
 // chain's reprojection error to choose between them.
 
 #include "tableclear/calibration/hand_eye.hpp"
+#include "require.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,15 +22,8 @@
 namespace tableclear::calibration {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-void require(bool ok, const std::string& what, double value) {
-  if (!ok) {
-    std::ostringstream s;
-    s << what << ", got " << value;
-    throw std::invalid_argument(s.str());
-  }
-}
+using detail::kDeg;
+using detail::require;
 
 cv::Mat greyOf(const stereo::Image& image) {
   const int type = image.channels == 1 ? CV_8UC1 : CV_8UC3;

@@ -2,6 +2,7 @@
 // chessboard to the scene camera; images rendered by the MuJoCo world, tool poses by FK.
 
 #include "tableclear/calibration/hand_eye_sim.hpp"
+#include "require.hpp"
 
 #include <cmath>
 #include <memory>
@@ -18,15 +19,8 @@
 namespace tableclear::calibration {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-void require(bool ok, const std::string& what, double value) {
-  if (!ok) {
-    std::ostringstream s;
-    s << what << ", got " << value;
-    throw std::invalid_argument(s.str());
-  }
-}
+using detail::kDeg;
+using detail::require;
 
 /// The board body's frame (sim: centre of the plate, ChessboardTarget) from the calibration
 /// board frame (on the printed face, kChessboardFaceZ above it).

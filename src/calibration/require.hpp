@@ -1,0 +1,22 @@
+#pragma once
+// Private to src/calibration: the option checks of hand_eye.cpp and hand_eye_sim.cpp.
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace tableclear::calibration::detail {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// \throws std::invalid_argument "WHAT, got VALUE" unless `ok`.
+inline void require(bool ok, const std::string& what, double value) {
+  if (!ok) {
+    std::ostringstream s;
+    s << what << ", got " << value;
+    throw std::invalid_argument(s.str());
+  }
+}
+
+}  // namespace tableclear::calibration::detail
