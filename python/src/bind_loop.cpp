@@ -176,13 +176,12 @@ struct PyLoop {
   std::string arm = "floating";
 };
 
-py::dict stepDict(const pipeline::Loop::Step& step, const PyLoop& l) {
+py::dict stepDict(const pipeline::Loop::Step& step) {
   py::dict d;
   d["stop"] = step.stop ? py::object(py::str(pipeline::stopReasonName(*step.stop))) : py::none();
   d["record"] = step.record
                     ? py::module_::import("json").attr("loads")(pipeline::traceLine(*step.record))
                     : py::none();
-  (void)l;
   return d;
 }
 
@@ -410,7 +409,7 @@ void bindRun(py::module_& m) {
               py::gil_scoped_release release;
               s = l.loop->step();
             }
-            return stepDict(s, l);
+            return stepDict(s);
           },
           "One iteration: {'stop': reason or None, 'record': the iteration's trace record "
           "(docs/loop.md) or None}.")
