@@ -77,10 +77,11 @@ ExecutionReport reportFrom(const py::handle& r, const symbolic::Action& action,
       else if (k == "removed") out.removed = value.cast<std::vector<std::string>>();
       else if (k == "fell_off_table") out.fell_off_table = value.cast<std::vector<std::string>>();
       else if (k == "message") out.message = value.cast<std::string>();
+      else if (k == "fault") out.fault = value.cast<std::string>();
       else
         throw py::value_error("execute() returned a dict with the unknown key '" + k +
                               "' (expected completed, grasp_succeeded, moved, removed, "
-                              "fell_off_table, message)");
+                              "fell_off_table, message, fault)");
     }
     return out;
   }
@@ -243,6 +244,9 @@ void bindLoopOptions(py::module_& m) {
   TC_FIELD(turned_grasps);
   TC_FIELD(max_iterations);
   TC_FIELD(no_progress_limit);
+  TC_FIELD(slipped_grasp_limit);
+  TC_FIELD(perception_retries);
+  TC_FIELD(table_height_m);
   TC_FIELD(stall_pushes);
   TC_FIELD(max_singulations);
   TC_FIELD(look_again);
@@ -274,7 +278,10 @@ void bindEnvironments(py::module_& m) {
       .def_readwrite("moved", &ExecutionReport::moved)
       .def_readwrite("removed", &ExecutionReport::removed)
       .def_readwrite("fell_off_table", &ExecutionReport::fell_off_table)
-      .def_readwrite("message", &ExecutionReport::message);
+      .def_readwrite("message", &ExecutionReport::message)
+      .def_readwrite("fault", &ExecutionReport::fault,
+                     "\"grasp_slip\" when the gripper closed on nothing or lost the object: "
+                     "the loop counts the grasp as slipped, not idle");
 
   py::class_<ActionCommand>(m, "ActionCommand",
                             "The action a Python environment's execute() must carry out, and "

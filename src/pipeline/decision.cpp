@@ -112,28 +112,32 @@ void dropBlockersOfInfeasiblePushes(symbolic::State& state) {
 }
 
 /// The injected IK timeout (LoopOptions::ik_timeout_probability) in front of the planner's
-/// reachability oracle: a query that draws the fault is answered "not reachable" without
-/// asking IK, so the planner backtracks as it would on a real timeout. Draw k of a rung try
+/// reachability oracle: a query that draws the fault timed out without asking IK. A timeout is
+/// a budget that ran out, not an answer, so the query is asked again, up to
+/// LoopOptions::ik_timeout_retries times; only when every try timed out is it answered "not
+/// reachable", and the planner backtracks as it would on a real timeout. Draw k of a rung try
 /// is index stream + k: the same seed gives the same timeouts.
 class FaultyOracle : public symbolic::ReachabilityOracle {
  public:
-  FaultyOracle(symbolic::ReachabilityOracle& inner, double p, std::uint32_t seed,
+  FaultyOracle(symbolic::ReachabilityOracle& inner, double p, int retries, std::uint32_t seed,
                std::uint64_t stream)
-      : inner_(inner), p_(p), seed_(seed), stream_(stream) {}
+      : inner_(inner), p_(p), retries_(retries), seed_(seed), stream_(stream) {}
   bool reachable(const symbolic::State& state, const symbolic::Action& action,
                  std::string* why) override {
-    if (faultFires(seed_, kFaultIkTimeout, stream_ + queries_++, p_)) {
+    for (int attempt = 0; attempt <= retries_; ++attempt) {
+      if (!faultFires(seed_, kFaultIkTimeout, stream_ + queries_++, p_))
+        return inner_.reachable(state, action, why);
       ++timeouts_;
-      if (why) *why = std::string(kFaultIkTimeout) + ": IK timed out (injected fault)";
-      return false;
     }
-    return inner_.reachable(state, action, why);
+    if (why) *why = std::string(kFaultIkTimeout) + ": IK timed out (injected fault)";
+    return false;
   }
   int timeouts() const { return timeouts_; }
 
  private:
   symbolic::ReachabilityOracle& inner_;
   double p_;
+  int retries_;
   std::uint32_t seed_;
   std::uint64_t stream_;
   std::uint64_t queries_ = 0;
@@ -189,7 +193,8 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
                           view.arm_q);
   const std::uint64_t stream = (static_cast<std::uint64_t>(memory.iteration) << 32) +
                                (static_cast<std::uint64_t>(try_index) << 20);
-  FaultyOracle faulty(oracle, options.ik_timeout_probability, options.fault_seed, stream);
+  FaultyOracle faulty(oracle, options.ik_timeout_probability, options.ik_timeout_retries,
+                      options.fault_seed, stream);
   symbolic::ReachabilityOracle& asked = options.ik_timeout_probability > 0
                                             ? static_cast<symbolic::ReachabilityOracle&>(faulty)
                                             : oracle;
@@ -335,7 +340,9 @@ std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool tab
                                              const LoopMemory& memory, const LoopOptions& options) {
   if (table_clear) return StopReason::kCleared;
   if (memory.iteration > options.max_iterations) return StopReason::kMaxIterations;
-  if (memory.idle_actions >= options.no_progress_limit) return StopReason::kNoProgress;
+  if (memory.idle_actions >= options.no_progress_limit ||
+      memory.slipped_grasps >= options.slipped_grasp_limit)
+    return StopReason::kNoProgress;
   if (view.status != perception::PerceptionStatus::kOk) return StopReason::kPerceptionFailed;
   // Ground truth has objects the camera cannot separate from the table (or hidden ones).
   if (view.objects.empty()) return StopReason::kNothingActionable;
@@ -423,7 +430,16 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
 void remember(LoopMemory& memory, const IterationRecord& record, const LoopOptions& options) {
   if (!record.action) return;
   const symbolic::Action& action = *record.action;
-  memory.idle_actions = record.outcome.progress() ? 0 : memory.idle_actions + 1;
+  // A slipped grasp leaves idle_actions as it was: neither progress nor idleness
+  // (LoopOptions::slipped_grasp_limit bounds it instead).
+  if (record.outcome.progress()) {
+    memory.idle_actions = 0;
+    memory.slipped_grasps = 0;
+  } else if (record.outcome.fault == kFaultGraspSlip) {
+    ++memory.slipped_grasps;
+  } else {
+    ++memory.idle_actions;
+  }
   if (!record.outcome.removed.empty() || !record.outcome.fell_off_table.empty()) {
     memory.stalled_pushes = 0;
     memory.first_rung = 0;

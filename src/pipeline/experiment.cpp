@@ -152,6 +152,8 @@ LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene) {
   options.prediction.enabled = settings.prediction;
   options.prediction.rollouts = settings.rollouts;
   options.prediction.seed = settings.seed;
+  // The scene's table top is z = 0 (scene_io.hpp): the plane perception should find.
+  if (settings.perception == PerceptionSource::kPointCloud) options.table_height_m = 0.0;
   if (settings.arm == ArmKind::kWam) {
     options.reach.motion = reach::motionOptionsFor(scene, sim::SimOptions{}.bin_wall_m);
     options.reach.motion.path.seed = settings.seed;

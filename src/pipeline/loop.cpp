@@ -13,6 +13,7 @@ namespace tableclear::pipeline {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kDegPerRad = 57.295779513082321;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -63,25 +64,73 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
 
 /// An observation perception found a table in, or the last of the tries.
 struct Observation {
-  DepthFrame frame;
+  DepthFrame frame;  ///< its camera pose corrected (LoopMemory::camera_correction)
   PerceivedView seen;
   double observe_ms = 0.0;
   double perception_ms = 0.0;
   int retries = 0;                  ///< observations perception failed on before `frame`
   std::vector<std::string> faults;  ///< injected into the observations (dropped frames)
+  IterationRecord::TableRegistration registration;
 };
+
+/// Table registration (LoopOptions::table_height_m): the rigid motion that puts the perceived
+/// table plane onto the known one — the rotation between their normals about the perceived
+/// table's middle (its outline's mean; without an outline, the point under the camera), then
+/// the shift along the known normal. nullopt when the two agree within the _min_ bounds or
+/// differ beyond the _max_ ones.
+std::optional<Pose> tableCorrection(const TablePlane& seen, const Pose& camera_to_scene,
+                                    const LoopOptions& o,
+                                    IterationRecord::TableRegistration* registration) {
+  const TablePlane known{Eigen::Vector3d::UnitZ(), -*o.table_height_m, {}};
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : seen.outline) pivot += p;
+  pivot = seen.outline.empty() ? seen.project(camera_to_scene.translation())
+                               : seen.project(pivot / static_cast<double>(seen.outline.size()));
+  const Eigen::Vector3d up = seen.normal.dot(known.normal) < 0 ? -seen.normal : seen.normal;
+  const double tilt_deg =
+      std::acos(std::clamp(up.normalized().dot(known.normal), -1.0, 1.0)) * kDegPerRad;
+  const double offset_m = known.signedDistance(pivot);
+  registration->tilt_deg = tilt_deg;
+  registration->offset_m = offset_m;
+  if (!std::isfinite(tilt_deg) || !std::isfinite(offset_m)) return std::nullopt;
+  if (tilt_deg < o.table_registration_min_deg && std::abs(offset_m) < o.table_registration_min_m)
+    return std::nullopt;
+  if (tilt_deg > o.table_registration_max_deg || std::abs(offset_m) > o.table_registration_max_m)
+    return std::nullopt;
+  const Eigen::Matrix3d r =
+      Eigen::Quaterniond::FromTwoVectors(up.normalized(), known.normal).toRotationMatrix();
+  Pose c = Pose::Identity();
+  c.linear() = r;
+  c.translation() = known.project(pivot) - r * pivot;
+  return c;
+}
 
 /// Observe → perceive; when perception finds no table (a dropped or empty frame, a glitch),
 /// observe again, up to LoopOptions::perception_retries times, before stop rule 4 may stop.
-Observation observeUntilPerceived(Environment& env, const LoopOptions& options) {
+/// Each frame's reported camera pose is corrected by table registration first; a table that
+/// still differs from the known one refines the correction and the frame is perceived again.
+Observation observeUntilPerceived(Environment& env, const LoopOptions& options,
+                                  LoopMemory& memory) {
   Observation obs;
   for (;;) {
     auto t0 = Clock::now();
     obs.frame = env.observe();
     obs.observe_ms += msSince(t0);
     if (std::string f = env.lastObservationFault(); !f.empty()) obs.faults.push_back(std::move(f));
+    obs.frame.camera_to_scene = memory.camera_correction * obs.frame.camera_to_scene;
     t0 = Clock::now();
     obs.seen = perceiveObservation(env, options, obs.frame);
+    const bool ok = obs.seen.status == perception::PerceptionStatus::kOk;
+    if (ok && options.table_height_m &&
+        options.perception_source == PerceptionSource::kPointCloud) {
+      if (const std::optional<Pose> c = tableCorrection(obs.seen.table, obs.frame.camera_to_scene,
+                                                        options, &obs.registration)) {
+        obs.registration.applied = true;
+        memory.camera_correction = *c * memory.camera_correction;
+        obs.frame.camera_to_scene = *c * obs.frame.camera_to_scene;
+        obs.seen = perceiveObservation(env, options, obs.frame);
+      }
+    }
     obs.perception_ms += msSince(t0);
     if (obs.seen.status == perception::PerceptionStatus::kOk ||
         obs.retries >= options.perception_retries)
@@ -247,9 +296,20 @@ void LoopOptions::validate() const {
   if (!(ik_timeout_probability >= 0 && ik_timeout_probability <= 1))
     throw std::invalid_argument("LoopOptions::ik_timeout_probability must be in [0, 1], got " +
                                 std::to_string(ik_timeout_probability));
+  if (table_height_m && !std::isfinite(*table_height_m))
+    throw std::invalid_argument("LoopOptions::table_height_m must be finite");
+  if (!(table_registration_min_m >= 0 && table_registration_min_m <= table_registration_max_m) ||
+      !(table_registration_min_deg >= 0 &&
+        table_registration_min_deg <= table_registration_max_deg))
+    throw std::invalid_argument(
+        "LoopOptions::table_registration_min_m/_deg must be >= 0 and <= their _max_");
+  if (ik_timeout_retries < 0)
+    throw std::invalid_argument("LoopOptions::ik_timeout_retries must be >= 0");
   if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
   if (no_progress_limit < 1)
     throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
+  if (slipped_grasp_limit < 1)
+    throw std::invalid_argument("LoopOptions::slipped_grasp_limit must be >= 1");
   if (stall_pushes < 0) throw std::invalid_argument("LoopOptions::stall_pushes must be >= 0");
   if (!(revisit_tolerance_m >= 0))
     throw std::invalid_argument("LoopOptions::revisit_tolerance_m must be >= 0");
@@ -322,7 +382,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   ++memory_.iteration;
 
   // --- observe, perceive (looking again after a frame without a table), look again
-  Observation obs = observeUntilPerceived(env_, options_);
+  Observation obs = observeUntilPerceived(env_, options_, memory_);
   PerceivedView& seen = obs.seen;
   std::vector<std::string>& faults = obs.faults;
   auto t0 = Clock::now();
@@ -359,6 +419,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   rec.times.perception_ms = perception_ms;
   rec.look_again = look;
   rec.perception_retries = obs.retries;
+  rec.table_registration = obs.registration;
   for (int i = 0; i < decision_ik_timeouts; ++i) faults.emplace_back(kFaultIkTimeout);
   if (decision_ik_timeouts > 0) run_.faults[kFaultIkTimeout] += decision_ik_timeouts;
   rec.faults = faults;

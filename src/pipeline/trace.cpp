@@ -158,6 +158,17 @@ Json lookaheadJson(const Lookahead& look, const IterationRecord& r) {
           {"message", look.message}, {"candidates", candidates}, {"predictions", predictions}};
 }
 
+/// What the loop did about faults and pose errors, only when it did something: fault-free
+/// traces are unchanged.
+void addRecoveryKeys(const IterationRecord& r, Json& j) {
+  if (!r.faults.empty()) j["faults"] = names(r.faults);  // injected (faults.hpp)
+  if (r.perception_retries > 0) j["perception_retries"] = r.perception_retries;
+  if (r.table_registration.applied) {
+    j["table_registration"] = {{"tilt_deg", r.table_registration.tilt_deg},
+                               {"offset_m", r.table_registration.offset_m}};
+  }
+}
+
 }  // namespace
 
 std::string traceLine(const IterationRecord& r) {
@@ -205,9 +216,7 @@ std::string traceLine(const IterationRecord& r) {
                           {"why", b.reason}});
   j["backtracks"] = backtracks;
   j["dropped_from_goal"] = names(r.dropped_from_goal);
-  // Injected faults (faults.hpp) only when some fired: fault-free traces are unchanged.
-  if (!r.faults.empty()) j["faults"] = names(r.faults);
-  if (r.perception_retries > 0) j["perception_retries"] = r.perception_retries;
+  addRecoveryKeys(r, j);
   if (r.look_again.taken) {
     j["look_again"] = {{"objects_before", r.look_again.objects_before},
                        {"ambiguous_before", r.look_again.ambiguous_before},

@@ -11,6 +11,7 @@
 #include "scene_builder.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/pipeline/decision.hpp"
+#include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/trace.hpp"
@@ -203,6 +204,35 @@ TEST(Remember, PushesThatRemoveNothingMoveTheFirstRungDownAndARemovalResetsIt) {
   EXPECT_EQ(memory.first_rung, 0u);
   EXPECT_EQ(memory.idle_actions, 0);
   EXPECT_EQ(memory.pushed_views.size(), 3u);  // grasps leave no view
+}
+
+TEST(Remember, ASlippedGraspIsNeitherProgressNorIdleAndHasABoundOfItsOwn) {
+  LoopOptions options;
+  options.no_progress_limit = 3;
+  options.slipped_grasp_limit = 4;
+  IterationRecord grasp;
+  grasp.iteration = 1;
+  grasp.action = symbolic::Action::grasp(0);
+  grasp.objects = viewOf(touchingPair()).objects;
+  IterationRecord slipped = grasp;
+  slipped.outcome.fault = kFaultGraspSlip;
+  IterationRecord idle = grasp;  // the grasp closed on nothing, and the environment did not say
+  LoopMemory memory = firstIteration();
+  remember(memory, idle, options);
+  remember(memory, slipped, options);
+  remember(memory, slipped, options);
+  EXPECT_EQ(memory.idle_actions, 1);  // the slips left the count as it was
+  EXPECT_EQ(memory.slipped_grasps, 2);
+  const PerceivedView view = viewOf(touchingPair());
+  EXPECT_FALSE(stopBeforePlanning(view, false, memory, options).has_value());
+  remember(memory, slipped, options);
+  remember(memory, slipped, options);
+  EXPECT_EQ(stopBeforePlanning(view, false, memory, options), StopReason::kNoProgress);
+  IterationRecord removed = grasp;
+  removed.outcome.removed = {"left"};
+  remember(memory, removed, options);
+  EXPECT_EQ(memory.idle_actions, 0);
+  EXPECT_EQ(memory.slipped_grasps, 0);
 }
 
 TEST(LoopStepper, StepsGiveTheSameRunAsRunLoop) {

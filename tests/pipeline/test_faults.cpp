@@ -158,6 +158,48 @@ TEST(FaultOptions, TheCameraPoseIsOffByAtMostItsBoundsFixedBySeed) {
   EXPECT_TRUE(faultyCameraPose(truth, FaultOptions{}).isApprox(truth));
 }
 
+/// The mean height above z = 0 of the first iteration's perceived table contact points.
+double perceivedTableHeight(const RunResult& run) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const ObjectModel& m : run.records.front().objects) {
+    for (const Eigen::Vector3d& p : m.projected_points) sum += p.z();
+    n += m.projected_points.size();
+  }
+  return n == 0 ? NAN : sum / static_cast<double>(n);
+}
+
+TEST(KinematicFaults, TableRegistrationPutsAPoseErrorsTableBackAtItsHeight) {
+  FaultOptions f;
+  f.camera_offset_m = 0.01;
+  f.camera_offset_deg = 1.0;
+  LoopOptions unregistered;
+  LoopOptions registered = unregistered;
+  registered.table_height_m = 0.0;
+  int seen = 0;
+  for (std::uint32_t seed = 1; seed <= 40 && seen < 3; ++seed) {
+    f.seed = seed;
+    const FaultRun off = runKinematic(threeBoxes(), f, unregistered);
+    ASSERT_FALSE(off.result.records.empty()) << off.trace;
+    const double off_height = perceivedTableHeight(off.result);
+    if (std::abs(off_height) < 0.004) continue;  // a pose error that hardly moves the table
+    ++seen;
+    const FaultRun on = runKinematic(threeBoxes(), f, registered);
+    ASSERT_FALSE(on.result.records.empty()) << on.trace;
+    const IterationRecord& first = on.result.records.front();
+    EXPECT_TRUE(first.table_registration.applied) << on.trace;
+    EXPECT_NEAR(first.table_registration.offset_m, off_height, 0.004);
+    EXPECT_LE(first.table_registration.tilt_deg, 1.5);
+    EXPECT_LT(std::abs(perceivedTableHeight(on.result)), 0.002) << "seed " << seed;
+    EXPECT_NE(on.trace.find("\"table_registration\""), std::string::npos);
+  }
+  EXPECT_EQ(seen, 3) << "no pose error of 1 cm / 1° moved the table 4 mm";
+  // Without a pose error the table is where it is known to be: nothing to correct.
+  const FaultRun clean = runKinematic(threeBoxes(), FaultOptions{}, registered);
+  ASSERT_FALSE(clean.result.records.empty());
+  EXPECT_FALSE(clean.result.records.front().table_registration.applied) << clean.trace;
+}
+
 TEST(KinematicFaults, DroppedFramesHaveNoDepthAndAreNamed) {
   FaultOptions f;
   f.drop_probability = 1.0;
@@ -262,16 +304,22 @@ TEST(LoopFaults, AnIkTimeoutMakesThePlannerBacktrack) {
   EXPECT_EQ(never.result.actions, 0);
   EXPECT_GT(never.result.faults.at(kFaultIkTimeout), 0);
 
-  // … and the first query of the first iteration only: the planner backtracks, then acts.
+  // … and the first query of the first iteration only, timed out on its try and its retry
+  // (LoopOptions::ik_timeout_retries 1): the planner backtracks, then acts.
   f.ik_timeout_probability = 0.5;
   LoopOptions o;
-  f.seed = 0;
-  for (std::uint32_t s = 1; s < 10000 && f.seed == 0; ++s) {
-    const std::uint64_t first = std::uint64_t{1} << 32;  // iteration 1, rung try 0, query 0
-    if (faultFires(s, kFaultIkTimeout, first, 0.5) &&
-        !faultFires(s, kFaultIkTimeout, first + 1, 0.5))
-      f.seed = s;
-  }
+  ASSERT_EQ(o.ik_timeout_retries, 1);
+  const std::uint64_t first_draw = std::uint64_t{1} << 32;  // iteration 1, rung try 0, query 0
+  auto seedWhere = [&](int fired) {  // the first `fired` draws time out, the next does not
+    for (std::uint32_t s = 1; s < 10000; ++s) {
+      bool ok = !faultFires(s, kFaultIkTimeout, first_draw + fired, 0.5);
+      for (int k = 0; k < fired; ++k)
+        ok = ok && faultFires(s, kFaultIkTimeout, first_draw + k, 0.5);
+      if (ok) return s;
+    }
+    return 0u;
+  };
+  f.seed = seedWhere(2);
   ASSERT_NE(f.seed, 0u);
   const FaultRun run = runKinematic(threeBoxes(), f, o);
   EXPECT_TRUE(run.result.cleared) << run.trace;
@@ -280,8 +328,19 @@ TEST(LoopFaults, AnIkTimeoutMakesThePlannerBacktrack) {
   ASSERT_FALSE(first.backtracks.empty()) << run.trace;
   EXPECT_EQ(first.backtracks.front().reason.rfind("ik_timeout", 0), 0u)
       << first.backtracks.front().reason;
-  EXPECT_GE(count(first.faults, kFaultIkTimeout), 1);
+  EXPECT_GE(count(first.faults, kFaultIkTimeout), 2);
   EXPECT_TRUE(first.action.has_value());
+
+  // One timeout, then an answer: the retry asks IK, no backtrack for it.
+  f.seed = seedWhere(1);
+  ASSERT_NE(f.seed, 0u);
+  const FaultRun retried = runKinematic(threeBoxes(), f, o);
+  ASSERT_FALSE(retried.result.records.empty());
+  const IterationRecord& first_retried = retried.result.records.front();
+  EXPECT_GE(count(first_retried.faults, kFaultIkTimeout), 1);
+  ASSERT_TRUE(first_retried.backtracks.empty() ||
+              first_retried.backtracks.front().reason.rfind("ik_timeout", 0) != 0)
+      << retried.trace;
 }
 
 std::string timingFreeTrace(const Scene& scene, const FaultOptions& f) {

@@ -50,6 +50,7 @@ struct LoopMemory {
   /// The number of the iteration being decided (from 1): Loop::step sets it before deciding.
   int iteration = 0;
   int idle_actions = 0;        ///< consecutive executed actions that changed nothing
+  int slipped_grasps = 0;      ///< consecutive grasps reported slipped (not idle actions)
   int stalled_pushes = 0;      ///< consecutive pushes that removed nothing (stall rule)
   std::size_t first_rung = 0;  ///< raised by the stall rule, reset when something is removed
   /// A view from which a push was made (cycle rule): the object centroids seen then, the
@@ -72,6 +73,9 @@ struct LoopMemory {
     int count = 1;
   };
   std::vector<Singulation> singulations;  ///< in iteration order
+  /// Table registration (LoopOptions::table_height_m): composed onto every reported camera
+  /// pose before perceiving. Identity until the perceived table first differed from the known.
+  Pose camera_correction = Pose::Identity();
 };
 
 /// What decide() chose, with everything the trace records about how.

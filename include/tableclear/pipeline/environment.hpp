@@ -51,7 +51,10 @@ struct ExecutionReport {
   double wall_ms = 0.0;  ///< wall time of simulating it
   std::string message;
   /// The fault injected into this action (FaultOptions, faults.hpp): "grasp_slip",
-  /// "push_stall", or empty when none was. `message` then starts with "fault <name>: ".
+  /// "push_stall", or empty when none was. `message` then starts with "fault <name>: ". An
+  /// environment of a real arm sets "grasp_slip" when its gripper closed on nothing or lost the
+  /// object: the loop then counts the grasp as slipped, not idle (LoopOptions::
+  /// slipped_grasp_limit).
   std::string fault;
   /// True when the world changed: something moved or was removed.
   bool progress() const { return !moved.empty() || !removed.empty() || !fell_off_table.empty(); }

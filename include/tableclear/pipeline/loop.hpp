@@ -16,7 +16,9 @@
 ///   2. `max_iterations`   — LoopOptions::max_iterations iterations have run;
 ///   3. `no_progress`      — the last LoopOptions::no_progress_limit executed actions moved and
 ///                           removed nothing (pushes that move but remove nothing escalate the
-///                           relaxation ladder instead: LoopOptions::stall_pushes);
+///                           relaxation ladder instead: LoopOptions::stall_pushes), grasps the
+///                           environment reported slipped not counted; or the last
+///                           LoopOptions::slipped_grasp_limit grasps all slipped;
 ///   4. `perception_failed` — no table was found in the observation, nor in any of the
 ///                           LoopOptions::perception_retries observations taken again at once
 ///                           (a dropped or empty frame makes the loop look again, bounded);

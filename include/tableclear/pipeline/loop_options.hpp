@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,13 @@ struct LoopOptions {
   bool turned_grasps = true;
   int max_iterations = kDefaultMaxIterations;
   int no_progress_limit = kDefaultNoProgressLimit;
+  /// A grasp the environment reports as slipped (ExecutionReport::fault "grasp_slip": the
+  /// fingers closed and lifted nothing, or lost the object after the lift) is not an idle
+  /// action: the grasp was sound as far as the plan can tell, and the next try may hold. It
+  /// counts towards no_progress only after this many slipped grasps in a row (a gripper that
+  /// never holds still stops the run). 6: with the default fault spec (slip 0.2) three slips in
+  /// a row ended 3 of 20 seven-object runs as no_progress; six in a row happen with p = 6·10⁻⁵.
+  int slipped_grasp_limit = 6;
   /// Stall rule: after this many pushes in a row that removed nothing, planning starts one rung
   /// below the rung of the last push (more relaxed, but never the last rung, which lets pushes
   /// shove others), until something is removed. In simulation
@@ -153,10 +161,31 @@ struct LoopOptions {
   /// perception finds no table (a dropped or empty frame, a glitch), the loop observes again,
   /// up to this many times in the iteration, and stops only if every one fails. 0: stop at once.
   int perception_retries = 3;
+  /// Table registration: the height of the table top in the scene frame, as the robot knows it
+  /// (the slab its motions are checked against: z = 0 in a scene file). When set, the loop
+  /// compares the table plane perception found with it: a camera pose that is off (a
+  /// calibration error, a bumped mount) tilts and shifts the perceived table, and with it every
+  /// object and every grasp height — 7 mm too low put every push's fingers into the real table.
+  /// A difference above table_registration_min_m / _min_deg (and within _max_m / _max_deg: more
+  /// is not a pose error but a wrong plane) is taken for a pose error: the rigid motion that puts
+  /// the perceived plane onto the known one, about the perceived table's middle, is composed
+  /// onto the reported camera pose, and the frame is perceived again. The correction is kept
+  /// for the following frames (LoopMemory::camera_correction) and refined when they still
+  /// differ. A plane fixes height and tilt only: an error along the table stays.
+  /// nullopt: off (the default; loopOptionsFor sets 0 for point-cloud perception).
+  std::optional<double> table_height_m;
+  double table_registration_min_m = 0.002;
+  double table_registration_min_deg = 0.2;
+  double table_registration_max_m = 0.05;
+  double table_registration_max_deg = 5.0;
   /// Injected fault (faults.hpp, FaultOptions::ik_timeout_probability): each reachability query
-  /// of the planner answers "not reachable: IK timed out" with this probability, seeded by
-  /// fault_seed, the iteration, the rung and the query's number. 0 (the default): off.
+  /// of the planner times out with this probability, seeded by fault_seed, the iteration, the
+  /// rung and the query's number. 0 (the default): off.
   double ik_timeout_probability = 0.0;
+  /// A reachability query that timed out is asked again this many times before it counts as
+  /// "not reachable: IK timed out" (a timeout is no answer; taking it for "unreachable" made
+  /// objects unactionable for an iteration). 0: the first timeout is final.
+  int ik_timeout_retries = 1;
   std::uint32_t fault_seed = 1;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;

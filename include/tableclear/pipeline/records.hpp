@@ -100,6 +100,14 @@ struct IterationRecord {
   /// Observations that perception failed on (no table) before the one planned on
   /// (LoopOptions::perception_retries): the loop looked again.
   int perception_retries = 0;
+  /// Table registration (LoopOptions::table_height_m): the correction of the reported camera
+  /// pose that put the perceived table onto the known one, when this iteration changed it.
+  struct TableRegistration {
+    bool applied = false;
+    double tilt_deg = 0.0;  ///< between the perceived and the known table normal
+    double offset_m = 0.0;  ///< the perceived table's height above the known one, at the pivot
+  };
+  TableRegistration table_registration;
   /// The faults injected during this iteration, in order (faults.hpp: "dropped_frame" per
   /// dropped observation, "ik_timeout" per timed-out reachability query, and the action's own
   /// "grasp_slip" / "push_stall"). Empty without fault injection.
