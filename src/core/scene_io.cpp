@@ -14,6 +14,7 @@
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear {
 namespace detail {
@@ -504,6 +505,7 @@ std::string nameProblem(const std::string& name) {
 
 Scene parseScene(const std::string& json_text, const std::string& source,
                  const std::string& base_dir) {
+  requireObjectsAtMost(json_text, source, kMaxSceneObjects);
   json root;
   try {
     root = json::parse(json_text);

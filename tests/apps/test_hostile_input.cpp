@@ -1,11 +1,18 @@
 // Hostile input at every boundary of the real tableclear binary (issue 20): each file or value
 // that once crashed it, hung it, ate gigabytes or escaped as exit 40 must now give a message
 // naming what is wrong, its documented 3x exit code and no output left behind. The CLI runs
-// under `timeout` and `prlimit --as` so that a regression fails the test instead of the machine;
-// no assertion is on time.
+// under `timeout` and `prlimit --as` so that a regression fails the test instead of the machine.
+// The issue's bounds: each run under 1 GiB resident (asserted: the children's peak RSS) and
+// under 5 s (the slowest run's wall time is recorded as the test property `slowest_cli_s` and
+// printed, not asserted: the suite asserts nothing on time).
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 
 #include <filesystem>
 #include <fstream>
@@ -26,6 +33,16 @@ using tableclear::test::runShell;
 const std::string kShared = TABLECLEAR_SHARED_DIR;
 const std::string kScene = kShared + "/scenes/thesis/simple3_1.json";
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under ASan (scripts/sanitize.sh --all) the binary reserves terabytes of address space for its
+// shadow memory, so an address-space limit would stop it at start: ASan's own resident-memory
+// limit bounds it instead, and the slower instrumented binary gets a wider time bound.
+const std::string kBounded =
+    "timeout -s KILL 60 env ASAN_OPTIONS=\"$ASAN_OPTIONS:hard_rss_limit_mb=2048\" ";
+#else
+const std::string kBounded = "timeout -s KILL 20 prlimit --as=2147483648 ";
+#endif
+
 class Hostile : public ::testing::Test {
  protected:
   std::string path(const std::string& name) const { return dir_.file(name); }
@@ -33,12 +50,25 @@ class Hostile : public ::testing::Test {
     std::ofstream(path(name), std::ios::binary) << text;
     return path(name);
   }
-  /// The CLI with `args`, killed after 20 s or when it maps more than 2 GiB (code -1 / 124 /
-  /// a signal's 128 + n then, none of which a test accepts).
-  static CliRun cli(const std::string& args) {
-    return runShell("timeout -s KILL 20 prlimit --as=2147483648 " + std::string(TABLECLEAR_CLI) +
-                    " " + args);
+  /// The CLI with `args`, killed after 20 s or when it maps more than 2 GiB (under ASan: 60 s,
+  /// 2 GiB resident) — code -1 / 124 / a signal's 128 + n then, none of which a test accepts.
+  CliRun cli(const std::string& args) {
+    const auto t0 = std::chrono::steady_clock::now();
+    CliRun r = runShell(kBounded + std::string(TABLECLEAR_CLI) + " " + args);
+    slowest_s_ = std::max(
+        slowest_s_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return r;
   }
+  void TearDown() override {
+    RecordProperty("slowest_cli_s", std::to_string(slowest_s_));
+    std::printf("slowest CLI run of this test: %.2f s\n", slowest_s_);
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's shadow memory inflates the RSS; its own limit holds
+    rusage usage{};
+    getrusage(RUSAGE_CHILDREN, &usage);  // the largest of every finished descendant, in KiB
+    EXPECT_LE(usage.ru_maxrss, 1L << 20) << "a CLI run used more than 1 GiB";
+#endif
+  }
+  double slowest_s_ = 0.0;
   /// No file or folder of the temporary folder is named `prefix`*.
   bool nothingNamed(const std::string& prefix) const {
     for (const auto& e : fs::directory_iterator(dir_.path())) {
