@@ -7,6 +7,7 @@ option(TABLECLEAR_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
 option(TABLECLEAR_BUILD_EXAMPLES "Build the example programs under examples/" OFF)
 option(TABLECLEAR_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
 option(TABLECLEAR_SANITIZE "Build everything with AddressSanitizer + UBSan (cmake/Sanitizers.cmake)" OFF)
+option(TABLECLEAR_BUILD_FUZZERS "Build the libFuzzer harnesses under fuzz/ (Clang; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -70,6 +71,11 @@ if(TABLECLEAR_BUILD_BENCHMARKS)
 endif()
 if(TABLECLEAR_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+# The readers' fuzz harnesses: libFuzzer programs (TABLECLEAR_BUILD_FUZZERS), or replay tests of
+# their regression files and corpora in the ordinary build (fuzz/CMakeLists.txt).
+if(TABLECLEAR_BUILD_FUZZERS OR TABLECLEAR_BUILD_TESTS)
+  add_subdirectory(fuzz)
 endif()
 
 include(GNUInstallDirs)

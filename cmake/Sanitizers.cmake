@@ -14,3 +14,21 @@ if(TABLECLEAR_SANITIZE)
   add_compile_options(${TABLECLEAR_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# TABLECLEAR_BUILD_FUZZERS: the libFuzzer harnesses of fuzz/ (scripts/fuzz.sh, build-fuzz/).
+# Every library is compiled with coverage instrumentation for libFuzzer plus ASan and UBSan
+# (fuzzer-no-link: no main); the harnesses themselves link with -fsanitize=fuzzer
+# (fuzz/CMakeLists.txt). Clang only: GCC has no libFuzzer.
+if(TABLECLEAR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TABLECLEAR_BUILD_FUZZERS needs Clang with libFuzzer (found "
+                        "${CMAKE_CXX_COMPILER_ID}): configure with CC=clang-14 CXX=clang++-14, "
+                        "or run scripts/fuzz.sh")
+  endif()
+  if(TABLECLEAR_SANITIZE)
+    message(FATAL_ERROR "TABLECLEAR_BUILD_FUZZERS already adds ASan+UBSan: leave TABLECLEAR_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()

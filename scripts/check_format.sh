@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fails (exit 1) when clang-format-14 would change any tracked C++ file under include/ src/ apps/
-# tests/ bench/ examples/, listing those files; exit 0 when all are formatted (.clang-format).
+# tests/ bench/ examples/ fuzz/, listing those files; exit 0 when all are formatted (.clang-format).
 # Usage: scripts/check_format.sh          check (what scripts/test.sh runs first)
 #        scripts/check_format.sh --fix    reformat the listed files in place
 #        scripts/check_format.sh --diff   print the changes clang-format would make
@@ -18,7 +18,7 @@ fi
 
 mapfile -t files < <(git ls-files -- 'include/*.cpp' 'include/*.hpp' 'src/*.cpp' 'src/*.hpp' \
   'apps/*.cpp' 'apps/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'bench/*.cpp' 'bench/*.hpp' \
-  'examples/*.cpp' 'examples/*.hpp')
+  'examples/*.cpp' 'examples/*.hpp' 'fuzz/*.cpp' 'fuzz/*.hpp')
 # A tracked file deleted in the working tree is not checked.
 existing=()
 for f in "${files[@]}"; do [ -f "$f" ] && existing+=("$f"); done

@@ -15,6 +15,7 @@ PACKAGES=(
   libmujoco-dev libosmesa6-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format-14 python3
+  clang-14 libclang-rt-14-dev util-linux  # libFuzzer (scripts/fuzz.sh); prlimit (hostile-input tests)
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest  # the Python bindings (python/)
   slurm-wlm munge  # the single-node Slurm test of the sharded bench (tests/slurm/)
   chromium  # headless browser for the report's browser test (tests/report/test_render_cli.cpp)
