@@ -6,9 +6,9 @@
 # after, crashes. Exits non-zero on any crash, timeout, OOM or leak, and keeps the temporary
 # folder then, with the crash file's path in the output (minimise it, add it to
 # fuzz/regressions/NAME/: docs/development.md).
-#   scripts/fuzz.sh [--seconds N | --runs N] [--only NAME]
-#     --seconds N  each harness runs N seconds (default 60)
-#     --runs N     each harness runs N inputs instead (-runs=N)
+#   scripts/fuzz.sh [--seconds N] [--runs N] [--only NAME]
+#     --seconds N  each harness runs N seconds (default 60, unless --runs is given)
+#     --runs N     each harness runs N inputs (-runs=N); with --seconds too, whichever ends first
 #     --only NAME  one harness (scene objects state plan pddl pcd ply urdf calibration camera_pose)
 # Without clang-14 or libclang-rt-14-dev (libFuzzer's runtime) it says so and exits 0: the
 # ordinary build's ctest replays the same harnesses on the regression files and corpora anyway.
@@ -22,17 +22,21 @@ declare -A MAX_LEN=([scene]=8192 [objects]=16384 [state]=32768 [plan]=4096 [pddl
 declare -A DICT=([scene]=json [objects]=json [state]=json [plan]=json [pddl]=pddl [pcd]=pcd
                  [ply]=ply [urdf]=urdf [calibration]=yaml [camera_pose]=json)
 
-seconds=60
+seconds=""
 runs=""
 only=""
 while [ $# -gt 0 ]; do
   case "$1" in
-    --seconds) seconds="$2"; runs=""; shift 2 ;;
+    --seconds) seconds="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
-    *) echo "usage: $0 [--seconds N | --runs N] [--only NAME]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--seconds N] [--runs N] [--only NAME]" >&2; exit 2 ;;
   esac
 done
+if [ -z "$seconds" ] && [ -z "$runs" ]; then seconds=60; fi
+limit=()
+if [ -n "$runs" ]; then limit+=(-runs="$runs"); fi
+if [ -n "$seconds" ]; then limit+=(-max_total_time="$seconds"); fi
 if [ -n "$only" ]; then
   if [ -z "${MAX_LEN[$only]:-}" ]; then
     echo "fuzz: unknown harness '$only' (one of: ${HARNESSES[*]})" >&2
@@ -74,6 +78,7 @@ trap cleanup EXIT
 export TMPDIR="$work"  # the harnesses' input files (fuzz/fuzz_common.hpp)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}  # third-party leaks
 
 failed=()
 for h in "${HARNESSES[@]}"; do
@@ -81,7 +86,6 @@ for h in "${HARNESSES[@]}"; do
   cp -r fuzz/corpus/"$h"/. "$work/corpus/$h/"
   if [ -d fuzz/regressions/"$h" ]; then cp -r fuzz/regressions/"$h"/. "$work/seeds/$h/"; fi
   before=$(find "$work/corpus/$h" -type f | wc -l)
-  if [ -n "$runs" ]; then limit=(-runs="$runs"); else limit=(-max_total_time="$seconds"); fi
   log="$work/$h.log"
   t0=$SECONDS
   rc=0

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -80,6 +81,10 @@ struct CloudBytes {
   }
 };
 
+/// The PCD header's keywords (PCL 1.13's PCDReader also takes COLUMNS for FIELDS; we do not).
+const std::set<std::string> kPcdKeywords = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                            "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
 struct PcdHeader {
   std::map<std::string, std::vector<std::string>> keys;
   std::size_t data_offset = 0;
@@ -96,9 +101,20 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
     }
     std::size_t end = bytes.find('\n', pos);
     if (end == std::string::npos) end = bytes.size();
-    const std::vector<std::string> w = words(bytes.substr(pos, end - pos));
+    const std::string line = bytes.substr(pos, end - pos);
+    const std::vector<std::string> w = words(line);
     pos = end + 1;
     if (w.empty() || w[0][0] == '#') continue;
+    // PCL's PCDReader crashes (SEGV) on a header whose first line is not one it knows ("X", then
+    // a valid header: found by fuzz/fuzz_pcd.cpp, fuzz/regressions/pcd/unknown_line_first*);
+    // it also tells keywords by their first letters and splits at ' ', '\t' and '\r' only. So
+    // every header line must start with one of the keywords exactly and hold no other white
+    // space (\v, \f).
+    if (kPcdKeywords.count(w[0]) == 0 || line.find_first_of("\v\f") != std::string::npos) {
+      malformed(source,
+                "PCD header: a line that is not VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
+                "HEIGHT, VIEWPOINT, POINTS or DATA");
+    }
     if (h.keys.count(w[0]) != 0) malformed(source, "PCD header: " + w[0] + " given twice");
     h.keys[w[0]] = std::vector<std::string>(w.begin() + 1, w.end());
     if (w[0] == "DATA") break;

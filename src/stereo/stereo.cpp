@@ -238,6 +238,11 @@ cv::FileStorage openStorage(const std::string& path) {
   }
   if (!fs.isOpened())
     throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file");
+  // Every key is looked up with fs[key], which asserts (a cv::Exception, an internal error) when
+  // the top level is a sequence or a scalar ("- a: 1"): found by fuzz/fuzz_calibration.cpp.
+  if (!fs.root().isMap()) {
+    throw InputError(ExitCode::kInvalidContent, path + ": the top level is not a map of keys");
+  }
   return fs;
 }
 
