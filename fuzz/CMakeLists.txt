@@ -36,7 +36,10 @@ function(tableclear_fuzz_harness name)
       endif()
     endforeach()
     add_test(NAME fuzz_replay_${name} COMMAND ${command})
-    set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS ${label} TIMEOUT 300)
+    # Leaks of third-party parsers that are not ours to fix (fuzz/lsan.supp) do not fail the
+    # replay under ASan (scripts/sanitize.sh).
+    set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS ${label} TIMEOUT 300
+      ENVIRONMENT "LSAN_OPTIONS=suppressions=${TABLECLEAR_FUZZ_DIR}/lsan.supp")
     if(label STREQUAL "fast" AND TARGET tableclear_fast_tests)
       add_dependencies(tableclear_fast_tests ${target})
     endif()

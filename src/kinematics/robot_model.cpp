@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -296,8 +297,16 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
   }
 
   // Walk up from the tip; the base must be met on the way.
+  // urdfdom accepts a joint whose parent is its own child (a cycle): the walk stops at a link met
+  // twice, which otherwise loops until memory runs out (found by fuzz/fuzz_urdf.cpp).
   std::vector<urdf::JointConstSharedPtr> chain;
+  std::set<std::string> walked;
   for (urdf::LinkConstSharedPtr link = urdf_model->getLink(tip_link); link->name != base_link;) {
+    if (!walked.insert(link->name).second) {
+      fail(ExitCode::kInvalidContent, source,
+           "the joints above tip link '" + tip_link + "' make a cycle (through link '" +
+               link->name + "')");
+    }
     if (!link->parent_joint) {
       fail(ExitCode::kInvalidContent, source,
            "no chain from base link '" + base_link + "' to tip link '" + tip_link + "': '" +

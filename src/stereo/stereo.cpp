@@ -250,7 +250,19 @@ cv::Mat readMat(const cv::FileStorage& fs, const std::string& path, const char* 
                 int cols) {
   cv::Mat m;
   try {
-    fs[key] >> m;
+    // OpenCV allocates what `rows` and `cols` say before it reads `data` (48 GB for a `rows`
+    // that is not a number: found by fuzz/fuzz_calibration.cpp); every matrix here is small.
+    const cv::FileNode node = fs[key];
+    if (node.isMap()) {
+      for (const char* dim : {"rows", "cols"}) {
+        const cv::FileNode n = node[dim];
+        if (!n.isInt() || static_cast<int>(n) < 0 || static_cast<int>(n) > 16) {
+          throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "': '" + dim +
+                                                          "' must be an integer in [0, 16]");
+        }
+      }
+    }
+    node >> m;
   } catch (const cv::Exception& e) {
     throw InputError(ExitCode::kInvalidContent,
                      path + ": key '" + key + "' is not a matrix (" + e.err + ")");

@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<robot name="two">
+  <link name="wam_base"/>
+  <link name="l1"/>
+  <link name="wam_tool_plate"/>
+  <joint name="j1" type="revolute">
+    <parent link="wam_base"/><child link="l1"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2.6" upper="2.6" effort="10" velocity="1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="wam_tool_plate"/><child link="wam_tool_plate"/>
+    <origin xyz="0.2 0 0" rpy="0 1.5708 0"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <joint name="fixed_tip" type="fixed">
+    <parent link="wam_tool_plate"/><child link="l2"/>
+  </joint>
+  <link name="l2"/>
+</robot>
