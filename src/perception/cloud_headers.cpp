@@ -85,6 +85,10 @@ struct CloudBytes {
 const std::set<std::string> kPcdKeywords = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                             "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
 
+const char* const kNoPcdHeader =
+    "no PCD header (expected lines VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, POINTS and "
+    "DATA)";
+
 struct PcdHeader {
   std::map<std::string, std::vector<std::string>> keys;
   std::size_t data_offset = 0;
@@ -95,9 +99,7 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
   std::size_t pos = 0;
   while (true) {
     if (pos >= bytes.size() || pos > kMaxHeaderBytes) {
-      malformed(source,
-                "no PCD header (expected lines VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
-                "HEIGHT, POINTS and DATA)");
+      malformed(source, kNoPcdHeader);
     }
     std::size_t end = bytes.find('\n', pos);
     if (end == std::string::npos) end = bytes.size();
@@ -111,9 +113,9 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
     // every header line must start with one of the keywords exactly and hold no other white
     // space (\v, \f).
     if (kPcdKeywords.count(w[0]) == 0 || line.find_first_of("\v\f") != std::string::npos) {
-      malformed(source,
-                "PCD header: a line that is not VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
-                "HEIGHT, VIEWPOINT, POINTS or DATA");
+      malformed(source, h.keys.empty() ? kNoPcdHeader
+                                       : "PCD header: a line that is not VERSION, FIELDS, SIZE, "
+                                         "TYPE, COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS or DATA");
     }
     if (h.keys.count(w[0]) != 0) malformed(source, "PCD header: " + w[0] + " given twice");
     h.keys[w[0]] = std::vector<std::string>(w.begin() + 1, w.end());
