@@ -72,10 +72,17 @@ built=$((SECONDS - start))
 echo "fuzz: build ${built} s"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/tableclear-fuzz.XXXXXX")
+# The harnesses that read a path write each input to $TMPDIR (fuzz/fuzz_common.hpp): in memory
+# (/dev/shm) they run about 10 times faster than on this machine's /tmp.
+inputs="$work"
+if [ -d /dev/shm ] && [ -w /dev/shm ]; then inputs=$(mktemp -d /dev/shm/tableclear-fuzz.XXXXXX); fi
 keep=0
-cleanup() { if [ $keep -eq 0 ]; then rm -rf "$work"; fi; }
+cleanup() {
+  if [ "$inputs" != "$work" ]; then rm -rf "$inputs"; fi
+  if [ $keep -eq 0 ]; then rm -rf "$work"; fi
+}
 trap cleanup EXIT
-export TMPDIR="$work"  # the harnesses' input files (fuzz/fuzz_common.hpp)
+export TMPDIR="$inputs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}  # third-party leaks

@@ -9,7 +9,7 @@
 #   3. sanitizers: scripts/sanitize.sh — the fast tests (label `fast`) built with ASan+UBSan in
 #      build-asan/ and run there.
 #   4. fuzzing: scripts/fuzz.sh — each reader's libFuzzer harness (fuzz/) built with clang-14 in
-#      build-fuzz/ and run for TABLECLEAR_FUZZ_SECONDS (default 30) seconds; skipped, and
+#      build-fuzz/ and run for TABLECLEAR_FUZZ_SECONDS (default 20) seconds; skipped, and
 #      counted as passed, where clang-14 or libclang-rt-14-dev is missing.
 # Exit 0 only when all four passed. Options: --no-asan skips stages 3 and 4 (local iterations;
 # CI runs them: both are sanitizer builds), --no-fuzz skips stage 4 alone, --asan-only runs
@@ -49,7 +49,7 @@ fi
 t_fuzz=0
 if [ $fuzz -eq 1 ]; then
   t0=$SECONDS
-  bash scripts/fuzz.sh --seconds "${TABLECLEAR_FUZZ_SECONDS:-30}" || failed+=("fuzzing (scripts/fuzz.sh)")
+  bash scripts/fuzz.sh --seconds "${TABLECLEAR_FUZZ_SECONDS:-20}" || failed+=("fuzzing (scripts/fuzz.sh)")
   t_fuzz=$((SECONDS - t0))
 fi
 

@@ -125,9 +125,36 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
   return h;
 }
 
+/// PCL 1.13's PCDReader does not stop its header at DATA: it goes on reading lines, skips empty
+/// ones and comments, takes any that starts with a keyword (by prefix: "COUNT 0…") as a header
+/// line, and stops at the first other one. Binary data that starts so rewrites the header after
+/// our checks, and PCL then crashes (a heap use after free, a SEGV: found by fuzz/fuzz_pcd.cpp,
+/// fuzz/regressions/pcd/keyword_line_after_data_*). So the data must not start that way.
+void checkDataStart(const std::string& bytes, std::size_t pos, const std::string& source) {
+  static const char* const kPclKeywords[] = {"VERSION", "FIELDS", "COLUMNS",  "SIZE",
+                                             "TYPE",    "COUNT",  "WIDTH",    "HEIGHT",
+                                             "POINTS",  "DATA",   "VIEWPOINT"};
+  while (pos < bytes.size()) {
+    std::size_t end = bytes.find('\n', pos);
+    if (end == std::string::npos) end = bytes.size();
+    const std::string line = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    const std::size_t first = line.find_first_not_of(" \t\r\v\f");
+    if (first == std::string::npos || line[first] == '#') continue;  // PCL reads on
+    for (const char* keyword : kPclKeywords) {
+      if (line.compare(first, std::string(keyword).size(), keyword) == 0) {
+        malformed(source, std::string("the data after DATA starts with a header line (") + keyword +
+                              "), which PCL would read as one");
+      }
+    }
+    return;
+  }
+}
+
 void checkPcd(const CloudBytes& file, const std::string& source) {
   const std::string& bytes = file.head;
   const PcdHeader h = readPcdHeader(bytes, source);
+  checkDataStart(bytes, h.data_offset, source);
   for (const char* key : {"VERSION", "FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"}) {
     if (h.keys.count(key) == 0) malformed(source, std::string("PCD header: no ") + key + " line");
   }
