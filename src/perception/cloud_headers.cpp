@@ -243,6 +243,12 @@ void addPlyProperty(const std::vector<std::string>& w, std::vector<PlyElement>* 
   if (bytes == 0 || (list && plyTypeBytes(w[3]) == 0)) {
     malformed(source, "PLY header: bad property line");
   }
+  // PCL's PLY parser crashes on a list property of the vertex element (found by
+  // fuzz/fuzz_ply.cpp, fuzz/regressions/ply/list_property_on_vertex*); a cloud's vertices have
+  // scalar properties only.
+  if (list && elements->back().name == "vertex") {
+    malformed(source, "PLY header: a list property on the vertex element");
+  }
   elements->back().min_row_bytes += bytes;
   ++elements->back().properties;
 }

@@ -235,6 +235,10 @@ cv::FileStorage openStorage(const std::string& path) {
   } catch (const cv::Exception& e) {
     throw InputError(ExitCode::kMalformedFile,
                      path + ": not an OpenCV YAML/XML file (" + e.err + ")");
+  } catch (const std::length_error&) {
+    // OpenCV's parser makes a string of a length read from the file: found by
+    // fuzz/fuzz_calibration.cpp (fuzz/regressions/calibration/string_length_error.yaml).
+    throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file");
   }
   if (!fs.isOpened())
     throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file");
