@@ -106,9 +106,11 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
     const std::string line = bytes.substr(pos, end - pos);
     const std::vector<std::string> w = words(line);
     pos = end + 1;
-    // A line of white space only (' ', '\t', '\r', '\v') before the header is an unknown line
-    // to PCL too, which then crashes (fuzz/regressions/pcd/white_space_line_first*).
-    if (w.empty() && !line.empty() && h.keys.empty()) malformed(source, kNoPcdHeader);
+    // A line of white space only (' ', '\t', '\r', '\v') in the header is an unknown line to PCL
+    // too, which then crashes (fuzz/regressions/pcd/white_space_line_*).
+    if (w.empty() && !line.empty()) {
+      malformed(source, h.keys.empty() ? kNoPcdHeader : "PCD header: a line of white space only");
+    }
     if (w.empty() || w[0][0] == '#') continue;
     // PCL's PCDReader crashes (SEGV) on a header whose first line is not one it knows ("X", then
     // a valid header: found by fuzz/fuzz_pcd.cpp, fuzz/regressions/pcd/unknown_line_first*);
