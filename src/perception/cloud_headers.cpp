@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -80,6 +81,14 @@ struct CloudBytes {
   }
 };
 
+/// The PCD header's keywords (PCL 1.13's PCDReader also takes COLUMNS for FIELDS; we do not).
+const std::set<std::string> kPcdKeywords = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                            "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
+const char* const kNoPcdHeader =
+    "no PCD header (expected lines VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, POINTS and "
+    "DATA)";
+
 struct PcdHeader {
   std::map<std::string, std::vector<std::string>> keys;
   std::size_t data_offset = 0;
@@ -90,15 +99,29 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
   std::size_t pos = 0;
   while (true) {
     if (pos >= bytes.size() || pos > kMaxHeaderBytes) {
-      malformed(source,
-                "no PCD header (expected lines VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, "
-                "HEIGHT, POINTS and DATA)");
+      malformed(source, kNoPcdHeader);
     }
     std::size_t end = bytes.find('\n', pos);
     if (end == std::string::npos) end = bytes.size();
-    const std::vector<std::string> w = words(bytes.substr(pos, end - pos));
+    const std::string line = bytes.substr(pos, end - pos);
+    const std::vector<std::string> w = words(line);
     pos = end + 1;
+    // A line of white space only (' ', '\t', '\r', '\v') in the header is an unknown line to PCL
+    // too, which then crashes (fuzz/regressions/pcd/white_space_line_*).
+    if (w.empty() && !line.empty()) {
+      malformed(source, h.keys.empty() ? kNoPcdHeader : "PCD header: a line of white space only");
+    }
     if (w.empty() || w[0][0] == '#') continue;
+    // PCL's PCDReader crashes (SEGV) on a header whose first line is not one it knows ("X", then
+    // a valid header: found by fuzz/fuzz_pcd.cpp, fuzz/regressions/pcd/unknown_line_first*);
+    // it also tells keywords by their first letters and splits at ' ', '\t' and '\r' only. So
+    // every header line must start with one of the keywords exactly and hold no other white
+    // space (\v, \f).
+    if (kPcdKeywords.count(w[0]) == 0 || line.find_first_of("\v\f") != std::string::npos) {
+      malformed(source, h.keys.empty() ? kNoPcdHeader
+                                       : "PCD header: a line that is not VERSION, FIELDS, SIZE, "
+                                         "TYPE, COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS or DATA");
+    }
     if (h.keys.count(w[0]) != 0) malformed(source, "PCD header: " + w[0] + " given twice");
     h.keys[w[0]] = std::vector<std::string>(w.begin() + 1, w.end());
     if (w[0] == "DATA") break;
@@ -107,9 +130,36 @@ PcdHeader readPcdHeader(const std::string& bytes, const std::string& source) {
   return h;
 }
 
+/// PCL 1.13's PCDReader does not stop its header at DATA: it goes on reading lines, skips empty
+/// ones and comments, takes any that starts with a keyword (by prefix: "COUNT 0…") as a header
+/// line, and stops at the first other one. Binary data that starts so rewrites the header after
+/// our checks, and PCL then crashes (a heap use after free, a SEGV: found by fuzz/fuzz_pcd.cpp,
+/// fuzz/regressions/pcd/keyword_line_after_data_*). So the data must not start that way.
+void checkDataStart(const std::string& bytes, std::size_t pos, const std::string& source) {
+  static const char* const kPclKeywords[] = {"VERSION", "FIELDS", "COLUMNS",  "SIZE",
+                                             "TYPE",    "COUNT",  "WIDTH",    "HEIGHT",
+                                             "POINTS",  "DATA",   "VIEWPOINT"};
+  while (pos < bytes.size()) {
+    std::size_t end = bytes.find('\n', pos);
+    if (end == std::string::npos) end = bytes.size();
+    const std::string line = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    const std::size_t first = line.find_first_not_of(" \t\r\v\f");
+    if (first == std::string::npos || line[first] == '#') continue;  // PCL reads on
+    for (const char* keyword : kPclKeywords) {
+      if (line.compare(first, std::string(keyword).size(), keyword) == 0) {
+        malformed(source, std::string("the data after DATA starts with a header line (") + keyword +
+                              "), which PCL would read as one");
+      }
+    }
+    return;
+  }
+}
+
 void checkPcd(const CloudBytes& file, const std::string& source) {
   const std::string& bytes = file.head;
   const PcdHeader h = readPcdHeader(bytes, source);
+  checkDataStart(bytes, h.data_offset, source);
   for (const char* key : {"VERSION", "FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"}) {
     if (h.keys.count(key) == 0) malformed(source, std::string("PCD header: no ") + key + " line");
   }
@@ -197,6 +247,12 @@ void addPlyProperty(const std::vector<std::string>& w, std::vector<PlyElement>* 
   const std::uint64_t bytes = plyTypeBytes(list ? w[2] : (w.size() == 3 ? w[1] : ""));
   if (bytes == 0 || (list && plyTypeBytes(w[3]) == 0)) {
     malformed(source, "PLY header: bad property line");
+  }
+  // PCL's PLY parser crashes on a list property of the vertex element (found by
+  // fuzz/fuzz_ply.cpp, fuzz/regressions/ply/list_property_on_vertex*); a cloud's vertices have
+  // scalar properties only.
+  if (list && elements->back().name == "vertex") {
+    malformed(source, "PLY header: a list property on the vertex element");
   }
   elements->back().min_row_bytes += bytes;
   ++elements->back().properties;

@@ -235,9 +235,18 @@ cv::FileStorage openStorage(const std::string& path) {
   } catch (const cv::Exception& e) {
     throw InputError(ExitCode::kMalformedFile,
                      path + ": not an OpenCV YAML/XML file (" + e.err + ")");
+  } catch (const std::length_error&) {
+    // OpenCV's parser makes a string of a length read from the file: found by
+    // fuzz/fuzz_calibration.cpp (fuzz/regressions/calibration/string_length_error.yaml).
+    throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file");
   }
   if (!fs.isOpened())
     throw InputError(ExitCode::kMalformedFile, path + ": not an OpenCV YAML/XML file");
+  // Every key is looked up with fs[key], which asserts (a cv::Exception, an internal error) when
+  // the top level is a sequence or a scalar ("- a: 1"): found by fuzz/fuzz_calibration.cpp.
+  if (!fs.root().isMap()) {
+    throw InputError(ExitCode::kInvalidContent, path + ": the top level is not a map of keys");
+  }
   return fs;
 }
 
@@ -245,7 +254,19 @@ cv::Mat readMat(const cv::FileStorage& fs, const std::string& path, const char* 
                 int cols) {
   cv::Mat m;
   try {
-    fs[key] >> m;
+    // OpenCV allocates what `rows` and `cols` say before it reads `data` (48 GB for a `rows`
+    // that is not a number: found by fuzz/fuzz_calibration.cpp); every matrix here is small.
+    const cv::FileNode node = fs[key];
+    if (node.isMap()) {
+      for (const char* dim : {"rows", "cols"}) {
+        const cv::FileNode n = node[dim];
+        if (!n.isInt() || static_cast<int>(n) < 0 || static_cast<int>(n) > 16) {
+          throw InputError(ExitCode::kInvalidContent, path + ": key '" + key + "': '" + dim +
+                                                          "' must be an integer in [0, 16]");
+        }
+      }
+    }
+    node >> m;
   } catch (const cv::Exception& e) {
     throw InputError(ExitCode::kInvalidContent,
                      path + ": key '" + key + "' is not a matrix (" + e.err + ")");
