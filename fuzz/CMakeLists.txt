@@ -7,7 +7,7 @@
 #     harness with replay_main.cpp, which ctest runs on regressions/NAME/ and corpus/NAME/, so
 #     every reproducer is a regression test in every build.
 # A harness's LIBS decide its ctest label: `fast` (also built by scripts/sanitize.sh) unless it
-# links perception, sim, pipeline or report.
+# links perception, sim, pipeline, report, stereo (OpenCV) or the CLI library.
 set(TABLECLEAR_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(tableclear_fuzz_harness name)
@@ -31,7 +31,7 @@ function(tableclear_fuzz_harness name)
   if(TABLECLEAR_BUILD_TESTS)
     set(label fast)
     foreach(lib IN LISTS H_LIBS)
-      if(lib MATCHES "tableclear_(perception|sim|pipeline|report)")
+      if(lib MATCHES "tableclear_(perception|sim|pipeline|report|stereo|calibration|cli_common)")
         set(label slow)
       endif()
     endforeach()

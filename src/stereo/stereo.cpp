@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -225,6 +226,25 @@ cv::FileStorage openStorage(const std::string& path) {
                                                    " MiB, too large for a calibration file");
   }
   const std::string text = readTextFile(path);  // kFileNotFound
+  // OpenCV writes these files in ASCII, and its YAML parser can spin for minutes on a few
+  // hundred bytes with non-ASCII ones among "- " entries, valid UTF-8 or not (found by
+  // fuzz/fuzz_calibration.cpp: fuzz/regressions/calibration/non_ascii_dashes_hang_opencv.yaml).
+  const auto not_ascii = std::find_if(text.begin(), text.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u >= 0x80 || (u < 0x20 && c != '\n' && c != '\r' && c != '\t');
+  });
+  if (not_ascii != text.end()) {
+    const auto at = static_cast<std::size_t>(not_ascii - text.begin());
+    const auto line = 1 + std::count(text.begin(), not_ascii, '\n');
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02x",
+                  static_cast<unsigned>(static_cast<unsigned char>(*not_ascii)));
+    throw InputError(ExitCode::kMalformedFile,
+                     path + ":" + std::to_string(line) + ": byte " + std::to_string(at) + " (" +
+                         hex +
+                         ") is not printable ASCII: a calibration file is ASCII text, as "
+                         "OpenCV writes it");
+  }
   if (storageDepth(text) > kMaxYamlDepth) {
     throw InputError(ExitCode::kMalformedFile,
                      path + ": nested more than " + std::to_string(kMaxYamlDepth) + " levels deep");
