@@ -6,10 +6,14 @@
 # after, crashes. Exits non-zero on any crash, timeout, OOM or leak, and keeps the temporary
 # folder then, with the crash file's path in the output (minimise it, add it to
 # fuzz/regressions/NAME/: docs/development.md).
-#   scripts/fuzz.sh [--seconds N] [--runs N] [--only NAME]
+#   scripts/fuzz.sh [--seconds N] [--runs N] [--only NAME] [--seed S] [--workers K]
 #     --seconds N  each harness runs N seconds (default 60, unless --runs is given)
 #     --runs N     each harness runs N inputs (-runs=N); with --seconds too, whichever ends first
 #     --only NAME  one harness (scene objects state plan pddl pcd ply urdf calibration camera_pose)
+#     --seed S     libFuzzer's random seed (default 1: the same inputs in the same order on the
+#                  same build; a time bound still ends where the machine's speed says)
+#     --workers K  K fuzzing processes per harness (libFuzzer -fork=K; default 1): for the long
+#                  runs of 10^7 inputs per reader on a machine with cores to spare
 # Without clang-14 or libclang-rt-14-dev (libFuzzer's runtime) it says so and exits 0: the
 # ordinary build's ctest replays the same harnesses on the regression files and corpora anyway.
 set -euo pipefail
@@ -25,18 +29,24 @@ declare -A DICT=([scene]=json [objects]=json [state]=json [plan]=json [pddl]=pdd
 seconds=""
 runs=""
 only=""
+seed=1
+workers=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
-    *) echo "usage: $0 [--seconds N] [--runs N] [--only NAME]" >&2; exit 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --workers) workers="$2"; shift 2 ;;
+    *) echo "usage: $0 [--seconds N] [--runs N] [--only NAME] [--seed S] [--workers K]" >&2; exit 2 ;;
   esac
 done
 if [ -z "$seconds" ] && [ -z "$runs" ]; then seconds=60; fi
 limit=()
 if [ -n "$runs" ]; then limit+=(-runs="$runs"); fi
 if [ -n "$seconds" ]; then limit+=(-max_total_time="$seconds"); fi
+limit+=(-seed="$seed")
+if [ "$workers" -gt 1 ]; then limit+=(-fork="$workers"); fi
 if [ -n "$only" ]; then
   if [ -z "${MAX_LEN[$only]:-}" ]; then
     echo "fuzz: unknown harness '$only' (one of: ${HARNESSES[*]})" >&2
