@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -215,6 +216,33 @@ int storageDepth(const std::string& text) {
   return deepest;
 }
 
+/// Why YAML `text` is not laid out as one OpenCV-written document — "%YAML:1.0", one "---" line,
+/// the keys — or "" when it is (XML text passes). OpenCV's parser loops for ever on a second
+/// document after a directive on the "---" line and a "- " entry ("%YAML:1.0\n---%YAML:1\nK1:
+/// - .0\n---\n": found by fuzz/fuzz_calibration.cpp, regressions/calibration/
+/// second_document_loops_opencv*.yaml), so such files are refused before it sees them.
+std::string yamlLayoutProblem(const std::string& text) {
+  if (text.compare(0, 5, "<?xml") == 0 || text.compare(0, 1, "<") == 0) return "";
+  int document_starts = 0;
+  std::size_t line = 1;
+  for (std::size_t pos = 0; pos < text.size(); ++line) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + pos, end - pos);
+    if (l.substr(0, 3) == "---") {
+      if (++document_starts > 1)
+        return "line " + std::to_string(line) + ": a second YAML document (one is expected)";
+      const char after = l.size() > 3 ? l[3] : ' ';
+      if (after != ' ' && after != '\t' && after != '\r')
+        return "line " + std::to_string(line) + ": text right after \"---\"";
+    } else if (!l.empty() && l[0] == '%' && line > 1) {
+      return "line " + std::to_string(line) + ": a directive after the first line";
+    }
+    pos = end + 1;
+  }
+  return "";
+}
+
 constexpr const char* kCalibrationFormat = "tableclear-stereo-calibration/1";
 
 /// Opens FileStorage text (YAML or XML) read from `path`; errors name the file.
@@ -244,6 +272,10 @@ cv::FileStorage openStorage(const std::string& path) {
                          hex +
                          ") is not printable ASCII: a calibration file is ASCII text, as "
                          "OpenCV writes it");
+  }
+  if (const std::string problem = yamlLayoutProblem(text); !problem.empty()) {
+    throw InputError(ExitCode::kMalformedFile,
+                     path + ": " + problem + ": not a calibration file as OpenCV writes it");
   }
   if (storageDepth(text) > kMaxYamlDepth) {
     throw InputError(ExitCode::kMalformedFile,
