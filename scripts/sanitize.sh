@@ -47,6 +47,13 @@ built=$SECONDS
 # Leaks are findings too; UBSan stops at the first report (the build also has
 # -fno-sanitize-recover), with a stack trace.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1}
+if [ $all -eq 1 ]; then
+  # PCL's classes allocate through Eigen's aligned operator new inside the uninstrumented
+  # libpcl_* and are destroyed in our instrumented code (and the other way round): ASan reads
+  # that as malloc vs operator delete (71 reports on the first whole-suite run, all in PCL
+  # types). The check stays on in the fast part, which links no PCL.
+  export ASAN_OPTIONS="$ASAN_OPTIONS:alloc_dealloc_mismatch=0"
+fi
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0

@@ -235,8 +235,13 @@ std::string yamlLayoutProblem(const std::string& text) {
       const char after = l.size() > 3 ? l[3] : ' ';
       if (after != ' ' && after != '\t' && after != '\r')
         return "line " + std::to_string(line) + ": text right after \"---\"";
-    } else if (!l.empty() && l[0] == '%' && line > 1) {
-      return "line " + std::to_string(line) + ": a directive after the first line";
+    } else if (line == 1 && !l.empty() && l[0] == '%') {
+      // OpenCV's parser also loops on a first line that only starts like its directive
+      // ("%YAML:1.0image]…: _%YAML:1.0", regressions/calibration/directive_with_text*.yaml).
+      if (l != "%YAML:1.0" && l != "%YAML:1.0\r" && l != "%YAML 1.0" && l != "%YAML 1.0\r")
+        return "line 1: expected the directive %YAML:1.0 alone";
+    } else if (l.find('%') != std::string_view::npos) {
+      return "line " + std::to_string(line) + ": a '%' (a directive) after the first line";
     }
     pos = end + 1;
   }

@@ -159,7 +159,8 @@ struct Lookahead {
 /// Predicts pushes of one view; builds its rollout worlds once, on first use.
 class PushPredictor {
  public:
-  /// Keeps references to every argument: they must outlive the predictor.
+  /// Keeps references to `objects`, `table`, `state` and `goal` (they must outlive the
+  /// predictor); copies the options.
   /// \param[in] state the view's state (its facts give the `on` relations, its pushes the
   ///   waypoints)
   /// \param[in] state_options those `state` was generated with (predicted states use them;
@@ -200,9 +201,12 @@ class PushPredictor {
   const std::vector<ObjectModel>& objects_;
   const TablePlane& table_;
   const geometry::StateResult& state_;
-  const geometry::StateOptions& state_options_;
-  const geometry::WaypointOptions& waypoints_;
-  const PredictionOptions& options_;
+  // The options are copied: a temporary passed for one of them (`{}` for the waypoints, as a
+  // test did) outlived the constructor as a dangling reference (ASan: stack-use-after-scope).
+  // The objects, table and state are kept by reference and must outlive the predictor.
+  const geometry::StateOptions state_options_;
+  const geometry::WaypointOptions waypoints_;
+  const PredictionOptions options_;
   std::uint32_t seed_;
   const symbolic::State* goal_;
   std::vector<std::unique_ptr<Worlds>> worlds_;
