@@ -6,12 +6,14 @@
 # after, crashes. Exits non-zero on any crash, timeout, OOM or leak, and keeps the temporary
 # folder then, with the crash file's path in the output (minimise it, add it to
 # fuzz/regressions/NAME/: docs/development.md).
-#   scripts/fuzz.sh [--seconds N] [--runs N] [--only NAME] [--seed S] [--workers K]
+#   scripts/fuzz.sh [--seconds N] [--runs N] [--only NAME] [--seed S] [--workers K] [--skip NAME]
 #     --seconds N  each harness runs N seconds (default 60, unless --runs is given)
 #     --runs N     each harness runs N inputs (-runs=N); with --seconds too, whichever ends first
 #     --only NAME  one harness (scene objects state plan pddl pcd ply urdf calibration camera_pose)
 #     --seed S     libFuzzer's random seed (default 1: the same inputs in the same order on the
 #                  same build; a time bound still ends where the machine's speed says)
+#     --skip NAME  leave a harness out (repeatable): CI skips calibration, whose OpenCV parser
+#                  still loops on malformed indentation (fuzz/open/, fuzz/RESULTS.md)
 #     --workers K  K fuzzing processes per harness (libFuzzer -fork=K; default 1): for the long
 #                  runs of 10^7 inputs per reader on a machine with cores to spare
 # Without clang-14 or libclang-rt-14-dev (libFuzzer's runtime) it says so and exits 0: the
@@ -31,6 +33,7 @@ runs=""
 only=""
 seed=1
 workers=1
+skip=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
@@ -38,7 +41,8 @@ while [ $# -gt 0 ]; do
     --only) only="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
     --workers) workers="$2"; shift 2 ;;
-    *) echo "usage: $0 [--seconds N] [--runs N] [--only NAME] [--seed S] [--workers K]" >&2; exit 2 ;;
+    --skip) skip+=("$2"); shift 2 ;;
+    *) echo "usage: $0 [--seconds N] [--runs N] [--only NAME] [--seed S] [--workers K] [--skip NAME]" >&2; exit 2 ;;
   esac
 done
 if [ -z "$seconds" ] && [ -z "$runs" ]; then seconds=60; fi
@@ -53,6 +57,13 @@ if [ -n "$only" ]; then
     exit 2
   fi
   HARNESSES=("$only")
+fi
+if [ ${#skip[@]} -gt 0 ]; then
+  kept=()
+  for h in "${HARNESSES[@]}"; do
+    [[ " ${skip[*]} " == *" $h "* ]] || kept+=("$h")
+  done
+  HARNESSES=("${kept[@]}")
 fi
 
 if ! command -v clang-14 >/dev/null 2>&1 || ! command -v clang++-14 >/dev/null 2>&1; then

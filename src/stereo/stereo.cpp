@@ -229,19 +229,19 @@ std::string yamlLayoutProblem(const std::string& text) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
     const std::string_view l(text.data() + pos, end - pos);
-    if (l.substr(0, 3) == "---") {
-      if (++document_starts > 1)
-        return "line " + std::to_string(line) + ": a second YAML document (one is expected)";
-      const char after = l.size() > 3 ? l[3] : ' ';
-      if (after != ' ' && after != '\t' && after != '\r')
-        return "line " + std::to_string(line) + ": text right after \"---\"";
-    } else if (line == 1 && !l.empty() && l[0] == '%') {
+    if (line == 1 && !l.empty() && l[0] == '%') {
       // OpenCV's parser also loops on a first line that only starts like its directive
       // ("%YAML:1.0image]…: _%YAML:1.0", regressions/calibration/directive_with_text*.yaml).
       if (l != "%YAML:1.0" && l != "%YAML:1.0\r" && l != "%YAML 1.0" && l != "%YAML 1.0\r")
         return "line 1: expected the directive %YAML:1.0 alone";
     } else if (l.find('%') != std::string_view::npos) {
       return "line " + std::to_string(line) + ": a '%' (a directive) after the first line";
+    }
+    if (l.substr(0, 3) == "---") {
+      if (++document_starts > 1)
+        return "line " + std::to_string(line) + ": a second YAML document (one is expected)";
+      if (l.find_first_not_of(" \t\r", 3) != std::string_view::npos)
+        return "line " + std::to_string(line) + ": text after \"---\" (it stands alone)";
     }
     pos = end + 1;
   }
