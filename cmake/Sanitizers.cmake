@@ -13,6 +13,13 @@ if(TABLECLEAR_SANITIZE)
       -fno-omit-frame-pointer)
   add_compile_options(${TABLECLEAR_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
+  # Eigen turns EIGEN_MALLOC_ALREADY_ALIGNED off under __SANITIZE_ADDRESS__ and then allocates
+  # through its handmade aligned malloc (a pointer offset from malloc's). The prebuilt libpcl_*
+  # were compiled without ASan, with plain malloc: a PCL buffer allocated in our instrumented code
+  # and freed inside libpcl (ConvexHull) was then "free on address not malloc()-ed". ASan's malloc
+  # is 16-byte aligned on x86-64, as glibc's is (Eigen asserts it with asserts on, as here), so
+  # both sides can use plain malloc, as they do in the Release build.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # TABLECLEAR_BUILD_FUZZERS: the libFuzzer harnesses of fuzz/ (scripts/fuzz.sh, build-fuzz/).
@@ -31,4 +38,5 @@ if(TABLECLEAR_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # why: TABLECLEAR_SANITIZE above
 endif()

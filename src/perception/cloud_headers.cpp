@@ -238,6 +238,60 @@ struct PlyElement {
   std::uint64_t count = 0;
   std::uint64_t min_row_bytes = 0;  ///< binary: fixed properties + the count of each list
   int properties = 0;
+  std::vector<std::string> uchar_names;  ///< per property: its name if uchar/uint8, else ""
+};
+
+/// PCL's PLYReader packs uchar colour properties into one `rgb` field whose slot it reserves at
+/// `red` and fills at `blue`; `alpha` renames that field to `rgba`. Any other layout makes it fail
+/// an assert (an abort: Debian's PCL keeps them; fuzz/regressions/ply/colour_*) or write colours
+/// over other fields. So uchar colours must be `red green blue` one after another (or the
+/// `diffuse_` names), and a uchar `alpha` may only follow such a triple.
+void checkPlyColours(const PlyElement& vertex, const std::string& source) {
+  const std::vector<std::string>& u = vertex.uchar_names;
+  bool triple_seen = false;
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const std::string prefix = u[i].rfind("diffuse_", 0) == 0 ? "diffuse_" : "";
+    const std::string colour = u[i].substr(prefix.size());
+    if (colour == "red") {
+      if (i + 2 >= u.size() || u[i + 1] != prefix + "green" || u[i + 2] != prefix + "blue") {
+        malformed(source, "PLY header: uchar " + u[i] + " must be followed by " + prefix +
+                              "green and " + prefix + "blue");
+      }
+      triple_seen = true;
+      i += 2;
+    } else if (colour == "green" || colour == "blue") {
+      malformed(source, "PLY header: uchar " + u[i] + " without " + prefix +
+                            "red just before it (colours are red, green, blue in this order)");
+    } else if (u[i] == "alpha" && !triple_seen) {
+      malformed(source, "PLY header: uchar alpha before any red, green, blue");
+    }
+  }
+}
+
+/// `obj_info num_cols C` / `num_rows R` make PCL's PLYReader allocate C x R points whatever the
+/// vertex count (15000 x 15000: 9 GB and counting); they must describe the vertices exactly.
+struct PlyOrganised {
+  std::uint64_t cols = 0, rows = 0;
+  bool given = false;
+
+  void read(const std::string& line, const std::vector<std::string>& w, const std::string& source) {
+    // PCL splits the raw line and asserts that it starts with "obj_info" (an abort otherwise).
+    if (line.compare(0, 8, "obj_info") != 0) {
+      malformed(source, "PLY header: an obj_info line must start at its first column");
+    }
+    if (w.size() < 3 || (w[1] != "num_cols" && w[1] != "num_rows")) return;
+    (w[1] == "num_cols" ? cols : rows) = count(w[2], source, "obj_info " + w[1]);
+    given = true;
+  }
+
+  void check(std::uint64_t vertices, const std::string& source) const {
+    if (given && (cols == 0 || rows == 0 || cols > kMaxCloudPoints || rows > kMaxCloudPoints ||
+                  cols * rows != vertices)) {
+      malformed(source, "PLY header: obj_info num_cols x num_rows (" + std::to_string(cols) +
+                            " x " + std::to_string(rows) + ") is not the vertex count " +
+                            std::to_string(vertices));
+    }
+  }
 };
 
 void addPlyProperty(const std::vector<std::string>& w, std::vector<PlyElement>* elements,
@@ -256,6 +310,8 @@ void addPlyProperty(const std::vector<std::string>& w, std::vector<PlyElement>* 
   }
   elements->back().min_row_bytes += bytes;
   ++elements->back().properties;
+  const bool uchar = !list && (w[1] == "uchar" || w[1] == "uint8");
+  elements->back().uchar_names.push_back(uchar ? w[2] : "");
 }
 
 void checkPly(const CloudBytes& file, const std::string& source) {
@@ -263,6 +319,7 @@ void checkPly(const CloudBytes& file, const std::string& source) {
   std::size_t pos = 0;
   std::vector<PlyElement> elements;
   std::string format;
+  PlyOrganised organised;
   for (int line = 0;; ++line) {
     if (pos >= bytes.size() || pos > kMaxHeaderBytes) {
       malformed(source, line == 0 ? "not a PLY file (no 'ply' first line)"
@@ -270,12 +327,15 @@ void checkPly(const CloudBytes& file, const std::string& source) {
     }
     std::size_t end = bytes.find('\n', pos);
     if (end == std::string::npos) end = bytes.size();
-    const std::vector<std::string> w = words(bytes.substr(pos, end - pos));
+    const std::string text = bytes.substr(pos, end - pos);
+    const std::vector<std::string> w = words(text);
     pos = end + 1;
     if (line == 0) {
       if (w.size() != 1 || w[0] != "ply") malformed(source, "not a PLY file (no 'ply' first line)");
-    } else if (w.empty() || w[0] == "comment" || w[0] == "obj_info") {
+    } else if (w.empty() || w[0] == "comment") {
       continue;
+    } else if (w[0] == "obj_info") {
+      organised.read(text, w, source);
     } else if (w[0] == "format") {
       if (w.size() != 3 ||
           (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) {
@@ -284,7 +344,7 @@ void checkPly(const CloudBytes& file, const std::string& source) {
       format = w[1];
     } else if (w[0] == "element") {
       if (w.size() != 3) malformed(source, "PLY header: bad element line");
-      elements.push_back({w[1], count(w[2], source, "element " + w[1]), 0, 0});
+      elements.push_back({w[1], count(w[2], source, "element " + w[1]), 0, 0, {}});
     } else if (w[0] == "property") {
       addPlyProperty(w, &elements, source);
     } else if (w[0] == "end_header") {
@@ -298,6 +358,8 @@ void checkPly(const CloudBytes& file, const std::string& source) {
                                    [](const PlyElement& e) { return e.name == "vertex"; });
   if (vertex == elements.end()) malformed(source, "PLY header: no 'element vertex N' line");
   checkPointCount(vertex->count, source);
+  checkPlyColours(*vertex, source);
+  organised.check(vertex->count, source);
   std::uint64_t rows = 0;
   std::uint64_t min_bytes = 0;
   for (const PlyElement& e : elements) {

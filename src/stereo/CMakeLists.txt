@@ -1,4 +1,4 @@
-add_library(tableclear_stereo stereo.cpp)
+add_library(tableclear_stereo stereo.cpp storage_layout.cpp)
 add_library(tableclear::stereo ALIAS tableclear_stereo)
 target_include_directories(tableclear_stereo PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -21,6 +21,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "storage_layout.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
 
@@ -166,87 +167,8 @@ std::string fileStorageText(const std::function<void(cv::FileStorage&)>& write) 
   return fs.releaseAndGetString();
 }
 
-/// YAML (or XML) nested deeper than this is refused before OpenCV parses it: its parser recurses
-/// once per level, and 100k levels overflow the stack. Our files are 2 deep.
-constexpr int kMaxYamlDepth = 64;
 /// A calibration or matcher file larger than this is refused unread (ours are ~2 kB).
 constexpr std::uintmax_t kMaxStorageBytes = 16u << 20;
-
-/// Deepest nesting of YAML `text`: indentation levels (a stack of indents), "- " sequence entries
-/// opened on one line (OpenCV recurses on "k: - - - x" too), and flow brackets [ { outside quotes
-/// and comments; of XML, open tags. A cheap over-estimate is fine: real files are far below
-/// kMaxYamlDepth.
-int storageDepth(const std::string& text) {
-  std::vector<std::size_t> indents;
-  int flow = 0;
-  int deepest = 0;
-  std::size_t pos = 0;
-  while (pos < text.size() && deepest <= kMaxYamlDepth) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::size_t i = text.find_first_not_of(' ', pos);
-    if (i == std::string::npos || i > end) i = end;
-    const std::size_t indent = i - pos;
-    if (flow == 0 && i < end && text[i] != '#') {
-      while (!indents.empty() && indents.back() >= indent) indents.pop_back();
-      indents.push_back(indent);
-    }
-    int dashes = 0;  // "- " entries opened on this line ("- - x", also "k: - - x")
-    char quote = 0;
-    for (; i < end; ++i) {
-      const char c = text[i];
-      if (quote != 0) {
-        if (c == quote) quote = 0;
-      } else if (c == '"' || c == '\'') {
-        quote = c;
-      } else if (c == '#' && (i == pos || text[i - 1] == ' ')) {
-        break;
-      } else if (c == '-' && i + 1 < end && text[i + 1] == ' ' &&
-                 (i == pos || text[i - 1] == ' ')) {
-        deepest = std::max(deepest, static_cast<int>(indents.size()) + ++dashes + flow);
-      } else if (c == '[' || c == '{' || c == '<') {
-        deepest = std::max(deepest, static_cast<int>(indents.size()) + dashes + ++flow);
-      } else if ((c == ']' || c == '}' || c == '/') && flow > 0) {
-        --flow;  // '/': an XML "</" or "/>" closes a tag; over-counting only errs on the safe side
-      }
-    }
-    deepest = std::max(deepest, static_cast<int>(indents.size()) + dashes);
-    pos = end + 1;
-  }
-  return deepest;
-}
-
-/// Why YAML `text` is not laid out as one OpenCV-written document — "%YAML:1.0", one "---" line,
-/// the keys — or "" when it is (XML text passes). OpenCV's parser loops for ever on a second
-/// document after a directive on the "---" line and a "- " entry ("%YAML:1.0\n---%YAML:1\nK1:
-/// - .0\n---\n": found by fuzz/fuzz_calibration.cpp, regressions/calibration/
-/// second_document_loops_opencv*.yaml), so such files are refused before it sees them.
-std::string yamlLayoutProblem(const std::string& text) {
-  if (text.compare(0, 5, "<?xml") == 0 || text.compare(0, 1, "<") == 0) return "";
-  int document_starts = 0;
-  std::size_t line = 1;
-  for (std::size_t pos = 0; pos < text.size(); ++line) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    const std::string_view l(text.data() + pos, end - pos);
-    if (line == 1 && !l.empty() && l[0] == '%') {
-      // OpenCV's parser also loops on a first line that only starts like its directive
-      // ("%YAML:1.0image]…: _%YAML:1.0", regressions/calibration/directive_with_text*.yaml).
-      if (l != "%YAML:1.0" && l != "%YAML:1.0\r" && l != "%YAML 1.0" && l != "%YAML 1.0\r")
-        return "line 1: expected the directive %YAML:1.0 alone";
-    } else if (l.find('%') != std::string_view::npos) {
-      return "line " + std::to_string(line) + ": a '%' (a directive) after the first line";
-    }
-    if (l.substr(0, 3) == "---") {
-      if (++document_starts > 1)
-        return "line " + std::to_string(line) + ": a second YAML document (one is expected)";
-      if (l.find_first_not_of(" \t\r", 3) != std::string_view::npos)
-        return "line " + std::to_string(line) + ": text after \"---\" (it stands alone)";
-    }
-    pos = end + 1;
-  }
-  return "";
-}
 
 constexpr const char* kCalibrationFormat = "tableclear-stereo-calibration/1";
 
@@ -278,13 +200,15 @@ cv::FileStorage openStorage(const std::string& path) {
                          ") is not printable ASCII: a calibration file is ASCII text, as "
                          "OpenCV writes it");
   }
-  if (const std::string problem = yamlLayoutProblem(text); !problem.empty()) {
-    throw InputError(ExitCode::kMalformedFile,
-                     path + ": " + problem + ": not a calibration file as OpenCV writes it");
+  // Nesting first (its message is the clearer one for 100k brackets), then the layout.
+  if (detail::storageDepth(text) > detail::kMaxStorageDepth) {
+    throw InputError(
+        ExitCode::kMalformedFile,
+        path + ": nested more than " + std::to_string(detail::kMaxStorageDepth) + " levels deep");
   }
-  if (storageDepth(text) > kMaxYamlDepth) {
+  if (const std::string problem = detail::yamlLayoutProblem(text); !problem.empty()) {
     throw InputError(ExitCode::kMalformedFile,
-                     path + ": nested more than " + std::to_string(kMaxYamlDepth) + " levels deep");
+                     path + ": " + problem + ": not a file laid out as OpenCV writes it");
   }
   cv::FileStorage fs;
   try {

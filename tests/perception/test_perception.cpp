@@ -804,5 +804,48 @@ TEST(CloudHeaders, LyingOrMissingHeadersAreRefusedAndHonestOnesPass) {
   EXPECT_EQ(cloudHeaderCode(file("e.ply", "plyx\n"), true), ExitCode::kMalformedFile);
 }
 
+// Layouts PCL's PLYReader cannot take (fuzz findings): uchar colours out of the order red, green,
+// blue abort in an assert; obj_info num_cols x num_rows is allocated whatever the vertex count;
+// an obj_info line with a leading blank aborts in an assert.
+TEST(CloudHeaders, PlyColourLayoutsAndOrganisedSizesPclCannotReadAreRefused) {
+  test::TempDir dir;
+  const auto code = [&](const std::string& name, const std::string& before,
+                        const std::vector<std::string>& properties) {
+    std::string text = "ply\nformat binary_little_endian 1.0\n" + before + "element vertex 4\n";
+    std::size_t row = 0;
+    for (const std::string& p : properties) {
+      text += "property " + p + "\n";
+      row += p.rfind("float", 0) == 0 ? 4 : 1;
+    }
+    std::ofstream(dir.file(name), std::ios::binary) << text << "end_header\n"
+                                                    << std::string(4 * row, '\0');
+    return cloudHeaderCode(dir.file(name), true);
+  };
+  const std::vector<std::string> xyz = {"float x", "float y", "float z"};
+  const auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> all = xyz;
+    all.insert(all.end(), more.begin(), more.end());
+    return all;
+  };
+  EXPECT_EQ(code("rgb.ply", "", with({"uchar red", "uchar green", "uchar blue"})), ExitCode::kOk);
+  EXPECT_EQ(code("rgba.ply", "", with({"uint8 red", "uint8 green", "uint8 blue", "uchar alpha"})),
+            ExitCode::kOk);
+  EXPECT_EQ(code("diffuse.ply", "",
+                 with({"uchar diffuse_red", "uchar diffuse_green", "uchar diffuse_blue"})),
+            ExitCode::kOk);
+  EXPECT_EQ(code("float_colours.ply", "", with({"float blue", "float red"})), ExitCode::kOk);
+  EXPECT_EQ(code("organised.ply", "obj_info num_cols 2\nobj_info num_rows 2\n", xyz),
+            ExitCode::kOk);
+  EXPECT_EQ(code("bgr.ply", "", with({"uchar blue", "uchar green", "uchar red"})),
+            ExitCode::kMalformedFile);
+  EXPECT_EQ(code("split.ply", "", with({"uchar red", "float w", "uchar green", "uchar blue"})),
+            ExitCode::kMalformedFile);
+  EXPECT_EQ(code("alpha.ply", "", with({"uchar alpha"})), ExitCode::kMalformedFile);
+  EXPECT_EQ(code("huge.ply", "obj_info num_cols 15000\nobj_info num_rows 15000\n", xyz),
+            ExitCode::kMalformedFile);
+  EXPECT_EQ(code("rows_only.ply", "obj_info num_rows 100000\n", xyz), ExitCode::kMalformedFile);
+  EXPECT_EQ(code("blank.ply", " obj_info hello\n", xyz), ExitCode::kMalformedFile);
+}
+
 }  // namespace
 }  // namespace tableclear

@@ -215,6 +215,52 @@ TEST(StereoFiles, DeeplyNestedYamlIsMalformedBeforeOpenCvParsesIt) {
             ExitCode::kInvalidContent);
 }
 
+// OpenCV's YAML parser loops for minutes on files that stray from the layout it writes (fuzz
+// findings: fuzz/regressions/calibration/*loops*): that layout is checked line by line first.
+TEST(StereoFiles, OnlyTheLayoutOpenCvWritesReachesItsYamlParser) {
+  test::TempDir dir;
+  const auto load = [&](const std::string& text) {
+    std::ofstream(dir.file("m.yaml"), std::ios::binary) << text;
+    try {
+      stereo::loadMatchOptions(dir.file("m.yaml"));
+    } catch (const InputError& e) {
+      const bool layout = std::string(e.what()).find("laid out as OpenCV") != std::string::npos;
+      std::printf("  -> %s\n", e.what());
+      return layout ? std::string("layout") : std::string("other");
+    }
+    return std::string("ok");
+  };
+  // What cv::FileStorage writes (OpenCV 4.6): plain and quoted strings, a matrix whose data wraps
+  // onto deeper lines, .Nan; a comment and a CRLF line as a hand edit leaves them.
+  const std::string written =
+      "%YAML:1.0\n---\nalgorithm: bm\nnote: with space\nempty: \"\"\n# hand edit\r\n"
+      "downscale: 2\nM: !!opencv-matrix\n   rows: 2\n   cols: 3\n   dt: d\n"
+      "   data: [ 3.3333333333333331e-01, -6.0148159925389768e+02,\n"
+      "       .Nan, -1.,\n       5.4621011331962154e+02, 0. ]\nblock_size: 11\n";
+  EXPECT_EQ(load(written), "ok");
+  EXPECT_EQ(load("%YAML:1.0\nalgorithm: bm\n"), "ok");  // no "---"
+  for (const std::string bad :
+       {"%YAML:1.0\n   cols: 1\n - - - -0: 640\nimage_he_",  // regressions …loops_opencv_1
+        "%YAML:1.0\n   cols: 3\n:U - .0\n---\nYAML",         // regressions …loops_opencv_2
+        "%YAML:1.0\n---\nalgorithm:\n   - bm\n",             // a sequence
+        "%YAML:1.0\n---\nalgorithm: - bm\n",
+        "%YAML:1.0\n---\nnested:\n   a: 1\n",               // a nested map
+        "%YAML:1.0\n---\n\talgorithm: bm\n",                // a tab
+        "%YAML:1.0\n---\nM: !!opencv-matrix\n  rows: 1\n",  // 2-space fields
+        "%YAML:1.0\n---\nM: !!opencv-matrix\n   rows: 1\n   data: [ 1.,\nx: 1\n",
+        "%YAML:1.0\n---\nM: !!opencv-matrix\n   data: [ 1. ] x\n",
+        "%YAML:1.0\n---\nM: !!opencv-matrix\n   data: [ 1., [ 2. ] ]\n",
+        "%YAML:1.0\n---\nM: !!opencv-matrix\n   data: [ 1.,\n",
+        "%YAML:1.0\n---\nalgorithm: bm\n---\n",  // a second document
+        "%YAML:1.0\n---\nalgorithm: \"b\"m\"\n", "%YAML:1.0\n---\nalgorithm: bm # a comment\n",
+        "%YAML:1.0\n---\n  # indented comment\nalgorithm: bm\n",
+        "%YAML:1.0\n---\nalgorithm: &anchor bm\n", "%YAML:1.0\n---\n? algorithm\n: bm\n",
+        "algorithm: bm\n",               // no directive
+        "{\"algorithm\": \"bm\"}\n"}) {  // JSON: OpenCV has a parser
+    EXPECT_EQ(load(bad), "layout") << bad;
+  }
+}
+
 TEST(StereoCalibration, TooFewBoardViewsIsAStatusNotACrash) {
   const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
   sim::World world(scene, sim::SimOptions{});
