@@ -12,8 +12,7 @@
 #     --only NAME  one harness (scene objects state plan pddl pcd ply urdf calibration camera_pose)
 #     --seed S     libFuzzer's random seed (default 1: the same inputs in the same order on the
 #                  same build; a time bound still ends where the machine's speed says)
-#     --skip NAME  leave a harness out (repeatable): CI skips calibration, whose OpenCV parser
-#                  still loops on malformed indentation (fuzz/open/, fuzz/RESULTS.md)
+#     --skip NAME  leave a harness out (repeatable), e.g. one whose finding is not fixed yet
 #     --workers K  K fuzzing processes per harness (libFuzzer -fork=K; default 1): for the long
 #                  runs of 10^7 inputs per reader on a machine with cores to spare
 # Without clang-14 or libclang-rt-14-dev (libFuzzer's runtime) it says so and exits 0: the

@@ -48,10 +48,13 @@ built=$SECONDS
 # -fno-sanitize-recover), with a stack trace.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1}
 if [ $all -eq 1 ]; then
-  # PCL's classes allocate through Eigen's aligned operator new inside the uninstrumented
-  # libpcl_* and are destroyed in our instrumented code (and the other way round): ASan reads
-  # that as malloc vs operator delete (71 reports on the first whole-suite run, all in PCL
-  # types). The check stays on in the fast part, which links no PCL.
+  # Debian's libpcl_* are compiled as C++14, where PCL_MAKE_ALIGNED_OPERATOR_NEW gives PCL's
+  # classes an operator new that calls malloc (Eigen's aligned_malloc); in our C++17 code Eigen
+  # makes that macro empty, so a PCL object made inside libpcl and destroyed here goes to the
+  # global operator delete (e.g. the OrganizedNeighbor of StatisticalOutlierRemoval). ASan
+  # reads that as malloc vs operator delete (71 reports on the first whole-suite run, all in PCL
+  # types); with glibc both end in free, so it is harmless. The check stays on in the fast
+  # part, which links no PCL.
   export ASAN_OPTIONS="$ASAN_OPTIONS:alloc_dealloc_mismatch=0"
 fi
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}

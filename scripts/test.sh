@@ -49,10 +49,7 @@ fi
 t_fuzz=0
 if [ $fuzz -eq 1 ]; then
   t0=$SECONDS
-  # calibration and ply are left out: OpenCV 4.6's YAML parser still loops on some malformed
-  # files, and PCL's PLY reader asserts (abort) on an unusual colour property (fuzz/open/), which
-  # a 20 s run can find; their replays of the fixed regressions run in ctest.
-  bash scripts/fuzz.sh --seconds "${TABLECLEAR_FUZZ_SECONDS:-20}" --skip calibration --skip ply ||
+  bash scripts/fuzz.sh --seconds "${TABLECLEAR_FUZZ_SECONDS:-20}" ||
     failed+=("fuzzing (scripts/fuzz.sh)")
   t_fuzz=$((SECONDS - t0))
 fi
