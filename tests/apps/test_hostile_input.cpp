@@ -164,6 +164,26 @@ TEST_F(Hostile, PlyClaimingABillionVerticesIsRefusedWithoutAllocatingThem) {
   EXPECT_TRUE(nothingNamed("out"));
 }
 
+// Found by fuzzing (fuzz/RESULTS.md): PCL aborts on uchar colours out of order and allocates
+// obj_info's num_cols x num_rows points whatever the vertex count (8.9 GB and growing).
+TEST_F(Hostile, PlyLayoutsPclAbortsOnOrOverAllocatesForAreRefused) {
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::string body(20 * 15, '\x01');
+  write("bgr.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 20\n" + xyz +
+                       "property uchar blue\nproperty uchar green\nproperty uchar red\n"
+                       "end_header\n" +
+                       body);
+  EXPECT_TRUE(refused(cli("perceive " + path("bgr.ply") + " --json " + path("out.json")), 32,
+                      "uchar blue without red"));
+  write("organised.ply",
+        "ply\nformat binary_little_endian 1.0\nobj_info num_cols 15000\nobj_info num_rows 15000\n"
+        "element vertex 20\n" +
+            xyz + "end_header\n" + body.substr(0, 20 * 12));
+  EXPECT_TRUE(refused(cli("perceive " + path("organised.ply") + " --json " + path("out.json")), 32,
+                      "is not the vertex count"));
+  EXPECT_TRUE(nothingNamed("out"));
+}
+
 // ------------------------------------------------------------------ 2. URDF
 
 TEST_F(Hostile, UrdfNested100kDeepIsMalformedNotAStackOverflow) {
@@ -195,6 +215,19 @@ TEST_F(Hostile, CalibrationYamlNested100kDeepIsMalformed) {
     EXPECT_TRUE(refused(cli(std::string("stereo match l.png r.png --calib ") + path(f) + " --out " +
                             path("out.pcd")),
                         32, "levels deep"));
+  }
+  EXPECT_TRUE(nothingNamed("out"));
+}
+
+// Found by fuzzing: 37 and 45 bytes on which OpenCV 4.6's YAML parser loops for minutes; only the
+// layout OpenCV writes reaches it now.
+TEST_F(Hostile, CalibrationYamlOpenCvLoopsOnIsRefusedByItsLayout) {
+  write("indented.yaml", "%YAML:1.0\n   cols: 1\n - - - -0: 640\nimage_he_");
+  write("document.yaml", "%YAML:1.0\n---%YAML:1\nK1: - .0\n---\n");
+  for (const char* f : {"indented.yaml", "document.yaml"}) {
+    EXPECT_TRUE(refused(cli(std::string("stereo match l.png r.png --calib ") + path(f) + " --out " +
+                            path("out.pcd")),
+                        32, "laid out as OpenCV writes it"));
   }
   EXPECT_TRUE(nothingNamed("out"));
 }
