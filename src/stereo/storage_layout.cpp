@@ -29,8 +29,8 @@ std::string scalarProblem(std::string_view v) {
       !(v.front() == '-' && v.size() > 1 && v[1] != ' ')) {
     return std::string("a value that starts with '") + v.front() + "'";
   }
-  if (v.back() == ' ' || v.find(": ") != std::string_view::npos ||
-      v.find(" #") != std::string_view::npos ||
+  if (v.back() == ' ') return "blanks after a value";
+  if (v.find(": ") != std::string_view::npos || v.find(" #") != std::string_view::npos ||
       v.find_first_of("[]{}\"") != std::string_view::npos) {
     return "a value with YAML syntax in it (':', '#', brackets or quotes)";
   }
