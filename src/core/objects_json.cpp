@@ -47,6 +47,12 @@ Eigen::VectorXd readNumbers(const json& v, std::size_t n, const std::string& sou
     if (!v[k].is_number()) bad(source, key, expected);
     out[static_cast<Eigen::Index>(k)] = v[k].get<double>();
     if (!std::isfinite(out[static_cast<Eigen::Index>(k)])) bad(source, key, "finite numbers");
+    // Every vector of objects/1 is a position, a size, a direction or a quaternion: none is
+    // beyond the scene's coordinate cap. (A hull point of 4.5e307 was read, then written as
+    // null by round4's overflow: fuzz/regressions/objects/hull_point_4e307.json.)
+    if (std::abs(out[static_cast<Eigen::Index>(k)]) > kMaxCoordinateM) {
+      bad(source, key, "numbers within +-" + std::to_string(static_cast<int>(kMaxCoordinateM)));
+    }
   }
   return out;
 }
@@ -74,7 +80,8 @@ TablePlane readTable(const json& doc, const std::string& source) {
   const double len = out.normal.norm();
   if (!(len > 1e-9)) bad(source, "table.normal", "a non-zero vector");
   const json& d = member(table, "d", source, "table.");
-  if (!d.is_number()) bad(source, "table.d", "a number");
+  if (!d.is_number() || !(std::abs(d.get<double>()) <= kMaxCoordinateM * len))
+    bad(source, "table.d", "a number within the coordinate cap");
   out.normal /= len;
   out.d = d.get<double>() / len;
   out.outline = readPoints(member(table, "hull", source, "table."), source, "table.hull");

@@ -157,6 +157,13 @@ TEST(ObjectsJson, BadDocumentsNameTheKey) {
        "key 'camera_to_scene.quaternion_xyzw': expected a non-zero quaternion"},
       {[](nlohmann::json& j) { j["timings_ms"]["table"] = "fast"; }, ExitCode::kInvalidContent,
        "key 'timings_ms.table': expected a number"},
+      // Finite but beyond the coordinate cap: it was read, then written back as null (fuzzing).
+      {[](nlohmann::json& j) {
+         j["table"]["hull"][2] = {0.45341e308, 0.0583, 0.993};
+       },
+       ExitCode::kInvalidContent, "key 'table.hull[2]': expected numbers within +-100"},
+      {[](nlohmann::json& j) { j["table"]["d"] = 1e9; }, ExitCode::kInvalidContent,
+       "key 'table.d': expected a number within the coordinate cap"},
   };
   for (const auto& c : cases) {
     nlohmann::json j = good;
