@@ -45,14 +45,15 @@ Eigen::VectorXd readNumbers(const json& v, std::size_t n, const std::string& sou
   Eigen::VectorXd out(static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < n; ++k) {
     if (!v[k].is_number()) bad(source, key, expected);
-    out[static_cast<Eigen::Index>(k)] = v[k].get<double>();
-    if (!std::isfinite(out[static_cast<Eigen::Index>(k)])) bad(source, key, "finite numbers");
+    const double x = v[k].get<double>();
+    if (!std::isfinite(x)) bad(source, key, "finite numbers");
     // Every vector of objects/1 is a position, a size, a direction or a quaternion: none is
     // beyond the scene's coordinate cap. (A hull point of 4.5e307 was read, then written as
     // null by round4's overflow: fuzz/regressions/objects/hull_point_4e307.json.)
-    if (std::abs(out[static_cast<Eigen::Index>(k)]) > kMaxCoordinateM) {
+    if (std::abs(x) > kMaxCoordinateM) {
       bad(source, key, "numbers within +-" + std::to_string(static_cast<int>(kMaxCoordinateM)));
     }
+    out[static_cast<Eigen::Index>(k)] = x;
   }
   return out;
 }

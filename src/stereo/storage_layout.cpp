@@ -67,7 +67,7 @@ class FlatYamlLayout {
     if (l.substr(0, 3) == "---") {
       if (l.find_first_not_of(' ', 3) != std::string_view::npos)
         return "text after \"---\" (it stands alone)";
-      if (document_started_ || keys_ > 0) return "a second YAML document (one is expected)";
+      if (document_started_ || key_seen_) return "a second YAML document (one is expected)";
       document_started_ = true;
       return "";
     }
@@ -90,7 +90,7 @@ class FlatYamlLayout {
     if (!isKeyStart(l[0])) return "a line that is not \"key: value\"";
     while (k < l.size() && isKeyChar(l[k])) ++k;
     if (k == l.size() || l[k] != ':') return "a line that is not \"key: value\"";
-    ++keys_;
+    key_seen_ = true;
     if (k + 1 == l.size()) return "a key without a value (nested maps are not read here)";
     if (l[k + 1] != ' ') return "no space after the key's ':'";
     const std::string_view value = l.substr(k + 2);
@@ -130,7 +130,7 @@ class FlatYamlLayout {
   bool document_started_ = false;
   bool in_matrix_ = false;
   bool in_data_ = false;
-  int keys_ = 0;
+  bool key_seen_ = false;
 };
 
 }  // namespace
