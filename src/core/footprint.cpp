@@ -2,40 +2,66 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 
 namespace tableclear {
 namespace {
 
-bool insideConvex(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
-  if (poly.size() < 3) return false;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector3d& p = poly[i];
-    const Eigen::Vector3d& q = poly[(i + 1) % poly.size()];
-    if ((q.x() - p.x()) * (y - p.y()) - (q.y() - p.y()) * (x - p.x()) < 0) return false;
-  }
-  return true;
+std::vector<Eigen::Vector2d> counterClockwise(std::vector<Eigen::Vector2d> p) {
+  if (signedArea(p) < 0) std::reverse(p.begin(), p.end());
+  return p;
 }
 
 }  // namespace
 
-double footprintIoU(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
-                    double cell_m) {
-  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
-  for (const auto* poly : {&a, &b}) {
-    for (const auto& p : *poly) {
-      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()),
-      y1 = std::max(y1, p.y());
-    }
+std::vector<Eigen::Vector2d> polygonFromAbove(const std::vector<Eigen::Vector3d>& footprint) {
+  std::vector<Eigen::Vector2d> p;
+  p.reserve(footprint.size());
+  for (const auto& q : footprint) p.push_back(q.head<2>());
+  return counterClockwise(std::move(p));
+}
+
+double signedArea(const std::vector<Eigen::Vector2d>& polygon) {
+  if (polygon.size() < 3) return 0.0;
+  double twice = 0.0;
+  for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Eigen::Vector2d& u = polygon[i];
+    const Eigen::Vector2d& v = polygon[(i + 1) % n];
+    twice += u.x() * v.y() - u.y() * v.x();
   }
-  long inter = 0, uni = 0;
-  for (double x = x0 + cell_m / 2; x < x1; x += cell_m) {
-    for (double y = y0 + cell_m / 2; y < y1; y += cell_m) {
-      const bool in_a = insideConvex(a, x, y), in_b = insideConvex(b, x, y);
-      inter += in_a && in_b;
-      uni += in_a || in_b;
+  return 0.5 * twice;
+}
+
+std::vector<Eigen::Vector2d> convexOverlap(std::vector<Eigen::Vector2d> a,
+                                           std::vector<Eigen::Vector2d> b) {
+  if (a.size() < 3 || b.size() < 3) return {};
+  a = counterClockwise(std::move(a));
+  b = counterClockwise(std::move(b));
+  for (std::size_t k = 0; k < b.size() && !a.empty(); ++k) {
+    const Eigen::Vector2d p = b[k], q = b[(k + 1) % b.size()];
+    const auto side = [&](const Eigen::Vector2d& x) {  // > 0: left of p → q, inside b
+      return (q.x() - p.x()) * (x.y() - p.y()) - (q.y() - p.y()) * (x.x() - p.x());
+    };
+    std::vector<Eigen::Vector2d> kept;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const Eigen::Vector2d& u = a[i];
+      const Eigen::Vector2d& v = a[(i + 1) % a.size()];
+      const double su = side(u), sv = side(v);
+      if (su >= 0) kept.push_back(u);
+      if ((su >= 0) != (sv >= 0)) kept.push_back(u + (v - u) * (su / (su - sv)));
     }
+    a = std::move(kept);
   }
-  return uni == 0 ? 0.0 : static_cast<double>(inter) / static_cast<double>(uni);
+  if (signedArea(a) <= 0) a.clear();  // fewer than 3 vertices, or only touching
+  return a;
+}
+
+double footprintIoU(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  if (a.size() < 3 || b.size() < 3) return 0.0;
+  const std::vector<Eigen::Vector2d> pa = polygonFromAbove(a), pb = polygonFromAbove(b);
+  const double inter = std::max(0.0, signedArea(convexOverlap(pa, pb)));
+  const double uni = signedArea(pa) + signedArea(pb) - inter;
+  return uni > 0 ? inter / uni : 0.0;
 }
 
 }  // namespace tableclear

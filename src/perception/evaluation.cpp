@@ -18,6 +18,7 @@
 
 #include "tableclear/core/benchmark_scenes.hpp"
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/footprint.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/raycast.hpp"
 #include "tableclear/core/scene_io.hpp"
@@ -30,48 +31,8 @@ namespace {
 using Polygon = std::vector<Eigen::Vector2d>;
 using Clock = std::chrono::steady_clock;
 
-double signedArea(const Polygon& p) {
-  double a2 = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Eigen::Vector2d& a = p[i];
-    const Eigen::Vector2d& b = p[(i + 1) % p.size()];
-    a2 += a.x() * b.y() - b.x() * a.y();
-  }
-  return 0.5 * a2;
-}
-
-/// The footprint seen from above, counter-clockwise.
-Polygon toPolygon(const std::vector<Eigen::Vector3d>& footprint) {
-  Polygon p;
-  p.reserve(footprint.size());
-  for (const auto& q : footprint) p.push_back(q.head<2>());
-  if (signedArea(p) < 0) std::reverse(p.begin(), p.end());
-  return p;
-}
-
-/// Sutherland–Hodgman: `subject` clipped by the convex, counter-clockwise `clip`.
-Polygon clipConvex(Polygon subject, const Polygon& clip) {
-  for (std::size_t i = 0; i < clip.size() && !subject.empty(); ++i) {
-    const Eigen::Vector2d a = clip[i], b = clip[(i + 1) % clip.size()];
-    auto side = [&](const Eigen::Vector2d& p) {
-      return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
-    };
-    Polygon out;
-    for (std::size_t k = 0; k < subject.size(); ++k) {
-      const Eigen::Vector2d& p = subject[k];
-      const Eigen::Vector2d& q = subject[(k + 1) % subject.size()];
-      const double sp = side(p), sq = side(q);
-      if (sp >= 0) out.push_back(p);
-      if ((sp >= 0) != (sq >= 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
-    }
-    subject = std::move(out);
-  }
-  return subject;
-}
-
 double intersectionArea(const Polygon& a, const Polygon& b) {
-  if (a.size() < 3 || b.size() < 3) return 0.0;
-  return std::max(0.0, signedArea(clipConvex(a, b)));
+  return std::max(0.0, signedArea(convexOverlap(a, b)));
 }
 
 /// Footprint areas and pairwise overlaps of truth (rows) and perceived (columns) objects.
@@ -88,12 +49,12 @@ Overlaps overlaps(const std::vector<ObjectModel>& truth, const std::vector<Objec
   std::vector<Polygon> tp, sp;
   Overlaps o;
   for (const auto& m : truth) {
-    tp.push_back(toPolygon(m.footprint));
-    o.truth_area.push_back(tp.back().size() < 3 ? 0.0 : signedArea(tp.back()));
+    tp.push_back(polygonFromAbove(m.footprint));
+    o.truth_area.push_back(signedArea(tp.back()));
   }
   for (const auto& m : seen) {
-    sp.push_back(toPolygon(m.footprint));
-    o.seen_area.push_back(sp.back().size() < 3 ? 0.0 : signedArea(sp.back()));
+    sp.push_back(polygonFromAbove(m.footprint));
+    o.seen_area.push_back(signedArea(sp.back()));
   }
   o.inter.assign(truth.size(), std::vector<double>(seen.size(), 0.0));
   for (std::size_t t = 0; t < truth.size(); ++t) {
@@ -268,15 +229,6 @@ double PerceptionScore::recall() const {
 }
 double PerceptionScore::factAgreement() const {
   return facts_total == 0 ? 1.0 : static_cast<double>(facts_agree) / facts_total;
-}
-
-double exactFootprintIoU(const std::vector<Eigen::Vector3d>& a,
-                         const std::vector<Eigen::Vector3d>& b) {
-  const Polygon pa = toPolygon(a), pb = toPolygon(b);
-  if (pa.size() < 3 || pb.size() < 3) return 0.0;
-  const double i = intersectionArea(pa, pb);
-  const double u = signedArea(pa) + signedArea(pb) - i;
-  return u > 0 ? i / u : 0.0;
 }
 
 PerceptionScore scorePerception(const Scene& truth, const PerceptionResult& seen,

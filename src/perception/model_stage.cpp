@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stages.hpp"
+#include "tableclear/core/footprint.hpp"
 
 namespace tableclear::perception::stages {
 namespace {
@@ -58,46 +59,22 @@ SegmentShape shapeOf(const CloudT& cloud, const Segment& s, const TablePlane& ta
   return shape;
 }
 
-/// Signed area of a polygon (positive when counter-clockwise).
-double signedArea(const std::vector<cv::Point2f>& p) {
-  double a = 0.0;
-  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
-    const cv::Point2f& u = p[i];
-    const cv::Point2f& v = p[(i + 1) % n];
-    a += static_cast<double>(u.x) * v.y - static_cast<double>(v.x) * u.y;
+/// The overlap of two convex hulls: core/footprint.hpp's convexOverlap (exact also for the side
+/// face of a cylinder seen obliquely, whose footprint is a sliver at the rim of its top's — the
+/// case this merge exists for, and one cv::intersectConvexConvex returns as empty).
+std::vector<cv::Point2f> overlapPolygon(const std::vector<cv::Point2f>& a,
+                                        const std::vector<cv::Point2f>& b) {
+  const auto toEigen = [](const std::vector<cv::Point2f>& p) {
+    std::vector<Eigen::Vector2d> e;
+    e.reserve(p.size());
+    for (const cv::Point2f& q : p) e.emplace_back(q.x, q.y);
+    return e;
+  };
+  std::vector<cv::Point2f> overlap;
+  for (const Eigen::Vector2d& q : convexOverlap(toEigen(a), toEigen(b))) {
+    overlap.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
   }
-  return 0.5 * a;
-}
-
-/// Area of the intersection of two convex polygons: `a` clipped by every edge of `b`
-/// (Sutherland–Hodgman). cv::intersectConvexConvex returns 0 for a polygon whose edges run
-/// along the other's boundary — the side face of a cylinder seen obliquely, whose footprint is a
-/// sliver at the rim of its top's — which is the case this merge exists for.
-std::vector<cv::Point2f> overlapPolygon(std::vector<cv::Point2f> a, std::vector<cv::Point2f> b) {
-  if (a.size() < 3 || b.size() < 3) return {};
-  if (signedArea(a) < 0) std::reverse(a.begin(), a.end());
-  if (signedArea(b) < 0) std::reverse(b.begin(), b.end());
-  for (std::size_t k = 0; k < b.size() && !a.empty(); ++k) {
-    const cv::Point2d p(b[k]), q(b[(k + 1) % b.size()]);
-    const auto side = [&](const cv::Point2f& x) {
-      return (q.x - p.x) * (x.y - p.y) - (q.y - p.y) * (x.x - p.x);  // > 0: left (inside)
-    };
-    std::vector<cv::Point2f> out;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const cv::Point2f& u = a[i];
-      const cv::Point2f& v = a[(i + 1) % a.size()];
-      const double su = side(u), sv = side(v);
-      if (su >= 0) out.push_back(u);
-      if ((su >= 0) != (sv >= 0)) {
-        const double t = su / (su - sv);
-        out.emplace_back(static_cast<float>(u.x + t * (v.x - u.x)),
-                         static_cast<float>(u.y + t * (v.y - u.y)));
-      }
-    }
-    a = std::move(out);
-  }
-  if (a.size() < 3) a.clear();
-  return a;
+  return overlap;
 }
 
 /// The q-quantile (0–1) of the heights of `shape`'s points inside `region`; nullopt when none is.
@@ -168,7 +145,7 @@ MergePair bestMergePair(const std::vector<SegmentShape>& shapes, const Perceptio
       const SegmentShape& upper = a.max_height <= b.max_height ? b : a;
       const std::vector<cv::Point2f> overlap = overlapPolygon(a.hull, b.hull);
       if (overlap.empty()) continue;
-      const double fraction = std::min(1.0, std::abs(signedArea(overlap)) / smaller);
+      const double fraction = std::min(1.0, cv::contourArea(overlap) / smaller);
       if (fraction < o.merge_overlap_fraction || fraction <= pair.best) continue;
       // Stacked: the upper one starts where the lower one ends, and rises above it. A top face
       // split from its side faces (seen obliquely) starts where they end too, but does not rise
@@ -436,7 +413,7 @@ std::optional<std::pair<std::size_t, std::size_t>> basePiecesToMerge(
           continue;
         }
         const std::vector<cv::Point2f> covered = overlapPolygon(shapes[c].hull, joint);
-        if (!covered.empty() && std::abs(signedArea(covered)) >= 0.5 * shapes[c].area) {
+        if (!covered.empty() && cv::contourArea(covered) >= 0.5 * shapes[c].area) {
           return std::make_pair(a, b);
         }
       }

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "tableclear/core/footprint.hpp"
 #include "tableclear/core/mesh.hpp"
 #include "tableclear/sim/world.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
@@ -71,16 +72,6 @@ std::vector<Eigen::Vector2d> simplifyPolygon(std::vector<Eigen::Vector2d> p, int
   return p;
 }
 
-double polygonArea(const std::vector<Eigen::Vector2d>& p) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Eigen::Vector2d& u = p[i];
-    const Eigen::Vector2d& v = p[(i + 1) % p.size()];
-    a += u.x() * v.y() - u.y() * v.x();
-  }
-  return 0.5 * std::abs(a);
-}
-
 double topHeight(const ObjectModel& m, const TablePlane& table) {
   double top = 0.0;
   for (const auto& v : m.hull.vertices) top = std::max(top, table.signedDistance(v));
@@ -137,7 +128,7 @@ void ringsOf(Solid& s, const std::vector<Eigen::Vector2d>& ring) {
 Solid solidOf(const ObjectModel& m, const TablePlane& table, double base_z,
               const PredictionOptions& o) {
   const std::vector<Eigen::Vector2d> ring = footprintRing(m);
-  const double area = polygonArea(ring);
+  const double area = std::abs(signedArea(ring));
   const double w = m.box.size.x(), l = m.box.size.y();
   const double fill = w * l > 0 ? area / (w * l) : 0.0;
   const double inflate = o.footprint_inflation_m;
@@ -181,7 +172,7 @@ Solid solidOf(const ObjectModel& m, const TablePlane& table, double base_z,
     if (p.norm() > 1e-9) p += inflate * p.normalized();
   }
   ringsOf(s, local);
-  s.volume = polygonArea(local) * s.height;
+  s.volume = std::abs(signedArea(local)) * s.height;
   return s;
 }
 

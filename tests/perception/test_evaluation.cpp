@@ -141,16 +141,12 @@ TEST(ScorePerception, AnObjectHiddenFromTheCameraIsLeftOut) {
   EXPECT_EQ(perception::scorePerception(scene, seen, options).hidden, 0);
 }
 
-TEST(ScorePerception, ExactIoUAgreesWithTheRasterAndSameObjectsComparesFrames) {
+TEST(ScorePerception, SameObjectsComparesFrames) {
   const TablePlane table;
   const ObjectModel a = topModel("a", 0.5, 0.56, -0.03, 0.02, 0.04, table);
   Scene rotated = test::sceneOf({test::box("r", 0.54, 0.0, {0.05, 0.08, 0.04}, 0.6)});
   const ObjectModel b = perceiveGroundTruth(rotated).models[0];
-  const double exact = perception::exactFootprintIoU(a.footprint, b.footprint);
-  EXPECT_GT(exact, 0.2);
-  EXPECT_NEAR(exact, footprintIoU(a.footprint, b.footprint, 0.0005), 0.01);
-  EXPECT_NEAR(perception::exactFootprintIoU(a.footprint, a.footprint), 1.0, 1e-12);
-  EXPECT_EQ(perception::exactFootprintIoU(a.footprint, {}), 0.0);
+  EXPECT_GT(footprintIoU(a.footprint, b.footprint), 0.2);  // overlapping, not the same
 
   PerceptionResult x, y;
   x.objects = {a, b};

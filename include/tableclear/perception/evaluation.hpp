@@ -104,11 +104,6 @@ PerceptionScore scorePerception(const Scene& truth, const PerfectPerceptionResul
 std::set<std::string> factStrings(const std::vector<ObjectModel>& models, const TablePlane& table,
                                   const std::vector<ObjectModel>* directions_of = nullptr);
 
-/// Intersection over union of two convex footprints seen from above (z ignored), exact: the same
-/// quantity footprintIoU() (core/footprint.hpp) rasterises. 0 when either has < 3 points.
-double exactFootprintIoU(const std::vector<Eigen::Vector3d>& a,
-                         const std::vector<Eigen::Vector3d>& b);
-
 /// A top-down picture (PNG) of a scored frame, for looking at misses: the perceived points in
 /// their segment's colour with their footprints, the truth footprints (green matched, red
 /// missed, grey hidden) named with their best IoU, and `title` with the counts beneath.
