@@ -10,6 +10,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "tableclear/core/splitmix.hpp"
+
 namespace tableclear::kinematics {
 
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
@@ -142,22 +144,6 @@ void requireRigid(const Pose& pose, const char* who) {
     throw std::invalid_argument(text.str());
   }
 }
-
-/// Deterministic and the same on every platform (std::uniform_real_distribution is not).
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  double uniform() {  // [0, 1)
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-
- private:
-  std::uint64_t state_;
-};
 
 struct Target {
   Eigen::Matrix3d rotation;

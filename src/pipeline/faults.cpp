@@ -9,17 +9,11 @@
 
 #include <Eigen/Geometry>
 
+#include "tableclear/core/splitmix.hpp"
 #include "tableclear/pipeline/loop_options.hpp"
 
 namespace tableclear::pipeline {
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -29,7 +23,7 @@ std::uint64_t fnv1a(const std::string& s) {
 
 /// A uniform number in [0, 1) from (seed, kind, index).
 double uniform(std::uint32_t seed, const char* kind, std::uint64_t index) {
-  const std::uint64_t h = splitmix(splitmix(fnv1a(kind) ^ seed) ^ index);
+  const std::uint64_t h = splitmix64(splitmix64(fnv1a(kind) ^ seed) ^ index);
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
 }
 
@@ -197,7 +191,7 @@ void applyLoopFaults(LoopOptions& options, const FaultOptions& faults) {
 }
 
 std::uint32_t runFaultSeed(std::uint32_t seed, const std::string& run_name) {
-  return static_cast<std::uint32_t>(splitmix(fnv1a(run_name) ^ seed) & 0xFFFFFFFFu);
+  return static_cast<std::uint32_t>(splitmix64(fnv1a(run_name) ^ seed) & 0xFFFFFFFFu);
 }
 
 }  // namespace tableclear::pipeline

@@ -13,6 +13,7 @@
 
 #include "tableclear/core/footprint.hpp"
 #include "tableclear/core/mesh.hpp"
+#include "tableclear/core/splitmix.hpp"
 #include "tableclear/sim/world.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
@@ -23,31 +24,9 @@ using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 
-/// splitmix64: a seeded stream of uniform numbers that is the same on every platform (the
-/// standard distributions are not).
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  double normal() {  // Box–Muller
-    const double u = 1.0 - uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * kPi * uniform());
-  }
-
- private:
-  std::uint64_t state_;
-};
-
 std::uint32_t sampleSeed(std::uint32_t iteration_seed, int sample) {
-  Random r((static_cast<std::uint64_t>(iteration_seed) << 20) ^
-           static_cast<std::uint64_t>(sample + 1) * 0x51ED27ull);
+  SplitMix64 r((static_cast<std::uint64_t>(iteration_seed) << 20) ^
+               static_cast<std::uint64_t>(sample + 1) * 0x51ED27ull);
   return static_cast<std::uint32_t>(r.next());
 }
 
@@ -212,7 +191,7 @@ Scene rolloutScene(const std::vector<ObjectModel>& objects, const TablePlane& ta
   Scene scene;
   scene.name = "rollout";
   scene.table = rolloutTable(table);
-  Random rng(sample_seed);
+  SplitMix64 rng(sample_seed);
   if (prisms) prisms->clear();
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const int below = i < on.size() ? on[i] : -1;
@@ -337,7 +316,7 @@ std::vector<int> supportsOf(const symbolic::State& s) {
   return on;
 }
 
-sim::SimOptions rolloutSimOptions(const PredictionOptions& o, Random* rng, int sample) {
+sim::SimOptions rolloutSimOptions(const PredictionOptions& o, SplitMix64* rng, int sample) {
   sim::SimOptions sim;
   sim.settle_steps = o.settle_steps;
   sim.dwell_s = o.dwell_s;
@@ -430,7 +409,7 @@ PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& 
     parallelFor(options_.rollouts, threadsFor(options_), [&](int k) {
       const auto kk = static_cast<std::size_t>(k);
       const std::uint32_t s = sampleSeed(seed_, k);
-      Random rng(s ^ 0xA5A5A5A5u);
+      SplitMix64 rng(s ^ 0xA5A5A5A5u);
       std::vector<std::vector<Eigen::Vector3d>> prisms;
       const Scene scene = rolloutScene(models, table_, on, options_, s, k, &prisms);
       w.world[kk] = std::make_unique<sim::World>(scene, rolloutSimOptions(options_, &rng, k));

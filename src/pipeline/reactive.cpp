@@ -5,6 +5,8 @@
 #include <string>
 #include <tuple>
 
+#include "tableclear/core/splitmix.hpp"
+
 namespace tableclear::pipeline {
 namespace {
 
@@ -15,11 +17,7 @@ using symbolic::State;
 /// A well-mixed 32-bit value of (seed, k): the tie-breaking priority of object k. Portable
 /// (no standard-library distribution), so an order is the same on every platform.
 std::uint32_t mix(std::uint32_t seed, std::uint32_t k) {
-  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) ^ k;
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return static_cast<std::uint32_t>((z ^ (z >> 31)) >> 16);
+  return static_cast<std::uint32_t>(splitmix64((static_cast<std::uint64_t>(seed) << 32) ^ k) >> 16);
 }
 
 bool contains(const std::vector<ObjectId>& v, ObjectId x) {
