@@ -59,7 +59,7 @@ std::vector<Eigen::Vector2d> convexOverlap(std::vector<Eigen::Vector2d> a,
 double footprintIoU(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   if (a.size() < 3 || b.size() < 3) return 0.0;
   const std::vector<Eigen::Vector2d> pa = polygonFromAbove(a), pb = polygonFromAbove(b);
-  const double inter = std::max(0.0, signedArea(convexOverlap(pa, pb)));
+  const double inter = signedArea(convexOverlap(pa, pb));  // > 0, or 0 when empty
   const double uni = signedArea(pa) + signedArea(pb) - inter;
   return uni > 0 ? inter / uni : 0.0;
 }

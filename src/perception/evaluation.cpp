@@ -31,10 +31,6 @@ namespace {
 using Polygon = std::vector<Eigen::Vector2d>;
 using Clock = std::chrono::steady_clock;
 
-double intersectionArea(const Polygon& a, const Polygon& b) {
-  return std::max(0.0, signedArea(convexOverlap(a, b)));
-}
-
 /// Footprint areas and pairwise overlaps of truth (rows) and perceived (columns) objects.
 struct Overlaps {
   std::vector<double> truth_area, seen_area;
@@ -58,7 +54,8 @@ Overlaps overlaps(const std::vector<ObjectModel>& truth, const std::vector<Objec
   }
   o.inter.assign(truth.size(), std::vector<double>(seen.size(), 0.0));
   for (std::size_t t = 0; t < truth.size(); ++t) {
-    for (std::size_t s = 0; s < seen.size(); ++s) o.inter[t][s] = intersectionArea(tp[t], sp[s]);
+    for (std::size_t s = 0; s < seen.size(); ++s)
+      o.inter[t][s] = signedArea(convexOverlap(tp[t], sp[s]));
   }
   return o;
 }
