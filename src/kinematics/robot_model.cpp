@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -142,12 +143,70 @@ int xmlDepth(const std::string& xml) {
   return deepest;
 }
 
+/// Length of the well-formed UTF-8 sequence at `text[i]` (1-4), or 0 if none starts there: no
+/// overlong forms, no surrogates, nothing above U+10FFFF, no sequence cut short by the end.
+std::size_t utf8SequenceLength(const std::string& text, std::size_t i) {
+  const auto byte = [&](std::size_t k) {
+    return i + k < text.size() ? static_cast<unsigned char>(text[i + k]) : 0u;
+  };
+  const unsigned lead = byte(0);
+  if (lead < 0x80) return 1;
+  std::size_t length = 0;
+  unsigned second_lo = 0x80;
+  unsigned second_hi = 0xBF;
+  if (lead >= 0xC2 && lead <= 0xDF) {
+    length = 2;
+  } else if (lead >= 0xE0 && lead <= 0xEF) {
+    length = 3;
+    if (lead == 0xE0) second_lo = 0xA0;  // overlong
+    if (lead == 0xED) second_hi = 0x9F;  // surrogates
+  } else if (lead >= 0xF0 && lead <= 0xF4) {
+    length = 4;
+    if (lead == 0xF0) second_lo = 0x90;  // overlong
+    if (lead == 0xF4) second_hi = 0x8F;  // above U+10FFFF
+  } else {
+    return 0;
+  }
+  if (byte(1) < second_lo || byte(1) > second_hi) return 0;
+  for (std::size_t k = 2; k < length; ++k) {
+    if (byte(k) < 0x80 || byte(k) > 0xBF) return 0;
+  }
+  return length;
+}
+
+/// A URDF is XML text: UTF-8, and no control characters but tab, line feed and carriage return
+/// (XML 1.0's Char). Checked before TinyXML sees it: TinyXML 2.6.2's GetChar steps over the
+/// terminating NUL when the input ends inside a multi-byte sequence and then reads past the buffer
+/// (heap overflow found by fuzz/fuzz_urdf.cpp:
+/// fuzz/regressions/urdf/utf8_lead_byte_at_the_end.urdf).
+void requireXmlText(const std::string& xml, const std::string& source) {
+  for (std::size_t i = 0; i < xml.size();) {
+    const auto u = static_cast<unsigned char>(xml[i]);
+    const bool control = u < 0x20 && u != '\t' && u != '\n' && u != '\r';
+    const std::size_t length = control ? 0 : utf8SequenceLength(xml, i);
+    if (length == 0) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned>(u));
+      const auto line =
+          1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+      throw InputError(
+          ExitCode::kMalformedFile,
+          source + ":" + std::to_string(line) + ": byte " + std::to_string(i) + " (" + hex +
+              ") is " +
+              (control ? "a control character" : "not part of a well-formed UTF-8 sequence") +
+              "; a URDF is UTF-8 XML text");
+    }
+    i += length;
+  }
+}
+
 urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source) {
   if (xml.size() > kMaxUrdfBytes) {
     fail(ExitCode::kMalformedFile, source,
          std::to_string(xml.size()) + " bytes; a URDF may have at most " +
              std::to_string(kMaxUrdfBytes) + " bytes");
   }
+  requireXmlText(xml, source);
   if (xmlDepth(xml) > kMaxXmlDepth) {
     fail(ExitCode::kMalformedFile, source,
          "XML elements nested more than " + std::to_string(kMaxXmlDepth) + " deep");

@@ -505,6 +505,47 @@ TEST(UrdfLoader, NotXml) {
   EXPECT_NE(std::string(e.what()).find("line"), std::string::npos) << e.what();
 }
 
+TEST(UrdfLoader, TextThatIsNotUtf8XmlIsRefusedBeforeTinyXml) {
+  // UTF-8 is welcome (in a comment and a name), as are tabs and CRLF line ends.
+  std::string text = twoLink("revolute", kLimit);
+  text.insert(
+      text.find("<link"),
+      "<!-- \xC5\x81ukasz \xE2\x80\x94 \xE6\x97\xA5\xE6\x9C\xAC \xF0\x9F\x98\x80 -->\r\n\t");
+  text.replace(text.find("name=\"a\""), 8, "name=\"\xC3\xA4\"");
+  text.replace(text.find("link=\"a\""), 8, "link=\"\xC3\xA4\"");
+  text.replace(text.find("link=\"a\""), 8, "link=\"\xC3\xA4\"");
+  EXPECT_EQ(RobotModel::fromUrdfString(text, "utf8.urdf", "base", "tip").dof(), 2);
+
+  struct Case {
+    std::string tail;  // appended to a valid start
+    std::string byte;  // what the message names
+  };
+  const std::string start = "<robot name=\"r\">\n  <link name=\"a";
+  const Case cases[] = {
+      {"\xCE", "(0xce)"},                          // the fuzz finding: a lead byte at the very end
+      {"\xE6\x97", "(0xe6)"},                      // a three-byte sequence cut short
+      {"\x80\"/></robot>", "(0x80)"},              // a continuation byte alone
+      {"\xC0\xAF\"/></robot>", "(0xc0)"},          // an overlong '/'
+      {"\xED\xA0\x80\"/></robot>", "(0xed)"},      // a surrogate
+      {"\xF4\x90\x80\x80\"/></robot>", "(0xf4)"},  // above U+10FFFF
+      {"\xFF\"/></robot>", "(0xff)"},
+      {std::string(1, '\0') + "\"/></robot>", "(0x00)"},  // TinyXML would stop reading here
+      {"\x1B[31m\"/></robot>", "(0x1b)"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = expectInputError(
+        [&] { RobotModel::fromUrdfString(start + c.tail, "bad.urdf", "base", "tip"); },
+        ExitCode::kMalformedFile);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.urdf:2: byte " + std::to_string(start.size()) + " " + c.byte),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find(c.byte == "(0x00)" || c.byte == "(0x1b)" ? "control character" : "UTF-8"),
+              std::string::npos)
+        << what;
+  }
+}
+
 TEST(UrdfLoader, XmlButNotUrdf) {
   const InputError e =
       expectInputError([] { RobotModel::fromUrdfString("<scene/>", "scene.xml", "a", "b"); },
