@@ -200,6 +200,28 @@ void requireXmlText(const std::string& xml, const std::string& source) {
   }
 }
 
+/// No '%' outside comments. urdfdom 3.0 hands names, attribute values and the text of its own
+/// exceptions to console_bridge as the printf *format* (`CONSOLE_BRIDGE_logError(e.what())` in
+/// pose.cpp, link.cpp, model.cpp), so `xyz="0 %n 0"` makes it write through a garbage pointer
+/// (SEGV under ASan; glibc's fortify aborts on `%n`, `%s` reads wild memory) — found by
+/// fuzz/fuzz_urdf.cpp: fuzz/regressions/urdf/percent_n_in_an_origin.urdf. Comments never reach
+/// urdfdom's messages, so '%' stays allowed there.
+void requireNoPercentOutsideComments(const std::string& xml, const std::string& source) {
+  for (std::size_t i = 0; (i = xml.find_first_of("<%", i)) != std::string::npos;) {
+    if (xml[i] == '<') {
+      i = xml.compare(i, 4, "<!--") == 0 ? xml.find("-->", i + 4) : i + 1;
+      if (i == std::string::npos) return;  // an unterminated comment: TinyXML refuses it
+      continue;
+    }
+    const auto line =
+        1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+    throw InputError(ExitCode::kMalformedFile,
+                     source + ":" + std::to_string(line) + ": byte " + std::to_string(i) +
+                         " is '%': urdfdom passes names and values to printf as its format, "
+                         "where a '%' can crash it; a URDF may have '%' in comments only");
+  }
+}
+
 urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source) {
   if (xml.size() > kMaxUrdfBytes) {
     fail(ExitCode::kMalformedFile, source,
@@ -207,6 +229,7 @@ urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::strin
              std::to_string(kMaxUrdfBytes) + " bytes");
   }
   requireXmlText(xml, source);
+  requireNoPercentOutsideComments(xml, source);
   if (xmlDepth(xml) > kMaxXmlDepth) {
     fail(ExitCode::kMalformedFile, source,
          "XML elements nested more than " + std::to_string(kMaxXmlDepth) + " deep");

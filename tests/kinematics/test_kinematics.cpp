@@ -546,6 +546,35 @@ TEST(UrdfLoader, TextThatIsNotUtf8XmlIsRefusedBeforeTinyXml) {
   }
 }
 
+TEST(UrdfLoader, PercentSignsOutsideCommentsAreRefusedBeforeUrdfdom) {
+  // In a comment '%' is fine: urdfdom never sees comments.
+  std::string text = twoLink("revolute", kLimit);
+  text.insert(text.find("<link"), "<!-- 50% lighter, %n %s -->\n");
+  EXPECT_EQ(RobotModel::fromUrdfString(text, "pct.urdf", "base", "tip").dof(), 2);
+  // Anywhere else it is refused before urdfdom, which would use it as a printf format (the
+  // fuzz finding: "%n" in an origin's xyz; in Release glibc aborts, under ASan a SEGV).
+  const std::string good = twoLink("revolute", kLimit);
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"xyz=\"0.5 0 0\"", "xyz=\"0.5 %n 0\""},
+        {"name=\"j2\"", "name=\"j%s%s%s\""},
+        {"<link name=\"tip\"/>", "<link name=\"tip\"/>100%"}}) {
+    std::string bad = good;
+    const std::size_t at = bad.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    bad.replace(at, from.size(), to);
+    const std::size_t percent = bad.find('%');
+    const InputError e =
+        expectInputError([&] { RobotModel::fromUrdfString(bad, "pct.urdf", "base", "tip"); },
+                         ExitCode::kMalformedFile);
+    const std::string what = e.what();
+    const auto line = 1 + std::count(bad.begin(), bad.begin() + static_cast<long>(percent), '\n');
+    EXPECT_NE(what.find("pct.urdf:" + std::to_string(line) + ": byte " + std::to_string(percent) +
+                        " is '%'"),
+              std::string::npos)
+        << what;
+  }
+}
+
 TEST(UrdfLoader, XmlButNotUrdf) {
   const InputError e =
       expectInputError([] { RobotModel::fromUrdfString("<scene/>", "scene.xml", "a", "b"); },
