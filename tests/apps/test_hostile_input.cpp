@@ -199,6 +199,22 @@ TEST_F(Hostile, UrdfNested100kDeepIsMalformedNotAStackOverflow) {
   EXPECT_TRUE(nothingNamed("out"));
 }
 
+TEST_F(Hostile, UrdfTextUrdfdomOrTinyXmlWouldCrashOnIsRefused) {
+  // Found by fuzz/fuzz_urdf.cpp (fuzz/RESULTS.md): a '%' urdfdom uses as a printf format (the
+  // Release CLI aborted: "%n in writable segment detected"), and a file that ends inside a
+  // UTF-8 sequence, on which TinyXML reads past its buffer.
+  const std::string robot = "<robot name='r'>\n  <link name='base'/>\n  <link name='tip'>";
+  write("percent.urdf", robot + "<collision><origin xyz='0 %n 0'/></collision></link>\n</robot>\n");
+  write("cut.urdf", robot + "</link>\n</robot>\n<!-- \xCE");
+  for (const auto& [file, words] : {std::pair<std::string, std::string>{"percent.urdf", "is '%'"},
+                                    {"cut.urdf", "well-formed UTF-8"}}) {
+    EXPECT_TRUE(refused(cli("reach --urdf " + path(file) + " --base-link base --tip-link tip " +
+                            "--json " + path("out.json")),
+                        32, words));
+    EXPECT_TRUE(nothingNamed("out"));
+  }
+}
+
 // ------------------------------------------------------------------ 3. calibration YAML
 
 TEST_F(Hostile, CalibrationYamlNested100kDeepIsMalformed) {
