@@ -174,6 +174,12 @@ std::size_t utf8SequenceLength(const std::string& text, std::size_t i) {
   return length;
 }
 
+/// "source:LINE: byte I", for a message about the byte at `i` of `xml`.
+std::string atByte(const std::string& xml, const std::string& source, std::size_t i) {
+  const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+  return source + ":" + std::to_string(line) + ": byte " + std::to_string(i);
+}
+
 /// A URDF is XML text: UTF-8, and no control characters but tab, line feed and carriage return
 /// (XML 1.0's Char). Checked before TinyXML sees it: TinyXML 2.6.2's GetChar steps over the
 /// terminating NUL when the input ends inside a multi-byte sequence and then reads past the buffer
@@ -187,12 +193,9 @@ void requireXmlText(const std::string& xml, const std::string& source) {
     if (length == 0) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned>(u));
-      const auto line =
-          1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(i), '\n');
       throw InputError(
           ExitCode::kMalformedFile,
-          source + ":" + std::to_string(line) + ": byte " + std::to_string(i) + " (" + hex +
-              ") is " +
+          atByte(xml, source, i) + " (" + hex + ") is " +
               (control ? "a control character" : "not part of a well-formed UTF-8 sequence") +
               "; a URDF is UTF-8 XML text");
     }
@@ -203,7 +206,8 @@ void requireXmlText(const std::string& xml, const std::string& source) {
 /// No '%' outside comments. urdfdom 3.0 hands names, attribute values and the text of its own
 /// exceptions to console_bridge as the printf *format* (`CONSOLE_BRIDGE_logError(e.what())` in
 /// pose.cpp, link.cpp, model.cpp), so `xyz="0 %n 0"` makes it write through a garbage pointer
-/// (SEGV under ASan; glibc's fortify aborts on `%n`, `%s` reads wild memory) — found by
+/// (SEGV under ASan; glibc's fortify aborts on `%n`; a `%s` would read through a garbage
+/// pointer) — found by
 /// fuzz/fuzz_urdf.cpp: fuzz/regressions/urdf/percent_n_in_an_origin.urdf. Comments never reach
 /// urdfdom's messages, so '%' stays allowed there.
 void requireNoPercentOutsideComments(const std::string& xml, const std::string& source) {
@@ -213,10 +217,8 @@ void requireNoPercentOutsideComments(const std::string& xml, const std::string& 
       if (i == std::string::npos) return;  // an unterminated comment: TinyXML refuses it
       continue;
     }
-    const auto line =
-        1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(i), '\n');
     throw InputError(ExitCode::kMalformedFile,
-                     source + ":" + std::to_string(line) + ": byte " + std::to_string(i) +
+                     atByte(xml, source, i) +
                          " is '%': urdfdom passes names and values to printf as its format, "
                          "where a '%' can crash it; a URDF may have '%' in comments only");
   }
