@@ -16,8 +16,8 @@ namespace {
 
 using namespace tableclear;
 
-#ifndef TABLECLEAR_SHARED_DIR
-#define TABLECLEAR_SHARED_DIR TABLECLEAR_SOURCE_DIR "/../shared"
+#ifndef TABLECLEAR_DATA_DIR
+#define TABLECLEAR_DATA_DIR TABLECLEAR_SOURCE_DIR "/data"
 #endif
 
 void run(benchmark::State& state, const perception::PerceptionInput& input) {
@@ -42,7 +42,7 @@ void run(benchmark::State& state, const perception::PerceptionInput& input) {
 
 void BM_PerceiveVirtualCamera(benchmark::State& state) {
   const Scene scene =
-      readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
+      readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
   const DepthFrame frame = renderDepth(scene);
   const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
   perception::PerceptionInput input;
@@ -83,7 +83,7 @@ BENCHMARK(BM_PerceiveDefaultSceneOverhead)->Unit(benchmark::kMillisecond);
 
 void BM_PerceiveRealMug(benchmark::State& state) {
   const perception::Cloud cloud = perception::readCloud(
-      std::string(TABLECLEAR_SHARED_DIR) + "/data/pcl/table_scene_mug_stereo_textured.pcd");
+      std::string(TABLECLEAR_DATA_DIR) + "/captures/table_scene_mug_stereo_textured.pcd");
   perception::PerceptionInput input;
   input.cloud = &cloud;
   input.frame = perception::FrameSource::kTable;
@@ -93,7 +93,7 @@ BENCHMARK(BM_PerceiveRealMug)->Unit(benchmark::kMillisecond);
 
 void BM_RenderDepth(benchmark::State& state) {
   const Scene scene =
-      readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
+      readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
   for (auto _ : state) benchmark::DoNotOptimize(renderDepth(scene).depth_m.data());
 }
 BENCHMARK(BM_RenderDepth)->Unit(benchmark::kMillisecond);

@@ -15,7 +15,7 @@ using tableclear::Scene;
 using tableclear::geometry::Waypoint;
 
 const std::string kScene =
-    std::string(TABLECLEAR_BENCH_SHARED_DIR) + "/scenes/thesis/comparison1.json";
+    std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/comparison1.json";
 
 Pose downPose(const Eigen::Vector3d& closing_point) {
   Pose p = Pose::Identity();

@@ -16,7 +16,7 @@ namespace {
 
 using namespace tableclear;
 
-const std::string kScene = std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/comparison1.json";
+const std::string kScene = std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/comparison1.json";
 
 struct Fixture {
   Scene scene = readScene(kScene);

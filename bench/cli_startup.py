@@ -48,7 +48,7 @@ def main():
     cli = os.path.join(cli_dir, "tableclear")
     if not os.access(cli, os.X_OK):
         sys.exit(f"cli_startup: no CLI at {cli} (build first)")
-    scene = os.path.normpath(os.path.join(ROOT, "..", "shared", "scenes", "thesis", "simple5_1.json"))
+    scene = os.path.normpath(os.path.join(ROOT, "data", "scenes", "thesis", "simple5_1.json"))
     cases = [
         ("tableclear --version", [cli, "--version"], cli),
         ("tableclear plan --scene simple5_1.json", [cli, "plan", "--scene", scene, "-q"], cli),

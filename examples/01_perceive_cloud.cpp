@@ -3,7 +3,7 @@
 //   ./build/examples/01_perceive_cloud [CLOUD.pcd|.ply]
 //
 // Without an argument it reads the PCL sample capture of a mug on a table
-// (../shared/data/pcl/table_scene_mug_stereo_textured.pcd). That cloud is in the camera's frame
+// (data/captures/table_scene_mug_stereo_textured.pcd). That cloud is in the camera's frame
 // and we know nothing of where the camera was, so we let the table define the scene frame
 // (FrameSource::kTable: z up from the table, x along the camera's view). With a cloud already
 // in the scene frame you would use FrameSource::kScene, with a known camera pose kCameraPose.
@@ -18,8 +18,8 @@
 int main(int argc, char** argv) {
   namespace perception = tableclear::perception;
   const std::string path = argc > 1 ? argv[1]
-                                    : std::string(TABLECLEAR_SHARED_DIR) +
-                                          "/data/pcl/table_scene_mug_stereo_textured.pcd";
+                                    : std::string(TABLECLEAR_DATA_DIR) +
+                                          "/captures/table_scene_mug_stereo_textured.pcd";
   try {
     // 1. Read the cloud (PCD or PLY; organised clouds keep their image layout, NaN = no depth).
     const perception::Cloud cloud = perception::readCloud(path);

@@ -1,5 +1,5 @@
 // planFromJson (tableclear-plan/1 JSON, symbolic/plan_json.hpp) for a fixed state naming the
-// objects of the corpus's plans (data/scenes/default.json and ../shared/scenes/thesis). Property:
+// objects of the corpus's plans (data/scenes/default.json and data/scenes/thesis). Property:
 // the documented round trip, planFromJson(planToJson(d, s), …, s) == d.
 #include "fuzz_common.hpp"
 #include "tableclear/geometry/state_json.hpp"

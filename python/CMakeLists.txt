@@ -48,7 +48,7 @@ if(TABLECLEAR_BUILD_TESTS)
   add_test(NAME python_tests
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES LABELS python TIMEOUT 900
-    ENVIRONMENT "PYTHONPATH=${TABLECLEAR_PYTHON_DIR};TABLECLEAR_CLI=$<TARGET_FILE:tableclear>;TABLECLEAR_SOURCE_DIR=${PROJECT_SOURCE_DIR};TABLECLEAR_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared")
+    ENVIRONMENT "PYTHONPATH=${TABLECLEAR_PYTHON_DIR};TABLECLEAR_CLI=$<TARGET_FILE:tableclear>;TABLECLEAR_SOURCE_DIR=${PROJECT_SOURCE_DIR};TABLECLEAR_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
   # The example clears the default scene through its Python environment (exit 0 = cleared).
   add_test(NAME python_example
     COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/clear_table.py)

@@ -27,14 +27,14 @@ done
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
 cli="$build/apps/tableclear/tableclear"
 [ -x "$cli" ] || { echo "check_golden: no CLI at $cli (build first)" >&2; exit 2; }
-shared="$root/../shared/scenes/thesis"
+thesis="$root/data/scenes/thesis"
 golden="$root/tests/golden"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 # name:scene (empty = the embedded default scene)
-runs=("default:" "comparison1:$shared/comparison1.json" "simple3_1:$shared/simple3_1.json"
-      "simple4_1:$shared/simple4_1.json" "simple5_1:$shared/simple5_1.json"
+runs=("default:" "comparison1:$thesis/comparison1.json" "simple3_1:$thesis/simple3_1.json"
+      "simple4_1:$thesis/simple4_1.json" "simple5_1:$thesis/simple5_1.json"
       "clutter10:$golden/clutter10_seed7.json")
 
 run_one() {

@@ -19,7 +19,7 @@ import tableclear
 from tableclear import _tableclear
 
 HERE = Path(__file__).resolve().parent
-DEFAULT = HERE.parent.parent / "shared/data/pcl/table_scene_mug_stereo_textured.pcd"
+DEFAULT = HERE.parent / "data/captures/table_scene_mug_stereo_textured.pcd"
 
 
 def main():

@@ -14,7 +14,7 @@ function(tableclear_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     TABLECLEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    TABLECLEAR_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    TABLECLEAR_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     TABLECLEAR_CLI="$<TARGET_FILE:tableclear>")
   set(label slow)
   if(name IN_LIST TABLECLEAR_FAST_TESTS)
@@ -121,3 +121,10 @@ set_tests_properties(function_length PROPERTIES LABELS fast)
 add_test(NAME slurm_bench
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/test_slurm_bench.sh $<TARGET_FILE:tableclear> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_bench PROPERTIES TIMEOUT 900 LABELS slurm SKIP_RETURN_CODE 77)
+
+# Issue 31: the repository stands alone — no file points into a shared folder outside it
+# (scripts/check_standalone.sh names the file and line); and the check itself can fail.
+add_test(NAME standalone COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_standalone.sh)
+add_test(NAME standalone_check_fails_when_it_should
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test_check_standalone.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(standalone standalone_check_fails_when_it_should PROPERTIES LABELS fast)

@@ -211,7 +211,7 @@ Command addPerceptionBenchCommand(CLI::App& app) {
                   "set one perception option, KEY=JSON_VALUE (repeatable). Keys: " + names);
   cmd->add_option("--real", args->real_dir,
                   "also perceive the real captures with known object counts found in this folder "
-                  "(e.g. ../shared/data/pcl)");
+                  "(e.g. data/captures)");
   cmd->add_option("--debug", args->debug_dir,
                   "write a top-down picture of every frame that missed or added an object, and "
                   "its scene file, into this folder");

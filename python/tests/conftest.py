@@ -1,5 +1,5 @@
-"""Fixtures of the Python suite: where the CLI, the sources and the shared data are (ctest sets
-TABLECLEAR_CLI, TABLECLEAR_SOURCE_DIR and TABLECLEAR_SHARED_DIR; python/CMakeLists.txt)."""
+"""Fixtures of the Python suite: where the CLI, the sources and the data folder are (ctest sets
+TABLECLEAR_CLI, TABLECLEAR_SOURCE_DIR and TABLECLEAR_DATA_DIR; python/CMakeLists.txt)."""
 
 import json
 import os
@@ -9,13 +9,14 @@ from pathlib import Path
 import pytest
 
 SOURCE_DIR = Path(os.environ.get("TABLECLEAR_SOURCE_DIR", Path(__file__).resolve().parents[2]))
-SHARED_DIR = Path(os.environ.get("TABLECLEAR_SHARED_DIR", SOURCE_DIR.parent / "shared"))
+DATA_DIR = Path(os.environ.get("TABLECLEAR_DATA_DIR", SOURCE_DIR / "data"))
 CLI = os.environ.get("TABLECLEAR_CLI", str(SOURCE_DIR / "build/apps/tableclear/tableclear"))
 
 
 @pytest.fixture(scope="session")
-def shared():
-    return SHARED_DIR
+def data_dir():
+    """The repository's data/ folder: scenes (scenes/thesis) and real captures (captures)."""
+    return DATA_DIR
 
 
 @pytest.fixture(scope="session")

@@ -157,8 +157,8 @@ def test_the_kinematic_simulation_from_python_is_the_clis(cli, tmp_path):
     assert timing_free(json.loads(loop.summary_json())) == timing_free(cli_summary)
 
 
-def test_the_mujoco_simulation_from_python_is_the_clis(shared, cli, tmp_path):
-    path = str(shared / "scenes/thesis/simple3_1.json")
+def test_the_mujoco_simulation_from_python_is_the_clis(data_dir, cli, tmp_path):
+    path = str(data_dir / "scenes/thesis/simple3_1.json")
     scene = tableclear.load_scene(path)
     loop = tableclear.Loop(tableclear.SimEnvironment(scene, physics="mujoco", arm="floating"))
     run = loop.run()

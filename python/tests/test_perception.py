@@ -1,4 +1,4 @@
-"""perceive() through Python: the real captures of ../shared, the virtual camera, options."""
+"""perceive() through Python: the real captures of data/captures, the virtual camera, options."""
 
 import threading
 
@@ -8,23 +8,23 @@ import pytest
 import tableclear
 from conftest import read_json, timing_free
 
-MUG = "data/pcl/table_scene_mug_stereo_textured.pcd"
+MUG = "captures/table_scene_mug_stereo_textured.pcd"
 
 
 def test_version_is_the_projects():
     assert tableclear.__version__.count(".") == 2
 
 
-def test_read_cloud_gives_an_organised_cloud_with_colour(shared):
-    points, colors = tableclear.read_cloud(str(shared / MUG))
+def test_read_cloud_gives_an_organised_cloud_with_colour(data_dir):
+    points, colors = tableclear.read_cloud(str(data_dir / MUG))
     assert points.dtype == np.float32
     assert points.ndim == 3 and points.shape[2] == 3
     assert colors is not None and colors.shape == points.shape and colors.dtype == np.uint8
     assert np.isfinite(points).all(axis=2).sum() > 100000
 
 
-def test_perceive_the_mug_capture_equals_the_cli(shared, cli, tmp_path):
-    path = str(shared / MUG)
+def test_perceive_the_mug_capture_equals_the_cli(data_dir, cli, tmp_path):
+    path = str(data_dir / MUG)
     points, colors = tableclear.read_cloud(path)
     seen = tableclear.perceive(points, colors=colors, frame="table", source=path)
     assert seen.ok and seen.status == "ok"
@@ -41,8 +41,8 @@ def test_perceive_the_mug_capture_equals_the_cli(shared, cli, tmp_path):
     assert timing_free(seen.document) == timing_free(read_json(out))
 
 
-def test_perceive_the_second_capture_finds_two_objects(shared):
-    points, colors = tableclear.read_cloud(str(shared / "data/pcl/frame_20121214T142255.814212.pcd"))
+def test_perceive_the_second_capture_finds_two_objects(data_dir):
+    points, colors = tableclear.read_cloud(str(data_dir / "captures/frame_20121214T142255.814212.pcd"))
     seen = tableclear.perceive(points, colors=colors, frame="table")
     assert len(seen.objects) == 2
 
@@ -76,8 +76,8 @@ def test_options_by_name_and_validation():
         bad.no_such_field = 3
 
 
-def test_perceive_releases_the_gil(shared):
-    points, colors = tableclear.read_cloud(str(shared / MUG))
+def test_perceive_releases_the_gil(data_dir):
+    points, colors = tableclear.read_cloud(str(data_dir / MUG))
     ticks = []
     stop = threading.Event()
 

@@ -10,8 +10,8 @@ THESIS = ["simple3_1", "simple4_1", "simple5_1", "comparison1"]
 
 
 @pytest.mark.parametrize("name", THESIS)
-def test_state_and_plan_equal_the_cli(name, shared, cli, tmp_path):
-    path = str(shared / "scenes/thesis" / f"{name}.json")
+def test_state_and_plan_equal_the_cli(name, data_dir, cli, tmp_path):
+    path = str(data_dir / "scenes/thesis" / f"{name}.json")
     s = tableclear.state(tableclear.load_scene(path))
     state_json = tmp_path / "state.json"
     cli("state", path, "--json", state_json, "--quiet")

@@ -12,7 +12,7 @@ target_link_libraries(tableclear_perception
 
 # Perception scored against ground truth and the perception benchmark (evaluation.hpp): a target
 # of its own, because scoring facts needs state generation (geometry, FCL) and perception itself
-# must not depend on it (DESIGN.md, modules).
+# must not depend on it (docs/design.md, modules).
 add_library(tableclear_perception_evaluation evaluation.cpp evaluation_report.cpp
   evaluation_view.cpp)
 add_library(tableclear::perception_evaluation ALIAS tableclear_perception_evaluation)

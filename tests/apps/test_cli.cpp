@@ -35,10 +35,10 @@ class Cli : public ::testing::Test {
   tableclear::test::TempDir dir_;
 };
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 TEST_F(Cli, StateWritesJsonAndPddlThatAgree) {
-  const CliRun ok = runCli("state " + kShared + "/scenes/thesis/simple5_1.json --json " +
+  const CliRun ok = runCli("state " + kData + "/scenes/thesis/simple5_1.json --json " +
                            path("s.json") + " --pddl-dir " + path("pddl"));
   ASSERT_EQ(ok.code, 0) << ok.output;
   EXPECT_NE(ok.output.find("block_push"), std::string::npos);
@@ -97,7 +97,7 @@ TEST_F(Cli, DefaultSceneIsTheMainJob) {
 
 TEST_F(Cli, AllThesisScenesRun) {
   for (const char* s : {"simple3_1", "simple4_1", "simple5_1", "comparison1"}) {
-    const CliRun r = runCli("state -q " + kShared + "/scenes/thesis/" + s + ".json");
+    const CliRun r = runCli("state -q " + kData + "/scenes/thesis/" + s + ".json");
     EXPECT_EQ(r.code, 0) << s << ": " << r.output;
     EXPECT_TRUE(r.output.empty()) << "--quiet printed: " << r.output;
   }
@@ -187,7 +187,7 @@ TEST_F(Cli, PlanWithoutCostsWarnsAndUsesOne) {
 }
 
 TEST_F(Cli, StateThenPlanFromPddlAndFromJsonAgree) {
-  ASSERT_EQ(runCli("state -q " + kShared + "/scenes/thesis/simple3_1.json --json " +
+  ASSERT_EQ(runCli("state -q " + kData + "/scenes/thesis/simple3_1.json --json " +
                    path("s.json") + " --pddl-dir " + path("pddl"))
                 .code,
             0);
@@ -347,12 +347,12 @@ TEST_F(Cli, ReachBenchmarkIsSeededAndSolvesNearlyEveryPose) {
   EXPECT_LT(da["max_position_error_m"].get<double>(), 1e-5);
   EXPECT_EQ(da["success_rate"], db["success_rate"]);
   EXPECT_EQ(da["max_position_error_m"], db["max_position_error_m"]);
-  EXPECT_EQ(runCli("reach --benchmark 10 " + kShared + "/scenes/thesis/simple3_1.json").code, 30);
+  EXPECT_EQ(runCli("reach --benchmark 10 " + kData + "/scenes/thesis/simple3_1.json").code, 30);
 }
 
 TEST_F(Cli, PlanOnASceneReportsBacktracksAndDroppedObjects) {
   const CliRun r =
-      runCli("plan --scene " + kShared + "/scenes/thesis/simple3_1.json --json " + path("p.json"));
+      runCli("plan --scene " + kData + "/scenes/thesis/simple3_1.json --json " + path("p.json"));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto doc = nlohmann::json::parse(tableclear::readTextFile(path("p.json")));
   EXPECT_EQ(doc["status"], "solved");

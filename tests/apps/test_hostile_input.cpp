@@ -30,8 +30,8 @@ namespace {
 using tableclear::test::CliRun;
 using tableclear::test::runShell;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
-const std::string kScene = kShared + "/scenes/thesis/simple3_1.json";
+const std::string kData = TABLECLEAR_DATA_DIR;
+const std::string kScene = kData + "/scenes/thesis/simple3_1.json";
 
 #if defined(__SANITIZE_ADDRESS__)
 // Under ASan (scripts/sanitize.sh --all) the binary reserves terabytes of address space for its

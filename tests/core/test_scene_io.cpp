@@ -114,7 +114,7 @@ TEST(SceneIo, ThesisScenesLoadAsWritten) {
       {"simple5_1.json", 5, 1},
   };
   for (const ThesisScene& expected : scenes) {
-    const std::string path = std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/" + expected.file;
+    const std::string path = std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/" + expected.file;
     SCOPED_TRACE(path);
     const Scene scene = readScene(path);
     const json raw = json::parse(readTextFile(path));

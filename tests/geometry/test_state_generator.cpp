@@ -335,7 +335,7 @@ TEST(StateGenerator, ALowObjectIsGraspedWithTheFingertipsAboveTheTable) {
   const double tips =
       low.object("low").grasp.pose.translation().z() - 0.5 * defaults.gripper.finger_height_m;
   EXPECT_NEAR(tips, defaults.support_clearance_m, 1e-3);
-  // 6 cm tall: DESIGN.md's 2.25 cm below the top already keeps them 1.5 cm above.
+  // 6 cm tall: docs/design.md's 2.25 cm below the top already keeps them 1.5 cm above.
   const auto tall = generate(sceneOf({box("tall", 0.6, 0.0, {0.05, 0.10, 0.06})}));
   EXPECT_NEAR(tall.object("tall").grasp.pose.translation().z(), 0.06 - defaults.grasp_depth_m,
               1e-3);
@@ -350,7 +350,7 @@ TEST(StateGenerator, DeterministicForTheSameInput) {
 }
 
 TEST(StateGenerator, ThesisScenesGiveFacts) {
-  const std::filesystem::path dir = std::filesystem::path(TABLECLEAR_SHARED_DIR) / "scenes/thesis";
+  const std::filesystem::path dir = std::filesystem::path(TABLECLEAR_DATA_DIR) / "scenes/thesis";
   int scenes = 0;
   for (const char* file :
        {"simple3_1.json", "simple4_1.json", "simple5_1.json", "comparison1.json"}) {
@@ -369,7 +369,7 @@ TEST(StateGenerator, ThesisScenesGiveFacts) {
 
 TEST(StateGenerator, CylinderOnTheBigBoxInSimple5IsOnIt) {
   const Scene scene =
-      readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/simple5_1.json");
+      readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
   const auto g = generate(scene);
   EXPECT_EQ(g.on(), (Facts2{{"wood_cylinder_5x2cm", "wood_cube_10cm"}}));
 }
@@ -479,7 +479,7 @@ const Eigen::Vector3d kSegment(0.10, 0.09, 0.06);
 
 TEST(StateGeneratorSingulation, AWideSegmentIsAmbiguousAndSingulatedAcrossOneEnd) {
   const Scene scene = sceneOf({box("pair", 0.6, 0.0, kSegment)});
-  // Off by default (DESIGN.md): just too wide.
+  // Off by default (docs/design.md): just too wide.
   EXPECT_FALSE(generate(scene).object("pair").ambiguous);
   EXPECT_FALSE(generate(scene).r.state.objects[0].grasp_feasible);
   const auto g = generate(scene, singulating());

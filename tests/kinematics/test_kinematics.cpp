@@ -91,7 +91,7 @@ TEST_F(WamTest, ModelFacts) {
   EXPECT_EQ(wam.joints().front().name, "wam_j1");
   EXPECT_TRUE(wam.tool().isApprox(Pose(Eigen::Translation3d(0, 0, 0.12))));
   EXPECT_TRUE(wam.tipOffset().isApprox(Pose(Eigen::Translation3d(0, 0, 0.0609))));
-  // J1's axis is the scene z axis; the shoulder is 0.346 m up it (DESIGN.md "Frames").
+  // J1's axis is the scene z axis; the shoulder is 0.346 m up it (docs/design.md "Frames").
   EXPECT_LT((wam.shoulder() - Eigen::Vector3d(0, 0, 0.346)).norm(), 1e-15);
   // Rigid links: shoulder→elbow |(0.045, 0.55)|, elbow→wrist |(−0.045, 0.30)|, wrist→TCP
   // 0.0609 + 0.12.

@@ -26,7 +26,7 @@ using namespace tableclear;
 using perception::PerceptionResult;
 using perception::PerceptionScore;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 /// A perceived object: the flat top [x0, x1] × [y0, y1] at height z, sampled every 2 mm.
 ObjectModel topModel(const std::string& name, double x0, double x1, double y0, double y1, double z,
@@ -247,13 +247,13 @@ TEST(PerceptionBenchmark, FiguresDoNotDependOnTheThreadsAndCategoriesFilter) {
 }
 
 TEST(PerceptionBenchmark, TheRealCapturesGiveTheirKnownObjectCounts) {
-  const auto real = perception::perceiveRealCaptures(kShared + "/data/pcl");
+  const auto real = perception::perceiveRealCaptures(kData + "/captures");
   ASSERT_EQ(real.size(), 2u);
   for (const auto& r : real) {
     EXPECT_TRUE(r.right) << r.capture.file << ": " << r.perceived << " objects, expected "
                          << r.capture.objects << " (" << r.message << ")";
   }
-  EXPECT_THROW(perception::perceiveRealCaptures(kShared + "/no/such/folder"), InputError);
+  EXPECT_THROW(perception::perceiveRealCaptures(kData + "/no/such/folder"), InputError);
 }
 
 // ---------------------------------------------------------------- the CLI
@@ -262,7 +262,7 @@ TEST(PerceptionBenchCli, ThreeScenesWriteTheirFilesAndBadOptionsWriteNothing) {
   const test::TempDir dir;
   const std::string out = dir.file("bench");
   const auto r = test::runCli("perception-bench --scenes 3 --threads 2 --out " + out + " --real " +
-                              kShared + "/data/pcl");
+                              kData + "/captures");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("precision"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("3/3 scenes"), std::string::npos) << r.output;

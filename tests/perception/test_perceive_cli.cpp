@@ -23,7 +23,7 @@ using tableclear::test::CliRun;
 using tableclear::test::runCli;
 
 const std::string kMug =
-    std::string(TABLECLEAR_SHARED_DIR) + "/data/pcl/table_scene_mug_stereo_textured.pcd";
+    std::string(TABLECLEAR_DATA_DIR) + "/captures/table_scene_mug_stereo_textured.pcd";
 
 class PerceiveCli : public ::testing::Test {
  protected:

@@ -38,7 +38,7 @@ using perception::PerceptionInput;
 using perception::PerceptionResult;
 using perception::PerceptionStatus;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 const std::vector<std::string> kThesisScenes = {"simple3_1", "simple4_1", "simple5_1",
                                                 "comparison1"};
 
@@ -58,7 +58,7 @@ const ThesisRun& thesisRun(const std::string& name) {
   auto it = cache.find(name);
   if (it != cache.end()) return it->second;
   ThesisRun run;
-  run.scene = readScene(kShared + "/scenes/thesis/" + name + ".json");
+  run.scene = readScene(kData + "/scenes/thesis/" + name + ".json");
   run.truth = perceiveGroundTruth(run.scene);
   DepthNoiseOptions noise;
   noise.seed = 7;
@@ -304,7 +304,7 @@ TEST(Perception, FactsFromPerceivedObjectsAgreeWithGroundTruth) {
 // ---------------------------------------------------------------- real captures
 
 PerceptionResult perceiveFile(const std::string& file) {
-  const perception::Cloud cloud = perception::readCloud(kShared + "/data/pcl/" + file);
+  const perception::Cloud cloud = perception::readCloud(kData + "/captures/" + file);
   PerceptionInput input;
   input.cloud = &cloud;
   input.frame = FrameSource::kTable;
@@ -349,7 +349,7 @@ TEST(Perception, RealMugSceneGivesItsTableAndOneMug) {
 // scattering the heap and demand the very same objects.
 TEST(Perception, SegmentationDoesNotDependOnTheHeapLayout) {
   const perception::Cloud cloud =
-      perception::readCloud(kShared + "/data/pcl/table_scene_mug_stereo_textured.pcd");
+      perception::readCloud(kData + "/captures/table_scene_mug_stereo_textured.pcd");
   PerceptionInput input;
   input.cloud = &cloud;
   input.frame = FrameSource::kTable;

@@ -303,7 +303,7 @@ TEST(Decide, ASegmentTooWideToGraspIsSingulated) {
   const Decision g = decide(view, firstIteration(), wam(), grasp_only);
   EXPECT_FALSE(g.action.has_value());
   EXPECT_EQ(g.state.objects[0].singulation.push.status, geometry::PushStatus::kNotAllowed);
-  // max_singulations 0: state generation as DESIGN.md, the segment merely too wide.
+  // max_singulations 0: state generation as docs/design.md, the segment merely too wide.
   LoopOptions off = groundTruthOptions();
   off.max_singulations = 0;
   const Decision o = decide(view, firstIteration(), wam(), off);

@@ -22,7 +22,7 @@ using test::box;
 using test::cylinder;
 using test::sceneOf;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 struct LoopRun {
   RunResult result;
@@ -156,7 +156,7 @@ TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
 
 TEST(LoopLadder, DeadlockedThesisSceneIsClearedByRelaxingTheClearance) {
   // simple5_1: at 2 cm every object blocks another and no plan exists at all.
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple5_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple5_1.json");
   const LoopRun run = runOn(scene, PerceptionSource::kGroundTruth);
   EXPECT_TRUE(run.result.cleared) << run.trace;
   ASSERT_FALSE(run.result.records.empty());
@@ -165,7 +165,7 @@ TEST(LoopLadder, DeadlockedThesisSceneIsClearedByRelaxingTheClearance) {
 }
 
 TEST(LoopTrace, SameSeedSameTrace) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple4_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple4_1.json");
   auto trace = [&] {
     KinematicEnvironment env(scene);
     LoopOptions options;

@@ -26,7 +26,7 @@ using test::box;
 using test::cylinder;
 using test::sceneOf;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 class ScriptedOracle : public symbolic::ReachabilityOracle {
  public:
@@ -113,7 +113,7 @@ TEST(Reactive, AnUnreachableGraspIsFlaggedAndTheDecisionStartsAgain) {
   EXPECT_EQ(r.backtracks.front().action, Action::grasp(0));
   EXPECT_NE(r.backtracks.front().reason.find("out of reach"), std::string::npos);
   EXPECT_EQ(r.state.ik_unfeasible_grasp, (std::vector<int>{0}));
-  // Pushing it deletes the flag (DESIGN.md), so the push is what makes it graspable.
+  // Pushing it deletes the flag (docs/design.md), so the push is what makes it graspable.
   ASSERT_EQ(r.result.plan.size(), 1u);
   EXPECT_EQ(r.result.plan.front(), Action::push(0, 1));
 }
@@ -242,7 +242,7 @@ TEST(ReactiveLoop, AStackIsClearedTopFirst) {
 TEST(ReactiveLoop, UsesTheSameRelaxationLadder) {
   // simple5_1 seen from straight above is deadlocked at the strictest rung: no action at all
   // there.
-  Scene scene = readScene(kShared + "/scenes/thesis/simple5_1.json");
+  Scene scene = readScene(kData + "/scenes/thesis/simple5_1.json");
   scene.camera = test::overheadCamera();
   const LoopRun run = runWith(scene, Strategy::kReactive);
   EXPECT_TRUE(run.result.cleared) << run.trace;
@@ -251,7 +251,7 @@ TEST(ReactiveLoop, UsesTheSameRelaxationLadder) {
 }
 
 TEST(ReactiveLoop, SameSeedSameTrace) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple4_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple4_1.json");
   const std::string a = timingFreeJson(runWith(scene, Strategy::kReactive, 7).trace);
   EXPECT_EQ(a, timingFreeJson(runWith(scene, Strategy::kReactive, 7).trace));
 }

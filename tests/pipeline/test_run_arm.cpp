@@ -22,7 +22,7 @@ namespace {
 using test::box;
 using test::sceneOf;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 struct ArmRun {
   RunResult result;
@@ -139,7 +139,7 @@ TEST(RunArm, TheDefaultSceneIsClearedWithTheArm) {
 }
 
 TEST(RunArm, SameSeedSameTrace) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   const ArmRun a = runArm(scene, PerceptionSource::kPointCloud, 3);
   const ArmRun b = runArm(scene, PerceptionSource::kPointCloud, 3);
   EXPECT_EQ(timingFreeJson(a.trace), timingFreeJson(b.trace));
@@ -149,7 +149,7 @@ TEST(RunArm, SameSeedSameTrace) {
 class ThesisSceneWithArm : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ThesisSceneWithArm, IsClearedWithoutUnplannedContact) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/" + GetParam() + ".json");
+  const Scene scene = readScene(kData + "/scenes/thesis/" + GetParam() + ".json");
   const ArmRun run = runArm(scene);
   printFigures(GetParam(), run);
   EXPECT_TRUE(run.result.cleared) << run.trace;

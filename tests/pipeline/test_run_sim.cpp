@@ -25,7 +25,7 @@ namespace {
 using test::box;
 using test::sceneOf;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 struct SimRun {
   RunResult result;
@@ -109,7 +109,7 @@ TEST(RunSim, SeparatedObjectsAreClearedWithThreeGrasps) {
 
 TEST(RunSim, AToppledThinCylinderIsGraspedAtTheFirstTry) {
   // A 3.3 cm cylinder lying on its side. With the fingers closing 2.25 cm below its top (as
-  // DESIGN.md fixes), their tips were aimed 1.35 cm into the table, the arm stopped on it and
+  // docs/design.md fixes), their tips were aimed 1.35 cm into the table, the arm stopped on it and
   // the cylinder was squeezed out; the grasp now keeps the fingertips above the table.
   SceneObject lying = test::cylinder("lying", 0.55, 0.0, 0.0165, 0.10);
   lying.pose = poseFromXyzRpy({0.55, 0.0, 0.0165}, {M_PI / 2, 0.0, 1.0});
@@ -164,7 +164,7 @@ TEST(RunSim, AnObjectBeyondReachIsDroppedAndTheRestCleared) {
 }
 
 TEST(RunSim, SameSeedSameSummaryAndTrace) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   const SimRun a = runSim(scene, true, 5);
   const SimRun b = runSim(scene, true, 5);
   EXPECT_EQ(timingFreeJson(a.summary), timingFreeJson(b.summary));
@@ -175,7 +175,7 @@ TEST(RunSim, SameSeedSameSummaryAndTrace) {
 class ThesisScene : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ThesisScene, IsCleared) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/" + GetParam() + ".json");
+  const Scene scene = readScene(kData + "/scenes/thesis/" + GetParam() + ".json");
   const SimRun run = runSim(scene);
   std::printf(
       "[ figures ] %s: cleared %d, %zu of %zu removed, %d actions (%d pushes, %d grasps, %d "

@@ -76,7 +76,7 @@ TEST(Reachability, EveryGraspOfTheThesisScenesIsReachable) {
   kinematics::IkWorkspace ws(robot);
   for (const char* name : {"simple3_1", "simple4_1", "simple5_1", "comparison1"}) {
     const World w =
-        worldOf(readScene(std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/" + name + ".json"));
+        worldOf(readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/" + name + ".json"));
     for (int i = 0; i < w.result.state.numObjects(); ++i) {
       const auto waypoints =
           geometry::actionWaypoints(w.result, symbolic::Action::grasp(i), w.seen.table);

@@ -34,7 +34,7 @@ std::size_t count(const std::string& text, const std::string& what) {
   return n;
 }
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 class RenderCli : public ::testing::Test {
  protected:
@@ -47,7 +47,7 @@ class RenderCli : public ::testing::Test {
 };
 
 TEST_F(RenderCli, StateDocumentDrawsEveryObjectAndFact) {
-  const std::string scene = kShared + "/scenes/thesis/simple4_1.json";
+  const std::string scene = kData + "/scenes/thesis/simple4_1.json";
   ASSERT_EQ(runCli("state " + scene + " --json " + path("s.json") + " -q").code, 0);
   ASSERT_EQ(runCli("plan --state " + path("s.json") + " --json " + path("p.json")).code, 0);
   const CliRun r =
@@ -71,7 +71,7 @@ TEST_F(RenderCli, StateDocumentDrawsEveryObjectAndFact) {
 
 TEST_F(RenderCli, SceneAndObjectsToPng) {
   const CliRun a =
-      runCli("render " + kShared + "/scenes/thesis/comparison1.json --out " + path("scene.png"));
+      runCli("render " + kData + "/scenes/thesis/comparison1.json --out " + path("scene.png"));
   ASSERT_EQ(a.code, 0) << a.output;
   const std::string png = tableclear::readTextFile(path("scene.png"));
   ASSERT_GT(png.size(), 1000u);

@@ -18,7 +18,7 @@
 namespace tableclear::sim {
 namespace {
 
-const std::string kThesisDir = std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/";
+const std::string kThesisDir = std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/";
 
 SceneObject box(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& xyz,
                 double yaw = 0.0) {

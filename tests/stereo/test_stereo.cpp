@@ -23,12 +23,12 @@ namespace {
 
 using pipeline::StereoRigOptions;
 
-const std::string kShared = TABLECLEAR_SHARED_DIR;
+const std::string kData = TABLECLEAR_DATA_DIR;
 
 /// One calibration of the default rig (12 rendered views), shared by the tests that need it.
 const stereo::CalibrationResult& simCalibration() {
   static const stereo::CalibrationResult result = [] {
-    const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+    const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
     return pipeline::calibrateSimRig(scene, StereoRigOptions{}, stereo::ChessboardOptions{}, 12, 1);
   }();
   return result;
@@ -80,7 +80,7 @@ TEST(StereoCalibration, RecoversTheSimulatedRigFromRenderedChessboards) {
 }
 
 TEST(StereoDepth, TablePlaneMedianErrorUnder5mmAt0p7m) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   ASSERT_NEAR((cameraPose(scene.camera).translation()).z(), 0.7, 0.05)
       << "the check is for a table about 0.7 m away";
   ASSERT_TRUE(simCalibration().ok());
@@ -93,7 +93,7 @@ TEST(StereoDepth, TablePlaneMedianErrorUnder5mmAt0p7m) {
 }
 
 TEST(StereoDepth, HorizontalAndVerticalRigsBothRectifyAndMatch) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   for (bool vertical : {true, false}) {
     StereoRigOptions rig;
     rig.vertical = vertical;
@@ -107,7 +107,7 @@ TEST(StereoDepth, HorizontalAndVerticalRigsBothRectifyAndMatch) {
 }
 
 TEST(StereoDepth, BlockMatchingAndDownscaleFourAlsoWork) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   const StereoRigOptions rig;
   const stereo::StereoCalibration calib = pipeline::exactRigCalibration(scene, rig);
   stereo::MatchOptions bm;
@@ -129,7 +129,7 @@ TEST(StereoDepth, BlockMatchingAndDownscaleFourAlsoWork) {
 TEST(StereoDepth, UntexturedSurfacesGiveNoReliableDepth) {
   // Why the simulated rig is textured (thesis Fig. 6.4): plain colours leave nothing to match,
   // and what SGBM fills in there is wrong by centimetres.
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   const StereoRigOptions rig;
   sim::World world(scene, sim::SimOptions{});
   const pipeline::StereoPair pair = pipeline::renderPair(world, scene, rig);
@@ -262,7 +262,7 @@ TEST(StereoFiles, OnlyTheLayoutOpenCvWritesReachesItsYamlParser) {
 }
 
 TEST(StereoCalibration, TooFewBoardViewsIsAStatusNotACrash) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   sim::World world(scene, sim::SimOptions{});
   const pipeline::StereoPair pair = pipeline::renderPair(world, scene, StereoRigOptions{});
   const std::vector<stereo::Image> a(3, pair.image1);
@@ -276,7 +276,7 @@ TEST(StereoCalibration, TooFewBoardViewsIsAStatusNotACrash) {
 }
 
 TEST(StereoMatcher, RejectsBadOptionsAndImages) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   const stereo::StereoCalibration calib = pipeline::exactRigCalibration(scene, StereoRigOptions{});
   stereo::MatchOptions bad;
   bad.downscale = 0;
@@ -299,7 +299,7 @@ namespace tableclear {
 namespace {
 
 TEST(SimRig, RenderViewFromTheSceneCameraIsTheExactDepthOfRender) {
-  Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   scene.camera.xyz = {0.6, 0.0, 0.7};  // straight down: the vertical rig's baseline along y
   scene.camera.look_at = {0.6, 0.0, 0.0};
   sim::SimOptions options;
@@ -329,7 +329,7 @@ TEST(SimRig, RenderViewFromTheSceneCameraIsTheExactDepthOfRender) {
 }
 
 TEST(SimRig, TexturesChangeThePixelsButNotThePhysics) {
-  const Scene scene = readScene(kShared + "/scenes/thesis/simple3_1.json");
+  const Scene scene = readScene(kData + "/scenes/thesis/simple3_1.json");
   sim::SimOptions plain;
   plain.settle_steps = 100;  // enough steps for contacts to matter; fewer keep the test quick
   sim::SimOptions textured = plain;

@@ -23,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::runCli;
 
-const std::string kThesis = std::string(TABLECLEAR_SHARED_DIR) + "/scenes/thesis/";
+const std::string kThesis = std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/";
 
 /// Rendered chessboard views + their calibration, made once for the suite.
 const std::string& calibrationDir() {

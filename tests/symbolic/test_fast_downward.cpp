@@ -324,7 +324,7 @@ TEST(PlanWithFastDownward, PlansThatDisagreeAreErrors) {
     std::string contains;
   };
   const std::vector<Case> cases = {
-      // b blocks a's grasp: not applicable under DESIGN.md's semantics.
+      // b blocks a's grasp: not applicable under docs/design.md's semantics.
       {"(grasp a)\n(grasp b)\n; cost = 2 (general cost)\n", "invalid"},
       // Leaves a on the table.
       {"(grasp b)\n; cost = 1 (general cost)\n", "invalid"},

@@ -1,5 +1,5 @@
 // The optimal planner against the thesis's examples and against an exhaustive search written
-// here from DESIGN.md's action semantics, independently of the planner's own state encoding.
+// here from docs/design.md's action semantics, independently of the planner's own state encoding.
 
 #include <map>
 #include <queue>
@@ -117,7 +117,7 @@ TEST(Planner, ApplyActionRefusesWhatTheSemanticsForbid) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Exhaustive reference: uniform-cost search over literal fact sets, written from DESIGN.md.
+// Exhaustive reference: uniform-cost search over literal fact sets, written from docs/design.md.
 
 struct Literal {
   std::set<std::pair<int, int>> on, bg;
@@ -144,7 +144,7 @@ Literal literalOf(const State& s) {
   return l;
 }
 
-/// DESIGN.md "Actions", literally. Returns false if a precondition fails.
+/// docs/design.md "Actions", literally. Returns false if a precondition fails.
 bool literalApply(const State& task, Literal& l, const Action& a) {
   const int o = a.object;
   const auto& info = task.objects[static_cast<size_t>(o)];

@@ -1,6 +1,6 @@
 #pragma once
 /// \file scene.hpp
-/// Ground truth of a table-clearing scene (format `tableclear-scene/1`, see DESIGN.md).
+/// Ground truth of a table-clearing scene (format `tableclear-scene/1`, see docs/design.md).
 ///
 /// Scene frame: table top at z = 0, z up, x away from the robot; the arm's J1 axis passes
 /// through (0, 0). All lengths in metres, angles in radians.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file gripper.hpp
-/// The parameterised two-finger gripper (DESIGN.md "Gripper").
+/// The parameterised two-finger gripper (docs/design.md "Gripper").
 ///
 /// Gripper frame: origin at the closing point (midway between the fingers, at half the finger
 /// height); +z is the approach direction (from the palm towards the fingertips); +y is the closing

@@ -1,6 +1,6 @@
 #pragma once
 /// \file waypoints.hpp
-/// Gripper poses an action passes through (DESIGN.md "Waypoints", thesis chapter 5), in the
+/// Gripper poses an action passes through (docs/design.md "Waypoints", thesis chapter 5), in the
 /// scene frame, gripper frame as in gripper.hpp (+z approach, +y closing).
 
 #include <string>

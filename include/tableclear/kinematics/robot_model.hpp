@@ -3,7 +3,7 @@
 /// An immutable serial arm: the revolute chain between two links of a URDF, where it is mounted
 /// in the scene, and the tool centre point (TCP) it carries.
 ///
-/// Frames. The *scene frame* is DESIGN.md's (table top z = 0, z up, x away from the robot). The
+/// Frames. The *scene frame* is docs/design.md's (table top z = 0, z up, x away from the robot). The
 /// *mount* is the pose of the URDF base link in the scene frame. The *tip* is the URDF tip link;
 /// the *tool* is the pose of the TCP in the tip link's frame. Forward kinematics gives the TCP
 /// in the scene frame:
@@ -118,7 +118,7 @@ class RobotModel {
   /// The 7-DoF Barrett WAM of the thesis (data/robots/wam7.urdf, compiled in: no file is read),
   /// chain wam_base → wam_tool_plate, with the gripper TCP (kWamTcpOffsetM) as tool and
   /// wamHome() as home. With the default mount the WAM's base sits at the scene origin, so J1's
-  /// axis is the scene z axis and the shoulder is at z = 0.346 m (DESIGN.md "Frames").
+  /// axis is the scene z axis and the shoulder is at z = 0.346 m (docs/design.md "Frames").
   static RobotModel barrettWam(const Pose& mount = Pose::Identity());
 
   /// The WAM's URDF text as compiled into the library.

@@ -213,7 +213,7 @@ BenchmarkTotals totalsOf(const std::vector<const BenchmarkFrame*>& frames,
 
 // ------------------------------------------------------------------------ real captures
 
-/// A real capture in the shared data (../shared/data/pcl) whose object count is known.
+/// A real capture of the repository's data/captures (PCL's test data) whose object count is known.
 struct RealCapture {
   std::string file;         ///< name in the folder
   std::string description;  ///< what is on the table

@@ -1,6 +1,6 @@
 #pragma once
 /// \file perceive.hpp
-/// Perception (DESIGN.md "The loop" step 2, thesis §4.3–4.4.1): from one depth observation to
+/// Perception (docs/design.md "The loop" step 2, thesis §4.3–4.4.1): from one depth observation to
 /// the table plane and one ObjectModel per object on it.
 ///
 /// Pipeline: crop (range from the camera, optional scene-frame box) → thinning (image

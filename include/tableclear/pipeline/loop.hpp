@@ -29,14 +29,14 @@
 /// and, between iterations, `cancelled` — the caller's termination condition said so.
 ///
 /// Relaxation ladder. State generation is conservative: the open gripper must stay 2 cm from
-/// every other object (DESIGN.md block_grasp) and a push is blocked by anything in the pushed
+/// every other object (docs/design.md block_grasp) and a push is blocked by anything in the pushed
 /// object's path. In dense clutter that makes every object block another — a deadlock in which
 /// no plan exists at all (thesis scene simple5_1 is one, and pushes in simulation often make
 /// new ones). When, and only when, the plan at one rung is empty while objects remain, the
 /// state is generated again at the next rung. Default: first pushes are also blocked by
-/// anything the closed gripper's path sweeps (stricter than DESIGN.md, which checks the pushing
+/// anything the closed gripper's path sweeps (stricter than docs/design.md, which checks the pushing
 /// pose only — in simulation the gripper's path otherwise shoves neighbours along, often out of
-/// reach); then DESIGN.md's facts; then grasp clearance 1 cm and 5 mm; last, pushes allowed to
+/// reach); then docs/design.md's facts; then grasp clearance 1 cm and 5 mm; last, pushes allowed to
 /// shove other objects along (only the gripper at the pushing pose blocks a push). The thesis
 /// relaxes its collision model the same way for the gripper's path (§4.4.4: "some collisions must
 /// be permitted otherwise the task would be likely unsolvable"); physics then tells whether the

@@ -137,7 +137,7 @@ struct LoopOptions {
   /// nothing_actionable. A really big single object would be singulated for ever: after this
   /// many singulations of a segment at its place it is taken for one object (not ambiguous;
   /// geometry::dropAmbiguity), so the stop can be nothing_actionable. 0 = no singulation
-  /// (state generation as DESIGN.md). Grasp-only (and allow_pushes false) allows none.
+  /// (state generation as docs/design.md). Grasp-only (and allow_pushes false) allows none.
   int max_singulations = 2;
   /// The thesis's auxiliary "look again" (§7: "an auxiliary action that allows to grab
   /// another image"): when a perceived segment is wider than the gripper opens (both box

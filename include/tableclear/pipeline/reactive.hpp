@@ -9,7 +9,7 @@
 ///     collides with the fewest others — blockers(t) = the distinct x with block_grasp(x, t) or
 ///     on(x, t) (what stands on t also keeps the gripper off it). Ties: first an object whose
 ///     grasp is not known to be unreachable (ik_unfeasible_grasp), then a seeded random order.
-///  2. If grasp(t) is applicable (DESIGN.md semantics), grasp it.
+///  2. If grasp(t) is applicable (docs/design.md semantics), grasp it.
 ///  3. Otherwise push one of its block_grasp blockers away: the applicable pushes of the
 ///     blockers, cheapest first (then blocker index, then direction).
 ///  4. If there is none, push t itself when that makes it graspable: its applicable pushes,

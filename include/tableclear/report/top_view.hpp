@@ -1,6 +1,6 @@
 #pragma once
 /// \file top_view.hpp
-/// A picture of a symbolic state seen from above (DESIGN.md module `report`): the table, each
+/// A picture of a symbolic state seen from above (docs/design.md module `report`): the table, each
 /// object's footprint with its name, its four push directions with their lengths, the gripper's
 /// footprint at its grasp pose, the blocking relations as arrows and the planned first action
 /// highlighted. One drawing, two encodings: SVG (hand-written text) and PNG (rasterised with

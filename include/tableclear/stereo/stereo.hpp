@@ -1,6 +1,6 @@
 #pragma once
 /// \file stereo.hpp
-/// A stereo rig of two cameras as a depth source (DESIGN.md module `stereo`; thesis § 4.2):
+/// A stereo rig of two cameras as a depth source (docs/design.md module `stereo`; thesis § 4.2):
 /// chessboard calibration of each camera, stereo calibration, Bouguet rectification (for a
 /// horizontal or a vertical rig), BM or SGBM matching on images downscaled by a factor, and
 /// reprojection of the disparity into a DepthFrame, the type the loop and perception already

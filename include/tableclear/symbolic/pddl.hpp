@@ -1,6 +1,6 @@
 #pragma once
 /// \file pddl.hpp
-/// PDDL for the table-clearing domain (DESIGN.md "Actions"), accepted by Fast Downward.
+/// PDDL for the table-clearing domain (docs/design.md "Actions"), accepted by Fast Downward.
 ///
 /// The domain is lifted and fixed: `(grasp ?o)` and `(push ?o ?d)` with the thesis's
 /// predicates, the ik flags per object, two static predicates for actions that do not exist
@@ -86,7 +86,7 @@ State readProblem(const std::string& text, const std::string& source, ProblemInf
 ///    push_feasible = false for a pair with no push action (the thesis only writes actions that
 ///    can be executed). Flags are only cleared, never set.
 /// Preconditions and effects are checked for syntax only and NOT read: tableclear's actions
-/// always mean DESIGN.md's fixed semantics (which differ from Listing 3.1 in small ways, e.g.
+/// always mean docs/design.md's fixed semantics (which differ from Listing 3.1 in small ways, e.g.
 /// the thesis's grasp clears every object's ik flags, ours only its own object's).
 /// Action names are matched case-insensitively against pddlObjectNames(state); an object name
 /// may contain '-' (the direction is what follows the last '-'). The domain name is not compared

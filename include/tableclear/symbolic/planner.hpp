@@ -1,6 +1,6 @@
 #pragma once
 /// \file planner.hpp
-/// The optimal table-clearing planner (thesis chapter 3) over DESIGN.md's action semantics,
+/// The optimal table-clearing planner (thesis chapter 3) over docs/design.md's action semantics,
 /// from the symbolic state alone, with the singulation push of issue 17: singulate(o) of an
 /// ambiguous object o (one that may be several objects seen as one) has the preconditions of a
 /// push without its block_push facts (¬removed(o), ambiguous(o), ¬singulated(o), a
@@ -94,7 +94,7 @@ struct PlanResult {
 /// \throws std::invalid_argument if the state is invalid or has more than 64 objects.
 PlanResult plan(const State& state, const PlannerOptions& options = {});
 
-/// Applies `action` to `state` under DESIGN.md's semantics.
+/// Applies `action` to `state` under docs/design.md's semantics.
 /// \return false (state unchanged) if a precondition does not hold; `why` then says which.
 bool applyAction(State& state, const Action& action, std::string* why = nullptr);
 
