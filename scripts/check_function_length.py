@@ -1,5 +1,10 @@
 #!/usr/bin/env python3
-"""Reports functions in src/**/*.cpp whose bodies are longer than a limit.
+"""Reports C++ functions whose bodies are longer than a limit (default 100 lines).
+
+Scans every .cpp, .hpp and .h file under the given paths; by default the repository's own C++:
+src/ (libraries, with their private headers), include/ (public headers), apps/, python/src/
+(bindings), bench/, examples/ and fuzz/ (the harnesses). Tests are not scanned. In headers the
+inline functions, templates and class-inline member functions count like any other.
 
 A brace-matching scan, not a C++ parser: comments, string and character literals (raw strings
 included) and preprocessor lines are blanked first; then every `{` met at global, namespace or
@@ -10,9 +15,10 @@ list are skipped, and the rest are function bodies. Lambdas and local classes in
 count as part of the function. A function's length is its body lines: the lines strictly
 between its opening and closing braces.
 
-Usage: scripts/check_function_length.py [--max N] [paths...]   (default: src/ of this repo)
+Usage: scripts/check_function_length.py [--max N] [--all] [paths...]
 Prints `file:line name N lines` for each function over the limit, longest first; exit code 1
-when there is one, 0 when there is none, 2 on bad arguments.
+when there is one, 0 when there is none, 2 on bad arguments (a path that does not exist
+included). Run by ctest as the test `function_length` (tests/CMakeLists.txt), with the defaults.
 """
 
 import argparse
@@ -197,7 +203,14 @@ def functions(path):
     return found
 
 
+# What is scanned by default, relative to the repository, and which files in it.
+DEFAULT_FOLDERS = ["src", "include", "apps", "python/src", "bench", "examples", "fuzz"]
+EXTENSIONS = (".cpp", ".hpp", ".h")
+DEFAULT_MAX = 100
+
+
 def cpp_files(paths):
+    """The C++ files named by `paths`: a file as given, a folder's EXTENSIONS files in order."""
     for p in paths:
         if os.path.isfile(p):
             yield p
@@ -205,18 +218,25 @@ def cpp_files(paths):
         for root, dirs, files in os.walk(p):
             dirs.sort()
             for name in sorted(files):
-                if name.endswith(".cpp"):
+                if name.endswith(EXTENSIONS):
                     yield os.path.join(root, name)
 
 
 def main():
     parser = argparse.ArgumentParser(description="Report functions longer than --max body lines.")
-    parser.add_argument("--max", type=int, default=120, help="most body lines allowed (default 120)")
+    parser.add_argument("--max", type=int, default=DEFAULT_MAX,
+                        help=f"most body lines allowed (default {DEFAULT_MAX})")
     parser.add_argument("--all", action="store_true", help="list every function, longest first")
-    parser.add_argument("paths", nargs="*", help="files or folders (default: src/ of this repo)")
+    folders = ", ".join(DEFAULT_FOLDERS)
+    parser.add_argument("paths", nargs="*", help=f"files or folders (default: {folders})")
     args = parser.parse_args()
+    if args.max < 0:
+        parser.error("--max must be at least 0")
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    paths = args.paths or [os.path.join(repo, "src")]
+    paths = args.paths or [os.path.join(repo, d) for d in DEFAULT_FOLDERS]
+    missing = [p for p in paths if not os.path.exists(p)]
+    if missing:
+        parser.error("no such file or folder: " + ", ".join(missing))  # exit code 2
     rows = []
     for path in cpp_files(paths):
         shown = os.path.relpath(path, repo) if path.startswith(repo) else path

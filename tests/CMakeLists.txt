@@ -109,10 +109,16 @@ add_dependencies(test_calibration tableclear)
 add_test(NAME golden_traces COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_golden.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(golden_traces PROPERTIES TIMEOUT 1800 LABELS golden)
 
-# Issue 15: no function in src/ longer than 120 lines (scripts/check_function_length.py names
-# the offender); long functions are where the next change goes wrong.
-add_test(NAME function_length COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py --max 120)
+# Issues 15 and 31: no function longer than 100 lines in the project's C++ — src/, include/,
+# apps/, python/src/, bench/, examples/, fuzz/, headers included (the checker's defaults;
+# scripts/check_function_length.py names the offender); long functions are where the next
+# change goes wrong. function_length_checker: the checker itself (a 101-line function fails, a
+# 100-line one passes, header inline functions count, the defaults cover every folder).
+add_test(NAME function_length COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py)
 set_tests_properties(function_length PROPERTIES LABELS fast)
+add_test(NAME function_length_checker
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/scripts/test_function_length.py)
+set_tests_properties(function_length_checker PROPERTIES LABELS fast)
 
 # Issue 19: scripts/slurm_bench.sh on a single-node Slurm the test starts here (munged,
 # slurmctld, slurmd in a temporary folder, ports of their own): 2 shards and their merge equal an

@@ -63,9 +63,10 @@ class FunctionLengthTest(unittest.TestCase):
         self.assertEqual(run("--max", "100", path)[0], 1)
 
     def test_a_101_line_inline_function_in_a_header_fails(self):
-        self.write("ok.hpp", "#pragma once\nnamespace a {\ninline " + free_function("g", 99) + "}\n")
+        header = "#pragma once\nnamespace a::b {{\ninline {}}}  // namespace a::b\n"
+        self.write("ok.hpp", header.format(free_function("g", 99)))
         self.assertEqual(run(self.dir)[0], 0)
-        self.write("long.hpp", "#pragma once\nnamespace a::b {\ninline " + free_function("g", 100) + "}\n")
+        self.write("long.hpp", header.format(free_function("g", 100)))
         code, out, _ = run(self.dir)
         self.assertEqual(code, 1)
         self.assertEqual(out, f"{os.path.join(self.dir, 'long.hpp')}:3 g 101 lines\n")
