@@ -42,6 +42,11 @@ find_package(mujoco 2.2 REQUIRED)
 find_library(TABLECLEAR_OSMESA_LIBRARY OSMesa REQUIRED)
 find_path(TABLECLEAR_OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
+# Headers the modules share but users do not see (src/<module>/*.hpp included as
+# "<module>/name.hpp", e.g. core/json_reader.hpp, which pulls in nlohmann-json): never installed,
+# linked PRIVATE as $<BUILD_INTERFACE:tableclear_internal> so that no export names it.
+add_library(tableclear_internal INTERFACE)
+target_include_directories(tableclear_internal INTERFACE ${PROJECT_SOURCE_DIR}/src)
 add_subdirectory(src/core)
 add_subdirectory(src/symbolic)
 add_subdirectory(src/geometry)

@@ -58,6 +58,7 @@ tableclear_fuzz_harness(pcd LIBS tableclear_perception tableclear_core)
 tableclear_fuzz_harness(ply LIBS tableclear_perception tableclear_core)
 tableclear_fuzz_harness(urdf LIBS tableclear_kinematics tableclear_core)
 tableclear_fuzz_harness(calibration LIBS tableclear_stereo tableclear_core)
+tableclear_fuzz_harness(tool_poses LIBS tableclear_calibration tableclear_core)
 # The camera pose file's reader lives with the CLI (apps/tableclear/camera_pose_file.cpp).
 tableclear_fuzz_harness(camera_pose LIBS tableclear_cli_common
   INCLUDES ${PROJECT_SOURCE_DIR}/apps/tableclear)

@@ -9,7 +9,8 @@
 #   scripts/fuzz.sh [--seconds N] [--runs N] [--only NAME] [--seed S] [--workers K] [--skip NAME]
 #     --seconds N  each harness runs N seconds (default 60, unless --runs is given)
 #     --runs N     each harness runs N inputs (-runs=N); with --seconds too, whichever ends first
-#     --only NAME  one harness (scene objects state plan pddl pcd ply urdf calibration camera_pose)
+#     --only NAME  one harness (scene objects state plan pddl pcd ply urdf calibration camera_pose
+#                  tool_poses)
 #     --seed S     libFuzzer's random seed (default 1: the same inputs in the same order on the
 #                  same build; a time bound still ends where the machine's speed says)
 #     --skip NAME  leave a harness out (repeatable), e.g. one whose finding is not fixed yet
@@ -20,12 +21,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-HARNESSES=(scene objects state plan pddl pcd ply urdf calibration camera_pose)
+HARNESSES=(scene objects state plan pddl pcd ply urdf calibration camera_pose tool_poses)
 # -max_len per harness: a little above the largest seed, so that the corpus is not cut short.
 declare -A MAX_LEN=([scene]=8192 [objects]=16384 [state]=32768 [plan]=4096 [pddl]=8192
-                    [pcd]=8192 [ply]=8192 [urdf]=16384 [calibration]=4096 [camera_pose]=2048)
+                    [pcd]=8192 [ply]=8192 [urdf]=16384 [calibration]=4096 [camera_pose]=2048
+                    [tool_poses]=2048)
 declare -A DICT=([scene]=json [objects]=json [state]=json [plan]=json [pddl]=pddl [pcd]=pcd
-                 [ply]=ply [urdf]=urdf [calibration]=yaml [camera_pose]=json)
+                 [ply]=ply [urdf]=urdf [calibration]=yaml [camera_pose]=json [tool_poses]=json)
 
 seconds=""
 runs=""

@@ -29,7 +29,7 @@ tableclear_test(test_core
           core/test_object_model.cpp core/test_random_scene.cpp core/test_objects_json.cpp
           core/test_benchmark_scenes.cpp core/test_designed_scenes.cpp core/test_footprint.cpp
           core/test_splitmix.cpp
-  LIBS tableclear_core nlohmann_json::nlohmann_json)
+  LIBS tableclear_core tableclear_internal nlohmann_json::nlohmann_json)
 tableclear_test(test_symbolic
   SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp symbolic/test_planner.cpp
           symbolic/test_backtracking.cpp symbolic/test_pddl_thesis.cpp
@@ -99,6 +99,7 @@ tableclear_test(test_stereo
 add_dependencies(test_stereo tableclear)
 tableclear_test(test_calibration
   SOURCES calibration/test_hand_eye.cpp calibration/test_calibrate_cli.cpp
+          calibration/test_tool_poses.cpp
   LIBS tableclear_calibration_sim tableclear_calibration tableclear_sim tableclear_core
     nlohmann_json::nlohmann_json)
 add_dependencies(test_calibration tableclear)

@@ -13,6 +13,7 @@ add_library(tableclear_cli_common STATIC ${TABLECLEAR_CLI_COMMON})
 target_link_libraries(tableclear_cli_common
   PUBLIC tableclear_geometry tableclear_kinematics tableclear_symbolic tableclear_core CLI11::CLI11
          nlohmann_json::nlohmann_json fmt::fmt
+         tableclear_internal
   PRIVATE tableclear_warnings)
 
 function(tableclear_cli_program name)

@@ -21,13 +21,14 @@
 
 #include "camera_pose_file.hpp"
 #include "commands.hpp"
+#include "core/json_reader.hpp"
 #include "path_list.hpp"
 #include "scene_state.hpp"
 #include "tableclear/calibration/hand_eye.hpp"
 #include "tableclear/calibration/hand_eye_sim.hpp"
+#include "tableclear/calibration/tool_poses.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
-#include "tableclear/core/json_reader.hpp"
 #include "tableclear/core/scene_io.hpp"
 
 namespace tableclear::cli {
@@ -84,69 +85,6 @@ std::vector<std::string> imagePaths(const std::string& where) {
     return out;
   }
   return readPathList(where);
-}
-
-std::vector<double> numbers(const json& v, size_t n, const JsonReader& r, const std::string& key) {
-  if (!v.is_array() || v.size() != n)
-    throw r.bad(key, "an array of " + std::to_string(n) + " numbers");
-  std::vector<double> out;
-  for (const auto& x : v) {
-    if (!x.is_number()) throw r.bad(key, "an array of " + std::to_string(n) + " numbers");
-    out.push_back(x.get<double>());
-    if (!std::isfinite(out.back())) throw r.bad(key, "finite numbers");
-  }
-  return out;
-}
-
-/// One entry of the poses file: "xyz" + "quaternion_xyzw", or "matrix" (4×4, rows).
-Pose toolPose(const json& e, const JsonReader& r, const std::string& key) {
-  Pose p = Pose::Identity();
-  if (e.contains("matrix")) {
-    const json& m = e["matrix"];
-    if (!m.is_array() || m.size() != 4) throw r.bad(key + ".matrix", "4 rows of 4 numbers");
-    for (size_t i = 0; i < 4; ++i) {
-      const std::vector<double> row =
-          numbers(m[i], 4, r, key + ".matrix[" + std::to_string(i) + "]");
-      for (size_t j = 0; j < 4; ++j) p.matrix()(static_cast<int>(i), static_cast<int>(j)) = row[j];
-    }
-    const bool rigid = (p.linear().transpose() * p.linear()).isIdentity(1e-4) &&
-                       p.linear().determinant() > 0 &&
-                       p.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
-    if (!rigid) throw r.bad(key + ".matrix", "a rigid transform (rotation, translation; 0 0 0 1)");
-    return p;
-  }
-  if (!e.contains("xyz") || !e.contains("quaternion_xyzw"))
-    throw r.bad(key, "\"xyz\" and \"quaternion_xyzw\", or \"matrix\"");
-  const std::vector<double> t = numbers(e["xyz"], 3, r, key + ".xyz");
-  const std::vector<double> q = numbers(e["quaternion_xyzw"], 4, r, key + ".quaternion_xyzw");
-  const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
-  if (!(quat.norm() > 1e-9)) throw r.bad(key + ".quaternion_xyzw", "a non-zero quaternion");
-  p.linear() = quat.normalized().toRotationMatrix();
-  p.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
-  return p;
-}
-
-/// The poses file (docs/cli.md): {"poses": [{"image": NAME, pose}, …]} or the bare list; by the
-/// image's file name.
-std::map<std::string, Pose> readToolPoses(const std::string& path) {
-  const JsonReader r(path);
-  json doc = r.parse(readTextFile(path));
-  if (doc.is_object()) {
-    if (!doc.contains("poses")) throw r.bad("poses", "a list of tool poses");
-    doc = doc["poses"];
-  }
-  if (!doc.is_array() || doc.empty()) throw r.bad("poses", "a non-empty list of tool poses");
-  std::map<std::string, Pose> out;
-  for (size_t k = 0; k < doc.size(); ++k) {
-    const std::string key = "poses[" + std::to_string(k) + "]";
-    const json& e = doc[k];
-    if (!e.is_object() || !e.contains("image") || !e["image"].is_string())
-      throw r.bad(key + ".image", "the image's file name (a string)");
-    const std::string name = fs::path(e["image"].get<std::string>()).filename().string();
-    if (out.count(name)) throw r.bad(key + ".image", "one pose per image, '" + name + "' twice");
-    out[name] = toolPose(e, r, key);
-  }
-  return out;
 }
 
 /// --intrinsics: a JSON file (what `calibrate simulate` writes), a stereo calibration.yaml
@@ -290,7 +228,7 @@ int runHandEye(const CalibrateArgs& a) {
     throw InputError(ExitCode::kUsage, std::string("--board/--square/--method: ") + e.what());
   }
   const std::vector<std::string> paths = imagePaths(a.images);
-  const std::map<std::string, Pose> by_name = readToolPoses(a.poses);
+  const std::map<std::string, Pose> by_name = calibration::readToolPoses(a.poses);
   std::vector<stereo::Image> images;
   std::vector<Pose> poses;
   std::set<std::string> names;

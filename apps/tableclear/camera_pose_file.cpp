@@ -5,9 +5,9 @@
 
 #include <Eigen/Geometry>
 
+#include "core/json_reader.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
-#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear::cli {
 

@@ -26,5 +26,5 @@ target_include_directories(tableclear_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(tableclear_core
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json Qhull::qhull_r tableclear_warnings)
+  PRIVATE nlohmann_json::nlohmann_json Qhull::qhull_r $<BUILD_INTERFACE:tableclear_internal> tableclear_warnings)
 set_target_properties(tableclear_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "core/json_reader.hpp"
 #include "tableclear/core/error.hpp"
-#include "tableclear/core/json_reader.hpp"
 #include "tableclear/core/scene_io.hpp"
 
 namespace tableclear {

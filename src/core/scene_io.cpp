@@ -12,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_reader.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
-#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear {
 namespace detail {

@@ -5,5 +5,5 @@ target_include_directories(tableclear_geometry PUBLIC
 # FCL stays inside this module's .cpp files: public headers speak Eigen and our types.
 target_link_libraries(tableclear_geometry
   PUBLIC tableclear_core tableclear_symbolic
-  PRIVATE fcl nlohmann_json::nlohmann_json tableclear_warnings)
+  PRIVATE fcl nlohmann_json::nlohmann_json $<BUILD_INTERFACE:tableclear_internal> tableclear_warnings)
 set_target_properties(tableclear_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -8,7 +8,7 @@ target_include_directories(tableclear_perception SYSTEM PRIVATE ${PCL_INCLUDE_DI
 target_compile_definitions(tableclear_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(tableclear_perception
   PUBLIC tableclear_core
-  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json tableclear_warnings)
+  PRIVATE ${PCL_LIBRARIES} ${OpenCV_LIBS} nlohmann_json::nlohmann_json $<BUILD_INTERFACE:tableclear_internal> tableclear_warnings)
 
 # Perception scored against ground truth and the perception benchmark (evaluation.hpp): a target
 # of its own, because scoring facts needs state generation (geometry, FCL) and perception itself

@@ -7,5 +7,5 @@ target_include_directories(tableclear_reach PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(tableclear_reach
   PUBLIC tableclear_motion tableclear_geometry tableclear_kinematics tableclear_symbolic tableclear_core
-  PRIVATE nlohmann_json::nlohmann_json tableclear_warnings)
+  PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:tableclear_internal> tableclear_warnings)
 set_target_properties(tableclear_reach PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/report/xml.hpp"
+#include "report/xml.hpp"
 
 namespace tableclear::report::detail {
 
@@ -62,7 +62,7 @@ class Canvas {
   std::vector<Item> items_;
 };
 
-using report::xmlEscape;  // tableclear/report/xml.hpp
+using report::xmlEscape;  // src/report/xml.hpp
 
 std::string toSvg(const Canvas& canvas);
 std::vector<std::uint8_t> toPng(const Canvas& canvas);

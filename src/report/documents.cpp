@@ -2,8 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_reader.hpp"
 #include "tableclear/core/error.hpp"
-#include "tableclear/core/json_reader.hpp"
 
 namespace tableclear::report {
 namespace {

@@ -10,10 +10,10 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "core/json_reader.hpp"
+#include "report/xml.hpp"
 #include "tableclear/core/designed_scenes.hpp"
 #include "tableclear/core/error.hpp"
-#include "tableclear/core/json_reader.hpp"
-#include "tableclear/report/xml.hpp"
 
 namespace tableclear::report {
 namespace {

@@ -3,5 +3,5 @@ add_library(tableclear::symbolic ALIAS tableclear_symbolic)
 target_include_directories(tableclear_symbolic PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # symbolic sees no geometry: it depends on core only for errors.
-target_link_libraries(tableclear_symbolic PUBLIC tableclear_core PRIVATE nlohmann_json::nlohmann_json tableclear_warnings)
+target_link_libraries(tableclear_symbolic PUBLIC tableclear_core PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:tableclear_internal> tableclear_warnings)
 set_target_properties(tableclear_symbolic PROPERTIES POSITION_INDEPENDENT_CODE ON)

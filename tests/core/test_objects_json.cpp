@@ -11,8 +11,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "core/json_reader.hpp"
 #include "tableclear/core/error.hpp"
-#include "tableclear/core/json_reader.hpp"
 #include "tableclear/core/objects_json.hpp"
 
 namespace tableclear {
