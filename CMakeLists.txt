@@ -85,18 +85,26 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(module core symbolic geometry kinematics motion reach perception perception_evaluation stereo calibration calibration_sim pipeline sim report)
-  set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
-endforeach()
+# The installed package: one component per module, each with a targets file of its own
+# (tableclear-<module>-targets.cmake), so that find_package(tableclear COMPONENTS core symbolic)
+# loads those two and finds only the packages they need (cmake/tableclearConfig.cmake.in).
+# Listed in dependency order: a module comes after every module it links.
+set(TABLECLEAR_PACKAGE_COMPONENTS core symbolic geometry kinematics motion reach perception
+    perception_evaluation stereo calibration sim calibration_sim pipeline report)
 # The public headers are C++17 (std::optional, structured bindings): consumers compile as such.
 target_compile_features(tableclear_core PUBLIC cxx_std_17)
-install(TARGETS tableclear_core tableclear_symbolic tableclear_geometry tableclear_kinematics tableclear_motion tableclear_reach tableclear_perception tableclear_perception_evaluation tableclear_stereo tableclear_calibration tableclear_calibration_sim tableclear_pipeline tableclear_sim tableclear_report
-        EXPORT tableclearTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(TABLECLEAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tableclear)
-install(EXPORT tableclearTargets NAMESPACE tableclear:: DESTINATION ${TABLECLEAR_CMAKE_DIR})
+install(EXPORT tableclear-warnings NAMESPACE tableclear:: DESTINATION ${TABLECLEAR_CMAKE_DIR}
+        FILE tableclear-warnings-targets.cmake)
+foreach(module IN LISTS TABLECLEAR_PACKAGE_COMPONENTS)
+  set_target_properties(tableclear_${module} PROPERTIES EXPORT_NAME ${module})
+  install(TARGETS tableclear_${module} EXPORT tableclear-${module}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT tableclear-${module} NAMESPACE tableclear:: DESTINATION ${TABLECLEAR_CMAKE_DIR}
+          FILE tableclear-${module}-targets.cmake)
+endforeach()
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_package_config_file(cmake/tableclearConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/tableclearConfig.cmake INSTALL_DESTINATION ${TABLECLEAR_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tableclearConfigVersion.cmake

@@ -11,4 +11,4 @@ if(TABLECLEAR_SANITIZE)
   # consumer of a sanitized install links the sanitizer runtimes.
   target_link_options(tableclear_warnings INTERFACE -fsanitize=address,undefined)
 endif()
-install(TARGETS tableclear_warnings EXPORT tableclearTargets)
+install(TARGETS tableclear_warnings EXPORT tableclear-warnings)
