@@ -71,21 +71,8 @@ int exitCodeOf(const pipeline::RunResult& run) {
   return static_cast<int>(ExitCode::kInternal);
 }
 
-int runRun(const RunArgs& args) {
-  const Scene scene = args.scene_path.empty() ? defaultScene() : readScene(args.scene_path);
-  const kinematics::RobotModel robot = sceneRobot(scene, args.robot);
-  pipeline::requireArmReachesTable(robot, scene);
-  std::optional<Pose> camera_pose;
-  if (!args.camera_pose_file.empty()) camera_pose = readPoseFile(args.camera_pose_file);
-  // Fail on an unwritable output folder before spending minutes in simulation.
-  // The folder is removed again if it is still empty when the command fails.
-  std::filesystem::path out(args.out_dir);
-  const OutputFolder out_folder(args.out_dir);
-
-  DepthNoiseOptions noise;
-  noise.enabled = !args.no_noise;
-  noise.seed = args.seed;
-  const pipeline::FaultOptions faults = faultsFromArgs(args.faults, args.fault_seed);
+// --sensor stereo works with neither injected faults nor kinematic physics.
+void requireSensorOptionsAgree(const RunArgs& args, const pipeline::FaultOptions& faults) {
   if (args.sensor == "stereo" && faults.any()) {
     throw InputError(ExitCode::kUsage,
                      "--faults needs --sensor depth (the stereo rig has no fault injection)");
@@ -94,11 +81,16 @@ int runRun(const RunArgs& args) {
     throw InputError(ExitCode::kUsage,
                      "--sensor stereo needs --physics mujoco (the rig's images are rendered)");
   }
-  const pipeline::ArmKind arm_kind = pipeline::armFromName(args.arm);
-  if (arm_kind == pipeline::ArmKind::kWam) robot.requireCollisionGeometry();
-  const auto arm = arm_kind == pipeline::ArmKind::kWam && args.physics == "mujoco"
-                       ? std::make_shared<const kinematics::RobotModel>(robot)
-                       : nullptr;
+}
+
+// The simulated world the loop observes and acts on: the depth camera (MuJoCo or kinematic
+// physics) or the stereo rig. With --camera-pose-file, says how far that pose is from the truth.
+std::unique_ptr<pipeline::Environment> makeRunEnvironment(
+    const RunArgs& args, const Scene& scene, std::shared_ptr<const kinematics::RobotModel> arm,
+    const std::optional<Pose>& camera_pose, const pipeline::FaultOptions& faults) {
+  DepthNoiseOptions noise;
+  noise.enabled = !args.no_noise;
+  noise.seed = args.seed;
   std::unique_ptr<pipeline::Environment> env =
       args.sensor == "stereo"
           ? makeStereoEnvironment(scene, noise, args.stereo, args.seed, args.quiet, arm,
@@ -112,7 +104,13 @@ int runRun(const RunArgs& args) {
                Eigen::AngleAxisd(camera_pose->linear().transpose() * truth.linear()).angle() *
                    180.0 / EIGEN_PI);
   }
+  return env;
+}
 
+// The loop's options from the command's (on_iteration is left to the caller).
+pipeline::LoopOptions runLoopOptions(const RunArgs& args, const Scene& scene,
+                                     pipeline::ArmKind arm_kind,
+                                     const pipeline::FaultOptions& faults) {
   pipeline::RunSettings settings;
   settings.strategy = pipeline::strategyFromName(args.strategy);
   settings.perception = pipeline::perceptionSourceFromName(args.perception);
@@ -130,28 +128,136 @@ int runRun(const RunArgs& args) {
     options.perception.decimation =
         pipeline::stereoPerceptionDecimation(options.perception.decimation, args.stereo.downscale);
   }
-  std::string trace;
-  options.on_iteration = [&](const pipeline::IterationRecord& r) {
-    trace += pipeline::traceLine(r) + "\n";
-    if (args.quiet) return;
-    std::string what = r.action ? r.action_text : std::string("(nothing to do)");
-    std::string outcome;
-    if (r.action) {
-      if (!r.outcome.removed.empty()) outcome += " removed " + r.outcome.removed.front();
-      if (r.action->kind == symbolic::Action::Kind::kGrasp && !r.outcome.grasp_succeeded)
-        outcome += " GRASP FAILED";
-      if (!r.outcome.fell_off_table.empty())
-        outcome += " — fell off the table: " + r.outcome.fell_off_table.front();
-      if (outcome.empty())
-        outcome = r.outcome.moved.empty() ? " nothing moved"
-                                          : " moved " + std::to_string(r.outcome.moved.size());
-    }
+  return options;
+}
+
+// One line per iteration on stdout: what was seen, planned and done, and how long it took.
+void printIteration(const pipeline::IterationRecord& r) {
+  std::string what = r.action ? r.action_text : std::string("(nothing to do)");
+  std::string outcome;
+  if (r.action) {
+    if (!r.outcome.removed.empty()) outcome += " removed " + r.outcome.removed.front();
+    if (r.action->kind == symbolic::Action::Kind::kGrasp && !r.outcome.grasp_succeeded)
+      outcome += " GRASP FAILED";
+    if (!r.outcome.fell_off_table.empty())
+      outcome += " — fell off the table: " + r.outcome.fell_off_table.front();
+    if (outcome.empty())
+      outcome = r.outcome.moved.empty() ? " nothing moved"
+                                        : " moved " + std::to_string(r.outcome.moved.size());
+  }
+  fmt::print(
+      "[{:>2}] {} objects seen, rung {}, plan {} actions (cost {}), {} backtracks → {}{}  "
+      "| decide {:.0f} ms, act {:.1f} s sim\n",
+      r.iteration, r.objects.size(), r.rung, r.plan.plan.size(), r.plan.cost, r.backtracks.size(),
+      what, outcome, r.times.decisionMs(), r.times.execution_sim_s);
+  std::fflush(stdout);
+}
+
+// --report: the camera's view before each observation, collected with every iteration into
+// `run_report` (which must outlive the loop), after what `options.on_iteration` already does.
+void collectReport(std::optional<report::RunReport>& run_report, const Scene& scene,
+                   pipeline::Environment& env, pipeline::LoopOptions& options) {
+  run_report.emplace(scene);
+  auto* sim_env = dynamic_cast<pipeline::SimEnvironment*>(&env);
+  auto capture = [&run_report, sim_env] {
+    // Rendering colour changes neither the physics nor the depth noise sequence (sim/world.cpp).
+    if (sim_env) run_report->addCameraImage(sim_env->world().renderRgb());
+  };
+  capture();
+  options.on_iteration = [&run_report, capture, sim_env,
+                          print = options.on_iteration](const pipeline::IterationRecord& r) {
+    if (print) print(r);
+    run_report->addIteration(r);
+    if (sim_env && r.action && sim_env->lastActionImage())
+      run_report->addActionImage(*sim_env->lastActionImage());
+    capture();
+  };
+}
+
+// The closing lines on stdout: the outcome, the counts, the time per stage, the arm's motion.
+void printRunSummary(const pipeline::RunResult& run, const Scene& scene,
+                     const std::filesystem::path& out) {
+  fmt::print(
+      "\n{}: {} of {} objects removed in {} actions ({} pushes, {}{} grasps, {} failed), {} "
+      "backtracks, "
+      "{} iterations{}\n",
+      run.success   ? "CLEARED"
+      : run.cleared ? fmt::format("FAILED: {} on the floor", run.on_floor.size())
+                    : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
+      run.removed.size(), scene.objects.size(), run.actions, run.pushes,
+      run.singulations > 0 ? fmt::format("{} singulations, ", run.singulations) : "", run.grasps,
+      run.failed_grasps, run.backtracks, run.iterations,
+      run.looks_again > 0 ? fmt::format(", looked again {} times", run.looks_again) : "");
+  if (!run.fell_off_table.empty()) {
+    std::string names;
+    for (const auto& n : run.fell_off_table) names += " " + n;
+    fmt::print("fell off the table:{}\n", names);
+  }
+  if (!run.dropped_from_goal.empty()) {
+    std::string names;
+    for (const auto& n : run.dropped_from_goal) names += " " + n;
+    fmt::print("dropped from the goal (last plan):{}\n", names);
+  }
+  const double n = std::max<std::size_t>(1, run.records.size());
+  fmt::print(
+      "time per iteration: perception {:.0f} ms, state {:.1f} ms, planning {:.2f} ms, "
+      "reachability {:.1f} ms "
+      "(decision {:.0f} ms); simulated {:.1f} s in {:.1f} s wall\n",
+      run.times.perception_ms / n, run.times.state_ms / n, run.times.planning_ms / n,
+      run.times.reachability_ms / n, run.times.decisionMs() / n, run.times.execution_sim_s,
+      run.times.execution_ms / 1000.0);
+  if (run.arm) {
     fmt::print(
-        "[{:>2}] {} objects seen, rung {}, plan {} actions (cost {}), {} backtracks → {}{}  "
-        "| decide {:.0f} ms, act {:.1f} s sim\n",
-        r.iteration, r.objects.size(), r.rung, r.plan.plan.size(), r.plan.cost, r.backtracks.size(),
-        what, outcome, r.times.decisionMs(), r.times.execution_sim_s);
-    std::fflush(stdout);
+        "arm: {} paths planned ({} without a path), path planning {:.1f} ms per action "
+        "(median); robot motion {:.1f} s ({:.1f} s per action); {} unplanned arm contacts\n",
+        run.motion.paths_planned, run.motion.path_failures, pipeline::medianPathPlanningMs(run),
+        run.arm_motion_s, run.arm_motion_s / std::max(1, run.actions), run.unplanned_arm_contacts);
+  }
+  fmt::print("wrote {} and {}\n", (out / "summary.json").string(), (out / "trace.jsonl").string());
+}
+
+// The run's identity in summary.json and the report.
+pipeline::RunInfo runInfo(const RunArgs& args, const Scene& scene, bool with_arm,
+                          const pipeline::FaultOptions& faults) {
+  pipeline::RunInfo info;
+  info.scene = scene.name;
+  info.objects_total = static_cast<int>(scene.objects.size());
+  info.strategy = args.strategy;
+  info.perception = args.perception == "ground-truth" ? "ground_truth" : "point_cloud";
+  info.seed = args.seed;
+  info.arm = with_arm ? std::string("wam7") : std::string("floating");
+  info.faults = pipeline::faultSpec(faults);
+  return info;
+}
+
+// Steps: read and check the inputs (scene, robot, camera pose, output folder, options), set up
+// the environment and the loop, run it printing each iteration, write trace, summary (and report).
+int runRun(const RunArgs& args) {
+  const Scene scene = args.scene_path.empty() ? defaultScene() : readScene(args.scene_path);
+  const kinematics::RobotModel robot = sceneRobot(scene, args.robot);
+  pipeline::requireArmReachesTable(robot, scene);
+  std::optional<Pose> camera_pose;
+  if (!args.camera_pose_file.empty()) camera_pose = readPoseFile(args.camera_pose_file);
+  // Fail on an unwritable output folder before spending minutes in simulation.
+  // The folder is removed again if it is still empty when the command fails.
+  std::filesystem::path out(args.out_dir);
+  const OutputFolder out_folder(args.out_dir);
+
+  const pipeline::FaultOptions faults = faultsFromArgs(args.faults, args.fault_seed);
+  requireSensorOptionsAgree(args, faults);
+  const pipeline::ArmKind arm_kind = pipeline::armFromName(args.arm);
+  if (arm_kind == pipeline::ArmKind::kWam) robot.requireCollisionGeometry();
+  const auto arm = arm_kind == pipeline::ArmKind::kWam && args.physics == "mujoco"
+                       ? std::make_shared<const kinematics::RobotModel>(robot)
+                       : nullptr;
+  std::unique_ptr<pipeline::Environment> env =
+      makeRunEnvironment(args, scene, arm, camera_pose, faults);
+
+  pipeline::LoopOptions options = runLoopOptions(args, scene, arm_kind, faults);
+  std::string trace;
+  options.on_iteration = [&trace, &args](const pipeline::IterationRecord& r) {
+    trace += pipeline::traceLine(r) + "\n";
+    if (!args.quiet) printIteration(r);
   };
 
   if (!args.quiet) {
@@ -160,38 +266,14 @@ int runRun(const RunArgs& args) {
         scene.name, scene.objects.size(), args.physics, args.sensor, args.perception, args.strategy,
         args.seed);
   }
-  // --report: the camera's view before each observation, collected with every iteration.
   std::optional<report::RunReport> run_report;
-  if (args.report) {
-    run_report.emplace(scene);
-    auto* sim_env = dynamic_cast<pipeline::SimEnvironment*>(env.get());
-    auto capture = [&run_report, sim_env] {
-      // Rendering colour changes neither the physics nor the depth noise sequence (sim/world.cpp).
-      if (sim_env) run_report->addCameraImage(sim_env->world().renderRgb());
-    };
-    capture();
-    options.on_iteration = [&run_report, capture, sim_env,
-                            print = options.on_iteration](const pipeline::IterationRecord& r) {
-      if (print) print(r);
-      run_report->addIteration(r);
-      if (sim_env && r.action && sim_env->lastActionImage())
-        run_report->addActionImage(*sim_env->lastActionImage());
-      capture();
-    };
-  }
+  if (args.report) collectReport(run_report, scene, *env, options);
   const pipeline::TerminationCondition terminate = args.time_limit_s > 0
                                                        ? pipeline::deadlineAfter(args.time_limit_s)
                                                        : pipeline::TerminationCondition{};
   const pipeline::RunResult run = pipeline::runLoop(*env, robot, options, terminate);
 
-  pipeline::RunInfo info;
-  info.scene = scene.name;
-  info.objects_total = static_cast<int>(scene.objects.size());
-  info.strategy = args.strategy;
-  info.perception = args.perception == "ground-truth" ? "ground_truth" : "point_cloud";
-  info.seed = args.seed;
-  info.arm = arm ? std::string("wam7") : std::string("floating");
-  info.faults = pipeline::faultSpec(faults);
+  const pipeline::RunInfo info = runInfo(args, scene, arm != nullptr, faults);
   const std::string summary = pipeline::summaryJson(run, info);
   writeFileAtomically((out / "trace.jsonl").string(), trace);
   writeFileAtomically((out / "summary.json").string(), summary);
@@ -200,48 +282,7 @@ int runRun(const RunArgs& args) {
     run_report->writeHtml((out / "report.html").string());
     if (!args.quiet) fmt::print("wrote {}\n", (out / "report.html").string());
   }
-
-  if (!args.quiet) {
-    fmt::print(
-        "\n{}: {} of {} objects removed in {} actions ({} pushes, {}{} grasps, {} failed), {} "
-        "backtracks, "
-        "{} iterations{}\n",
-        run.success   ? "CLEARED"
-        : run.cleared ? fmt::format("FAILED: {} on the floor", run.on_floor.size())
-                      : fmt::format("NOT CLEARED ({})", pipeline::stopReasonName(run.stop)),
-        run.removed.size(), scene.objects.size(), run.actions, run.pushes,
-        run.singulations > 0 ? fmt::format("{} singulations, ", run.singulations) : "", run.grasps,
-        run.failed_grasps, run.backtracks, run.iterations,
-        run.looks_again > 0 ? fmt::format(", looked again {} times", run.looks_again) : "");
-    if (!run.fell_off_table.empty()) {
-      std::string names;
-      for (const auto& n : run.fell_off_table) names += " " + n;
-      fmt::print("fell off the table:{}\n", names);
-    }
-    if (!run.dropped_from_goal.empty()) {
-      std::string names;
-      for (const auto& n : run.dropped_from_goal) names += " " + n;
-      fmt::print("dropped from the goal (last plan):{}\n", names);
-    }
-    const double n = std::max<std::size_t>(1, run.records.size());
-    fmt::print(
-        "time per iteration: perception {:.0f} ms, state {:.1f} ms, planning {:.2f} ms, "
-        "reachability {:.1f} ms "
-        "(decision {:.0f} ms); simulated {:.1f} s in {:.1f} s wall\n",
-        run.times.perception_ms / n, run.times.state_ms / n, run.times.planning_ms / n,
-        run.times.reachability_ms / n, run.times.decisionMs() / n, run.times.execution_sim_s,
-        run.times.execution_ms / 1000.0);
-    if (run.arm) {
-      fmt::print(
-          "arm: {} paths planned ({} without a path), path planning {:.1f} ms per action "
-          "(median); robot motion {:.1f} s ({:.1f} s per action); {} unplanned arm contacts\n",
-          run.motion.paths_planned, run.motion.path_failures, pipeline::medianPathPlanningMs(run),
-          run.arm_motion_s, run.arm_motion_s / std::max(1, run.actions),
-          run.unplanned_arm_contacts);
-    }
-    fmt::print("wrote {} and {}\n", (out / "summary.json").string(),
-               (out / "trace.jsonl").string());
-  }
+  if (!args.quiet) printRunSummary(run, scene, out);
   return exitCodeOf(run);
 }
 
