@@ -208,6 +208,117 @@ for(var i=0;i<imgs.length;i++){if(!imgs[i].complete||imgs[i].naturalWidth===0){b
 document.body.setAttribute('data-images-ok',String(imgs.length-bad));document.body.setAttribute('data-images-bad',String(bad));});
 )";
 
+// The parts of RunReport::html(), in the page's order.
+
+// The summary's table of counts and settings (the run finished: setResult() was called).
+// `iterations`: the number of iteration sections, for the decision time per iteration.
+std::string summaryTable(const pipeline::RunResult& run, const pipeline::RunInfo& info,
+                         std::size_t iterations) {
+  std::string out;
+  auto row = [&](const char* key, const std::string& label, const std::string& value) {
+    out += std::string("<tr><th>") + xmlEscape(label) + "</th><td data-key=\"" + key + "\">" +
+           xmlEscape(value) + "</td></tr>\n";
+  };
+  auto names = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s.empty() ? std::string("none") : s;
+  };
+  out += "<table class=\"summary\">\n";
+  row("cleared", "cleared", run.cleared ? "yes" : "no");
+  row("stop", "stop", pipeline::stopReasonName(run.stop));
+  row("objects_removed", "objects removed", std::to_string(run.removed.size()));
+  row("objects_total", "objects in the scene", std::to_string(info.objects_total));
+  row("actions", "actions", std::to_string(run.actions));
+  row("pushes", "pushes", std::to_string(run.pushes));
+  if (run.singulations > 0)
+    row("singulations", "singulation pushes", std::to_string(run.singulations));
+  if (run.looks_again > 0)
+    row("looks_again", "looked again (second view)", std::to_string(run.looks_again));
+  row("grasps", "grasps", std::to_string(run.grasps));
+  row("failed_grasps", "failed grasps", std::to_string(run.failed_grasps));
+  row("backtracks", "backtracks", std::to_string(run.backtracks));
+  row("iterations", "iterations", std::to_string(run.iterations));
+  row("removed", "removed, in order", names(run.removed));
+  row("fell_off_table", "fell off the table", names(run.fell_off_table));
+  row("dropped_from_goal", "dropped from the goal", names(run.dropped_from_goal));
+  row("setup", "strategy / perception / seed",
+      info.strategy + " / " + info.perception + " / " + std::to_string(info.seed));
+  const double n = static_cast<double>(std::max<std::size_t>(1, iterations));
+  row("decision_per_iteration", "decision per iteration",
+      fmt::format("{:.1f} ms", run.times.decisionMs() / n));
+  row("execution", "simulated / wall time of execution",
+      fmt::format("{:.1f} s / {:.1f} s", run.times.execution_sim_s,
+                  run.times.execution_ms / 1000.0));
+  out += "</table>\n";
+  return out;
+}
+
+// The camera at the start and, once there is one, at the end (data URIs; none: nothing).
+std::string startAndEndImages(const std::string& initial_camera,
+                              const std::string& pending_camera) {
+  if (initial_camera.empty()) return "";
+  std::string out = "<div class=\"images\">\n";
+  out += "<figure><img id=\"camera-start\" class=\"camera\" alt=\"camera at the start\" src=\"" +
+         initial_camera + "\"><figcaption>the table at the start (camera)</figcaption></figure>\n";
+  if (!pending_camera.empty()) {
+    out += "<figure><img id=\"camera-end\" class=\"camera\" alt=\"camera at the end\" src=\"" +
+           pending_camera + "\"><figcaption>the table at the end (camera)</figcaption></figure>\n";
+  }
+  out += "</div>\n";
+  return out;
+}
+
+// The first iteration's plan beside the actions executed, step by step.
+std::string plansSection(const std::vector<std::string>& initial_plan,
+                         const std::vector<std::string>& executed) {
+  std::string out = "<section id=\"plans\">\n<h2>Initial plan vs executed actions</h2>\n";
+  out +=
+      "<table class=\"plans\">\n<tr><th>step</th><th>initial plan (iteration "
+      "1)</th><th>executed</th></tr>\n";
+  const std::size_t rows = std::max(initial_plan.size(), executed.size());
+  for (std::size_t k = 0; k < rows; ++k) {
+    out += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>\n", k + 1,
+                       k < initial_plan.size() ? xmlEscape(initial_plan[k]) : "",
+                       k < executed.size() ? xmlEscape(executed[k]) : "");
+  }
+  out += "</table>\n</section>\n";
+  return out;
+}
+
+// One iteration: its images (camera, arm during the action, segmentation, state) and its text.
+std::string iterationSection(const IterationSection& sec) {
+  std::string out =
+      fmt::format("<section id=\"iteration-{}\" class=\"iteration\">\n<h2>Iteration {}</h2>\n",
+                  sec.iteration, sec.iteration);
+  out += "<div class=\"images\">\n";
+  if (!sec.camera_data_uri.empty()) {
+    out += fmt::format(
+        "<figure><img id=\"camera-{}\" class=\"camera\" alt=\"camera\" "
+        "src=\"{}\"><figcaption>camera "
+        "before the observation</figcaption></figure>\n",
+        sec.iteration, sec.camera_data_uri);
+  }
+  if (!sec.action_data_uri.empty()) {
+    out += fmt::format(
+        "<figure><img id=\"action-{}\" class=\"camera\" alt=\"the arm during the action\" "
+        "src=\"{}\"><figcaption>the arm during the action (at the object)</figcaption>"
+        "</figure>\n",
+        sec.iteration, sec.action_data_uri);
+  }
+  out += fmt::format(
+      "<figure><img id=\"segmentation-{}\" class=\"segmentation\" alt=\"perceived objects\" "
+      "src=\"{}\"><figcaption>perceived objects (top points per object)</figcaption></figure>\n",
+      sec.iteration, sec.segmentation_data_uri);
+  if (!sec.state_svg.empty()) {
+    out += "<figure class=\"state\">" + sec.state_svg +
+           "<figcaption>state: facts, pushes, grasps, the action "
+           "chosen</figcaption></figure>\n";
+  }
+  out += "</div>\n" + sec.html + "</section>\n";
+  return out;
+}
+
 }  // namespace
 
 void RunReportOptions::validate() const {
@@ -447,74 +558,13 @@ std::string RunReport::html() const {
          "</style>\n</head>\n<body>\n";
   out += "<h1>tableclear run &mdash; scene '" + xmlEscape(scene_name) + "'</h1>\n";
 
-  // Summary.
   out += "<section id=\"summary\">\n<h2>Summary</h2>\n";
-  if (have_result_) {
-    auto row = [&](const char* key, const std::string& label, const std::string& value) {
-      out += std::string("<tr><th>") + xmlEscape(label) + "</th><td data-key=\"" + key + "\">" +
-             xmlEscape(value) + "</td></tr>\n";
-    };
-    auto names = [](const std::vector<std::string>& v) {
-      std::string s;
-      for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-      return s.empty() ? std::string("none") : s;
-    };
-    out += "<table class=\"summary\">\n";
-    row("cleared", "cleared", run_.cleared ? "yes" : "no");
-    row("stop", "stop", pipeline::stopReasonName(run_.stop));
-    row("objects_removed", "objects removed", std::to_string(run_.removed.size()));
-    row("objects_total", "objects in the scene", std::to_string(info_.objects_total));
-    row("actions", "actions", std::to_string(run_.actions));
-    row("pushes", "pushes", std::to_string(run_.pushes));
-    if (run_.singulations > 0)
-      row("singulations", "singulation pushes", std::to_string(run_.singulations));
-    if (run_.looks_again > 0)
-      row("looks_again", "looked again (second view)", std::to_string(run_.looks_again));
-    row("grasps", "grasps", std::to_string(run_.grasps));
-    row("failed_grasps", "failed grasps", std::to_string(run_.failed_grasps));
-    row("backtracks", "backtracks", std::to_string(run_.backtracks));
-    row("iterations", "iterations", std::to_string(run_.iterations));
-    row("removed", "removed, in order", names(run_.removed));
-    row("fell_off_table", "fell off the table", names(run_.fell_off_table));
-    row("dropped_from_goal", "dropped from the goal", names(run_.dropped_from_goal));
-    row("setup", "strategy / perception / seed",
-        info_.strategy + " / " + info_.perception + " / " + std::to_string(info_.seed));
-    const double n = static_cast<double>(std::max<std::size_t>(1, sections_.size()));
-    row("decision_per_iteration", "decision per iteration",
-        fmt::format("{:.1f} ms", run_.times.decisionMs() / n));
-    row("execution", "simulated / wall time of execution",
-        fmt::format("{:.1f} s / {:.1f} s", run_.times.execution_sim_s,
-                    run_.times.execution_ms / 1000.0));
-    out += "</table>\n";
-  } else {
-    out += "<p>(the run did not finish)</p>\n";
-  }
-  if (!initial_camera_.empty()) {
-    out += "<div class=\"images\">\n";
-    out += "<figure><img id=\"camera-start\" class=\"camera\" alt=\"camera at the start\" src=\"" +
-           initial_camera_ +
-           "\"><figcaption>the table at the start (camera)</figcaption></figure>\n";
-    if (!pending_camera_.empty()) {
-      out += "<figure><img id=\"camera-end\" class=\"camera\" alt=\"camera at the end\" src=\"" +
-             pending_camera_ +
-             "\"><figcaption>the table at the end (camera)</figcaption></figure>\n";
-    }
-    out += "</div>\n";
-  }
+  out += have_result_ ? summaryTable(run_, info_, sections_.size())
+                      : std::string("<p>(the run did not finish)</p>\n");
+  out += startAndEndImages(initial_camera_, pending_camera_);
   out += "</section>\n";
 
-  // Initial plan against what was executed.
-  out += "<section id=\"plans\">\n<h2>Initial plan vs executed actions</h2>\n";
-  out +=
-      "<table class=\"plans\">\n<tr><th>step</th><th>initial plan (iteration "
-      "1)</th><th>executed</th></tr>\n";
-  const std::size_t rows = std::max(initial_plan_.size(), executed_.size());
-  for (std::size_t k = 0; k < rows; ++k) {
-    out += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>\n", k + 1,
-                       k < initial_plan_.size() ? xmlEscape(initial_plan_[k]) : "",
-                       k < executed_.size() ? xmlEscape(executed_[k]) : "");
-  }
-  out += "</table>\n</section>\n";
+  out += plansSection(initial_plan_, executed_);
 
   // Stage times.
   out += "<section id=\"timings\">\n<h2>Time per stage and iteration</h2>\n";
@@ -525,36 +575,7 @@ std::string RunReport::html() const {
   out += timeChartSvg(sections_);
   out += "</section>\n";
 
-  // Iterations.
-  for (const auto& sec : sections_) {
-    out += fmt::format("<section id=\"iteration-{}\" class=\"iteration\">\n<h2>Iteration {}</h2>\n",
-                       sec.iteration, sec.iteration);
-    out += "<div class=\"images\">\n";
-    if (!sec.camera_data_uri.empty()) {
-      out += fmt::format(
-          "<figure><img id=\"camera-{}\" class=\"camera\" alt=\"camera\" "
-          "src=\"{}\"><figcaption>camera "
-          "before the observation</figcaption></figure>\n",
-          sec.iteration, sec.camera_data_uri);
-    }
-    if (!sec.action_data_uri.empty()) {
-      out += fmt::format(
-          "<figure><img id=\"action-{}\" class=\"camera\" alt=\"the arm during the action\" "
-          "src=\"{}\"><figcaption>the arm during the action (at the object)</figcaption>"
-          "</figure>\n",
-          sec.iteration, sec.action_data_uri);
-    }
-    out += fmt::format(
-        "<figure><img id=\"segmentation-{}\" class=\"segmentation\" alt=\"perceived objects\" "
-        "src=\"{}\"><figcaption>perceived objects (top points per object)</figcaption></figure>\n",
-        sec.iteration, sec.segmentation_data_uri);
-    if (!sec.state_svg.empty()) {
-      out += "<figure class=\"state\">" + sec.state_svg +
-             "<figcaption>state: facts, pushes, grasps, the action "
-             "chosen</figcaption></figure>\n";
-    }
-    out += "</div>\n" + sec.html + "</section>\n";
-  }
+  for (const auto& sec : sections_) out += iterationSection(sec);
   out += std::string("<script>") + kScript + "</script>\n</body>\n</html>\n";
   return out;
 }
