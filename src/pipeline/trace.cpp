@@ -169,13 +169,8 @@ void addRecoveryKeys(const IterationRecord& r, Json& j) {
   }
 }
 
-}  // namespace
-
-std::string traceLine(const IterationRecord& r) {
-  Json j;
-  j["iteration"] = r.iteration;
-  j["observation"] = {{"points", r.observed_points},
-                      {"perception", perception::perceptionStatusName(r.perception_status)}};
+/// The perceived objects, each with its grasp, pushes and singulation where the state has them.
+Json objectsJson(const IterationRecord& r) {
   Json objects = Json::array();
   for (std::size_t i = 0; i < r.objects.size(); ++i) {
     const ObjectModel& o = r.objects[i];
@@ -197,7 +192,67 @@ std::string traceLine(const IterationRecord& r) {
     }
     objects.push_back(object);
   }
-  j["objects"] = objects;
+  return objects;
+}
+
+/// The executed action: its text, waypoints (with joints for the arm), singulation and motion.
+Json actionJson(const IterationRecord& r) {
+  Json waypoints = Json::array();
+  for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
+    Json w{{"name", r.waypoints[i].name}, {"xyz", vec(r.waypoints[i].pose.translation())}};
+    if (i < r.joints.size())
+      w["q"] = std::vector<double>(r.joints[i].data(), r.joints[i].data() + r.joints[i].size());
+    waypoints.push_back(w);
+  }
+  Json action = {{"text", r.action_text}, {"waypoints", waypoints}};
+  const auto target = static_cast<std::size_t>(r.action->object);
+  if (r.action->kind == symbolic::Action::Kind::kSingulate && target < r.geometry.size()) {
+    action["kind"] = "singulate";
+    action["singulation"] = singulationJson(r.geometry[target].singulation);
+  }
+  if (!r.segments.empty()) {
+    Json segments = Json::array();
+    for (const auto& seg : r.segments) segments.push_back(segmentJson(seg));
+    action["motion"] = segments;
+  }
+  return action;
+}
+
+/// What the executed action did: in the simulator's truth, and for the arm where there is one.
+Json outcomeJson(const IterationRecord& r) {
+  Json outcome = {{"completed", r.outcome.completed},
+                  {"grasp_succeeded", r.outcome.grasp_succeeded},
+                  {"moved", names(r.outcome.moved)},
+                  {"removed", names(r.outcome.removed)},
+                  {"fell_off_table", names(r.outcome.fell_off_table)},
+                  {"sim_s", r.outcome.sim_s},
+                  {"message", r.outcome.message}};
+  if (!r.outcome.fault.empty()) outcome["fault"] = r.outcome.fault;
+  if (r.outcome.arm.used) {
+    outcome["arm"] = {{"motion_s", r.outcome.arm.motion_s},
+                      {"max_joint_error_rad", r.outcome.arm.max_joint_error_rad},
+                      {"max_tcp_error_m", r.outcome.arm.max_tcp_error_m},
+                      {"unplanned_contacts", names(r.outcome.arm.contacts)},
+                      {"moved_untargeted", names(r.outcome.moved_untargeted)}};
+  }
+  if (!r.outcome.on_table_after.empty()) {
+    Json truth = Json::array();
+    for (const auto& t : r.outcome.on_table_after) {
+      truth.push_back({{"name", t.name}, {"xyz", vec(t.xyz)}, {"tilt_deg", t.tilt_deg}});
+    }
+    outcome["on_table_after"] = truth;
+  }
+  return outcome;
+}
+
+}  // namespace
+
+std::string traceLine(const IterationRecord& r) {
+  Json j;
+  j["iteration"] = r.iteration;
+  j["observation"] = {{"points", r.observed_points},
+                      {"perception", perception::perceptionStatusName(r.perception_status)}};
+  j["objects"] = objectsJson(r);
   j["rung"] = {{"index", r.rung},
                {"grasp_clearance_m", r.grasp_clearance_m},
                {"path_blocks_push", r.path_blocks_push},
@@ -233,46 +288,8 @@ std::string traceLine(const IterationRecord& r) {
                   {"released", r.barred_pushes_released}};
   }
   if (r.action) {
-    Json waypoints = Json::array();
-    for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
-      Json w{{"name", r.waypoints[i].name}, {"xyz", vec(r.waypoints[i].pose.translation())}};
-      if (i < r.joints.size())
-        w["q"] = std::vector<double>(r.joints[i].data(), r.joints[i].data() + r.joints[i].size());
-      waypoints.push_back(w);
-    }
-    j["action"] = {{"text", r.action_text}, {"waypoints", waypoints}};
-    const auto target = static_cast<std::size_t>(r.action->object);
-    if (r.action->kind == symbolic::Action::Kind::kSingulate && target < r.geometry.size()) {
-      j["action"]["kind"] = "singulate";
-      j["action"]["singulation"] = singulationJson(r.geometry[target].singulation);
-    }
-    if (!r.segments.empty()) {
-      Json segments = Json::array();
-      for (const auto& seg : r.segments) segments.push_back(segmentJson(seg));
-      j["action"]["motion"] = segments;
-    }
-    j["outcome"] = {{"completed", r.outcome.completed},
-                    {"grasp_succeeded", r.outcome.grasp_succeeded},
-                    {"moved", names(r.outcome.moved)},
-                    {"removed", names(r.outcome.removed)},
-                    {"fell_off_table", names(r.outcome.fell_off_table)},
-                    {"sim_s", r.outcome.sim_s},
-                    {"message", r.outcome.message}};
-    if (!r.outcome.fault.empty()) j["outcome"]["fault"] = r.outcome.fault;
-    if (r.outcome.arm.used) {
-      j["outcome"]["arm"] = {{"motion_s", r.outcome.arm.motion_s},
-                             {"max_joint_error_rad", r.outcome.arm.max_joint_error_rad},
-                             {"max_tcp_error_m", r.outcome.arm.max_tcp_error_m},
-                             {"unplanned_contacts", names(r.outcome.arm.contacts)},
-                             {"moved_untargeted", names(r.outcome.moved_untargeted)}};
-    }
-    if (!r.outcome.on_table_after.empty()) {
-      Json truth = Json::array();
-      for (const auto& t : r.outcome.on_table_after) {
-        truth.push_back({{"name", t.name}, {"xyz", vec(t.xyz)}, {"tilt_deg", t.tilt_deg}});
-      }
-      j["outcome"]["on_table_after"] = truth;
-    }
+    j["action"] = actionJson(r);
+    j["outcome"] = outcomeJson(r);
   } else {
     j["action"] = nullptr;
   }
