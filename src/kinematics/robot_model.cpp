@@ -363,29 +363,25 @@ void readToolLinks(const urdf::ModelInterface& urdf_model, const urdf::Link& lin
   }
 }
 
-}  // namespace
-
-RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string& source,
-                                      const std::string& base_link, const std::string& tip_link,
-                                      const Pose& tool, const Pose& mount) {
-  requireRigid(tool, "tool");
-  requireRigid(mount, "mount");
-  const urdf::ModelInterfaceSharedPtr urdf_model = parseUrdf(xml, source);
-
+/// The joints from tip link up to base link, tip first: both links must exist, and the tip
+/// descend from the base. urdfdom accepts a joint whose parent is its own child (a cycle): the
+/// walk stops at a link met twice, which otherwise loops until memory runs out (found by
+/// fuzz/fuzz_urdf.cpp).
+std::vector<urdf::JointConstSharedPtr> jointsAboveTip(const urdf::ModelInterface& urdf_model,
+                                                      const std::string& base_link,
+                                                      const std::string& tip_link,
+                                                      const std::string& source) {
   for (const auto* name : {&base_link, &tip_link}) {
-    if (!urdf_model->getLink(*name)) {
+    if (!urdf_model.getLink(*name)) {
       fail(ExitCode::kInvalidContent, source,
            "no link named '" + *name + "' (" + (name == &base_link ? "base" : "tip") +
-               " link); links are: " + linkNames(*urdf_model));
+               " link); links are: " + linkNames(urdf_model));
     }
   }
-
   // Walk up from the tip; the base must be met on the way.
-  // urdfdom accepts a joint whose parent is its own child (a cycle): the walk stops at a link met
-  // twice, which otherwise loops until memory runs out (found by fuzz/fuzz_urdf.cpp).
   std::vector<urdf::JointConstSharedPtr> chain;
   std::set<std::string> walked;
-  for (urdf::LinkConstSharedPtr link = urdf_model->getLink(tip_link); link->name != base_link;) {
+  for (urdf::LinkConstSharedPtr link = urdf_model.getLink(tip_link); link->name != base_link;) {
     if (!walked.insert(link->name).second) {
       fail(ExitCode::kInvalidContent, source,
            "the joints above tip link '" + tip_link + "' make a cycle (through link '" +
@@ -397,8 +393,61 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
                tip_link + "' does not descend from '" + base_link + "'");
     }
     chain.push_back(link->parent_joint);
-    link = urdf_model->getLink(link->parent_joint->parent_link_name);
+    link = urdf_model.getLink(link->parent_joint->parent_link_name);
   }
+  return chain;
+}
+
+/// A movable joint's limits and axis, as the chain's joints need them.
+struct MovableJoint {
+  double lower;
+  double upper;
+  Eigen::Vector3d axis;  // not normalised
+};
+
+/// Checks a non-fixed joint of the chain: revolute, no mimic, finite limits lower < upper, a
+/// non-zero axis; fails naming the joint otherwise.
+MovableJoint checkMovableJoint(const urdf::Joint& joint, const std::string& source) {
+  const std::string where = "joint '" + joint.name + "'";
+  if (joint.type != urdf::Joint::REVOLUTE) {
+    fail(ExitCode::kInvalidContent, source,
+         where + " is " + jointTypeName(joint.type) +
+             ": only revolute (and fixed) joints are supported in the chain" +
+             (joint.type == urdf::Joint::CONTINUOUS
+                  ? " (IK needs finite limits: declare it revolute with <limit lower upper>)"
+                  : ""));
+  }
+  if (joint.mimic) {
+    fail(ExitCode::kInvalidContent, source,
+         where + " mimics '" + joint.mimic->joint_name + "': mimic joints are not supported");
+  }
+  if (!joint.limits) {
+    fail(ExitCode::kInvalidContent, source, where + " has no <limit>");
+  }
+  const double lower = joint.limits->lower;
+  const double upper = joint.limits->upper;
+  if (!std::isfinite(lower) || !std::isfinite(upper) || !(lower < upper)) {
+    fail(ExitCode::kInvalidContent, source,
+         where + " has limits [" + std::to_string(lower) + ", " + std::to_string(upper) +
+             "]: need finite lower < upper (are <limit lower=… upper=…> missing?)");
+  }
+  const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!axis.allFinite() || axis.norm() < 1e-9) {
+    fail(ExitCode::kInvalidContent, source, where + " has a zero <axis>");
+  }
+  return {lower, upper, axis};
+}
+
+}  // namespace
+
+RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string& source,
+                                      const std::string& base_link, const std::string& tip_link,
+                                      const Pose& tool, const Pose& mount) {
+  requireRigid(tool, "tool");
+  requireRigid(mount, "mount");
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseUrdf(xml, source);
+  const std::vector<urdf::JointConstSharedPtr> chain =
+      jointsAboveTip(*urdf_model, base_link, tip_link, source);
 
   RobotModel model;
   model.source_ = source;
@@ -411,7 +460,6 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
                 &model.links_without_collision_);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
     const urdf::Joint& joint = **it;
-    const std::string where = "joint '" + joint.name + "'";
     const Pose origin = pending * toPose(joint.parent_to_joint_origin_transform);
     const urdf::Link& child = *urdf_model->getLink(joint.child_link_name);
     if (joint.type == urdf::Joint::FIXED) {
@@ -421,32 +469,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
                     &model.link_geometry_, &model.links_without_collision_);
       continue;
     }
-    if (joint.type != urdf::Joint::REVOLUTE) {
-      fail(ExitCode::kInvalidContent, source,
-           where + " is " + jointTypeName(joint.type) +
-               ": only revolute (and fixed) joints are supported in the chain" +
-               (joint.type == urdf::Joint::CONTINUOUS
-                    ? " (IK needs finite limits: declare it revolute with <limit lower upper>)"
-                    : ""));
-    }
-    if (joint.mimic) {
-      fail(ExitCode::kInvalidContent, source,
-           where + " mimics '" + joint.mimic->joint_name + "': mimic joints are not supported");
-    }
-    if (!joint.limits) {
-      fail(ExitCode::kInvalidContent, source, where + " has no <limit>");
-    }
-    const double lower = joint.limits->lower;
-    const double upper = joint.limits->upper;
-    if (!std::isfinite(lower) || !std::isfinite(upper) || !(lower < upper)) {
-      fail(ExitCode::kInvalidContent, source,
-           where + " has limits [" + std::to_string(lower) + ", " + std::to_string(upper) +
-               "]: need finite lower < upper (are <limit lower=… upper=…> missing?)");
-    }
-    const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
-    if (!axis.allFinite() || axis.norm() < 1e-9) {
-      fail(ExitCode::kInvalidContent, source, where + " has a zero <axis>");
-    }
+    const MovableJoint movable = checkMovableJoint(joint, source);
     if (static_cast<int>(model.joints_.size()) == kMaxDof) {
       fail(ExitCode::kInvalidContent, source,
            "the chain from '" + base_link + "' to '" + tip_link + "' has more than " +
@@ -454,8 +477,8 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
     }
     model.joints_.push_back({joint.name,
                              origin,
-                             axis.normalized(),
-                             {lower, upper},
+                             movable.axis.normalized(),
+                             {movable.lower, movable.upper},
                              std::max(0.0, joint.limits->effort),
                              std::max(0.0, joint.limits->velocity)});
     pending = Pose::Identity();
