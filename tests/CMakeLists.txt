@@ -3,7 +3,8 @@ include(GoogleTest)
 # ones scripts/sanitize.sh builds (target tableclear_fast_tests) and runs under ASan+UBSan
 # (`ctest -L fast`); `slow` for the rest. A test listed here must link none of perception, sim,
 # pipeline, report, and not run the CLI.
-set(TABLECLEAR_FAST_TESTS test_core test_symbolic test_geometry test_kinematics test_motion test_reach)
+set(TABLECLEAR_FAST_TESTS test_core test_symbolic test_geometry test_kinematics test_motion test_reach
+    test_termination)
 add_custom_target(tableclear_fast_tests)
 
 # tableclear_test(NAME SOURCES... LIBS ...): one GoogleTest executable, tests discovered by ctest.
@@ -30,6 +31,10 @@ tableclear_test(test_core
           core/test_benchmark_scenes.cpp core/test_designed_scenes.cpp core/test_footprint.cpp
           core/test_splitmix.cpp
   LIBS tableclear_core tableclear_internal nlohmann_json::nlohmann_json)
+# One termination condition through the planner, IK and OMPL (core/termination.hpp).
+tableclear_test(test_termination
+  SOURCES core/test_termination.cpp
+  LIBS tableclear_motion tableclear_kinematics tableclear_symbolic tableclear_core)
 tableclear_test(test_symbolic
   SOURCES symbolic/test_state.cpp symbolic/test_pddl.cpp symbolic/test_planner.cpp
           symbolic/test_backtracking.cpp symbolic/test_pddl_thesis.cpp

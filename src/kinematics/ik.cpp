@@ -169,7 +169,7 @@ class Solver {
     bool timed_out = false;
     int begun = 0;
     for (int attempt = 0; attempt < attempts; ++attempt) {
-      if (attempt > 0 && Clock::now() >= deadline_) {
+      if ((attempt > 0 && Clock::now() >= deadline_) || callerStopped()) {
         timed_out = true;
         break;
       }
@@ -193,6 +193,8 @@ class Solver {
       }
     }
     const int restarts = std::max(0, begun - count);
+    if (timed_out && caller_stopped_)
+      return finish(IkStatus::kTimeout, restarts, "stopped by the caller");
     return timed_out ? finish(IkStatus::kTimeout, restarts, "deadline passed before convergence")
                      : finish(IkStatus::kNotReachable, options_.max_restarts,
                               "no attempt converged (seed and every restart)");
@@ -264,7 +266,8 @@ class Solver {
     Vector6 trial_error;
     for (int it = 1; it <= options_.max_iterations; ++it) {
       ++iterations_;
-      if ((iterations_ & 7) == 0 && Clock::now() >= deadline_) return Outcome::kTimeout;
+      if ((iterations_ & 7) == 0 && (Clock::now() >= deadline_ || callerStopped()))
+        return Outcome::kTimeout;
 
       w_.normal.noalias() = w_.jacobian * w_.jacobian.transpose();
       w_.normal.diagonal().array() += mu * cost + kDampingFloor;
@@ -340,8 +343,15 @@ class Solver {
   const RobotModel& model_;
   const IkOptions& options_;
   Impl& w_;
+  /// IkOptions::stop, remembered once it said stop (for the message).
+  bool callerStopped() {
+    if (!caller_stopped_ && options_.stop()) caller_stopped_ = true;
+    return caller_stopped_;
+  }
+
   Clock::time_point start_;
   Clock::time_point deadline_;
+  bool caller_stopped_ = false;
   SplitMix64 rng_;
   int iterations_ = 0;
   double best_cost_ = std::numeric_limits<double>::infinity();

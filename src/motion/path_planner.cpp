@@ -116,8 +116,11 @@ std::vector<Eigen::VectorXd> rrtConnect(const kinematics::RobotModel& robot, Arm
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus status =
-      planner->solve(ob::timedPlannerTerminationCondition(options.time_limit_s));
+  // The planner's own budget, or the caller's termination condition, whichever comes first.
+  const Termination& stop = options.stop;
+  const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(options.time_limit_s),
+      ob::PlannerTerminationCondition([&stop] { return stop(); })));
   std::vector<Eigen::VectorXd> out;
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return out;
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -174,6 +177,8 @@ const char* pathStatusName(PathResult::Status status) {
       return "goal_in_collision";
     case PathResult::Status::kNoPath:
       return "no_path";
+    case PathResult::Status::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -203,7 +208,10 @@ PathResult planPath(const kinematics::RobotModel& robot, const CollisionWorld& w
     result.direct = true;
     return finish(PathResult::Status::kSolved, "direct");
   }
+  if (options.stop()) return finish(PathResult::Status::kStopped, "stopped by the caller");
   std::vector<Eigen::VectorXd> path = rrtConnect(robot, &checker, start, goal, options);
+  if (path.empty() && options.stop())
+    return finish(PathResult::Status::kStopped, "stopped by the caller");
   if (path.empty())
     return finish(PathResult::Status::kNoPath, "no path within " +
                                                    std::to_string(options.time_limit_s) +

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/pose.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 
 namespace tableclear::kinematics {
@@ -84,6 +85,10 @@ struct IkOptions {
   /// machine's load (the loop's traces changed from run to run on a busy machine with 20 ms),
   /// so it is set far beyond them. Same inputs and seed → same answer, unless it expires.
   std::chrono::microseconds deadline{1000000};
+  /// The caller's termination condition (core/termination.hpp: the loop's step deadline, a
+  /// cancel flag), checked before every attempt and every 8 iterations: kTimeout with the
+  /// message "stopped by the caller". Default: never.
+  Termination stop;
   std::uint32_t seed = 1;  ///< seeds the restarts: same inputs and seed → same answer
   /// \throws std::invalid_argument naming the first field that is not finite and > 0
   ///   (max_restarts may be 0).

@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/pose.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 
 namespace tableclear::motion {
@@ -113,13 +114,18 @@ struct PathPlannerOptions {
   std::uint32_t seed = 1;
   /// Random shortcut attempts after the greedy pass (0: greedy pass only).
   int shortcut_attempts = 100;
+  /// The caller's termination condition (core/termination.hpp: the loop's step deadline, a
+  /// cancel flag), passed to RRT-Connect with time_limit_s (whichever comes first): kStopped.
+  /// Default: never.
+  Termination stop;
   /// \throws std::invalid_argument naming the field when resolution_rad or time_limit_s is not
   ///   positive and finite, padding_m is negative or shortcut_attempts is negative.
   void validate() const;
 };
 
 struct PathResult {
-  enum class Status { kSolved, kStartInCollision, kGoalInCollision, kNoPath };
+  /// kStopped: PathPlannerOptions::stop ended the search (no answer: a path may exist).
+  enum class Status { kSolved, kStartInCollision, kGoalInCollision, kNoPath, kStopped };
   Status status = Status::kNoPath;
   /// Joint configurations from start to goal (both included) when kSolved; consecutive ones are
   /// joined by collision-free straight segments (checked at resolution_rad). Empty otherwise.

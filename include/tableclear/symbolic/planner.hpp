@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/termination.hpp"
 #include "tableclear/symbolic/state.hpp"
 
 namespace tableclear::symbolic {
@@ -75,6 +76,10 @@ struct PlannerOptions {
   std::chrono::milliseconds deadline{std::chrono::seconds(10)};
   /// Also stop after this many expansions (0 = no limit); reported as kTimeout.
   std::int64_t max_expansions = 0;
+  /// The caller's termination condition (core/termination.hpp: the loop's step deadline, a
+  /// cancel flag), checked with the deadline every 256 expansions and between components;
+  /// reported as kTimeout with the message "stopped by the caller". Default: never.
+  Termination stop;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
