@@ -29,7 +29,7 @@ tableclear_test(test_core
   SOURCES core/test_pose.cpp core/test_mesh.cpp core/test_mesh_io.cpp core/test_scene_io.cpp
           core/test_object_model.cpp core/test_random_scene.cpp core/test_objects_json.cpp
           core/test_benchmark_scenes.cpp core/test_designed_scenes.cpp core/test_footprint.cpp
-          core/test_splitmix.cpp
+          core/test_splitmix.cpp core/test_parallel.cpp
   LIBS tableclear_core tableclear_internal nlohmann_json::nlohmann_json)
 # One termination condition through the planner, IK and OMPL (core/termination.hpp).
 tableclear_test(test_termination

@@ -27,6 +27,7 @@
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
+#include "tableclear/core/stopwatch.hpp"
 #include "tableclear/perception/cloud.hpp"
 #include "tableclear/perception/perceive.hpp"
 #include "tableclear/pipeline/stereo_sim_environment.hpp"
@@ -115,8 +116,7 @@ int runCalibrate(const StereoArgs& a) {
   options.min_views = a.min_views;
   const auto t0 = std::chrono::steady_clock::now();
   stereo::CalibrationResult r = stereo::calibrate(im1, im2, options);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms = msSince(t0);
   if (!r.ok()) throw InputError(ExitCode::kInvalidContent, "stereo calibrate: " + r.message);
   if (!a.scene_path.empty())
     r.calibration.camera1_to_scene = cameraPose(readScene(a.scene_path).camera);
@@ -269,8 +269,7 @@ void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth,
   if (downscale > 1)
     options.decimation = pipeline::stereoPerceptionDecimation(options.decimation, downscale);
   const perception::PerceptionResult seen = perception::perceive(input, options);
-  row->perceive_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  row->perceive_ms = msSince(t0);
   row->status = perception::perceptionStatusName(seen.status);
   row->found = static_cast<int>(seen.objects.size());
   row->truth = static_cast<int>(truth.models.size());
@@ -292,10 +291,6 @@ void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth,
   row->centroid_err_m = row->matched ? err / row->matched : std::nan("");
   row->iou =
       truth.models.empty() ? std::nan("") : iou_sum / static_cast<double>(truth.models.size());
-}
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {

@@ -20,6 +20,7 @@ add_library(tableclear_core
   designed_scenes.cpp
   benchmark_scenes.cpp
   objects_json.cpp
+  parallel.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene_text.cpp)
 add_library(tableclear::core ALIAS tableclear_core)
 target_include_directories(tableclear_core PUBLIC

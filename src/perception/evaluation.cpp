@@ -3,7 +3,6 @@
 #include "tableclear/perception/evaluation.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -11,7 +10,6 @@
 #include <set>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -20,6 +18,7 @@
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/footprint.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/parallel.hpp"
 #include "tableclear/core/raycast.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
@@ -490,36 +489,18 @@ BenchmarkResult runPerceptionBenchmark(const BenchmarkOptions& options,
                  scenes.end());
   }
   BenchmarkResult result;
-  result.threads = options.threads > 0
-                       ? options.threads
-                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  result.threads = resolveThreads(options.threads);
   const std::size_t n = scenes.size();
   std::vector<std::vector<BenchmarkFrame>> frames(n);
   std::vector<std::vector<BenchmarkStability>> stability(n);
-  std::atomic<std::size_t> next{0};
   std::mutex progress_mutex;
   int done = 0;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      try {
-        frames[i] = runScene(scenes[i], options, &stability[i]);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!error) error = std::current_exception();
-        next = n;
-        return;
-      }
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      if (progress) progress(done, static_cast<int>(n), frames[i]);
-    }
-  };
-  std::vector<std::thread> pool;
-  const int workers = std::min<int>(result.threads, std::max<int>(1, static_cast<int>(n)));
-  for (int t = 0; t < workers; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  parallelFor(n, result.threads, [&](std::size_t i) {
+    frames[i] = runScene(scenes[i], options, &stability[i]);
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (progress) progress(done, static_cast<int>(n), frames[i]);
+  });
   for (std::size_t i = 0; i < n; ++i) {
     for (auto& f : frames[i]) result.frames.push_back(std::move(f));
     for (auto& s : stability[i]) result.stability.push_back(s);

@@ -12,15 +12,12 @@
 #include <pcl/console/print.h>
 
 #include "stages.hpp"
+#include "tableclear/core/stopwatch.hpp"
 
 namespace tableclear::perception {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 /// The result of a stage that failed: its status and message, the total time.
 PerceptionResult failed(PerceptionResult result, PerceptionStatus status, std::string message,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "tableclear/core/stopwatch.hpp"
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/reactive.hpp"
 #include "tableclear/reach/reachability.hpp"
@@ -13,10 +14,6 @@ namespace tableclear::pipeline {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 std::vector<Eigen::Vector3d> centroidsOf(const std::vector<ObjectModel>& objects) {
   std::vector<Eigen::Vector3d> c;

@@ -1,7 +1,6 @@
 #include "tableclear/pipeline/experiment.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <filesystem>
@@ -10,10 +9,10 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/parallel.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
@@ -364,34 +363,26 @@ ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
   }
   result.rows.resize(work.size());
   std::vector<std::string> errors(work.size());
-  std::atomic<std::size_t> next{0};
   std::mutex report_mutex;
   const auto t0 = Clock::now();
-  auto worker = [&] {
-    for (std::size_t i = next++; i < work.size(); i = next++) {
-      const ExperimentScene& es = scenes[work[i].scene];
-      ExperimentRow& row = result.rows[i];
-      try {
-        row = runExperimentScene(es, work[i].strategy, options);
-      } catch (const std::exception& e) {
-        row.scene = es.scene.name;
-        row.strategy = strategyName(work[i].strategy);
-        row.objects = static_cast<int>(es.scene.objects.size());
-        row.stop = std::string("error: ") + e.what();
-        row.group = es.group;
-        errors[i] = es.id + " " + row.strategy + ": " + e.what();
-      }
-      if (on_run) {
-        const std::lock_guard<std::mutex> lock(report_mutex);
-        on_run(RunDone{&es, work[i].strategy, &row, errors[i]});
-      }
+  parallelFor(work.size(), options.jobs, [&](std::size_t i) {
+    const ExperimentScene& es = scenes[work[i].scene];
+    ExperimentRow& row = result.rows[i];
+    try {
+      row = runExperimentScene(es, work[i].strategy, options);
+    } catch (const std::exception& e) {
+      row.scene = es.scene.name;
+      row.strategy = strategyName(work[i].strategy);
+      row.objects = static_cast<int>(es.scene.objects.size());
+      row.stop = std::string("error: ") + e.what();
+      row.group = es.group;
+      errors[i] = es.id + " " + row.strategy + ": " + e.what();
     }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < std::min<int>(options.jobs, static_cast<int>(work.size())); ++t)
-    threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
+    if (on_run) {
+      const std::lock_guard<std::mutex> lock(report_mutex);
+      on_run(RunDone{&es, work[i].strategy, &row, errors[i]});
+    }
+  });
   result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   for (auto& e : errors) {
     if (!e.empty()) result.errors.push_back(std::move(e));

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tableclear/core/perfect_perception.hpp"
+#include "tableclear/core/stopwatch.hpp"
 #include "tableclear/perception/cloud.hpp"
 #include "tableclear/pipeline/faults.hpp"
 
@@ -14,10 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kDegPerRad = 57.295779513082321;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 /// Observe → perceive: the point-cloud pipeline on the frame, or ground truth modelled from above.
 PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,

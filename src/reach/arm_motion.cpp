@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/stopwatch.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/reach/reachability.hpp"
 
@@ -18,10 +19,6 @@ namespace tableclear::reach {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 Pose translated(const Eigen::Vector3d& xyz) {
   Pose p = Pose::Identity();

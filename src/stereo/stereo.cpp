@@ -23,6 +23,7 @@
 #include "storage_layout.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
+#include "tableclear/core/stopwatch.hpp"
 
 namespace tableclear::stereo {
 namespace {
@@ -35,10 +36,6 @@ void require(bool ok, const std::string& what, T value) {
     s << what << ", got " << value;
     throw std::invalid_argument(s.str());
   }
-}
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 /// Our Image (r, g, b or grey) as an OpenCV Mat (b, g, r or grey), copied.
