@@ -1,4 +1,5 @@
-add_library(tableclear_symbolic state.cpp pddl.cpp planner.cpp backtracking.cpp fast_downward.cpp plan_json.cpp)
+add_library(tableclear_symbolic state.cpp pddl_lexer.cpp pddl_problem_reader.cpp pddl_domain_reader.cpp
+  pddl_writer.cpp planner.cpp backtracking.cpp fast_downward.cpp plan_json.cpp)
 add_library(tableclear::symbolic ALIAS tableclear_symbolic)
 target_include_directories(tableclear_symbolic PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
