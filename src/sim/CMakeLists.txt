@@ -1,5 +1,8 @@
 add_library(tableclear_sim
   world.cpp
+  world_execution.cpp
+  world_snapshots.cpp
+  world_rendering.cpp
   model_builder.cpp
   arm.cpp
   offscreen.cpp
