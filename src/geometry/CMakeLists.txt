@@ -1,4 +1,5 @@
-add_library(tableclear_geometry gripper.cpp state_generator.cpp waypoints.cpp state_json.cpp)
+add_library(tableclear_geometry gripper.cpp state_generator.cpp state_workspace.cpp state_on.cpp
+  state_grasp.cpp state_push.cpp state_singulation.cpp waypoints.cpp state_json.cpp)
 add_library(tableclear::geometry ALIAS tableclear_geometry)
 target_include_directories(tableclear_geometry PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
