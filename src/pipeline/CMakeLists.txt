@@ -1,4 +1,4 @@
-add_library(tableclear_pipeline loop.cpp decision.cpp faults.cpp push_prediction.cpp experiment.cpp reactive.cpp trace.cpp kinematic_environment.cpp sim_environment.cpp
+add_library(tableclear_pipeline loop.cpp decision.cpp faults.cpp push_prediction.cpp rollout_scene.cpp lookahead.cpp experiment.cpp reactive.cpp trace.cpp kinematic_environment.cpp sim_environment.cpp
   stereo_sim_environment.cpp)
 add_library(tableclear::pipeline ALIAS tableclear_pipeline)
 target_include_directories(tableclear_pipeline PUBLIC

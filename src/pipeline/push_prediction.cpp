@@ -1,18 +1,16 @@
+// The push predictor (push_prediction.hpp): K rollout worlds per set of objects a push may
+// touch, the push rolled out in each of them, and the prediction read from their outcomes.
 #include "tableclear/pipeline/push_prediction.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "tableclear/core/footprint.hpp"
-#include "tableclear/core/mesh.hpp"
+#include "tableclear/core/parallel.hpp"
 #include "tableclear/core/splitmix.hpp"
 #include "tableclear/sim/world.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
@@ -20,294 +18,12 @@
 namespace tableclear::pipeline {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 
 std::uint32_t sampleSeed(std::uint32_t iteration_seed, int sample) {
   SplitMix64 r((static_cast<std::uint64_t>(iteration_seed) << 20) ^
                static_cast<std::uint64_t>(sample + 1) * 0x51ED27ull);
   return static_cast<std::uint32_t>(r.next());
-}
-
-/// Drops the vertex whose triangle with its neighbours is smallest until `max_vertices` are
-/// left: the convex polygon loses the least area.
-std::vector<Eigen::Vector2d> simplifyPolygon(std::vector<Eigen::Vector2d> p, int max_vertices) {
-  while (static_cast<int>(p.size()) > std::max(3, max_vertices)) {
-    std::size_t best = 0;
-    double best_area = kInf;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Eigen::Vector2d& a = p[(i + p.size() - 1) % p.size()];
-      const Eigen::Vector2d& c = p[(i + 1) % p.size()];
-      const Eigen::Vector2d u = p[i] - a, v = c - a;
-      const double area = std::abs(u.x() * v.y() - u.y() * v.x());
-      if (area < best_area) {
-        best_area = area;
-        best = i;
-      }
-    }
-    p.erase(p.begin() + static_cast<std::ptrdiff_t>(best));
-  }
-  return p;
-}
-
-double topHeight(const ObjectModel& m, const TablePlane& table) {
-  double top = 0.0;
-  for (const auto& v : m.hull.vertices) top = std::max(top, table.signedDistance(v));
-  return top;
-}
-
-Table rolloutTable(const TablePlane& table) {
-  Table t;
-  if (table.outline.empty()) {
-    t.center = Eigen::Vector2d(0.6, 0.0);
-    t.size = Eigen::Vector2d(3.0, 3.0);
-    return t;
-  }
-  Eigen::Vector2d lo(kInf, kInf), hi(-kInf, -kInf);
-  for (const auto& p : table.outline) {
-    lo = lo.cwiseMin(p.head<2>());
-    hi = hi.cwiseMax(p.head<2>());
-  }
-  t.center = 0.5 * (lo + hi);
-  t.size = hi - lo;
-  return t;
-}
-
-/// One perceived object as the rollout world's solid (object frame: origin at its footprint's
-/// centre on its base, z up): a box where the footprint fills its bounding rectangle, a
-/// cylinder where it is round, else the footprint's prism (a convex mesh: slower to simulate).
-struct Solid {
-  ShapeType shape = ShapeType::kMesh;
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box
-  double radius = 0.0;                             ///< cylinder
-  double height = 0.0;
-  double yaw = 0.0;                    ///< box: of its x axis
-  std::vector<Eigen::Vector3d> local;  ///< footprint ring at the base, then at the top
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  double volume = 0.0;
-};
-
-std::vector<Eigen::Vector2d> footprintRing(const ObjectModel& m) {
-  std::vector<Eigen::Vector2d> ring;
-  for (const auto& p : m.footprint) ring.push_back(p.head<2>());
-  if (ring.size() >= 3) return ring;
-  const Eigen::Vector3d c = m.box.pose.translation();  // a degenerate footprint: the box's
-  const Eigen::Vector3d a = 0.5 * m.box.size.x() * m.axis1, b = 0.5 * m.box.size.y() * m.axis2;
-  return {(c - a - b).head<2>(), (c + a - b).head<2>(), (c + a + b).head<2>(),
-          (c - a + b).head<2>()};
-}
-
-void ringsOf(Solid& s, const std::vector<Eigen::Vector2d>& ring) {
-  for (double z : {0.0, s.height}) {
-    for (const auto& p : ring) s.local.emplace_back(p.x(), p.y(), z);
-  }
-}
-
-Solid solidOf(const ObjectModel& m, const TablePlane& table, double base_z,
-              const PredictionOptions& o) {
-  const std::vector<Eigen::Vector2d> ring = footprintRing(m);
-  const double area = std::abs(signedArea(ring));
-  const double w = m.box.size.x(), l = m.box.size.y();
-  const double fill = w * l > 0 ? area / (w * l) : 0.0;
-  const double inflate = o.footprint_inflation_m;
-  Solid s;
-  s.height = std::max(0.005, topHeight(m, table) - base_z);
-  if (fill >= 0.88) {  // a box: the bounding rectangle, grown by the inflation
-    s.shape = ShapeType::kBox;
-    s.size = Eigen::Vector3d(w + 2 * inflate, l + 2 * inflate, s.height);
-    s.yaw = std::atan2(m.axis1.y(), m.axis1.x());
-    s.origin = Eigen::Vector3d(m.box.pose.translation().x(), m.box.pose.translation().y(), base_z);
-    const Eigen::Rotation2Dd r(s.yaw);
-    std::vector<Eigen::Vector2d> corners;
-    for (const auto& c : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
-                          Eigen::Vector2d(-1, 1)}) {
-      corners.push_back(r * Eigen::Vector2d(0.5 * c.x() * s.size.x(), 0.5 * c.y() * s.size.y()));
-    }
-    ringsOf(s, corners);
-    s.volume = s.size.prod();
-    return s;
-  }
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (const auto& p : ring) c += p;
-  c /= static_cast<double>(ring.size());
-  s.origin = Eigen::Vector3d(c.x(), c.y(), base_z);
-  const double aspect = std::min(w, l) / std::max({w, l, 1e-9});
-  if (fill >= 0.7 && aspect >= 0.85) {  // round: a cylinder of the footprint's area
-    s.shape = ShapeType::kCylinder;
-    s.radius = std::sqrt(area / kPi) + inflate;
-    std::vector<Eigen::Vector2d> circle;
-    for (int k = 0; k < 16; ++k) {
-      const double a = 2.0 * kPi * k / 16.0;
-      circle.emplace_back(s.radius * std::cos(a), s.radius * std::sin(a));
-    }
-    ringsOf(s, circle);
-    s.volume = kPi * s.radius * s.radius * s.height;
-    return s;
-  }
-  std::vector<Eigen::Vector2d> local = simplifyPolygon(ring, o.max_footprint_vertices);
-  for (auto& p : local) {
-    p -= c;
-    if (p.norm() > 1e-9) p += inflate * p.normalized();
-  }
-  ringsOf(s, local);
-  s.volume = std::abs(signedArea(local)) * s.height;
-  return s;
-}
-
-}  // namespace
-
-void PredictionOptions::validate() const {
-  auto require = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("PredictionOptions::") + what);
-  };
-  require(rollouts >= 1, "rollouts must be >= 1");
-  require(threads >= 0, "threads must be >= 0");
-  require(max_pushes >= 0, "max_pushes must be >= 0");
-  require(friction > 0 && std::isfinite(friction), "friction must be > 0");
-  require(friction_spread >= 0 && friction_spread < 1, "friction_spread must be in [0, 1)");
-  require(density_kg_m3 > 0 && std::isfinite(density_kg_m3), "density_kg_m3 must be > 0");
-  require(mass_min_kg > 0 && mass_max_kg >= mass_min_kg, "mass_min_kg/mass_max_kg: 0 < min <= max");
-  require(mass_spread >= 0 && mass_spread < 1, "mass_spread must be in [0, 1)");
-  require(position_sigma_m >= 0 && yaw_sigma_deg >= 0, "position_sigma_m, yaw_sigma_deg >= 0");
-  require(footprint_inflation_m >= 0 && footprint_inflation_m < 0.02,
-          "footprint_inflation_m must be in [0, 0.02)");
-  require(involved_margin_m >= 0, "involved_margin_m must be >= 0");
-  require(max_footprint_vertices >= 3, "max_footprint_vertices must be >= 3");
-  require(risk_threshold >= 0 && risk_threshold <= 1, "risk_threshold must be in [0, 1]");
-  require(moved_threshold_m > 0, "moved_threshold_m must be > 0");
-  require(unclearable_cost >= 0 && lost_cost >= 0 && out_of_workspace_cost >= 0,
-          "unclearable_cost, lost_cost, out_of_workspace_cost must be >= 0");
-  require(timestep_s > 0 && timestep_s <= 0.01 && push_speed_mps > 0 && accel_mps2 > 0,
-          "timestep_s must be in (0, 0.01], push_speed_mps and accel_mps2 > 0");
-  require(settle_steps >= 0 && dwell_s >= 0 && settle_after_s >= 0,
-          "settle_steps, dwell_s, settle_after_s must be >= 0");
-}
-
-Scene rolloutScene(const std::vector<ObjectModel>& objects, const TablePlane& table,
-                   const std::vector<int>& on, const PredictionOptions& options,
-                   std::uint32_t sample_seed, int sample,
-                   std::vector<std::vector<Eigen::Vector3d>>* prisms) {
-  Scene scene;
-  scene.name = "rollout";
-  scene.table = rolloutTable(table);
-  SplitMix64 rng(sample_seed);
-  if (prisms) prisms->clear();
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    const int below = i < on.size() ? on[i] : -1;
-    const double base_z =
-        below >= 0 ? topHeight(objects[static_cast<std::size_t>(below)], table) : 0.0;
-    const Solid solid = solidOf(objects[i], table, base_z, options);
-    SceneObject o;
-    o.name = objects[i].name;
-    o.shape = solid.shape;
-    o.size = solid.size;
-    o.radius = solid.radius;
-    o.length = solid.height;
-    if (solid.shape == ShapeType::kMesh) o.mesh = convexHull(solid.local);
-    o.mass =
-        std::clamp(solid.volume * options.density_kg_m3, options.mass_min_kg, options.mass_max_kg);
-    double yaw = solid.yaw;
-    Eigen::Vector3d origin = solid.origin;
-    if (sample > 0) {
-      o.mass *= rng.uniform(1.0 - options.mass_spread, 1.0 + options.mass_spread);
-      origin.x() += options.position_sigma_m * rng.normal();
-      origin.y() += options.position_sigma_m * rng.normal();
-      yaw += options.yaw_sigma_deg * kPi / 180.0 * rng.normal();
-    }
-    // Stacked solids start 1 mm above their support: touching faces would start in contact.
-    if (below >= 0) origin.z() += 0.001;
-    // The solid's frame: its base centre, turned by `yaw` (its ring is already turned by the
-    // nominal yaw); a box and a cylinder are placed by their centre.
-    Pose base = Pose::Identity();
-    base.translation() = origin;
-    base.linear() = Eigen::AngleAxisd(yaw - solid.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    o.pose = base;
-    if (solid.shape != ShapeType::kMesh) {
-      o.pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      o.pose.translation().z() += 0.5 * solid.height;
-    }
-    if (prisms) {
-      std::vector<Eigen::Vector3d> world;
-      for (const auto& v : solid.local) world.push_back(base * v);
-      prisms->push_back(std::move(world));
-    }
-    scene.objects.push_back(std::move(o));
-  }
-  return scene;
-}
-
-double costToGo(const symbolic::State& state, const PredictionOptions& options) {
-  symbolic::State s = state;
-  const std::vector<symbolic::ObjectId> goal = s.goalObjects();
-  const std::vector<symbolic::ObjectId> removable = symbolic::removableObjects(s);
-  for (auto& o : s.objects) o.in_goal = false;
-  for (symbolic::ObjectId o : removable) s.objects[static_cast<std::size_t>(o)].in_goal = true;
-  const double lost =
-      options.unclearable_cost * static_cast<double>(goal.size() - removable.size());
-  symbolic::PlannerOptions planner;
-  planner.deadline = std::chrono::milliseconds(200);
-  const symbolic::PlanResult r = symbolic::plan(s, planner);
-  if (r.status != symbolic::PlanStatus::kSolved)
-    return lost + options.unclearable_cost * static_cast<double>(removable.size());
-  return lost + r.cost;
-}
-
-// ---------------------------------------------------------------------------------------------
-// The predictor: K worlds, built on first use, each with its start saved.
-
-struct PushPredictor::Worlds {
-  std::vector<std::size_t> members;  ///< the view's objects simulated (indices, ascending)
-  std::vector<std::unique_ptr<sim::World>> world;  ///< one per sample
-  std::vector<sim::WorldState> start;
-  std::vector<std::vector<sim::ObjectPose>> start_poses;
-  std::vector<std::vector<std::vector<Eigen::Vector3d>>> prisms;  ///< per sample, object frames
-  std::string error;
-};
-
-PushPredictor::PushPredictor(const std::vector<ObjectModel>& objects, const TablePlane& table,
-                             const geometry::StateResult& state,
-                             const geometry::StateOptions& state_options,
-                             const geometry::WaypointOptions& waypoints,
-                             const PredictionOptions& options, std::uint32_t iteration_seed,
-                             const symbolic::State* goal)
-    : objects_(objects),
-      table_(table),
-      state_(state),
-      state_options_(state_options),
-      waypoints_(waypoints),
-      options_(options),
-      seed_(iteration_seed),
-      goal_(goal) {}
-
-PushPredictor::~PushPredictor() = default;
-
-namespace {
-
-int threadsFor(const PredictionOptions& o) {
-  const int hw = std::max(1u, std::thread::hardware_concurrency());
-  return std::max(1, std::min(o.threads > 0 ? o.threads : hw, o.rollouts));
-}
-
-/// Runs job(k) for k in [0, n) on `threads` threads; the first exception is rethrown.
-template <typename Job>
-void parallelFor(int n, int threads, const Job& job) {
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  auto worker = [&](int t) {
-    for (int k = t; k < n; k += threads) {
-      try {
-        job(k);
-      } catch (...) {
-        errors[static_cast<std::size_t>(k)] = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
-  worker(0);
-  for (auto& th : pool) th.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
 }
 
 std::vector<int> supportsOf(const symbolic::State& s) {
@@ -385,6 +101,62 @@ bool outsideWorkspace(const Eigen::Vector3d& p, const geometry::StateOptions& s)
 
 }  // namespace
 
+void PredictionOptions::validate() const {
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("PredictionOptions::") + what);
+  };
+  require(rollouts >= 1, "rollouts must be >= 1");
+  require(threads >= 0, "threads must be >= 0");
+  require(max_pushes >= 0, "max_pushes must be >= 0");
+  require(friction > 0 && std::isfinite(friction), "friction must be > 0");
+  require(friction_spread >= 0 && friction_spread < 1, "friction_spread must be in [0, 1)");
+  require(density_kg_m3 > 0 && std::isfinite(density_kg_m3), "density_kg_m3 must be > 0");
+  require(mass_min_kg > 0 && mass_max_kg >= mass_min_kg, "mass_min_kg/mass_max_kg: 0 < min <= max");
+  require(mass_spread >= 0 && mass_spread < 1, "mass_spread must be in [0, 1)");
+  require(position_sigma_m >= 0 && yaw_sigma_deg >= 0, "position_sigma_m, yaw_sigma_deg >= 0");
+  require(footprint_inflation_m >= 0 && footprint_inflation_m < 0.02,
+          "footprint_inflation_m must be in [0, 0.02)");
+  require(involved_margin_m >= 0, "involved_margin_m must be >= 0");
+  require(max_footprint_vertices >= 3, "max_footprint_vertices must be >= 3");
+  require(risk_threshold >= 0 && risk_threshold <= 1, "risk_threshold must be in [0, 1]");
+  require(moved_threshold_m > 0, "moved_threshold_m must be > 0");
+  require(unclearable_cost >= 0 && lost_cost >= 0 && out_of_workspace_cost >= 0,
+          "unclearable_cost, lost_cost, out_of_workspace_cost must be >= 0");
+  require(timestep_s > 0 && timestep_s <= 0.01 && push_speed_mps > 0 && accel_mps2 > 0,
+          "timestep_s must be in (0, 0.01], push_speed_mps and accel_mps2 > 0");
+  require(settle_steps >= 0 && dwell_s >= 0 && settle_after_s >= 0,
+          "settle_steps, dwell_s, settle_after_s must be >= 0");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The predictor: K worlds, built on first use, each with its start saved.
+
+struct PushPredictor::Worlds {
+  std::vector<std::size_t> members;  ///< the view's objects simulated (indices, ascending)
+  std::vector<std::unique_ptr<sim::World>> world;  ///< one per sample
+  std::vector<sim::WorldState> start;
+  std::vector<std::vector<sim::ObjectPose>> start_poses;
+  std::vector<std::vector<std::vector<Eigen::Vector3d>>> prisms;  ///< per sample, object frames
+  std::string error;
+};
+
+PushPredictor::PushPredictor(const std::vector<ObjectModel>& objects, const TablePlane& table,
+                             const geometry::StateResult& state,
+                             const geometry::StateOptions& state_options,
+                             const geometry::WaypointOptions& waypoints,
+                             const PredictionOptions& options, std::uint32_t iteration_seed,
+                             const symbolic::State* goal)
+    : objects_(objects),
+      table_(table),
+      state_(state),
+      state_options_(state_options),
+      waypoints_(waypoints),
+      options_(options),
+      seed_(iteration_seed),
+      goal_(goal) {}
+
+PushPredictor::~PushPredictor() = default;
+
 PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& members) {
   for (const auto& w : worlds_)
     if (w->members == members) return *w;
@@ -406,8 +178,8 @@ PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& 
     on.push_back(below >= 0 && it != members.end() ? static_cast<int>(it - members.begin()) : -1);
   }
   try {
-    parallelFor(options_.rollouts, threadsFor(options_), [&](int k) {
-      const auto kk = static_cast<std::size_t>(k);
+    parallelFor(K, options_.threads, [&](std::size_t kk) {
+      const int k = static_cast<int>(kk);
       const std::uint32_t s = sampleSeed(seed_, k);
       SplitMix64 rng(s ^ 0xA5A5A5A5u);
       std::vector<std::vector<Eigen::Vector3d>> prisms;
@@ -541,8 +313,7 @@ PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::Direc
   const std::vector<geometry::Waypoint> waypoints = rolloutWaypoints(push, table_, waypoints_);
   std::vector<sim::ActionOutcome> outcomes(static_cast<std::size_t>(K));
   try {
-    parallelFor(K, threadsFor(options_), [&](int k) {
-      const auto kk = static_cast<std::size_t>(k);
+    parallelFor(static_cast<std::size_t>(K), options_.threads, [&](std::size_t kk) {
       w.world[kk]->restoreState(w.start[kk]);
       outcomes[kk] = w.world[kk]->rolloutPush(waypoints);
     });
@@ -570,133 +341,6 @@ PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::Direc
   }
   pred.expected_cost_to_go = tally.cost / k;
   return pred;
-}
-
-// ---------------------------------------------------------------------------------------------
-// The lookahead.
-
-namespace {
-
-/// Every applicable first action of `s` with its symbolic value, best first (grasps before
-/// pushes on a tie: they need no prediction).
-std::vector<LookaheadCandidate> candidatesOf(const symbolic::State& s,
-                                             const PredictionOptions& options) {
-  std::vector<symbolic::Action> actions;
-  for (int o = 0; o < s.numObjects(); ++o) {
-    actions.push_back(symbolic::Action::grasp(o));
-    actions.push_back(symbolic::Action::singulate(o));
-    for (int d = 0; d < symbolic::kNumDirections; ++d)
-      actions.push_back(symbolic::Action::push(o, d));
-  }
-  std::vector<LookaheadCandidate> out;
-  for (const symbolic::Action& a : actions) {
-    symbolic::State after = s;
-    if (!symbolic::applyAction(after, a)) continue;
-    LookaheadCandidate c;
-    c.action = a;
-    c.text = symbolic::toString(a, s);
-    c.symbolic_value = symbolic::actionCost(a, s) + costToGo(after, options);
-    c.value = c.symbolic_value;
-    out.push_back(std::move(c));
-  }
-  auto rank = [](const LookaheadCandidate& c) {
-    return c.action.kind == symbolic::Action::Kind::kPush ? 1 : 0;
-  };
-  std::stable_sort(out.begin(), out.end(), [&](const auto& a, const auto& b) {
-    if (a.value != b.value) return a.value < b.value;
-    return rank(a) < rank(b);
-  });
-  return out;
-}
-
-/// The index of the best candidate still open (not risky, not unreachable), preferring the
-/// plan's first action on a tie; −1 when none is left.
-int bestOpen(const std::vector<LookaheadCandidate>& c, const symbolic::Action& planned) {
-  int best = -1;
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    if (c[i].risky || c[i].unreachable) continue;
-    if (best < 0) {
-      best = static_cast<int>(i);
-      continue;
-    }
-    const LookaheadCandidate& b = c[static_cast<std::size_t>(best)];
-    const bool better =
-        c[i].value < b.value - 1e-9 ||
-        (std::abs(c[i].value - b.value) <= 1e-9 && c[i].action == planned && b.action != planned);
-    if (better) best = static_cast<int>(i);
-  }
-  return best;
-}
-
-/// When every candidate is risky or unreachable: the plan's first action (checked reachable),
-/// whatever its risk — stopping with objects on the table is no better.
-int fallback(Lookahead& look, const symbolic::Action& planned) {
-  int chosen = -1;
-  for (std::size_t i = 0; i < look.candidates.size(); ++i)
-    if (look.candidates[i].action == planned) chosen = static_cast<int>(i);
-  if (look.message.empty()) {
-    look.message = chosen >= 0 && look.candidates[static_cast<std::size_t>(chosen)].risky
-                       ? "every candidate risky or unreachable: the plan's first action taken"
-                       : "nothing beat the plan's first action";
-  }
-  return chosen;
-}
-
-}  // namespace
-
-Lookahead lookahead(const std::vector<ObjectModel>& objects, const TablePlane& table,
-                    const geometry::StateResult& state, const symbolic::State& symbolic,
-                    const geometry::StateOptions& state_options,
-                    const geometry::WaypointOptions& waypoints,
-                    const symbolic::Action& planned_first, const PredictionOptions& options,
-                    std::uint32_t iteration_seed, const ReachCheck& reachable) {
-  const auto t0 = Clock::now();
-  Lookahead look;
-  look.used = true;
-  look.candidates = candidatesOf(symbolic, options);
-  PushPredictor predictor(objects, table, state, state_options, waypoints, options, iteration_seed,
-                          &symbolic);
-  int reach_checks = 0;
-  for (;;) {
-    const int b = bestOpen(look.candidates, planned_first);
-    if (b < 0) break;
-    LookaheadCandidate& c = look.candidates[static_cast<std::size_t>(b)];
-    const bool push = c.action.kind == symbolic::Action::Kind::kPush;
-    if (push && !c.predicted && static_cast<int>(look.predictions.size()) < options.max_pushes) {
-      PushPrediction p = predictor.predict(c.action.object, c.action.dir);
-      c.predicted = true;
-      if (!p.error.empty()) {
-        look.message = p.error;
-        look.predictions.push_back(std::move(p));
-        break;  // no physics: the symbolic plan's first action
-      }
-      c.prediction = static_cast<int>(look.predictions.size());
-      c.value = symbolic::actionCost(c.action, symbolic) + p.expected_cost_to_go;
-      c.risky = p.risky(options);
-      look.predictions.push_back(std::move(p));
-      continue;
-    }
-    if (push && !c.predicted) {
-      // Out of rollouts: an unpredicted push is not taken over what was predicted.
-      c.unreachable = true;
-      continue;
-    }
-    if (c.action != planned_first && reachable) {
-      if (++reach_checks > 6) break;
-      if (!reachable(c.action)) {
-        c.unreachable = true;
-        continue;
-      }
-    }
-    look.chosen = b;
-    break;
-  }
-  if (look.chosen < 0) look.chosen = fallback(look, planned_first);
-  look.changed = look.chosen >= 0 &&
-                 look.candidates[static_cast<std::size_t>(look.chosen)].action != planned_first;
-  look.rollouts = predictor.rollouts();
-  look.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  return look;
 }
 
 }  // namespace tableclear::pipeline
