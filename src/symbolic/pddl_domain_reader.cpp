@@ -23,7 +23,7 @@ using detail::toLower;
 
 // Reads a domain file only for what tableclear takes from it: which grounded actions exist and
 // what they cost. Preconditions and effects are checked for syntax only; their meaning is
-// DESIGN.md's, whatever the file says.
+// docs/design.md's, whatever the file says.
 class DomainReader : private SexpReader {
  public:
   DomainReader(const std::string& text, const std::string& source)

@@ -20,7 +20,7 @@ using detail::toLower;
 // deleting a fact that is false is a no-op in PDDL, so the thesis's `when` wrappers are not needed
 // and the translator has fewer conditional effects to compile away.
 constexpr const char* kDomainText =
-    R"(; Table-clearing domain (thesis §3.4, DESIGN.md "Actions"), written by tableclear.
+    R"(; Table-clearing domain (thesis §3.4, docs/design.md "Actions"), written by tableclear.
 (define (domain table-clearing)
   (:requirements :adl :action-costs)
   (:types obj direction)

@@ -1,6 +1,6 @@
 #pragma once
 /// \file state_generator.hpp
-/// State generation (thesis §4.4, DESIGN.md "Fixed definitions"): from object models and the
+/// State generation (thesis §4.4, docs/design.md "Fixed definitions"): from object models and the
 /// table, the symbolic facts on / block_grasp / block_push, grasp and push poses, push lengths
 /// and push costs. Collision and distance queries use FCL on the objects' convex hulls and the
 /// gripper boxes, each culled first by axis-aligned bounds.
@@ -79,11 +79,11 @@ struct StateOptions {
   double grasp_depth_m = 0.0225;  ///< closing point below the top centroid (half finger height)
   /// An object is grasped higher where needed, so that the fingertips stay this far above the
   /// top of its support (else the fingers pinch both) or the table (else they are aimed into it:
-  /// a departure from DESIGN.md's fixed 2.25 cm below the top, for objects under 4.5 cm tall).
+  /// a departure from docs/design.md's fixed 2.25 cm below the top, for objects under 4.5 cm tall).
   double support_clearance_m = 0.005;
   double grasp_clearance_m = 0.02;  ///< block_grasp when the open gripper is closer than this
   /// An object is taken to fit the gripper down to closing_m − width_tolerance_m wide. 0 here
-  /// (DESIGN.md); the loop allows for perception measuring objects a few mm narrower than they
+  /// (docs/design.md); the loop allows for perception measuring objects a few mm narrower than they
   /// are (pipeline/loop.hpp).
   double width_tolerance_m = 0.0;
   double push_step_m = 0.03;       ///< ρ: translation step when simulating a push
@@ -104,7 +104,7 @@ struct StateOptions {
   double on_lean_gap_m = 0.02;
   double on_lean_min_tilt_deg = 15.0;
   double table_margin_m = 0.0;  ///< a pushed object must stay this far inside the table
-  /// The arm's workspace for pushes (DESIGN.md: "a push that would leave the table or the
+  /// The arm's workspace for pushes (docs/design.md: "a push that would leave the table or the
   /// workspace is infeasible"): no footprint point of a pushed object may end farther than
   /// workspace_radius_m from workspace_center, measured in the table plane. Default: unbounded.
   /// The loop sets it from the arm (pipeline/loop.hpp), because an object pushed to the edge of
@@ -123,22 +123,22 @@ struct StateOptions {
   /// An object already partly outside (shoved there) may be pushed so that no more of its
   /// vertices are outside than now.
   std::function<bool(const Eigen::Vector3d&)> in_view;
-  /// An object in the path of a pushed object blocks the push (DESIGN.md block_push). false:
+  /// An object in the path of a pushed object blocks the push (docs/design.md block_push). false:
   /// only the gripper at the pushing pose can block a push; the pushed object may then shove
   /// others along (the loop's last relaxation rung, for deadlocked clutter).
   bool path_blocks_push = true;
-  /// Also the closed gripper swept along its travel blocks a push. The thesis (and DESIGN.md)
+  /// Also the closed gripper swept along its travel blocks a push. The thesis (and docs/design.md)
   /// check the gripper at the pushing pose only, to stay permissive; in simulation the gripper's
-  /// path then often shoves neighbours along. Off by default (DESIGN.md); the loop turns it on
+  /// path then often shoves neighbours along. Off by default (docs/design.md); the loop turns it on
   /// for its strictest rungs.
   bool gripper_path_blocks_push = false;
   /// An object that fits the gripper along its principal axis too (a standing cylinder, a short
   /// box) may also be grasped turned a quarter, fingers closing along axis1; that grasp is used
-  /// when fewer neighbours block it (block_grasp) than the grasp across axis2 DESIGN.md fixes.
+  /// when fewer neighbours block it (block_grasp) than the grasp across axis2 docs/design.md fixes.
   /// Two touching objects, each blocking the other's grasp across, are often free the other way.
-  /// Off by default (DESIGN.md); the loop turns it on.
+  /// Off by default (docs/design.md); the loop turns it on.
   bool turned_grasps = false;
-  /// Ambiguous segments and their singulation push (see above). Off by default: DESIGN.md's
+  /// Ambiguous segments and their singulation push (see above). Off by default: docs/design.md's
   /// state has neither; the loop turns it on (LoopOptions::max_singulations).
   bool singulation = false;
   /// A segment is ambiguous when both its box extents exceed the gripper opening by more.
@@ -233,7 +233,7 @@ bool widerThanTheGripper(const ObjectModel& model, const StateOptions& options);
 /// dir4 = −axis2.
 Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d);
 
-/// The grasp of a model (DESIGN.md): approach down the table normal, closing across axis1,
+/// The grasp of a model (docs/design.md): approach down the table normal, closing across axis1,
 /// closing point grasp_depth_m below the top centroid.
 GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const StateOptions& options);
 

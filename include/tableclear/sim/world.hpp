@@ -1,6 +1,6 @@
 #pragma once
 /// \file world.hpp
-/// The MuJoCo stand-in for the robot, the table and the depth sensor (DESIGN.md module `sim`).
+/// The MuJoCo stand-in for the robot, the table and the depth sensor (docs/design.md module `sim`).
 ///
 /// A World is built from a Scene: the table (a static box, its top at z = 0), every object as a
 /// free body with its shape, pose, colour and mass, the bin (Scene::bin) beside the table, and a
@@ -369,7 +369,7 @@ class World {
   /// \throws std::invalid_argument for a state saved from a world of another model.
   void restoreState(const WorldState& state);
 
-  /// Executes a grasp (DESIGN.md): home → post-grasp pose, open, approach, grasp, close (force
+  /// Executes a grasp (docs/design.md): home → post-grasp pose, open, approach, grasp, close (force
   /// SimOptions::grip_force_n), post-grasp, over the bin (Scene::bin, SimOptions::
   /// drop_clearance_m), open, home; then reports whether the target object is in the bin.
   /// \param[in] waypoints exactly the 3 grasp waypoints of geometry::graspWaypoints: approach,
