@@ -41,8 +41,7 @@ void run(benchmark::State& state, const perception::PerceptionInput& input) {
 }
 
 void BM_PerceiveVirtualCamera(benchmark::State& state) {
-  const Scene scene =
-      readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
+  const Scene scene = readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
   const DepthFrame frame = renderDepth(scene);
   const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
   perception::PerceptionInput input;
@@ -92,8 +91,7 @@ void BM_PerceiveRealMug(benchmark::State& state) {
 BENCHMARK(BM_PerceiveRealMug)->Unit(benchmark::kMillisecond);
 
 void BM_RenderDepth(benchmark::State& state) {
-  const Scene scene =
-      readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
+  const Scene scene = readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
   for (auto _ : state) benchmark::DoNotOptimize(renderDepth(scene).depth_m.data());
 }
 BENCHMARK(BM_RenderDepth)->Unit(benchmark::kMillisecond);

@@ -14,8 +14,7 @@ using tableclear::Pose;
 using tableclear::Scene;
 using tableclear::geometry::Waypoint;
 
-const std::string kScene =
-    std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/comparison1.json";
+const std::string kScene = std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/comparison1.json";
 
 Pose downPose(const Eigen::Vector3d& closing_point) {
   Pose p = Pose::Identity();

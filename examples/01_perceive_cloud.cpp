@@ -17,9 +17,9 @@
 
 int main(int argc, char** argv) {
   namespace perception = tableclear::perception;
-  const std::string path = argc > 1 ? argv[1]
-                                    : std::string(TABLECLEAR_DATA_DIR) +
-                                          "/captures/table_scene_mug_stereo_textured.pcd";
+  const std::string path =
+      argc > 1 ? argv[1]
+               : std::string(TABLECLEAR_DATA_DIR) + "/captures/table_scene_mug_stereo_textured.pcd";
   try {
     // 1. Read the cloud (PCD or PLY; organised clouds keep their image layout, NaN = no depth).
     const perception::Cloud cloud = perception::readCloud(path);

@@ -10,8 +10,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include "tableclear/core/io.hpp"
 #include "core/json_reader.hpp"
+#include "tableclear/core/io.hpp"
 
 namespace tableclear::calibration {
 namespace {

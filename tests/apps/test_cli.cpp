@@ -187,8 +187,8 @@ TEST_F(Cli, PlanWithoutCostsWarnsAndUsesOne) {
 }
 
 TEST_F(Cli, StateThenPlanFromPddlAndFromJsonAgree) {
-  ASSERT_EQ(runCli("state -q " + kData + "/scenes/thesis/simple3_1.json --json " +
-                   path("s.json") + " --pddl-dir " + path("pddl"))
+  ASSERT_EQ(runCli("state -q " + kData + "/scenes/thesis/simple3_1.json --json " + path("s.json") +
+                   " --pddl-dir " + path("pddl"))
                 .code,
             0);
   const CliRun a = runCli("plan -q " + path("pddl/problem.pddl") + " --domain " +

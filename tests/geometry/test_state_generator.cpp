@@ -368,8 +368,7 @@ TEST(StateGenerator, ThesisScenesGiveFacts) {
 }
 
 TEST(StateGenerator, CylinderOnTheBigBoxInSimple5IsOnIt) {
-  const Scene scene =
-      readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
+  const Scene scene = readScene(std::string(TABLECLEAR_DATA_DIR) + "/scenes/thesis/simple5_1.json");
   const auto g = generate(scene);
   EXPECT_EQ(g.on(), (Facts2{{"wood_cylinder_5x2cm", "wood_cube_10cm"}}));
 }

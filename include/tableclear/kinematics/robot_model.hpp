@@ -3,10 +3,10 @@
 /// An immutable serial arm: the revolute chain between two links of a URDF, where it is mounted
 /// in the scene, and the tool centre point (TCP) it carries.
 ///
-/// Frames. The *scene frame* is docs/design.md's (table top z = 0, z up, x away from the robot). The
-/// *mount* is the pose of the URDF base link in the scene frame. The *tip* is the URDF tip link;
-/// the *tool* is the pose of the TCP in the tip link's frame. Forward kinematics gives the TCP
-/// in the scene frame:
+/// Frames. The *scene frame* is docs/design.md's (table top z = 0, z up, x away from the robot).
+/// The *mount* is the pose of the URDF base link in the scene frame. The *tip* is the URDF tip
+/// link; the *tool* is the pose of the TCP in the tip link's frame. Forward kinematics gives the
+/// TCP in the scene frame:
 ///
 ///     T_scene_tcp(q) = mount · J_1(q_1) · … · J_n(q_n) · tip_offset · tool,
 ///     J_i(q_i)      = origin_i · Rot(axis_i, q_i)       (URDF joint convention)

@@ -59,8 +59,8 @@ std::vector<Action> parseSasPlan(const std::string& text, const State& state,
 /// \throws InputError kFileNotFound when the executable is missing, not an executable file, or
 ///   cannot be executed; kOutputError when the work folder or its files cannot be written;
 ///   kInternal (ExitCode::kInternal) for any other exit code, a death by signal, exit 0 without
-///   a sas_plan, and a plan that cannot be read, is invalid under docs/design.md's semantics or whose
-///   cost disagrees (Fast Downward disagreeing with our own PDDL is a bug on one side). The
+///   a sas_plan, and a plan that cannot be read, is invalid under docs/design.md's semantics or
+///   whose cost disagrees (Fast Downward disagreeing with our own PDDL is a bug on one side). The
 ///   message carries the planner's last 10 output lines, and the log's path when work_dir is
 ///   set (a temporary folder is removed with its log).
 PlanResult planWithFastDownward(const State& state, const FastDownwardOptions& options);
