@@ -102,6 +102,12 @@ tableclear_test(test_stereo
   LIBS tableclear_pipeline tableclear_stereo tableclear_perception tableclear_sim tableclear_core
     nlohmann_json::nlohmann_json)
 add_dependencies(test_stereo tableclear)
+# `stereo compare` scores as perception-bench does (scorePerception on the same frame).
+tableclear_test(test_stereo_compare
+  SOURCES stereo/test_stereo_compare.cpp
+  LIBS tableclear_pipeline tableclear_perception_evaluation tableclear_perception tableclear_sim
+    tableclear_core)
+add_dependencies(test_stereo_compare tableclear)
 tableclear_test(test_calibration
   SOURCES calibration/test_hand_eye.cpp calibration/test_calibrate_cli.cpp
           calibration/test_tool_poses.cpp

@@ -4,7 +4,8 @@
 //   render-calibration  the simulated rig's chessboard views (PNG pairs + the two lists)
 //   render              the simulated rig's view of a scene (a PNG pair, textured)
 //   compare             Kinect-like camera vs stereo rig on scenes: coverage, depth error,
-//                       time per frame, segmentation quality (the table of docs/stereo.md)
+//                       time per frame, segmentation quality scored as `perception-bench`
+//                       scores it (perception::scorePerception; the table of docs/stereo.md)
 
 #include <algorithm>
 #include <chrono>
@@ -23,12 +24,12 @@
 #include "run_environment.hpp"
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/error.hpp"
-#include "tableclear/core/footprint.hpp"
 #include "tableclear/core/io.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/core/stopwatch.hpp"
 #include "tableclear/perception/cloud.hpp"
+#include "tableclear/perception/evaluation.hpp"
 #include "tableclear/perception/perceive.hpp"
 #include "tableclear/pipeline/stereo_sim_environment.hpp"
 #include "tableclear/sim/world.hpp"
@@ -248,16 +249,19 @@ struct SensorRow {
   double frame_ms = 0.0;  ///< producing the depth frame (render + noise, or render 2 + match)
   double match_ms = 0.0;  ///< stereo only: rectify + match + reproject
   double perceive_ms = 0.0;
-  int found = 0;
-  int truth = 0;
-  int matched = 0;  ///< truth objects with a perceived footprint overlapping (IoU > 0.3)
-  double centroid_err_m = 0.0;  ///< mean over matched
-  double iou = 0.0;             ///< mean best IoU over all truth objects
+  /// perception::scorePerception, as `perception-bench` scores a frame: truth and perceived
+  /// objects paired one-to-one at footprint IoU ≥ 0.5, truth objects hidden from the camera
+  /// left out, the facts of the matched ones compared (2–3 ms a frame).
+  perception::PerceptionScore score;
+  double centroid_err_m = 0.0;  ///< mean over the matched pairs (score.truth_to_perceived)
   std::string status;
+  double meanIoU() const {  ///< mean footprint IoU of the matched pairs (perception-bench's)
+    return score.matched ? score.iou_sum / score.matched : std::nan("");
+  }
 };
 
-void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth, int downscale,
-                  SensorRow* row) {
+void segmentation(const DepthFrame& frame, const Scene& scene, const PerfectPerceptionResult& truth,
+                  int downscale, SensorRow* row) {
   const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
   perception::PerceptionInput input;
   input.cloud = &cloud;
@@ -271,26 +275,45 @@ void segmentation(const DepthFrame& frame, const PerfectPerceptionResult& truth,
   const perception::PerceptionResult seen = perception::perceive(input, options);
   row->perceive_ms = msSince(t0);
   row->status = perception::perceptionStatusName(seen.status);
-  row->found = static_cast<int>(seen.objects.size());
-  row->truth = static_cast<int>(truth.models.size());
+  // As runPerceptionBenchmark: hidden objects judged from the camera that took the frame — for
+  // both sensors the scene's camera (camera 1 of the rig).
+  perception::ScoreOptions score;
+  score.camera_xyz = scene.camera.xyz;
+  row->score = perception::scorePerception(scene, truth, seen, score);
   double err = 0.0;
-  double iou_sum = 0.0;
-  for (const auto& t : truth.models) {
-    int best = -1;
-    double best_iou = 0.0;
-    for (size_t j = 0; j < seen.objects.size(); ++j) {
-      const double iou = footprintIoU(t.footprint, seen.objects[j].footprint);
-      if (iou > best_iou) best_iou = iou, best = static_cast<int>(j);
-    }
-    iou_sum += best_iou;
-    if (best >= 0 && best_iou > 0.3) {
-      ++row->matched;
-      err += (seen.objects[static_cast<size_t>(best)].centroid - t.centroid).norm();
-    }
+  for (size_t t = 0; t < truth.models.size(); ++t) {
+    const int p = row->score.truth_to_perceived[t];
+    if (p < 0 || row->score.truth_hidden[t]) continue;
+    err += (seen.objects[static_cast<size_t>(p)].centroid - truth.models[t].centroid).norm();
   }
-  row->centroid_err_m = row->matched ? err / row->matched : std::nan("");
-  row->iou =
-      truth.models.empty() ? std::nan("") : iou_sum / static_cast<double>(truth.models.size());
+  row->centroid_err_m = row->score.matched ? err / row->score.matched : std::nan("");
+}
+
+const char* const kCompareHeader =
+    "| scene | sensor | coverage (table) | depth err median / p90 | table err median / p90 | "
+    "frame ms (match ms) | objects found / true | matched | over / under | centroid err | "
+    "mean IoU of matched | facts agree | perceive ms |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+std::string orDash(double v, const char* format) {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : std::string("–");
+}
+
+std::string compareLine(const std::string& scene, const std::string& sensor, const SensorRow& r,
+                        bool is_stereo) {
+  const perception::PerceptionScore& s = r.score;
+  std::string objects = r.status == "ok" ? std::to_string(s.perceived) : r.status;
+  objects += " / " + std::to_string(s.truth);
+  if (s.hidden > 0) objects += fmt::format(" (+{} hidden)", s.hidden);
+  return fmt::format(
+      "| {} | {} | {:.1f} % ({:.1f} %) | {:.1f} / {:.1f} mm | {:.1f} / {:.1f} mm | {:.0f}{} | {} | "
+      "{} | {} / {} | {} | {} | {} / {} | {:.0f} |\n",
+      scene, sensor, 100 * r.depth.coverage(), 100 * r.depth.tableCoverage(),
+      1000 * r.depth.median_error_m, 1000 * r.depth.p90_error_m,
+      1000 * r.depth.table_median_error_m, 1000 * r.depth.table_p90_error_m, r.frame_ms,
+      is_stereo ? fmt::format(" ({:.0f})", r.match_ms) : std::string(), objects, s.matched,
+      s.over_segmented, s.under_segmented, orDash(1000 * r.centroid_err_m, "{:.1f} mm"),
+      orDash(r.meanIoU(), "{:.2f}"), s.facts_agree, s.facts_total, r.perceive_ms);
 }
 
 int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
@@ -300,11 +323,7 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
   for (const auto& p : a.scenes) scenes.push_back(readScene(p));
   const stereo::MatchOptions match = matchOptionsOf(a, downscale_given, algo_given);
   const pipeline::StereoRigOptions rig = rigOf(a);
-  std::string out =
-      "| scene | sensor | coverage (table) | depth err median / p90 | table err median / p90 | "
-      "frame ms (match ms) | objects found / true | matched | centroid err | mean IoU | perceive "
-      "ms |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string out = kCompareHeader;
   std::map<std::string, stereo::StereoCalibration> calibrations;  // per camera setup
   for (size_t s = 0; s < scenes.size(); ++s) {
     const Scene& scene = scenes[s];
@@ -337,7 +356,7 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
     const DepthFrame k_frame = world.renderDepth();
     kinect.frame_ms = msSince(t0);
     kinect.depth = stereo::compareDepth(k_frame, exact);
-    segmentation(k_frame, truth, 1, &kinect);
+    segmentation(k_frame, scene, truth, 1, &kinect);
 
     SensorRow st;
     const stereo::StereoMatcher matcher(calib, match);
@@ -348,25 +367,13 @@ int runCompare(const StereoArgs& a, bool downscale_given, bool algo_given) {
     st.frame_ms = msSince(t0);
     st.match_ms = times.totalMs();
     st.depth = stereo::compareDepth(s_frame, exact);
-    segmentation(s_frame, truth, match.downscale, &st);
+    segmentation(s_frame, scene, truth, match.downscale, &st);
 
-    for (const auto* row : {&kinect, &st}) {
-      const bool is_stereo = row == &st;
-      out += fmt::format(
-          "| {} | {} | {:.1f} % ({:.1f} %) | {:.1f} / {:.1f} mm | {:.1f} / {:.1f} mm | {:.0f}{} | "
-          "{} / {} | {} | "
-          "{:.1f} mm | {:.2f} | {:.0f} |\n",
-          scene.name,
-          is_stereo ? fmt::format("stereo {} /{}", stereo::algorithmName(match.algorithm),
-                                  match.downscale)
-                    : std::string("Kinect-like"),
-          100 * row->depth.coverage(), 100 * row->depth.tableCoverage(),
-          1000 * row->depth.median_error_m, 1000 * row->depth.p90_error_m,
-          1000 * row->depth.table_median_error_m, 1000 * row->depth.table_p90_error_m,
-          row->frame_ms, is_stereo ? fmt::format(" ({:.0f})", row->match_ms) : std::string(),
-          row->status == "ok" ? std::to_string(row->found) : row->status, row->truth, row->matched,
-          1000 * row->centroid_err_m, row->iou, row->perceive_ms);
-    }
+    out += compareLine(scene.name, "Kinect-like", kinect, false);
+    out += compareLine(
+        scene.name,
+        fmt::format("stereo {} /{}", stereo::algorithmName(match.algorithm), match.downscale), st,
+        true);
   }
   fmt::print("{}", out);
   if (!a.out.empty()) {
