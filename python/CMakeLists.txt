@@ -43,7 +43,7 @@ install(FILES ${TABLECLEAR_PY_SOURCES} DESTINATION ${TABLECLEAR_PYTHON_INSTALL_D
         COMPONENT python)
 
 if(TABLECLEAR_BUILD_TESTS)
-  # pytest from Debian's python3-pytest; the tests find the shared data and the CLI through
+  # pytest from Debian's python3-pytest; the tests find the data folder and the CLI through
   # the environment.
   add_test(NAME python_tests
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)

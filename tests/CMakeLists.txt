@@ -68,6 +68,7 @@ tableclear_test(test_reach
 tableclear_test(test_pipeline
   SOURCES pipeline/test_loop.cpp pipeline/test_decision.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
     pipeline/test_run_arm.cpp pipeline/test_singulation.cpp pipeline/test_push_prediction.cpp
+    pipeline/test_step_deadline.cpp
   LIBS tableclear_pipeline)
 # Injected faults (issue 20): their own executable, so that it builds and runs apart.
 tableclear_test(test_faults
@@ -146,3 +147,9 @@ add_test(NAME standalone COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_standa
 add_test(NAME standalone_check_fails_when_it_should
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test_check_standalone.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(standalone standalone_check_fails_when_it_should PROPERTIES LABELS fast)
+
+# Issue 31: SIGINT stops `run` and `bench` mid-work with exit 21, their files marked interrupted
+# (tests/apps/test_interrupt.sh; the time from the signal to the exit is printed, not asserted).
+add_test(NAME interrupt_run_and_bench
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/test_interrupt.sh $<TARGET_FILE:tableclear>)
+set_tests_properties(interrupt_run_and_bench PROPERTIES LABELS slow TIMEOUT 600)

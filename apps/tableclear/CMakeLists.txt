@@ -8,7 +8,7 @@
 # --as-needed keeps each program's DT_NEEDED list to the shared libraries it really calls.
 
 # What every program shares: the CLI's main (option parsing, exit codes) and scene → state.
-set(TABLECLEAR_CLI_COMMON cli_main.cpp scene_state.cpp camera_pose_file.cpp)
+set(TABLECLEAR_CLI_COMMON cli_main.cpp scene_state.cpp camera_pose_file.cpp interrupt.cpp)
 add_library(tableclear_cli_common STATIC ${TABLECLEAR_CLI_COMMON})
 target_link_libraries(tableclear_cli_common
   PUBLIC tableclear_geometry tableclear_kinematics tableclear_symbolic tableclear_core CLI11::CLI11

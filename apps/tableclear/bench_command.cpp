@@ -23,6 +23,7 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "progress.hpp"
 #include "run_environment.hpp"
 #include "tableclear/core/designed_scenes.hpp"
@@ -234,6 +235,18 @@ std::map<std::string, std::string> benchFingerprint(
   return fingerprint;
 }
 
+/// The progress line of one finished run: how it ended.
+std::string progressLine(const pipeline::RunDone& done) {
+  const pipeline::ExperimentRow& row = *done.row;
+  if (!done.error.empty())
+    return fmt::format("{} {}: {}", done.scene->id, row.strategy, done.error);
+  return fmt::format("{} {}: {}", done.scene->id, row.strategy,
+                     !row.cleared ? row.stop
+                     : row.success
+                         ? "cleared, all in the bin"
+                         : fmt::format("cleared, but {} on the floor: failed", row.fell_off));
+}
+
 int runBench(const BenchArgs& args) {
   if (args.scenes_dir.empty() == (args.random == 0 && args.designed == 0)) {
     throw InputError(ExitCode::kUsage,
@@ -273,18 +286,13 @@ int runBench(const BenchArgs& args) {
                args.physics, options.jobs);
   }
   Progress progress(runs, "runs", args.quiet);
-  const pipeline::ExperimentResult result =
-      pipeline::runExperiment(scenes, options, [&progress](const pipeline::RunDone& done) {
-        progress.done(
-            done.error.empty()
-                ? fmt::format(
-                      "{} {}: {}", done.scene->id, done.row->strategy,
-                      !done.row->cleared ? done.row->stop
-                      : done.row->success
-                          ? "cleared, all in the bin"
-                          : fmt::format("cleared, but {} on the floor: failed", done.row->fell_off))
-                : fmt::format("{} {}: {}", done.scene->id, done.row->strategy, done.error));
-      });
+  // Ctrl-C (or SIGTERM): the runs in progress stop, the others do not start; what ran is
+  // written, marked interrupted (exit 21). No shard.json: a partial shard must not be merged.
+  const InterruptGuard interrupt_guard;
+  options.stop = InterruptGuard::termination();
+  const pipeline::ExperimentResult result = pipeline::runExperiment(
+      scenes, options,
+      [&progress](const pipeline::RunDone& done) { progress.done(progressLine(done)); });
   const std::vector<pipeline::ExperimentRow>& rows = result.rows;
   std::vector<std::string> strategies;
   for (pipeline::Strategy st : options.strategies) strategies.push_back(pipeline::strategyName(st));
@@ -296,10 +304,12 @@ int runBench(const BenchArgs& args) {
   info.scenes = scenesText(args, scenes.size());
   info.jobs = options.jobs;
   info.wall_s = result.wall_s;
+  const bool interrupted = InterruptGuard::interrupted();
+  if (interrupted) info.not_run = std::max(1, result.not_run);
   report::ExperimentInfo shown = info;
   shown.command += " --out " + args.out_dir + (args.shard_given ? " --shard " + args.shard : "");
   writeBenchResults(out.string(), rows, strategies, shown);
-  if (args.shard_given) {
+  if (args.shard_given && !interrupted) {
     report::ShardManifest shard;
     shard.index = options.shard_index;
     shard.count = options.shard_count;
@@ -320,6 +330,13 @@ int runBench(const BenchArgs& args) {
     fmt::print("{} runs in {}; wrote {}, results.md, completion.svg, actions.svg{} and runs/\n",
                rows.size(), duration(result.wall_s), (out / "results.csv").string(),
                args.shard_given ? ", shard.json" : "");
+  }
+  if (interrupted) {
+    std::fflush(stdout);
+    fmt::print(stderr, "tableclear bench: interrupted: {} of {} runs did not run; wrote {}{}\n",
+               result.not_run, rows.size(), out.string(),
+               args.shard_given ? " (no shard.json: a partial shard is not merged)" : "");
+    return static_cast<int>(ExitCode::kInterrupted);
   }
   return result.errors.empty() ? static_cast<int>(ExitCode::kOk)
                                : static_cast<int>(ExitCode::kInternal);

@@ -15,7 +15,8 @@ namespace {
 constexpr const char* kExitCodes = R"(Exit codes:
   0   done                      10  no plan exists / nothing actionable left
   11  run: no progress          12  run: iteration limit    13  run: no table seen
-  20  deadline or limit reached (run --time-limit)
+  20  deadline or limit reached (run --time-limit, --step-deadline)
+  21  interrupted (Ctrl-C, SIGTERM): run, bench write what they have, marked so
   30  bad command line          31  input file missing or unreadable
   32  malformed input file      33  invalid content (missing key, bad value)
   34  cannot write output       40  internal error (a bug: please report it)

@@ -2,6 +2,7 @@
 // a simulated table — the main job.
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -12,6 +13,7 @@
 
 #include "camera_pose_file.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "run_environment.hpp"
 #include "scene_state.hpp"
 #include "tableclear/core/error.hpp"
@@ -44,8 +46,9 @@ struct RunArgs {
   bool no_noise = false;
   std::string sensor = "depth";  // depth (Kinect-like camera) or stereo (the thesis's rig)
   StereoSensorArgs stereo;
-  double time_limit_s = 0.0;  // 0 = none; checked between iterations
-  bool report = false;        // also DIR/report.html
+  double time_limit_s = 0.0;     // 0 = none; stops the step in progress
+  double step_deadline_s = 0.0;  // 0 = none (LoopOptions::step_deadline_s)
+  bool report = false;           // also DIR/report.html
   bool quiet = false;
   RobotArgs robot;
   std::string camera_pose_file;  // perception is told this camera pose (a calibration's)
@@ -66,6 +69,7 @@ int exitCodeOf(const pipeline::RunResult& run) {
     case pipeline::StopReason::kPerceptionFailed:
       return static_cast<int>(ExitCode::kPerceptionFailed);
     case pipeline::StopReason::kCancelled:
+    case pipeline::StopReason::kStepDeadline:
       return static_cast<int>(ExitCode::kLimitReached);
   }
   return static_cast<int>(ExitCode::kInternal);
@@ -123,6 +127,7 @@ pipeline::LoopOptions runLoopOptions(const RunArgs& args, const Scene& scene,
   settings.rollouts = args.rollouts;
   pipeline::LoopOptions options = pipeline::loopOptionsFor(settings, scene);
   pipeline::applyLoopFaults(options, faults);
+  options.step_deadline_s = args.step_deadline_s;
   // A stereo frame is already downscaled: perception may have to thin it less.
   if (args.sensor == "stereo") {
     options.perception.decimation =
@@ -268,12 +273,17 @@ int runRun(const RunArgs& args) {
   }
   std::optional<report::RunReport> run_report;
   if (args.report) collectReport(run_report, scene, *env, options);
-  const pipeline::TerminationCondition terminate = args.time_limit_s > 0
-                                                       ? pipeline::deadlineAfter(args.time_limit_s)
-                                                       : pipeline::TerminationCondition{};
-  const pipeline::RunResult run = pipeline::runLoop(*env, robot, options, terminate);
+  // Ctrl-C (or SIGTERM) and --time-limit stop the step in progress; the files are written all
+  // the same, the summary marked "interrupted" after a signal (exit 21).
+  const InterruptGuard interrupt_guard;
+  const Termination stop =
+      InterruptGuard::termination() |
+      (args.time_limit_s > 0 ? Termination::afterSeconds(args.time_limit_s) : Termination());
+  const pipeline::RunResult run =
+      pipeline::runLoop(*env, robot, options, [&stop] { return stop(); });
 
-  const pipeline::RunInfo info = runInfo(args, scene, arm != nullptr, faults);
+  pipeline::RunInfo info = runInfo(args, scene, arm != nullptr, faults);
+  info.interrupted = InterruptGuard::interrupted();
   const std::string summary = pipeline::summaryJson(run, info);
   writeFileAtomically((out / "trace.jsonl").string(), trace);
   writeFileAtomically((out / "summary.json").string(), summary);
@@ -283,6 +293,12 @@ int runRun(const RunArgs& args) {
     if (!args.quiet) fmt::print("wrote {}\n", (out / "report.html").string());
   }
   if (!args.quiet) printRunSummary(run, scene, out);
+  if (info.interrupted) {
+    std::fflush(stdout);
+    fmt::print(stderr, "tableclear run: interrupted (stop '{}'); wrote {}\n",
+               pipeline::stopReasonName(run.stop), out.string());
+    return static_cast<int>(ExitCode::kInterrupted);
+  }
   return exitCodeOf(run);
 }
 
@@ -336,8 +352,14 @@ Command addRunCommand(CLI::App& app) {
       ->check(CLI::IsMember({"wam", "floating"}));
   cmd->add_option("--time-limit", args->time_limit_s,
                   "stop (exit 20, stop 'cancelled') once this many seconds of wall time have "
-                  "passed, between "
-                  "iterations — an action once started is finished (0 = no limit)")
+                  "passed: the step in progress stops at once, a simulated action where it is "
+                  "(0 = no limit)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--step-deadline", args->step_deadline_s,
+                  "stop (exit 20, stop 'step_deadline') when one iteration takes longer than this "
+                  "many seconds of wall time: its planning, IK, motion planning, rollouts and "
+                  "action stop at once (0 = no limit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--camera-pose-file", args->camera_pose_file,

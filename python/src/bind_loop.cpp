@@ -1,8 +1,11 @@
 // The closed loop for Python: its options, the simulated environments, and an environment
 // written in Python (observe() and execute(action, target)) — how a user drives a real arm.
 
+#include <atomic>
+#include <chrono>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
@@ -11,6 +14,7 @@
 #include "convert.hpp"
 #include "symbolic_types.hpp"
 #include "tableclear/core/error.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/trace.hpp"
@@ -71,13 +75,20 @@ ExecutionReport reportFrom(const py::handle& r, const symbolic::Action& action,
     const py::dict d = r.cast<py::dict>();
     for (const auto& [key, value] : d) {
       const std::string k = key.cast<std::string>();
-      if (k == "completed") out.completed = value.cast<bool>();
-      else if (k == "grasp_succeeded") out.grasp_succeeded = value.cast<bool>();
-      else if (k == "moved") out.moved = value.cast<std::vector<std::string>>();
-      else if (k == "removed") out.removed = value.cast<std::vector<std::string>>();
-      else if (k == "fell_off_table") out.fell_off_table = value.cast<std::vector<std::string>>();
-      else if (k == "message") out.message = value.cast<std::string>();
-      else if (k == "fault") out.fault = value.cast<std::string>();
+      if (k == "completed")
+        out.completed = value.cast<bool>();
+      else if (k == "grasp_succeeded")
+        out.grasp_succeeded = value.cast<bool>();
+      else if (k == "moved")
+        out.moved = value.cast<std::vector<std::string>>();
+      else if (k == "removed")
+        out.removed = value.cast<std::vector<std::string>>();
+      else if (k == "fell_off_table")
+        out.fell_off_table = value.cast<std::vector<std::string>>();
+      else if (k == "message")
+        out.message = value.cast<std::string>();
+      else if (k == "fault")
+        out.fault = value.cast<std::string>();
       else
         throw py::value_error("execute() returned a dict with the unknown key '" + k +
                               "' (expected completed, grasp_succeeded, moved, removed, "
@@ -166,12 +177,63 @@ struct SimulatedEnvironment {
   std::uint32_t seed = 1;
 };
 
+/// Ctrl-C while the loop runs without the GIL: a termination condition that, on the thread that
+/// called into the loop and at most every 50 ms, takes the GIL and lets Python run its signal
+/// handlers (PyErr_CheckSignals). When one raised — KeyboardInterrupt by default — the error is
+/// kept and the loop told to stop; rethrow() raises it once the step has returned. Other threads
+/// (the rollouts' workers) only read the flag.
+class PythonSignals {
+ public:
+  PythonSignals() : owner_(std::this_thread::get_id()) {}
+  PythonSignals(const PythonSignals&) = delete;
+  PythonSignals& operator=(const PythonSignals&) = delete;
+  ~PythonSignals() {
+    if (type_ == nullptr) return;
+    py::gil_scoped_acquire gil;
+    Py_XDECREF(type_);
+    Py_XDECREF(value_);
+    Py_XDECREF(traceback_);
+  }
+
+  /// True once a signal handler raised.
+  bool operator()() {
+    if (raised_.load(std::memory_order_relaxed)) return true;
+    if (std::this_thread::get_id() != owner_) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check_ < std::chrono::milliseconds(50)) return false;
+    last_check_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    PyErr_Fetch(&type_, &value_, &traceback_);  // kept, not left set while C++ runs
+    raised_ = true;
+    return true;
+  }
+  Termination termination() {
+    return Termination::when([this] { return (*this)(); });
+  }
+  /// With the GIL held: raises what a signal handler raised, if one did.
+  void rethrow() {
+    if (type_ == nullptr) return;
+    PyErr_Restore(type_, value_, traceback_);
+    type_ = value_ = traceback_ = nullptr;
+    throw py::error_already_set();
+  }
+
+ private:
+  std::thread::id owner_;
+  std::chrono::steady_clock::time_point last_check_{};
+  std::atomic<bool> raised_{false};
+  PyObject* type_ = nullptr;
+  PyObject* value_ = nullptr;
+  PyObject* traceback_ = nullptr;
+};
+
 struct PyLoop {
-  py::object python_object;                    ///< the user's environment, kept alive
-  std::shared_ptr<Environment> env;            ///< the adapter, or the simulated one
+  py::object python_object;          ///< the user's environment, kept alive
+  std::shared_ptr<Environment> env;  ///< the adapter, or the simulated one
   std::shared_ptr<kinematics::RobotModel> robot;
   std::unique_ptr<pipeline::Loop> loop;
-  std::vector<std::string> trace;              ///< one tableclear trace line per iteration
+  std::vector<std::string> trace;  ///< one tableclear trace line per iteration
   std::string scene_name;
   int objects_total = 0;
   std::string arm = "floating";
@@ -194,8 +256,8 @@ void bindLoopOptions(py::module_& m) {
   o.def(py::init<>()).def("validate", &O::validate);
   o.def_static(
       "for_scene",
-      [](const Scene& scene, const std::string& strategy, std::uint32_t seed, const std::string& arm,
-         bool prediction, int rollouts, int max_iterations) {
+      [](const Scene& scene, const std::string& strategy, std::uint32_t seed,
+         const std::string& arm, bool prediction, int rollouts, int max_iterations) {
         pipeline::RunSettings s;
         s.strategy = pipeline::strategyFromName(strategy);
         s.seed = seed;
@@ -218,7 +280,9 @@ void bindLoopOptions(py::module_& m) {
   o.def_property(
       "perception_source",
       [](const O& x) { return pipeline::perceptionSourceName(x.perception_source); },
-      [](O& x, const std::string& s) { x.perception_source = pipeline::perceptionSourceFromName(s); },
+      [](O& x, const std::string& s) {
+        x.perception_source = pipeline::perceptionSourceFromName(s);
+      },
       "'point-cloud' (segment the observed frame) or 'ground-truth' (the environment's "
       "ground_truth(), modelled from above)");
   o.def_property(
@@ -287,22 +351,25 @@ void bindEnvironments(py::module_& m) {
                             "The action a Python environment's execute() must carry out, and "
                             "how: the gripper waypoints (scene frame) and, where reachability "
                             "was checked, the arm's joint values at them and the planned motion.")
-      .def_property_readonly("kind", [](const ActionCommand& c) { return actionKindName(c.action.action.kind); })
+      .def_property_readonly(
+          "kind", [](const ActionCommand& c) { return actionKindName(c.action.action.kind); })
       .def_property_readonly("object", [](const ActionCommand& c) { return c.action.object; })
       .def_property_readonly("direction",
                              [](const ActionCommand& c) -> py::object {
-                               if (c.action.action.kind != symbolic::Action::Kind::kPush) return py::none();
+                               if (c.action.action.kind != symbolic::Action::Kind::kPush)
+                                 return py::none();
                                return py::str(symbolic::directionName(c.action.action.dir));
                              })
       .def_property_readonly("text", [](const ActionCommand& c) { return c.action.text; })
-      .def_property_readonly("waypoints",
-                             [](const ActionCommand& c) {
-                               std::vector<std::pair<std::string, py::array_t<double>>> out;
-                               for (const auto& w : c.waypoints) out.emplace_back(w.name, poseToArray(w.pose));
-                               return out;
-                             },
-                             "[(name, 4 x 4 gripper pose)]: grasp approach, grasp, post-grasp; "
-                             "push pre-push, pushing, midway, final, post-push")
+      .def_property_readonly(
+          "waypoints",
+          [](const ActionCommand& c) {
+            std::vector<std::pair<std::string, py::array_t<double>>> out;
+            for (const auto& w : c.waypoints) out.emplace_back(w.name, poseToArray(w.pose));
+            return out;
+          },
+          "[(name, 4 x 4 gripper pose)]: grasp approach, grasp, post-grasp; "
+          "push pre-push, pushing, midway, final, post-push")
       .def_property_readonly("joints",
                              [](const ActionCommand& c) {
                                std::vector<py::array_t<double>> out;
@@ -310,9 +377,12 @@ void bindEnvironments(py::module_& m) {
                                return out;
                              })
       .def_property_readonly("flipped", [](const ActionCommand& c) { return c.plan.flipped; })
-      .def_property_readonly("segments", [](const ActionCommand& c) { return segmentsOf(c.plan); },
-                             "the planned motion: [{kind, from, to, planner, path (K x dof)}]")
-      .def("__repr__", [](const ActionCommand& c) { return "<tableclear.ActionCommand " + c.action.text + ">"; });
+      .def_property_readonly(
+          "segments", [](const ActionCommand& c) { return segmentsOf(c.plan); },
+          "the planned motion: [{kind, from, to, planner, path (K x dof)}]")
+      .def("__repr__", [](const ActionCommand& c) {
+        return "<tableclear.ActionCommand " + c.action.text + ">";
+      });
 
   py::class_<SimulatedEnvironment>(m, "SimEnvironment",
                                    "A simulated table: MuJoCo physics (the WAM or the floating "
@@ -337,10 +407,11 @@ void bindEnvironments(py::module_& m) {
            }),
            py::arg("scene"), py::kw_only(), py::arg("physics") = "mujoco", py::arg("arm") = "wam",
            py::arg("seed") = 1, py::arg("noise") = true)
-      .def("observe", [](SimulatedEnvironment& s) {
-        py::gil_scoped_release release;
-        return s.env->observe();
-      })
+      .def("observe",
+           [](SimulatedEnvironment& s) {
+             py::gil_scoped_release release;
+             return s.env->observe();
+           })
       .def("ground_truth", [](const SimulatedEnvironment& s) { return s.env->groundTruth(); });
 }
 
@@ -355,7 +426,8 @@ std::unique_ptr<PyLoop> makeLoop(const py::object& environment,
     l->scene_name = s.scene.name;
     l->objects_total = static_cast<int>(s.scene.objects.size());
     if (!robot) robot = std::make_shared<kinematics::RobotModel>(pipeline::sceneRobot(s.scene));
-    const bool arm = s.arm == pipeline::ArmKind::kWam && s.physics == pipeline::PhysicsKind::kMujoco;
+    const bool arm =
+        s.arm == pipeline::ArmKind::kWam && s.physics == pipeline::PhysicsKind::kMujoco;
     l->arm = arm ? "wam7" : "floating";
     if (!options) {
       pipeline::RunSettings settings;
@@ -388,7 +460,8 @@ void bindRun(py::module_& m) {
       .def_readonly("success", &RunResult::success,
                     "every object in the bin: cleared and nothing on the floor")
       .def_readonly("cleared", &RunResult::cleared)
-      .def_property_readonly("stop", [](const RunResult& r) { return pipeline::stopReasonName(r.stop); })
+      .def_property_readonly("stop",
+                             [](const RunResult& r) { return pipeline::stopReasonName(r.stop); })
       .def_readonly("iterations", &RunResult::iterations)
       .def_readonly("actions", &RunResult::actions)
       .def_readonly("pushes", &RunResult::pushes)
@@ -412,43 +485,53 @@ void bindRun(py::module_& m) {
           "step",
           [](PyLoop& l) {
             pipeline::Loop::Step s;
+            PythonSignals signals;
             {
               py::gil_scoped_release release;
-              s = l.loop->step();
+              const Termination stop = signals.termination();
+              s = l.loop->step([&stop] { return stop(); });
             }
+            signals.rethrow();
             return stepDict(s);
           },
           "One iteration: {'stop': reason or None, 'record': the iteration's trace record "
-          "(docs/loop.md) or None}.")
+          "(docs/loop.md) or None}. Ctrl-C stops it within a moment (planning, IK, motion "
+          "planning, rollouts and a simulated action are cut short) and raises "
+          "KeyboardInterrupt; the loop is then done, stopped as 'cancelled'.")
       .def(
           "run",
           [](PyLoop& l, const std::optional<double>& timeout_s) {
-            const pipeline::TerminationCondition deadline =
-                timeout_s ? pipeline::deadlineAfter(*timeout_s) : pipeline::TerminationCondition{};
+            PythonSignals signals;
+            const Termination stop =
+                signals.termination() |
+                (timeout_s ? Termination::afterSeconds(*timeout_s) : Termination());
             while (!l.loop->done()) {
               {
                 py::gil_scoped_release release;
-                l.loop->step(deadline);
+                l.loop->step([&stop] { return stop(); });
               }
-              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+              signals.rethrow();
             }
             return l.loop->run();
           },
           py::arg("timeout_s") = py::none(),
-          "Steps until the stop rule (or timeout_s of wall time, checked between iterations) "
-          "stops the loop; returns the Run. Ctrl-C stops it after the current action.")
+          "Steps until the stop rule (or timeout_s of wall time) stops the loop; returns the Run. "
+          "timeout_s and Ctrl-C stop the step in progress within a moment; Ctrl-C then raises "
+          "KeyboardInterrupt (the loop is done, stopped as 'cancelled').")
       .def_property_readonly("done", [](const PyLoop& l) { return l.loop->done(); })
       .def_property_readonly("result", [](const PyLoop& l) { return l.loop->run(); })
-      .def_property_readonly("trace", [](const PyLoop& l) { return l.trace; },
-                             "the trace lines so far (trace.jsonl's), one per iteration")
+      .def_property_readonly(
+          "trace", [](const PyLoop& l) { return l.trace; },
+          "the trace lines so far (trace.jsonl's), one per iteration")
       .def("summary_json", [](const PyLoop& l) {
         pipeline::RunInfo info;
         info.scene = l.scene_name;
         info.objects_total = l.objects_total;
         info.strategy = pipeline::strategyName(l.loop->options().strategy);
-        info.perception = l.loop->options().perception_source == pipeline::PerceptionSource::kGroundTruth
-                              ? "ground_truth"
-                              : "point_cloud";  // summary.json's spelling (tableclear run)
+        info.perception =
+            l.loop->options().perception_source == pipeline::PerceptionSource::kGroundTruth
+                ? "ground_truth"
+                : "point_cloud";  // summary.json's spelling (tableclear run)
         info.seed = l.loop->options().seed;
         info.arm = l.arm;
         return pipeline::summaryJson(l.loop->run(), info);

@@ -167,3 +167,28 @@ def test_the_mujoco_simulation_from_python_is_the_clis(data_dir, cli, tmp_path):
     with open(tmp_path / "trace.jsonl") as f:
         cli_trace = [timing_free(json.loads(line)) for line in f]
     assert [timing_free(json.loads(t)) for t in loop.trace] == cli_trace
+
+
+def test_ctrl_c_stops_a_step_and_raises_keyboard_interrupt():
+    """SIGINT while Loop.step runs without the GIL: the step's work stops within a moment and
+    KeyboardInterrupt reaches the caller; the loop is done, stopped as 'cancelled'. The signal
+    comes from a timer thread 0.3 s in, while the first step (its first frame alone sets up the
+    renderer) is still running."""
+    import os
+    import signal
+    import threading
+    import time
+
+    env = tableclear.SimEnvironment(tableclear.load_scene(), physics="mujoco", arm="floating")
+    loop = tableclear.Loop(env)
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        loop.step()
+    print(f"[ figures ] Loop.step raised KeyboardInterrupt {time.monotonic() - t0 - 0.3:.3f} s "
+          "after SIGINT")
+    timer.join()
+    assert loop.done
+    assert loop.result.stop == "cancelled"
+    assert loop.result.actions == 0

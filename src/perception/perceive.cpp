@@ -19,6 +19,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr const char* kStopped = "stopped by the caller";
+
 /// The result of a stage that failed: its status and message, the total time.
 PerceptionResult failed(PerceptionResult result, PerceptionStatus status, std::string message,
                         Clock::time_point t_start) {
@@ -88,6 +90,8 @@ const char* perceptionStatusName(PerceptionStatus status) {
       return "empty_cloud";
     case PerceptionStatus::kNoTable:
       return "no_table";
+    case PerceptionStatus::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -107,6 +111,7 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
   result.timings.filter_ms = msSince(t0);
   if (filtered.status != PerceptionStatus::kOk)
     return failed(std::move(result), filtered.status, filtered.message, t_start);
+  if (input.stop()) return failed(std::move(result), PerceptionStatus::kStopped, kStopped, t_start);
 
   t0 = Clock::now();
   const stages::TableStage table = stages::tableStage(filtered.cloud, input, o);
@@ -117,12 +122,14 @@ PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions&
   result.timings.table_ms = msSince(t0);
   if (table.status != PerceptionStatus::kOk)
     return failed(std::move(result), table.status, table.message, t_start);
+  if (input.stop()) return failed(std::move(result), PerceptionStatus::kStopped, kStopped, t_start);
 
   t0 = Clock::now();
   const stages::SegmentStage segments =
       stages::segmentStage(filtered.cloud, table, input.frame == FrameSource::kTable, o);
   result.prism_points = segments.candidates->size();
   result.timings.segment_ms = msSince(t0);
+  if (input.stop()) return failed(std::move(result), PerceptionStatus::kStopped, kStopped, t_start);
 
   t0 = Clock::now();
   stages::ModelStage models =

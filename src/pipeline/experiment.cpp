@@ -311,7 +311,8 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   applyLoopFaults(loop_options, faults);
   std::string trace;
   loop_options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };
-  const RunResult run = runLoop(*env, robot, loop_options);
+  const Termination& stop = options.stop;
+  const RunResult run = runLoop(*env, robot, loop_options, [&stop] { return stop(); });
   ExperimentRow row = rowOf(scene, strategy, run);
   row.group = es.group;
   row.faults = faultSpec(options.faults);
@@ -368,6 +369,14 @@ ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
   parallelFor(work.size(), options.jobs, [&](std::size_t i) {
     const ExperimentScene& es = scenes[work[i].scene];
     ExperimentRow& row = result.rows[i];
+    if (options.stop()) {  // stopped: the runs not begun are left out, not run short
+      row.scene = es.scene.name;
+      row.strategy = strategyName(work[i].strategy);
+      row.objects = static_cast<int>(es.scene.objects.size());
+      row.stop = "not_run";
+      row.group = es.group;
+      return;
+    }
     try {
       row = runExperimentScene(es, work[i].strategy, options);
     } catch (const std::exception& e) {
@@ -384,6 +393,7 @@ ExperimentResult runExperiment(const std::vector<ExperimentScene>& scenes,
     }
   });
   result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  for (const ExperimentRow& row : result.rows) result.not_run += row.stop == "not_run" ? 1 : 0;
   for (auto& e : errors) {
     if (!e.empty()) result.errors.push_back(std::move(e));
   }

@@ -18,7 +18,7 @@ constexpr double kDegPerRad = 57.295779513082321;
 
 /// Observe → perceive: the point-cloud pipeline on the frame, or ground truth modelled from above.
 PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
-                                  const DepthFrame& frame) {
+                                  const Termination& stop, const DepthFrame& frame) {
   PerceivedView out;
   if (const std::optional<Eigen::VectorXd> q = env.armConfiguration()) out.arm_q = *q;
   out.intrinsics = frame.intrinsics;
@@ -41,6 +41,7 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
   input.cloud = &cloud;
   input.frame = perception::FrameSource::kCameraPose;
   input.camera_to_scene = frame.camera_to_scene;
+  input.stop = stop;
   perception::PerceptionResult r = perception::perceive(input, options.perception);
   if (options.act_on_clipped_objects && r.status == perception::PerceptionStatus::kOk &&
       r.objects.empty() && r.dropped_at_image_border > 0) {
@@ -68,6 +69,7 @@ struct Observation {
   int retries = 0;                  ///< observations perception failed on before `frame`
   std::vector<std::string> faults;  ///< injected into the observations (dropped frames)
   IterationRecord::TableRegistration registration;
+  bool stopped = false;  ///< the step's termination condition said stop: `seen` is not a view
 };
 
 /// Table registration (LoopOptions::table_height_m): the rigid motion that puts the perceived
@@ -106,8 +108,8 @@ std::optional<Pose> tableCorrection(const TablePlane& seen, const Pose& camera_t
 /// observe again, up to LoopOptions::perception_retries times, before stop rule 4 may stop.
 /// Each frame's reported camera pose is corrected by table registration first; a table that
 /// still differs from the known one refines the correction and the frame is perceived again.
-Observation observeUntilPerceived(Environment& env, const LoopOptions& options,
-                                  LoopMemory& memory) {
+Observation observeUntilPerceived(Environment& env, const LoopOptions& options, LoopMemory& memory,
+                                  const Termination& stop) {
   Observation obs;
   for (;;) {
     auto t0 = Clock::now();
@@ -115,8 +117,12 @@ Observation observeUntilPerceived(Environment& env, const LoopOptions& options,
     obs.observe_ms += msSince(t0);
     if (std::string f = env.lastObservationFault(); !f.empty()) obs.faults.push_back(std::move(f));
     obs.frame.camera_to_scene = memory.camera_correction * obs.frame.camera_to_scene;
+    if (stop()) {
+      obs.stopped = true;
+      return obs;
+    }
     t0 = Clock::now();
-    obs.seen = perceiveObservation(env, options, obs.frame);
+    obs.seen = perceiveObservation(env, options, stop, obs.frame);
     const bool ok = obs.seen.status == perception::PerceptionStatus::kOk;
     if (ok && options.table_height_m &&
         options.perception_source == PerceptionSource::kPointCloud) {
@@ -125,10 +131,14 @@ Observation observeUntilPerceived(Environment& env, const LoopOptions& options,
         obs.registration.applied = true;
         memory.camera_correction = *c * memory.camera_correction;
         obs.frame.camera_to_scene = *c * obs.frame.camera_to_scene;
-        obs.seen = perceiveObservation(env, options, obs.frame);
+        obs.seen = perceiveObservation(env, options, stop, obs.frame);
       }
     }
     obs.perception_ms += msSince(t0);
+    if (obs.seen.status == perception::PerceptionStatus::kStopped) {
+      obs.stopped = true;
+      return obs;
+    }
     if (obs.seen.status == perception::PerceptionStatus::kOk ||
         obs.retries >= options.perception_retries)
       return obs;
@@ -254,6 +264,8 @@ const char* stopReasonName(StopReason reason) {
       return "perception_failed";
     case StopReason::kCancelled:
       return "cancelled";
+    case StopReason::kStepDeadline:
+      return "step_deadline";
   }
   return "?";
 }
@@ -290,6 +302,9 @@ void LoopOptions::validate() const {
   }
   if (perception_retries < 0)
     throw std::invalid_argument("LoopOptions::perception_retries must be >= 0");
+  if (!(step_deadline_s >= 0) || !std::isfinite(step_deadline_s))
+    throw std::invalid_argument("LoopOptions::step_deadline_s must be finite and >= 0, got " +
+                                std::to_string(step_deadline_s));
   if (!(ik_timeout_probability >= 0 && ik_timeout_probability <= 1))
     throw std::invalid_argument("LoopOptions::ik_timeout_probability must be in [0, 1], got " +
                                 std::to_string(ik_timeout_probability));
@@ -373,17 +388,72 @@ Loop::Step Loop::stopWith(StopReason reason, const std::string& final_perception
   return Step{reason, nullptr};
 }
 
+void Loop::setStop(const Termination& stop) {
+  options_.planning.planner.stop = stop;
+  options_.reach.ik.stop = stop;
+  options_.reach.motion.path.stop = stop;
+  options_.prediction.stop = stop;
+  env_.setStop(stop);
+}
+
 Loop::Step Loop::step(const TerminationCondition& terminate) {
   if (result_) return Step{result_, nullptr};
   if (terminate && terminate()) return stopWith(StopReason::kCancelled, run_.final_perception);
+  // One termination condition for the whole step — the caller's and the step's deadline —
+  // handed to the planner, IK, OMPL, the rollouts and the environment's execution; cleared
+  // when the step returns.
+  Termination stop = terminate ? Termination::when(terminate) : Termination();
+  if (options_.step_deadline_s > 0) stop = stop.within(options_.step_deadline_s);
+  setStop(stop);
+  Step s = stepUntil(stop);
+  setStop(Termination());
+  return s;
+}
+
+void Loop::tallyAction(const symbolic::Action& action, const ExecutionReport& outcome) {
+  ++run_.actions;
+  if (action.kind == symbolic::Action::Kind::kGrasp) {
+    ++run_.grasps;
+    if (!outcome.grasp_succeeded) ++run_.failed_grasps;
+  } else if (action.kind == symbolic::Action::Kind::kSingulate) {
+    ++run_.singulations;
+  } else {
+    ++run_.pushes;
+  }
+  for (const auto& n : outcome.removed) run_.removed.push_back(n);
+  run_.arm = run_.arm || outcome.arm.used;
+  run_.unplanned_arm_contacts += static_cast<int>(outcome.arm.contacts.size());
+  run_.arm_motion_s += outcome.arm.motion_s;
+  for (const auto& n : outcome.fell_off_table) run_.fell_off_table.push_back(n);
+}
+
+void Loop::tallyDecision(const IterationRecord& rec) {
+  run_.looks_again += rec.look_again.taken ? 1 : 0;
+  run_.pushes_predicted += static_cast<int>(rec.lookahead.predictions.size());
+  run_.rollouts += rec.lookahead.rollouts;
+  run_.first_actions_changed += rec.lookahead.changed ? 1 : 0;
+  run_.dropped_from_goal = rec.dropped_from_goal;
+  run_.backtracks += static_cast<int>(rec.backtracks.size());
+}
+
+std::optional<StopReason> Loop::stoppedBy(const Termination& stop) {
+  if (stop.cancelled()) return StopReason::kCancelled;
+  if (stop.expired()) return StopReason::kStepDeadline;
+  return std::nullopt;
+}
+
+Loop::Step Loop::stepUntil(const Termination& stop) {
   ++memory_.iteration;
 
   // --- observe, perceive (looking again after a frame without a table), look again
-  Observation obs = observeUntilPerceived(env_, options_, memory_);
+  Observation obs = observeUntilPerceived(env_, options_, memory_, stop);
+  if (obs.stopped)
+    return stopWith(stoppedBy(stop).value_or(StopReason::kCancelled),
+                    "stopped before perception finished");
   PerceivedView& seen = obs.seen;
   std::vector<std::string>& faults = obs.faults;
   auto t0 = Clock::now();
-  const LookAgain look = lookAgain(env_, options_, obs.frame, &seen);
+  const LookAgain look = stop() ? LookAgain{} : lookAgain(env_, options_, obs.frame, &seen);
   const double observe_ms = obs.observe_ms;
   const double perception_ms = obs.perception_ms + msSince(t0);
   for (const std::string& f : faults) ++run_.faults[f];
@@ -393,11 +463,15 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   const bool table_clear =
       truth ? truth->objects.empty()
             : (seen.status == perception::PerceptionStatus::kOk && seen.objects.empty());
-  if (const auto stop = stopBeforePlanning(seen, table_clear, memory_, options_))
-    return stopWith(*stop, seen.message);
+  if (const auto reason = stopBeforePlanning(seen, table_clear, memory_, options_))
+    return stopWith(*reason, seen.message);
+  if (const auto reason = stoppedBy(stop)) return stopWith(*reason, seen.message);
 
   // --- state, plan and reach: the decision
   Decision decision = decide(seen, memory_, robot_, options_);
+  // Stopped while deciding: what was decided may rest on answers cut short (a plan search, IK
+  // or a motion reported as failed because it was stopped), so nothing is executed.
+  if (const auto reason = stoppedBy(stop)) return stopWith(*reason, seen.message);
   const int decision_ik_timeouts = decision.ik_timeouts;
   const std::string message = seen.message;
   const std::optional<symbolic::Action> action = decision.action;
@@ -420,12 +494,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   for (int i = 0; i < decision_ik_timeouts; ++i) faults.emplace_back(kFaultIkTimeout);
   if (decision_ik_timeouts > 0) run_.faults[kFaultIkTimeout] += decision_ik_timeouts;
   rec.faults = faults;
-  run_.looks_again += look.taken ? 1 : 0;
-  run_.pushes_predicted += static_cast<int>(rec.lookahead.predictions.size());
-  run_.rollouts += rec.lookahead.rollouts;
-  run_.first_actions_changed += rec.lookahead.changed ? 1 : 0;
-  run_.dropped_from_goal = rec.dropped_from_goal;
-  run_.backtracks += static_cast<int>(rec.backtracks.size());
+  tallyDecision(rec);
   if (!action) {
     run_.records.push_back(std::move(rec));
     run_.times += run_.records.back().times;
@@ -447,20 +516,7 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   rec.times.execution_ms = msSince(t0);
   rec.times.execution_sim_s = rec.outcome.sim_s;
 
-  ++run_.actions;
-  if (action->kind == symbolic::Action::Kind::kGrasp) {
-    ++run_.grasps;
-    if (!rec.outcome.grasp_succeeded) ++run_.failed_grasps;
-  } else if (action->kind == symbolic::Action::Kind::kSingulate) {
-    ++run_.singulations;
-  } else {
-    ++run_.pushes;
-  }
-  for (const auto& n : rec.outcome.removed) run_.removed.push_back(n);
-  run_.arm = run_.arm || rec.outcome.arm.used;
-  run_.unplanned_arm_contacts += static_cast<int>(rec.outcome.arm.contacts.size());
-  run_.arm_motion_s += rec.outcome.arm.motion_s;
-  for (const auto& n : rec.outcome.fell_off_table) run_.fell_off_table.push_back(n);
+  tallyAction(*action, rec.outcome);
   remember(memory_, rec, options_);
 
   run_.records.push_back(std::move(rec));
@@ -468,6 +524,12 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   run_.motion += run_.records.back().motion;
   run_.iterations = memory_.iteration;
   if (options_.on_iteration) options_.on_iteration(run_.records.back());
+  // Stopped during the action: it is recorded as far as it went, and the loop ends.
+  if (const auto reason = stoppedBy(stop)) {
+    Step s = stopWith(*reason, message);
+    s.record = &run_.records.back();
+    return s;
+  }
   return Step{std::nullopt, &run_.records.back()};
 }
 

@@ -310,16 +310,27 @@ PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::Direc
     pred.error = w.error;
     return pred;
   }
+  if (options_.stop()) {
+    pred.error = kStoppedByTheCaller;
+    return pred;
+  }
   const std::vector<geometry::Waypoint> waypoints = rolloutWaypoints(push, table_, waypoints_);
   std::vector<sim::ActionOutcome> outcomes(static_cast<std::size_t>(K));
   try {
     parallelFor(static_cast<std::size_t>(K), options_.threads, [&](std::size_t kk) {
       w.world[kk]->restoreState(w.start[kk]);
+      w.world[kk]->setStop(options_.stop);
       outcomes[kk] = w.world[kk]->rolloutPush(waypoints);
     });
   } catch (const std::exception& e) {
     pred.error = std::string("a rollout failed: ") + e.what();
     return pred;
+  }
+  for (const sim::ActionOutcome& o : outcomes) {
+    if (o.status == sim::ActionStatus::kStopped) {
+      pred.error = kStoppedByTheCaller;  // no prediction: the rollouts were cut short
+      return pred;
+    }
   }
   rollouts_ += K;
   RolloutTally tally;

@@ -265,6 +265,14 @@ DepthFrame SimEnvironment::observe() {
   return frame;
 }
 
+namespace {
+/// Whether the action ran to its end: not refused (too long), diverged or stopped.
+bool ranToItsEnd(sim::ActionStatus status) {
+  return status != sim::ActionStatus::kTimeLimit && status != sim::ActionStatus::kUnstable &&
+         status != sim::ActionStatus::kStopped;
+}
+}  // namespace
+
 ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const ObjectModel& target,
                                         const std::vector<geometry::Waypoint>& waypoints,
                                         const reach::ActionReach& plan) {
@@ -327,8 +335,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
       if (i != outcome.target)
         report.moved_untargeted.push_back(outcome.objects[static_cast<std::size_t>(i)].name);
   }
-  report.completed = outcome.status != sim::ActionStatus::kTimeLimit &&
-                     outcome.status != sim::ActionStatus::kUnstable;
+  report.completed = ranToItsEnd(outcome.status);
   report.grasp_succeeded = grasp && outcome.succeeded();
   report.message = std::string(sim::actionStatusName(outcome.status)) +
                    (outcome.message.empty() ? std::string() : ": " + outcome.message);

@@ -324,6 +324,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["cleared"] = run.cleared;
   j["success"] = run.success;
   j["stop"] = stopReasonName(run.stop);
+  if (info.interrupted) j["interrupted"] = true;
   j["final_perception"] = run.final_perception;
   if (!info.faults.empty() && info.faults != "none") j["faults"] = info.faults;
   if (!run.faults.empty()) j["faults_fired"] = run.faults;

@@ -45,6 +45,8 @@ const char* actionStatusName(ActionStatus status) {
       return "unstable";
     case ActionStatus::kTimeLimit:
       return "time_limit";
+    case ActionStatus::kStopped:
+      return "stopped";
   }
   return "?";
 }
@@ -264,5 +266,10 @@ Scene World::currentScene() const {
 double World::simTime() const { return impl_->data->time; }
 const std::vector<std::string>& World::notes() const { return impl_->notes; }
 const SimOptions& World::options() const { return impl_->options; }
+
+void World::setStop(Termination stop) {
+  impl_->stop = std::move(stop);
+  impl_->steps_since_check = 0;
+}
 
 }  // namespace tableclear::sim

@@ -206,8 +206,13 @@ ActionOutcome World::Impl::execute(const std::vector<Op>& ops, int target) {
                   " s, more than max_action_sim_s = " + std::to_string(options.max_action_sim_s);
   } else {
     unstable = false;
-    run(ops);
-    if (unstable) {
+    try {
+      run(ops);
+    } catch (const Stopped&) {
+      out.status = ActionStatus::kStopped;
+      out.message = "stopped by the caller during the action";
+    }
+    if (unstable && out.status == ActionStatus::kDone) {
       out.status = ActionStatus::kUnstable;
       out.message = "the simulation diverged (MuJoCo reset its state): poses are not physical";
     }
@@ -421,8 +426,13 @@ ActionOutcome World::executeArm(const std::vector<ArmMotion>& script, bool grasp
                   " s, more than max_action_sim_s = " + std::to_string(w.options.max_action_sim_s);
   } else {
     w.unstable = false;
-    w.runArmScript(script, &out.arm, [this, &out] { out.snapshots.push_back(renderRgb()); });
-    if (w.unstable) {
+    try {
+      w.runArmScript(script, &out.arm, [this, &out] { out.snapshots.push_back(renderRgb()); });
+    } catch (const Impl::Stopped&) {
+      out.status = ActionStatus::kStopped;
+      out.message = "stopped by the caller during the action";
+    }
+    if (w.unstable && out.status == ActionStatus::kDone) {
       out.status = ActionStatus::kUnstable;
       out.message = "the simulation diverged (MuJoCo reset its state): poses are not physical";
     }

@@ -21,6 +21,7 @@
 #include "model_builder.hpp"
 #include "mujoco_errors.hpp"
 #include "offscreen.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/sim/world.hpp"
 
 namespace tableclear::sim {
@@ -99,9 +100,21 @@ struct World::Impl {
            data->warning[mjWARN_BADQPOS].number;
   }
 
+  /// World::setStop: checked every 64 physics steps; when it says stop, the step throws
+  /// Stopped, which execute() and executeArm() turn into ActionStatus::kStopped.
+  Termination stop;
+  std::uint64_t steps_since_check = 0;
+  struct Stopped {};
+  void checkStop() {
+    if (++steps_since_check < 64) return;
+    steps_since_check = 0;
+    if (stop()) throw Stopped{};
+  }
+
   /// One physics step with the gripper target at `desired`, kept within max_tracking_error_m
   /// of the gripper (a guarded move).
   void step(const Pose& desired) {
+    checkStop();
     const Eigen::Map<const Eigen::Vector3d> gripper(data->qpos + gripper_qpos);
     Eigen::Vector3d target = desired.translation();
     const Eigen::Vector3d error = target - gripper;
@@ -119,6 +132,7 @@ struct World::Impl {
 
   /// One physics step of the arm towards its commanded state (computed torque, ArmServo).
   void armStep() {
+    checkStop();
     const int bad = warningCount();
     mj_step1(model, data);
     arm->applyTorque(model, data);

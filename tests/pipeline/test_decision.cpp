@@ -269,13 +269,17 @@ TEST(LoopStepper, StepsGiveTheSameRunAsRunLoop) {
   EXPECT_EQ(by_steps, by_run);
 }
 
-TEST(LoopStepper, ATerminationConditionStopsBetweenIterations) {
+TEST(LoopStepper, ATerminationConditionStopsTheLoop) {
   KinematicEnvironment env(touchingPair());
-  int asked = 0;
-  const LoopOptions options;
-  const RunResult run = runLoop(env, wam(), options, [&asked] { return ++asked > 1; });
+  // Says stop once the first iteration is recorded: it is checked throughout a step (loop.hpp),
+  // so the loop ends right after that iteration, which stays recorded.
+  bool one_done = false;
+  LoopOptions options;
+  options.on_iteration = [&one_done](const IterationRecord&) { one_done = true; };
+  const RunResult run = runLoop(env, wam(), options, [&one_done] { return one_done; });
   EXPECT_EQ(run.stop, StopReason::kCancelled);
   EXPECT_EQ(run.actions, 1);  // the first iteration ran whole, the second never started
+  EXPECT_EQ(run.records.size(), 1u);
   EXPECT_FALSE(run.cleared);
   EXPECT_STREQ(stopReasonName(StopReason::kCancelled), "cancelled");
 

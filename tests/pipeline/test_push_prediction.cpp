@@ -148,6 +148,35 @@ TEST(PushPrediction, ATouchingNeighbourMovesAlong) {
   }
 }
 
+// PredictionOptions::stop (core/termination.hpp): no rollout starts once it says stop, and a
+// rollout running when it says so stops mid-push (sim::World::setStop); either way the push has
+// no prediction. "Mid-push" without wall time: a predicate that says stop on its 2nd call — the
+// 1st is the check before the rollouts, the 2nd one inside the rollout's physics steps.
+TEST(PushPrediction, TheCallersStopEndsTheRollouts) {
+  View v = viewOf(touchingPair());
+  const std::size_t rear = indexOf(v, "rear");
+  setPush(v, rear, 0, Eigen::Vector3d::UnitX(), 0.05);
+  PredictionOptions options;
+  options.rollouts = 1;
+  options.threads = 1;
+  options.stop = Termination::afterSeconds(0);
+  PushPredictor before(v.objects, v.table, v.state, v.state_options, {}, options, 11);
+  const PushPrediction a = before.predict(static_cast<int>(rear), 0);
+  EXPECT_EQ(a.error, kStoppedByTheCaller);
+  EXPECT_TRUE(a.predicted.empty());
+
+  int calls = 0;
+  options.stop = Termination::when([&calls] { return ++calls >= 2; });
+  PushPredictor during(v.objects, v.table, v.state, v.state_options, {}, options, 11);
+  const PushPrediction b = during.predict(static_cast<int>(rear), 0);
+  EXPECT_EQ(b.error, kStoppedByTheCaller);
+  EXPECT_EQ(calls, 2) << "checked once before the rollout and once during it";
+
+  options.stop = Termination();  // never: the same push is predicted
+  PushPredictor never(v.objects, v.table, v.state, v.state_options, {}, options, 11);
+  EXPECT_TRUE(never.predict(static_cast<int>(rear), 0).error.empty());
+}
+
 TEST(PushPrediction, SameSeedSamePredictionsWhateverTheThreads) {
   View v = viewOf(touchingPair());
   const std::size_t rear = indexOf(v, "rear");

@@ -255,6 +255,29 @@ TEST(SimPush, IsolatedBoxMovesAlongThePush) {
               world.options().settle_steps * world.options().timestep_s + out.sim_seconds, 1e-6);
 }
 
+// World::setStop: a push stops mid-motion when the termination condition says so (checked
+// every 64 physics steps: the predicate's 3rd call is some 128 steps in), the box moved part of
+// the way; a default Termination runs the same push whole.
+TEST(SimPush, TheCallersStopEndsThePushWhereItIs) {
+  const SceneObject object = box("box", {0.05, 0.05, 0.05}, {0.7, 0.0, 0.025});
+  World whole(oneObjectScene(object));
+  const ActionOutcome full = whole.push(pushAlongX(0.675, 0.0, 0.0275, 0.10));
+  ASSERT_EQ(full.status, ActionStatus::kDone) << full.message;
+
+  World world(oneObjectScene(object));
+  int calls = 0;
+  world.setStop(Termination::when([&calls] { return ++calls >= 3; }));
+  const ActionOutcome cut = world.push(pushAlongX(0.675, 0.0, 0.0275, 0.10));
+  EXPECT_EQ(cut.status, ActionStatus::kStopped);
+  EXPECT_STREQ(actionStatusName(cut.status), "stopped");
+  EXPECT_EQ(calls, 3);
+  EXPECT_LT(cut.sim_seconds, full.sim_seconds / 2);
+  ASSERT_EQ(cut.objects.size(), 1u);  // the outcome reports the world as it was left
+
+  world.setStop(Termination());
+  EXPECT_EQ(world.push(pushAlongX(0.675, 0.0, 0.0275, 0.10)).status, ActionStatus::kDone);
+}
+
 TEST(SimPush, ObjectPushedOffTheTableFalls) {
   // 0.05 m from the far edge (x = 1.35), pushed 0.15 m: it leaves the table.
   World world(oneObjectScene(box("edge", {0.05, 0.05, 0.05}, {1.30, 0.0, 0.025})));

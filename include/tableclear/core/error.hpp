@@ -18,6 +18,7 @@ enum class ExitCode : int {
   kPerceptionFailed = 13,  ///< run: no table in the observation
   kObjectsFell = 14,       ///< run: no object left on the table, but some fell to the floor
   kLimitReached = 20,      ///< a deadline or other limit stopped the work
+  kInterrupted = 21,       ///< run, bench: stopped by SIGINT (Ctrl-C) or SIGTERM; output marked so
   kUsage = 30,             ///< bad command line (unknown option, missing argument, bad value)
   kFileNotFound = 31,      ///< an input file does not exist or cannot be read
   kMalformedFile = 32,     ///< an input file is not valid JSON / PDDL / mesh syntax

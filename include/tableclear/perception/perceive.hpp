@@ -28,6 +28,7 @@
 
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/pose.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/perception/cloud.hpp"
 
 namespace tableclear::perception {
@@ -181,12 +182,16 @@ struct PerceptionInput {
   const Cloud* cloud = nullptr;
   FrameSource frame = FrameSource::kScene;
   Pose camera_to_scene = Pose::Identity();  ///< used with kCameraPose
+  /// The caller's termination condition (core/termination.hpp; the loop sets its step's),
+  /// checked between the stages: kStopped. Default: never.
+  Termination stop;
 };
 
 enum class PerceptionStatus {
   kOk,          ///< table found (there may be no objects on it)
   kEmptyCloud,  ///< no finite point left after cropping
   kNoTable,     ///< no plane satisfying the table rules
+  kStopped,     ///< PerceptionInput::stop said stop between two stages: no result
 };
 const char* perceptionStatusName(PerceptionStatus status);
 

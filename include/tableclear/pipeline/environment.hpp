@@ -12,6 +12,7 @@
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/scene.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/reach/reachability.hpp"
 #include "tableclear/symbolic/state.hpp"
@@ -87,6 +88,12 @@ class Environment {
   /// Where the arm is now (the start of the next action's motion); nullopt: at its home
   /// configuration, or no arm.
   virtual std::optional<Eigen::VectorXd> armConfiguration() const { return std::nullopt; }
+  /// The termination condition of the step in progress (core/termination.hpp: the loop's step
+  /// deadline, the caller's cancel), set by the loop before execute() and cleared after it. An
+  /// environment that can cut an action short honours it there (the simulated ones do: the
+  /// action stops mid-motion, ExecutionReport::completed false); the default ignores it, so
+  /// an action once started runs to its end (a real arm's own stop is its controller's).
+  virtual void setStop(const Termination& stop) { (void)stop; }
 };
 
 }  // namespace tableclear::pipeline

@@ -180,6 +180,10 @@ struct ExperimentOptions {
   /// Injected faults (faults.hpp; off by default). Each run's fault seed is runFaultSeed(
   /// faults.seed, "<scene id>__<strategy>"): runs differ, and a run repeats in any shard.
   FaultOptions faults;
+  /// When to stop the bench (core/termination.hpp; `bench` sets it on Ctrl-C): runs in
+  /// progress stop at once (stop "cancelled", their files written), runs not yet begun do not
+  /// run (stop "not_run", no files). Default: never.
+  Termination stop;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -206,6 +210,7 @@ struct ExperimentResult {
   std::vector<ExperimentRow> rows;
   std::vector<std::size_t> cells;   ///< rows[i]'s index in the whole grid
   std::vector<std::string> errors;  ///< "<id> <strategy>: what" for runs that threw
+  int not_run = 0;                  ///< runs ExperimentOptions::stop kept from starting
   double wall_s = 0.0;
 };
 

@@ -26,7 +26,13 @@
 /// after planning:
 ///   6. `nothing_actionable` — even at the most relaxed rung of the clearance ladder the plan
 ///                           is empty while objects remain (every one unreachable or deadlocked);
-/// and, between iterations, `cancelled` — the caller's termination condition said so.
+/// and at any moment of a step (before it, after perceiving, while deciding, during the action):
+///   `cancelled`     — the caller's termination condition said so (Ctrl-C, a run's time limit);
+///   `step_deadline` — the step ran LoopOptions::step_deadline_s. The step's planner, IK, OMPL
+///                     and rollouts stop at once and nothing more is executed; an action in
+///                     progress stops where it is when the environment can stop it
+///                     (Environment::setStop: the simulated ones can) and is recorded as far as
+///                     it went.
 ///
 /// Relaxation ladder. State generation is conservative: the open gripper must stay 2 cm from
 /// every other object (docs/design.md block_grasp) and a push is blocked by anything in the pushed
@@ -34,17 +40,19 @@
 /// no plan exists at all (thesis scene simple5_1 is one, and pushes in simulation often make
 /// new ones). When, and only when, the plan at one rung is empty while objects remain, the
 /// state is generated again at the next rung. Default: first pushes are also blocked by
-/// anything the closed gripper's path sweeps (stricter than docs/design.md, which checks the pushing
-/// pose only — in simulation the gripper's path otherwise shoves neighbours along, often out of
-/// reach); then docs/design.md's facts; then grasp clearance 1 cm and 5 mm; last, pushes allowed to
-/// shove other objects along (only the gripper at the pushing pose blocks a push). The thesis
-/// relaxes its collision model the same way for the gripper's path (§4.4.4: "some collisions must
-/// be permitted otherwise the task would be likely unsolvable"); physics then tells whether the
-/// relaxed action worked, and the next observation absorbs the outcome.
+/// anything the closed gripper's path sweeps (stricter than docs/design.md, which checks the
+/// pushing pose only — in simulation the gripper's path otherwise shoves neighbours along, often
+/// out of reach); then docs/design.md's facts; then grasp clearance 1 cm and 5 mm; last, pushes
+/// allowed to shove other objects along (only the gripper at the pushing pose blocks a push). The
+/// thesis relaxes its collision model the same way for the gripper's path (§4.4.4: "some collisions
+/// must be permitted otherwise the task would be likely unsolvable"); physics then tells whether
+/// the relaxed action worked, and the next observation absorbs the outcome.
 
 #include <chrono>
 #include <functional>
+#include <optional>
 
+#include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/pipeline/decision.hpp"
 #include "tableclear/pipeline/environment.hpp"
@@ -53,8 +61,9 @@
 
 namespace tableclear::pipeline {
 
-/// When to give up (OMPL's PlannerTerminationCondition): true = stop now. Checked between
-/// iterations — an action once started is finished, so the world is never left mid-push.
+/// When to give up (OMPL's PlannerTerminationCondition): true = stop now. Checked before each
+/// step and, through core/termination.hpp, throughout it (see the stop rule above). It is
+/// called from the thread running the step, as often as the work checks.
 using TerminationCondition = std::function<bool()>;
 
 /// A condition that becomes true `seconds` of wall time after it is made (0 or less: at once).
@@ -79,7 +88,8 @@ class Loop {
 
   /// Runs one iteration: observe, perceive, stop rule, decide, execute the first action,
   /// remember its outcome. After the loop stopped, returns the stop again and does nothing.
-  /// `terminate`, when given and true before the iteration starts, stops it as `cancelled`.
+  /// `terminate`, when given, stops it as `cancelled` when it says so — before the iteration
+  /// or in the middle of it; LoopOptions::step_deadline_s stops it as `step_deadline`.
   Step step(const TerminationCondition& terminate = {});
 
   bool done() const { return result_.has_value(); }
@@ -91,6 +101,17 @@ class Loop {
 
  private:
   Step stopWith(StopReason reason, const std::string& final_perception);
+  /// The iteration itself, under `stop` (step()'s termination condition).
+  Step stepUntil(const Termination& stop);
+  /// Adds an executed action and its outcome to run_ (counts, removed, fallen, the arm's).
+  void tallyAction(const symbolic::Action& action, const ExecutionReport& outcome);
+  /// Adds what the iteration's decision did (looks again, predictions, backtracks) to run_.
+  void tallyDecision(const IterationRecord& rec);
+  /// Hands `stop` to the planner, IK, OMPL and rollout options and to the environment.
+  void setStop(const Termination& stop);
+  /// kCancelled when the caller's condition said stop, kStepDeadline when the step's deadline
+  /// passed; nullopt when neither.
+  static std::optional<StopReason> stoppedBy(const Termination& stop);
 
   Environment& env_;
   const kinematics::RobotModel& robot_;

@@ -41,10 +41,12 @@ enum class StopReason {
   kNoProgress,
   kNothingActionable,
   kPerceptionFailed,
-  kCancelled
+  kCancelled,
+  kStepDeadline
 };
 /// "cleared", "max_iterations", "no_progress", "nothing_actionable", "perception_failed",
-/// "cancelled" (the caller's termination condition: Loop::step, runLoop).
+/// "cancelled" (the caller's termination condition: Loop::step, runLoop), "step_deadline"
+/// (LoopOptions::step_deadline_s).
 const char* stopReasonName(StopReason reason);
 
 struct IterationRecord;
@@ -161,6 +163,12 @@ struct LoopOptions {
   /// perception finds no table (a dropped or empty frame, a glitch), the loop observes again,
   /// up to this many times in the iteration, and stops only if every one fails. 0: stop at once.
   int perception_retries = 3;
+  /// The most wall time one step (Loop::step) may take, s; 0 (the default): no limit. Its
+  /// planner, IK, motion planning, rollouts and (simulated) action stop when it passes, and the
+  /// loop stops as `step_deadline` (loop.hpp). For a robot that must answer within a cycle, or
+  /// a bench that must not hang on one scene. Perception and observing are not cut short: a
+  /// step ends at most one perception after its deadline.
+  double step_deadline_s = 0.0;
   /// Table registration: the height of the table top in the scene frame, as the robot knows it
   /// (the slab its motions are checked against: z = 0 in a scene file). When set, the loop
   /// compares the table plane perception found with it: a camera pose that is off (a

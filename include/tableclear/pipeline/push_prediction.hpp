@@ -52,12 +52,16 @@
 
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/scene.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/sim/world.hpp"
 #include "tableclear/symbolic/planner.hpp"
 
 namespace tableclear::pipeline {
+
+/// PushPrediction::error of a push whose rollouts PredictionOptions::stop cut short.
+inline constexpr const char* kStoppedByTheCaller = "stopped by the caller";
 
 struct PredictionOptions {
   /// The planner strategy chooses its first action by the lookahead (LoopOptions::prediction).
@@ -104,6 +108,11 @@ struct PredictionOptions {
   double push_speed_mps = 0.15;
   std::uint32_t seed = 1;
   /// Throws std::invalid_argument naming the bad field.
+  /// The caller's termination condition (core/termination.hpp; the loop sets its step's): no
+  /// rollout starts after it says stop, and running ones stop mid-push (sim::World::setStop);
+  /// the push then has no prediction (PushPrediction::error "stopped by the caller").
+  /// Default: never.
+  Termination stop;
   void validate() const;
 };
 

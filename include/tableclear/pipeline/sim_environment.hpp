@@ -57,6 +57,8 @@ class SimEnvironment : public Environment {
                           const std::vector<geometry::Waypoint>& waypoints,
                           const reach::ActionReach& plan) override;
 
+  /// The simulated action stops mid-motion when `stop` says so (sim::World::setStop).
+  void setStop(const Termination& stop) override { world_.setStop(stop); }
   std::optional<Eigen::VectorXd> armConfiguration() const override {
     if (!world_.hasArm()) return std::nullopt;
     return world_.armConfiguration();

@@ -32,6 +32,9 @@ struct RunInfo {
   std::string arm = "floating";  ///< "floating", or the arm's model ("wam7")
   /// The injected faults' spec (faults.hpp: faultSpec); written as "faults" unless "none".
   std::string faults = "none";
+  /// The run was interrupted by the user (SIGINT/SIGTERM: `tableclear run`, `bench`); written as
+  /// "interrupted": true only then.
+  bool interrupted = false;
 };
 
 /// summary.json: {"format":"tableclear-run/1","scene":…,"cleared":…,"stop":…,

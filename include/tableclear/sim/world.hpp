@@ -54,6 +54,7 @@
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
+#include "tableclear/core/termination.hpp"
 #include "tableclear/geometry/gripper.hpp"
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
@@ -269,6 +270,7 @@ enum class ActionStatus {
   kNotInBin,   ///< grasp executed, but the object it aimed at is not in the bin
   kUnstable,   ///< the simulation diverged (MuJoCo reset its state); poses are not physical
   kTimeLimit,  ///< not executed: the motion would exceed SimOptions::max_action_sim_s
+  kStopped,    ///< cut short by World::setStop's termination condition (the world is mid-action)
 };
 const char* actionStatusName(ActionStatus status);
 
@@ -368,6 +370,12 @@ class World {
   WorldState saveState() const;
   /// \throws std::invalid_argument for a state saved from a world of another model.
   void restoreState(const WorldState& state);
+
+  /// The termination condition every later action checks while it is simulated (push, grasp,
+  /// rolloutPush, executeArm; every 64 physics steps): when it says stop, the action ends where
+  /// it is with ActionStatus::kStopped — the objects and the arm stay mid-action, the outcome
+  /// reports them as they are. A default Termination (never) turns it off.
+  void setStop(Termination stop);
 
   /// Executes a grasp (docs/design.md): home → post-grasp pose, open, approach, grasp, close (force
   /// SimOptions::grip_force_n), post-grasp, over the bin (Scene::bin, SimOptions::
