@@ -20,7 +20,7 @@ namespace tableclear::symbolic {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// An s-expression reader written independently of the one in pddl.cpp, so the domain and
+// An s-expression reader written independently of the one in pddl_lexer.cpp, so the domain and
 // problem text are checked by something that does not share its bugs.
 
 struct Sexp {
