@@ -165,7 +165,8 @@ void collectReport(std::optional<report::RunReport>& run_report, const Scene& sc
   run_report.emplace(scene);
   auto* sim_env = dynamic_cast<pipeline::SimEnvironment*>(&env);
   auto capture = [&run_report, sim_env] {
-    // Rendering colour changes neither the physics nor the depth noise sequence (sim/world_rendering.cpp).
+    // Rendering colour changes neither the physics nor the depth noise sequence
+    // (sim/world_rendering.cpp).
     if (sim_env) run_report->addCameraImage(sim_env->world().renderRgb());
   };
   capture();
