@@ -34,28 +34,36 @@ if(PYTHON)
        ${PYTHON} -c "import tableclear, sys; assert tableclear.__file__.startswith('${prefix}'), tableclear.__file__; print(tableclear.__version__)")
 endif()
 
-# Only the prefix: no package registry, no build tree.
-set(configure_args -S ${CONSUMER_DIR} -B ${consumer_build} -G ${GENERATOR}
-    -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_PREFIX_PATH=${prefix}
-    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
-if(C_COMPILER)
-  list(APPEND configure_args -DCMAKE_C_COMPILER=${C_COMPILER})
-endif()
-if(LAUNCHER)
-  list(APPEND configure_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
-endif()
-step("configuring the consumer" ${CMAKE_COMMAND} ${configure_args})
-string(FIND "${step_output}" "from ${prefix}/lib/cmake/tableclear" found)
-if(found EQUAL -1)
-  message(FATAL_ERROR "package test: the consumer did not find tableclear in ${prefix}\n${step_output}")
-endif()
-step("building the consumer" ${CMAKE_COMMAND} --build ${consumer_build} --config ${CONFIG})
+# consumer(WHAT SOURCE BUILD EXE [configure arguments…]): configures the consumer project SOURCE
+# against the prefix only (no package registry, no build tree; it must say it found tableclear
+# there), builds it and runs its program EXE; the program's output is left in `step_output`.
+function(consumer what source build exe_name)
+  set(args -S ${source} -B ${build} -G ${GENERATOR} -DCMAKE_BUILD_TYPE=${CONFIG}
+      -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+      -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${ARGN})
+  if(LAUNCHER)
+    list(APPEND args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+  endif()
+  step("configuring ${what}" ${CMAKE_COMMAND} ${args})
+  string(FIND "${step_output}" "from ${prefix}/lib/cmake/tableclear" found)
+  if(found EQUAL -1)
+    message(FATAL_ERROR "package test: ${what} did not find tableclear in ${prefix}\n${step_output}")
+  endif()
+  step("building ${what}" ${CMAKE_COMMAND} --build ${build} --config ${CONFIG})
+  set(exe ${build}/${exe_name})
+  if(EXISTS ${build}/${CONFIG}/${exe_name})
+    set(exe ${build}/${CONFIG}/${exe_name})
+  endif()
+  step("running ${what}" ${exe})
+  set(step_output "${step_output}" PARENT_SCOPE)
+  set(consumer_exe ${exe} PARENT_SCOPE)
+endfunction()
 
-set(exe ${consumer_build}/consumer)
-if(EXISTS ${consumer_build}/${CONFIG}/consumer)
-  set(exe ${consumer_build}/${CONFIG}/consumer)
+set(c_compiler_arg)
+if(C_COMPILER)
+  set(c_compiler_arg -DCMAKE_C_COMPILER=${C_COMPILER})
 endif()
-step("running the consumer" ${exe})
+consumer("the consumer" ${CONSUMER_DIR} ${consumer_build} consumer ${c_compiler_arg})
 set(consumer_output "${step_output}")
 message(STATUS "consumer output:\n${consumer_output}")
 # The installed CLI: the dispatcher, and one command it hands to a program in libexec/tableclear.
@@ -71,23 +79,13 @@ endforeach()
 # The symbolic layer alone (core_symbolic/): COMPONENTS core symbolic, with PCL's, OpenCV's,
 # MuJoCo's and OMPL's CMake configs hidden — the package must not look for them — and a program
 # whose ldd names none of their libraries.
-set(core_build ${WORK_DIR}/core_consumer)
-set(core_args -S ${CONSUMER_DIR}/core_symbolic -B ${core_build} -G ${GENERATOR}
-    -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_PREFIX_PATH=${prefix}
-    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
+set(hidden_configs)
 foreach(hidden PCL OpenCV mujoco ompl VTK)
-  list(APPEND core_args -DCMAKE_DISABLE_FIND_PACKAGE_${hidden}=ON)
+  list(APPEND hidden_configs -DCMAKE_DISABLE_FIND_PACKAGE_${hidden}=ON)
 endforeach()
-if(LAUNCHER)
-  list(APPEND core_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
-endif()
-step("configuring the core + symbolic consumer" ${CMAKE_COMMAND} ${core_args})
-step("building the core + symbolic consumer" ${CMAKE_COMMAND} --build ${core_build} --config ${CONFIG})
-set(core_exe ${core_build}/core_consumer)
-if(EXISTS ${core_build}/${CONFIG}/core_consumer)
-  set(core_exe ${core_build}/${CONFIG}/core_consumer)
-endif()
-step("running the core + symbolic consumer" ${core_exe})
+consumer("the core + symbolic consumer" ${CONSUMER_DIR}/core_symbolic ${WORK_DIR}/core_consumer
+         core_consumer ${hidden_configs})
+set(core_exe ${consumer_exe})
 message(STATUS "core + symbolic consumer output:\n${step_output}")
 foreach(line "scene: [0-9]+ objects" "plan: solved, 3 actions, cost 3" "pddl: [0-9]+ bytes")
   if(NOT step_output MATCHES "${line}")
