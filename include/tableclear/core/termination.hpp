@@ -39,7 +39,8 @@ class Termination {
     return t;
   }
   /// Stops once `predicate` returns true (e.g. a check of Python's pending signals). It is
-  /// called from the thread doing the work, as often as the work checks.
+  /// called as often as the work checks, from whichever threads do it (the rollouts run on
+  /// several at once): it must be safe to call concurrently.
   static Termination when(std::function<bool()> predicate) {
     Termination t;
     t.predicate_ = std::make_shared<const std::function<bool()>>(std::move(predicate));

@@ -63,7 +63,8 @@ namespace tableclear::pipeline {
 
 /// When to give up (OMPL's PlannerTerminationCondition): true = stop now. Checked before each
 /// step and, through core/termination.hpp, throughout it (see the stop rule above). It is
-/// called from the thread running the step, as often as the work checks.
+/// called as often as the work checks, also from the push rollouts' worker threads at once:
+/// it must be safe to call concurrently (read an atomic flag or a clock).
 using TerminationCondition = std::function<bool()>;
 
 /// A condition that becomes true `seconds` of wall time after it is made (0 or less: at once).
