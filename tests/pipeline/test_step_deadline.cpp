@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -54,7 +55,7 @@ TEST(StepDeadline, TheCallersConditionStopsAStepInTheMiddle) {
   MainJob job;
   // Says stop on its 4th call: the 1st is before the step, the others are the checks the
   // step's work makes (after perceiving, in the planner, IK, OMPL, rollouts, the action).
-  int calls = 0;
+  std::atomic<int> calls{0};  // the rollouts' workers may call it too
   Loop loop(*job.env, job.robot, job.options);
   const Loop::Step s = loop.step([&calls] { return ++calls >= 4; });
   ASSERT_TRUE(s.stop.has_value());
