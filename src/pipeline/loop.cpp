@@ -405,9 +405,13 @@ Loop::Step Loop::step(const TerminationCondition& terminate) {
   Termination stop = terminate ? Termination::when(terminate) : Termination();
   if (options_.step_deadline_s > 0) stop = stop.within(options_.step_deadline_s);
   setStop(stop);
-  Step s = stepUntil(stop);
-  setStop(Termination());
-  return s;
+  // Cleared however the step ends, a throw included: `terminate` may refer to the caller's
+  // stack, and nothing may call it after step() returned.
+  struct ClearStop {
+    Loop& loop;
+    ~ClearStop() { loop.setStop(Termination()); }
+  } clear{*this};
+  return stepUntil(stop);
 }
 
 void Loop::tallyAction(const symbolic::Action& action, const ExecutionReport& outcome) {
