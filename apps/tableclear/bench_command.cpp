@@ -305,7 +305,8 @@ int runBench(const BenchArgs& args) {
   info.jobs = options.jobs;
   info.wall_s = result.wall_s;
   const bool interrupted = InterruptGuard::interrupted();
-  if (interrupted) info.not_run = std::max(1, result.not_run);
+  info.interrupted = interrupted;
+  info.not_run = result.not_run;
   report::ExperimentInfo shown = info;
   shown.command += " --out " + args.out_dir + (args.shard_given ? " --shard " + args.shard : "");
   writeBenchResults(out.string(), rows, strategies, shown);

@@ -362,9 +362,7 @@ StageTimes& StageTimes::operator+=(const StageTimes& o) {
 }
 
 TerminationCondition deadlineAfter(double seconds) {
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(seconds));
-  return [end] { return Clock::now() >= end; };
+  return [end = Termination::afterSeconds(seconds)] { return end(); };
 }
 
 Loop::Loop(Environment& environment, const kinematics::RobotModel& robot, LoopOptions options)

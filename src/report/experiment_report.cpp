@@ -487,7 +487,7 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows,
                             const std::vector<std::string>& strategies,
                             const ExperimentInfo& info) {
   std::string md = "# tableclear bench\n\n";
-  if (info.not_run > 0) {
+  if (info.interrupted) {
     md += fmt::format(
         "**Interrupted**: {} runs did not run (rows `not_run`); the runs in progress then stopped "
         "as `cancelled`. These tables are not a result.\n\n",

@@ -29,8 +29,9 @@ struct ExperimentInfo {
   int jobs = 1;            ///< worker threads (merged shards: the most any shard had)
   double wall_s = 0.0;     ///< of the whole bench (merged shards: summed over the shards)
   int shards = 1;          ///< > 1: merged from that many shards (`bench merge`)
-  /// Runs left out because the bench was interrupted (Ctrl-C): results.md says so first.
-  int not_run = 0;
+  /// The bench was interrupted (Ctrl-C): results.md says so first, with the runs it left out.
+  bool interrupted = false;
+  int not_run = 0;  ///< runs not begun when it was interrupted (rows `not_run`)
 };
 
 /// Columns (Table 7.1 layout) or lines (the other tables): the object counts of the rows without
