@@ -89,8 +89,8 @@ include(CMakePackageConfigHelpers)
 # (tableclear-<module>-targets.cmake), so that find_package(tableclear COMPONENTS core symbolic)
 # loads those two and finds only the packages they need (cmake/tableclearConfig.cmake.in).
 # Listed in dependency order: a module comes after every module it links.
-set(TABLECLEAR_PACKAGE_COMPONENTS core symbolic geometry kinematics motion reach perception
-    perception_evaluation stereo calibration sim calibration_sim pipeline report)
+set(TABLECLEAR_PACKAGE_COMPONENTS core symbolic geometry kinematics loop motion reach perception
+    perception_evaluation stereo calibration sim calibration_sim pipeline experiment report)
 # The public headers are C++17 (std::optional, structured bindings): consumers compile as such.
 target_compile_features(tableclear_core PUBLIC cxx_std_17)
 set(TABLECLEAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tableclear)

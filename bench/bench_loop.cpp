@@ -8,13 +8,14 @@
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 
 namespace {
 
 void BM_ClearDefaultScene(benchmark::State& st) {
   const tableclear::Scene scene = tableclear::defaultScene();
   const auto robot = tableclear::kinematics::RobotModel::barrettWam();
-  const tableclear::pipeline::LoopOptions
+  const tableclear::pipeline::StandardLoopOptions
       options;  // a named object: GCC 12 warns on the default argument's temporary
   tableclear::pipeline::RunResult run;
   for (auto _ : st) {

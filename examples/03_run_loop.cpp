@@ -15,6 +15,7 @@
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 
 int main() {
   namespace tc = tableclear;
@@ -32,8 +33,15 @@ int main() {
     pipeline::LoopOptions options;
     options.max_iterations = 30;
 
-    // The environment and the robot must outlive the loop (it keeps references).
-    pipeline::Loop loop(environment, robot, options);
+    // The backends: how the loop segments a depth image, checks that the arm can do an action,
+    // and predicts what a push will do. These are the standard ones (PCL; IK and OMPL; MuJoCo
+    // rollouts); bring your own by implementing pipeline/backends.hpp's interfaces.
+    pipeline::PointCloudPerceiver perceiver;
+    tc::reach::ArmChecker checker(robot);
+    pipeline::PhysicsPredictor predictor;
+
+    // The environment, the robot and the backends must outlive the loop (it keeps references).
+    pipeline::Loop loop(environment, robot, {&perceiver, &checker, &predictor}, options);
     while (!loop.done()) {
       const pipeline::Loop::Step step = loop.step();
       if (step.record == nullptr) continue;  // stopped before planning (e.g. the table is clear)

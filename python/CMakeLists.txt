@@ -22,7 +22,7 @@ set_target_properties(tableclear_python PROPERTIES
   OUTPUT_NAME _tableclear
   LIBRARY_OUTPUT_DIRECTORY ${TABLECLEAR_PYTHON_DIR}/tableclear)
 target_compile_definitions(tableclear_python PRIVATE TABLECLEAR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(tableclear_python PRIVATE tableclear_pipeline tableclear_calibration tableclear_warnings)
+target_link_libraries(tableclear_python PRIVATE tableclear_experiment tableclear_pipeline tableclear_calibration tableclear_warnings)
 
 # The pure-Python part of the package, copied beside the extension at every build.
 set(TABLECLEAR_PY_SOURCES tableclear/__init__.py tableclear/errors.py)

@@ -4,7 +4,7 @@ include(GoogleTest)
 # (`ctest -L fast`); `slow` for the rest. A test listed here must link none of perception, sim,
 # pipeline, report, and not run the CLI.
 set(TABLECLEAR_FAST_TESTS test_core test_symbolic test_geometry test_kinematics test_motion test_reach
-    test_termination)
+    test_termination test_loop_core)
 add_custom_target(tableclear_fast_tests)
 
 # tableclear_test(NAME SOURCES... LIBS ...): one GoogleTest executable, tests discovered by ctest.
@@ -69,16 +69,20 @@ tableclear_test(test_pipeline
   SOURCES pipeline/test_loop.cpp pipeline/test_decision.cpp pipeline/test_run_sim.cpp pipeline/test_reactive.cpp
     pipeline/test_run_arm.cpp pipeline/test_singulation.cpp pipeline/test_push_prediction.cpp
     pipeline/test_step_deadline.cpp
-  LIBS tableclear_pipeline)
+  LIBS tableclear_experiment tableclear_pipeline)
+# The loop core with the caller's own backends: links tableclear_loop only (issue 31, item 2).
+tableclear_test(test_loop_core
+  SOURCES pipeline/test_loop_core.cpp
+  LIBS tableclear_loop)
 # Injected faults (issue 20): their own executable, so that it builds and runs apart.
 tableclear_test(test_faults
   SOURCES pipeline/test_faults.cpp
-  LIBS tableclear_pipeline)
+  LIBS tableclear_experiment tableclear_pipeline)
 # The soak (issue 20, tests/soak/soak.cpp): consecutive runs in one process with faults, the
 # resident memory sampled. ctest runs a short one; the full one is
 # `build/tests/tableclear_soak --runs 500 --every 50` (docs/loop.md#faults).
 add_executable(tableclear_soak soak/soak.cpp)
-target_link_libraries(tableclear_soak PRIVATE tableclear_pipeline tableclear_warnings)
+target_link_libraries(tableclear_soak PRIVATE tableclear_experiment tableclear_pipeline tableclear_warnings)
 add_test(NAME soak_short COMMAND tableclear_soak --runs 30 --every 10 --seed 1)
 set_tests_properties(soak_short PROPERTIES TIMEOUT 900 LABELS slow)
 tableclear_test(test_perception

@@ -35,7 +35,7 @@ tableclear_cli_program(tableclear-render
 tableclear_cli_program(tableclear-sim
   SOURCES sim_main.cpp run_command.cpp run_environment.cpp bench_command.cpp bench_merge.cpp
           stereo_command.cpp calibrate_command.cpp path_list.cpp
-  LIBS tableclear_report tableclear_pipeline tableclear_calibration_sim tableclear_calibration
+  LIBS tableclear_report tableclear_experiment tableclear_pipeline tableclear_calibration_sim tableclear_calibration
        tableclear_stereo tableclear_perception_evaluation tableclear_perception)
 # Building the dispatcher builds every program: `tableclear run` needs tableclear-sim beside it.
 add_dependencies(tableclear tableclear-perceive tableclear-render tableclear-sim)

@@ -56,7 +56,7 @@ int runSceneReach(const ReachArgs& args) {
       }
       const auto waypoints =
           geometry::actionWaypoints(ss.result, action, ss.seen.table, options.waypoints);
-      const reach::ActionReach r =
+      const pipeline::ActionReach r =
           reach::reachWaypoints(robot, workspace, waypoints, robot.home(), options);
       doc.ik_ms_total += r.time_ms;
       line +=

@@ -22,6 +22,7 @@
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/stereo_sim_environment.hpp"
 #include "tableclear/pipeline/trace.hpp"
 #include "tableclear/report/run_report.hpp"
@@ -112,9 +113,9 @@ std::unique_ptr<pipeline::Environment> makeRunEnvironment(
 }
 
 // The loop's options from the command's (on_iteration is left to the caller).
-pipeline::LoopOptions runLoopOptions(const RunArgs& args, const Scene& scene,
-                                     pipeline::ArmKind arm_kind,
-                                     const pipeline::FaultOptions& faults) {
+pipeline::StandardLoopOptions runLoopOptions(const RunArgs& args, const Scene& scene,
+                                             pipeline::ArmKind arm_kind,
+                                             const pipeline::FaultOptions& faults) {
   pipeline::RunSettings settings;
   settings.strategy = pipeline::strategyFromName(args.strategy);
   settings.perception = pipeline::perceptionSourceFromName(args.perception);
@@ -125,7 +126,7 @@ pipeline::LoopOptions runLoopOptions(const RunArgs& args, const Scene& scene,
   // The kinematic world moves a pushed object alone, by decree: nothing for physics to predict.
   settings.prediction = args.prediction == "on" && args.physics == "mujoco";
   settings.rollouts = args.rollouts;
-  pipeline::LoopOptions options = pipeline::loopOptionsFor(settings, scene);
+  pipeline::StandardLoopOptions options = pipeline::loopOptionsFor(settings, scene);
   pipeline::applyLoopFaults(options, faults);
   options.step_deadline_s = args.step_deadline_s;
   // A stereo frame is already downscaled: perception may have to thin it less.
@@ -161,7 +162,7 @@ void printIteration(const pipeline::IterationRecord& r) {
 // --report: the camera's view before each observation, collected with every iteration into
 // `run_report` (which must outlive the loop), after what `options.on_iteration` already does.
 void collectReport(std::optional<report::RunReport>& run_report, const Scene& scene,
-                   pipeline::Environment& env, pipeline::LoopOptions& options) {
+                   pipeline::Environment& env, pipeline::StandardLoopOptions& options) {
   run_report.emplace(scene);
   auto* sim_env = dynamic_cast<pipeline::SimEnvironment*>(&env);
   auto capture = [&run_report, sim_env] {
@@ -259,7 +260,7 @@ int runRun(const RunArgs& args) {
   std::unique_ptr<pipeline::Environment> env =
       makeRunEnvironment(args, scene, arm, camera_pose, faults);
 
-  pipeline::LoopOptions options = runLoopOptions(args, scene, arm_kind, faults);
+  pipeline::StandardLoopOptions options = runLoopOptions(args, scene, arm_kind, faults);
   std::string trace;
   options.on_iteration = [&trace, &args](const pipeline::IterationRecord& r) {
     trace += pipeline::traceLine(r) + "\n";

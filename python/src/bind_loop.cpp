@@ -17,6 +17,7 @@
 #include "tableclear/core/termination.hpp"
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 #include "tableclear/reach/arm_motion.hpp"
 
@@ -30,14 +31,14 @@ using pipeline::ExecutionReport;
 struct ActionCommand {
   NamedAction action;
   std::vector<geometry::Waypoint> waypoints;
-  reach::ActionReach plan;
+  pipeline::ActionReach plan;
 };
 
-py::list segmentsOf(const reach::ActionReach& plan) {
+py::list segmentsOf(const pipeline::ActionReach& plan) {
   py::list out;
   for (const auto& s : plan.segments) {
     py::dict d;
-    d["kind"] = reach::segmentKindName(s.kind);
+    d["kind"] = pipeline::segmentKindName(s.kind);
     d["from"] = s.from;
     d["to"] = s.to;
     d["planner"] = s.planner;
@@ -140,7 +141,7 @@ class PythonEnvironment : public Environment {
   }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
-                          const reach::ActionReach& plan) override {
+                          const pipeline::ActionReach& plan) override {
     py::gil_scoped_acquire gil;
     ActionCommand command;
     command.action.action = action;
@@ -232,7 +233,7 @@ struct PyLoop {
   py::object python_object;          ///< the user's environment, kept alive
   std::shared_ptr<Environment> env;  ///< the adapter, or the simulated one
   std::shared_ptr<kinematics::RobotModel> robot;
-  std::unique_ptr<pipeline::Loop> loop;
+  std::unique_ptr<pipeline::StandardLoop> loop;
   std::vector<std::string> trace;  ///< one tableclear trace line per iteration
   std::string scene_name;
   int objects_total = 0;
@@ -249,7 +250,7 @@ py::dict stepDict(const pipeline::Loop::Step& step) {
 }
 
 void bindLoopOptions(py::module_& m) {
-  using O = pipeline::LoopOptions;
+  using O = pipeline::StandardLoopOptions;
   py::class_<O> o(m, "LoopOptions",
                   "The loop's options (pipeline/loop_options.hpp). for_scene() assembles what "
                   "`tableclear run` uses for a scene.");
@@ -286,8 +287,8 @@ void bindLoopOptions(py::module_& m) {
       "'point-cloud' (segment the observed frame) or 'ground-truth' (the environment's "
       "ground_truth(), modelled from above)");
   o.def_property(
-      "prediction", [](const O& x) { return x.prediction.enabled; },
-      [](O& x, bool on) { x.prediction.enabled = on; }, "the lookahead on predicted pushes");
+      "prediction", [](const O& x) { return x.lookahead.enabled; },
+      [](O& x, bool on) { x.lookahead.enabled = on; }, "the lookahead on predicted pushes");
   o.def_property(
       "rollouts", [](const O& x) { return x.prediction.rollouts; },
       [](O& x, int k) { x.prediction.rollouts = k; });
@@ -417,9 +418,9 @@ void bindEnvironments(py::module_& m) {
 
 std::unique_ptr<PyLoop> makeLoop(const py::object& environment,
                                  std::shared_ptr<kinematics::RobotModel> robot,
-                                 const std::optional<pipeline::LoopOptions>& options) {
+                                 const std::optional<pipeline::StandardLoopOptions>& options) {
   auto l = std::make_unique<PyLoop>();
-  pipeline::LoopOptions o;
+  pipeline::StandardLoopOptions o;
   if (py::isinstance<SimulatedEnvironment>(environment)) {
     const SimulatedEnvironment& s = environment.cast<const SimulatedEnvironment&>();
     l->env = s.env;
@@ -450,7 +451,7 @@ std::unique_ptr<PyLoop> makeLoop(const py::object& environment,
   o.on_iteration = [raw](const pipeline::IterationRecord& r) {
     raw->trace.push_back(pipeline::traceLine(r));
   };
-  l->loop = std::make_unique<pipeline::Loop>(*l->env, *l->robot, std::move(o));
+  l->loop = std::make_unique<pipeline::StandardLoop>(*l->env, *l->robot, std::move(o));
   return l;
 }
 

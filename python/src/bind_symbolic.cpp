@@ -58,11 +58,12 @@ Action actionIn(const PyState& s, const py::handle& handle) {
         return out;
       }
     }
-    throw InputError(ExitCode::kUsage, "action " + a.text + ": no object '" + a.object +
-                                           "' in the state");
+    throw InputError(ExitCode::kUsage,
+                     "action " + a.text + ": no object '" + a.object + "' in the state");
   }
-  throw InputError(ExitCode::kUsage, "expected a tableclear.Action (from a Plan, or "
-                                     "tableclear.Action.grasp/push/singulate)");
+  throw InputError(ExitCode::kUsage,
+                   "expected a tableclear.Action (from a Plan, or "
+                   "tableclear.Action.grasp/push/singulate)");
 }
 
 PyState stateFromModels(std::vector<ObjectModel> models, TablePlane table,
@@ -174,9 +175,9 @@ void bindState(py::module_& m) {
          const std::optional<std::string>& name) {
         const auto t0 = std::chrono::steady_clock::now();
         PerfectPerceptionResult seen = perceiveGroundTruth(scene);
-        const double ms = std::chrono::duration<double, std::milli>(
-                              std::chrono::steady_clock::now() - t0)
-                              .count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
         auto s = std::make_shared<PyState>(
             stateFromModels(std::move(seen.models), std::move(seen.table),
                             options ? *options : geometry::StateOptions{},
@@ -200,11 +201,13 @@ void bindActions(py::module_& m) {
   py::class_<NamedAction>(m, "Action",
                           "A planner action: grasp(o), push(o, dir) or singulate(o), by object "
                           "name.")
-      .def_property_readonly("kind", [](const NamedAction& a) { return actionKindName(a.action.kind); })
+      .def_property_readonly("kind",
+                             [](const NamedAction& a) { return actionKindName(a.action.kind); })
       .def_readonly("object", &NamedAction::object)
       .def_property_readonly("direction",
                              [](const NamedAction& a) -> py::object {
-                               if (a.action.kind != symbolic::Action::Kind::kPush) return py::none();
+                               if (a.action.kind != symbolic::Action::Kind::kPush)
+                                 return py::none();
                                return py::str(symbolic::directionName(a.action.dir));
                              })
       .def_readonly("text", &NamedAction::text)
@@ -241,15 +244,19 @@ void bindPlan(py::module_& m) {
           "heuristic",
           [](const O& o) { return o.heuristic == O::Heuristic::kCycles ? "cycles" : "blind"; },
           [](O& o, const std::string& h) {
-            if (h == "cycles") o.heuristic = O::Heuristic::kCycles;
-            else if (h == "blind") o.heuristic = O::Heuristic::kBlind;
-            else throw InputError(ExitCode::kUsage, "heuristic: expected 'cycles' or 'blind'");
+            if (h == "cycles")
+              o.heuristic = O::Heuristic::kCycles;
+            else if (h == "blind")
+              o.heuristic = O::Heuristic::kBlind;
+            else
+              throw InputError(ExitCode::kUsage, "heuristic: expected 'cycles' or 'blind'");
           })
       .def_property(
           "deadline_s", [](const O& o) { return o.deadline.count() / 1000.0; },
           [](O& o, double s) {
             if (!(s > 0.0) || s > 1e7)
-              throw InputError(ExitCode::kUsage, "deadline_s: expected a positive number of seconds");
+              throw InputError(ExitCode::kUsage,
+                               "deadline_s: expected a positive number of seconds");
             o.deadline = std::chrono::milliseconds(static_cast<long long>(s * 1000.0));
           })
       .def_readwrite("max_expansions", &O::max_expansions)
@@ -258,8 +265,11 @@ void bindPlan(py::module_& m) {
   py::class_<PyPlan>(m, "Plan",
                      "The planner's answer: status ('solved', 'unsolvable', 'timeout'), cost, "
                      "the actions; to_json() is `tableclear plan --json`'s text.")
-      .def_property_readonly("status", [](const PyPlan& p) { return symbolic::planStatusName(p.result.status); })
-      .def_property_readonly("solved", [](const PyPlan& p) { return p.result.status == symbolic::PlanStatus::kSolved; })
+      .def_property_readonly(
+          "status", [](const PyPlan& p) { return symbolic::planStatusName(p.result.status); })
+      .def_property_readonly(
+          "solved",
+          [](const PyPlan& p) { return p.result.status == symbolic::PlanStatus::kSolved; })
       .def_property_readonly("cost", [](const PyPlan& p) { return p.result.cost; })
       .def_property_readonly("message", [](const PyPlan& p) { return p.result.message; })
       .def_property_readonly("expanded", [](const PyPlan& p) { return p.result.expanded; })
@@ -271,14 +281,15 @@ void bindPlan(py::module_& m) {
                                  out.push_back(namedAction(a, p.state->result.state));
                                return out;
                              })
-      .def_property_readonly("plan",
-                             [](const PyPlan& p) {
-                               std::vector<std::string> out;
-                               for (const auto& a : p.result.plan)
-                                 out.push_back(symbolic::toString(a, p.state->result.state));
-                               return out;
-                             },
-                             "the actions as text: '(grasp o1)', '(push o2 dir3)' …")
+      .def_property_readonly(
+          "plan",
+          [](const PyPlan& p) {
+            std::vector<std::string> out;
+            for (const auto& a : p.result.plan)
+              out.push_back(symbolic::toString(a, p.state->result.state));
+            return out;
+          },
+          "the actions as text: '(grasp o1)', '(push o2 dir3)' …")
       .def("to_json", [](const PyPlan& p) {
         return symbolic::planToJson(symbolic::planDocument(p.result, "tableclear"),
                                     p.state->result.state);
@@ -299,15 +310,16 @@ void bindPlan(py::module_& m) {
 }
 
 void bindReach(py::module_& m) {
-  py::class_<reach::ActionReach>(m, "Reachability",
-                                 "Whether the arm reaches every waypoint of an action (IK within "
-                                 "the joint limits, each seeded from the previous one).")
-      .def_readonly("reachable", &reach::ActionReach::reachable)
-      .def_readonly("flipped", &reach::ActionReach::flipped)
-      .def_readonly("failed_waypoint", &reach::ActionReach::failed_waypoint)
-      .def_readonly("why", &reach::ActionReach::why)
-      .def_readonly("time_ms", &reach::ActionReach::time_ms)
-      .def_property_readonly("joints", [](const reach::ActionReach& r) {
+  py::class_<pipeline::ActionReach>(
+      m, "Reachability",
+      "Whether the arm reaches every waypoint of an action (IK within "
+      "the joint limits, each seeded from the previous one).")
+      .def_readonly("reachable", &pipeline::ActionReach::reachable)
+      .def_readonly("flipped", &pipeline::ActionReach::flipped)
+      .def_readonly("failed_waypoint", &pipeline::ActionReach::failed_waypoint)
+      .def_readonly("why", &pipeline::ActionReach::why)
+      .def_readonly("time_ms", &pipeline::ActionReach::time_ms)
+      .def_property_readonly("joints", [](const pipeline::ActionReach& r) {
         std::vector<py::array_t<double>> out;
         for (const auto& q : r.joints) out.push_back(vectorToArray(q));
         return out;
@@ -316,7 +328,8 @@ void bindReach(py::module_& m) {
   m.def(
       "waypoints",
       [](const std::shared_ptr<PyState>& state, const py::handle& action) {
-        const auto wps = geometry::actionWaypoints(state->result, actionIn(*state, action), state->table);
+        const auto wps =
+            geometry::actionWaypoints(state->result, actionIn(*state, action), state->table);
         std::vector<std::pair<std::string, py::array_t<double>>> out;
         for (const auto& w : wps) out.emplace_back(w.name, poseToArray(w.pose));
         return out;
@@ -332,7 +345,8 @@ void bindReach(py::module_& m) {
         if (!robot)
           robot = std::make_shared<kinematics::RobotModel>(
               pipeline::sceneRobot(state->scene ? *state->scene : Scene{}));
-        const auto wps = geometry::actionWaypoints(state->result, actionIn(*state, action), state->table);
+        const auto wps =
+            geometry::actionWaypoints(state->result, actionIn(*state, action), state->table);
         py::gil_scoped_release release;
         kinematics::IkWorkspace workspace(*robot);
         return reach::reachWaypoints(*robot, workspace, wps, robot->home(), reach::ReachOptions{});

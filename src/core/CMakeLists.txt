@@ -6,6 +6,7 @@ configure_file(default_scene_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_sce
 
 add_library(tableclear_core
   pose.cpp
+  perception_status.cpp
   mesh.cpp
   mesh_io.cpp
   scene.cpp

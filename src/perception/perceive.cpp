@@ -82,20 +82,6 @@ stages::ImageBorder imageBorder(const Cloud& in, const stages::FilterStage& filt
 
 }  // namespace
 
-const char* perceptionStatusName(PerceptionStatus status) {
-  switch (status) {
-    case PerceptionStatus::kOk:
-      return "ok";
-    case PerceptionStatus::kEmptyCloud:
-      return "empty_cloud";
-    case PerceptionStatus::kNoTable:
-      return "no_table";
-    case PerceptionStatus::kStopped:
-      return "stopped";
-  }
-  return "unknown";
-}
-
 PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions& o) {
   o.validate();
   if (input.cloud == nullptr) throw std::invalid_argument("perceive: input.cloud is null");

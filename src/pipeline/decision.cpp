@@ -4,11 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 #include "tableclear/core/stopwatch.hpp"
 #include "tableclear/pipeline/faults.hpp"
+#include "tableclear/pipeline/lookahead.hpp"
 #include "tableclear/pipeline/reactive.hpp"
-#include "tableclear/reach/reachability.hpp"
 
 namespace tableclear::pipeline {
 namespace {
@@ -146,7 +147,7 @@ struct RungTry {
   geometry::StateResult state;
   symbolic::BacktrackingResult planned;
   std::vector<std::string> barred_texts;
-  reach::ActionReach reach;  ///< the oracle's last answer
+  ActionReach reach;  ///< the oracle's last answer
   MotionStats motion;
   double state_ms = 0.0;
   double planning_ms = 0.0;
@@ -163,18 +164,25 @@ geometry::StateOptions rungStateOptions(const geometry::StateOptions& base_state
   return state_options;
 }
 
-reach::ReachOptions rungReachOptions(const LoopOptions& options, std::size_t rung) {
-  reach::ReachOptions reach = options.reach;
-  reach.motion.push_may_shove = !options.ladder[rung].gripper_path_blocks_push;
-  reach.motion.grasp_may_touch =
+/// What the checker is asked about at a rung: the view's objects and the rung's state, from
+/// where the arm is, with the contacts the rung accepts.
+ActionCheckRequest rungCheckRequest(const PerceivedView& view, const geometry::StateResult& state,
+                                    const LoopOptions& options, std::size_t rung) {
+  ActionCheckRequest r;
+  r.state = &state;
+  r.table = &view.table;
+  r.objects = &view.objects;
+  r.start = view.arm_q;
+  r.waypoints = options.waypoints;
+  r.push_may_shove = !options.ladder[rung].gripper_path_blocks_push;
+  r.grasp_may_touch =
       options.ladder[rung].grasp_clearance_m < options.ladder.front().grasp_clearance_m;
-  return reach;
+  return r;
 }
 
-RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
-                const kinematics::RobotModel& robot, const LoopOptions& options,
-                const geometry::StateOptions& base_state, std::size_t rung,
-                const std::vector<BarredPush>& barred, int try_index) {
+RungTry tryRung(const PerceivedView& view, const LoopMemory& memory, ActionChecker& checker,
+                const LoopOptions& options, const geometry::StateOptions& base_state,
+                std::size_t rung, const std::vector<BarredPush>& barred, int try_index) {
   RungTry t;
   const geometry::StateOptions state_options = rungStateOptions(base_state, options, rung);
   auto t0 = Clock::now();
@@ -186,8 +194,9 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory,
   dropBlockersOfInfeasiblePushes(t.state.state);
   t.state_ms = msSince(t0);
 
-  reach::ArmOracle oracle(robot, t.state, view.table, rungReachOptions(options, rung), view.objects,
-                          view.arm_q);
+  const std::unique_ptr<ActionOracle> checked =
+      checker.oracleFor(rungCheckRequest(view, t.state, options, rung));
+  ActionOracle& oracle = *checked;
   const std::uint64_t stream = (static_cast<std::uint64_t>(memory.iteration) << 32) +
                                (static_cast<std::uint64_t>(try_index) << 20);
   FaultyOracle faulty(oracle, options.ik_timeout_probability, options.ik_timeout_retries,
@@ -225,47 +234,52 @@ void setAction(const PerceivedView& view, const LoopOptions& options, Decision& 
   const symbolic::Action action = d.planned.result.plan.front();
   d.action = action;
   d.action_text = symbolic::toString(action, d.planned.state);
-  d.waypoints = geometry::actionWaypoints(d.state, action, view.table, options.reach.waypoints);
+  d.waypoints = geometry::actionWaypoints(d.state, action, view.table, options.waypoints);
   d.joints = d.checked_joints;
   if (action.kind == symbolic::Action::Kind::kPush) {
     const auto& push = d.state.objects[static_cast<std::size_t>(action.object)]
                            .pushes[static_cast<std::size_t>(action.dir)];
     const std::size_t push_waypoints =
-        geometry::pushWaypoints(push, view.table, options.reach.waypoints).size();
+        geometry::pushWaypoints(push, view.table, options.waypoints).size();
     d.waypoints.resize(std::min(d.waypoints.size(), push_waypoints));
     if (d.joints.size() > push_waypoints) d.joints.resize(push_waypoints);
   }
 }
 
-/// The lookahead (LoopOptions::prediction) on the accepted rung's state: when it chooses
+/// The lookahead (LoopOptions::lookahead) on the accepted rung's state: when it chooses
 /// another first action, that action's reach replaces the plan's, and the plan becomes the
 /// choice followed by the symbolic plan from the state after it.
-void lookAhead(const PerceivedView& view, const LoopMemory& memory,
-               const kinematics::RobotModel& robot, const LoopOptions& options,
-               const geometry::StateOptions& base_state, Decision& d) {
+void lookAhead(const PerceivedView& view, const LoopMemory& memory, const Backends& backends,
+               const LoopOptions& options, const geometry::StateOptions& base_state, Decision& d) {
   const auto rung = static_cast<std::size_t>(d.rung);
   geometry::StateOptions state_options = rungStateOptions(base_state, options, rung);
   // A predicted object is lost from view where perception would drop it (cut by the image's
   // border), not where a push is refused (the border plus a slack for sliding).
-  if (state_options.in_view)
-    state_options.in_view = inView(view, options.perception.image_border_px);
+  if (state_options.in_view) {
+    state_options.in_view =
+        inView(view, backends.perceiver ? backends.perceiver->imageBorderPx() : 0);
+  }
   // The oracle (its collision world of the perceived hulls) is built only when the lookahead
   // asks for the reach of an action other than the plan's: most iterations never do.
-  std::optional<reach::ArmOracle> oracle;
+  std::unique_ptr<ActionOracle> oracle;
   const symbolic::State& s = d.planned.state;
   const ReachCheck reachable = [&](const symbolic::Action& a) {
-    if (!oracle) {
-      oracle.emplace(robot, d.state, view.table, rungReachOptions(options, rung), view.objects,
-                     view.arm_q);
-    }
+    if (!oracle)
+      oracle = backends.checker->oracleFor(rungCheckRequest(view, d.state, options, rung));
     std::string why;
     return oracle->reachable(s, a, &why);
   };
-  const std::uint32_t seed = options.prediction.seed * 2246822519u + options.seed * 3266489917u +
-                             static_cast<std::uint32_t>(memory.iteration);
-  d.lookahead =
-      lookahead(view.objects, view.table, d.state, s, state_options, options.reach.waypoints,
-                d.planned.result.plan.front(), options.prediction, seed, reachable);
+  PredictionRequest request;
+  request.objects = &view.objects;
+  request.table = &view.table;
+  request.state = &d.state;
+  request.state_options = state_options;
+  request.waypoints = options.waypoints;
+  request.goal = &s;
+  request.seed = options.seed * 3266489917u + static_cast<std::uint32_t>(memory.iteration);
+  request.unclearable_cost = options.lookahead.unclearable_cost;
+  d.lookahead = lookahead(request, d.planned.result.plan.front(), options.lookahead,
+                          *backends.predictor, reachable);
   if (oracle) {
     d.reachability_ms += oracle->ikTimeMs();
     d.lookahead.ms -= oracle->ikTimeMs();
@@ -340,7 +354,7 @@ std::optional<StopReason> stopBeforePlanning(const PerceivedView& view, bool tab
   if (memory.idle_actions >= options.no_progress_limit ||
       memory.slipped_grasps >= options.slipped_grasp_limit)
     return StopReason::kNoProgress;
-  if (view.status != perception::PerceptionStatus::kOk) return StopReason::kPerceptionFailed;
+  if (view.status != PerceptionStatus::kOk) return StopReason::kPerceptionFailed;
   // Ground truth has objects the camera cannot separate from the table (or hidden ones).
   if (view.objects.empty()) return StopReason::kNothingActionable;
   return std::nullopt;
@@ -366,7 +380,9 @@ geometry::StateOptions viewStateOptions(const PerceivedView& view,
 }
 
 Decision decide(const PerceivedView& view, const LoopMemory& memory,
-                const kinematics::RobotModel& robot, const LoopOptions& options) {
+                const kinematics::RobotModel& robot, const LoopOptions& options,
+                const Backends& backends) {
+  if (!backends.checker) throw std::invalid_argument("decide: Backends::checker is required");
   Decision d;
   const geometry::StateOptions base_state = viewStateOptions(view, robot, options);
   // Cycle rule: the pushes made from an earlier view that this one repeats.
@@ -388,7 +404,8 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
       d.barred_pushes_released = true;
     }
     for (std::size_t rung = memory.first_rung; rung < options.ladder.size(); ++rung) {
-      RungTry t = tryRung(view, memory, robot, options, base_state, rung, barred, tries++);
+      RungTry t =
+          tryRung(view, memory, *backends.checker, options, base_state, rung, barred, tries++);
       d.ik_timeouts += t.ik_timeouts;
       if (d.barred_pushes.empty()) d.barred_pushes = std::move(t.barred_texts);
       d.state_ms += t.state_ms;
@@ -416,9 +433,9 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
   for (auto o : d.planned.uncleared)
     d.dropped_from_goal.push_back(d.planned.state.objects[static_cast<std::size_t>(o)].name);
   std::sort(d.dropped_from_goal.begin(), d.dropped_from_goal.end());
-  if (has_action && options.prediction.enabled && options.strategy == Strategy::kPlanner &&
-      options.allow_pushes) {
-    lookAhead(view, memory, robot, options, base_state, d);
+  if (has_action && backends.predictor && options.lookahead.enabled &&
+      options.strategy == Strategy::kPlanner && options.allow_pushes) {
+    lookAhead(view, memory, backends, options, base_state, d);
   }
   if (has_action) setAction(view, options, d);
   return d;

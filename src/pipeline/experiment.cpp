@@ -140,15 +140,15 @@ std::unique_ptr<Environment> makeEnvironment(PhysicsKind kind, const Scene& scen
   return std::make_unique<SimEnvironment>(scene, options, noise, faults);
 }
 
-LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene) {
-  LoopOptions options;
+StandardLoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene) {
+  StandardLoopOptions options;
   options.perception_source = settings.perception;
   options.strategy = settings.strategy;
   options.seed = settings.seed;
   options.max_iterations = settings.max_iterations;
   options.no_progress_limit = settings.no_progress_limit;
   options.reach.ik.seed = settings.seed;
-  options.prediction.enabled = settings.prediction;
+  options.lookahead.enabled = settings.prediction;
   options.prediction.rollouts = settings.rollouts;
   options.prediction.seed = settings.seed;
   // The scene's table top is z = 0 (scene_io.hpp): the plane perception should find.
@@ -307,7 +307,7 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   // The kinematic world moves a pushed object alone, by decree: nothing for physics to predict.
   settings.prediction = options.prediction && options.physics == PhysicsKind::kMujoco;
   settings.rollouts = options.rollouts;
-  LoopOptions loop_options = loopOptionsFor(settings, scene);
+  StandardLoopOptions loop_options = loopOptionsFor(settings, scene);
   applyLoopFaults(loop_options, faults);
   std::string trace;
   loop_options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };

@@ -68,7 +68,7 @@ DepthFrame KinematicEnvironment::observe() {
 ExecutionReport KinematicEnvironment::execute(const symbolic::Action& action,
                                               const ObjectModel& target,
                                               const std::vector<geometry::Waypoint>& waypoints,
-                                              const reach::ActionReach& /*plan*/) {
+                                              const ActionReach& /*plan*/) {
   ExecutionReport report;
   const int index = matchObject(scene_, target);
   if (index < 0) {

@@ -1,29 +1,37 @@
-// The lookahead (push_prediction.hpp): a one-step search over the loop's first action, valued
-// by the optimal symbolic planner and, for pushes, by the push predictor's rollouts.
-#include "tableclear/pipeline/push_prediction.hpp"
+// The lookahead (lookahead.hpp): a one-step search over the loop's first action, valued by the
+// optimal symbolic planner and, for pushes, by the outcome predictor's predictions.
+#include "tableclear/pipeline/lookahead.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "tableclear/core/stopwatch.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
 namespace tableclear::pipeline {
 
-double costToGo(const symbolic::State& state, const PredictionOptions& options) {
+void LookaheadOptions::validate() const {
+  if (max_pushes < 0) throw std::invalid_argument("LookaheadOptions::max_pushes must be >= 0");
+  if (!(risk_threshold >= 0 && risk_threshold <= 1))
+    throw std::invalid_argument("LookaheadOptions::risk_threshold must be in [0, 1]");
+  if (!(unclearable_cost >= 0) || !std::isfinite(unclearable_cost))
+    throw std::invalid_argument("LookaheadOptions::unclearable_cost must be finite and >= 0");
+}
+
+double costToGo(const symbolic::State& state, double unclearable_cost) {
   symbolic::State s = state;
   const std::vector<symbolic::ObjectId> goal = s.goalObjects();
   const std::vector<symbolic::ObjectId> removable = symbolic::removableObjects(s);
   for (auto& o : s.objects) o.in_goal = false;
   for (symbolic::ObjectId o : removable) s.objects[static_cast<std::size_t>(o)].in_goal = true;
-  const double lost =
-      options.unclearable_cost * static_cast<double>(goal.size() - removable.size());
+  const double lost = unclearable_cost * static_cast<double>(goal.size() - removable.size());
   symbolic::PlannerOptions planner;
   planner.deadline = std::chrono::milliseconds(200);
   const symbolic::PlanResult r = symbolic::plan(s, planner);
   if (r.status != symbolic::PlanStatus::kSolved)
-    return lost + options.unclearable_cost * static_cast<double>(removable.size());
+    return lost + unclearable_cost * static_cast<double>(removable.size());
   return lost + r.cost;
 }
 
@@ -31,8 +39,7 @@ namespace {
 
 /// Every applicable first action of `s` with its symbolic value, best first (grasps before
 /// pushes on a tie: they need no prediction).
-std::vector<LookaheadCandidate> candidatesOf(const symbolic::State& s,
-                                             const PredictionOptions& options) {
+std::vector<LookaheadCandidate> candidatesOf(const symbolic::State& s, double unclearable_cost) {
   std::vector<symbolic::Action> actions;
   for (int o = 0; o < s.numObjects(); ++o) {
     actions.push_back(symbolic::Action::grasp(o));
@@ -47,7 +54,7 @@ std::vector<LookaheadCandidate> candidatesOf(const symbolic::State& s,
     LookaheadCandidate c;
     c.action = a;
     c.text = symbolic::toString(a, s);
-    c.symbolic_value = symbolic::actionCost(a, s) + costToGo(after, options);
+    c.symbolic_value = symbolic::actionCost(a, s) + costToGo(after, unclearable_cost);
     c.value = c.symbolic_value;
     out.push_back(std::move(c));
   }
@@ -96,18 +103,18 @@ int fallback(Lookahead& look, const symbolic::Action& planned) {
 
 }  // namespace
 
-Lookahead lookahead(const std::vector<ObjectModel>& objects, const TablePlane& table,
-                    const geometry::StateResult& state, const symbolic::State& symbolic,
-                    const geometry::StateOptions& state_options,
-                    const geometry::WaypointOptions& waypoints,
-                    const symbolic::Action& planned_first, const PredictionOptions& options,
-                    std::uint32_t iteration_seed, const ReachCheck& reachable) {
+Lookahead lookahead(const PredictionRequest& request, const symbolic::Action& planned_first,
+                    const LookaheadOptions& options, OutcomePredictor& outcome_predictor,
+                    const ReachCheck& reachable) {
+  if (!request.goal || !request.objects || !request.table || !request.state)
+    throw std::invalid_argument("lookahead: the request needs its goal, objects, table and state");
   const auto t0 = std::chrono::steady_clock::now();
+  const symbolic::State& symbolic = *request.goal;
   Lookahead look;
   look.used = true;
-  look.candidates = candidatesOf(symbolic, options);
-  PushPredictor predictor(objects, table, state, state_options, waypoints, options, iteration_seed,
-                          &symbolic);
+  look.candidates = candidatesOf(symbolic, options.unclearable_cost);
+  const std::unique_ptr<PushOutcomes> outcomes = outcome_predictor.forView(request);
+  PushOutcomes& predictor = *outcomes;
   int reach_checks = 0;
   for (;;) {
     const int b = bestOpen(look.candidates, planned_first);
@@ -124,7 +131,7 @@ Lookahead lookahead(const std::vector<ObjectModel>& objects, const TablePlane& t
       }
       c.prediction = static_cast<int>(look.predictions.size());
       c.value = symbolic::actionCost(c.action, symbolic) + p.expected_cost_to_go;
-      c.risky = p.risky(options);
+      c.risky = p.risky(options.risk_threshold);
       look.predictions.push_back(std::move(p));
       continue;
     }

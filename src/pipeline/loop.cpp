@@ -7,7 +7,6 @@
 
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/stopwatch.hpp"
-#include "tableclear/perception/cloud.hpp"
 #include "tableclear/pipeline/faults.hpp"
 
 namespace tableclear::pipeline {
@@ -16,9 +15,19 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kDegPerRad = 57.295779513082321;
 
-/// Observe → perceive: the point-cloud pipeline on the frame, or ground truth modelled from above.
-PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
-                                  const Termination& stop, const DepthFrame& frame) {
+/// Segments the frames with the loop's perceiver (PerceptionSource::kPointCloud).
+Segmentation segment(Perceiver* perceiver, const std::vector<const DepthFrame*>& frames,
+                     bool keep_clipped) {
+  if (!perceiver) {
+    throw std::invalid_argument(
+        "perception source point_cloud needs a perceiver (Backends::perceiver)");
+  }
+  return perceiver->perceive(frames, keep_clipped);
+}
+
+/// Observe → perceive: the perceiver on the frame, or ground truth modelled from above.
+PerceivedView perceiveObservation(Environment& env, Perceiver* perceiver,
+                                  const LoopOptions& options, const DepthFrame& frame) {
   PerceivedView out;
   if (const std::optional<Eigen::VectorXd> q = env.armConfiguration()) out.arm_q = *q;
   out.intrinsics = frame.intrinsics;
@@ -36,21 +45,12 @@ PerceivedView perceiveObservation(Environment& env, const LoopOptions& options,
     out.objects = std::move(seen.models);
     return out;
   }
-  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
-  perception::PerceptionInput input;
-  input.cloud = &cloud;
-  input.frame = perception::FrameSource::kCameraPose;
-  input.camera_to_scene = frame.camera_to_scene;
-  input.stop = stop;
-  perception::PerceptionResult r = perception::perceive(input, options.perception);
-  if (options.act_on_clipped_objects && r.status == perception::PerceptionStatus::kOk &&
-      r.objects.empty() && r.dropped_at_image_border > 0) {
+  Segmentation r = segment(perceiver, {&frame}, false);
+  if (options.act_on_clipped_objects && r.status == PerceptionStatus::kOk && r.objects.empty() &&
+      r.dropped_at_image_border > 0) {
     // Only objects cut by the image border are left (shoved there by a neighbour, or fallen
     // over and rolled): model them from what is seen rather than stop with them on the table.
-    perception::PerceptionOptions keep_clipped = options.perception;
-    keep_clipped.image_border_px = 0;
-    keep_clipped.table_edge_margin_m = 0.0;  // the table seen ends at the image border too
-    r = perception::perceive(input, keep_clipped);
+    r = segment(perceiver, {&frame}, true);
     r.message += " (objects at the image's edge kept: nothing else is left)";
   }
   out.status = r.status;
@@ -108,7 +108,8 @@ std::optional<Pose> tableCorrection(const TablePlane& seen, const Pose& camera_t
 /// observe again, up to LoopOptions::perception_retries times, before stop rule 4 may stop.
 /// Each frame's reported camera pose is corrected by table registration first; a table that
 /// still differs from the known one refines the correction and the frame is perceived again.
-Observation observeUntilPerceived(Environment& env, const LoopOptions& options, LoopMemory& memory,
+Observation observeUntilPerceived(Environment& env, Perceiver* perceiver,
+                                  const LoopOptions& options, LoopMemory& memory,
                                   const Termination& stop) {
   Observation obs;
   for (;;) {
@@ -122,8 +123,8 @@ Observation observeUntilPerceived(Environment& env, const LoopOptions& options, 
       return obs;
     }
     t0 = Clock::now();
-    obs.seen = perceiveObservation(env, options, stop, obs.frame);
-    const bool ok = obs.seen.status == perception::PerceptionStatus::kOk;
+    obs.seen = perceiveObservation(env, perceiver, options, obs.frame);
+    const bool ok = obs.seen.status == PerceptionStatus::kOk;
     if (ok && options.table_height_m &&
         options.perception_source == PerceptionSource::kPointCloud) {
       if (const std::optional<Pose> c = tableCorrection(obs.seen.table, obs.frame.camera_to_scene,
@@ -131,16 +132,15 @@ Observation observeUntilPerceived(Environment& env, const LoopOptions& options, 
         obs.registration.applied = true;
         memory.camera_correction = *c * memory.camera_correction;
         obs.frame.camera_to_scene = *c * obs.frame.camera_to_scene;
-        obs.seen = perceiveObservation(env, options, stop, obs.frame);
+        obs.seen = perceiveObservation(env, perceiver, options, obs.frame);
       }
     }
     obs.perception_ms += msSince(t0);
-    if (obs.seen.status == perception::PerceptionStatus::kStopped) {
+    if (obs.seen.status == PerceptionStatus::kStopped) {
       obs.stopped = true;
       return obs;
     }
-    if (obs.seen.status == perception::PerceptionStatus::kOk ||
-        obs.retries >= options.perception_retries)
+    if (obs.seen.status == PerceptionStatus::kOk || obs.retries >= options.perception_retries)
       return obs;
     ++obs.retries;
   }
@@ -159,11 +159,11 @@ std::size_t countWiderThanTheGripper(const std::vector<ObjectModel>& objects,
 /// The auxiliary look-again (LoopOptions::look_again): when the first view has a segment that
 /// may be several objects and the environment has a second view, both views fused, perceived
 /// again; `seen` becomes that view when perception succeeds on it.
-LookAgain lookAgain(Environment& env, const LoopOptions& options, const DepthFrame& first,
-                    PerceivedView* seen) {
+LookAgain lookAgain(Environment& env, Perceiver* perceiver, const LoopOptions& options,
+                    const DepthFrame& first, PerceivedView* seen) {
   LookAgain look;
   if (!options.look_again || options.perception_source != PerceptionSource::kPointCloud ||
-      seen->status != perception::PerceptionStatus::kOk) {
+      seen->status != PerceptionStatus::kOk) {
     return look;
   }
   look.ambiguous_before = countWiderThanTheGripper(seen->objects, options);
@@ -175,13 +175,8 @@ LookAgain lookAgain(Environment& env, const LoopOptions& options, const DepthFra
   look.objects_before = seen->objects.size();
   look.points = static_cast<std::size_t>(std::count_if(
       second->depth_m.begin(), second->depth_m.end(), [](float d) { return std::isfinite(d); }));
-  const perception::Cloud fused =
-      perception::fuseViews({&first, &*second}, std::max(1, options.perception.decimation));
-  perception::PerceptionInput input;
-  input.cloud = &fused;
-  input.frame = perception::FrameSource::kScene;
-  perception::PerceptionResult r = perception::perceive(input, options.perception);
-  if (r.status == perception::PerceptionStatus::kOk) {
+  Segmentation r = segment(perceiver, {&first, &*second}, false);
+  if (r.status == PerceptionStatus::kOk) {
     seen->message = r.message + " (two views fused)";
     seen->table = std::move(r.table);
     seen->objects = std::move(r.objects);
@@ -329,10 +324,8 @@ void LoopOptions::validate() const {
     throw std::invalid_argument("LoopOptions::max_singulations must be >= 0");
   if (!(singulation_match_m >= 0))
     throw std::invalid_argument("LoopOptions::singulation_match_m must be >= 0");
-  if (perception_source == PerceptionSource::kPointCloud) perception.validate();
   ground_truth_perception.validate();
-  reach.ik.validate();
-  prediction.validate();
+  lookahead.validate();
 }
 
 MotionStats& MotionStats::operator+=(const MotionStats& o) {
@@ -365,9 +358,15 @@ TerminationCondition deadlineAfter(double seconds) {
   return [end = Termination::afterSeconds(seconds)] { return end(); };
 }
 
-Loop::Loop(Environment& environment, const kinematics::RobotModel& robot, LoopOptions options)
-    : env_(environment), robot_(robot), options_(std::move(options)) {
+Loop::Loop(Environment& environment, const kinematics::RobotModel& robot, Backends backends,
+           LoopOptions options)
+    : env_(environment), robot_(robot), backends_(backends), options_(std::move(options)) {
   options_.validate();
+  if (!backends_.checker) throw std::invalid_argument("Loop: Backends::checker is required");
+  if (options_.perception_source == PerceptionSource::kPointCloud && !backends_.perceiver) {
+    throw std::invalid_argument(
+        "Loop: perception source point_cloud needs a perceiver (Backends::perceiver)");
+  }
 }
 
 Loop::Step Loop::stopWith(StopReason reason, const std::string& final_perception) {
@@ -388,9 +387,9 @@ Loop::Step Loop::stopWith(StopReason reason, const std::string& final_perception
 
 void Loop::setStop(const Termination& stop) {
   options_.planning.planner.stop = stop;
-  options_.reach.ik.stop = stop;
-  options_.reach.motion.path.stop = stop;
-  options_.prediction.stop = stop;
+  if (backends_.perceiver) backends_.perceiver->setStop(stop);
+  backends_.checker->setStop(stop);
+  if (backends_.predictor) backends_.predictor->setStop(stop);
   env_.setStop(stop);
 }
 
@@ -448,36 +447,36 @@ Loop::Step Loop::stepUntil(const Termination& stop) {
   ++memory_.iteration;
 
   // --- observe, perceive (looking again after a frame without a table), look again
-  Observation obs = observeUntilPerceived(env_, options_, memory_, stop);
+  Observation obs = observeUntilPerceived(env_, backends_.perceiver, options_, memory_, stop);
   if (obs.stopped)
     return stopWith(stoppedBy(stop).value_or(StopReason::kCancelled),
                     "stopped before perception finished");
   PerceivedView& seen = obs.seen;
   std::vector<std::string>& faults = obs.faults;
   auto t0 = Clock::now();
-  const LookAgain look = stop() ? LookAgain{} : lookAgain(env_, options_, obs.frame, &seen);
+  const LookAgain look =
+      stop() ? LookAgain{} : lookAgain(env_, backends_.perceiver, options_, obs.frame, &seen);
   const double observe_ms = obs.observe_ms;
   const double perception_ms = obs.perception_ms + msSince(t0);
   for (const std::string& f : faults) ++run_.faults[f];
 
   // --- stop rule, part 1
   const std::optional<Scene> truth = env_.groundTruth();
-  const bool table_clear =
-      truth ? truth->objects.empty()
-            : (seen.status == perception::PerceptionStatus::kOk && seen.objects.empty());
+  const bool table_clear = truth ? truth->objects.empty()
+                                 : (seen.status == PerceptionStatus::kOk && seen.objects.empty());
   if (const auto reason = stopBeforePlanning(seen, table_clear, memory_, options_))
     return stopWith(*reason, seen.message);
   if (const auto reason = stoppedBy(stop)) return stopWith(*reason, seen.message);
 
   // --- state, plan and reach: the decision
-  Decision decision = decide(seen, memory_, robot_, options_);
+  Decision decision = decide(seen, memory_, robot_, options_, backends_);
   // Stopped while deciding: what was decided may rest on answers cut short (a plan search, IK
   // or a motion reported as failed because it was stopped), so nothing is executed.
   if (const auto reason = stoppedBy(stop)) return stopWith(*reason, seen.message);
   const int decision_ik_timeouts = decision.ik_timeouts;
   const std::string message = seen.message;
   const std::optional<symbolic::Action> action = decision.action;
-  reach::ActionReach plan = decision.motion;
+  ActionReach plan = decision.motion;
   plan.joints = decision.joints;  // the executed waypoints' (a push's checked grasp cut off)
   const std::size_t target = action ? static_cast<std::size_t>(action->object) : 0;
   ObjectModel target_model = action ? seen.objects[target] : ObjectModel{};
@@ -535,9 +534,9 @@ Loop::Step Loop::stepUntil(const Termination& stop) {
   return Step{std::nullopt, &run_.records.back()};
 }
 
-RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const LoopOptions& options,
-                  const TerminationCondition& terminate) {
-  Loop loop(env, robot, options);
+RunResult runLoop(Environment& env, const kinematics::RobotModel& robot, const Backends& backends,
+                  const LoopOptions& options, const TerminationCondition& terminate) {
+  Loop loop(env, robot, backends, options);
   while (!loop.done()) loop.step(terminate);
   return loop.takeRun();
 }

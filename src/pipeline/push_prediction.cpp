@@ -107,7 +107,6 @@ void PredictionOptions::validate() const {
   };
   require(rollouts >= 1, "rollouts must be >= 1");
   require(threads >= 0, "threads must be >= 0");
-  require(max_pushes >= 0, "max_pushes must be >= 0");
   require(friction > 0 && std::isfinite(friction), "friction must be > 0");
   require(friction_spread >= 0 && friction_spread < 1, "friction_spread must be in [0, 1)");
   require(density_kg_m3 > 0 && std::isfinite(density_kg_m3), "density_kg_m3 must be > 0");
@@ -118,7 +117,6 @@ void PredictionOptions::validate() const {
           "footprint_inflation_m must be in [0, 0.02)");
   require(involved_margin_m >= 0, "involved_margin_m must be >= 0");
   require(max_footprint_vertices >= 3, "max_footprint_vertices must be >= 3");
-  require(risk_threshold >= 0 && risk_threshold <= 1, "risk_threshold must be in [0, 1]");
   require(moved_threshold_m > 0, "moved_threshold_m must be > 0");
   require(unclearable_cost >= 0 && lost_cost >= 0 && out_of_workspace_cost >= 0,
           "unclearable_cost, lost_cost, out_of_workspace_cost must be >= 0");
@@ -293,7 +291,7 @@ double PushPredictor::predictedCost(const std::vector<ObjectModel>& predicted,
     if (symbolic::applyAction(g, symbolic::Action::grasp(static_cast<symbolic::ObjectId>(i))))
       ++tally->graspable;
   }
-  return costToGo(s.state, options_);
+  return costToGo(s.state, options_.unclearable_cost);
 }
 
 PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::DirectionId dir) {
@@ -352,6 +350,26 @@ PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::Direc
   }
   pred.expected_cost_to_go = tally.cost / k;
   return pred;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The loop's outcome predictor: a PushPredictor per view.
+
+PhysicsPredictor::PhysicsPredictor(PredictionOptions options) : options_(std::move(options)) {
+  options_.validate();
+}
+
+std::unique_ptr<PushOutcomes> PhysicsPredictor::forView(const PredictionRequest& request) {
+  if (!request.objects || !request.table || !request.state)
+    throw std::invalid_argument("PhysicsPredictor: a request needs its objects, table and state");
+  PredictionOptions o = options_;
+  o.unclearable_cost = request.unclearable_cost;
+  // The seed of issue 18's runs: (PredictionOptions::seed, LoopOptions::seed, iteration), the
+  // last two combined by the loop in the request.
+  const std::uint32_t seed = options_.seed * 2246822519u + request.seed;
+  return std::make_unique<PushPredictor>(*request.objects, *request.table, *request.state,
+                                         request.state_options, request.waypoints, o, seed,
+                                         request.goal);
 }
 
 }  // namespace tableclear::pipeline

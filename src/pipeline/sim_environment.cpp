@@ -78,19 +78,19 @@ sim::ArmMotion trajectoryStep(const motion::TimedTrajectory& t, std::string labe
 /// contact segment timed as one motion at SimOptions::speed_mps (both at accel_mps2, as the
 /// floating gripper moves), a dwell after each, the fingers given finger_time_s.
 std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
-                                      const std::vector<reach::MotionSegment>& segments,
+                                      const std::vector<MotionSegment>& segments,
                                       const sim::SimOptions& o) {
   const motion::TimingOptions timing = motion::timingOptionsFor(robot);
   std::vector<sim::ArmMotion> script;
   bool seen_contact = false, first_contact = false;
-  for (const reach::MotionSegment& seg : segments) {
+  for (const MotionSegment& seg : segments) {
     const std::string label =
-        std::string(reach::segmentKindName(seg.kind)) + " " + seg.from + " -> " + seg.to;
+        std::string(segmentKindName(seg.kind)) + " " + seg.from + " -> " + seg.to;
     switch (seg.kind) {
-      case reach::MotionSegment::Kind::kFree:
+      case MotionSegment::Kind::kFree:
         script.push_back(trajectoryStep(timeFreePath(robot, seg.path, timing, o), label));
         break;
-      case reach::MotionSegment::Kind::kContact:
+      case MotionSegment::Kind::kContact:
         first_contact = !seen_contact;
         seen_contact = true;
         script.push_back(
@@ -98,13 +98,13 @@ std::vector<sim::ArmMotion> armScript(const kinematics::RobotModel& robot,
                                                  o.speed_mps, o.accel_mps2),
                            label));
         break;
-      case reach::MotionSegment::Kind::kOpenFingers:
-      case reach::MotionSegment::Kind::kCloseFingers: {
+      case MotionSegment::Kind::kOpenFingers:
+      case MotionSegment::Kind::kCloseFingers: {
         sim::ArmMotion m;
-        m.kind = seg.kind == reach::MotionSegment::Kind::kOpenFingers
+        m.kind = seg.kind == MotionSegment::Kind::kOpenFingers
                      ? sim::ArmMotion::Kind::kOpenFingers
                      : sim::ArmMotion::Kind::kCloseFingers;
-        m.label = std::string(reach::segmentKindName(seg.kind)) + " at " + seg.from;
+        m.label = std::string(segmentKindName(seg.kind)) + " at " + seg.from;
         // Closing at home (after a drop, before a push) waits for nothing.
         m.seconds = seg.from == "home" ? 0.0 : o.finger_time_s;
         script.push_back(std::move(m));
@@ -149,13 +149,12 @@ std::vector<geometry::Waypoint> stalledPush(std::vector<geometry::Waypoint> w) {
 /// post-push, one joint path) cut where the TCP is nearest the stall point, then every motion so
 /// far retraced backwards to where the arm started — continuous, and collision-free as the planned
 /// motion is.
-std::vector<reach::MotionSegment> stalledArmPush(const kinematics::RobotModel& robot,
-                                                 const std::vector<reach::MotionSegment>& segments,
-                                                 const Eigen::Vector3d& stop) {
-  const auto contact =
-      std::find_if(segments.begin(), segments.end(), [](const reach::MotionSegment& s) {
-        return s.kind == reach::MotionSegment::Kind::kContact && s.path.size() >= 2;
-      });
+std::vector<MotionSegment> stalledArmPush(const kinematics::RobotModel& robot,
+                                          const std::vector<MotionSegment>& segments,
+                                          const Eigen::Vector3d& stop) {
+  const auto contact = std::find_if(segments.begin(), segments.end(), [](const MotionSegment& s) {
+    return s.kind == MotionSegment::Kind::kContact && s.path.size() >= 2;
+  });
   if (contact == segments.end()) return segments;
   kinematics::IkWorkspace workspace(robot);
   std::size_t cut = 0;
@@ -167,21 +166,20 @@ std::vector<reach::MotionSegment> stalledArmPush(const kinematics::RobotModel& r
     if (d < best) best = d, cut = i;
   }
   cut = std::max<std::size_t>(cut, 1);
-  std::vector<reach::MotionSegment> out(segments.begin(), contact);
-  reach::MotionSegment forward = *contact;
+  std::vector<MotionSegment> out(segments.begin(), contact);
+  MotionSegment forward = *contact;
   forward.path.resize(cut + 1);
   forward.to = "stalled";
-  reach::MotionSegment back = forward;
+  MotionSegment back = forward;
   std::reverse(back.path.begin(), back.path.end());
   back.from = forward.to;
   back.to = contact->from;
   out.push_back(forward);
   out.push_back(back);
   for (auto it = std::make_reverse_iterator(contact); it != segments.rend(); ++it) {
-    if (it->kind != reach::MotionSegment::Kind::kFree &&
-        it->kind != reach::MotionSegment::Kind::kContact)
+    if (it->kind != MotionSegment::Kind::kFree && it->kind != MotionSegment::Kind::kContact)
       continue;
-    reach::MotionSegment r = *it;
+    MotionSegment r = *it;
     std::reverse(r.path.begin(), r.path.end());
     std::swap(r.from, r.to);
     out.push_back(std::move(r));
@@ -275,7 +273,7 @@ bool ranToItsEnd(sim::ActionStatus status) {
 
 ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const ObjectModel& target,
                                         const std::vector<geometry::Waypoint>& waypoints,
-                                        const reach::ActionReach& plan) {
+                                        const ActionReach& plan) {
   const bool grasp = action.kind == symbolic::Action::Kind::kGrasp;
   const bool slip =
       grasp && faultFires(faults_.seed, kFaultGraspSlip, grasps_++, faults_.slip_probability);
@@ -321,7 +319,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
       // Planned: the palm against the object acted on, from the descent to the lift (the
       // contact segments and the dwells and finger moves between them;
       // reach::MotionOptions::contact_links), and against any object in a push planned to
-      // shove (reach::ActionReach::gripper_may_shove). The sim reports no finger contacts.
+      // shove (ActionReach::gripper_may_shove). The sim reports no finger contacts.
       // (And the palm against the object it carries, on the way to the bin.)
       const bool during_contact =
           c.step.rfind("free home ", 0) != 0 && c.step.rfind("free drop ", 0) != 0;

@@ -69,9 +69,9 @@ Json names(const std::vector<std::string>& v) { return Json(v); }
 /// The reason a backtracked action's motion failed: the prefix of its why ("no_ik",
 /// "path_blocked", "contact_segment_collides"), or "" for an oracle that gives none.
 std::string reasonOf(const std::string& why) {
-  for (auto f : {reach::MotionFailure::kNoIk, reach::MotionFailure::kPathBlocked,
-                 reach::MotionFailure::kContactSegmentCollides}) {
-    const std::string name = reach::motionFailureName(f);
+  for (auto f : {MotionFailure::kNoIk, MotionFailure::kPathBlocked,
+                 MotionFailure::kContactSegmentCollides}) {
+    const std::string name = motionFailureName(f);
     if (why.rfind(name + ":", 0) == 0) return name;
   }
   return "";
@@ -81,10 +81,9 @@ Json joints(const Eigen::VectorXd& q) { return std::vector<double>(q.data(), q.d
 
 /// A motion segment: its kind, ends, planner and path, subsampled to at most 8 configurations
 /// (the first and the last kept).
-Json segmentJson(const reach::MotionSegment& seg) {
-  Json j{{"kind", reach::segmentKindName(seg.kind)}, {"from", seg.from}, {"to", seg.to}};
-  if (seg.kind == reach::MotionSegment::Kind::kFree ||
-      seg.kind == reach::MotionSegment::Kind::kContact) {
+Json segmentJson(const MotionSegment& seg) {
+  Json j{{"kind", segmentKindName(seg.kind)}, {"from", seg.from}, {"to", seg.to}};
+  if (seg.kind == MotionSegment::Kind::kFree || seg.kind == MotionSegment::Kind::kContact) {
     j["planner"] = seg.planner;
     j["configurations"] = seg.path.size();
     Json path = Json::array();
@@ -119,7 +118,7 @@ void strip(nlohmann::json& j) {
 
 double rounded(double v) { return std::round(v * 1e4) / 1e4; }
 
-/// The lookahead of an iteration that rolled pushes out (LoopOptions::prediction).
+/// The lookahead of an iteration that rolled pushes out (LoopOptions::lookahead).
 Json lookaheadJson(const Lookahead& look, const IterationRecord& r) {
   auto name = [&r](std::size_t i) {
     return i < r.objects.size() ? r.objects[i].name : std::to_string(i);
@@ -251,7 +250,7 @@ std::string traceLine(const IterationRecord& r) {
   Json j;
   j["iteration"] = r.iteration;
   j["observation"] = {{"points", r.observed_points},
-                      {"perception", perception::perceptionStatusName(r.perception_status)}};
+                      {"perception", perceptionStatusName(r.perception_status)}};
   j["objects"] = objectsJson(r);
   j["rung"] = {{"index", r.rung},
                {"grasp_clearance_m", r.grasp_clearance_m},

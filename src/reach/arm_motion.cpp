@@ -402,34 +402,6 @@ MotionOptions motionOptionsFor(const Scene& scene, double bin_wall_m) {
   return m;
 }
 
-const char* segmentKindName(MotionSegment::Kind kind) {
-  switch (kind) {
-    case MotionSegment::Kind::kFree:
-      return "free";
-    case MotionSegment::Kind::kContact:
-      return "contact";
-    case MotionSegment::Kind::kOpenFingers:
-      return "open_fingers";
-    case MotionSegment::Kind::kCloseFingers:
-      return "close_fingers";
-  }
-  return "unknown";
-}
-
-const char* motionFailureName(MotionFailure failure) {
-  switch (failure) {
-    case MotionFailure::kNone:
-      return "";
-    case MotionFailure::kNoIk:
-      return "no_ik";
-    case MotionFailure::kPathBlocked:
-      return "path_blocked";
-    case MotionFailure::kContactSegmentCollides:
-      return "contact_segment_collides";
-  }
-  return "unknown";
-}
-
 ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkWorkspace& workspace,
                             bool grasp, const std::vector<geometry::Waypoint>& waypoints,
                             const std::vector<geometry::Waypoint>& checked,

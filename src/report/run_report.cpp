@@ -490,8 +490,8 @@ void RunReport::addIteration(const pipeline::IterationRecord& r) {
   body += fmt::format(
       "<p>observation: {} depth points, perception <code>{}</code>; {} objects; rung {} (grasp "
       "clearance {:.3f} m{}{})</p>\n",
-      r.observed_points, perception::perceptionStatusName(r.perception_status), r.objects.size(),
-      r.rung, r.grasp_clearance_m, r.path_blocks_push ? "" : ", pushes may shove others",
+      r.observed_points, perceptionStatusName(r.perception_status), r.objects.size(), r.rung,
+      r.grasp_clearance_m, r.path_blocks_push ? "" : ", pushes may shove others",
       r.gripper_path_blocks_push ? ", gripper path blocks pushes" : "");
   if (r.look_again.taken) {
     body += fmt::format(

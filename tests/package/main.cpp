@@ -10,6 +10,7 @@
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/report/top_view.hpp"
 #include "tableclear/symbolic/planner.hpp"
 
@@ -28,7 +29,7 @@ int main() {
 
   // The closed loop without physics or point clouds: milliseconds.
   tc::pipeline::KinematicEnvironment env(scene);
-  tc::pipeline::LoopOptions options;
+  tc::pipeline::StandardLoopOptions options;
   options.perception_source = tc::pipeline::PerceptionSource::kGroundTruth;
   const auto robot = tc::kinematics::RobotModel::barrettWam(
       tc::poseFromXyzRpy(scene.robot.base_xyz, scene.robot.base_rpy));

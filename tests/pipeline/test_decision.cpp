@@ -14,6 +14,7 @@
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 
 namespace tableclear::pipeline {
@@ -21,6 +22,13 @@ namespace {
 
 using test::box;
 using test::sceneOf;
+
+/// decide() with the standard backends of `options` (the checker is the arm's).
+Decision decide(const PerceivedView& view, const LoopMemory& memory,
+                const kinematics::RobotModel& robot, const StandardLoopOptions& options) {
+  StandardBackends backends(robot, options);
+  return pipeline::decide(view, memory, robot, options, backends.backends());
+}
 
 /// Two touching boxes (test_loop.cpp's pair): each blocks the other's grasp, one must be pushed.
 Scene touchingPair() {
@@ -37,8 +45,8 @@ PerceivedView viewOf(const Scene& scene) {
   return view;
 }
 
-LoopOptions groundTruthOptions() {
-  LoopOptions options;
+StandardLoopOptions groundTruthOptions() {
+  StandardLoopOptions options;
   options.perception_source = PerceptionSource::kGroundTruth;
   options.turned_grasps = false;
   return options;
@@ -77,7 +85,7 @@ TEST(Decide, TheTouchingPairIsPushedApartFirst) {
 }
 
 TEST(Decide, GraspOnlyMarksEveryPushNotAllowedInBothViews) {
-  LoopOptions options = groundTruthOptions();
+  StandardLoopOptions options = groundTruthOptions();
   options.strategy = Strategy::kGraspOnly;
   const Decision d = decide(viewOf(touchingPair()), firstIteration(), wam(), options);
   EXPECT_FALSE(d.action.has_value());  // each blocks the other's grasp, and no push exists
@@ -96,7 +104,7 @@ TEST(Decide, TheGraspOnlyTracePrintsNoPushAsFeasible) {
   // The bug this guards against: grasp-only cleared State::push_feasible only, and the trace
   // (which prints geometry's PushInfo::status) showed the pushes as feasible.
   KinematicEnvironment env(touchingPair());
-  LoopOptions options = groundTruthOptions();
+  StandardLoopOptions options = groundTruthOptions();
   options.strategy = Strategy::kGraspOnly;
   const RunResult run = runLoop(env, wam(), options);
   ASSERT_FALSE(run.records.empty());
@@ -115,7 +123,7 @@ TEST(Decide, TheStallRulesRungIsWherePlanningStarts) {
 
 TEST(Decide, APushMadeFromThisViewBeforeIsBarred) {
   const PerceivedView view = viewOf(touchingPair());
-  const LoopOptions options = groundTruthOptions();
+  const StandardLoopOptions options = groundTruthOptions();
   const Decision first = decide(view, firstIteration(), wam(), options);
   ASSERT_TRUE(first.action.has_value());
   ASSERT_EQ(first.action->kind, symbolic::Action::Kind::kPush);
@@ -152,7 +160,7 @@ TEST(Decide, APushMadeFromThisViewBeforeIsBarred) {
 }
 
 TEST(StopBeforePlanning, RulesInOrder) {
-  const LoopOptions options;
+  const StandardLoopOptions options;
   PerceivedView view = viewOf(touchingPair());
   LoopMemory memory = firstIteration();
   EXPECT_FALSE(stopBeforePlanning(view, false, memory, options).has_value());
@@ -173,7 +181,7 @@ TEST(StopBeforePlanning, RulesInOrder) {
 }
 
 TEST(Remember, PushesThatRemoveNothingMoveTheFirstRungDownAndARemovalResetsIt) {
-  LoopOptions options;
+  StandardLoopOptions options;
   options.stall_pushes = 2;
   const Decision d = decide(viewOf(touchingPair()), firstIteration(), wam(), groundTruthOptions());
   ASSERT_TRUE(d.action.has_value());
@@ -207,7 +215,7 @@ TEST(Remember, PushesThatRemoveNothingMoveTheFirstRungDownAndARemovalResetsIt) {
 }
 
 TEST(Remember, ASlippedGraspIsNeitherProgressNorIdleAndHasABoundOfItsOwn) {
-  LoopOptions options;
+  StandardLoopOptions options;
   options.no_progress_limit = 3;
   options.slipped_grasp_limit = 4;
   IterationRecord grasp;
@@ -242,8 +250,8 @@ TEST(LoopStepper, StepsGiveTheSameRunAsRunLoop) {
   std::string by_steps;
   {
     KinematicEnvironment env(scene);
-    const LoopOptions options;
-    Loop loop(env, wam(), options);
+    const StandardLoopOptions options;
+    StandardLoop loop(env, wam(), options);
     int steps = 0;
     while (!loop.done()) {
       const Loop::Step s = loop.step();
@@ -262,7 +270,7 @@ TEST(LoopStepper, StepsGiveTheSameRunAsRunLoop) {
   std::string by_run;
   {
     KinematicEnvironment env(scene);
-    const LoopOptions options;
+    const StandardLoopOptions options;
     for (const auto& r : runLoop(env, wam(), options).records)
       by_run += timingFreeJson(traceLine(r)) + "\n";
   }
@@ -274,7 +282,7 @@ TEST(LoopStepper, ATerminationConditionStopsTheLoop) {
   // Says stop once the first iteration is recorded: it is checked throughout a step (loop.hpp),
   // so the loop ends right after that iteration, which stays recorded.
   bool one_done = false;
-  LoopOptions options;
+  StandardLoopOptions options;
   options.on_iteration = [&one_done](const IterationRecord&) { one_done = true; };
   const RunResult run = runLoop(env, wam(), options, [&one_done] { return one_done; });
   EXPECT_EQ(run.stop, StopReason::kCancelled);
@@ -302,13 +310,13 @@ TEST(Decide, ASegmentTooWideToGraspIsSingulated) {
   EXPECT_EQ(d.joints.size(), 5u);
   EXPECT_TRUE(d.state.objects[0].ambiguous);
   // Grasp-only (no push at all): no singulation either, and nothing to do.
-  LoopOptions grasp_only = groundTruthOptions();
+  StandardLoopOptions grasp_only = groundTruthOptions();
   grasp_only.strategy = Strategy::kGraspOnly;
   const Decision g = decide(view, firstIteration(), wam(), grasp_only);
   EXPECT_FALSE(g.action.has_value());
   EXPECT_EQ(g.state.objects[0].singulation.push.status, geometry::PushStatus::kNotAllowed);
   // max_singulations 0: state generation as docs/design.md, the segment merely too wide.
-  LoopOptions off = groundTruthOptions();
+  StandardLoopOptions off = groundTruthOptions();
   off.max_singulations = 0;
   const Decision o = decide(view, firstIteration(), wam(), off);
   EXPECT_FALSE(o.action.has_value());
@@ -316,7 +324,7 @@ TEST(Decide, ASegmentTooWideToGraspIsSingulated) {
 }
 
 TEST(Decide, ASegmentSingulatedTwiceAtItsPlaceIsOneObjectAfterAll) {
-  const LoopOptions options = groundTruthOptions();
+  const StandardLoopOptions options = groundTruthOptions();
   const PerceivedView view = viewOf(sceneOf({box("pair", 0.6, 0.15, {0.10, 0.09, 0.06})}));
   LoopMemory memory = firstIteration();
   // Two singulations of a segment of that size, the last 12 cm away (it moved whole).

@@ -19,6 +19,7 @@
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 
 namespace tableclear::pipeline {
@@ -43,7 +44,7 @@ struct FaultRun {
   std::string trace;
 };
 
-FaultRun runKinematic(const Scene& scene, const FaultOptions& faults, LoopOptions options) {
+FaultRun runKinematic(const Scene& scene, const FaultOptions& faults, StandardLoopOptions options) {
   KinematicEnvironment env(scene, DepthNoiseOptions{}, geometry::StateOptions{}.pushing_offset_m,
                            faults);
   applyLoopFaults(options, faults);
@@ -55,7 +56,7 @@ FaultRun runKinematic(const Scene& scene, const FaultOptions& faults, LoopOption
 }
 
 FaultRun runKinematic(const Scene& scene, const FaultOptions& faults) {
-  return runKinematic(scene, faults, LoopOptions());
+  return runKinematic(scene, faults, StandardLoopOptions());
 }
 
 /// Two boxes 5 mm apart (one must be pushed before either can be grasped) and one apart.
@@ -173,8 +174,8 @@ TEST(KinematicFaults, TableRegistrationPutsAPoseErrorsTableBackAtItsHeight) {
   FaultOptions f;
   f.camera_offset_m = 0.01;
   f.camera_offset_deg = 1.0;
-  LoopOptions unregistered;
-  LoopOptions registered = unregistered;
+  StandardLoopOptions unregistered;
+  StandardLoopOptions registered = unregistered;
   registered.table_height_m = 0.0;
   int seen = 0;
   for (std::uint32_t seed = 1; seed <= 40 && seen < 3; ++seed) {
@@ -227,7 +228,7 @@ TEST(KinematicFaults, TheLoopLooksAgainAfterDroppedFrames) {
   EXPECT_NE(run.trace.find("\"faults\":[\"dropped_frame\",\"dropped_frame\"]"), std::string::npos);
 
   // The old rule (no retries): the first dropped frame ends the run.
-  LoopOptions no_retries;
+  StandardLoopOptions no_retries;
   no_retries.perception_retries = 0;
   const FaultRun stopped = runKinematic(threeBoxes(), f, no_retries);
   EXPECT_EQ(stopped.result.stop, StopReason::kPerceptionFailed);
@@ -239,7 +240,7 @@ TEST(KinematicFaults, EveryFrameDroppedStopsAsPerceptionFailedAfterTheRetries) {
   f.drop_probability = 1.0;
   const FaultRun run = runKinematic(threeBoxes(), f);
   EXPECT_EQ(run.result.stop, StopReason::kPerceptionFailed);
-  EXPECT_EQ(run.result.faults.at(kFaultDroppedFrame), 1 + LoopOptions{}.perception_retries);
+  EXPECT_EQ(run.result.faults.at(kFaultDroppedFrame), 1 + StandardLoopOptions{}.perception_retries);
 }
 
 TEST(KinematicFaults, AStalledPushMovesTheObjectHalfAsFar) {
@@ -307,7 +308,7 @@ TEST(LoopFaults, AnIkTimeoutMakesThePlannerBacktrack) {
   // … and the first query of the first iteration only, timed out on its try and its retry
   // (LoopOptions::ik_timeout_retries 1): the planner backtracks, then acts.
   f.ik_timeout_probability = 0.5;
-  LoopOptions o;
+  StandardLoopOptions o;
   ASSERT_EQ(o.ik_timeout_retries, 1);
   const std::uint64_t first_draw = std::uint64_t{1} << 32;  // iteration 1, rung try 0, query 0
   auto seedWhere = [&](int fired) {  // the first `fired` draws time out, the next does not
@@ -366,7 +367,7 @@ TEST(LoopFaults, NoFaultsLeaveTheTraceAsBefore) {
   // environment built without them, and no fault keys in it.
   const Scene scene = pushAndGrasps();
   KinematicEnvironment env(scene);
-  LoopOptions options;
+  StandardLoopOptions options;
   std::string before;
   options.on_iteration = [&](const IterationRecord& r) { before += traceLine(r) + "\n"; };
   const RunResult run = runLoop(env, robotOf(scene), options);
@@ -449,7 +450,7 @@ TEST(SimFaults, ASlippedArmGraspDropsTheObjectOnTheTableAndItIsGraspedAgain) {
                       std::make_shared<const kinematics::RobotModel>(robot), f);
   RunSettings settings;
   settings.max_iterations = 6;
-  LoopOptions options = loopOptionsFor(settings, scene);
+  StandardLoopOptions options = loopOptionsFor(settings, scene);
   std::string trace;
   options.on_iteration = [&](const IterationRecord& r) { trace += traceLine(r) + "\n"; };
   const RunResult run = runLoop(*env, robot, options);

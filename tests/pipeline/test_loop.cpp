@@ -13,6 +13,7 @@
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 
 namespace tableclear::pipeline {
@@ -32,7 +33,7 @@ struct LoopRun {
 
 LoopRun runOn(const Scene& scene, PerceptionSource source, bool allow_pushes = true) {
   KinematicEnvironment env(scene);
-  LoopOptions options;
+  StandardLoopOptions options;
   options.perception_source = source;
   options.allow_pushes = allow_pushes;
   options.max_iterations = 20;
@@ -137,7 +138,7 @@ TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
   scene.camera = test::overheadCamera();
   auto run = [&](bool act_on_clipped) {
     KinematicEnvironment env(scene);
-    LoopOptions options;
+    StandardLoopOptions options;
     options.act_on_clipped_objects = act_on_clipped;
     options.max_iterations = 5;
     return runLoop(env, kinematics::RobotModel::barrettWam(), options);
@@ -168,7 +169,7 @@ TEST(LoopTrace, SameSeedSameTrace) {
   const Scene scene = readScene(kData + "/scenes/thesis/simple4_1.json");
   auto trace = [&] {
     KinematicEnvironment env(scene);
-    LoopOptions options;
+    StandardLoopOptions options;
     std::string lines;
     options.on_iteration = [&](const IterationRecord& r) { lines += traceLine(r) + "\n"; };
     const RunResult run = runLoop(env, kinematics::RobotModel::barrettWam(), options);
@@ -190,7 +191,7 @@ class StuckPushEnvironment : public Environment {
   std::optional<Scene> groundTruth() const override { return inner_.groundTruth(); }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
-                          const reach::ActionReach& plan) override {
+                          const pipeline::ActionReach& plan) override {
     if (action.kind == symbolic::Action::Kind::kGrasp)
       return inner_.execute(action, target, waypoints, plan);
     ExecutionReport report;
@@ -205,7 +206,7 @@ class StuckPushEnvironment : public Environment {
 TEST(LoopStall, PushesThatRemoveNothingRelaxTheLadder) {
   auto rungsOfPushes = [](int stall_pushes) {
     StuckPushEnvironment env(touchingPair());
-    LoopOptions options;
+    StandardLoopOptions options;
     options.perception_source = PerceptionSource::kGroundTruth;
     options.turned_grasps = false;
     options.max_iterations = 9;
@@ -236,7 +237,7 @@ TEST(LoopCycle, APushThatLedBackToTheSameViewIsNotRepeated) {
   // it, and no push is made twice.
   auto pushesMade = [](double tolerance_m, int iterations = 6) {
     StuckPushEnvironment env(touchingPair());
-    LoopOptions options;
+    StandardLoopOptions options;
     options.perception_source = PerceptionSource::kGroundTruth;
     options.turned_grasps = false;
     options.max_iterations = iterations;
@@ -294,30 +295,30 @@ TEST(LoopCycle, APushThatLedBackToTheSameViewIsNotRepeated) {
 }
 
 TEST(LoopOptionsTest, BadOptionsThrow) {
-  LoopOptions options;
+  StandardLoopOptions options;
   options.ladder = {{0.01, true, false}, {0.02, true, false}};
   EXPECT_THROW(options.validate(), std::invalid_argument);
   options.ladder = {{0.01, false, false}, {0.01, true, false}};
   EXPECT_THROW(options.validate(), std::invalid_argument);
   options.ladder = {};
   EXPECT_THROW(options.validate(), std::invalid_argument);
-  LoopOptions iterations;
+  StandardLoopOptions iterations;
   iterations.max_iterations = 0;
   EXPECT_THROW(iterations.validate(), std::invalid_argument);
-  LoopOptions stall;
+  StandardLoopOptions stall;
   stall.stall_pushes = -1;
   EXPECT_THROW(stall.validate(), std::invalid_argument);
-  LoopOptions cycle;
+  StandardLoopOptions cycle;
   cycle.revisit_tolerance_m = -0.01;
   EXPECT_THROW(cycle.validate(), std::invalid_argument);
-  LoopOptions inner;
+  StandardLoopOptions inner;
   inner.push_workspace_min_radius_m = 0.8;  // beyond the outer radius
   EXPECT_THROW(inner.validate(), std::invalid_argument);
 }
 
 TEST(LoopStop, MaxIterations) {
   KinematicEnvironment env(touchingPair());
-  LoopOptions options;
+  StandardLoopOptions options;
   options.perception_source = PerceptionSource::kGroundTruth;
   options.max_iterations = 1;
   const RunResult run = runLoop(env, kinematics::RobotModel::barrettWam(), options);

@@ -14,6 +14,7 @@
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/push_prediction.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 #include "tableclear/sim/world.hpp"
 
@@ -232,13 +233,22 @@ TEST(PushPrediction, APushThatShovesANeighbourOffTheTableIsNotTaken) {
   ASSERT_EQ(symbolic_plan.plan.front(), risky) << "the test needs the risky push cheapest";
 
   PredictionOptions options;
-  const Lookahead look = lookahead(v.objects, v.table, v.state, s, v.state_options, {}, risky,
-                                   options, 3, ReachCheck{});
+  options.seed = 0;  // PhysicsPredictor's seed is then the request's
+  PhysicsPredictor predictor(options);
+  PredictionRequest request;
+  request.objects = &v.objects;
+  request.table = &v.table;
+  request.state = &v.state;
+  request.state_options = v.state_options;
+  request.goal = &s;
+  request.seed = 3;
+  const LookaheadOptions lookahead_options;
+  const Lookahead look = lookahead(request, risky, lookahead_options, predictor, ReachCheck{});
   ASSERT_GE(look.predictions.size(), 1u);
   const PushPrediction& first = look.predictions.front();
   EXPECT_EQ(first.push, risky);
   EXPECT_GE(first.p_fell, 0.75) << "the neighbour goes over the edge";
-  EXPECT_TRUE(first.risky(options));
+  EXPECT_TRUE(first.risky(lookahead_options.risk_threshold));
   ASSERT_GE(look.chosen, 0);
   const symbolic::Action chosen = look.candidates[static_cast<std::size_t>(look.chosen)].action;
   EXPECT_NE(chosen, risky);
@@ -257,9 +267,10 @@ TEST(PushPrediction, OptionsAreValidated) {
   EXPECT_NO_THROW(o.validate());
   o.rollouts = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
-  o = {};
-  o.risk_threshold = 1.5;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  LookaheadOptions l;
+  EXPECT_NO_THROW(l.validate());
+  l.risk_threshold = 1.5;
+  EXPECT_THROW(l.validate(), std::invalid_argument);
 }
 
 }  // namespace
@@ -277,10 +288,10 @@ Scene loopPair() {
 }
 
 RunResult runWith(Environment& env, bool prediction, std::string* trace) {
-  LoopOptions options;
+  StandardLoopOptions options;
   options.perception_source = PerceptionSource::kGroundTruth;
   options.max_iterations = 8;
-  options.prediction.enabled = prediction;
+  options.lookahead.enabled = prediction;
   options.on_iteration = [trace](const IterationRecord& r) { *trace += traceLine(r) + "\n"; };
   return runLoop(env, kinematics::RobotModel::barrettWam(), options);
 }
@@ -322,7 +333,7 @@ class DroppingEnvironment : public Environment {
   std::optional<Scene> groundTruth() const override { return inner_.groundTruth(); }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
-                          const reach::ActionReach& plan) override {
+                          const pipeline::ActionReach& plan) override {
     ExecutionReport report = inner_.execute(action, target, waypoints, plan);
     if (!dropped_ && !report.removed.empty()) {
       dropped_ = true;

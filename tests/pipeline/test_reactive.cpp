@@ -14,6 +14,7 @@
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/reactive.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 
 namespace tableclear::pipeline {
@@ -184,7 +185,7 @@ struct LoopRun {
 
 LoopRun runWith(const Scene& scene, Strategy strategy, std::uint32_t seed = 1) {
   KinematicEnvironment env(scene);
-  LoopOptions options;
+  StandardLoopOptions options;
   options.strategy = strategy;
   options.seed = seed;
   options.max_iterations = 20;

@@ -14,6 +14,7 @@
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 
 namespace tableclear::pipeline {
@@ -42,7 +43,7 @@ ArmRun runArm(const Scene& scene, PerceptionSource perception = PerceptionSource
   settings.perception = perception;
   settings.seed = seed;
   settings.max_iterations = 25;
-  LoopOptions options = loopOptionsFor(settings, scene);
+  StandardLoopOptions options = loopOptionsFor(settings, scene);
   ArmRun run;
   options.on_iteration = [&](const IterationRecord& r) { run.trace += traceLine(r) + "\n"; };
   run.result = runLoop(*env, robot, options);

@@ -17,6 +17,7 @@
 #include "tableclear/perception/perceive.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 
 namespace tableclear::pipeline {
@@ -37,7 +38,7 @@ SimRun runSim(const Scene& scene, bool allow_pushes = true, unsigned seed = 1) {
   DepthNoiseOptions noise;
   noise.seed = seed;
   SimEnvironment env(scene, sim::SimOptions{}, noise);
-  LoopOptions options;
+  StandardLoopOptions options;
   options.allow_pushes = allow_pushes;
   options.max_iterations = 25;
   options.reach.ik.seed = seed;

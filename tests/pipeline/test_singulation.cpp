@@ -12,6 +12,7 @@
 #include "scene_builder.hpp"
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/pipeline/trace.hpp"
 
 namespace tableclear::pipeline {
@@ -38,7 +39,7 @@ LoopRun runScene(const Scene& scene, Strategy strategy = Strategy::kPlanner,
   settings.seed = 1;
   settings.strategy = strategy;
   settings.max_iterations = 12;
-  LoopOptions options = loopOptionsFor(settings, scene);
+  StandardLoopOptions options = loopOptionsFor(settings, scene);
   LoopRun r;
   options.on_iteration = [&](const IterationRecord& rec) { r.trace += traceLine(rec) + "\n"; };
   r.result = runLoop(*env, robot, options);
@@ -113,7 +114,7 @@ TEST(Singulation, TheReactiveBaselineSingulatesToo) {
 // twice (LoopOptions::max_singulations), moving whole each time, then given up. A 20 × 20 cm
 // one cannot even be singulated without leaving the camera's view.
 TEST(Singulation, ABigSingleBoxEndsAsNothingActionable) {
-  const LoopOptions defaults;
+  const StandardLoopOptions defaults;
   for (const Eigen::Vector3d& size :
        {Eigen::Vector3d(0.14, 0.12, 0.05), Eigen::Vector3d(0.20, 0.20, 0.05)}) {
     const LoopRun r = runScene(sceneOf({box("big", 0.6, 0.0, size)}, "big_box"));

@@ -15,6 +15,7 @@
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 
 namespace tableclear::pipeline {
 namespace {
@@ -28,7 +29,7 @@ struct MainJob {
   kinematics::RobotModel robot = sceneRobot(scene);
   std::unique_ptr<Environment> env =
       makeEnvironment(PhysicsKind::kMujoco, scene, DepthNoiseOptions{}, nullptr, FaultOptions{});
-  LoopOptions options = [this] {
+  StandardLoopOptions options = [this] {
     RunSettings settings;
     settings.arm = ArmKind::kFloating;
     return loopOptionsFor(settings, scene);
@@ -40,7 +41,7 @@ TEST(StepDeadline, AStepPastItsDeadlineStopsAndExecutesNothing) {
   job.options.step_deadline_s = 0.05;  // less than one perception and decision of this scene
   job.env->observe();  // the renderer's first frame sets up OpenGL (about a second), once
   const auto t0 = Clock::now();
-  Loop loop(*job.env, job.robot, job.options);
+  StandardLoop loop(*job.env, job.robot, job.options);
   const Loop::Step s = loop.step();
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   std::printf("[ figures ] a step with a 50 ms deadline returned after %.0f ms\n", ms);
@@ -56,7 +57,7 @@ TEST(StepDeadline, TheCallersConditionStopsAStepInTheMiddle) {
   // Says stop on its 4th call: the 1st is before the step, the others are the checks the
   // step's work makes (after perceiving, in the planner, IK, OMPL, rollouts, the action).
   std::atomic<int> calls{0};  // the rollouts' workers may call it too
-  Loop loop(*job.env, job.robot, job.options);
+  StandardLoop loop(*job.env, job.robot, job.options);
   const Loop::Step s = loop.step([&calls] { return ++calls >= 4; });
   ASSERT_TRUE(s.stop.has_value());
   EXPECT_EQ(*s.stop, StopReason::kCancelled);
@@ -77,9 +78,9 @@ TEST(StepDeadline, ADeadlineLongEnoughChangesNothing) {
 TEST(StepDeadline, IsValidated) {
   MainJob job;
   job.options.step_deadline_s = -1;
-  EXPECT_THROW(Loop(*job.env, job.robot, job.options), std::invalid_argument);
+  EXPECT_THROW(StandardLoop(*job.env, job.robot, job.options), std::invalid_argument);
   job.options.step_deadline_s = std::nan("");
-  EXPECT_THROW(Loop(*job.env, job.robot, job.options), std::invalid_argument);
+  EXPECT_THROW(StandardLoop(*job.env, job.robot, job.options), std::invalid_argument);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 #include "tableclear/report/documents.hpp"
 #include "tableclear/report/run_report.hpp"
 #include "tableclear/report/top_view.hpp"
@@ -266,7 +267,7 @@ TEST(RunReport, SectionsImagesAndSummaryOfARealRun) {
                                     "two");
   pipeline::SimEnvironment env(scene, sim::SimOptions{}, DepthNoiseOptions{});
   RunReport report(scene);
-  pipeline::LoopOptions options;
+  pipeline::StandardLoopOptions options;
   options.perception_source = pipeline::PerceptionSource::kGroundTruth;
   options.max_iterations = 6;
   options.on_iteration = [&](const pipeline::IterationRecord& r) {

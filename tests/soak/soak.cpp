@@ -31,6 +31,7 @@
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 
 namespace {
 
@@ -110,7 +111,7 @@ pipeline::RunResult soakRun(const Args& a, int i) {
   settings.arm = pipeline::ArmKind::kFloating;
   settings.prediction = false;
   settings.seed = run_seed;
-  pipeline::LoopOptions options = pipeline::loopOptionsFor(settings, es.scene);
+  pipeline::StandardLoopOptions options = pipeline::loopOptionsFor(settings, es.scene);
   pipeline::applyLoopFaults(options, faults);
   const kinematics::RobotModel robot = pipeline::sceneRobot(es.scene);
   pipeline::RunResult run = pipeline::runLoop(env, robot, options);

@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/object_model.hpp"
+#include "tableclear/core/perception_status.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/perception/cloud.hpp"
@@ -187,13 +188,10 @@ struct PerceptionInput {
   Termination stop;
 };
 
-enum class PerceptionStatus {
-  kOk,          ///< table found (there may be no objects on it)
-  kEmptyCloud,  ///< no finite point left after cropping
-  kNoTable,     ///< no plane satisfying the table rules
-  kStopped,     ///< PerceptionInput::stop said stop between two stages: no result
-};
-const char* perceptionStatusName(PerceptionStatus status);
+// How a perception ended: core/perception_status.hpp (the loop core reads it without linking
+// this module).
+using tableclear::PerceptionStatus;
+using tableclear::perceptionStatusName;
 
 struct PerceptionTimings {
   double filter_ms = 0.0;   ///< crop, thinning, outlier removal

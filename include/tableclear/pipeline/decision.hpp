@@ -19,10 +19,11 @@
 
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/object_model.hpp"
+#include "tableclear/core/perception_status.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
-#include "tableclear/perception/perceive.hpp"
+#include "tableclear/pipeline/backends.hpp"
 #include "tableclear/pipeline/loop_options.hpp"
 #include "tableclear/pipeline/records.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
@@ -31,7 +32,7 @@ namespace tableclear::pipeline {
 
 /// What perception made of one observation: the decision's input.
 struct PerceivedView {
-  perception::PerceptionStatus status = perception::PerceptionStatus::kOk;
+  PerceptionStatus status = PerceptionStatus::kOk;
   std::string message;  ///< perception's one-line summary
   TablePlane table;
   std::vector<ObjectModel> objects;  ///< named o0, o1, … (or ground-truth names)
@@ -103,10 +104,10 @@ struct Decision {
   double planning_ms = 0.0;      ///< planner calls, without IK
   double reachability_ms = 0.0;  ///< IK (and motion planning) of the proposed actions
   /// The reachability check's answer for `action` (its motion segments when planned).
-  reach::ActionReach motion;
+  ActionReach motion;
   /// Free-segment path planning over every action proposed (all rungs tried).
   MotionStats motion_stats;
-  /// The lookahead on predicted push outcomes (LoopOptions::prediction), when it ran: it may
+  /// The lookahead on predicted push outcomes (LoopOptions::lookahead), when it ran: it may
   /// have replaced the plan's first action (then `planned.result.plan` starts with its choice,
   /// followed by the symbolic plan from there).
   Lookahead lookahead;
@@ -133,10 +134,15 @@ std::function<bool(const Eigen::Vector3d&)> inView(const PerceivedView& view, in
 
 /// The decision of one iteration: state generation and planning down the relaxation ladder from
 /// the stall rule's rung, with the cycle rule's pushes barred (released when nothing at all is
-/// actionable with them), the strategy's planner, IK of the plan's first action by `robot` from
-/// its home configuration. Deterministic: a function of its arguments (its times aside).
+/// actionable with them), the strategy's planner, the reach of the proposed actions asked of
+/// `backends.checker` (required) from where the arm is, and the lookahead on
+/// `backends.predictor`'s predictions (when there is one and LoopOptions::lookahead is on).
+/// `robot` places the push workspace ring (its shoulder). Deterministic when the backends are: a
+/// function of its arguments (its times aside).
+/// \throws std::invalid_argument without a checker.
 Decision decide(const PerceivedView& view, const LoopMemory& memory,
-                const kinematics::RobotModel& robot, const LoopOptions& options);
+                const kinematics::RobotModel& robot, const LoopOptions& options,
+                const Backends& backends);
 
 /// The memory after an executed iteration `record` (its action and outcome): idle actions, the
 /// stall rule's rung, the cycle rule's views.

@@ -14,7 +14,7 @@
 #include "tableclear/core/scene.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/geometry/waypoints.hpp"
-#include "tableclear/reach/reachability.hpp"
+#include "tableclear/pipeline/action_check.hpp"
 #include "tableclear/symbolic/state.hpp"
 
 namespace tableclear::pipeline {
@@ -81,10 +81,11 @@ class Environment {
   /// Executes `action` on the perceived object `target` through `waypoints` (gripper poses,
   /// scene frame; for a push the five push waypoints only). `plan` is what the reachability
   /// check found: `plan.joints` the arm configurations at the waypoints and, when motion was
-  /// planned (reach::MotionOptions::plan_paths), `plan.segments` the whole motion to execute.
+  /// planned (the checker planned it: reach::MotionOptions::plan_paths), `plan.segments` the
+  /// whole motion to execute.
   virtual ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                                   const std::vector<geometry::Waypoint>& waypoints,
-                                  const reach::ActionReach& plan) = 0;
+                                  const ActionReach& plan) = 0;
   /// Where the arm is now (the start of the next action's motion); nullopt: at its home
   /// configuration, or no arm.
   virtual std::optional<Eigen::VectorXd> armConfiguration() const { return std::nullopt; }

@@ -26,6 +26,7 @@
 #include "tableclear/pipeline/environment.hpp"
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"
+#include "tableclear/pipeline/standard_backends.hpp"
 
 namespace tableclear::pipeline {
 
@@ -83,14 +84,15 @@ struct RunSettings {
   /// kWam: the reachability check plans the whole motion against the scene's table, bin and
   /// camera mount (reach::motionOptionsFor) and the perceived objects.
   ArmKind arm = ArmKind::kWam;
-  /// The planner's lookahead on predicted push outcomes (LoopOptions::prediction) and its
+  /// The planner's lookahead on predicted push outcomes (LoopOptions::lookahead) and its
   /// rollouts per push.
   bool prediction = true;
   int rollouts = PredictionOptions{}.rollouts;
 };
 
-/// LoopOptions' defaults with `settings` applied: the one place a run's options are assembled.
-LoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene);
+/// StandardLoopOptions' defaults with `settings` applied: the one place a run's options are
+/// assembled.
+StandardLoopOptions loopOptionsFor(const RunSettings& settings, const Scene& scene);
 
 /// One scene of an experiment.
 struct ExperimentScene {

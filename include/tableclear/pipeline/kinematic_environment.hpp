@@ -38,7 +38,7 @@ class KinematicEnvironment : public Environment {
   std::optional<Scene> groundTruth() const override { return scene_; }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
-                          const reach::ActionReach& plan) override;
+                          const ActionReach& plan) override;
 
   /// Names of the objects grasped so far, in order.
   const std::vector<std::string>& removed() const { return removed_; }

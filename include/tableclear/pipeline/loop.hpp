@@ -3,7 +3,10 @@
 /// The closed loop of the thesis (Algorithm 1): observe → perceive → state → plan → reach →
 /// execute the first action → observe again, until the table is clear or nothing more can be
 /// done. The loop owns no robot and no simulator: it acts through an Environment
-/// (environment.hpp: the MuJoCo world in sim_environment.hpp, a real arm elsewhere).
+/// (environment.hpp: the MuJoCo world in sim_environment.hpp, a real arm elsewhere), and it
+/// perceives, checks the arm's reach and predicts pushes through the Backends the caller hands
+/// it (backends.hpp: the standard ones, PCL, OMPL and MuJoCo, in standard_backends.hpp; a
+/// user's own, e.g. MoveIt for motion). This target (tableclear::loop) links none of those.
 ///
 /// `Loop` runs it one iteration per step(); `runLoop` is a while over step(). What an iteration
 /// decides is the pure function decide() of decision.hpp, over the perceived view and an explicit
@@ -54,6 +57,7 @@
 
 #include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
+#include "tableclear/pipeline/backends.hpp"
 #include "tableclear/pipeline/decision.hpp"
 #include "tableclear/pipeline/environment.hpp"
 #include "tableclear/pipeline/loop_options.hpp"
@@ -70,12 +74,15 @@ using TerminationCondition = std::function<bool()>;
 /// A condition that becomes true `seconds` of wall time after it is made (0 or less: at once).
 TerminationCondition deadlineAfter(double seconds);
 
-/// The closed loop, one iteration per step(). Keeps references to the environment and the
-/// robot: they must outlive it. Deterministic when the environment is.
+/// The closed loop, one iteration per step(). Keeps references to the environment, the robot
+/// and the backends: they must outlive it. Deterministic when the environment and the backends
+/// are.
 class Loop {
  public:
-  /// \throws std::invalid_argument for invalid options (LoopOptions::validate).
-  Loop(Environment& environment, const kinematics::RobotModel& robot, LoopOptions options = {});
+  /// \throws std::invalid_argument for invalid options (LoopOptions::validate), without a
+  ///   checker, or without a perceiver for PerceptionSource::kPointCloud.
+  Loop(Environment& environment, const kinematics::RobotModel& robot, Backends backends,
+       LoopOptions options = {});
 
   /// What one step did.
   struct Step {
@@ -108,7 +115,7 @@ class Loop {
   void tallyAction(const symbolic::Action& action, const ExecutionReport& outcome);
   /// Adds what the iteration's decision did (looks again, predictions, backtracks) to run_.
   void tallyDecision(const IterationRecord& rec);
-  /// Hands `stop` to the planner, IK, OMPL and rollout options and to the environment.
+  /// Hands `stop` to the planner, the backends and the environment.
   void setStop(const Termination& stop);
   /// kCancelled when the caller's condition said stop, kStepDeadline when the step's deadline
   /// passed; nullopt when neither.
@@ -116,6 +123,7 @@ class Loop {
 
   Environment& env_;
   const kinematics::RobotModel& robot_;
+  Backends backends_;
   LoopOptions options_;
   LoopMemory memory_;
   RunResult run_;
@@ -123,9 +131,11 @@ class Loop {
 };
 
 /// Runs the loop until the stop rule (or `terminate`) says so: `while (!loop.done()) loop.step()`.
-/// Deterministic when the environment is.
-/// \throws std::invalid_argument for invalid options.
+/// Deterministic when the environment and the backends are. With the standard backends:
+/// runLoop of standard_backends.hpp.
+/// \throws std::invalid_argument as Loop's constructor.
 RunResult runLoop(Environment& environment, const kinematics::RobotModel& robot,
-                  const LoopOptions& options = {}, const TerminationCondition& terminate = {});
+                  const Backends& backends, const LoopOptions& options = {},
+                  const TerminationCondition& terminate = {});
 
 }  // namespace tableclear::pipeline

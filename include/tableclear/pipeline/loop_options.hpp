@@ -2,7 +2,9 @@
 /// \file loop_options.hpp
 /// How the closed loop decides (loop.hpp): perception source, strategy, the relaxation ladder,
 /// the stall and cycle rules, limits — one struct with documented defaults, the one place
-/// LoopOptions come from (the CLI and the experiment harness start from its defaults).
+/// LoopOptions come from (the CLI and the experiment harness start from its defaults). The
+/// backends' own options (point-cloud perception, IK and motion planning, physics rollouts) are
+/// theirs: StandardLoopOptions (standard_backends.hpp) adds them for the standard backends.
 
 #include <cstdint>
 #include <functional>
@@ -12,15 +14,14 @@
 
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/geometry/state_generator.hpp"
-#include "tableclear/perception/perceive.hpp"
-#include "tableclear/pipeline/push_prediction.hpp"
-#include "tableclear/reach/reachability.hpp"
+#include "tableclear/geometry/waypoints.hpp"
+#include "tableclear/pipeline/lookahead.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
 namespace tableclear::pipeline {
 
 enum class PerceptionSource {
-  kPointCloud,   ///< segment the observed depth image (perception module): the real system
+  kPointCloud,   ///< segment the observed depth image (Backends::perceiver): the real system
   kGroundTruth,  ///< model the environment's ground truth from above (perfect perception)
 };
 
@@ -58,7 +59,6 @@ inline constexpr int kDefaultNoProgressLimit = 3;
 
 struct LoopOptions {
   PerceptionSource perception_source = PerceptionSource::kPointCloud;
-  perception::PerceptionOptions perception;
   PerfectPerceptionOptions ground_truth_perception;  ///< with kGroundTruth
   geometry::StateOptions state;  ///< grasp_clearance_m and path_blocks_push come from the ladder
   /// One rung of the relaxation ladder (see the file comment).
@@ -74,7 +74,9 @@ struct LoopOptions {
                               {0.005, true, false},
                               {0.005, false, false}};
   symbolic::BacktrackingOptions planning;
-  reach::ReachOptions reach;
+  /// The gripper poses of an action (geometry::actionWaypoints): what the environment executes
+  /// and the action checker checks (ActionCheckRequest::waypoints).
+  geometry::WaypointOptions waypoints;
   Strategy strategy = Strategy::kPlanner;
   /// false: no push exists (every push marked infeasible), whatever the strategy; with kPlanner
   /// that is kGraspOnly. Kept for callers that predate `strategy`.
@@ -155,10 +157,10 @@ struct LoopOptions {
   /// singulation's push length plus this of where that segment was (a single object pushed
   /// whole moves by the push length; two objects split are no longer one such segment).
   double singulation_match_m = 0.03;
-  /// Push outcomes predicted by physics and the lookahead that chooses the planner's first
-  /// action on them (issue 18; pipeline/push_prediction.hpp). The planner strategy only; its
-  /// seed is combined with `seed` and the iteration.
-  PredictionOptions prediction;
+  /// The lookahead that chooses the planner's first action on predicted push outcomes (issue
+  /// 18; lookahead.hpp), when the loop has an OutcomePredictor. The planner strategy only; the
+  /// predictor's seed is combined with `seed` and the iteration (PredictionRequest::seed).
+  LookaheadOptions lookahead;
   /// Stop rule 4 (`perception_failed`) waits for this many more observations: when
   /// perception finds no table (a dropped or empty frame, a glitch), the loop observes again,
   /// up to this many times in the iteration, and stops only if every one fails. 0: stop at once.
@@ -197,7 +199,7 @@ struct LoopOptions {
   std::uint32_t fault_seed = 1;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws std::invalid_argument naming the bad field (the backends validate their own).
   void validate() const;
 };
 

@@ -28,16 +28,8 @@
 ///    from the predicted state (the perceived models moved as the rollout moved them, state
 ///    generation and the planner run on them), with a penalty per object lost.
 ///
-/// **The lookahead** (lookahead()): a one-step search over the first action, with the optimal
-/// symbolic planner as its value function at the leaves. Every applicable first action a of
-/// the state gets the symbolic value Q(a) = cost(a) + the optimal cost from the state after a
-/// (the planner's own model: optimistic for a push). Best first: while the best value belongs
-/// to a push not yet rolled out (and the budget of max_pushes allows), that push is rolled out
-/// and its value replaced by cost(push) + its expected cost to go (∞ when its risk is above
-/// risk_threshold: it is infeasible). The first action is then the best value's; a grasp's
-/// value needs no rollout (grasps are not predicted: the object leaves). A push that moves a
-/// touching neighbour along is thereby modelled as moving both — the predicted state has both
-/// moved — neither forbidden nor ignored.
+/// The lookahead that chooses the first action on these predictions is the loop's
+/// (lookahead.hpp); PhysicsPredictor hands it this file's predictions.
 ///
 /// Determinism: sample k of iteration i takes its own seed from (seed, i, k); the threads
 /// change the order of work, never the results.
@@ -55,6 +47,7 @@
 #include "tableclear/core/termination.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/geometry/waypoints.hpp"
+#include "tableclear/pipeline/lookahead.hpp"
 #include "tableclear/sim/world.hpp"
 #include "tableclear/symbolic/planner.hpp"
 
@@ -64,12 +57,8 @@ namespace tableclear::pipeline {
 inline constexpr const char* kStoppedByTheCaller = "stopped by the caller";
 
 struct PredictionOptions {
-  /// The planner strategy chooses its first action by the lookahead (LoopOptions::prediction).
-  /// Off: the symbolic plan's first action, as the thesis. Grasp-only and reactive never use it.
-  bool enabled = true;
-  int rollouts = 4;    ///< K, per push (sample 0 nominal, the others perturbed)
-  int threads = 0;     ///< 0: std::thread::hardware_concurrency(), at most `rollouts`
-  int max_pushes = 3;  ///< pushes rolled out per decision, at most
+  int rollouts = 4;  ///< K, per push (sample 0 nominal, the others perturbed)
+  int threads = 0;   ///< 0: std::thread::hardware_concurrency(), at most `rollouts`
   /// Simulated are the pushed object and those within this of its swept path (footprint radii
   /// apart), with their stacks: objects farther away cannot be reached by a push of a few cm,
   /// and every object simulated costs time at every step.
@@ -84,11 +73,9 @@ struct PredictionOptions {
   double yaw_sigma_deg = 2.0;       ///< and in its yaw
   double footprint_inflation_m = 0.003;
   int max_footprint_vertices = 12;
-  /// A push whose rollouts lose an object (off the table, out of the workspace or the view)
-  /// more often than this is infeasible (PushPrediction::risky).
-  double risk_threshold = 0.25;
   double moved_threshold_m = 0.01;  ///< an object moved when it translated more than this
   /// Cost to go added per goal object the predicted state cannot clear (blocked for good).
+  /// PhysicsPredictor sets it from the request (LookaheadOptions::unclearable_cost).
   double unclearable_cost = 4.0;
   /// ... per object that fell or left the view (a failure of the run), and per object left
   /// outside the workspace (it may still be graspable).
@@ -106,32 +93,15 @@ struct PredictionOptions {
   double accel_mps2 = 1.0;
   double timestep_s = 0.004;
   double push_speed_mps = 0.15;
+  /// Combined with the request's seed (PredictionRequest::seed: the loop's and the iteration).
   std::uint32_t seed = 1;
-  /// Throws std::invalid_argument naming the bad field.
   /// The caller's termination condition (core/termination.hpp; the loop sets its step's): no
   /// rollout starts after it says stop, and running ones stop mid-push (sim::World::setStop);
   /// the push then has no prediction (PushPrediction::error "stopped by the caller").
   /// Default: never.
   Termination stop;
+  /// Throws std::invalid_argument naming the bad field.
   void validate() const;
-};
-
-/// What the rollouts of one push say.
-struct PushPrediction {
-  symbolic::Action push;
-  int rollouts = 0;
-  double p_target_graspable = 0.0;  ///< its grasp feasible and unblocked in the predicted state
-  double p_fell = 0.0;              ///< some object off the table
-  double p_left_workspace = 0.0;    ///< some object outside the push workspace ring
-  double p_left_view = 0.0;         ///< some object (partly) outside the camera's image
-  double risk = 0.0;                ///< some object lost: any of the three
-  std::vector<double> p_moved;      ///< per perceived object (the target included)
-  std::vector<Eigen::Vector3d> mean_displacement;  ///< per perceived object, scene frame
-  double expected_cost_to_go = 0.0;
-  /// Per rollout, the predicted models (the perceived ones moved; lost objects left out).
-  std::vector<std::vector<ObjectModel>> predicted;
-  std::string error;  ///< non-empty when the rollout world could not be built or simulated
-  bool risky(const PredictionOptions& o) const { return risk > o.risk_threshold; }
 };
 
 /// The rollout world of sample `sample` (0: nominal) of `objects` on `table` (see the file
@@ -142,31 +112,8 @@ Scene rolloutScene(const std::vector<ObjectModel>& objects, const TablePlane& ta
                    std::uint32_t sample_seed, int sample,
                    std::vector<std::vector<Eigen::Vector3d>>* prisms = nullptr);
 
-/// The first action chosen on predicted outcomes, and how.
-struct LookaheadCandidate {
-  symbolic::Action action;
-  std::string text;             ///< e.g. "(push o1 dir2)"
-  double symbolic_value = 0.0;  ///< cost(a) + optimal cost after a, symbolically
-  double value = 0.0;           ///< the value used: predicted for a rolled-out push
-  bool predicted = false;       ///< rolled out
-  bool risky = false;           ///< rolled out, risk above the threshold: infeasible
-  bool unreachable = false;     ///< the arm cannot do it (reach oracle)
-  int prediction = -1;          ///< index into Lookahead::predictions
-};
-
-struct Lookahead {
-  bool used = false;  ///< the lookahead ran (enabled, planner strategy, an action to choose)
-  std::vector<LookaheadCandidate> candidates;  ///< every applicable first action, best first
-  std::vector<PushPrediction> predictions;     ///< of the pushes rolled out, in that order
-  int chosen = -1;                             ///< index into candidates
-  bool changed = false;  ///< the chosen first action is not the symbolic plan's
-  int rollouts = 0;      ///< simulated pushes in all
-  double ms = 0.0;       ///< the whole lookahead: rollouts, predicted states, plans
-  std::string message;   ///< why the symbolic first action was kept, when it was
-};
-
-/// Predicts pushes of one view; builds its rollout worlds once, on first use.
-class PushPredictor {
+/// Predicts pushes of one view by physics; builds its rollout worlds once, on first use.
+class PushPredictor : public PushOutcomes {
  public:
   /// Keeps references to `objects`, `table`, `state` and `goal` (they must outlive the
   /// predictor); copies the options.
@@ -180,14 +127,14 @@ class PushPredictor {
                 const geometry::StateResult& state, const geometry::StateOptions& state_options,
                 const geometry::WaypointOptions& waypoints, const PredictionOptions& options,
                 std::uint32_t iteration_seed, const symbolic::State* goal = nullptr);
-  ~PushPredictor();
+  ~PushPredictor() override;
   PushPredictor(const PushPredictor&) = delete;
   PushPredictor& operator=(const PushPredictor&) = delete;
 
   /// K rollouts of push `dir` of object `object`. Never throws for a world MuJoCo rejects:
   /// the prediction's `error` says why (and it has no rollouts).
-  PushPrediction predict(symbolic::ObjectId object, symbolic::DirectionId dir);
-  int rollouts() const { return rollouts_; }
+  PushPrediction predict(symbolic::ObjectId object, symbolic::DirectionId dir) override;
+  int rollouts() const override { return rollouts_; }
 
  private:
   struct Worlds;
@@ -222,22 +169,17 @@ class PushPredictor {
   int rollouts_ = 0;
 };
 
-/// The optimal symbolic cost to clear `state`'s goal: the plan's cost for the objects that can
-/// be cleared, plus options.unclearable_cost per goal object that cannot.
-double costToGo(const symbolic::State& state, const PredictionOptions& options);
+/// The loop's outcome predictor by physics (lookahead.hpp): a PushPredictor per view.
+class PhysicsPredictor : public OutcomePredictor {
+ public:
+  /// \throws std::invalid_argument for invalid options (PredictionOptions::validate).
+  explicit PhysicsPredictor(PredictionOptions options = {});
+  std::unique_ptr<PushOutcomes> forView(const PredictionRequest& request) override;
+  void setStop(const Termination& stop) override { options_.stop = stop; }
+  const PredictionOptions& options() const { return options_; }
 
-/// Decides whether action `a` can be done by the arm (the loop's reach oracle); may be empty
-/// (every action reachable).
-using ReachCheck = std::function<bool(const symbolic::Action&)>;
-
-/// The lookahead of the file comment on `state` (the rung's state, with the plan's ik flags:
-/// `symbolic`), the plan's first action `planned_first` (reachable). Returns the candidates,
-/// the predictions and the chosen first action (planned_first when nothing beats it).
-Lookahead lookahead(const std::vector<ObjectModel>& objects, const TablePlane& table,
-                    const geometry::StateResult& state, const symbolic::State& symbolic,
-                    const geometry::StateOptions& state_options,
-                    const geometry::WaypointOptions& waypoints,
-                    const symbolic::Action& planned_first, const PredictionOptions& options,
-                    std::uint32_t iteration_seed, const ReachCheck& reachable);
+ private:
+  PredictionOptions options_;
+};
 
 }  // namespace tableclear::pipeline

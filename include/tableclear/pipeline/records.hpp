@@ -11,10 +11,12 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/object_model.hpp"
+#include "tableclear/core/perception_status.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/geometry/waypoints.hpp"
-#include "tableclear/perception/perceive.hpp"
+#include "tableclear/pipeline/action_check.hpp"
 #include "tableclear/pipeline/environment.hpp"
+#include "tableclear/pipeline/lookahead.hpp"
 #include "tableclear/pipeline/loop_options.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 #include "tableclear/symbolic/planner.hpp"
@@ -37,7 +39,7 @@ struct StageTimes {
   double state_ms = 0.0;         ///< facts, push lengths and costs (all rungs tried)
   double planning_ms = 0.0;      ///< planner calls, without IK
   double reachability_ms = 0.0;  ///< IK (and motion planning) of the actions the planner proposed
-  /// The lookahead (LoopOptions::prediction): push rollouts, predicted states and their plans.
+  /// The lookahead (LoopOptions::lookahead): push rollouts, predicted states and their plans.
   double prediction_ms = 0.0;
   /// Of reachability_ms: the free-segment path planner's calls (reach::MotionOptions::plan_paths).
   double motion_planning_ms = 0.0;
@@ -68,9 +70,9 @@ struct IterationRecord {
   int iteration = 0;                ///< from 1
   std::size_t observed_points = 0;  ///< finite depth pixels
   LookAgain look_again;
-  /// How the first action was chosen on predicted push outcomes (LoopOptions::prediction).
+  /// How the first action was chosen on predicted push outcomes (LoopOptions::lookahead).
   Lookahead lookahead;
-  perception::PerceptionStatus perception_status = perception::PerceptionStatus::kOk;
+  PerceptionStatus perception_status = PerceptionStatus::kOk;
   std::vector<ObjectModel> objects;  ///< perceived, named o0, o1, … (or ground-truth names)
   symbolic::State
       state;  ///< facts at the rung used, with the ik flags learned and the goal reduced
@@ -94,7 +96,7 @@ struct IterationRecord {
   std::vector<geometry::Waypoint> waypoints;  ///< of the executed action
   std::vector<Eigen::VectorXd> joints;        ///< IK solutions of those waypoints
   /// The executed motion (when planned): free paths and contact segments, in order.
-  std::vector<reach::MotionSegment> segments;
+  std::vector<MotionSegment> segments;
   MotionStats motion;  ///< path planning of every action checked in this iteration
   ExecutionReport outcome;
   /// Observations that perception failed on (no table) before the one planned on

@@ -55,7 +55,7 @@ class SimEnvironment : public Environment {
   std::optional<Scene> groundTruth() const override { return world_.currentScene(); }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
                           const std::vector<geometry::Waypoint>& waypoints,
-                          const reach::ActionReach& plan) override;
+                          const ActionReach& plan) override;
 
   /// The simulated action stops mid-motion when `stop` says so (sim::World::setStop).
   void setStop(const Termination& stop) override { world_.setStop(stop); }

@@ -35,6 +35,7 @@
 #include "tableclear/core/scene.hpp"
 #include "tableclear/motion/cartesian.hpp"
 #include "tableclear/motion/motion.hpp"
+#include "tableclear/pipeline/action_check.hpp"
 
 namespace tableclear::reach {
 
@@ -82,25 +83,11 @@ inline constexpr double kCameraMountSizeM = 0.12;
 /// 0.15 m above the bin's rim.
 MotionOptions motionOptionsFor(const Scene& scene, double bin_wall_m = 0.03);
 
-/// One piece of an action's motion, in execution order.
-struct MotionSegment {
-  enum class Kind { kFree, kContact, kOpenFingers, kCloseFingers };
-  Kind kind = Kind::kFree;
-  std::string from;  ///< waypoint names: "home", "pre-push", …, "drop"
-  std::string to;
-  /// Joint configurations, first = where the segment starts: kFree the planner's waypoints
-  /// (joined by straight collision-free segments), kContact one per Cartesian step; empty for
-  /// the finger steps.
-  std::vector<Eigen::VectorXd> path;
-  std::string planner;  ///< "direct", "rrt_connect" (kFree), "cartesian" (kContact)
-  double planning_ms = 0.0;
-};
-/// "free", "contact", "open_fingers", "close_fingers".
-const char* segmentKindName(MotionSegment::Kind kind);
-
-/// Why an action's motion failed.
-enum class MotionFailure { kNone, kNoIk, kPathBlocked, kContactSegmentCollides };
-/// "", "no_ik", "path_blocked", "contact_segment_collides".
-const char* motionFailureName(MotionFailure failure);
+// MotionSegment and MotionFailure, the parts of an answer, are the loop's contract
+// (pipeline/action_check.hpp): the loop core records them without linking this module.
+using pipeline::MotionFailure;
+using pipeline::motionFailureName;
+using pipeline::MotionSegment;
+using pipeline::segmentKindName;
 
 }  // namespace tableclear::reach

@@ -18,6 +18,7 @@
 #include "tableclear/geometry/waypoints.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
+#include "tableclear/pipeline/action_check.hpp"
 #include "tableclear/reach/arm_motion.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
@@ -30,27 +31,9 @@ struct ReachOptions {
   MotionOptions motion;    ///< plan_paths: check the whole motion, not IK only
 };
 
-struct ActionReach {
-  bool reachable = false;
-  bool flipped = false;                 ///< solved with the gripper turned by π
-  std::vector<Eigen::VectorXd> joints;  ///< one configuration per waypoint, when reachable
-  int failed_waypoint = -1;             ///< first waypoint without a solution (unflipped try)
-  /// e.g. "no_ik: waypoint 3 (final): not reachable" — the reason (motionFailureName) first.
-  std::string why;
-  MotionFailure failure = MotionFailure::kNone;
-  /// With MotionOptions::plan_paths, when reachable: the executed motion, in order (for a
-  /// push, not the grasp after it, whose waypoints are checked by IK only).
-  std::vector<MotionSegment> segments;
-  int paths_planned = 0;       ///< free-segment planner calls (both tries, every IK goal)
-  int path_failures = 0;       ///< of those, without a path
-  int goals_in_collision = 0;  ///< IK goals rejected before planning: the arm collides there
-  /// The contact segments let the gripper touch other objects (MotionOptions::push_may_shove,
-  /// grasp_may_touch): what an executor should not count as an unplanned contact.
-  bool gripper_may_shove = false;
-  std::vector<double> path_ms;  ///< time of each planner call
-  int ik_calls = 0;
-  double time_ms = 0.0;
-};
+// The answer for one action: pipeline/action_check.hpp (the loop's contract, which ArmOracle
+// implements).
+using pipeline::ActionReach;
 
 /// An action's waypoints reached by the whole motion (arm_motion.hpp): for a grasp (3
 /// waypoints: approach, grasp, post-grasp) home → post-grasp, open, → approach → grasp, close,
@@ -80,7 +63,7 @@ ActionReach reachWaypoints(const kinematics::RobotModel& robot, kinematics::IkWo
 /// The planner's ReachabilityOracle on a real arm: the waypoints of an action come from the
 /// state generation result (poses of every object's grasp and pushes); the arm starts from its
 /// home configuration.
-class ArmOracle : public symbolic::ReachabilityOracle {
+class ArmOracle : public pipeline::ActionOracle {
  public:
   /// Keeps references to `robot`, `result` and `table`: they must outlive the oracle.
   /// \param[in] objects the perceived objects, as the state's (their hulls are the obstacles
@@ -94,13 +77,13 @@ class ArmOracle : public symbolic::ReachabilityOracle {
                  std::string* why) override;
 
   /// The answer to the last query (joint waypoints when reachable).
-  const ActionReach& last() const { return last_; }
+  const ActionReach& last() const override { return last_; }
   int queries() const { return queries_; }
   /// Free-segment path planning over all queries (MotionOptions::plan_paths).
-  int pathsPlanned() const { return paths_planned_; }
-  int pathFailures() const { return path_failures_; }
-  const std::vector<double>& pathMs() const { return path_ms_; }
-  double ikTimeMs() const { return ik_ms_; }
+  int pathsPlanned() const override { return paths_planned_; }
+  int pathFailures() const override { return path_failures_; }
+  std::vector<double> pathMs() const override { return path_ms_; }
+  double ikTimeMs() const override { return ik_ms_; }
 
  private:
   const kinematics::RobotModel& robot_;
