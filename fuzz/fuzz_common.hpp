@@ -1,7 +1,7 @@
 #pragma once
 // What the harnesses share (docs/development.md, "Fuzzing"). A harness calls one reader on the
 // input and accepts the refusals the readers document — tableclear::InputError with an exit code
-// of the 3x range (bad input), and std::invalid_argument (the CLI's usage error, 30) — the
+// of the 3x range (bad input; an invalid option or argument is InvalidArgument, 30) — the
 // errors apps/tableclear/cli_main.cpp maps to 30-34. Anything else it maps to 40 ("internal":
 // std::bad_alloc, std::logic_error, std::out_of_range, an unknown exception) is a finding and
 // escapes the harness, so that libFuzzer (or the replay driver, through std::terminate) reports
@@ -46,8 +46,6 @@ bool accepts(Read&& read) {
         code > static_cast<int>(ExitCode::kOutputError)) {
       throw;  // an InputError outside 30-34 is not a refusal of bad input
     }
-    return false;
-  } catch (const std::invalid_argument&) {
     return false;
   }
 }

@@ -95,7 +95,7 @@ std::vector<pipeline::Strategy> parseStrategies(const std::string& text) {
     pipeline::Strategy st;
     try {
       st = pipeline::strategyFromName(item);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidArgument& e) {
       throw InputError(ExitCode::kUsage, std::string("--strategies: ") + e.what());
     }
     if (std::find(out.begin(), out.end(), st) != out.end()) {
@@ -118,7 +118,7 @@ std::vector<Arrangement> parseArrangements(const std::string& text) {
     Arrangement a;
     try {
       a = arrangementFromName(item);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidArgument& e) {
       throw InputError(ExitCode::kUsage, std::string("--arrangements: ") + e.what());
     }
     if (std::find(out.begin(), out.end(), a) != out.end())

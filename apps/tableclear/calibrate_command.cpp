@@ -102,7 +102,7 @@ stereo::CameraModel intrinsicsOf(const std::string& spec, int width, int height)
       try {
         size_t used = 0;
         v.push_back(std::stod(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
+        if (used != item.size()) throw InvalidArgument(item);
       } catch (const std::exception&) {
         throw InputError(ExitCode::kUsage,
                          "--intrinsics " + spec + ": '" + item + "' is not a number");
@@ -224,7 +224,7 @@ int runHandEye(const CalibrateArgs& a) {
   try {
     options.method = calibration::handEyeMethodFromName(a.method);
     options.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, std::string("--board/--square/--method: ") + e.what());
   }
   const std::vector<std::string> paths = imagePaths(a.images);
@@ -252,7 +252,7 @@ int runHandEye(const CalibrateArgs& a) {
     std::vector<std::string> view_names;
     for (const std::string& p : paths) view_names.push_back(fs::path(p).filename().string());
     r = calibration::calibrateHandEye(images, poses, camera, options, view_names);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kInvalidContent, a.intrinsics + ": " + e.what());
   }
   const double ms =
@@ -298,7 +298,7 @@ int runSimulate(const CalibrateArgs& a) {
   try {
     o.validate();
     d = calibration::simulateHandEye(scene, robot, o);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, std::string("calibrate simulate: ") + e.what());
   }
   const OutputFolder folder(a.out);  // removed again if still empty after a failure

@@ -97,9 +97,6 @@ int runCli(int argc, char** argv, const std::vector<AddCommand>& commands,
   } catch (const tableclear::InputError& e) {
     fmt::print(stderr, "tableclear: error: {}\n", e.what());
     return static_cast<int>(e.code());
-  } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "tableclear: error: {}\n", e.what());
-    return static_cast<int>(ExitCode::kUsage);
   } catch (const std::exception& e) {
     fmt::print(stderr, "tableclear: internal error: {}\n", e.what());
     return static_cast<int>(ExitCode::kInternal);

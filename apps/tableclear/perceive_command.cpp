@@ -85,7 +85,7 @@ int runPerceive(const PerceiveArgs& args) {
   if (args.verbose) options.verbose = true;
   try {
     options.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, e.what());
   }
 

@@ -78,7 +78,7 @@ perception::BenchmarkOptions benchmarkOptions(const PerceptionBenchArgs& args) {
   }
   try {
     o.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, e.what());
   }
   return o;

@@ -26,7 +26,7 @@ pipeline::FaultOptions faultsFromArgs(const std::string& spec, unsigned seed) {
   pipeline::FaultOptions faults;
   try {
     faults = pipeline::parseFaultSpec(spec);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, std::string("--faults: ") + e.what());
   }
   faults.seed = seed;
@@ -40,7 +40,7 @@ std::unique_ptr<pipeline::Environment> makeEnvironment(
   pipeline::PhysicsKind physics;
   try {
     physics = pipeline::physicsFromName(kind);
-  } catch (const std::invalid_argument&) {
+  } catch (const InvalidArgument&) {
     throw InputError(ExitCode::kUsage, "physics '" + kind + "' is not available in this build");
   }
   std::unique_ptr<pipeline::Environment> env =

@@ -42,7 +42,7 @@ int runGenerate(const GenerateArgs& args) {
   Scene scene;
   try {
     scene = generate(args);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, e.what());
   } catch (const std::runtime_error& e) {
     throw InputError(ExitCode::kUsage, e.what());

@@ -103,7 +103,7 @@ int runState(const StateArgs& args) {
   perception.grid_step_m = args.grid_step_m;
   try {
     perception.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, std::string("--grid-step: ") + e.what());
   }
 

@@ -73,7 +73,7 @@ stereo::ChessboardOptions boardOf(const StereoArgs& a) {
   b.square_m = a.square_m;
   try {
     b.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, std::string("--board/--square: ") + e.what());
   }
   return b;
@@ -176,7 +176,7 @@ int runMatch(const StereoArgs& a, bool downscale_given, bool algo_given) {
   std::unique_ptr<stereo::StereoMatcher> made;
   try {
     made = std::make_unique<stereo::StereoMatcher>(c, options);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kInvalidContent, a.calib + ": " + e.what());
   }
   const stereo::StereoMatcher& matcher = *made;

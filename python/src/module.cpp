@@ -6,8 +6,8 @@
 #include <new>
 #include <stdexcept>
 
-#include <Eigen/Geometry>
 #include <pybind11/eigen.h>
+#include <Eigen/Geometry>
 
 #include "convert.hpp"
 #include "tableclear/core/error.hpp"
@@ -35,9 +35,10 @@ Pose poseFromArray(const py::handle& array, const std::string& what) {
   const Eigen::Matrix3d rot = t.topLeftCorner<3, 3>();
   if ((rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
       rot.determinant() < 0.0 || (t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
-    throw InputError(ExitCode::kUsage, what +
-                          ": the upper-left 3x3 block is not a rotation or the last row is not "
-                          "[0, 0, 0, 1]");
+    throw InputError(ExitCode::kUsage,
+                     what +
+                         ": the upper-left 3x3 block is not a rotation or the last row is not "
+                         "[0, 0, 0, 1]");
   Pose pose = Pose::Identity();
   pose.linear() = rot;
   pose.translation() = t.topRightCorner<3, 1>();
@@ -73,10 +74,10 @@ void raise(tableclear::ExitCode code, const char* message) {
 }  // namespace
 
 void bindErrors(py::module_& m) {
-  // The CLI's exit-code classes (core/error.hpp, docs/cli.md): InputError carries its code;
-  // std::invalid_argument is bad usage (30), as the CLI maps it; any other std::exception is an
-  // internal error (40). Python's own errors (raised inside a Python environment's callbacks)
-  // and pybind11's pass through unchanged.
+  // The CLI's exit-code classes (core/error.hpp, docs/cli.md): InputError carries its code (an
+  // invalid option or argument is an InvalidArgument, bad usage: 30), as the CLI maps it; any
+  // other std::exception is an internal error (40). Python's own errors (raised inside a Python
+  // environment's callbacks) and pybind11's pass through unchanged.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -88,8 +89,6 @@ void bindErrors(py::module_& m) {
       throw;
     } catch (const InputError& e) {
       raise(e.code(), e.what());
-    } catch (const std::invalid_argument& e) {
-      raise(ExitCode::kUsage, e.what());
     } catch (const std::exception& e) {
       raise(ExitCode::kInternal, e.what());
     }

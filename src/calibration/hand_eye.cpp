@@ -447,8 +447,7 @@ HandEyeMethod handEyeMethodFromName(const std::string& name) {
   for (HandEyeMethod m :
        {HandEyeMethod::kAuto, HandEyeMethod::kRobotWorld, HandEyeMethod::kHandEye})
     if (name == handEyeMethodName(m)) return m;
-  throw std::invalid_argument("hand-eye method '" + name +
-                              "': expected auto, robot-world or hand-eye");
+  throw InvalidArgument("hand-eye method '" + name + "': expected auto, robot-world or hand-eye");
 }
 
 void HandEyeOptions::validate() const {
@@ -457,7 +456,7 @@ void HandEyeOptions::validate() const {
           "HandEyeOptions::board: at least 3 inner corners each way",
           std::min(board.cols, board.rows));
   if ((board.cols + board.rows) % 2 == 0) {
-    throw std::invalid_argument(
+    throw InvalidArgument(
         "HandEyeOptions::board: " + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
         " inner corners look the same turned by 180 degrees; use a board whose inner-corner "
         "counts have an odd sum (e.g. 7x6, 9x6)");

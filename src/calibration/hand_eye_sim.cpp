@@ -3,6 +3,7 @@
 
 #include "tableclear/calibration/hand_eye_sim.hpp"
 #include "require.hpp"
+#include "tableclear/core/error.hpp"
 
 #include <cmath>
 #include <memory>
@@ -165,9 +166,9 @@ HandEyeSimData simulateHandEye(const Scene& scene, const kinematics::RobotModel&
     data.views.push_back(std::move(v));
   }
   if (static_cast<int>(data.views.size()) < options.views) {
-    throw std::invalid_argument("simulateHandEye: found only " + std::to_string(data.views.size()) +
-                                " of " + std::to_string(options.views) +
-                                " views where the arm shows the board to the camera");
+    throw InvalidArgument("simulateHandEye: found only " + std::to_string(data.views.size()) +
+                          " of " + std::to_string(options.views) +
+                          " views where the arm shows the board to the camera");
   }
   return data;
 }

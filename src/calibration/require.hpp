@@ -5,17 +5,18 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::calibration::detail {
 
 constexpr double kDeg = M_PI / 180.0;
 
-/// \throws std::invalid_argument "WHAT, got VALUE" unless `ok`.
+/// \throws InvalidArgument "WHAT, got VALUE" unless `ok`.
 inline void require(bool ok, const std::string& what, double value) {
   if (!ok) {
     std::ostringstream s;
     s << what << ", got " << value;
-    throw std::invalid_argument(s.str());
+    throw InvalidArgument(s.str());
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "planar_layout.hpp"
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 
 namespace tableclear {
 namespace {
@@ -330,7 +331,7 @@ const BenchmarkCamera& perceptionBenchmarkCamera(const std::string& name) {
     if (c.name == name) return c;
     known += (known.empty() ? "" : ", ") + c.name;
   }
-  throw std::invalid_argument("unknown benchmark camera '" + name + "' (known: " + known + ")");
+  throw InvalidArgument("unknown benchmark camera '" + name + "' (known: " + known + ")");
 }
 
 const std::vector<std::string>& perceptionBenchmarkCategories() {
@@ -341,7 +342,7 @@ const std::vector<std::string>& perceptionBenchmarkCategories() {
 
 void BenchmarkSceneOptions::validate() const {
   auto bad = [](const std::string& what) {
-    throw std::invalid_argument("BenchmarkSceneOptions: " + what);
+    throw InvalidArgument("BenchmarkSceneOptions: " + what);
   };
   if (!(min_objects >= 3 && min_objects <= max_objects && max_objects <= 30))
     bad("need 3 <= min_objects <= max_objects <= 30");
@@ -359,8 +360,7 @@ Scene perceptionBenchmarkScene(const std::string& category, std::uint32_t seed,
   if (std::find(names.begin(), names.end(), category) == names.end()) {
     std::string known;
     for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown benchmark category '" + category + "' (known: " + known +
-                                ")");
+    throw InvalidArgument("unknown benchmark category '" + category + "' (known: " + known + ")");
   }
   Uniform u(seed);
   const int n = options.min_objects + u.index(options.max_objects - options.min_objects + 1);
@@ -388,7 +388,7 @@ Scene perceptionBenchmarkScene(const std::string& category, std::uint32_t seed,
 
 std::vector<BenchmarkScene> perceptionBenchmarkScenes(int count, std::uint32_t seed,
                                                       const BenchmarkSceneOptions& options) {
-  if (count < 0) throw std::invalid_argument("perceptionBenchmarkScenes: count must be >= 0");
+  if (count < 0) throw InvalidArgument("perceptionBenchmarkScenes: count must be >= 0");
   const auto& categories = perceptionBenchmarkCategories();
   std::vector<BenchmarkScene> out;
   out.reserve(static_cast<std::size_t>(count));

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/raycast.hpp"
 
 namespace tableclear {
@@ -15,7 +16,7 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 void require(bool ok, const std::string& what, double value) {
-  if (!ok) throw std::invalid_argument(what + ", got " + std::to_string(value));
+  if (!ok) throw InvalidArgument(what + ", got " + std::to_string(value));
 }
 
 }  // namespace
@@ -75,7 +76,7 @@ void DepthNoiseOptions::validate() const {
 Pose cameraPose(const Camera& camera) {
   const Eigen::Vector3d view = camera.look_at - camera.xyz;
   if (!(view.norm() > 1e-9)) {
-    throw std::invalid_argument("camera: xyz and look_at must differ");
+    throw InvalidArgument("camera: xyz and look_at must differ");
   }
   const Eigen::Vector3d z = view.normalized();
   // Image up is scene +z where the camera looks across the scene; looking (nearly) straight
@@ -122,9 +123,9 @@ void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise) {
   const int w = intrinsics.width, h = intrinsics.height;
   const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
   if (frame.depth_m.size() != n) {
-    throw std::invalid_argument("applyDepthNoise: depth image has " +
-                                std::to_string(frame.depth_m.size()) + " pixels, intrinsics say " +
-                                std::to_string(n));
+    throw InvalidArgument("applyDepthNoise: depth image has " +
+                          std::to_string(frame.depth_m.size()) + " pixels, intrinsics say " +
+                          std::to_string(n));
   }
   const std::vector<float> exact = frame.depth_m;
   std::mt19937 rng(noise.seed);

@@ -8,6 +8,7 @@
 
 #include "planar_layout.hpp"
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 
 namespace tableclear {
 namespace {
@@ -389,9 +390,8 @@ Arrangement arrangementFromName(const std::string& name) {
   for (size_t i = 0; i < kNames.size(); ++i) {
     if (name == kNames[i]) return static_cast<Arrangement>(i);
   }
-  throw std::invalid_argument(
-      "unknown arrangement '" + name +
-      "' (expected packed-block, long-across, near-edge or colliding-pair)");
+  throw InvalidArgument("unknown arrangement '" + name +
+                        "' (expected packed-block, long-across, near-edge or colliding-pair)");
 }
 
 std::vector<Arrangement> allArrangements() {
@@ -401,7 +401,7 @@ std::vector<Arrangement> allArrangements() {
 
 void DesignedSceneOptions::validate() const {
   auto bad = [](const std::string& what) {
-    throw std::invalid_argument("DesignedSceneOptions: " + what);
+    throw InvalidArgument("DesignedSceneOptions: " + what);
   };
   if (!((region_min.array() < region_max.array()).all()))
     bad("region_min must be below region_max");

@@ -6,19 +6,19 @@
 #include <string>
 #include <unordered_map>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/raycast.hpp"
 
 namespace tableclear {
 
 void PerfectPerceptionOptions::validate() const {
   if (!(grid_step_m > 1e-4 && grid_step_m < 0.1)) {
-    throw std::invalid_argument(
-        "PerfectPerceptionOptions::grid_step_m must be in (1e-4, 0.1) m, got " +
-        std::to_string(grid_step_m));
+    throw InvalidArgument("PerfectPerceptionOptions::grid_step_m must be in (1e-4, 0.1) m, got " +
+                          std::to_string(grid_step_m));
   }
   if (min_points < 3) {
-    throw std::invalid_argument("PerfectPerceptionOptions::min_points must be >= 3, got " +
-                                std::to_string(min_points));
+    throw InvalidArgument("PerfectPerceptionOptions::min_points must be >= 3, got " +
+                          std::to_string(min_points));
   }
 }
 

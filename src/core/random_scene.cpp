@@ -9,6 +9,8 @@
 
 #include "planar_layout.hpp"
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear {
 namespace {
 
@@ -166,9 +168,7 @@ bool layout(Uniform& u, const ClutterSceneOptions& o, std::vector<Item>& table,
 }  // namespace
 
 void ClutterSceneOptions::validate() const {
-  auto bad = [](const std::string& what) {
-    throw std::invalid_argument("ClutterSceneOptions: " + what);
-  };
+  auto bad = [](const std::string& what) { throw InvalidArgument("ClutterSceneOptions: " + what); };
   if (objects < 1 || objects > 64) bad("objects must be in 1..64, got " + std::to_string(objects));
   if (!(stack_fraction >= 0.0 && stack_fraction <= 0.5))
     bad("stack_fraction must be in [0, 0.5], got " + std::to_string(stack_fraction));

@@ -4,13 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::geometry {
 
 void GripperParams::validate() const {
   auto positive = [](double value, const char* name) {
     if (!(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string("GripperParams::") + name +
-                                  " must be a finite number > 0, got " + std::to_string(value));
+      throw InvalidArgument(std::string("GripperParams::") + name +
+                            " must be a finite number > 0, got " + std::to_string(value));
     }
   };
   positive(opening_m, "opening_m");
@@ -20,13 +22,13 @@ void GripperParams::validate() const {
   positive(depth_m, "depth_m");
   positive(height_m, "height_m");
   if (closing_m > opening_m) {
-    throw std::invalid_argument("GripperParams: closing_m (" + std::to_string(closing_m) +
-                                ") must not exceed opening_m (" + std::to_string(opening_m) + ")");
+    throw InvalidArgument("GripperParams: closing_m (" + std::to_string(closing_m) +
+                          ") must not exceed opening_m (" + std::to_string(opening_m) + ")");
   }
   if (height_m <= finger_height_m) {
-    throw std::invalid_argument("GripperParams: height_m (" + std::to_string(height_m) +
-                                ") must exceed finger_height_m (" +
-                                std::to_string(finger_height_m) + ") to leave room for the palm");
+    throw InvalidArgument("GripperParams: height_m (" + std::to_string(height_m) +
+                          ") must exceed finger_height_m (" + std::to_string(finger_height_m) +
+                          ") to leave room for the palm");
   }
 }
 

@@ -1,6 +1,7 @@
 // State generation (state_generator.hpp): the options' checks and generateState, which runs the
 // fact computations (state_on, state_grasp, state_push, state_singulation) in order, timed.
 #include "tableclear/geometry/state_generator.hpp"
+#include "tableclear/core/error.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -20,7 +21,7 @@ void requireUniqueNames(const std::vector<ObjectModel>& models) {
   std::set<std::string> names;
   for (const auto& m : models) {
     if (!names.insert(m.name).second) {
-      throw std::invalid_argument("generateState: two object models are named '" + m.name + "'");
+      throw InvalidArgument("generateState: two object models are named '" + m.name + "'");
     }
   }
 }
@@ -31,8 +32,8 @@ void StateOptions::validate() const {
   gripper.validate();
   auto check = [](bool ok, const char* field, double value, const char* expected) {
     if (!ok) {
-      throw std::invalid_argument(std::string("StateOptions::") + field + " must be " + expected +
-                                  ", got " + std::to_string(value));
+      throw InvalidArgument(std::string("StateOptions::") + field + " must be " + expected +
+                            ", got " + std::to_string(value));
     }
   };
   check(grasp_depth_m >= 0 && grasp_depth_m <= gripper.finger_height_m, "grasp_depth_m",

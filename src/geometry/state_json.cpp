@@ -277,9 +277,9 @@ StateDocument stateDocument(const std::string& scene, const std::vector<ObjectMo
                             const StateResult& result, const std::vector<std::string>& unseen,
                             double models_ms) {
   if (models.size() != result.objects.size() || models.size() != result.state.objects.size()) {
-    throw std::invalid_argument("stateDocument: " + std::to_string(models.size()) + " models but " +
-                                std::to_string(result.objects.size()) + " object states and " +
-                                std::to_string(result.state.objects.size()) + " state objects");
+    throw InvalidArgument("stateDocument: " + std::to_string(models.size()) + " models but " +
+                          std::to_string(result.objects.size()) + " object states and " +
+                          std::to_string(result.state.objects.size()) + " state objects");
   }
   StateDocument doc;
   doc.scene = scene;
@@ -329,9 +329,8 @@ StateDocument stateDocument(const std::string& scene, const std::vector<ObjectMo
 std::string stateToJson(const StateDocument& document) {
   const symbolic::State& s = document.state;
   if (document.objects.size() != s.objects.size()) {
-    throw std::invalid_argument("stateToJson: " + std::to_string(document.objects.size()) +
-                                " object summaries for " + std::to_string(s.objects.size()) +
-                                " objects");
+    throw InvalidArgument("stateToJson: " + std::to_string(document.objects.size()) +
+                          " object summaries for " + std::to_string(s.objects.size()) + " objects");
   }
   auto name = [&](int i) { return s.objects.at(static_cast<std::size_t>(i)).name; };
   ojson doc;
@@ -429,7 +428,7 @@ StateDocument stateFromJson(const std::string& text, const std::string& source) 
   out.timings = r.readTimings(doc);
   try {
     out.state.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kInvalidContent, source + ": " + e.what());
   }
   out.state.canonicalize();

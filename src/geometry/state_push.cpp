@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "state_workspace.hpp"
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::geometry {
 namespace detail {
@@ -214,7 +215,7 @@ Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d)
     case 3:
       return -model.axis2;
     default:
-      throw std::invalid_argument("push direction index must be 0..3, got " + std::to_string(d));
+      throw InvalidArgument("push direction index must be 0..3, got " + std::to_string(d));
   }
 }
 
@@ -222,11 +223,11 @@ void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir
                         PushStatus status) {
   if (object >= result.objects.size() || object >= result.state.objects.size() ||
       dir >= symbolic::kNumDirections) {
-    throw std::invalid_argument("markPushInfeasible: object " + std::to_string(object) + " dir " +
-                                std::to_string(dir) + " out of range");
+    throw InvalidArgument("markPushInfeasible: object " + std::to_string(object) + " dir " +
+                          std::to_string(dir) + " out of range");
   }
   if (status == PushStatus::kFeasible)
-    throw std::invalid_argument("markPushInfeasible: status must not be feasible");
+    throw InvalidArgument("markPushInfeasible: status must not be feasible");
   PushInfo& push = result.objects[object].pushes[dir];
   push.status = status;
   push.length_m = 0.0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "state_workspace.hpp"
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::geometry {
 
@@ -206,12 +207,12 @@ namespace {
 
 ObjectState& ambiguousObject(StateResult& result, std::size_t object, const char* caller) {
   if (object >= result.objects.size() || object >= result.state.objects.size()) {
-    throw std::invalid_argument(std::string(caller) + ": object " + std::to_string(object) +
-                                " out of range");
+    throw InvalidArgument(std::string(caller) + ": object " + std::to_string(object) +
+                          " out of range");
   }
   if (!result.objects[object].ambiguous || !result.state.objects[object].ambiguous) {
-    throw std::invalid_argument(std::string(caller) + ": object " + std::to_string(object) +
-                                " is not ambiguous");
+    throw InvalidArgument(std::string(caller) + ": object " + std::to_string(object) +
+                          " is not ambiguous");
   }
   return result.objects[object];
 }
@@ -221,7 +222,7 @@ ObjectState& ambiguousObject(StateResult& result, std::size_t object, const char
 void markSingulationInfeasible(StateResult& result, std::size_t object, PushStatus status) {
   ObjectState& o = ambiguousObject(result, object, "markSingulationInfeasible");
   if (status == PushStatus::kFeasible)
-    throw std::invalid_argument("markSingulationInfeasible: status must not be feasible");
+    throw InvalidArgument("markSingulationInfeasible: status must not be feasible");
   o.singulation.push.status = status;
   symbolic::ObjectInfo& info = result.state.objects[object];
   info.singulate_feasible = false;

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::geometry {
 namespace {
 
@@ -40,16 +42,16 @@ GraspInfo graspAfterPush(const GraspInfo& grasp, const PushInfo& push) {
 std::vector<Waypoint> actionWaypoints(const StateResult& result, const symbolic::Action& action,
                                       const TablePlane& table, const WaypointOptions& o) {
   if (action.object < 0 || action.object >= static_cast<int>(result.objects.size())) {
-    throw std::invalid_argument("actionWaypoints: object index " + std::to_string(action.object) +
-                                " out of range");
+    throw InvalidArgument("actionWaypoints: object index " + std::to_string(action.object) +
+                          " out of range");
   }
   const ObjectState& object = result.objects[static_cast<size_t>(action.object)];
   if (action.kind == symbolic::Action::Kind::kGrasp) return graspWaypoints(object.grasp, table, o);
   if (action.kind == symbolic::Action::Kind::kSingulate) {
     // Its part's grasp comes after the next observation, as a new object's.
     if (!object.ambiguous) {
-      throw std::invalid_argument("actionWaypoints: object " + std::to_string(action.object) +
-                                  " is not ambiguous: it has no singulation");
+      throw InvalidArgument("actionWaypoints: object " + std::to_string(action.object) +
+                            " is not ambiguous: it has no singulation");
     }
     return pushWaypoints(object.singulation.push, table, o);
   }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/splitmix.hpp"
 
 namespace tableclear::kinematics {
@@ -60,8 +61,8 @@ using Clock = std::chrono::steady_clock;
 Impl& access(const RobotModel& model, IkWorkspace& workspace, const char* who) {
   Impl& w = detail::WorkspaceAccess::get(workspace);
   if (w.dof != model.dof()) {
-    throw std::invalid_argument(std::string(who) + ": workspace is for " + std::to_string(w.dof) +
-                                " joints, the model has " + std::to_string(model.dof()));
+    throw InvalidArgument(std::string(who) + ": workspace is for " + std::to_string(w.dof) +
+                          " joints, the model has " + std::to_string(model.dof()));
   }
   return w;
 }
@@ -72,7 +73,7 @@ void checkJointVector(const RobotModel& model, const Eigen::Ref<const Eigen::Vec
     std::ostringstream text;
     text << who << ": need " << model.dof() << " finite joint angles, got " << q.size() << " ("
          << q.transpose() << ")";
-    throw std::invalid_argument(text.str());
+    throw InvalidArgument(text.str());
   }
 }
 
@@ -141,7 +142,7 @@ void requireRigid(const Pose& pose, const char* who) {
     std::ostringstream text;
     text << who << ": the target must be a rigid transform (orthonormal rotation, finite), got\n"
          << pose.matrix();
-    throw std::invalid_argument(text.str());
+    throw InvalidArgument(text.str());
   }
 }
 
@@ -428,8 +429,8 @@ const char* ikStatusName(IkStatus status) {
 void IkOptions::validate() const {
   auto positive = [](double value, const char* name) {
     if (!(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string("IkOptions::") + name +
-                                  " must be a finite number > 0, got " + std::to_string(value));
+      throw InvalidArgument(std::string("IkOptions::") + name +
+                            " must be a finite number > 0, got " + std::to_string(value));
     }
   };
   positive(position_tolerance_m, "position_tolerance_m");
@@ -439,8 +440,8 @@ void IkOptions::validate() const {
   positive(stall_iterations, "stall_iterations");
   positive(static_cast<double>(deadline.count()), "deadline (µs)");
   if (max_restarts < 0) {
-    throw std::invalid_argument("IkOptions::max_restarts must be ≥ 0, got " +
-                                std::to_string(max_restarts));
+    throw InvalidArgument("IkOptions::max_restarts must be ≥ 0, got " +
+                          std::to_string(max_restarts));
   }
 }
 

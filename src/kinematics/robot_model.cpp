@@ -48,7 +48,7 @@ void requireRigid(const Pose& pose, const char* what) {
     text << "RobotModel: " << what << " must be a rigid transform (orthonormal rotation, finite), "
          << "got\n"
          << pose.matrix();
-    throw std::invalid_argument(text.str());
+    throw InvalidArgument(text.str());
   }
 }
 
@@ -534,7 +534,7 @@ RobotModel RobotModel::withHome(const Eigen::VectorXd& home) const {
     std::ostringstream text;
     text << "RobotModel::withHome: home (" << home.transpose() << ") must have " << dof()
          << " finite entries within the joint limits";
-    throw std::invalid_argument(text.str());
+    throw InvalidArgument(text.str());
   }
   RobotModel copy = *this;
   copy.home_ = home;

@@ -7,20 +7,22 @@
 
 #include <Eigen/Geometry>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::motion {
 
 void CartesianOptions::validate() const {
   auto positive = [](double v, const char* what) {
     if (!(v > 0.0) || !std::isfinite(v)) {
-      throw std::invalid_argument(std::string("CartesianOptions::") + what +
-                                  " must be finite and > 0, got " + std::to_string(v));
+      throw InvalidArgument(std::string("CartesianOptions::") + what +
+                            " must be finite and > 0, got " + std::to_string(v));
     }
   };
   positive(step_m, "step_m");
   positive(step_rad, "step_rad");
   if (!(limit_escape >= 0.0 && limit_escape < 1.0))
-    throw std::invalid_argument("CartesianOptions::limit_escape must be in [0, 1), got " +
-                                std::to_string(limit_escape));
+    throw InvalidArgument("CartesianOptions::limit_escape must be in [0, 1), got " +
+                          std::to_string(limit_escape));
   positive(max_joint_step_rad, "max_joint_step_rad");
   ik.validate();
 }
@@ -30,8 +32,8 @@ CartesianResult cartesianSegment(const kinematics::RobotModel& robot,
                                  const Pose& to, const CartesianOptions& options) {
   options.validate();
   if (q_start.size() != robot.dof()) {
-    throw std::invalid_argument("cartesianSegment: q_start must have " +
-                                std::to_string(robot.dof()) + " entries");
+    throw InvalidArgument("cartesianSegment: q_start must have " + std::to_string(robot.dof()) +
+                          " entries");
   }
   const Pose from = kinematics::forwardKinematics(robot, q_start, workspace);
   const Eigen::Vector3d p0 = from.translation();

@@ -11,6 +11,7 @@
 #include <fcl/narrowphase/collision.h>
 
 #include "arm_checker.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/mesh.hpp"
 #include "tableclear/motion/motion.hpp"
 
@@ -18,7 +19,7 @@ namespace tableclear::motion {
 namespace {
 
 void requireName(const std::string& name) {
-  if (name.empty()) throw std::invalid_argument("CollisionWorld: an obstacle needs a name");
+  if (name.empty()) throw InvalidArgument("CollisionWorld: an obstacle needs a name");
 }
 
 Eigen::AlignedBox3d boxBounds(const Pose& pose, const Eigen::Vector3d& size) {
@@ -83,8 +84,8 @@ CollisionWorld::Impl::Obstacle convexObstacle(const std::string& name,
   std::string why;
   const TriangleMesh hull = convexHull(vertices, &why);
   if (hull.empty())
-    throw std::invalid_argument(std::string("CollisionWorld::") + who + ": obstacle '" + name +
-                                "' spans no volume (" + why + ")");
+    throw InvalidArgument(std::string("CollisionWorld::") + who + ": obstacle '" + name +
+                          "' spans no volume (" + why + ")");
   auto points = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
   auto faces = std::make_shared<std::vector<int>>();
   faces->reserve(hull.triangles.size() * 4);
@@ -110,8 +111,7 @@ void CollisionWorld::addBox(const std::string& name, const Pose& pose,
                             const Eigen::Vector3d& size) {
   requireName(name);
   if (!(size.array() > 0.0).all() || !size.allFinite())
-    throw std::invalid_argument("CollisionWorld::addBox: obstacle '" + name +
-                                "' needs positive sizes");
+    throw InvalidArgument("CollisionWorld::addBox: obstacle '" + name + "' needs positive sizes");
   auto g = std::make_shared<fcl::Boxd>(size);
   g->computeLocalAABB();
   impl_->obstacles.push_back({name, g, pose, boxBounds(pose, size)});
@@ -128,7 +128,7 @@ void CollisionWorld::addTableSlab(double x_min, double x_max, double y_min, doub
 
 void CollisionWorld::allowContact(const std::string& link, const std::string& obstacle) {
   if (link.empty() || obstacle.empty())
-    throw std::invalid_argument("CollisionWorld::allowContact: empty link or obstacle name");
+    throw InvalidArgument("CollisionWorld::allowContact: empty link or obstacle name");
   impl_->allowed.emplace_back(link, obstacle);
 }
 
@@ -257,7 +257,7 @@ bool segmentCollides(const kinematics::RobotModel& robot, const CollisionWorld& 
                      const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, double resolution_rad,
                      std::string* what) {
   if (!(resolution_rad > 0.0) || !std::isfinite(resolution_rad))
-    throw std::invalid_argument("segmentCollides: resolution_rad must be positive");
+    throw InvalidArgument("segmentCollides: resolution_rad must be positive");
   ArmChecker checker(robot, world);
   return checker.segmentCollides(qa, qb, resolution_rad, what);
 }
@@ -266,7 +266,7 @@ bool pathCollides(const kinematics::RobotModel& robot, const CollisionWorld& wor
                   const std::vector<Eigen::VectorXd>& path, double resolution_rad,
                   std::string* what, int* failed_index) {
   if (!(resolution_rad > 0.0) || !std::isfinite(resolution_rad))
-    throw std::invalid_argument("pathCollides: resolution_rad must be positive");
+    throw InvalidArgument("pathCollides: resolution_rad must be positive");
   ArmChecker checker(robot, world);
   if (path.size() == 1 && checker.collides(path.front(), what)) {
     if (failed_index) *failed_index = 0;

@@ -20,6 +20,7 @@
 #include <ompl/util/Console.h>
 
 #include "arm_checker.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/motion/motion.hpp"
 
 namespace tableclear::motion {
@@ -77,8 +78,8 @@ Eigen::VectorXd toVector(const ob::State* state, int dof) {
 void checkConfiguration(const kinematics::RobotModel& robot, const Eigen::VectorXd& q,
                         const char* which) {
   if (q.size() != robot.dof() || !robot.withinLimits(q))
-    throw std::invalid_argument(std::string("planPath: the ") + which +
-                                " configuration has the wrong size or lies outside the limits");
+    throw InvalidArgument(std::string("planPath: the ") + which +
+                          " configuration has the wrong size or lies outside the limits");
 }
 
 /// RRT-Connect from start to goal; empty when no path within the time limit.
@@ -158,13 +159,13 @@ void shortcut(ArmChecker* checker, const PathPlannerOptions& options,
 
 void PathPlannerOptions::validate() const {
   if (!(resolution_rad > 0.0) || !std::isfinite(resolution_rad))
-    throw std::invalid_argument("PathPlannerOptions: resolution_rad must be positive and finite");
+    throw InvalidArgument("PathPlannerOptions: resolution_rad must be positive and finite");
   if (!(time_limit_s > 0.0) || !std::isfinite(time_limit_s))
-    throw std::invalid_argument("PathPlannerOptions: time_limit_s must be positive and finite");
+    throw InvalidArgument("PathPlannerOptions: time_limit_s must be positive and finite");
   if (!(padding_m >= 0.0) || !std::isfinite(padding_m))
-    throw std::invalid_argument("PathPlannerOptions: padding_m must be finite and not negative");
+    throw InvalidArgument("PathPlannerOptions: padding_m must be finite and not negative");
   if (shortcut_attempts < 0)
-    throw std::invalid_argument("PathPlannerOptions: shortcut_attempts must not be negative");
+    throw InvalidArgument("PathPlannerOptions: shortcut_attempts must not be negative");
 }
 
 const char* pathStatusName(PathResult::Status status) {

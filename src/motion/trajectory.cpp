@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::motion {
 namespace {
 
@@ -43,29 +45,28 @@ struct Trapezoid {
 
 void requirePositive(const std::vector<double>& values, int dof, const char* what) {
   if (static_cast<int>(values.size()) != dof) {
-    throw std::invalid_argument(std::string("TimingOptions::") + what + " must have " +
-                                std::to_string(dof) + " entries, has " +
-                                std::to_string(values.size()));
+    throw InvalidArgument(std::string("TimingOptions::") + what + " must have " +
+                          std::to_string(dof) + " entries, has " + std::to_string(values.size()));
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!(values[i] > 0.0) || !std::isfinite(values[i])) {
-      throw std::invalid_argument(std::string("TimingOptions::") + what + "[" + std::to_string(i) +
-                                  "] must be finite and > 0, got " + std::to_string(values[i]));
+      throw InvalidArgument(std::string("TimingOptions::") + what + "[" + std::to_string(i) +
+                            "] must be finite and > 0, got " + std::to_string(values[i]));
     }
   }
 }
 
-/// \throws std::invalid_argument, naming `who` and the `item` (waypoint, sample) at fault,
+/// \throws InvalidArgument, naming `who` and the `item` (waypoint, sample) at fault,
 ///   for an empty path, entries of other sizes or non-finite ones, or invalid options.
 void checkPath(const std::vector<Eigen::VectorXd>& path, const TimingOptions& options,
                const char* who, const char* item) {
-  if (path.empty()) throw std::invalid_argument(std::string(who) + ": the path has no waypoint");
+  if (path.empty()) throw InvalidArgument(std::string(who) + ": the path has no waypoint");
   const int dof = static_cast<int>(path.front().size());
   options.validate(dof);
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (path[i].size() != dof || !path[i].allFinite()) {
-      throw std::invalid_argument(std::string(who) + ": " + item + " " + std::to_string(i) +
-                                  " must have " + std::to_string(dof) + " finite entries");
+      throw InvalidArgument(std::string(who) + ": " + item + " " + std::to_string(i) +
+                            " must have " + std::to_string(dof) + " finite entries");
     }
   }
 }
@@ -88,8 +89,8 @@ void TimingOptions::validate(int dof) const {
   requirePositive(max_velocity_rad_s, dof, "max_velocity_rad_s");
   requirePositive(max_acceleration_rad_s2, dof, "max_acceleration_rad_s2");
   if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) {
-    throw std::invalid_argument("TimingOptions::sample_period_s must be finite and > 0, got " +
-                                std::to_string(sample_period_s));
+    throw InvalidArgument("TimingOptions::sample_period_s must be finite and > 0, got " +
+                          std::to_string(sample_period_s));
   }
 }
 
@@ -150,13 +151,13 @@ TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
   checkPath(path, options, "timeAlongPath", "sample");
   if (!(max_speed_mps >= 0.0) || !(max_accel_mps2 >= 0.0) || !std::isfinite(max_speed_mps) ||
       !std::isfinite(max_accel_mps2))
-    throw std::invalid_argument("timeAlongPath: speed and acceleration must be >= 0");
+    throw InvalidArgument("timeAlongPath: speed and acceleration must be >= 0");
   if (!piece_lengths_m.empty() && piece_lengths_m.size() + 1 != path.size())
-    throw std::invalid_argument("timeAlongPath: piece_lengths_m needs one length per piece");
+    throw InvalidArgument("timeAlongPath: piece_lengths_m needs one length per piece");
   double longest = 0.0;
   for (double l : piece_lengths_m) {
     if (!(l >= 0.0) || !std::isfinite(l))
-      throw std::invalid_argument("timeAlongPath: piece lengths must be finite and >= 0");
+      throw InvalidArgument("timeAlongPath: piece lengths must be finite and >= 0");
     longest = std::max(longest, l);
   }
   TimedTrajectory out;

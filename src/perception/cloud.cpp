@@ -155,7 +155,7 @@ Cloud readDepthPng(const std::string& path, CameraIntrinsics intrinsics, double 
   intrinsics.height = image.rows;
   try {
     intrinsics.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kUsage, std::string("intrinsics: ") + e.what());
   }
   Cloud cloud;
@@ -194,8 +194,7 @@ Cloud cloudFromDepthFrame(const DepthFrame& frame) {
 
 Cloud fuseViews(const std::vector<const DepthFrame*>& frames, int decimation) {
   if (decimation < 1) {
-    throw std::invalid_argument("fuseViews: decimation must be >= 1, got " +
-                                std::to_string(decimation));
+    throw InvalidArgument("fuseViews: decimation must be >= 1, got " + std::to_string(decimation));
   }
   const bool colour = !frames.empty() && std::all_of(frames.begin(), frames.end(), [](auto* f) {
     return f->rgb.size() == 3 * f->depth_m.size();

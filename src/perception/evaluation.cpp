@@ -206,7 +206,7 @@ std::set<std::string> factStrings(const std::vector<ObjectModel>& models, const 
 
 void ScoreOptions::validate() const {
   auto require = [](bool ok, const std::string& what, double v) {
-    if (!ok) throw std::invalid_argument("ScoreOptions::" + what + ", got " + std::to_string(v));
+    if (!ok) throw InvalidArgument("ScoreOptions::" + what + ", got " + std::to_string(v));
   };
   require(match_iou > 0 && match_iou <= 1, "match_iou must be in (0, 1]", match_iou);
   require(part_inside_fraction > 0 && part_inside_fraction <= 1,
@@ -283,33 +283,33 @@ bool sameObjects(const PerceptionResult& a, const PerceptionResult& b, double io
 
 void BenchmarkOptions::validate() const {
   if (scenes < 0 || scenes > 100000)
-    throw std::invalid_argument("BenchmarkOptions::scenes must be in [0, 100000], got " +
-                                std::to_string(scenes));
-  if (cameras.empty()) throw std::invalid_argument("BenchmarkOptions::cameras must not be empty");
+    throw InvalidArgument("BenchmarkOptions::scenes must be in [0, 100000], got " +
+                          std::to_string(scenes));
+  if (cameras.empty()) throw InvalidArgument("BenchmarkOptions::cameras must not be empty");
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     perceptionBenchmarkCamera(cameras[i]);  // throws for an unknown name
     if (std::find(cameras.begin(), cameras.begin() + static_cast<long>(i), cameras[i]) !=
         cameras.begin() + static_cast<long>(i))
-      throw std::invalid_argument("BenchmarkOptions::cameras: '" + cameras[i] + "' twice");
+      throw InvalidArgument("BenchmarkOptions::cameras: '" + cameras[i] + "' twice");
   }
   const auto& known = perceptionBenchmarkCategories();
   for (const auto& c : categories) {
     if (std::find(known.begin(), known.end(), c) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw std::invalid_argument("BenchmarkOptions::categories: unknown category '" + c +
-                                  "' (known: " + list + ")");
+      throw InvalidArgument("BenchmarkOptions::categories: unknown category '" + c +
+                            "' (known: " + list + ")");
     }
   }
   if (frames < 1 || frames > 100)
-    throw std::invalid_argument("BenchmarkOptions::frames must be in [1, 100], got " +
-                                std::to_string(frames));
+    throw InvalidArgument("BenchmarkOptions::frames must be in [1, 100], got " +
+                          std::to_string(frames));
   if (threads < 0 || threads > 256)
-    throw std::invalid_argument("BenchmarkOptions::threads must be in [0, 256], got " +
-                                std::to_string(threads));
+    throw InvalidArgument("BenchmarkOptions::threads must be in [0, 256], got " +
+                          std::to_string(threads));
   std::error_code ec;
   if (!debug_dir.empty() && !std::filesystem::is_directory(debug_dir, ec))
-    throw std::invalid_argument("BenchmarkOptions::debug_dir: " + debug_dir + " is no folder");
+    throw InvalidArgument("BenchmarkOptions::debug_dir: " + debug_dir + " is no folder");
   perception.validate();
   score.validate();
   noise.validate();

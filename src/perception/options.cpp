@@ -107,8 +107,7 @@ const NamedField* findField(const std::string& key) {
 }
 
 void require(bool ok, const std::string& what, double value) {
-  if (!ok)
-    throw std::invalid_argument("PerceptionOptions::" + what + ", got " + std::to_string(value));
+  if (!ok) throw InvalidArgument("PerceptionOptions::" + what + ", got " + std::to_string(value));
 }
 
 }  // namespace
@@ -199,7 +198,7 @@ PerceptionOptions perceptionOptionsFromJson(const std::string& text, const std::
   }
   try {
     base.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kInvalidContent, source + ": " + e.what());
   }
   return base;

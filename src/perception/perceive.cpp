@@ -2,6 +2,7 @@
 // stage's failure turned into the result's status.
 
 #include "tableclear/perception/perceive.hpp"
+#include "tableclear/core/error.hpp"
 
 #include <chrono>
 #include <cstddef>
@@ -84,7 +85,7 @@ stages::ImageBorder imageBorder(const Cloud& in, const stages::FilterStage& filt
 
 PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions& o) {
   o.validate();
-  if (input.cloud == nullptr) throw std::invalid_argument("perceive: input.cloud is null");
+  if (input.cloud == nullptr) throw InvalidArgument("perceive: input.cloud is null");
   if (!o.verbose) pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   PerceptionResult result;
   const auto t_start = Clock::now();

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/stopwatch.hpp"
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/lookahead.hpp"
@@ -382,7 +383,7 @@ geometry::StateOptions viewStateOptions(const PerceivedView& view,
 Decision decide(const PerceivedView& view, const LoopMemory& memory,
                 const kinematics::RobotModel& robot, const LoopOptions& options,
                 const Backends& backends) {
-  if (!backends.checker) throw std::invalid_argument("decide: Backends::checker is required");
+  if (!backends.checker) throw InvalidArgument("decide: Backends::checker is required");
   Decision d;
   const geometry::StateOptions base_state = viewStateOptions(view, robot, options);
   // Cycle rule: the pushes made from an earlier view that this one repeats.

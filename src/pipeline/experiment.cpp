@@ -82,7 +82,7 @@ const char* physicsName(PhysicsKind kind) {
 PhysicsKind physicsFromName(const std::string& name) {
   if (name == "mujoco") return PhysicsKind::kMujoco;
   if (name == "kinematic") return PhysicsKind::kKinematic;
-  throw std::invalid_argument("unknown physics '" + name + "' (expected mujoco or kinematic)");
+  throw InvalidArgument("unknown physics '" + name + "' (expected mujoco or kinematic)");
 }
 
 const char* perceptionSourceName(PerceptionSource source) {
@@ -92,8 +92,7 @@ const char* perceptionSourceName(PerceptionSource source) {
 PerceptionSource perceptionSourceFromName(const std::string& name) {
   if (name == "point-cloud") return PerceptionSource::kPointCloud;
   if (name == "ground-truth") return PerceptionSource::kGroundTruth;
-  throw std::invalid_argument("unknown perception '" + name +
-                              "' (expected point-cloud or ground-truth)");
+  throw InvalidArgument("unknown perception '" + name + "' (expected point-cloud or ground-truth)");
 }
 
 const char* armName(ArmKind kind) { return kind == ArmKind::kWam ? "wam" : "floating"; }
@@ -101,7 +100,7 @@ const char* armName(ArmKind kind) { return kind == ArmKind::kWam ? "wam" : "floa
 ArmKind armFromName(const std::string& name) {
   if (name == "wam") return ArmKind::kWam;
   if (name == "floating") return ArmKind::kFloating;
-  throw std::invalid_argument("unknown arm '" + name + "' (expected wam or floating)");
+  throw InvalidArgument("unknown arm '" + name + "' (expected wam or floating)");
 }
 
 kinematics::RobotModel sceneRobot(const Scene& scene) {
@@ -252,20 +251,19 @@ std::vector<ExperimentScene> designedScenes(const std::vector<Arrangement>& arra
 
 void ExperimentOptions::validate() const {
   faults.validate();
-  if (strategies.empty()) throw std::invalid_argument("ExperimentOptions::strategies is empty");
+  if (strategies.empty()) throw InvalidArgument("ExperimentOptions::strategies is empty");
   for (std::size_t i = 0; i < strategies.size(); ++i) {
     if (std::find(strategies.begin(), strategies.begin() + static_cast<std::ptrdiff_t>(i),
                   strategies[i]) != strategies.begin() + static_cast<std::ptrdiff_t>(i)) {
-      throw std::invalid_argument(std::string("ExperimentOptions::strategies: '") +
-                                  strategyName(strategies[i]) + "' is listed twice");
+      throw InvalidArgument(std::string("ExperimentOptions::strategies: '") +
+                            strategyName(strategies[i]) + "' is listed twice");
     }
   }
-  if (max_iterations < 1)
-    throw std::invalid_argument("ExperimentOptions::max_iterations must be >= 1");
-  if (jobs < 1) throw std::invalid_argument("ExperimentOptions::jobs must be >= 1");
+  if (max_iterations < 1) throw InvalidArgument("ExperimentOptions::max_iterations must be >= 1");
+  if (jobs < 1) throw InvalidArgument("ExperimentOptions::jobs must be >= 1");
   if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) {
-    throw std::invalid_argument("ExperimentOptions: shard " + std::to_string(shard_index) + "/" +
-                                std::to_string(shard_count) + " is not 1 <= K <= N");
+    throw InvalidArgument("ExperimentOptions: shard " + std::to_string(shard_index) + "/" +
+                          std::to_string(shard_count) + " is not 1 <= K <= N");
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/splitmix.hpp"
 #include "tableclear/pipeline/loop_options.hpp"
 
@@ -37,8 +38,8 @@ Eigen::Vector3d unitVector(double u, double v) {
 
 void requireProbability(double p, const char* field) {
   if (!(p >= 0.0 && p <= 1.0))
-    throw std::invalid_argument(std::string("FaultOptions::") + field + " must be in [0, 1], got " +
-                                std::to_string(p));
+    throw InvalidArgument(std::string("FaultOptions::") + field + " must be in [0, 1], got " +
+                          std::to_string(p));
 }
 
 double number(const std::string& text, const std::string& part) {
@@ -50,20 +51,20 @@ double number(const std::string& text, const std::string& part) {
     used = 0;
   }
   if (used != text.size() || text.empty() || !std::isfinite(v))
-    throw std::invalid_argument("fault spec: '" + part + "': '" + text + "' is not a number");
+    throw InvalidArgument("fault spec: '" + part + "': '" + text + "' is not a number");
   return v;
 }
 
 void applyPart(const std::string& part, FaultOptions& f) {
   const std::size_t eq = part.find('=');
   if (eq == std::string::npos)
-    throw std::invalid_argument("fault spec: '" + part + "' is not NAME=VALUE");
+    throw InvalidArgument("fault spec: '" + part + "' is not NAME=VALUE");
   const std::string name = part.substr(0, eq);
   const std::string value = part.substr(eq + 1);
   if (name == "camera") {
     const std::size_t comma = value.find(',');
     if (comma == std::string::npos)
-      throw std::invalid_argument("fault spec: camera=METRES,DEGREES expected, got '" + part + "'");
+      throw InvalidArgument("fault spec: camera=METRES,DEGREES expected, got '" + part + "'");
     f.camera_offset_m = number(value.substr(0, comma), part);
     f.camera_offset_deg = number(value.substr(comma + 1), part);
   } else if (name == "depth") {
@@ -77,8 +78,8 @@ void applyPart(const std::string& part, FaultOptions& f) {
   } else if (name == "ik_timeout") {
     f.ik_timeout_probability = number(value, part);
   } else {
-    throw std::invalid_argument("fault spec: unknown fault '" + name +
-                                "' (expected camera, depth, drop, slip, stall, ik_timeout)");
+    throw InvalidArgument("fault spec: unknown fault '" + name +
+                          "' (expected camera, depth, drop, slip, stall, ik_timeout)");
   }
 }
 
@@ -98,14 +99,14 @@ bool FaultOptions::any() const {
 
 void FaultOptions::validate() const {
   if (!(camera_offset_m >= 0.0 && camera_offset_m <= 1.0))
-    throw std::invalid_argument("FaultOptions::camera_offset_m must be in [0, 1] m, got " +
-                                std::to_string(camera_offset_m));
+    throw InvalidArgument("FaultOptions::camera_offset_m must be in [0, 1] m, got " +
+                          std::to_string(camera_offset_m));
   if (!(camera_offset_deg >= 0.0 && camera_offset_deg <= 90.0))
-    throw std::invalid_argument("FaultOptions::camera_offset_deg must be in [0, 90], got " +
-                                std::to_string(camera_offset_deg));
+    throw InvalidArgument("FaultOptions::camera_offset_deg must be in [0, 90], got " +
+                          std::to_string(camera_offset_deg));
   if (!(depth_noise_scale >= 1.0 && depth_noise_scale <= 100.0))
-    throw std::invalid_argument("FaultOptions::depth_noise_scale must be in [1, 100], got " +
-                                std::to_string(depth_noise_scale));
+    throw InvalidArgument("FaultOptions::depth_noise_scale must be in [1, 100], got " +
+                          std::to_string(depth_noise_scale));
   requireProbability(drop_probability, "drop_probability");
   requireProbability(slip_probability, "slip_probability");
   requireProbability(stall_probability, "stall_probability");

@@ -1,6 +1,7 @@
 // The lookahead (lookahead.hpp): a one-step search over the loop's first action, valued by the
 // optimal symbolic planner and, for pushes, by the outcome predictor's predictions.
 #include "tableclear/pipeline/lookahead.hpp"
+#include "tableclear/core/error.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,11 +14,11 @@
 namespace tableclear::pipeline {
 
 void LookaheadOptions::validate() const {
-  if (max_pushes < 0) throw std::invalid_argument("LookaheadOptions::max_pushes must be >= 0");
+  if (max_pushes < 0) throw InvalidArgument("LookaheadOptions::max_pushes must be >= 0");
   if (!(risk_threshold >= 0 && risk_threshold <= 1))
-    throw std::invalid_argument("LookaheadOptions::risk_threshold must be in [0, 1]");
+    throw InvalidArgument("LookaheadOptions::risk_threshold must be in [0, 1]");
   if (!(unclearable_cost >= 0) || !std::isfinite(unclearable_cost))
-    throw std::invalid_argument("LookaheadOptions::unclearable_cost must be finite and >= 0");
+    throw InvalidArgument("LookaheadOptions::unclearable_cost must be finite and >= 0");
 }
 
 double costToGo(const symbolic::State& state, double unclearable_cost) {
@@ -107,7 +108,7 @@ Lookahead lookahead(const PredictionRequest& request, const symbolic::Action& pl
                     const LookaheadOptions& options, OutcomePredictor& outcome_predictor,
                     const ReachCheck& reachable) {
   if (!request.goal || !request.objects || !request.table || !request.state)
-    throw std::invalid_argument("lookahead: the request needs its goal, objects, table and state");
+    throw InvalidArgument("lookahead: the request needs its goal, objects, table and state");
   const auto t0 = std::chrono::steady_clock::now();
   const symbolic::State& symbolic = *request.goal;
   Lookahead look;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/stopwatch.hpp"
 #include "tableclear/pipeline/faults.hpp"
@@ -19,8 +20,7 @@ constexpr double kDegPerRad = 57.295779513082321;
 Segmentation segment(Perceiver* perceiver, const std::vector<const DepthFrame*>& frames,
                      bool keep_clipped) {
   if (!perceiver) {
-    throw std::invalid_argument(
-        "perception source point_cloud needs a perceiver (Backends::perceiver)");
+    throw InvalidArgument("perception source point_cloud needs a perceiver (Backends::perceiver)");
   }
   return perceiver->perceive(frames, keep_clipped);
 }
@@ -37,7 +37,7 @@ PerceivedView perceiveObservation(Environment& env, Perceiver* perceiver,
   if (options.perception_source == PerceptionSource::kGroundTruth) {
     const std::optional<Scene> truth = env.groundTruth();
     if (!truth) {
-      throw std::invalid_argument(
+      throw InvalidArgument(
           "perception source ground_truth needs an environment with ground truth");
     }
     PerfectPerceptionResult seen = perceiveGroundTruth(*truth, options.ground_truth_perception);
@@ -241,8 +241,8 @@ Strategy strategyFromName(const std::string& name) {
   for (Strategy s : {Strategy::kPlanner, Strategy::kGraspOnly, Strategy::kReactive}) {
     if (name == strategyName(s)) return s;
   }
-  throw std::invalid_argument("unknown strategy '" + name +
-                              "' (expected planner, grasp-only or reactive)");
+  throw InvalidArgument("unknown strategy '" + name +
+                        "' (expected planner, grasp-only or reactive)");
 }
 
 const char* stopReasonName(StopReason reason) {
@@ -266,11 +266,11 @@ const char* stopReasonName(StopReason reason) {
 }
 
 void LoopOptions::validate() const {
-  if (ladder.empty()) throw std::invalid_argument("LoopOptions::ladder is empty");
+  if (ladder.empty()) throw InvalidArgument("LoopOptions::ladder is empty");
   for (std::size_t i = 0; i < ladder.size(); ++i) {
     const double c = ladder[i].grasp_clearance_m;
     if (!std::isfinite(c) || c < 0.0)
-      throw std::invalid_argument("LoopOptions::ladder: clearance must be finite and >= 0");
+      throw InvalidArgument("LoopOptions::ladder: clearance must be finite and >= 0");
     if (i == 0) continue;
     const Rung& p = ladder[i - 1];
     const Rung& r = ladder[i];
@@ -280,50 +280,46 @@ void LoopOptions::validate() const {
     const bool same = c == p.grasp_clearance_m && r.path_blocks_push == p.path_blocks_push &&
                       r.gripper_path_blocks_push == p.gripper_path_blocks_push;
     if (!no_stricter || same) {
-      throw std::invalid_argument(
+      throw InvalidArgument(
           "LoopOptions::ladder: each rung must be more relaxed than the one before");
     }
   }
   if (push_view_border_px < 0)
-    throw std::invalid_argument("LoopOptions::push_view_border_px must be >= 0");
+    throw InvalidArgument("LoopOptions::push_view_border_px must be >= 0");
   if (!(grasp_width_tolerance_m >= 0))
-    throw std::invalid_argument("LoopOptions::grasp_width_tolerance_m must be >= 0");
+    throw InvalidArgument("LoopOptions::grasp_width_tolerance_m must be >= 0");
   if (!(push_workspace_radius_m >= 0))
-    throw std::invalid_argument("LoopOptions::push_workspace_radius_m must be >= 0");
+    throw InvalidArgument("LoopOptions::push_workspace_radius_m must be >= 0");
   if (!(push_workspace_min_radius_m >= 0) ||
       (push_workspace_radius_m > 0 && push_workspace_min_radius_m >= push_workspace_radius_m)) {
-    throw std::invalid_argument(
+    throw InvalidArgument(
         "LoopOptions::push_workspace_min_radius_m must be >= 0 and below push_workspace_radius_m");
   }
-  if (perception_retries < 0)
-    throw std::invalid_argument("LoopOptions::perception_retries must be >= 0");
+  if (perception_retries < 0) throw InvalidArgument("LoopOptions::perception_retries must be >= 0");
   if (!(step_deadline_s >= 0) || !std::isfinite(step_deadline_s))
-    throw std::invalid_argument("LoopOptions::step_deadline_s must be finite and >= 0, got " +
-                                std::to_string(step_deadline_s));
+    throw InvalidArgument("LoopOptions::step_deadline_s must be finite and >= 0, got " +
+                          std::to_string(step_deadline_s));
   if (!(ik_timeout_probability >= 0 && ik_timeout_probability <= 1))
-    throw std::invalid_argument("LoopOptions::ik_timeout_probability must be in [0, 1], got " +
-                                std::to_string(ik_timeout_probability));
+    throw InvalidArgument("LoopOptions::ik_timeout_probability must be in [0, 1], got " +
+                          std::to_string(ik_timeout_probability));
   if (table_height_m && !std::isfinite(*table_height_m))
-    throw std::invalid_argument("LoopOptions::table_height_m must be finite");
+    throw InvalidArgument("LoopOptions::table_height_m must be finite");
   if (!(table_registration_min_m >= 0 && table_registration_min_m <= table_registration_max_m) ||
       !(table_registration_min_deg >= 0 &&
         table_registration_min_deg <= table_registration_max_deg))
-    throw std::invalid_argument(
+    throw InvalidArgument(
         "LoopOptions::table_registration_min_m/_deg must be >= 0 and <= their _max_");
-  if (ik_timeout_retries < 0)
-    throw std::invalid_argument("LoopOptions::ik_timeout_retries must be >= 0");
-  if (max_iterations < 1) throw std::invalid_argument("LoopOptions::max_iterations must be >= 1");
-  if (no_progress_limit < 1)
-    throw std::invalid_argument("LoopOptions::no_progress_limit must be >= 1");
+  if (ik_timeout_retries < 0) throw InvalidArgument("LoopOptions::ik_timeout_retries must be >= 0");
+  if (max_iterations < 1) throw InvalidArgument("LoopOptions::max_iterations must be >= 1");
+  if (no_progress_limit < 1) throw InvalidArgument("LoopOptions::no_progress_limit must be >= 1");
   if (slipped_grasp_limit < 1)
-    throw std::invalid_argument("LoopOptions::slipped_grasp_limit must be >= 1");
-  if (stall_pushes < 0) throw std::invalid_argument("LoopOptions::stall_pushes must be >= 0");
+    throw InvalidArgument("LoopOptions::slipped_grasp_limit must be >= 1");
+  if (stall_pushes < 0) throw InvalidArgument("LoopOptions::stall_pushes must be >= 0");
   if (!(revisit_tolerance_m >= 0))
-    throw std::invalid_argument("LoopOptions::revisit_tolerance_m must be >= 0");
-  if (max_singulations < 0)
-    throw std::invalid_argument("LoopOptions::max_singulations must be >= 0");
+    throw InvalidArgument("LoopOptions::revisit_tolerance_m must be >= 0");
+  if (max_singulations < 0) throw InvalidArgument("LoopOptions::max_singulations must be >= 0");
   if (!(singulation_match_m >= 0))
-    throw std::invalid_argument("LoopOptions::singulation_match_m must be >= 0");
+    throw InvalidArgument("LoopOptions::singulation_match_m must be >= 0");
   ground_truth_perception.validate();
   lookahead.validate();
 }
@@ -362,9 +358,9 @@ Loop::Loop(Environment& environment, const kinematics::RobotModel& robot, Backen
            LoopOptions options)
     : env_(environment), robot_(robot), backends_(backends), options_(std::move(options)) {
   options_.validate();
-  if (!backends_.checker) throw std::invalid_argument("Loop: Backends::checker is required");
+  if (!backends_.checker) throw InvalidArgument("Loop: Backends::checker is required");
   if (options_.perception_source == PerceptionSource::kPointCloud && !backends_.perceiver) {
-    throw std::invalid_argument(
+    throw InvalidArgument(
         "Loop: perception source point_cloud needs a perceiver (Backends::perceiver)");
   }
 }

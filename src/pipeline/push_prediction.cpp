@@ -1,6 +1,7 @@
 // The push predictor (push_prediction.hpp): K rollout worlds per set of objects a push may
 // touch, the push rolled out in each of them, and the prediction read from their outcomes.
 #include "tableclear/pipeline/push_prediction.hpp"
+#include "tableclear/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -103,7 +104,7 @@ bool outsideWorkspace(const Eigen::Vector3d& p, const geometry::StateOptions& s)
 
 void PredictionOptions::validate() const {
   auto require = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("PredictionOptions::") + what);
+    if (!ok) throw InvalidArgument(std::string("PredictionOptions::") + what);
   };
   require(rollouts >= 1, "rollouts must be >= 1");
   require(threads >= 0, "threads must be >= 0");
@@ -361,7 +362,7 @@ PhysicsPredictor::PhysicsPredictor(PredictionOptions options) : options_(std::mo
 
 std::unique_ptr<PushOutcomes> PhysicsPredictor::forView(const PredictionRequest& request) {
   if (!request.objects || !request.table || !request.state)
-    throw std::invalid_argument("PhysicsPredictor: a request needs its objects, table and state");
+    throw InvalidArgument("PhysicsPredictor: a request needs its objects, table and state");
   PredictionOptions o = options_;
   o.unclearable_cost = request.unclearable_cost;
   // The seed of issue 18's runs: (PredictionOptions::seed, LoopOptions::seed, iteration), the

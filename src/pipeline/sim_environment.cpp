@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/motion/trajectory.hpp"
 
@@ -284,7 +285,7 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
   action_snapshot_.reset();
   if (world_.hasArm()) {
     if (plan.segments.empty()) {
-      throw std::invalid_argument(
+      throw InvalidArgument(
           "SimEnvironment: the simulated arm executes planned motions only: turn on "
           "reach::MotionOptions::plan_paths (or simulate the floating gripper)");
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/perception/cloud.hpp"
 
 namespace tableclear::pipeline {
@@ -21,7 +22,7 @@ PointCloudPerceiver::PointCloudPerceiver(perception::PerceptionOptions options)
 
 Segmentation PointCloudPerceiver::perceive(const std::vector<const DepthFrame*>& frames,
                                            bool keep_clipped) {
-  if (frames.empty()) throw std::invalid_argument("PointCloudPerceiver: no frame to perceive");
+  if (frames.empty()) throw InvalidArgument("PointCloudPerceiver: no frame to perceive");
   perception::PerceptionOptions o = options_;
   if (keep_clipped) {
     o.image_border_px = 0;

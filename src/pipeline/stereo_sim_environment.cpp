@@ -9,13 +9,14 @@
 #include <Eigen/Geometry>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::pipeline {
 
 void StereoRigOptions::validate() const {
   if (!(std::isfinite(baseline_m) && baseline_m > 0.001 && baseline_m < 2.0)) {
-    throw std::invalid_argument("StereoRigOptions::baseline_m must be in (0.001, 2) m, got " +
-                                std::to_string(baseline_m));
+    throw InvalidArgument("StereoRigOptions::baseline_m must be in (0.001, 2) m, got " +
+                          std::to_string(baseline_m));
   }
 }
 
@@ -75,8 +76,8 @@ std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoR
   rig.validate();
   board.validate();
   if (views < 1)
-    throw std::invalid_argument("renderCalibrationViews: views must be >= 1, got " +
-                                std::to_string(views));
+    throw InvalidArgument("renderCalibrationViews: views must be >= 1, got " +
+                          std::to_string(views));
   // An empty room: no table, no objects, no bin in sight; only the board.
   Scene room = scene;
   room.objects.clear();
@@ -138,8 +139,7 @@ std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoR
       }
     }
     if (!found) {
-      throw std::invalid_argument(
-          "renderCalibrationViews: the board does not fit both cameras' views");
+      throw InvalidArgument("renderCalibrationViews: the board does not fit both cameras' views");
     }
     const Pose board_to_scene = cam1.optical_to_scene * board_in_cam;
     sim::RgbImage a;
@@ -176,7 +176,7 @@ sim::SimOptions textured(sim::SimOptions options) {
 const stereo::StereoCalibration& checkedCalibration(const stereo::StereoCalibration& c,
                                                     const Scene& scene) {
   if (c.camera1.width != scene.camera.width || c.camera1.height != scene.camera.height) {
-    throw std::invalid_argument(
+    throw InvalidArgument(
         "stereo: the calibration is for " + std::to_string(c.camera1.width) + "x" +
         std::to_string(c.camera1.height) + " images, the scene's camera makes " +
         std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height));

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::reach {
 
 ArmChecker::ArmChecker(const kinematics::RobotModel& robot, ReachOptions options)
@@ -13,7 +15,7 @@ ArmChecker::ArmChecker(const kinematics::RobotModel& robot, ReachOptions options
 std::unique_ptr<pipeline::ActionOracle> ArmChecker::oracleFor(
     const pipeline::ActionCheckRequest& request) {
   if (!request.state || !request.table || !request.objects)
-    throw std::invalid_argument("ArmChecker: a request needs its state, table and objects");
+    throw InvalidArgument("ArmChecker: a request needs its state, table and objects");
   ReachOptions o = options_;
   o.waypoints = request.waypoints;
   o.motion.push_may_shove = request.push_may_shove;

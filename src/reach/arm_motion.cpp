@@ -301,7 +301,7 @@ motion::CollisionWorld carrying(const ActionWorlds& w, const std::string& target
   for (const auto& v : hull) in_tcp.push_back(to_tcp * v);
   try {
     world.attachToTool(target, in_tcp);
-  } catch (const std::invalid_argument&) {
+  } catch (const InvalidArgument&) {
   }
   return world;
 }
@@ -371,10 +371,10 @@ void MotionOptions::validate() const {
   path.validate();
   cartesian.validate();
   if (goal_ik_attempts < 1)
-    throw std::invalid_argument("MotionOptions: goal_ik_attempts must be at least 1");
+    throw InvalidArgument("MotionOptions: goal_ik_attempts must be at least 1");
   if (!(contact_resolution_rad > 0.0) || !std::isfinite(contact_resolution_rad))
-    throw std::invalid_argument("MotionOptions: contact_resolution_rad must be positive");
-  if (!drop_xyz.allFinite()) throw std::invalid_argument("MotionOptions: drop_xyz is not finite");
+    throw InvalidArgument("MotionOptions: contact_resolution_rad must be positive");
+  if (!drop_xyz.allFinite()) throw InvalidArgument("MotionOptions: drop_xyz is not finite");
 }
 
 MotionOptions motionOptionsFor(const Scene& scene, double bin_wall_m) {
@@ -409,9 +409,9 @@ ActionReach reachWithMotion(const kinematics::RobotModel& robot, kinematics::IkW
                             const std::vector<Eigen::Vector3d>& target_hull,
                             const Eigen::VectorXd& start, const ReachOptions& options) {
   if (waypoints.size() != (grasp ? 3u : 5u))
-    throw std::invalid_argument("reachWithMotion: a " + std::string(grasp ? "grasp" : "push") +
-                                " has " + (grasp ? "3" : "5") + " waypoints, got " +
-                                std::to_string(waypoints.size()));
+    throw InvalidArgument("reachWithMotion: a " + std::string(grasp ? "grasp" : "push") + " has " +
+                          (grasp ? "3" : "5") + " waypoints, got " +
+                          std::to_string(waypoints.size()));
   const auto t0 = Clock::now();
   const ActionWorlds worlds = worldsFor(objects, target, options.motion, grasp);
   ActionReach out;

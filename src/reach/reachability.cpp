@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::reach {
 
 Pose flippedAboutApproach(const Pose& p) {
@@ -69,7 +71,7 @@ motion::CollisionWorld objectObstacles(const std::vector<ObjectModel>& objects,
     if (o.hull.vertices.empty()) continue;
     try {
       world.addConvex(o.name, o.hull.vertices);
-    } catch (const std::invalid_argument&) {
+    } catch (const InvalidArgument&) {
       Eigen::AlignedBox3d box;
       for (const auto& v : o.hull.vertices) box.extend(v);
       Pose pose = Pose::Identity();

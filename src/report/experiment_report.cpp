@@ -74,7 +74,7 @@ Column columnOf(const pipeline::ExperimentRow& r) {
   if (r.group.empty()) return {r.objects, std::to_string(r.objects)};
   try {
     return {1000 + static_cast<int>(arrangementFromName(r.group)), r.group};
-  } catch (const std::invalid_argument&) {
+  } catch (const InvalidArgument&) {
     return {2000, r.group};
   }
 }

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "canvas.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"
 
 namespace tableclear::report {
@@ -323,11 +324,11 @@ std::string iterationSection(const IterationSection& sec) {
 
 void RunReportOptions::validate() const {
   if (camera_max_width_px < 16)
-    throw std::invalid_argument("RunReportOptions: camera_max_width_px must be >= 16");
+    throw InvalidArgument("RunReportOptions: camera_max_width_px must be >= 16");
   if (jpeg_quality < 1 || jpeg_quality > 100)
-    throw std::invalid_argument("RunReportOptions: jpeg_quality must be 1..100");
+    throw InvalidArgument("RunReportOptions: jpeg_quality must be 1..100");
   if (segmentation_side_px < 64)
-    throw std::invalid_argument("RunReportOptions: segmentation_side_px must be >= 64");
+    throw InvalidArgument("RunReportOptions: segmentation_side_px must be >= 64");
   state_view.validate();
   state.validate();
 }
@@ -341,8 +342,8 @@ std::vector<std::uint8_t> encodeRgb(const sim::RgbImage& image, int max_width, b
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() !=
           3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
-    throw std::invalid_argument(fmt::format("encodeRgb: a {}x{} image with {} bytes", image.width,
-                                            image.height, image.rgb.size()));
+    throw InvalidArgument(fmt::format("encodeRgb: a {}x{} image with {} bytes", image.width,
+                                      image.height, image.rgb.size()));
   }
   cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
   cv::Mat bgr;

@@ -12,6 +12,8 @@
 
 #include "canvas.hpp"
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::report {
 
 using detail::Canvas;
@@ -110,11 +112,11 @@ std::string actionText(const symbolic::Action& a, const symbolic::State& s) {
 
 void TopViewOptions::validate() const {
   if (!(pixels_per_m > 0) || !std::isfinite(pixels_per_m)) {
-    throw std::invalid_argument("TopViewOptions: pixels_per_m must be > 0, got " +
-                                std::to_string(pixels_per_m));
+    throw InvalidArgument("TopViewOptions: pixels_per_m must be > 0, got " +
+                          std::to_string(pixels_per_m));
   }
-  if (max_side_px < 50) throw std::invalid_argument("TopViewOptions: max_side_px must be >= 50");
-  if (!(margin_m >= 0)) throw std::invalid_argument("TopViewOptions: margin_m must be >= 0");
+  if (max_side_px < 50) throw InvalidArgument("TopViewOptions: max_side_px must be >= 50");
+  if (!(margin_m >= 0)) throw InvalidArgument("TopViewOptions: margin_m must be >= 0");
 }
 
 std::optional<SingulationView> singulationView(const geometry::ObjectState& o) {
@@ -134,8 +136,8 @@ std::optional<SingulationView> singulationView(const geometry::ObjectState& o) {
 StateView stateView(const std::vector<ObjectModel>& models, const TablePlane& table,
                     const geometry::StateResult& result, const geometry::GripperParams& gripper) {
   if (models.size() != result.objects.size() || models.size() != result.state.objects.size()) {
-    throw std::invalid_argument("stateView: " + std::to_string(models.size()) + " models but " +
-                                std::to_string(result.objects.size()) + " object states");
+    throw InvalidArgument("stateView: " + std::to_string(models.size()) + " models but " +
+                          std::to_string(result.objects.size()) + " object states");
   }
   StateView v;
   v.gripper = gripper;
@@ -560,8 +562,8 @@ Canvas draw(const StateView& v, const TopViewOptions& opt) {
   opt.validate();
   const std::size_t n = v.objects.size();
   if (v.state.numObjects() != static_cast<int>(n)) {
-    throw std::invalid_argument("renderSvg: the view has " + std::to_string(n) +
-                                " objects but its state " + std::to_string(v.state.numObjects()));
+    throw InvalidArgument("renderSvg: the view has " + std::to_string(n) +
+                          " objects but its state " + std::to_string(v.state.numObjects()));
   }
   const Layout l = layout(v, opt);
   const std::vector<std::string> caption = captionLines(v, l.width);

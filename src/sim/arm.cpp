@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::sim::detail {
 namespace {
@@ -14,11 +15,10 @@ std::string stepName(const ArmMotion& m, size_t index) {
 
 void checkTrajectory(const ArmMotion& m, size_t index, int dof) {
   const std::string name = stepName(m, index);
-  if (m.t_s.empty() || m.q.empty())
-    throw std::invalid_argument(name + ": a trajectory with no samples");
+  if (m.t_s.empty() || m.q.empty()) throw InvalidArgument(name + ": a trajectory with no samples");
   if (m.t_s.size() != m.q.size()) {
-    throw std::invalid_argument(name + ": " + std::to_string(m.t_s.size()) + " times but " +
-                                std::to_string(m.q.size()) + " configurations");
+    throw InvalidArgument(name + ": " + std::to_string(m.t_s.size()) + " times but " +
+                          std::to_string(m.q.size()) + " configurations");
   }
   for (size_t k = 0; k < m.t_s.size(); ++k) {
     const double t = m.t_s[k];
@@ -26,19 +26,19 @@ void checkTrajectory(const ArmMotion& m, size_t index, int dof) {
     s << name << ": sample " << k << ": ";
     if (!std::isfinite(t) || t < 0.0) {
       s << "time must be finite and >= 0, got " << t;
-      throw std::invalid_argument(s.str());
+      throw InvalidArgument(s.str());
     }
     if (k > 0 && t < m.t_s[k - 1]) {
       s << "time " << t << " s is before the previous sample's " << m.t_s[k - 1] << " s";
-      throw std::invalid_argument(s.str());
+      throw InvalidArgument(s.str());
     }
     if (m.q[k].size() != dof) {
       s << "q has " << m.q[k].size() << " entries, the robot " << dof << " joints";
-      throw std::invalid_argument(s.str());
+      throw InvalidArgument(s.str());
     }
     if (!m.q[k].allFinite()) {
       s << "q is not finite";
-      throw std::invalid_argument(s.str());
+      throw InvalidArgument(s.str());
     }
   }
 }
@@ -53,7 +53,7 @@ void checkArmScript(const std::vector<ArmMotion>& script, int dof) {
     } else if (!(std::isfinite(m.seconds) && m.seconds >= 0.0)) {
       std::ostringstream s;
       s << stepName(m, i) << ": seconds must be finite and >= 0, got " << m.seconds;
-      throw std::invalid_argument(s.str());
+      throw InvalidArgument(s.str());
     }
   }
 }

@@ -14,13 +14,14 @@
 #include <Eigen/Core>
 
 #include "model_builder.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/sim/world.hpp"
 
 namespace tableclear::sim::detail {
 
-/// \throws std::invalid_argument for a malformed script (World::executeArm's contract): a
+/// \throws InvalidArgument for a malformed script (World::executeArm's contract): a
 ///   trajectory with no samples, t_s and q of different lengths, a q of another size than
 ///   `dof`, a negative or decreasing time, a non-finite value; a negative or non-finite
 ///   `seconds` for the other kinds.

@@ -109,24 +109,24 @@ Op fingersOp(bool close, double seconds) {
 void checkWaypoints(const std::vector<geometry::Waypoint>& waypoints, size_t expected,
                     const char* action) {
   if (waypoints.size() != expected) {
-    throw std::invalid_argument(std::string("World::") + action + ": expected " +
-                                std::to_string(expected) + " waypoints, got " +
-                                std::to_string(waypoints.size()));
+    throw InvalidArgument(std::string("World::") + action + ": expected " +
+                          std::to_string(expected) + " waypoints, got " +
+                          std::to_string(waypoints.size()));
   }
   for (const auto& w : waypoints) {
     const Eigen::Matrix3d r = w.pose.linear();
     if (!w.pose.matrix().allFinite()) {
-      throw std::invalid_argument(std::string("World::") + action + ": waypoint '" + w.name +
-                                  "' has a non-finite pose");
+      throw InvalidArgument(std::string("World::") + action + ": waypoint '" + w.name +
+                            "' has a non-finite pose");
     }
     if (w.pose.translation().norm() > 10.0) {
-      throw std::invalid_argument(std::string("World::") + action + ": waypoint '" + w.name +
-                                  "' at " + vec3(w.pose.translation()) +
-                                  " is more than 10 m from the scene origin");
+      throw InvalidArgument(std::string("World::") + action + ": waypoint '" + w.name + "' at " +
+                            vec3(w.pose.translation()) +
+                            " is more than 10 m from the scene origin");
     }
     if (!((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && r.determinant() > 0)) {
-      throw std::invalid_argument(std::string("World::") + action + ": waypoint '" + w.name +
-                                  "' has a rotation that is not orthonormal and right-handed");
+      throw InvalidArgument(std::string("World::") + action + ": waypoint '" + w.name +
+                            "' has a rotation that is not orthonormal and right-handed");
     }
   }
 }
@@ -406,8 +406,7 @@ ActionOutcome World::executeArm(const std::vector<ArmMotion>& script, bool grasp
   }
   detail::checkArmScript(script, w.arm->dof());
   if (!target_xyz.allFinite()) {
-    throw std::invalid_argument("World::executeArm: target_xyz " + vec3(target_xyz) +
-                                " is not finite");
+    throw InvalidArgument("World::executeArm: target_xyz " + vec3(target_xyz) + " is not finite");
   }
   const auto wall0 = std::chrono::steady_clock::now();
   const double sim0 = w.data->time;

@@ -21,18 +21,19 @@
 #include "model_builder.hpp"
 #include "mujoco_errors.hpp"
 #include "offscreen.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/sim/world.hpp"
 
 namespace tableclear::sim {
 namespace detail {
 
-/// Throws std::invalid_argument("WHAT, got VALUE") unless `ok`.
+/// Throws InvalidArgument("WHAT, got VALUE") unless `ok`.
 inline void require(bool ok, const std::string& what, double value) {
   if (!ok) {
     std::ostringstream s;
     s << what << ", got " << value;
-    throw std::invalid_argument(s.str());
+    throw InvalidArgument(s.str());
   }
 }
 

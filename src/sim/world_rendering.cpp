@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "world_impl.hpp"
 
 namespace tableclear::sim {
@@ -77,7 +78,7 @@ void World::renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
           0.0);
   if (chessboard_to_scene) {
     if (!impl_->options.chessboard.enabled) {
-      throw std::invalid_argument(
+      throw InvalidArgument(
           "renderView: a chessboard pose, but SimOptions::chessboard is not enabled");
     }
     require(chessboard_to_scene->matrix().allFinite(),
@@ -85,7 +86,7 @@ void World::renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
   }
   if (arm_configuration) {
     if (!impl_->arm)
-      throw std::invalid_argument("renderView: an arm configuration, but the world has no arm");
+      throw InvalidArgument("renderView: an arm configuration, but the world has no arm");
     require(arm_configuration->size() == impl_->arm->dof(),
             "renderView: the arm configuration must have the robot's dof entries",
             static_cast<double>(arm_configuration->size()));

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "world_impl.hpp"
 
 namespace tableclear::sim {
@@ -16,8 +17,8 @@ std::vector<double> copyOf(const T* p, int n) {
 }
 void copyInto(const std::vector<double>& v, double* p, int n, const char* what) {
   if (static_cast<int>(v.size()) != n)
-    throw std::invalid_argument(std::string("World::restoreState: ") + what +
-                                " has another size: a state of another world");
+    throw InvalidArgument(std::string("World::restoreState: ") + what +
+                          " has another size: a state of another world");
   std::copy(v.begin(), v.end(), p);
 }
 }  // namespace

@@ -34,7 +34,7 @@ void require(bool ok, const std::string& what, T value) {
     std::ostringstream s;
     s.imbue(std::locale::classic());
     s << what << ", got " << value;
-    throw std::invalid_argument(s.str());
+    throw InvalidArgument(s.str());
   }
 }
 
@@ -78,10 +78,10 @@ void checkImage(const Image& image, const std::string& what) {
   if (!(image.width > 0 && image.height > 0 && (image.channels == 1 || image.channels == 3) &&
         image.data.size() == static_cast<size_t>(image.width) * static_cast<size_t>(image.height) *
                                  static_cast<size_t>(image.channels))) {
-    throw std::invalid_argument(what + ": not a valid 1- or 3-channel image (" +
-                                std::to_string(image.width) + "x" + std::to_string(image.height) +
-                                "x" + std::to_string(image.channels) + ", " +
-                                std::to_string(image.data.size()) + " bytes)");
+    throw InvalidArgument(what + ": not a valid 1- or 3-channel image (" +
+                          std::to_string(image.width) + "x" + std::to_string(image.height) + "x" +
+                          std::to_string(image.channels) + ", " +
+                          std::to_string(image.data.size()) + " bytes)");
   }
 }
 
@@ -514,7 +514,7 @@ const char* algorithmName(Algorithm algorithm) {
 Algorithm algorithmFromName(const std::string& name) {
   if (name == "sgbm") return Algorithm::kSgbm;
   if (name == "bm") return Algorithm::kBm;
-  throw std::invalid_argument("stereo algorithm must be 'sgbm' or 'bm', got '" + name + "'");
+  throw InvalidArgument("stereo algorithm must be 'sgbm' or 'bm', got '" + name + "'");
 }
 
 void MatchOptions::validate() const {
@@ -557,7 +557,7 @@ MatchOptions loadMatchOptions(const std::string& path) {
   if (!fs["algorithm"].empty()) {
     try {
       o.algorithm = algorithmFromName(static_cast<std::string>(fs["algorithm"]));
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidArgument& e) {
       throw InputError(ExitCode::kInvalidContent, path + ": " + e.what());
     }
   }
@@ -576,7 +576,7 @@ MatchOptions loadMatchOptions(const std::string& path) {
   o.max_depth_m = readReal(fs, path, "max_depth_m", o.max_depth_m);
   try {
     o.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidArgument& e) {
     throw InputError(ExitCode::kInvalidContent, path + ": " + e.what());
   }
   return o;
@@ -717,10 +717,9 @@ DepthFrame StereoMatcher::match(const Image& image1, const Image& image2, MatchT
   checkImage(image2, "stereo match: image 2");
   for (const Image* im : {&image1, &image2}) {
     if (im->width != m.size.width || im->height != m.size.height) {
-      throw std::invalid_argument("stereo match: images must be " + std::to_string(m.size.width) +
-                                  "x" + std::to_string(m.size.height) +
-                                  " (the calibration's), got " + std::to_string(im->width) + "x" +
-                                  std::to_string(im->height));
+      throw InvalidArgument("stereo match: images must be " + std::to_string(m.size.width) + "x" +
+                            std::to_string(m.size.height) + " (the calibration's), got " +
+                            std::to_string(im->width) + "x" + std::to_string(im->height));
     }
   }
   auto t0 = std::chrono::steady_clock::now();

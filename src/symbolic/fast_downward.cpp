@@ -340,11 +340,11 @@ std::vector<Action> parseSasPlan(const std::string& text, const State& state,
 
 PlanResult planWithFastDownward(const State& state, const FastDownwardOptions& options) {
   if (options.timeout.count() <= 0) {
-    throw std::invalid_argument("FastDownwardOptions::timeout must be positive, got " +
-                                std::to_string(options.timeout.count()) + " ms");
+    throw InvalidArgument("FastDownwardOptions::timeout must be positive, got " +
+                          std::to_string(options.timeout.count()) + " ms");
   }
   if (options.search.empty()) {
-    throw std::invalid_argument("FastDownwardOptions::search is empty");
+    throw InvalidArgument("FastDownwardOptions::search is empty");
   }
   FastDownwardOptions resolved = options;
   resolved.executable = resolveExecutable(options.executable);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pddl_lexer.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/pddl.hpp"
 
 namespace tableclear::symbolic {
@@ -34,7 +35,7 @@ class ProblemReader : private SexpReader {
     state_.canonicalize();
     try {
       state_.validate();
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidArgument& e) {
       // Everything validate() checks is caught above with a line; this is the safety net.
       throw InputError(ExitCode::kInvalidContent,
                        source_ + ":" + std::to_string(root.line) + ": " + e.what());

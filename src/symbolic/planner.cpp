@@ -7,6 +7,8 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::symbolic {
 namespace {
 
@@ -439,12 +441,12 @@ int actionCost(const Action& action, const State& state) {
 
 void PlannerOptions::validate() const {
   if (deadline.count() <= 0) {
-    throw std::invalid_argument("PlannerOptions::deadline must be > 0 ms, got " +
-                                std::to_string(deadline.count()));
+    throw InvalidArgument("PlannerOptions::deadline must be > 0 ms, got " +
+                          std::to_string(deadline.count()));
   }
   if (max_expansions < 0) {
-    throw std::invalid_argument("PlannerOptions::max_expansions must be >= 0, got " +
-                                std::to_string(max_expansions));
+    throw InvalidArgument("PlannerOptions::max_expansions must be >= 0, got " +
+                          std::to_string(max_expansions));
   }
 }
 
@@ -452,8 +454,8 @@ PlanResult plan(const State& state, const PlannerOptions& options) {
   options.validate();
   state.validate();
   if (state.numObjects() > kMaxObjects) {
-    throw std::invalid_argument("plan: at most " + std::to_string(kMaxObjects) + " objects, got " +
-                                std::to_string(state.numObjects()));
+    throw InvalidArgument("plan: at most " + std::to_string(kMaxObjects) + " objects, got " +
+                          std::to_string(state.numObjects()));
   }
   // Objects that share no fact never interact: each connected component of the fact graph is
   // planned on its own and the plans are concatenated (costs add up, so this stays optimal).

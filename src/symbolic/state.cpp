@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "tableclear/core/error.hpp"
+
 namespace tableclear::symbolic {
 
 namespace {
@@ -20,7 +22,7 @@ void sortUnique(std::vector<T>& v) {
 
 // Every message names the fact list, the position in it and the offending values, so a caller
 // building states by hand can find the bad entry.
-[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("State: " + what); }
+[[noreturn]] void fail(const std::string& what) { throw InvalidArgument("State: " + what); }
 
 std::string dirText(DirectionId d) {
   return (d >= 0 && d < kNumDirections) ? kDirectionNames[d] : std::to_string(d);
@@ -51,8 +53,7 @@ void checkSingulation(int i, const ObjectInfo& info) {
 
 const char* directionName(DirectionId d) {
   if (d < 0 || d >= kNumDirections) {
-    throw std::invalid_argument("directionName: direction " + std::to_string(d) +
-                                " is not in 0..3");
+    throw InvalidArgument("directionName: direction " + std::to_string(d) + " is not in 0..3");
   }
   return kDirectionNames[d];
 }

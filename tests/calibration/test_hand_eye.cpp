@@ -205,10 +205,10 @@ TEST(HandEye, BoardsThatLookTheSameTurnedAreRefused) {
   HandEyeOptions o;
   o.board.cols = 7;
   o.board.rows = 7;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_THROW(o.validate(), tableclear::InvalidArgument);
   o.board.rows = 6;
   EXPECT_NO_THROW(o.validate());
-  EXPECT_THROW(handEyeMethodFromName("tsai"), std::invalid_argument);
+  EXPECT_THROW(handEyeMethodFromName("tsai"), tableclear::InvalidArgument);
   EXPECT_EQ(handEyeMethodFromName("robot-world"), HandEyeMethod::kRobotWorld);
 }
 
@@ -257,12 +257,15 @@ TEST(RenderViewArm, DrawsTheArmAtTheGivenJointsAndChecksThem) {
   EXPECT_EQ(home.rgb, again.rgb);     // and the world's arm did not move
   EXPECT_EQ(world.armConfiguration(), kinematics::RobotModel::wamHome());
   const Eigen::VectorXd short_q = Eigen::VectorXd::Zero(3);
-  EXPECT_THROW(world.renderView(view, nullptr, &again, nullptr, &short_q), std::invalid_argument);
+  EXPECT_THROW(world.renderView(view, nullptr, &again, nullptr, &short_q),
+               tableclear::InvalidArgument);
   Eigen::VectorXd nan_q = q;
   nan_q[2] = std::nan("");
-  EXPECT_THROW(world.renderView(view, nullptr, &again, nullptr, &nan_q), std::invalid_argument);
+  EXPECT_THROW(world.renderView(view, nullptr, &again, nullptr, &nan_q),
+               tableclear::InvalidArgument);
   World floating(scene, SimOptions{});
-  EXPECT_THROW(floating.renderView(view, nullptr, &again, nullptr, &q), std::invalid_argument);
+  EXPECT_THROW(floating.renderView(view, nullptr, &again, nullptr, &q),
+               tableclear::InvalidArgument);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "tableclear/core/benchmark_scenes.hpp"
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 
 namespace {
 
@@ -83,8 +84,8 @@ TEST(BenchmarkScenes, AreDeterministicAndAPrefixOfALargerBenchmark) {
   for (std::size_t i = 0; i < other.size(); ++i)
     differ += !sameScene(other[i].scene, again[i].scene);
   EXPECT_EQ(differ, 12);
-  EXPECT_THROW(perceptionBenchmarkScene("floating", 1), std::invalid_argument);
-  EXPECT_THROW(perceptionBenchmarkCamera("ceiling"), std::invalid_argument);
+  EXPECT_THROW(perceptionBenchmarkScene("floating", 1), tableclear::InvalidArgument);
+  EXPECT_THROW(perceptionBenchmarkCamera("ceiling"), tableclear::InvalidArgument);
   EXPECT_EQ(perceptionBenchmarkCamera("oblique").camera.xyz, Camera{}.xyz);
 }
 

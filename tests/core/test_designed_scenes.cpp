@@ -15,6 +15,7 @@
 #include "scene_geometry.hpp"
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/designed_scenes.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene_io.hpp"
 
 namespace tableclear {
@@ -93,7 +94,7 @@ TEST(DesignedScenes, NamesRoundTripAndBadNamesSayWhatIsValid) {
   try {
     arrangementFromName("stacked");
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const tableclear::InvalidArgument& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("'stacked'"), std::string::npos) << what;
     EXPECT_NE(what.find("near-edge"), std::string::npos) << what;
@@ -235,12 +236,12 @@ TEST(DesignedScenes, BadOptionsThrowNamingTheField) {
   try {
     generateDesignedScene(Arrangement::kNearEdge, 1, o);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const tableclear::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("edge_gap_min_m"), std::string::npos) << e.what();
   }
   o = {};
   o.region_max = Eigen::Vector2d(0.3, 0.0);  // below region_min
-  EXPECT_THROW(generateDesignedScene(Arrangement::kPackedBlock, 1, o), std::invalid_argument);
+  EXPECT_THROW(generateDesignedScene(Arrangement::kPackedBlock, 1, o), tableclear::InvalidArgument);
   o = {};
   o.reach_radius_m = 0.2;  // nothing fits
   o.max_layouts = 5;

@@ -12,6 +12,7 @@
 
 #include "scene_geometry.hpp"
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/random_scene.hpp"
 #include "tableclear/core/scene_io.hpp"
 
@@ -169,18 +170,18 @@ TEST(ClutteredScene, NoStacksWithoutStackFraction) {
 TEST(ClutteredScene, BadOptionsThrowNamingTheField) {
   ClutterSceneOptions o;
   o.objects = 0;
-  EXPECT_THROW(generateClutteredScene(1, o), std::invalid_argument);
+  EXPECT_THROW(generateClutteredScene(1, o), tableclear::InvalidArgument);
   o = {};
   o.stack_fraction = 0.7;
   try {
     generateClutteredScene(1, o);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const tableclear::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("stack_fraction"), std::string::npos);
   }
   o = {};
   o.min_gap_m = 0.05;  // above max_gap_m
-  EXPECT_THROW(generateClutteredScene(1, o), std::invalid_argument);
+  EXPECT_THROW(generateClutteredScene(1, o), tableclear::InvalidArgument);
 }
 
 TEST(ClutteredScene, NoRoomIsReportedNotLooped) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/geometry/gripper.hpp"
 
 namespace tableclear::geometry {
@@ -46,13 +47,13 @@ TEST(Gripper, ValidateNamesTheBadField) {
   p.closing_m = 0.08;
   try {
     p.validate();
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected tableclear::InvalidArgument";
+  } catch (const tableclear::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("closing_m"), std::string::npos) << e.what();
   }
   p = GripperParams{};
   p.depth_m = -1;
-  EXPECT_THROW(p.validate(), std::invalid_argument);
+  EXPECT_THROW(p.validate(), tableclear::InvalidArgument);
   EXPECT_NO_THROW(GripperParams{}.validate());
 }
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_builder.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/geometry/state_generator.hpp"
@@ -260,7 +261,7 @@ TEST(StateGenerator, ObjectsOutsideTheViewOrWorkspaceMayBePushedBackOnly) {
   EXPECT_EQ(g.object("o0").pushes[0].status, PushStatus::kLeavesWorkspace);
   EXPECT_TRUE(g.object("o0").pushes[1].feasible());
   options.workspace_min_radius_m = 0.7;  // above the outer bound
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), tableclear::InvalidArgument);
 }
 
 TEST(StateGenerator, AnObjectBesideTheBaseIsPushedUntilBackInTheWorkspace) {
@@ -377,10 +378,10 @@ TEST(StateGenerator, RejectsBadOptionsAndDuplicateNames) {
   const auto seen = perceiveGroundTruth(sceneOf({box("a", 0.6, 0.0, {0.05, 0.1, 0.05})}));
   StateOptions bad;
   bad.push_step_m = 0;
-  EXPECT_THROW(generateState(seen.models, seen.table, bad), std::invalid_argument);
+  EXPECT_THROW(generateState(seen.models, seen.table, bad), tableclear::InvalidArgument);
   auto twice = seen.models;
   twice.push_back(twice[0]);
-  EXPECT_THROW(generateState(twice, seen.table), std::invalid_argument);
+  EXPECT_THROW(generateState(twice, seen.table), tableclear::InvalidArgument);
 }
 
 TEST(StateGenerator, EmptySceneGivesEmptyState) {
@@ -576,14 +577,16 @@ TEST(StateGeneratorSingulation, TheLoopMayBarOrDropASingulation) {
   EXPECT_FALSE(g.r.state.objects[1].ambiguous);
   EXPECT_FALSE(g.r.state.objects[1].grasp_feasible);
   EXPECT_NO_THROW(g.r.state.validate());
-  EXPECT_THROW(dropAmbiguity(g.r, 1), std::invalid_argument);  // no longer ambiguous
-  EXPECT_THROW(markSingulationInfeasible(g.r, 0, PushStatus::kFeasible), std::invalid_argument);
-  EXPECT_THROW(markSingulationInfeasible(g.r, 5, PushStatus::kBlocked), std::invalid_argument);
+  EXPECT_THROW(dropAmbiguity(g.r, 1), tableclear::InvalidArgument);  // no longer ambiguous
+  EXPECT_THROW(markSingulationInfeasible(g.r, 0, PushStatus::kFeasible),
+               tableclear::InvalidArgument);
+  EXPECT_THROW(markSingulationInfeasible(g.r, 5, PushStatus::kBlocked),
+               tableclear::InvalidArgument);
   EXPECT_THROW(actionWaypoints(g.r, symbolic::Action::singulate(1), g.seen.table),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
   StateOptions bad = singulating();
   bad.singulation_end_fraction = 0.7;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), tableclear::InvalidArgument);
 }
 
 }  // namespace

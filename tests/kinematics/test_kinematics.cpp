@@ -236,14 +236,14 @@ TEST_F(WamTest, JacobianMatchesFiniteDifferences) {
 }
 
 TEST_F(WamTest, BadJointVectorThrows) {
-  EXPECT_THROW(forwardKinematics(wam, Eigen::VectorXd::Zero(6), ws), std::invalid_argument);
+  EXPECT_THROW(forwardKinematics(wam, Eigen::VectorXd::Zero(6), ws), tableclear::InvalidArgument);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q[3] = std::nan("");
-  EXPECT_THROW(forwardKinematics(wam, q, ws), std::invalid_argument);
+  EXPECT_THROW(forwardKinematics(wam, q, ws), tableclear::InvalidArgument);
   const RobotModel six =
       RobotModel::fromUrdfString(RobotModel::wamUrdfText(), "wam", "wam_base", "wam_link6");
   IkWorkspace ws6(six);
-  EXPECT_THROW(forwardKinematics(wam, Eigen::VectorXd::Zero(7), ws6), std::invalid_argument);
+  EXPECT_THROW(forwardKinematics(wam, Eigen::VectorXd::Zero(7), ws6), tableclear::InvalidArgument);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -415,20 +415,20 @@ TEST_F(WamTest, SeedOutsideTheLimitsIsClamped) {
 TEST_F(WamTest, BadArgumentsThrow) {
   IkOptions options;
   options.position_tolerance_m = 0.0;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), tableclear::InvalidArgument);
   const Pose target = forwardKinematics(wam, wam.home(), ws);
-  EXPECT_THROW(solveIk(wam, target, wam.home(), options, ws), std::invalid_argument);
+  EXPECT_THROW(solveIk(wam, target, wam.home(), options, ws), tableclear::InvalidArgument);
   options = IkOptions();
   options.max_restarts = -1;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), tableclear::InvalidArgument);
   options = IkOptions();
   options.deadline = std::chrono::microseconds(0);
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), tableclear::InvalidArgument);
   EXPECT_THROW(solveIk(wam, target, Eigen::VectorXd::Zero(3), IkOptions(), ws),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
   Pose sheared = target;
   sheared.linear()(0, 1) += 0.1;
-  EXPECT_THROW(solveIk(wam, sheared, wam.home(), IkOptions(), ws), std::invalid_argument);
+  EXPECT_THROW(solveIk(wam, sheared, wam.home(), IkOptions(), ws), tableclear::InvalidArgument);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -644,11 +644,11 @@ TEST(UrdfLoader, BadToolOrMountThrows) {
   Pose bad = Pose::Identity();
   bad.linear() *= 2.0;
   EXPECT_THROW(RobotModel::fromUrdfString(twoLink("revolute", kLimit), "t", "base", "tip", bad),
-               std::invalid_argument);
-  EXPECT_THROW(RobotModel::barrettWam(bad), std::invalid_argument);
+               tableclear::InvalidArgument);
+  EXPECT_THROW(RobotModel::barrettWam(bad), tableclear::InvalidArgument);
   Eigen::VectorXd home = Eigen::VectorXd::Zero(7);
   home[3] = -1.0;  // J4 below −0.9
-  EXPECT_THROW(RobotModel::barrettWam().withHome(home), std::invalid_argument);
+  EXPECT_THROW(RobotModel::barrettWam().withHome(home), tableclear::InvalidArgument);
 }
 
 }  // namespace

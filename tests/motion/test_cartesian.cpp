@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/motion/cartesian.hpp"
 
@@ -76,9 +77,9 @@ TEST(CartesianSegment, BadOptionsThrow) {
   CartesianOptions bad;
   bad.step_m = 0.0;
   EXPECT_THROW(cartesianSegment(wam, ws, wam.home(), downAt({0.6, 0.0, 0.1}), bad),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
   EXPECT_THROW(cartesianSegment(wam, ws, Eigen::VectorXd::Zero(3), downAt({0.6, 0.0, 0.1})),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
 }
 
 }  // namespace

@@ -85,13 +85,14 @@ TEST(CollisionWorld, HomeIsFreeOfTheTableAndAFreeTable) {
 TEST(CollisionWorld, RejectsDegenerateHullsAndBadBoxes) {
   CollisionWorld world;
   EXPECT_THROW(world.addConvex("flat", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}),
-               std::invalid_argument);
-  EXPECT_THROW(world.addBox("thin", Pose::Identity(), {0.1, 0.0, 0.1}), std::invalid_argument);
-  EXPECT_THROW(world.addBox("", Pose::Identity(), {0.1, 0.1, 0.1}), std::invalid_argument);
+               tableclear::InvalidArgument);
+  EXPECT_THROW(world.addBox("thin", Pose::Identity(), {0.1, 0.0, 0.1}),
+               tableclear::InvalidArgument);
+  EXPECT_THROW(world.addBox("", Pose::Identity(), {0.1, 0.1, 0.1}), tableclear::InvalidArgument);
   EXPECT_EQ(world.size(), 0);
   PathPlannerOptions bad;
   bad.resolution_rad = 0.0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), tableclear::InvalidArgument);
 }
 
 TEST(CollisionWorld, AnAllowedContactIsIgnoredAndARemovedObstacleIsGone) {
@@ -118,7 +119,7 @@ TEST(CollisionWorld, AnAllowedContactIsIgnoredAndARemovedObstacleIsGone) {
   EXPECT_TRUE(two.remove("table"));
   EXPECT_EQ(two.size(), 1);
   EXPECT_FALSE(two.remove("nothing"));
-  EXPECT_THROW(two.allowContact("", "table"), std::invalid_argument);
+  EXPECT_THROW(two.allowContact("", "table"), tableclear::InvalidArgument);
 }
 
 TEST(CollisionWorld, ACarriedObjectMovesWithTheToolAndHitsWhatTheGripperClears) {
@@ -218,10 +219,10 @@ TEST(PathPlanner, SameSeedGivesTheSamePath) {
 TEST(PathPlanner, RejectsBadConfigurations) {
   const TallBoxScene scene;
   EXPECT_THROW(planPath(scene.wam, scene.world, Eigen::VectorXd::Zero(3), scene.goal),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
   Eigen::VectorXd out = scene.goal;
   out[0] = 100.0;
-  EXPECT_THROW(planPath(scene.wam, scene.world, scene.start, out), std::invalid_argument);
+  EXPECT_THROW(planPath(scene.wam, scene.world, scene.start, out), tableclear::InvalidArgument);
 }
 
 }  // namespace

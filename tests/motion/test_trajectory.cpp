@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/motion/trajectory.hpp"
 
 namespace tableclear::motion {
@@ -101,15 +102,15 @@ TEST(TimeParametrize, ARepeatedWaypointTakesNoTimeAndBadInputThrows) {
   const TimedTrajectory still = timeParametrize({vec({0.3, 0.3}), vec({0.3, 0.3})}, o);
   EXPECT_EQ(still.durationS(), 0.0);
   EXPECT_EQ(still.waypoint_t_s, (std::vector<double>{0.0, 0.0}));
-  EXPECT_THROW(timeParametrize({}, o), std::invalid_argument);
-  EXPECT_THROW(timeParametrize({vec({0.0})}, o), std::invalid_argument);  // wrong size
-  EXPECT_THROW(timeParametrize({vec({0.0, NAN})}, o), std::invalid_argument);
+  EXPECT_THROW(timeParametrize({}, o), tableclear::InvalidArgument);
+  EXPECT_THROW(timeParametrize({vec({0.0})}, o), tableclear::InvalidArgument);  // wrong size
+  EXPECT_THROW(timeParametrize({vec({0.0, NAN})}, o), tableclear::InvalidArgument);
   TimingOptions bad = o;
   bad.max_acceleration_rad_s2[1] = 0.0;
-  EXPECT_THROW(timeParametrize({vec({0.0, 0.0})}, bad), std::invalid_argument);
+  EXPECT_THROW(timeParametrize({vec({0.0, 0.0})}, bad), tableclear::InvalidArgument);
   bad = o;
   bad.sample_period_s = -1.0;
-  EXPECT_THROW(bad.validate(2), std::invalid_argument);
+  EXPECT_THROW(bad.validate(2), tableclear::InvalidArgument);
 }
 
 // A dense path (a contact segment's steps) is traversed in one motion, with no stop between
@@ -141,9 +142,9 @@ TEST(TimeAlongPath, OneMotionWithinTheLimitsAndTheCartesianSpeed) {
   std::vector<double> uneven = cm;
   uneven[7] = 0.02;
   EXPECT_GT(timeAlongPath(path, o, uneven, 0.05, 1.0).durationS(), 11.9);
-  EXPECT_THROW(timeAlongPath({}, o), std::invalid_argument);
-  EXPECT_THROW(timeAlongPath(path, o, {0.1}), std::invalid_argument);
-  EXPECT_THROW(timeAlongPath(path, o, cm, -1.0), std::invalid_argument);
+  EXPECT_THROW(timeAlongPath({}, o), tableclear::InvalidArgument);
+  EXPECT_THROW(timeAlongPath(path, o, {0.1}), tableclear::InvalidArgument);
+  EXPECT_THROW(timeAlongPath(path, o, cm, -1.0), tableclear::InvalidArgument);
   // A single sample takes no time.
   EXPECT_EQ(timeAlongPath({path.front()}, o).durationS(), 0.0);
 }

@@ -161,15 +161,15 @@ TEST(ScorePerception, BadOptionsThrow) {
   perception::ScoreOptions bad;
   bad.match_iou = 0.0;
   EXPECT_THROW(perception::scorePerception(scene, perfectResult(scene), bad),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
   perception::BenchmarkOptions o;
   o.cameras = {"oblique", "oblique"};
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_THROW(o.validate(), tableclear::InvalidArgument);
   o.cameras = {"ceiling"};
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_THROW(o.validate(), tableclear::InvalidArgument);
   o.cameras = {"oblique"};
   o.categories = {"floating"};
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_THROW(o.validate(), tableclear::InvalidArgument);
 }
 
 // ---------------------------------------------------------------- the benchmark

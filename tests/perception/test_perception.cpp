@@ -582,11 +582,11 @@ TEST(Perception, EmptyAndAllNaNCloudsAndNoPlaneAreStatuses) {
   input.cloud = &ball;
   EXPECT_EQ(perception::perceive(input).status, PerceptionStatus::kNoTable);
 
-  EXPECT_THROW(perception::perceive(PerceptionInput{}), std::invalid_argument);
+  EXPECT_THROW(perception::perceive(PerceptionInput{}), tableclear::InvalidArgument);
   perception::PerceptionOptions bad;
   bad.seed_resolution_m = 0.001;
   input.cloud = &ball;
-  EXPECT_THROW(perception::perceive(input, bad), std::invalid_argument);
+  EXPECT_THROW(perception::perceive(input, bad), tableclear::InvalidArgument);
 }
 
 TEST(Perception, OptionsFromJsonNameTheBadKey) {

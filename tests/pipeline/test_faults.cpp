@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "scene_builder.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
@@ -90,18 +91,18 @@ TEST(FaultOptions, DefaultsAreOffAndValidationNamesTheField) {
   try {
     f.validate();
     FAIL() << "accepted a probability of 1.5";
-  } catch (const std::invalid_argument& e) {
+  } catch (const tableclear::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("slip_probability"), std::string::npos) << e.what();
   }
   f = {};
   f.depth_noise_scale = 0.5;
-  EXPECT_THROW(f.validate(), std::invalid_argument);
+  EXPECT_THROW(f.validate(), tableclear::InvalidArgument);
   f = {};
   f.camera_offset_m = -0.01;
-  EXPECT_THROW(f.validate(), std::invalid_argument);
+  EXPECT_THROW(f.validate(), tableclear::InvalidArgument);
   f = {};
   f.ik_timeout_probability = std::nan("");
-  EXPECT_THROW(f.validate(), std::invalid_argument);
+  EXPECT_THROW(f.validate(), tableclear::InvalidArgument);
 }
 
 TEST(FaultOptions, SpecsParseAndRoundTrip) {
@@ -114,11 +115,11 @@ TEST(FaultOptions, SpecsParseAndRoundTrip) {
   EXPECT_DOUBLE_EQ(s.slip_probability, 0.3);
   EXPECT_DOUBLE_EQ(s.drop_probability, 0.05);
   EXPECT_EQ(s.stall_probability, 0.0);
-  EXPECT_THROW(parseFaultSpec("slip"), std::invalid_argument);
-  EXPECT_THROW(parseFaultSpec("slip=x"), std::invalid_argument);
-  EXPECT_THROW(parseFaultSpec("wobble=0.1"), std::invalid_argument);
-  EXPECT_THROW(parseFaultSpec("camera=0.01"), std::invalid_argument);
-  EXPECT_THROW(parseFaultSpec("drop=2"), std::invalid_argument);
+  EXPECT_THROW(parseFaultSpec("slip"), tableclear::InvalidArgument);
+  EXPECT_THROW(parseFaultSpec("slip=x"), tableclear::InvalidArgument);
+  EXPECT_THROW(parseFaultSpec("wobble=0.1"), tableclear::InvalidArgument);
+  EXPECT_THROW(parseFaultSpec("camera=0.01"), tableclear::InvalidArgument);
+  EXPECT_THROW(parseFaultSpec("drop=2"), tableclear::InvalidArgument);
 }
 
 TEST(FaultOptions, DrawsAreSeededAndAtTheirRate) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_builder.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
@@ -297,23 +298,23 @@ TEST(LoopCycle, APushThatLedBackToTheSameViewIsNotRepeated) {
 TEST(LoopOptionsTest, BadOptionsThrow) {
   StandardLoopOptions options;
   options.ladder = {{0.01, true, false}, {0.02, true, false}};
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), tableclear::InvalidArgument);
   options.ladder = {{0.01, false, false}, {0.01, true, false}};
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), tableclear::InvalidArgument);
   options.ladder = {};
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), tableclear::InvalidArgument);
   StandardLoopOptions iterations;
   iterations.max_iterations = 0;
-  EXPECT_THROW(iterations.validate(), std::invalid_argument);
+  EXPECT_THROW(iterations.validate(), tableclear::InvalidArgument);
   StandardLoopOptions stall;
   stall.stall_pushes = -1;
-  EXPECT_THROW(stall.validate(), std::invalid_argument);
+  EXPECT_THROW(stall.validate(), tableclear::InvalidArgument);
   StandardLoopOptions cycle;
   cycle.revisit_tolerance_m = -0.01;
-  EXPECT_THROW(cycle.validate(), std::invalid_argument);
+  EXPECT_THROW(cycle.validate(), tableclear::InvalidArgument);
   StandardLoopOptions inner;
   inner.push_workspace_min_radius_m = 0.8;  // beyond the outer radius
-  EXPECT_THROW(inner.validate(), std::invalid_argument);
+  EXPECT_THROW(inner.validate(), tableclear::InvalidArgument);
 }
 
 TEST(LoopStop, MaxIterations) {

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_builder.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/pipeline/backends.hpp"
 #include "tableclear/pipeline/loop.hpp"
@@ -153,11 +154,11 @@ TEST(LoopCore, BackendsItNeedsAreRequired) {
   GraspingTable table(threeApart());
   const auto robot = kinematics::RobotModel::barrettWam();
   NamedChecker checker;
-  EXPECT_THROW(Loop(table, robot, Backends{}, groundTruth()), std::invalid_argument);
+  EXPECT_THROW(Loop(table, robot, Backends{}, groundTruth()), tableclear::InvalidArgument);
   // Point-cloud perception without a perceiver.
   const LoopOptions point_cloud;  // named: GCC 12 warns on a temporary's std::function
   EXPECT_THROW(Loop(table, robot, Backends{nullptr, &checker, nullptr}, point_cloud),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
 }
 
 /// A perceiver that sees the environment's truth (as if segmentation were perfect) and counts.

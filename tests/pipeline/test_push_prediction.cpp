@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_builder.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
@@ -266,11 +267,11 @@ TEST(PushPrediction, OptionsAreValidated) {
   PredictionOptions o;
   EXPECT_NO_THROW(o.validate());
   o.rollouts = 0;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_THROW(o.validate(), tableclear::InvalidArgument);
   LookaheadOptions l;
   EXPECT_NO_THROW(l.validate());
   l.risk_threshold = 1.5;
-  EXPECT_THROW(l.validate(), std::invalid_argument);
+  EXPECT_THROW(l.validate(), tableclear::InvalidArgument);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_builder.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
@@ -173,7 +174,7 @@ TEST(StrategyNames, RoundTrip) {
   for (Strategy s : {Strategy::kPlanner, Strategy::kGraspOnly, Strategy::kReactive}) {
     EXPECT_EQ(strategyFromName(strategyName(s)), s);
   }
-  EXPECT_THROW(strategyFromName("greedy"), std::invalid_argument);
+  EXPECT_THROW(strategyFromName("greedy"), tableclear::InvalidArgument);
 }
 
 // --- the loop with each strategy (kinematic environment, point-cloud perception)

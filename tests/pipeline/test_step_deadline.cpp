@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene_io.hpp"
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/loop.hpp"
@@ -78,9 +79,9 @@ TEST(StepDeadline, ADeadlineLongEnoughChangesNothing) {
 TEST(StepDeadline, IsValidated) {
   MainJob job;
   job.options.step_deadline_s = -1;
-  EXPECT_THROW(StandardLoop(*job.env, job.robot, job.options), std::invalid_argument);
+  EXPECT_THROW(StandardLoop(*job.env, job.robot, job.options), tableclear::InvalidArgument);
   job.options.step_deadline_s = std::nan("");
-  EXPECT_THROW(StandardLoop(*job.env, job.robot, job.options), std::invalid_argument);
+  EXPECT_THROW(StandardLoop(*job.env, job.robot, job.options), tableclear::InvalidArgument);
 }
 
 }  // namespace

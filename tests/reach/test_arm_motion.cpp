@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/reach/arm_motion.hpp"
 #include "tableclear/reach/reachability.hpp"
@@ -207,7 +208,7 @@ TEST(ArmMotion, TheSceneObstaclesAreTheTableTheBinAndTheCamera) {
   EXPECT_NEAR(m.drop_xyz.z(), Scene{}.bin.size.z() + 0.15, 1e-12);
   MotionOptions bad = m;
   bad.goal_ik_attempts = 0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), tableclear::InvalidArgument);
 }
 
 }  // namespace

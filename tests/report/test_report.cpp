@@ -324,7 +324,7 @@ TEST(RunReport, EncodesAndShrinksImages) {
   EXPECT_EQ(dataUri("image/png", {'M', 'a', 'n'}), "data:image/png;base64,TWFu");
   EXPECT_EQ(dataUri("x", {'M', 'a'}), "data:x;base64,TWE=");
   img.rgb.pop_back();
-  EXPECT_THROW(encodeRgb(img, 32), std::invalid_argument);
+  EXPECT_THROW(encodeRgb(img, 32), tableclear::InvalidArgument);
 }
 
 }  // namespace

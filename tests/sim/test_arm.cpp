@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/sim/world.hpp"
@@ -378,20 +379,20 @@ TEST(ArmSim, BadInputThrows) {
   const Eigen::Vector3d at(0.6, 0, 0);
   ArmMotion wrong_dof = jointMove(wam()->home(), wam()->home(), 0.1, "wrong dof");
   wrong_dof.q[1] = Eigen::VectorXd::Zero(6);
-  EXPECT_THROW(world.executeArm({wrong_dof}, false, at), std::invalid_argument);
+  EXPECT_THROW(world.executeArm({wrong_dof}, false, at), tableclear::InvalidArgument);
   ArmMotion empty;
   empty.kind = ArmMotion::Kind::kTrajectory;
-  EXPECT_THROW(world.executeArm({empty}, false, at), std::invalid_argument);
+  EXPECT_THROW(world.executeArm({empty}, false, at), tableclear::InvalidArgument);
   ArmMotion backwards = jointMove(wam()->home(), wam()->home(), 0.1, "backwards");
   backwards.t_s[3] = 0.0;
-  EXPECT_THROW(world.executeArm({backwards}, false, at), std::invalid_argument);
+  EXPECT_THROW(world.executeArm({backwards}, false, at), tableclear::InvalidArgument);
   ArmMotion nan = jointMove(wam()->home(), wam()->home(), 0.1, "nan");
   nan.q[2][4] = std::nan("");
-  EXPECT_THROW(world.executeArm({nan}, false, at), std::invalid_argument);
+  EXPECT_THROW(world.executeArm({nan}, false, at), tableclear::InvalidArgument);
   ArmMotion negative = hold(-1.0);
-  EXPECT_THROW(world.executeArm({negative}, false, at), std::invalid_argument);
+  EXPECT_THROW(world.executeArm({negative}, false, at), tableclear::InvalidArgument);
   EXPECT_THROW(world.executeArm({hold(0.1)}, false, Eigen::Vector3d(NAN, 0, 0)),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
   // Nothing ran: still at the construction time.
   const double t = world.simTime();
   SimOptions limited = armOptions();
@@ -405,10 +406,10 @@ TEST(ArmSim, BadInputThrows) {
 
   SimOptions bad = armOptions();
   bad.arm.servo_frequency_hz = 0.0;
-  EXPECT_THROW(World(sceneWith({}), bad), std::invalid_argument);
+  EXPECT_THROW(World(sceneWith({}), bad), tableclear::InvalidArgument);
   bad = armOptions();
   bad.arm.joint_damping = -1.0;
-  EXPECT_THROW(World(sceneWith({}), bad), std::invalid_argument);
+  EXPECT_THROW(World(sceneWith({}), bad), tableclear::InvalidArgument);
 }
 
 }  // namespace

@@ -478,17 +478,17 @@ TEST(SimWorld, BadShapeValuesAreInputErrors) {
 TEST(SimWorld, BadArgumentsThrow) {
   SimOptions bad;
   bad.speed_mps = 0.0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
-  EXPECT_THROW(World(Scene{}, bad), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), tableclear::InvalidArgument);
+  EXPECT_THROW(World(Scene{}, bad), tableclear::InvalidArgument);
 
   World world(oneObjectScene(box("box", {0.05, 0.05, 0.05}, {0.7, 0.0, 0.025})));
   auto push = pushAlongX(0.675, 0.0, 0.0275, 0.1);
-  EXPECT_THROW(world.grasp(push), std::invalid_argument);  // 5 waypoints for a grasp
+  EXPECT_THROW(world.grasp(push), tableclear::InvalidArgument);  // 5 waypoints for a grasp
   push.pop_back();
-  EXPECT_THROW(world.push(push), std::invalid_argument);
+  EXPECT_THROW(world.push(push), tableclear::InvalidArgument);
   push = pushAlongX(0.675, 0.0, 0.0275, 0.1);
   push[2].pose.translation().x() = std::nan("");
-  EXPECT_THROW(world.push(push), std::invalid_argument);
+  EXPECT_THROW(world.push(push), tableclear::InvalidArgument);
   EXPECT_NEAR(world.simTime(), world.options().settle_steps * world.options().timestep_s, 1e-9);
 }
 

@@ -280,16 +280,16 @@ TEST(StereoMatcher, RejectsBadOptionsAndImages) {
   const stereo::StereoCalibration calib = pipeline::exactRigCalibration(scene, StereoRigOptions{});
   stereo::MatchOptions bad;
   bad.downscale = 0;
-  EXPECT_THROW(stereo::StereoMatcher(calib, bad), std::invalid_argument);
+  EXPECT_THROW(stereo::StereoMatcher(calib, bad), tableclear::InvalidArgument);
   bad = {};
   bad.block_size = 4;
-  EXPECT_THROW(stereo::StereoMatcher(calib, bad), std::invalid_argument);
+  EXPECT_THROW(stereo::StereoMatcher(calib, bad), tableclear::InvalidArgument);
   stereo::StereoCalibration none = calib;
   none.T.setZero();
-  EXPECT_THROW(stereo::StereoMatcher(none, {}), std::invalid_argument);
+  EXPECT_THROW(stereo::StereoMatcher(none, {}), tableclear::InvalidArgument);
   const stereo::StereoMatcher m(calib, {});
   stereo::Image small{10, 10, 3, std::vector<std::uint8_t>(300, 0)};
-  EXPECT_THROW(m.match(small, small), std::invalid_argument);
+  EXPECT_THROW(m.match(small, small), tableclear::InvalidArgument);
 }
 
 }  // namespace
@@ -322,10 +322,10 @@ TEST(SimRig, RenderViewFromTheSceneCameraIsTheExactDepthOfRender) {
               1e-9);
   EXPECT_NEAR(c.depth_m[5 * 640 + 5], 0.7, 1e-4);
   EXPECT_THROW(world.renderView(sim::ViewCamera{Pose::Identity(), 1280, 960, 45.0}, &c, nullptr),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
   const Pose board = Pose::Identity();
   EXPECT_THROW(world.renderView(pipeline::rigCamera1(scene), &c, nullptr, &board),
-               std::invalid_argument);
+               tableclear::InvalidArgument);
 }
 
 TEST(SimRig, TexturesChangeThePixelsButNotThePhysics) {

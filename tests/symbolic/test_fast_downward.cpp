@@ -354,10 +354,10 @@ TEST(PlanWithFastDownward, StalePlanIsNotRead) {
 TEST(PlanWithFastDownward, BadOptions) {
   FastDownwardOptions options = optionsFor("/bin/true", "");
   options.timeout = std::chrono::milliseconds(0);
-  EXPECT_THROW(planWithFastDownward(blockedPair(), options), std::invalid_argument);
+  EXPECT_THROW(planWithFastDownward(blockedPair(), options), tableclear::InvalidArgument);
   options.timeout = std::chrono::seconds(1);
   options.search = "";
-  EXPECT_THROW(planWithFastDownward(blockedPair(), options), std::invalid_argument);
+  EXPECT_THROW(planWithFastDownward(blockedPair(), options), tableclear::InvalidArgument);
 }
 
 }  // namespace

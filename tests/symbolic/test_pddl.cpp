@@ -407,7 +407,7 @@ TEST(PddlProblem, ProblemNameIsSanitised) {
 TEST(PddlProblem, WriteRejectsAnInvalidState) {
   State s = listing32();
   s.on.push_back({0, 9});
-  EXPECT_THROW(writeProblem(s), std::invalid_argument);
+  EXPECT_THROW(writeProblem(s), tableclear::InvalidArgument);
 }
 
 TEST(PddlProblem, ReadsOtherLayoutsAndCase) {

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/planner.hpp"
 
 namespace tableclear::symbolic {
@@ -97,7 +98,7 @@ TEST(Planner, ExpansionLimitGivesTimeout) {
   options.max_expansions = 1;
   EXPECT_EQ(plan(s, options).status, PlanStatus::kTimeout);
   options.max_expansions = -1;
-  EXPECT_THROW(plan(s, options), std::invalid_argument);
+  EXPECT_THROW(plan(s, options), tableclear::InvalidArgument);
 }
 
 TEST(Planner, ApplyActionRefusesWhatTheSemanticsForbid) {
@@ -461,20 +462,20 @@ TEST(PlannerSingulation, ASingulationThatUnblocksIsWorthItsCost) {
 TEST(PlannerSingulation, ValidateKeepsAmbiguityApartFromPushes) {
   State s = namedState(2);
   s.objects[0].ambiguous = true;  // pushes still feasible
-  EXPECT_THROW(s.validate(), std::invalid_argument);
+  EXPECT_THROW(s.validate(), tableclear::InvalidArgument);
   makeAmbiguous(s, 0);
   EXPECT_NO_THROW(s.validate());
   s.objects[0].singulate_cost = 0;
-  EXPECT_THROW(s.validate(), std::invalid_argument);
+  EXPECT_THROW(s.validate(), tableclear::InvalidArgument);
   s.objects[0].singulate_cost = 1;
   s.objects[1].singulate_feasible = true;  // not ambiguous
-  EXPECT_THROW(s.validate(), std::invalid_argument);
+  EXPECT_THROW(s.validate(), tableclear::InvalidArgument);
   s.objects[1].singulate_feasible = false;
   s.singulated = {1};  // not ambiguous
-  EXPECT_THROW(s.validate(), std::invalid_argument);
+  EXPECT_THROW(s.validate(), tableclear::InvalidArgument);
   s.singulated = {0};
   s.ik_unfeasible_singulate = {2};  // out of range
-  EXPECT_THROW(s.validate(), std::invalid_argument);
+  EXPECT_THROW(s.validate(), tableclear::InvalidArgument);
 }
 
 /// randomTask with about a third of its objects ambiguous (separate generator, so randomTask's

@@ -1,3 +1,4 @@
+#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/state.hpp"
 
 #include <gtest/gtest.h>
@@ -18,11 +19,12 @@ State threeObjects() {
   return s;
 }
 
-// The message of the std::invalid_argument that validate() throws, or "" if it does not throw.
+// The message of the tableclear::InvalidArgument that validate() throws, or "" if it does not
+// throw.
 std::string validateMessage(const State& s) {
   try {
     s.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const tableclear::InvalidArgument& e) {
     return e.what();
   }
   return "";
@@ -39,8 +41,8 @@ TEST(Direction, NamesRoundTrip) {
   EXPECT_EQ(directionFromName("dir5"), -1);
   EXPECT_EQ(directionFromName(""), -1);
   EXPECT_EQ(directionFromName("dir1 "), -1);
-  EXPECT_THROW(directionName(4), std::invalid_argument);
-  EXPECT_THROW(directionName(-1), std::invalid_argument);
+  EXPECT_THROW(directionName(4), tableclear::InvalidArgument);
+  EXPECT_THROW(directionName(-1), tableclear::InvalidArgument);
 }
 
 TEST(State, GoalObjectsListsTheObjectsInTheGoal) {

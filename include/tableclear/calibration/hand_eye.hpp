@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/stereo/stereo.hpp"
 
@@ -45,7 +46,7 @@ namespace tableclear::calibration {
 enum class HandEyeMethod { kAuto, kRobotWorld, kHandEye };
 /// "auto", "robot-world", "hand-eye".
 const char* handEyeMethodName(HandEyeMethod method);
-/// \throws std::invalid_argument naming the value.
+/// \throws InvalidArgument naming the value.
 HandEyeMethod handEyeMethodFromName(const std::string& name);
 
 struct HandEyeOptions {
@@ -70,7 +71,7 @@ struct HandEyeOptions {
   /// to 0.03–0.06 mm; with tool-pose noise of 0.5 mm and 0.05° it makes it worse (0.2–0.5 mm,
   /// 0.02–0.03° → 0.6–1.6 mm, 0.2–0.3°), and with 1 mm and 0.1° it exceeds 0.5°.
   bool refine = false;
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
@@ -119,7 +120,7 @@ struct HandEyeResult {
 /// \throws InputError kInvalidContent: counts differ, an image is not the camera's size, fewer
 ///   than min_views views show the board, the tool rotations are degenerate (pure
 ///   translations, or rotations about one axis only), or the result reprojects worse than
-///   max_reprojection_px (the message names the worst views). \throws std::invalid_argument for
+///   max_reprojection_px (the message names the worst views). \throws InvalidArgument for
 ///   invalid options or camera (non-positive focal length, no size).
 HandEyeResult calibrateHandEye(const std::vector<stereo::Image>& images,
                                const std::vector<Pose>& gripper_to_scene,

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
@@ -38,7 +39,7 @@ struct HandEyeSimOptions {
   /// axis, σ in m, and a rotation about a random axis with σ in degrees. 0: exact.
   double pose_noise_m = 0.0;
   double pose_noise_deg = 0.0;
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws InvalidArgument naming the first bad field.
   void validate() const;
   static Pose defaultBoardToGripper();
 };
@@ -57,7 +58,7 @@ struct HandEyeSimData {
   Pose board_to_gripper;       ///< the true board pose in the gripper
 };
 
-/// \throws std::invalid_argument for invalid options, or when fewer than `views` views can be
+/// \throws InvalidArgument for invalid options, or when fewer than `views` views can be
 ///   found (the camera cannot see where the arm reaches); as sim::World for a bad scene.
 HandEyeSimData simulateHandEye(const Scene& scene, const kinematics::RobotModel& robot,
                                const HandEyeSimOptions& options);

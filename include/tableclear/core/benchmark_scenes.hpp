@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 
 namespace tableclear {
@@ -33,7 +34,7 @@ struct BenchmarkCamera {
 /// from (0.6, 0). "far_oblique": 1.3 m from (0.6, 0), 45° off vertical, from beyond the table's
 /// far edge (+x).
 const std::vector<BenchmarkCamera>& perceptionBenchmarkCameras();
-/// One of the above. \throws std::invalid_argument for an unknown name, listing the known ones.
+/// One of the above. \throws InvalidArgument for an unknown name, listing the known ones.
 const BenchmarkCamera& perceptionBenchmarkCamera(const std::string& name);
 
 /// The categories, in the order the scenes cycle through them:
@@ -59,7 +60,7 @@ struct BenchmarkSceneOptions {
   double min_gap_m = 0.003;      ///< between footprints of objects not meant to touch (no contact)
   double max_gap_m = 0.03;       ///< each new group is put this close (or closer) to an earlier one
   int max_attempts = 400;        ///< per group; a group that does not fit is left out
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
@@ -72,13 +73,13 @@ struct BenchmarkScene {
 
 /// One scene of `category` from its own seed. Objects: min..max as options say, fewer only when
 /// there is no room left (rare; the scene is still valid).
-/// \throws std::invalid_argument for an unknown category or invalid options.
+/// \throws InvalidArgument for an unknown category or invalid options.
 Scene perceptionBenchmarkScene(const std::string& category, std::uint32_t seed,
                                const BenchmarkSceneOptions& options = {});
 
 /// The benchmark: scene i (0 ≤ i < count) is of category categories[i % 6], from seed
 /// mix(seed, i). The first `count` scenes of a larger benchmark of the same seed are the same.
-/// \throws std::invalid_argument for count < 0 or invalid options.
+/// \throws InvalidArgument for count < 0 or invalid options.
 std::vector<BenchmarkScene> perceptionBenchmarkScenes(int count, std::uint32_t seed,
                                                       const BenchmarkSceneOptions& options = {});
 

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
 
@@ -33,7 +34,7 @@ struct CameraIntrinsics {
   /// True if `p` (camera optical frame) is in front of the camera and projects at least
   /// `margin_px` pixels inside the image.
   bool projectsInside(const Eigen::Vector3d& p, double margin_px) const;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -41,7 +42,7 @@ struct CameraIntrinsics {
 /// `camera.look_at`. Image "up" is scene +z projected on the image plane; for a camera looking
 /// within 8° of straight down it is scene +y instead, so that the image's wider axis (columns,
 /// left to right) runs along scene +x, the table's depth away from the robot.
-/// \throws std::invalid_argument when xyz == look_at.
+/// \throws InvalidArgument when xyz == look_at.
 Pose cameraPose(const Camera& camera);
 
 /// Kinect-like depth noise (Khoshelham & Elberink 2012; Nguyen, Izadi & Lovell 2012).
@@ -64,7 +65,7 @@ struct DepthNoiseOptions {
   double min_range_m = 0.4;       ///< nearer surfaces give no depth
   double max_range_m = 4.0;       ///< farther surfaces give no depth
   std::uint32_t seed = 1;         ///< every random choice comes from this seed
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -81,7 +82,7 @@ struct RenderColourOptions {
   double table_grey = 0.55;  ///< the table's r = g = b, in [0, 1]
   double ambient = 0.35;     ///< in [0, 1]: the light of a face turned away from the light
   double sigma_8bit = 2.0;   ///< colour noise per channel, in 8-bit units
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -104,7 +105,7 @@ struct DepthFrame {
 
 /// Applies the noise model to an exact depth image in place (NaN stays NaN): what renderDepth
 /// does after ray casting, and what the simulator's rendered frames go through. Deterministic
-/// for a given seed. \throws std::invalid_argument for invalid options or an image whose size
+/// for a given seed. \throws InvalidArgument for invalid options or an image whose size
 /// does not match its intrinsics.
 void applyDepthNoise(DepthFrame& frame, const DepthNoiseOptions& noise);
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 
 namespace tableclear {
@@ -49,7 +50,7 @@ enum class Arrangement {
 
 /// "packed-block", "long-across", "near-edge", "colliding-pair".
 const char* arrangementName(Arrangement arrangement);
-/// The inverse of arrangementName. \throws std::invalid_argument naming `name` and the valid
+/// The inverse of arrangementName. \throws InvalidArgument naming `name` and the valid
 /// names.
 Arrangement arrangementFromName(const std::string& name);
 /// All four, in enum order (the order of bench reports).
@@ -70,12 +71,12 @@ struct DesignedSceneOptions {
   double edge_gap_min_m = 0.02, edge_gap_max_m = 0.05;
   double view_margin_px = 8.0;
   int max_layouts = 200;  ///< layouts tried before giving up (std::runtime_error)
-  /// Throws std::invalid_argument naming the first bad field and its value.
+  /// Throws InvalidArgument naming the first bad field and its value.
   void validate() const;
 };
 
 /// One scene of `arrangement`, named "designed_<name>_seed<seed>", on the default table.
-/// \throws std::invalid_argument for invalid options; std::runtime_error when max_layouts
+/// \throws InvalidArgument for invalid options; std::runtime_error when max_layouts
 ///   layouts fail (only with options that leave no room).
 Scene generateDesignedScene(Arrangement arrangement, std::uint32_t seed,
                             const DesignedSceneOptions& options = {});

@@ -1,6 +1,8 @@
 #pragma once
 /// \file error.hpp
-/// Errors raised at tableclear's input boundaries, and the process exit codes they map to.
+/// Errors raised at tableclear's input boundaries, and the process exit codes they map to: every
+/// error the library raises for bad input is an InputError (InvalidArgument for options and
+/// arguments), carrying its exit code.
 ///
 /// Exit codes follow Fast Downward's ranges: 0 done, 1x no solution / partially cleared,
 /// 2x limits hit, 3x bad input, 4x internal error. The CLI documents the same table.
@@ -37,6 +39,15 @@ class InputError : public std::runtime_error {
 
  private:
   ExitCode code_;
+};
+
+/// An invalid option or argument given to the library (an options struct's validate(), a name
+/// that names nothing, a precondition of a call): exit code kUsage. The one error channel with
+/// InputError — a reader that takes the options from a file rethrows it as kInvalidContent with
+/// the file's name.
+class InvalidArgument : public InputError {
+ public:
+  explicit InvalidArgument(const std::string& message) : InputError(ExitCode::kUsage, message) {}
 };
 
 }  // namespace tableclear

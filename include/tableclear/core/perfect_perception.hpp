@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/scene.hpp"
 
@@ -17,7 +18,7 @@ struct PerfectPerceptionOptions {
   double grid_step_m =
       0.002;           ///< spacing of the vertical rays (a 640×480 camera 0.7 m up: ≈ 1.2 mm)
   int min_points = 8;  ///< objects with fewer visible points are unseen
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 
 #include "tableclear/core/scene.hpp"
 
@@ -66,7 +67,7 @@ struct ClutterSceneOptions {
   Camera camera{Eigen::Vector3d(0.6, 0.0, 0.85), Eigen::Vector3d(0.6, 0.0, 0.0)};
   double view_margin_px = 8.0;
   int max_attempts = 2000;  ///< per object, before the whole layout starts again
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
@@ -74,7 +75,7 @@ struct ClutterSceneOptions {
 /// "clutter<N>_seed<seed>" (with "_stack<percent>" when stack_fraction > 0, "_min<mm>mm" when
 /// across_min_m is not the default). Deterministic for
 /// a seed on every platform (its own random numbers, no standard distributions).
-/// 	hrows std::invalid_argument for invalid options; std::runtime_error when 20 layouts in a
+/// 	hrows InvalidArgument for invalid options; std::runtime_error when 20 layouts in a
 ///   row fail (only with options that leave no room).
 Scene generateClutteredScene(std::uint32_t seed, const ClutterSceneOptions& options = {});
 

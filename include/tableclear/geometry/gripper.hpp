@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/mesh.hpp"
 
 namespace tableclear::geometry {
@@ -22,7 +23,7 @@ struct GripperParams {
   double finger_height_m = 0.045;  ///< finger length along the approach (z): the closing region
   double depth_m = 0.06;           ///< extent along x, fingers and palm
   double height_m = 0.10;          ///< total extent along z, fingers + palm
-  /// Throws std::invalid_argument naming the first bad field (non-positive, closing > opening,
+  /// Throws InvalidArgument naming the first bad field (non-positive, closing > opening,
   /// height ≤ finger height).
   void validate() const;
 };

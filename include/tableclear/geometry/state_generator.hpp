@@ -67,6 +67,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/geometry/gripper.hpp"
@@ -147,7 +148,7 @@ struct StateOptions {
   double singulation_margin_m = 0.04;
   /// The end part: this fraction of the segment's length along axis1, in (0, 0.5].
   double singulation_end_fraction = 1.0 / 3.0;
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
@@ -240,24 +241,24 @@ GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const Stat
 /// Marks push `dir` of object `object` infeasible with `status` (not kFeasible): the one place
 /// that does so after generateState, so that the geometric view (PushInfo::status, length 0)
 /// and the symbolic one (State::push_feasible, the push's block_push facts dropped) agree.
-/// \throws std::invalid_argument for an index out of range or status kFeasible.
+/// \throws InvalidArgument for an index out of range or status kFeasible.
 void markPushInfeasible(StateResult& result, std::size_t object, std::size_t dir,
                         PushStatus status);
 
 /// Marks the singulation of object `object` infeasible with `status` (not kFeasible), in the
 /// geometric view and the symbolic one (singulate_feasible false, cost 1); the object stays
-/// ambiguous. \throws std::invalid_argument for an index out of range, an object that is not
+/// ambiguous. \throws InvalidArgument for an index out of range, an object that is not
 /// ambiguous, or status kFeasible.
 void markSingulationInfeasible(StateResult& result, std::size_t object, PushStatus status);
 
 /// Takes ambiguous object `object` for one object after all (the loop, after
 /// LoopOptions::max_singulations singulations at its place): not ambiguous, no singulation
 /// (status kTooManySingulations), its grasp as GraspInfo::fits says (so it does not fit).
-/// \throws std::invalid_argument for an index out of range or an object that is not ambiguous.
+/// \throws InvalidArgument for an index out of range or an object that is not ambiguous.
 void dropAmbiguity(StateResult& result, std::size_t object);
 
 /// Computes the full state. Deterministic; no allocation-heavy work beyond the hull shapes.
-/// \throws std::invalid_argument if options are invalid or two models share a name.
+/// \throws InvalidArgument if options are invalid or two models share a name.
 StateResult generateState(const std::vector<ObjectModel>& models, const TablePlane& table,
                           const StateOptions& options = {});
 

@@ -28,6 +28,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/symbolic/state.hpp"
@@ -106,7 +107,7 @@ inline bool operator!=(const StateDocument& a, const StateDocument& b) { return 
 /// \param[in] models the models the state was generated from (result.objects, same order)
 /// \param[in] unseen objects of the scene without a model, with the reason
 /// \param[in] models_ms time spent building the models (added to the total)
-/// \throws std::invalid_argument when models, result.objects and result.state.objects differ
+/// \throws InvalidArgument when models, result.objects and result.state.objects differ
 ///   in size.
 StateDocument stateDocument(const std::string& scene, const std::vector<ObjectModel>& models,
                             const StateResult& result, const std::vector<std::string>& unseen,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/geometry/state_generator.hpp"
@@ -37,7 +38,7 @@ GraspInfo graspAfterPush(const GraspInfo& grasp, const PushInfo& push);
 /// Waypoints of a planner action on the objects of `result` (for a push: the push, then the
 /// grasp at the pushed pose, as the thesis checks both before pushing; for a singulation: its
 /// push's five waypoints only, since its parts are grasped after the next observation).
-/// \throws std::invalid_argument for an object index out of range, or a singulation of an
+/// \throws InvalidArgument for an object index out of range, or a singulation of an
 ///   object that is not ambiguous.
 std::vector<Waypoint> actionWaypoints(const StateResult& result, const symbolic::Action& action,
                                       const TablePlane& table, const WaypointOptions& options = {});

@@ -7,7 +7,7 @@
 /// vectors have RobotModel::dof() entries in chain order. Functions here never allocate except
 /// for the IkResult::q they return, and never throw on a well-formed call; malformed calls (a
 /// joint vector of the wrong size, a target that is not a rigid transform, options that fail
-/// validate()) throw std::invalid_argument naming the value.
+/// validate()) throw InvalidArgument naming the value.
 
 #include <chrono>
 #include <cstdint>
@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
@@ -90,7 +91,7 @@ struct IkOptions {
   /// message "stopped by the caller". Default: never.
   Termination stop;
   std::uint32_t seed = 1;  ///< seeds the restarts: same inputs and seed → same answer
-  /// \throws std::invalid_argument naming the first field that is not finite and > 0
+  /// \throws InvalidArgument naming the first field that is not finite and > 0
   ///   (max_restarts may be 0).
   void validate() const;
 };

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 
 namespace tableclear::kinematics {
@@ -103,7 +104,7 @@ class RobotModel {
   ///   to tip; a prismatic, continuous, floating, planar or mimic joint in the chain; a revolute
   ///   joint without finite limits lower < upper; a zero axis; more than kMaxDof joints; no
   ///   movable joint). Every message starts with the file name and names the link or joint.
-  /// \throws std::invalid_argument when `tool` or `mount` is not a rigid transform.
+  /// \throws InvalidArgument when `tool` or `mount` is not a rigid transform.
   static RobotModel fromUrdfFile(const std::string& path, const std::string& base_link,
                                  const std::string& tip_link, const Pose& tool = Pose::Identity(),
                                  const Pose& mount = Pose::Identity());
@@ -134,7 +135,7 @@ class RobotModel {
 
   /// The same robot mounted elsewhere (scene-frame pose of the base link).
   RobotModel withMount(const Pose& mount) const;
-  /// The same robot with another home configuration. \throws std::invalid_argument when `home`
+  /// The same robot with another home configuration. \throws InvalidArgument when `home`
   /// has the wrong size or lies outside the limits.
   RobotModel withHome(const Eigen::VectorXd& home) const;
 

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
@@ -27,7 +28,7 @@ struct CartesianOptions {
   /// retry; in [0, 1)).
   double limit_escape = 0.1;
   kinematics::IkOptions ik;  ///< max_restarts is ignored (0: continuity)
-  /// \throws std::invalid_argument naming the first bad field.
+  /// \throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
@@ -44,7 +45,7 @@ struct CartesianResult {
 
 /// Moves the TCP from where `q_start` puts it to `to` (scene frame) along the straight line.
 /// \pre robot.withinLimits(q_start)
-/// \throws std::invalid_argument for invalid options or a q_start of the wrong size.
+/// \throws InvalidArgument for invalid options or a q_start of the wrong size.
 CartesianResult cartesianSegment(const kinematics::RobotModel& robot,
                                  kinematics::IkWorkspace& workspace, const Eigen::VectorXd& q_start,
                                  const Pose& to, const CartesianOptions& options = {});

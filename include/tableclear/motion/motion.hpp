@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
@@ -39,11 +40,11 @@ class CollisionWorld {
   CollisionWorld(CollisionWorld&&) noexcept;
   CollisionWorld& operator=(CollisionWorld&&) noexcept;
 
-  /// Adds the convex hull of `vertices` (scene frame). \throws std::invalid_argument when the
+  /// Adds the convex hull of `vertices` (scene frame). \throws InvalidArgument when the
   /// points span no volume (fewer than 4, coplanar) or `name` is empty.
   void addConvex(const std::string& name, const std::vector<Eigen::Vector3d>& vertices);
   /// Adds a box centred at `pose` (scene frame) with full lengths `size` (m).
-  /// \throws std::invalid_argument when a size is not positive or `name` is empty.
+  /// \throws InvalidArgument when a size is not positive or `name` is empty.
   void addBox(const std::string& name, const Pose& pose, const Eigen::Vector3d& size);
   /// The table as a slab 0.1 m thick under z = 0 over [x_min, x_max] × [y_min, y_max]: the
   /// default scene's table is x 0.15..1.35, y −0.5..0.5.
@@ -52,12 +53,12 @@ class CollisionWorld {
 
   /// Lets arm link `link` touch obstacle `obstacle` in every later check (the contact an
   /// action makes on purpose: a finger and the object it pushes or grasps). Names need not
-  /// exist yet. \throws std::invalid_argument for an empty name.
+  /// exist yet. \throws InvalidArgument for an empty name.
   void allowContact(const std::string& link, const std::string& obstacle);
   /// Attaches the convex hull of `vertices` (in the TCP frame) to the gripper: an object it
   /// carries. From then on every check moves it with the TCP and checks it against every
   /// obstacle and against the arm's own links — all but the tool links that hold it
-  /// (LinkGeometry::tool). It is not padded. \throws std::invalid_argument as addConvex.
+  /// (LinkGeometry::tool). It is not padded. \throws InvalidArgument as addConvex.
   void attachToTool(const std::string& name, const std::vector<Eigen::Vector3d>& vertices);
 
   /// Appends every obstacle (and allowed contact) of `other`.
@@ -85,7 +86,7 @@ class CollisionWorld {
 
 /// True when the straight joint-space segment qa → qb collides (exact arm shapes, no padding;
 /// both ends included, checked at most resolution_rad apart); `what` then names the first
-/// collision found. \throws std::invalid_argument when resolution_rad is not positive.
+/// collision found. \throws InvalidArgument when resolution_rad is not positive.
 bool segmentCollides(const kinematics::RobotModel& robot, const CollisionWorld& world,
                      const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, double resolution_rad,
                      std::string* what = nullptr);
@@ -118,7 +119,7 @@ struct PathPlannerOptions {
   /// cancel flag), passed to RRT-Connect with time_limit_s (whichever comes first): kStopped.
   /// Default: never.
   Termination stop;
-  /// \throws std::invalid_argument naming the field when resolution_rad or time_limit_s is not
+  /// \throws InvalidArgument naming the field when resolution_rad or time_limit_s is not
   ///   positive and finite, padding_m is negative or shortcut_attempts is negative.
   void validate() const;
 };
@@ -147,7 +148,7 @@ const char* pathStatusName(PathResult::Status status);
 /// because its random generator cannot be seeded per call; the planner's sampler is ours
 /// (seeded per call) and its nearest-neighbour structure is linear, so a plan is
 /// deterministic per seed, independent of what was planned before in the process.
-/// \throws std::invalid_argument when options are invalid or start/goal have the wrong size or
+/// \throws InvalidArgument when options are invalid or start/goal have the wrong size or
 ///   lie outside the limits; InputError when the robot has no collision geometry.
 PathResult planPath(const kinematics::RobotModel& robot, const CollisionWorld& world,
                     const Eigen::VectorXd& start, const Eigen::VectorXd& goal,

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 
 namespace tableclear::motion {
@@ -20,7 +21,7 @@ struct TimingOptions {
   std::vector<double> max_velocity_rad_s;       ///< per joint, > 0
   std::vector<double> max_acceleration_rad_s2;  ///< per joint, > 0
   double sample_period_s = 0.01;                ///< spacing of the samples returned (> 0)
-  /// \throws std::invalid_argument naming the first bad field (sizes must be `dof`).
+  /// \throws InvalidArgument naming the first bad field (sizes must be `dof`).
   void validate(int dof) const;
 };
 
@@ -46,7 +47,7 @@ struct TimedTrajectory {
 };
 
 /// The trajectory through `path` (at least one waypoint, all of size options' dof).
-/// \throws std::invalid_argument for an empty path, waypoints of other sizes or non-finite
+/// \throws InvalidArgument for an empty path, waypoints of other sizes or non-finite
 ///   values, or invalid options.
 TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
                                 const TimingOptions& options);
@@ -62,7 +63,7 @@ TimedTrajectory timeParametrize(const std::vector<Eigen::VectorXd>& path,
 /// of direction) is not bounded: it is small where the pieces follow a smooth curve, as the
 /// steps of a straight TCP line or of one joint segment do. `waypoint_t_s` holds the start and
 /// the end only.
-/// \throws as timeParametrize; std::invalid_argument for negative lengths, speed or
+/// \throws as timeParametrize; InvalidArgument for negative lengths, speed or
 ///   acceleration, or piece_lengths_m of a size other than path.size() − 1 (when not empty).
 TimedTrajectory timeAlongPath(const std::vector<Eigen::VectorXd>& path,
                               const TimingOptions& options,

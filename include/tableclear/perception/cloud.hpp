@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::perception {
 
@@ -68,7 +69,7 @@ Cloud cloudFromDepthFrame(const DepthFrame& frame);
 /// Each image keeps every `decimation`-th pixel of every `decimation`-th row (as
 /// PerceptionOptions::decimation does for one organised view, which an unorganised cloud no
 /// longer gets); points without depth are left out. Colour is kept where every frame has it.
-/// 	hrows std::invalid_argument when decimation < 1.
+/// 	hrows InvalidArgument when decimation < 1.
 Cloud fuseViews(const std::vector<const DepthFrame*>& frames, int decimation);
 
 }  // namespace tableclear::perception

@@ -43,6 +43,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/perception/perceive.hpp"
@@ -58,7 +59,7 @@ struct ScoreOptions {
   /// The camera centre, scene frame: when set, hidden truth objects are left out (see above).
   std::optional<Eigen::Vector3d> camera_xyz;
   bool facts = true;  ///< compute the fact agreement (generateState twice per frame)
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -88,7 +89,7 @@ struct PerceptionScore {
 };
 
 /// Scores one perception result against the scene it saw (see the file comment).
-/// \throws std::invalid_argument for invalid options.
+/// \throws InvalidArgument for invalid options.
 PerceptionScore scorePerception(const Scene& truth, const PerceptionResult& seen,
                                 const ScoreOptions& options = {});
 /// The same with the scene's perceiveGroundTruth() already at hand (it is the slow part when a
@@ -135,7 +136,7 @@ struct BenchmarkOptions {
   /// <scene>_<camera>_f<frame>.png, and its scene as <scene>.json (tableclear-scene/1: `tableclear
   /// render` and `perceive` take it). The folder must exist.
   std::string debug_dir;
-  /// Throws std::invalid_argument naming the bad field (an unknown camera or category too).
+  /// Throws InvalidArgument naming the bad field (an unknown camera or category too).
   void validate() const;
 };
 
@@ -203,7 +204,7 @@ using BenchmarkProgress =
     std::function<void(int done, int total, const std::vector<BenchmarkFrame>& scene_frames)>;
 
 /// Generates the scenes, renders `frames` noisy frames per scene and camera, perceives them
-/// (FrameSource::kCameraPose) and scores them. \throws std::invalid_argument for bad options.
+/// (FrameSource::kCameraPose) and scores them. \throws InvalidArgument for bad options.
 BenchmarkResult runPerceptionBenchmark(const BenchmarkOptions& options = {},
                                        const BenchmarkProgress& progress = {});
 

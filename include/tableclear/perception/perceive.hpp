@@ -26,6 +26,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/perception_status.hpp"
 #include "tableclear/core/pose.hpp"
@@ -160,7 +161,7 @@ struct PerceptionOptions {
   /// leaves it well modelled).
   double image_border_fraction = 0.05;
   bool verbose = false;  ///< let PCL print its own messages
-  /// Throws std::invalid_argument naming the first bad field and its value.
+  /// Throws InvalidArgument naming the first bad field and its value.
   void validate() const;
 };
 
@@ -228,7 +229,7 @@ struct PerceptionResult {
 };
 
 /// Runs the pipeline. Expected failures (empty cloud, no table) are statuses.
-/// \throws std::invalid_argument when options are invalid or input.cloud is null.
+/// \throws InvalidArgument when options are invalid or input.cloud is null.
 PerceptionResult perceive(const PerceptionInput& input, const PerceptionOptions& options = {});
 
 /// Writes the labelled points as a binary PCD (fields x y z rgb label; colour by label),

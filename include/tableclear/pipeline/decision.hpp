@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/perception_status.hpp"
 #include "tableclear/geometry/state_generator.hpp"
@@ -139,7 +140,7 @@ std::function<bool(const Eigen::Vector3d&)> inView(const PerceivedView& view, in
 /// `backends.predictor`'s predictions (when there is one and LoopOptions::lookahead is on).
 /// `robot` places the push workspace ring (its shoulder). Deterministic when the backends are: a
 /// function of its arguments (its times aside).
-/// \throws std::invalid_argument without a checker.
+/// \throws InvalidArgument without a checker.
 Decision decide(const PerceivedView& view, const LoopMemory& memory,
                 const kinematics::RobotModel& robot, const LoopOptions& options,
                 const Backends& backends);

@@ -20,6 +20,7 @@
 
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/designed_scenes.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/random_scene.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
@@ -37,12 +38,12 @@ enum class PhysicsKind {
 };
 /// "mujoco", "kinematic".
 const char* physicsName(PhysicsKind kind);
-/// \throws std::invalid_argument for another name.
+/// \throws InvalidArgument for another name.
 PhysicsKind physicsFromName(const std::string& name);
 
 /// "point-cloud", "ground-truth" (as the CLI spells them).
 const char* perceptionSourceName(PerceptionSource source);
-/// \throws std::invalid_argument for another name.
+/// \throws InvalidArgument for another name.
 PerceptionSource perceptionSourceFromName(const std::string& name);
 
 /// What executes the actions (issue 16).
@@ -52,7 +53,7 @@ enum class ArmKind {
 };
 /// "wam", "floating".
 const char* armName(ArmKind kind);
-/// \throws std::invalid_argument for another name.
+/// \throws InvalidArgument for another name.
 ArmKind armFromName(const std::string& name);
 
 /// The robot of `scene`: the WAM mounted at Scene::robot.
@@ -186,7 +187,7 @@ struct ExperimentOptions {
   /// progress stop at once (stop "cancelled", their files written), runs not yet begun do not
   /// run (stop "not_run", no files). Default: never.
   Termination stop;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 

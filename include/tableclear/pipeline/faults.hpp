@@ -17,6 +17,7 @@
 #include <string>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 
 namespace tableclear::pipeline {
@@ -51,7 +52,7 @@ struct FaultOptions {
 
   /// True when any fault is on.
   bool any() const;
-  /// Throws std::invalid_argument naming the bad field and its value.
+  /// Throws InvalidArgument naming the bad field and its value.
   void validate() const;
   /// `--faults default`: camera 1 cm / 1°, depth noise ×2, drop 0.1, slip 0.2, stall 0.2,
   /// IK timeout 0.05.
@@ -66,7 +67,7 @@ inline constexpr const char* kFaultIkTimeout = "ik_timeout";
 
 /// "none", "default", or a spec "camera=M,DEG;depth=S;drop=P;slip=P;stall=P;ik_timeout=P"
 /// (any subset, in any order; unnamed faults are off). The seed is not part of it.
-/// \throws std::invalid_argument naming the bad part.
+/// \throws InvalidArgument naming the bad part.
 FaultOptions parseFaultSpec(const std::string& text);
 /// The spec of `faults` ("none" when none is on), as parseFaultSpec reads it.
 std::string faultSpec(const FaultOptions& faults);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"
@@ -28,7 +29,7 @@ class KinematicEnvironment : public Environment {
   /// \param[in] faults injected faults (faults.hpp; all off by default): camera pose, depth
   ///   noise, dropped frames; a slipping grasp leaves the object where it is, a stalled push
   ///   moves the object half as far as the push would have
-  /// \throws std::invalid_argument for invalid noise or faults
+  /// \throws InvalidArgument for invalid noise or faults
   explicit KinematicEnvironment(Scene scene, DepthNoiseOptions noise = {},
                                 double pushing_offset_m = geometry::StateOptions{}.pushing_offset_m,
                                 FaultOptions faults = {});

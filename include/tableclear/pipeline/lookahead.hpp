@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/geometry/state_generator.hpp"
@@ -46,7 +47,7 @@ struct LookaheadOptions {
   /// Cost to go added per goal object a state cannot clear (blocked for good): in the symbolic
   /// values and, through PredictionRequest, in the predicted ones.
   double unclearable_cost = 4.0;
-  /// \throws std::invalid_argument naming the bad field.
+  /// \throws InvalidArgument naming the bad field.
   void validate() const;
 };
 

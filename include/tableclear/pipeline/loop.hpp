@@ -55,6 +55,7 @@
 #include <functional>
 #include <optional>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/pipeline/backends.hpp"
@@ -79,7 +80,7 @@ TerminationCondition deadlineAfter(double seconds);
 /// are.
 class Loop {
  public:
-  /// \throws std::invalid_argument for invalid options (LoopOptions::validate), without a
+  /// \throws InvalidArgument for invalid options (LoopOptions::validate), without a
   ///   checker, or without a perceiver for PerceptionSource::kPointCloud.
   Loop(Environment& environment, const kinematics::RobotModel& robot, Backends backends,
        LoopOptions options = {});
@@ -133,7 +134,7 @@ class Loop {
 /// Runs the loop until the stop rule (or `terminate`) says so: `while (!loop.done()) loop.step()`.
 /// Deterministic when the environment and the backends are. With the standard backends:
 /// runLoop of standard_backends.hpp.
-/// \throws std::invalid_argument as Loop's constructor.
+/// \throws InvalidArgument as Loop's constructor.
 RunResult runLoop(Environment& environment, const kinematics::RobotModel& robot,
                   const Backends& backends, const LoopOptions& options = {},
                   const TerminationCondition& terminate = {});

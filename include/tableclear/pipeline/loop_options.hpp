@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/geometry/waypoints.hpp"
@@ -32,7 +33,7 @@ enum class PerceptionSource {
 enum class Strategy { kPlanner, kGraspOnly, kReactive };
 /// "planner", "grasp-only", "reactive".
 const char* strategyName(Strategy strategy);
-/// The strategy named `name` (as strategyName writes it). 	hrows std::invalid_argument
+/// The strategy named `name` (as strategyName writes it). 	hrows InvalidArgument
 /// otherwise.
 Strategy strategyFromName(const std::string& name);
 
@@ -199,7 +200,7 @@ struct LoopOptions {
   std::uint32_t fault_seed = 1;
   /// Called after every iteration (progress lines, trace files). May be empty.
   std::function<void(const IterationRecord&)> on_iteration;
-  /// Throws std::invalid_argument naming the bad field (the backends validate their own).
+  /// Throws InvalidArgument naming the bad field (the backends validate their own).
   void validate() const;
 };
 

@@ -42,6 +42,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/core/termination.hpp"
@@ -100,7 +101,7 @@ struct PredictionOptions {
   /// the push then has no prediction (PushPrediction::error "stopped by the caller").
   /// Default: never.
   Termination stop;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -172,7 +173,7 @@ class PushPredictor : public PushOutcomes {
 /// The loop's outcome predictor by physics (lookahead.hpp): a PushPredictor per view.
 class PhysicsPredictor : public OutcomePredictor {
  public:
-  /// \throws std::invalid_argument for invalid options (PredictionOptions::validate).
+  /// \throws InvalidArgument for invalid options (PredictionOptions::validate).
   explicit PhysicsPredictor(PredictionOptions options = {});
   std::unique_ptr<PushOutcomes> forView(const PredictionRequest& request) override;
   void setStop(const Termination& stop) override { options_.stop = stop; }

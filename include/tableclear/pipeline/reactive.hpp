@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
 namespace tableclear::pipeline {
@@ -49,7 +50,7 @@ std::vector<symbolic::ObjectId> reactiveTargets(const symbolic::State& state, st
 /// One reactive decision. The result has the shape of planWithBacktracking's: `result.plan` holds
 /// the one action accepted by the oracle (cost its action cost), `state` the input with the ik
 /// flags learned and, when nothing is possible, the goal reduced.
-/// \throws std::invalid_argument if the state is invalid.
+/// \throws InvalidArgument if the state is invalid.
 symbolic::BacktrackingResult reactiveDecision(symbolic::State state,
                                               symbolic::ReachabilityOracle& oracle,
                                               const ReactiveOptions& options = {});

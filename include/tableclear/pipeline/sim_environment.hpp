@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/sim/world.hpp"
@@ -27,7 +28,7 @@ class SimEnvironment : public Environment {
   /// \param[in] faults injected faults (faults.hpp; all off by default): the camera pose
   ///   reported, the depth noise's σ, dropped frames, slipping grasps, stalled pushes (the IK
   ///   timeout is the loop's: LoopOptions::ik_timeout_probability)
-  /// \throws as sim::World's constructor; std::invalid_argument for invalid faults
+  /// \throws as sim::World's constructor; InvalidArgument for invalid faults
   SimEnvironment(const Scene& scene, const sim::SimOptions& options, DepthNoiseOptions noise,
                  FaultOptions faults = {});
 

@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/perception/perceive.hpp"
 #include "tableclear/pipeline/backends.hpp"
@@ -35,7 +36,7 @@ struct StandardLoopOptions : LoopOptions {
   reach::ReachOptions reach;
   /// The physics predictor's (the lookahead itself: LoopOptions::lookahead).
   PredictionOptions prediction;
-  /// \throws std::invalid_argument naming the bad field.
+  /// \throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -43,7 +44,7 @@ struct StandardLoopOptions : LoopOptions {
 /// the scene frame (perception::fuseViews at the options' decimation).
 class PointCloudPerceiver : public Perceiver {
  public:
-  /// \throws std::invalid_argument for invalid options (PerceptionOptions::validate).
+  /// \throws InvalidArgument for invalid options (PerceptionOptions::validate).
   explicit PointCloudPerceiver(perception::PerceptionOptions options = {});
   /// keep_clipped drops PerceptionOptions::image_border_px and table_edge_margin_m to 0 (the
   /// table seen ends at the image border too).
@@ -61,7 +62,7 @@ class PointCloudPerceiver : public Perceiver {
 class StandardBackends {
  public:
   /// Keeps a reference to `robot` (the checker's): it must outlive this.
-  /// \throws std::invalid_argument for invalid backend options.
+  /// \throws InvalidArgument for invalid backend options.
   StandardBackends(const kinematics::RobotModel& robot, const StandardLoopOptions& options);
   StandardBackends(const StandardBackends&) = delete;
   StandardBackends& operator=(const StandardBackends&) = delete;
@@ -87,7 +88,7 @@ struct OwnedBackends {
 class StandardLoop : private detail::OwnedBackends, public Loop {
  public:
   /// Keeps references to the environment and the robot: they must outlive it.
-  /// \throws std::invalid_argument for invalid options.
+  /// \throws InvalidArgument for invalid options.
   StandardLoop(Environment& environment, const kinematics::RobotModel& robot,
                const StandardLoopOptions& options = {});
   StandardLoop(const StandardLoop&) = delete;
@@ -95,7 +96,7 @@ class StandardLoop : private detail::OwnedBackends, public Loop {
 };
 
 /// runLoop (loop.hpp) with the standard backends built from `options`.
-/// \throws std::invalid_argument for invalid options.
+/// \throws InvalidArgument for invalid options.
 RunResult runLoop(Environment& environment, const kinematics::RobotModel& robot,
                   const StandardLoopOptions& options = {},
                   const TerminationCondition& terminate = {});

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
 #include "tableclear/sim/world.hpp"
@@ -49,7 +50,7 @@ StereoPair renderPair(sim::World& world, const Scene& scene, const StereoRigOpti
 /// the board at `views` seeded poses (distance chosen so that the board fills about half of the
 /// rig's common field of view, tilted up to ±25° about its axes and turned up to ±15° in the
 /// image), each fully visible to both cameras.
-/// \throws std::invalid_argument for invalid options or views < 1.
+/// \throws InvalidArgument for invalid options or views < 1.
 std::vector<StereoPair> renderCalibrationViews(const Scene& scene, const StereoRigOptions& rig,
                                                const stereo::ChessboardOptions& board, int views,
                                                std::uint32_t seed);
@@ -73,7 +74,7 @@ inline int stereoPerceptionDecimation(int decimation, int downscale) {
 /// textured (SimOptions::textured is forced on); physics is that of SimEnvironment.
 class StereoSimEnvironment : public SimEnvironment {
  public:
-  /// \throws as SimEnvironment and stereo::StereoMatcher; std::invalid_argument when the
+  /// \throws as SimEnvironment and stereo::StereoMatcher; InvalidArgument when the
   ///   calibration's image size is not the scene camera's.
   StereoSimEnvironment(const Scene& scene, sim::SimOptions options, const StereoRigOptions& rig,
                        const stereo::StereoCalibration& calibration,

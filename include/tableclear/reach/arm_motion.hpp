@@ -31,6 +31,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/motion/cartesian.hpp"
@@ -69,7 +70,7 @@ struct MotionOptions {
   bool grasp_may_touch = false;
   /// Joint-space resolution of the contact segments' collision checks, rad.
   double contact_resolution_rad = 0.02;
-  /// \throws std::invalid_argument naming the first bad field.
+  /// \throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/pipeline/loop.hpp"
 #include "tableclear/pipeline/trace.hpp"
@@ -43,7 +44,7 @@ struct RunReportOptions {
   /// State generation used to draw push lengths and grasps of each iteration's objects (the
   /// facts drawn are the record's own: the loop's rung, ik flags and goal).
   geometry::StateOptions state;
-  void validate() const;  ///< throws std::invalid_argument naming the bad field
+  void validate() const;  ///< throws InvalidArgument naming the bad field
 };
 
 /// Everything the report shows of one iteration, already rendered.
@@ -60,7 +61,7 @@ struct IterationSection {
 class RunReport {
  public:
   /// \param[in] scene the scene the run starts from (name, table outline for the views)
-  /// \throws std::invalid_argument for invalid options
+  /// \throws InvalidArgument for invalid options
   explicit RunReport(const Scene& scene, RunReportOptions options = {});
 
   /// The camera's view now: shown with the next iteration added (before its observation),
@@ -94,7 +95,7 @@ class RunReport {
 };
 
 /// PNG (or JPEG, quality 1..100) bytes of an RGB image shrunk to at most max_width px wide.
-/// \throws std::invalid_argument for an empty or inconsistent image.
+/// \throws InvalidArgument for an empty or inconsistent image.
 std::vector<std::uint8_t> encodeRgb(const sim::RgbImage& image, int max_width, bool jpeg = false,
                                     int jpeg_quality = 85);
 

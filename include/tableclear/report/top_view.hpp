@@ -35,6 +35,7 @@
 
 #include <Eigen/Core>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/geometry/gripper.hpp"
 #include "tableclear/geometry/state_generator.hpp"
@@ -97,7 +98,7 @@ struct StateView {
 
 /// The view of a generated state: footprints, grasps and pushes from the models and the
 /// result, facts from result.state. No plan.
-/// \throws std::invalid_argument when models and result.objects differ in size.
+/// \throws InvalidArgument when models and result.objects differ in size.
 StateView stateView(const std::vector<ObjectModel>& models, const TablePlane& table,
                     const geometry::StateResult& result,
                     const geometry::GripperParams& gripper = {});
@@ -112,7 +113,7 @@ struct TopViewOptions {
   double margin_m = 0.06;  ///< around the objects, their pushes and grasps
   bool legend = true;      ///< colour key and caption below the picture
   std::string id_prefix;   ///< prepended to every element id
-  void validate() const;   ///< throws std::invalid_argument naming the bad field
+  void validate() const;   ///< throws InvalidArgument naming the bad field
 };
 
 /// The picture as a standalone SVG document (`<svg …>…</svg>`, no XML prolog; inline in HTML

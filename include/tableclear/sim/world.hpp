@@ -52,6 +52,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/core/termination.hpp"
@@ -123,7 +124,7 @@ struct ArmSimOptions {
   double servo_frequency_hz = 5.0;  ///< ω/2π of the computed-torque loop
   double joint_damping = 1.0;       ///< viscous damping of every arm joint, N m s/rad
   bool visible_to_camera = true;    ///< false: the arm is hidden from every render
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
@@ -227,7 +228,7 @@ struct SimOptions {
   /// little accuracy of each step for speed.
   int solver_iterations = 100;
 
-  /// Throws std::invalid_argument naming the first bad field and its value.
+  /// Throws InvalidArgument naming the first bad field and its value.
   void validate() const;
 };
 
@@ -320,7 +321,7 @@ class World {
   ///   cannot be loaded (the mesh reader's code: kFileNotFound / kMalformedFile), a shape with
   ///   a non-positive or non-finite size or mass (kInvalidContent), or a model MuJoCo rejects
   ///   (kInvalidContent, with MuJoCo's message).
-  /// \throws std::invalid_argument for invalid options.
+  /// \throws InvalidArgument for invalid options.
   explicit World(const Scene& scene, const SimOptions& options = {});
   ~World();
   World(const World&) = delete;
@@ -345,7 +346,7 @@ class World {
   /// \param[in] arm_configuration the arm's joints for this picture (rad, size dof; needs an
   ///   arm), or null for where the arm is: e.g. an arm holding a hand-eye calibration board.
   ///   Only the picture moves the arm; physics is unchanged.
-  /// \throws std::invalid_argument for an image larger than Scene::camera's or a bad fovy, a
+  /// \throws InvalidArgument for an image larger than Scene::camera's or a bad fovy, a
   ///   chessboard pose without the target, or an arm configuration without an arm, of the wrong
   ///   size or not finite; RenderError as render().
   void renderView(const ViewCamera& view, DepthFrame* depth, RgbImage* rgb,
@@ -356,7 +357,7 @@ class World {
   /// closed, straight lines between the poses (SimOptions speeds).
   /// \param[in] waypoints exactly the 5 push waypoints of geometry::pushWaypoints (gripper
   ///   frame poses, scene frame); names are not checked.
-  /// \throws std::invalid_argument for a wrong count or a non-finite / far-away pose.
+  /// \throws InvalidArgument for a wrong count or a non-finite / far-away pose.
   ActionOutcome push(const std::vector<geometry::Waypoint>& waypoints);
 
   /// The push alone, for prediction (pipeline/push_prediction.hpp): the floating gripper is
@@ -368,7 +369,7 @@ class World {
 
   /// The world's physical state now, and a return to it (bit-identical physics from there).
   WorldState saveState() const;
-  /// \throws std::invalid_argument for a state saved from a world of another model.
+  /// \throws InvalidArgument for a state saved from a world of another model.
   void restoreState(const WorldState& state);
 
   /// The termination condition every later action checks while it is simulated (push, grasp,
@@ -382,7 +383,7 @@ class World {
   /// drop_clearance_m), open, home; then reports whether the target object is in the bin.
   /// \param[in] waypoints exactly the 3 grasp waypoints of geometry::graspWaypoints: approach,
   ///   grasp, post-grasp.
-  /// \throws std::invalid_argument as push().
+  /// \throws InvalidArgument as push().
   ActionOutcome grasp(const std::vector<geometry::Waypoint>& waypoints);
 
   /// Runs an arm script (SimOptions::arm.robot must be set): each step in order, then
@@ -391,7 +392,7 @@ class World {
   ///   the target ends in the bin (as grasp())
   /// \param[in] target_xyz where the object acted on is (scene frame): the target is the
   ///   object on the table whose centre of mass is nearest it
-  /// \throws std::logic_error without an arm; std::invalid_argument for a trajectory step with
+  /// \throws std::logic_error without an arm; InvalidArgument for a trajectory step with
   ///   no samples, sizes other than the robot's dof, decreasing times or non-finite values.
   ///   A script longer than SimOptions::max_action_sim_s is not run (kTimeLimit).
   ActionOutcome executeArm(const std::vector<ArmMotion>& script, bool grasp,

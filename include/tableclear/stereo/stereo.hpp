@@ -31,6 +31,7 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 
 namespace tableclear::stereo {
@@ -55,7 +56,7 @@ struct ChessboardOptions {
   int cols = 7;              ///< inner corners per row
   int rows = 7;              ///< inner corners per column
   double square_m = 0.0625;  ///< the thesis's board (appendix: 7 × 7, 0.0625 m)
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -117,7 +118,7 @@ struct CalibrationResult {
 /// Corner order is made canonical in each image (first corner nearest the image's top-left,
 /// rows running right), because a square board's detection order is otherwise ambiguous and
 /// the two images of a pair must agree.
-/// \throws std::invalid_argument for invalid options.
+/// \throws InvalidArgument for invalid options.
 CalibrationResult calibrate(const std::vector<Image>& images1, const std::vector<Image>& images2,
                             const CalibrationOptions& options);
 
@@ -131,7 +132,7 @@ StereoCalibration loadCalibration(const std::string& dir_or_file);
 
 enum class Algorithm { kSgbm, kBm };
 const char* algorithmName(Algorithm algorithm);
-/// "sgbm" or "bm". \throws std::invalid_argument naming the value.
+/// "sgbm" or "bm". \throws InvalidArgument naming the value.
 Algorithm algorithmFromName(const std::string& name);
 
 /// Matching parameters (thesis § 4.2: SGBM or BM on images downscaled by 4 for speed).
@@ -153,7 +154,7 @@ struct MatchOptions {
   /// recommended 8 and 32).
   int p1 = 8;
   int p2 = 32;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -175,7 +176,7 @@ struct MatchTimes {
 class StereoMatcher {
  public:
   /// Images to match must have camera 1's calibrated size.
-  /// \throws std::invalid_argument for invalid options, a calibration without a baseline or
+  /// \throws InvalidArgument for invalid options, a calibration without a baseline or
   ///   with different image sizes for the two cameras.
   explicit StereoMatcher(const StereoCalibration& calibration, const MatchOptions& options = {});
   ~StereoMatcher();
@@ -184,7 +185,7 @@ class StereoMatcher {
 
   /// Depth of the rectified camera-1 view at the downscaled size: optical z, metres, NaN
   /// where there is no match or the depth is outside [min_depth_m, max_depth_m].
-  /// \throws std::invalid_argument for images of the wrong size.
+  /// \throws InvalidArgument for images of the wrong size.
   DepthFrame match(const Image& image1, const Image& image2, MatchTimes* times = nullptr) const;
 
   /// The rectified pair at full size, side by side (horizontal rig) or stacked (vertical), with

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/planner.hpp"
 
 namespace tableclear::symbolic {
@@ -66,7 +67,7 @@ bool unactionable(const State& state, ObjectId o);
 /// ik_unfeasible_singulate (not canonicalised).
 void addIkFlag(State& state, const Action& action);
 
-/// Algorithm 2 with sub-goals. \throws std::invalid_argument as plan() does.
+/// Algorithm 2 with sub-goals. \throws InvalidArgument as plan() does.
 BacktrackingResult planWithBacktracking(State state, ReachabilityOracle& oracle,
                                         const BacktrackingOptions& options = {});
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/planner.hpp"
 #include "tableclear/symbolic/state.hpp"
 
@@ -55,7 +56,7 @@ std::vector<Action> parseSasPlan(const std::string& text, const State& state,
 /// 11 SEARCH_UNSOLVABLE, 12 SEARCH_UNSOLVED_INCOMPLETE); kTimeout when it runs past `timeout`
 /// (its process group is killed with SIGKILL). expanded/generated are the last counts in its log
 /// (0 if none); time_ms is the wall time of the run.
-/// \throws std::invalid_argument for a timeout ≤ 0, an empty search or an invalid state.
+/// \throws InvalidArgument for a timeout ≤ 0, an empty search or an invalid state.
 /// \throws InputError kFileNotFound when the executable is missing, not an executable file, or
 ///   cannot be executed; kOutputError when the work folder or its files cannot be written;
 ///   kInternal (ExitCode::kInternal) for any other exit code, a death by signal, exit 0 without

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/state.hpp"
 
 namespace tableclear::symbolic {
@@ -44,7 +45,7 @@ std::string writeDomain();
 
 /// The problem file text for `state`. \param[in] problem_name written as the problem's name
 /// (sanitised to a PDDL name).
-/// \throws std::invalid_argument if `state` is invalid (the message of State::validate()).
+/// \throws InvalidArgument if `state` is invalid (the message of State::validate()).
 std::string writeProblem(const State& state, const std::string& problem_name = "table-clearing");
 
 /// The PDDL name each object gets in writeProblem (see the naming rule above).

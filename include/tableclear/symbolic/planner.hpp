@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/symbolic/state.hpp"
 
@@ -80,7 +81,7 @@ struct PlannerOptions {
   /// cancel flag), checked with the deadline every 256 expansions and between components;
   /// reported as kTimeout with the message "stopped by the caller". Default: never.
   Termination stop;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
 
@@ -96,7 +97,7 @@ struct PlanResult {
 
 /// Cheapest plan that removes every goal object of `state`. Objects out of the goal may be
 /// pushed or grasped when that helps.
-/// \throws std::invalid_argument if the state is invalid or has more than 64 objects.
+/// \throws InvalidArgument if the state is invalid or has more than 64 objects.
 PlanResult plan(const State& state, const PlannerOptions& options = {});
 
 /// Applies `action` to `state` under docs/design.md's semantics.

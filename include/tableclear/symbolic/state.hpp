@@ -7,6 +7,7 @@
 #include <array>
 #include <string>
 #include <vector>
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::symbolic {
 
@@ -85,7 +86,7 @@ struct State {
   std::vector<ObjectId> goalObjects() const;
   /// Sorts every fact list and drops duplicates.
   void canonicalize();
-  /// Throws std::invalid_argument (message starting "State: ") for the first problem found:
+  /// Throws InvalidArgument (message starting "State: ") for the first problem found:
   /// - an object with an empty name, or a name repeated (names are case-sensitive);
   /// - a push_cost or singulate_cost below 1;
   /// - an ambiguous object with a feasible push (it is graspable only once singulated, which
