@@ -195,7 +195,7 @@ class Solver {
     }
     const int restarts = std::max(0, begun - count);
     if (timed_out && caller_stopped_)
-      return finish(IkStatus::kTimeout, restarts, "stopped by the caller");
+      return finish(IkStatus::kTimeout, restarts, kStoppedByTheCaller);
     return timed_out ? finish(IkStatus::kTimeout, restarts, "deadline passed before convergence")
                      : finish(IkStatus::kNotReachable, options_.max_restarts,
                               "no attempt converged (seed and every restart)");

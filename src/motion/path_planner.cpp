@@ -209,10 +209,10 @@ PathResult planPath(const kinematics::RobotModel& robot, const CollisionWorld& w
     result.direct = true;
     return finish(PathResult::Status::kSolved, "direct");
   }
-  if (options.stop()) return finish(PathResult::Status::kStopped, "stopped by the caller");
+  if (options.stop()) return finish(PathResult::Status::kStopped, kStoppedByTheCaller);
   std::vector<Eigen::VectorXd> path = rrtConnect(robot, &checker, start, goal, options);
   if (path.empty() && options.stop())
-    return finish(PathResult::Status::kStopped, "stopped by the caller");
+    return finish(PathResult::Status::kStopped, kStoppedByTheCaller);
   if (path.empty())
     return finish(PathResult::Status::kNoPath, "no path within " +
                                                    std::to_string(options.time_limit_s) +

@@ -20,7 +20,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kStopped = "stopped by the caller";
+constexpr const char* kStopped = kStoppedByTheCaller;
 
 /// The result of a stage that failed: its status and message, the total time.
 PerceptionResult failed(PerceptionResult result, PerceptionStatus status, std::string message,

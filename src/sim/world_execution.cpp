@@ -210,7 +210,7 @@ ActionOutcome World::Impl::execute(const std::vector<Op>& ops, int target) {
       run(ops);
     } catch (const Stopped&) {
       out.status = ActionStatus::kStopped;
-      out.message = "stopped by the caller during the action";
+      out.message = std::string(kStoppedByTheCaller) + " during the action";
     }
     if (unstable && out.status == ActionStatus::kDone) {
       out.status = ActionStatus::kUnstable;
@@ -429,7 +429,7 @@ ActionOutcome World::executeArm(const std::vector<ArmMotion>& script, bool grasp
       w.runArmScript(script, &out.arm, [this, &out] { out.snapshots.push_back(renderRgb()); });
     } catch (const Impl::Stopped&) {
       out.status = ActionStatus::kStopped;
-      out.message = "stopped by the caller during the action";
+      out.message = std::string(kStoppedByTheCaller) + " during the action";
     }
     if (w.unstable && out.status == ActionStatus::kDone) {
       out.status = ActionStatus::kUnstable;

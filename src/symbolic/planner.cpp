@@ -295,7 +295,7 @@ class Search {
               .count();
       return result;
     };
-    if (options_.stop()) return finish(PlanStatus::kTimeout, "stopped by the caller");
+    if (options_.stop()) return finish(PlanStatus::kTimeout, kStoppedByTheCaller);
     if (root_node.h >= kInf)
       return finish(PlanStatus::kUnsolvable, "no plan removes every goal object");
     nodes_.push_back(root_node);
@@ -321,7 +321,7 @@ class Search {
         if (std::chrono::steady_clock::now() - start > options_.deadline) {
           return finish(PlanStatus::kTimeout, "deadline reached");
         }
-        if (options_.stop()) return finish(PlanStatus::kTimeout, "stopped by the caller");
+        if (options_.stop()) return finish(PlanStatus::kTimeout, kStoppedByTheCaller);
       }
       if (options_.max_expansions > 0 && result.expanded >= options_.max_expansions) {
         return finish(PlanStatus::kTimeout, "expansion limit reached");

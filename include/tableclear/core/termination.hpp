@@ -22,6 +22,10 @@
 
 namespace tableclear {
 
+/// The message of a result that a Termination ended ("stopped by the caller"): the planner, IK,
+/// the path planner, perception and the push rollouts all say it in these words.
+inline constexpr const char* kStoppedByTheCaller = "stopped by the caller";
+
 class Termination {
  public:
   using Clock = std::chrono::steady_clock;

@@ -54,9 +54,6 @@
 
 namespace tableclear::pipeline {
 
-/// PushPrediction::error of a push whose rollouts PredictionOptions::stop cut short.
-inline constexpr const char* kStoppedByTheCaller = "stopped by the caller";
-
 struct PredictionOptions {
   int rollouts = 4;  ///< K, per push (sample 0 nominal, the others perturbed)
   int threads = 0;   ///< 0: std::thread::hardware_concurrency(), at most `rollouts`
