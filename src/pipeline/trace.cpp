@@ -331,6 +331,9 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["objects_removed"] = run.removed.size();
   j["actions"] = run.actions;
   j["pushes"] = run.pushes;
+  // Action efficiency (issue 32): the objects put in the bin per action; null without actions.
+  j["objects_per_action"] =
+      run.actions > 0 ? Json(static_cast<double>(run.removed.size()) / run.actions) : Json();
   if (run.singulations > 0) j["singulations"] = run.singulations;
   if (run.looks_again > 0) j["looks_again"] = run.looks_again;
   j["prediction"] = {{"pushes_predicted", run.pushes_predicted},

@@ -456,6 +456,90 @@ std::string pairedSection(const std::vector<pipeline::ExperimentRow>& rows,
   return md;
 }
 
+/// Actions of one strategy against grasp-only's on the tables both cleared strictly: the sums
+/// over those tables and how many there were.
+struct AgainstGraspOnly {
+  double actions = 0.0;
+  double grasp_only_actions = 0.0;
+  int tables = 0;
+};
+
+/// The headline of issue 32: action efficiency as Σ objects / Σ actions over the strict
+/// successes, pushes per table over all runs, and the actions against grasp-only's where
+/// grasp-only cleared the table (what a push that a direct grasp made unnecessary costs).
+std::string efficiencySection(const std::vector<pipeline::ExperimentRow>& rows,
+                              const std::vector<std::string>& strategies) {
+  const std::vector<Column> cols = columns(rows);
+  struct Sums {
+    double objects = 0.0, actions = 0.0, pushes = 0.0;
+    int runs = 0, success = 0;
+  };
+  std::map<std::pair<Column, std::string>, Sums> sums;
+  std::map<std::pair<Column, std::string>, AgainstGraspOnly> against;
+  RowsBy by;
+  for (const auto& r : rows) by[{r.scene, r.strategy}] = &r;
+  for (const auto& r : rows) {
+    Sums& x = sums[{columnOf(r), r.strategy}];
+    ++x.runs;
+    x.pushes += r.pushes;
+    if (r.success) {
+      ++x.success;
+      x.objects += r.objects;
+      x.actions += r.actions;
+    }
+    const auto g = by.find({r.scene, "grasp-only"});
+    if (r.strategy == "grasp-only" || g == by.end() || !g->second->success || !r.success) continue;
+    AgainstGraspOnly& a = against[{columnOf(r), r.strategy}];
+    a.actions += r.actions;
+    a.grasp_only_actions += g->second->actions;
+    ++a.tables;
+  }
+  std::string md = "## Action efficiency\n\n";
+  md +=
+      "Objects per action: Σ objects / Σ actions over the runs that put every object in the bin. "
+      "Pushes per table: mean over all runs. Against grasp-only: on the tables grasp-only cleared "
+      "(and the strategy too), Σ the strategy's actions against Σ grasp-only's — the actions a "
+      "direct grasp made unnecessary.\n\n| | strategy |";
+  for (const Column& c : cols) md += " " + c.label + (c.isCount() ? " objects |" : " |");
+  md += "\n|---|---|";
+  for (std::size_t i = 0; i < cols.size(); ++i) md += "---|";
+  md += "\n";
+  const auto line = [&](const std::string& what, const std::string& st, const auto& cell) {
+    md += "| " + what + " | " + st + " |";
+    for (const Column& c : cols) md += " " + cell(c) + " |";
+    md += "\n";
+  };
+  for (const std::string& st : strategies) {
+    line("objects per action", st, [&](const Column& c) {
+      const auto it = sums.find({c, st});
+      if (it == sums.end() || it->second.actions <= 0) return std::string("–");
+      return fmt::format("{:.2f} ({}/{})", it->second.objects / it->second.actions,
+                         static_cast<int>(it->second.objects),
+                         static_cast<int>(it->second.actions));
+    });
+  }
+  for (const std::string& st : strategies) {
+    line("pushes per table", st, [&](const Column& c) {
+      const auto it = sums.find({c, st});
+      return it == sums.end() ? std::string("–")
+                              : fmt::format("{:.2f}", it->second.pushes / it->second.runs);
+    });
+  }
+  for (const std::string& st : strategies) {
+    if (st == "grasp-only") continue;
+    line("actions against grasp-only", st, [&](const Column& c) {
+      const auto it = against.find({c, st});
+      if (it == against.end() || it->second.grasp_only_actions <= 0) return std::string("–");
+      const AgainstGraspOnly& a = it->second;
+      return fmt::format("{:+.0f} % ({:.0f} vs {:.0f}, {} tables)",
+                         100.0 * (a.actions / a.grasp_only_actions - 1.0), a.actions,
+                         a.grasp_only_actions, a.tables);
+    });
+  }
+  md += "\n";
+  return md;
+}
+
 /// The runs that did not clear the table.
 std::string failedSection(const std::vector<pipeline::ExperimentRow>& rows) {
   std::string md;
@@ -504,6 +588,7 @@ std::string resultsMarkdown(const std::vector<pipeline::ExperimentRow>& rows,
     md += fmt::format("- {} runs on {} worker threads, {:.1f} s wall in all\n\n", rows.size(),
                       info.jobs, info.wall_s);
   }
+  md += efficiencySection(rows, strategies);
   md += table71Section(rows, strategies);
   md += perCountSection(rows, strategies);
   md += pairedSection(rows, strategies);

@@ -372,6 +372,8 @@ TEST_F(Cli, RunClearsTheDefaultSceneAndWritesItsReport) {
   EXPECT_EQ(doc["objects_total"], 7);
   EXPECT_EQ(doc["objects_removed"].get<int>() + static_cast<int>(doc["fell_off_table"].size()), 7);
   EXPECT_EQ(doc["actions"].get<int>(), doc["pushes"].get<int>() + doc["grasps"].get<int>());
+  EXPECT_DOUBLE_EQ(doc["objects_per_action"].get<double>(),
+                   doc["objects_removed"].get<double>() / doc["actions"].get<double>());
   for (const char* k : {"failed_grasps", "backtracks", "iterations", "dropped_from_goal"})
     EXPECT_TRUE(doc.contains(k)) << k;
   for (const char* k : {"perception", "state", "planning", "reachability", "execution_sim"}) {

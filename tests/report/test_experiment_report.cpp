@@ -113,6 +113,36 @@ TEST(ExperimentReport, WithoutGroupsNothingChanges) {
   EXPECT_EQ(md.find("reactive, "), std::string::npos) << md;
 }
 
+// Issue 32, item 6: the efficiency headline is Σ objects / Σ actions over the strict successes,
+// pushes per table over all runs, and the actions against grasp-only's where grasp-only cleared.
+TEST(ExperimentReport, EfficiencyIsSumsOverStrictSuccessesAgainstGraspOnly) {
+  std::vector<pipeline::ExperimentRow> rows = {
+      row("a", "planner", 5, true, 7),   row("a", "grasp-only", 5, true, 5),
+      row("b", "planner", 5, true, 6),   row("b", "grasp-only", 5, false, 3),
+      row("c", "planner", 5, false, 20), row("c", "grasp-only", 5, true, 5),
+      row("a", "reactive", 5, true, 5),  row("b", "reactive", 5, true, 8),
+      row("c", "reactive", 5, true, 6)};
+  rows[0].pushes = 2;
+  rows[2].pushes = 1;
+  rows[4].pushes = 6;
+  const std::string md =
+      resultsMarkdown(rows, {"planner", "reactive", "grasp-only"}, ExperimentInfo{});
+  ASSERT_NE(md.find("## Action efficiency"), std::string::npos) << md;
+  // Planner: a and b strict (10 objects, 13 actions); c failed and is left out.
+  EXPECT_NE(md.find("| objects per action | planner | 0.77 (10/13) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| objects per action | grasp-only | 1.00 (10/10) |"), std::string::npos);
+  // Pushes per table: all three planner runs, (2 + 1 + 6) / 3.
+  EXPECT_NE(md.find("| pushes per table | planner | 3.00 |"), std::string::npos) << md;
+  // Against grasp-only: only table a (grasp-only cleared a and c; the planner failed c).
+  EXPECT_NE(md.find("| actions against grasp-only | planner | +40 % (7 vs 5, 1 tables) |"),
+            std::string::npos)
+      << md;
+  // Reactive cleared a and c: 11 against 10.
+  EXPECT_NE(md.find("| actions against grasp-only | reactive | +10 % (11 vs 10, 2 tables) |"),
+            std::string::npos)
+      << md;
+}
+
 TEST(ExperimentReport, PlotsOverObjectCountsLeaveTheGroupsOut) {
   for (const std::string& svg :
        {completionSvg(mixedRows(), kStrategies), actionsSvg(mixedRows(), kStrategies)}) {
