@@ -8,16 +8,35 @@
 
 namespace tableclear::geometry {
 
-GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const StateOptions& o) {
+namespace {
+
+/// The top-down grasp closing across `across` (a unit axis on the table), `width_m` between the
+/// fingers.
+GraspInfo graspAcross(const ObjectModel& model, const TablePlane& table, const StateOptions& o,
+                      const Eigen::Vector3d& across, double width_m) {
   GraspInfo g;
   const Eigen::Vector3d z = -table.normal;  // approach down the table normal
-  const Eigen::Vector3d y = model.axis2;    // fingers close across the principal axis
   g.pose = Pose::Identity();
-  g.pose.linear() << y.cross(z), y, z;
+  g.pose.linear() << across.cross(z), across, z;
   g.pose.translation() = model.top_centroid + o.grasp_depth_m * z;
-  g.width_m = model.box.size.y();
-  g.fits =
-      g.width_m >= o.gripper.closing_m - o.width_tolerance_m && g.width_m <= o.gripper.opening_m;
+  g.width_m = width_m;
+  g.fits = width_m >= o.gripper.closing_m - o.width_tolerance_m && width_m <= o.gripper.opening_m;
+  return g;
+}
+
+}  // namespace
+
+GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const StateOptions& o) {
+  // Fingers close across the principal axis (docs/design.md) ...
+  GraspInfo g = graspAcross(model, table, o, model.axis2, model.box.size.y());
+  // ... unless it is too narrow that way and fits the other: a block 2.1 cm across its principal
+  // axis and 4.8 cm along it is grasped across its 4.8 cm side, not left on the table as "does
+  // not fit" (issue 32; the gripper closes to 3 cm).
+  if (!g.fits && o.turned_grasps) {
+    GraspInfo turned = graspAcross(model, table, o, model.axis1, model.box.size.x());
+    turned.turned = true;
+    if (turned.fits) return turned;
+  }
   return g;
 }
 
@@ -81,7 +100,7 @@ void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* resul
     GraspInfo& grasp = ws->grasps[static_cast<size_t>(a)];
     std::vector<int> blockers = graspBlockers(*ws, supports, a, grasp.pose);
     const ObjectModel& model = ws->models[static_cast<size_t>(a)];
-    if (options.turned_grasps && grasp.fits && !blockers.empty() &&
+    if (options.turned_grasps && grasp.fits && !grasp.turned && !blockers.empty() &&
         model.box.size.x() <= options.gripper.opening_m) {
       GraspInfo turned = grasp;
       const Eigen::Vector3d z = grasp.pose.linear().col(2);

@@ -136,6 +136,30 @@ TEST(StateGenerator, TurnedGraspAvoidsTheNeighboursBesideAShortBox) {
   EXPECT_FALSE(long_boxes.object("a").grasp.turned);
 }
 
+// Issue 32: a block too narrow across its principal axis for the closed gripper (2.1 cm < 3 cm
+// closing minus the width tolerance) that fits along it (4.8 cm < 7 cm opening) is grasped
+// turned, across its wide side — not "does not fit".
+TEST(StateGenerator, ANarrowBlockIsGraspedAcrossItsWideSide) {
+  const Scene scene = sceneOf({box("block", 0.6, 0.0, {0.048, 0.021, 0.06})});
+  StateOptions options;
+  options.width_tolerance_m = 0.008;  // the loop's (LoopOptions::grasp_width_tolerance_m)
+  const auto plain = generate(scene, options);
+  EXPECT_FALSE(plain.object("block").grasp.fits) << "without turned grasps: 2.1 cm is too narrow";
+  EXPECT_FALSE(plain.r.state.objects[static_cast<size_t>(plain.index("block"))].grasp_feasible);
+  options.turned_grasps = true;
+  const auto turned = generate(scene, options);
+  const GraspInfo& g = turned.object("block").grasp;
+  EXPECT_TRUE(g.fits);
+  EXPECT_TRUE(g.turned);
+  EXPECT_NEAR(g.width_m, 0.048, 0.004);
+  EXPECT_NEAR(std::abs(g.pose.linear().col(1).dot(Eigen::Vector3d::UnitX())), 1.0, 1e-6);
+  EXPECT_TRUE(turned.r.state.objects[static_cast<size_t>(turned.index("block"))].grasp_feasible);
+  // One that fits neither way (2.1 × 1.5 cm) stays infeasible.
+  const auto thin = generate(sceneOf({box("pin", 0.6, 0.0, {0.021, 0.015, 0.06})}), options);
+  EXPECT_FALSE(thin.object("pin").grasp.fits);
+  EXPECT_FALSE(thin.object("pin").grasp.turned);
+}
+
 TEST(StateGenerator, BoxesFarApartDoNotBlock) {
   // 20 cm gap: beyond the pushing pose (5 cm offset + 6 cm gripper depth) and the grasp margin.
   const auto g = generate(

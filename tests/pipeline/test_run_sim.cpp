@@ -121,6 +121,20 @@ TEST(RunSim, AToppledThinCylinderIsGraspedAtTheFirstTry) {
   EXPECT_EQ(run.result.removed, (std::vector<std::string>{"lying"}));
 }
 
+// Issue 32: a block 4.8 cm long and 2.1 cm wide is too narrow for the closed gripper across its
+// principal axis; it is grasped across its 4.8 cm side, lifted and binned — not left on the table
+// as nothing_actionable.
+TEST(RunSim, ANarrowBlockIsGraspedAcrossItsWideSide) {
+  const SimRun run = runSim(sceneOf({box("block", 0.55, 0.0, {0.048, 0.021, 0.06})}));
+  EXPECT_TRUE(run.result.success) << run.trace;
+  EXPECT_EQ(run.result.grasps, 1) << run.trace;
+  EXPECT_EQ(run.result.pushes, 0) << run.trace;
+  ASSERT_FALSE(run.result.records.empty());
+  const geometry::ObjectState& seen = run.result.records.front().geometry.front();
+  EXPECT_TRUE(seen.grasp.turned);
+  EXPECT_GT(seen.grasp.width_m, 0.035) << "across the wide side";
+}
+
 // Side by side, 5 mm apart, each grasped across y: a finger would have to enter the gap.
 Scene touchingPair() {
   return sceneOf({box("left", 0.55, 0.0325, {0.08, 0.06, 0.05}),

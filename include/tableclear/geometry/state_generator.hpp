@@ -135,7 +135,8 @@ struct StateOptions {
   bool gripper_path_blocks_push = false;
   /// An object that fits the gripper along its principal axis too (a standing cylinder, a short
   /// box) may also be grasped turned a quarter, fingers closing along axis1; that grasp is used
-  /// when fewer neighbours block it (block_grasp) than the grasp across axis2 docs/design.md fixes.
+  /// when fewer neighbours block it (block_grasp) than the grasp across axis2 docs/design.md fixes,
+  /// and when the object is too narrow across axis2 to be grasped that way at all.
   /// Two touching objects, each blocking the other's grasp across, are often free the other way.
   /// Off by default (docs/design.md); the loop turns it on.
   bool turned_grasps = false;
@@ -234,8 +235,10 @@ bool widerThanTheGripper(const ObjectModel& model, const StateOptions& options);
 /// dir4 = −axis2.
 Eigen::Vector3d pushDirection(const ObjectModel& model, symbolic::DirectionId d);
 
-/// The grasp of a model (docs/design.md): approach down the table normal, closing across axis1,
-/// closing point grasp_depth_m below the top centroid.
+/// The grasp of a model (docs/design.md): approach down the table normal, closing across axis2
+/// (across the principal axis), closing point grasp_depth_m below the top centroid. With
+/// StateOptions::turned_grasps, an object too narrow that way that fits the gripper across axis1
+/// is grasped turned a quarter instead (GraspInfo::turned).
 GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const StateOptions& options);
 
 /// Marks push `dir` of object `object` infeasible with `status` (not kFeasible): the one place
