@@ -165,6 +165,7 @@ PushInfo evaluatePush(const Workspace& ws, int a, symbolic::DirectionId d,
   int steps = 0;
   push.status =
       context.grasp.fits ? context.slide(&steps, block_push) : PushStatus::kGripperDoesNotFit;
+  if (push.status == PushStatus::kFeasible && steps == 0) push.status = PushStatus::kNoDisplacement;
   push.length_m = push.feasible() ? steps * ws.options.push_step_m : 0.0;
   context.placeGripper(&push);
   if (push.feasible()) {
@@ -200,6 +201,8 @@ const char* pushStatusName(PushStatus status) {
       return "blocked";
     case PushStatus::kTooManySingulations:
       return "too_many_singulations";
+    case PushStatus::kNoDisplacement:
+      return "no_displacement";
   }
   return "?";
 }

@@ -72,11 +72,14 @@ TEST(StateGenerator, IsolatedObjectIsGraspableAndInNoFact) {
   EXPECT_TRUE(g.r.state.on.empty());
   EXPECT_TRUE(g.r.state.block_grasp.empty());
   EXPECT_TRUE(g.r.state.block_push.empty());
+  // Already graspable: a push would move it 0 m, and a push that moves nothing is not an action
+  // (issue 32; the planner used such pushes for their symbolic effect alone).
   for (const auto& p : g.object("alone").pushes) {
-    EXPECT_TRUE(p.feasible());
-    EXPECT_EQ(p.length_m, 0.0);  // already graspable: nothing to push for
-    EXPECT_EQ(p.cost, 1);        // nothing near the pushing pose
+    EXPECT_FALSE(p.feasible());
+    EXPECT_EQ(p.status, PushStatus::kNoDisplacement);
+    EXPECT_EQ(p.length_m, 0.0);
   }
+  for (bool feasible : g.r.state.objects[0].push_feasible) EXPECT_FALSE(feasible);
 }
 
 TEST(StateGenerator, BoxOnAnotherIsOnAndNotTheReverse) {
@@ -328,10 +331,16 @@ TEST(StateGenerator, PushCostFollowsTheClearanceAtThePushingPose) {
   // "near" sits 3 cm behind the pushing pose of a's dir1 (−x side of a); nothing else around.
   // Pushing pose front face: a's back (x = 0.54) − 5 cm = 0.49; gripper depth 6 cm → its back
   // at 0.43. "near" ends at 0.40: clearance ≈ 3 cm → cost ceil(e^{100·0.02}) = 8.
-  const auto g = generate(sceneOf(
-      {box("a", 0.60, 0.0, {0.12, 0.05, 0.05}), box("near", 0.37, 0.0, {0.06, 0.05, 0.05})}));
+  // A grasp clearance of 20 cm makes "near" (14 cm from a) block a's grasp, so that a has pushes
+  // that move it (a graspable object has none: kNoDisplacement); the cost is the pushing pose's.
+  StateOptions options;
+  options.grasp_clearance_m = 0.2;
+  const auto g = generate(
+      sceneOf({box("a", 0.60, 0.0, {0.12, 0.05, 0.05}), box("near", 0.37, 0.0, {0.06, 0.05, 0.05})}),
+      options);
   const auto& p = g.object("a").pushes[0];
-  ASSERT_TRUE(p.feasible());
+  ASSERT_TRUE(p.feasible()) << pushStatusName(p.status);
+  EXPECT_GT(p.length_m, 0.0);
   EXPECT_NEAR(p.clearance_m, 0.03, 0.005);
   EXPECT_EQ(p.cost, static_cast<int>(std::ceil(std::exp(100 * (0.05 - p.clearance_m)))));
   EXPECT_GE(p.cost, 5);

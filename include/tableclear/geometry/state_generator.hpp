@@ -159,6 +159,10 @@ struct StateOptions {
 /// before (LoopOptions::revisit_tolerance_m), kNotAllowed on every push when the strategy
 /// allows none (grasp-only). kBlocked (the gripper or the moved part hits another object) is a
 /// singulation's only; kTooManySingulations is set by the loop through dropAmbiguity.
+/// kNoDisplacement: the object is graspable where it is (nothing blocks its grasp, it is in the
+/// workspace), so the push "until graspable" would be 0 m long — a push that moves nothing is not
+/// an action (issue 32: zero-length pushes were planned for their symbolic effect alone, deleting
+/// the object's ik_unfeasible flags while the object stayed where the arm could not take it).
 enum class PushStatus {
   kFeasible,
   kGripperDoesNotFit,
@@ -169,7 +173,8 @@ enum class PushStatus {
   kRepeatsACycle,
   kNotAllowed,
   kBlocked,
-  kTooManySingulations
+  kTooManySingulations,
+  kNoDisplacement
 };
 const char* pushStatusName(PushStatus status);
 
