@@ -335,9 +335,9 @@ TEST(StateGenerator, PushCostFollowsTheClearanceAtThePushingPose) {
   // that move it (a graspable object has none: kNoDisplacement); the cost is the pushing pose's.
   StateOptions options;
   options.grasp_clearance_m = 0.2;
-  const auto g = generate(
-      sceneOf({box("a", 0.60, 0.0, {0.12, 0.05, 0.05}), box("near", 0.37, 0.0, {0.06, 0.05, 0.05})}),
-      options);
+  const auto g = generate(sceneOf({box("a", 0.60, 0.0, {0.12, 0.05, 0.05}),
+                                   box("near", 0.37, 0.0, {0.06, 0.05, 0.05})}),
+                          options);
   const auto& p = g.object("a").pushes[0];
   ASSERT_TRUE(p.feasible()) << pushStatusName(p.status);
   EXPECT_GT(p.length_m, 0.0);
