@@ -1,6 +1,5 @@
 #include <cstdio>
 #include <exception>
-#include <stdexcept>
 #include <string>
 #include <utility>
 

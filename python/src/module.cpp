@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <new>
-#include <stdexcept>
 
 #include <pybind11/eigen.h>
 #include <Eigen/Geometry>

@@ -10,7 +10,6 @@
 #include <limits>
 #include <optional>
 #include <sstream>
-#include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <opencv2/calib3d.hpp>

@@ -3,17 +3,16 @@
 
 #include "tableclear/calibration/hand_eye_sim.hpp"
 #include "require.hpp"
-#include "tableclear/core/error.hpp"
 
 #include <cmath>
 #include <memory>
 #include <random>
 #include <sstream>
-#include <stdexcept>
 
 #include <Eigen/Geometry>
 
 #include "tableclear/core/depth_camera.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/sim/world.hpp"
 

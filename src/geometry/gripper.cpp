@@ -1,7 +1,6 @@
 #include "tableclear/geometry/gripper.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #include "tableclear/core/error.hpp"

@@ -1,15 +1,14 @@
 // State generation (state_generator.hpp): the options' checks and generateState, which runs the
 // fact computations (state_on, state_grasp, state_push, state_singulation) in order, timed.
 #include "tableclear/geometry/state_generator.hpp"
-#include "tableclear/core/error.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <set>
-#include <stdexcept>
 #include <string>
 
 #include "state_workspace.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/stopwatch.hpp"
 
 namespace tableclear::geometry {

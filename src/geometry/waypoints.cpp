@@ -1,7 +1,5 @@
 #include "tableclear/geometry/waypoints.hpp"
 
-#include <stdexcept>
-
 #include "tableclear/core/error.hpp"
 
 namespace tableclear::geometry {

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <mutex>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>

@@ -1,7 +1,6 @@
 // PerceptionOptions: validation and JSON (config file and --set key=value).
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>

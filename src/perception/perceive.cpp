@@ -2,17 +2,16 @@
 // stage's failure turned into the result's status.
 
 #include "tableclear/perception/perceive.hpp"
-#include "tableclear/core/error.hpp"
 
 #include <chrono>
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <utility>
 
 #include <pcl/console/print.h>
 
 #include "stages.hpp"
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/stopwatch.hpp"
 
 namespace tableclear::perception {

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/stopwatch.hpp"

@@ -8,7 +8,6 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/io.hpp"

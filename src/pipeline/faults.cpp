@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
-#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Geometry>

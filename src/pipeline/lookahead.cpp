@@ -1,13 +1,12 @@
 // The lookahead (lookahead.hpp): a one-step search over the loop's first action, valued by the
 // optimal symbolic planner and, for pushes, by the outcome predictor's predictions.
 #include "tableclear/pipeline/lookahead.hpp"
-#include "tableclear/core/error.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/stopwatch.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"

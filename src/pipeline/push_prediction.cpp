@@ -1,16 +1,15 @@
 // The push predictor (push_prediction.hpp): K rollout worlds per set of objects a push may
 // touch, the push rolled out in each of them, and the prediction read from their outcomes.
 #include "tableclear/pipeline/push_prediction.hpp"
-#include "tableclear/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "tableclear/core/error.hpp"
 #include "tableclear/core/parallel.hpp"
 #include "tableclear/core/splitmix.hpp"
 #include "tableclear/sim/world.hpp"

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 

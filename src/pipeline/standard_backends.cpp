@@ -1,7 +1,6 @@
 #include "tableclear/pipeline/standard_backends.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 
 #include "tableclear/core/error.hpp"
 #include "tableclear/perception/cloud.hpp"

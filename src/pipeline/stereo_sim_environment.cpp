@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <random>
-#include <stdexcept>
 #include <string>
 
 #include <Eigen/Geometry>

@@ -1,7 +1,5 @@
 #include "tableclear/reach/arm_checker.hpp"
 
-#include <stdexcept>
-
 #include "tableclear/core/error.hpp"
 
 namespace tableclear::reach {

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <optional>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>

@@ -14,7 +14,6 @@
 #include <Eigen/Core>
 
 #include "model_builder.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/sim/world.hpp"

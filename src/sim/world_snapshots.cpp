@@ -1,7 +1,6 @@
 // World's snapshots (world.hpp): saveState and restoreState, the physics state copied out of
 // MuJoCo's data and back, so that rollouts can try several pushes from one start.
 #include <algorithm>
-#include <stdexcept>
 #include <string>
 #include <vector>
 

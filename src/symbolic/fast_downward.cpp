@@ -19,7 +19,6 @@
 #include <map>
 #include <optional>
 #include <sstream>
-#include <stdexcept>
 #include <system_error>
 #include <thread>
 

@@ -3,7 +3,6 @@
 // IK fails and says which.
 
 #include <cmath>
-#include <stdexcept>
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/state.hpp"
 
 #include <gtest/gtest.h>
 
-#include <stdexcept>
 #include <string>
+
+#include "tableclear/core/error.hpp"
 
 namespace tableclear::symbolic {
 namespace {

@@ -18,7 +18,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 
 namespace tableclear {

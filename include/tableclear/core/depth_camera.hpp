@@ -13,7 +13,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
 

@@ -18,7 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 
 namespace tableclear {

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/scene.hpp"
 

@@ -5,7 +5,6 @@
 #include <cstdint>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 
 #include "tableclear/core/scene.hpp"
 

@@ -11,7 +11,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/mesh.hpp"
 
 namespace tableclear::geometry {

@@ -67,7 +67,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/geometry/gripper.hpp"

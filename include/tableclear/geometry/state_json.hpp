@@ -28,7 +28,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/symbolic/state.hpp"

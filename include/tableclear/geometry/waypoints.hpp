@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/geometry/state_generator.hpp"

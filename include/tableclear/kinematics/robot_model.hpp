@@ -24,7 +24,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 
 namespace tableclear::kinematics {

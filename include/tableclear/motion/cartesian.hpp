@@ -12,7 +12,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/kinematics/ik.hpp"
 #include "tableclear/kinematics/robot_model.hpp"

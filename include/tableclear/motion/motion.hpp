@@ -21,7 +21,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"

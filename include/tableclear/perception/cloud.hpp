@@ -11,7 +11,6 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 
 namespace tableclear::perception {
 

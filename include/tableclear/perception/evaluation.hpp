@@ -43,7 +43,6 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/perception/perceive.hpp"

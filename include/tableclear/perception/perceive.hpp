@@ -26,7 +26,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/perception_status.hpp"
 #include "tableclear/core/pose.hpp"

@@ -18,7 +18,6 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/perception_status.hpp"
 #include "tableclear/geometry/state_generator.hpp"

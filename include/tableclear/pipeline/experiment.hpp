@@ -20,7 +20,6 @@
 
 #include "tableclear/core/depth_camera.hpp"
 #include "tableclear/core/designed_scenes.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/random_scene.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/kinematics/robot_model.hpp"

@@ -17,7 +17,6 @@
 #include <string>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 
 namespace tableclear::pipeline {

@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/pipeline/faults.hpp"
 #include "tableclear/pipeline/loop.hpp"

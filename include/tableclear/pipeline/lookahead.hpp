@@ -25,7 +25,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/geometry/state_generator.hpp"

@@ -55,7 +55,6 @@
 #include <functional>
 #include <optional>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/termination.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/pipeline/backends.hpp"

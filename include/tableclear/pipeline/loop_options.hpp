@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/perfect_perception.hpp"
 #include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/geometry/waypoints.hpp"

@@ -42,7 +42,6 @@
 
 #include <Eigen/Core>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/object_model.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/core/termination.hpp"

@@ -29,7 +29,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/backtracking.hpp"
 
 namespace tableclear::pipeline {

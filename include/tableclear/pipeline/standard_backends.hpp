@@ -16,7 +16,6 @@
 #include <optional>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/kinematics/robot_model.hpp"
 #include "tableclear/perception/perceive.hpp"
 #include "tableclear/pipeline/backends.hpp"

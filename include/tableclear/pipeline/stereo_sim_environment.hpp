@@ -14,7 +14,6 @@
 #include <optional>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/pipeline/sim_environment.hpp"
 #include "tableclear/sim/world.hpp"

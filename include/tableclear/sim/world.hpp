@@ -52,7 +52,6 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 #include "tableclear/core/scene.hpp"
 #include "tableclear/core/termination.hpp"

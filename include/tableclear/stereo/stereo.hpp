@@ -31,7 +31,6 @@
 #include <Eigen/Core>
 
 #include "tableclear/core/depth_camera.hpp"
-#include "tableclear/core/error.hpp"
 #include "tableclear/core/pose.hpp"
 
 namespace tableclear::stereo {

@@ -21,7 +21,6 @@
 #include <string>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/planner.hpp"
 
 namespace tableclear::symbolic {

@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/planner.hpp"
 #include "tableclear/symbolic/state.hpp"
 

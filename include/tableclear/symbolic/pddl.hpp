@@ -35,7 +35,6 @@
 #include <string>
 #include <vector>
 
-#include "tableclear/core/error.hpp"
 #include "tableclear/symbolic/state.hpp"
 
 namespace tableclear::symbolic {

@@ -7,7 +7,6 @@
 #include <array>
 #include <string>
 #include <vector>
-#include "tableclear/core/error.hpp"
 
 namespace tableclear::symbolic {
 
