@@ -277,7 +277,6 @@ void lookAhead(const PerceivedView& view, const LoopMemory& memory, const Backen
   request.waypoints = options.waypoints;
   request.goal = &s;
   request.seed = options.seed * 3266489917u + static_cast<std::uint32_t>(memory.iteration);
-  request.unclearable_cost = options.lookahead.unclearable_cost;
   d.lookahead = lookahead(request, d.planned.result.plan.front(), options.lookahead,
                           *backends.predictor, reachable);
   if (oracle) {

@@ -113,7 +113,10 @@ Lookahead lookahead(const PredictionRequest& request, const symbolic::Action& pl
   Lookahead look;
   look.used = true;
   look.candidates = candidatesOf(symbolic, options.unclearable_cost);
-  const std::unique_ptr<PushOutcomes> outcomes = outcome_predictor.forView(request);
+  // The predicted costs to go count an unclearable object as the symbolic values do.
+  PredictionRequest asked = request;
+  asked.unclearable_cost = options.unclearable_cost;
+  const std::unique_ptr<PushOutcomes> outcomes = outcome_predictor.forView(asked);
   PushOutcomes& predictor = *outcomes;
   int reach_checks = 0;
   for (;;) {

@@ -15,16 +15,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kDegPerRad = 57.295779513082321;
 
-/// Segments the frames with the loop's perceiver (PerceptionSource::kPointCloud).
-Segmentation segment(Perceiver* perceiver, const std::vector<const DepthFrame*>& frames,
-                     bool keep_clipped) {
-  if (!perceiver) {
-    throw InvalidArgument("perception source point_cloud needs a perceiver (Backends::perceiver)");
-  }
-  return perceiver->perceive(frames, keep_clipped);
-}
-
-/// Observe → perceive: the perceiver on the frame, or ground truth modelled from above.
+/// Observe → perceive: the perceiver on the frame, or ground truth modelled from above. The
+/// perceiver is there for point-cloud perception (Loop's constructor checks).
 PerceivedView perceiveObservation(Environment& env, Perceiver* perceiver,
                                   const LoopOptions& options, const DepthFrame& frame) {
   PerceivedView out;
@@ -44,12 +36,12 @@ PerceivedView perceiveObservation(Environment& env, Perceiver* perceiver,
     out.objects = std::move(seen.models);
     return out;
   }
-  Segmentation r = segment(perceiver, {&frame}, false);
+  Segmentation r = perceiver->perceive({&frame}, false);
   if (options.act_on_clipped_objects && r.status == PerceptionStatus::kOk && r.objects.empty() &&
       r.dropped_at_image_border > 0) {
     // Only objects cut by the image border are left (shoved there by a neighbour, or fallen
     // over and rolled): model them from what is seen rather than stop with them on the table.
-    r = segment(perceiver, {&frame}, true);
+    r = perceiver->perceive({&frame}, true);
     r.message += " (objects at the image's edge kept: nothing else is left)";
   }
   out.status = r.status;
@@ -174,7 +166,7 @@ LookAgain lookAgain(Environment& env, Perceiver* perceiver, const LoopOptions& o
   look.objects_before = seen->objects.size();
   look.points = static_cast<std::size_t>(std::count_if(
       second->depth_m.begin(), second->depth_m.end(), [](float d) { return std::isfinite(d); }));
-  Segmentation r = segment(perceiver, {&first, &*second}, false);
+  Segmentation r = perceiver->perceive({&first, &*second}, false);
   if (r.status == PerceptionStatus::kOk) {
     seen->message = r.message + " (two views fused)";
     seen->table = std::move(r.table);

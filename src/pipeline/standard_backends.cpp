@@ -68,9 +68,8 @@ StandardLoop::StandardLoop(Environment& environment, const kinematics::RobotMode
 
 RunResult runLoop(Environment& environment, const kinematics::RobotModel& robot,
                   const StandardLoopOptions& options, const TerminationCondition& terminate) {
-  StandardLoop loop(environment, robot, options);
-  while (!loop.done()) loop.step(terminate);
-  return loop.takeRun();
+  StandardBackends backends(robot, options);
+  return runLoop(environment, robot, backends.backends(), options, terminate);
 }
 
 }  // namespace tableclear::pipeline

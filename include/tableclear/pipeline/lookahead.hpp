@@ -109,7 +109,9 @@ struct PredictionRequest {
   /// Derived from the loop's seed and the iteration: a predictor's random choices take it, so
   /// a run repeats for a seed.
   std::uint32_t seed = 0;
-  double unclearable_cost = 4.0;  ///< LookaheadOptions::unclearable_cost
+  /// Cost to go per goal object a predicted state cannot clear: lookahead() sets it from
+  /// LookaheadOptions::unclearable_cost.
+  double unclearable_cost = 4.0;
 };
 
 /// The predictions for one view's pushes.
