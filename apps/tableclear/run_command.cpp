@@ -40,6 +40,7 @@ struct RunArgs {
   std::string prediction = kRunDefaults.prediction ? "on" : "off";
   int rollouts = kRunDefaults.rollouts;
   int no_progress = kRunDefaults.no_progress_limit;
+  double grasp_clearance_m = 0.0;  // 0 = the ladder's
   std::string strategy = "planner";
   std::string perception = "point-cloud";
   std::string physics = "mujoco";
@@ -122,6 +123,7 @@ pipeline::StandardLoopOptions runLoopOptions(const RunArgs& args, const Scene& s
   settings.seed = args.seed;
   settings.max_iterations = args.max_iterations;
   settings.no_progress_limit = args.no_progress;
+  settings.grasp_clearance_m = args.grasp_clearance_m;
   settings.arm = arm_kind;
   // The kinematic world moves a pushed object alone, by decree: nothing for physics to predict.
   settings.prediction = args.prediction == "on" && args.physics == "mujoco";
@@ -331,6 +333,12 @@ Command addRunCommand(CLI::App& app) {
                   "stop after this many consecutive actions that moved nothing")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
+  cmd->add_option("--grasp-clearance", args->grasp_clearance_m,
+                  "metres between the open gripper and a neighbour below which the neighbour "
+                  "blocks the grasp, at every rung of the relaxation ladder (0 = the ladder's: "
+                  "7.5 mm, relaxed to 5 mm; docs/loop.md#grasp-candidates)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.1));
   cmd->add_option("--strategy", args->strategy,
                   "planner (pushes and grasps), grasp-only, or reactive (one target at a time, the "
                   "thesis's baseline)")

@@ -65,6 +65,15 @@ void StateOptions::validate() const {
   check(on_lean_min_tilt_deg >= 0 && on_lean_min_tilt_deg <= 90, "on_lean_min_tilt_deg",
         on_lean_min_tilt_deg, "in [0, 90]");
   check(table_margin_m >= 0, "table_margin_m", table_margin_m, ">= 0");
+  check(push_tilt_deg >= 0 && push_tilt_deg < 80, "push_tilt_deg", push_tilt_deg, "in [0, 80)");
+  check(push_palm_clearance_m >= 0 && std::isfinite(push_palm_clearance_m), "push_palm_clearance_m",
+        push_palm_clearance_m, ">= 0");
+  check(lift_neighbour_m >= 0 && std::isfinite(lift_neighbour_m), "lift_neighbour_m",
+        lift_neighbour_m, ">= 0");
+  check(grasp_yaw_step_deg >= 0 && grasp_yaw_step_deg <= 90, "grasp_yaw_step_deg",
+        grasp_yaw_step_deg, "in [0, 90]");
+  check(grasp_yaw_width_margin_m >= 0 && grasp_yaw_width_margin_m < gripper.opening_m,
+        "grasp_yaw_width_margin_m", grasp_yaw_width_margin_m, "in [0, gripper.opening_m)");
   check(ambiguous_width_margin_m >= 0 && std::isfinite(ambiguous_width_margin_m),
         "ambiguous_width_margin_m", ambiguous_width_margin_m, ">= 0");
   check(singulation_margin_m >= 0 && std::isfinite(singulation_margin_m), "singulation_margin_m",

@@ -1,6 +1,8 @@
 // Grasps (state_generator.hpp, state_workspace.hpp): each object's grasp pose, raised above
 // what it stands on, and the block_grasp facts of the objects in the open gripper's way.
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -35,6 +37,7 @@ GraspInfo graspFor(const ObjectModel& model, const TablePlane& table, const Stat
   if (!g.fits && o.turned_grasps) {
     GraspInfo turned = graspAcross(model, table, o, model.axis1, model.box.size.x());
     turned.turned = true;
+    turned.yaw_deg = 90.0;
     if (turned.fits) return turned;
   }
   return g;
@@ -75,47 +78,130 @@ void raiseGraspsAboveSupports(const Supports& supports, Workspace* ws, StateResu
 namespace {
 
 /// The objects that block the open gripper at `pose` grasping object a (block_grasp(B, a)):
-/// closer than grasp_clearance_m, a's supports exempt (thesis Algorithm 3).
+/// closer than grasp_clearance_m, a's supports exempt (thesis Algorithm 3); and in `clearance`
+/// the gripper's distance to the nearest of all of them, capped at push_cost_safe_distance_m.
 std::vector<int> graspBlockers(const Workspace& ws, const Supports& supports, int a,
-                               const Pose& pose) {
+                               const Pose& pose, double* clearance) {
   const PlacedGripper gripper(ws.open_gripper, pose);
+  const double cap = std::max(ws.options.push_cost_safe_distance_m, ws.options.grasp_clearance_m);
   std::vector<int> blockers;
+  *clearance = cap;
   for (int b = 0; b < ws.size(); ++b) {
     if (b == a || supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
-    if (ws.gripperClearance(gripper, b, ws.options.grasp_clearance_m) <
-        ws.options.grasp_clearance_m) {
-      blockers.push_back(b);
-    }
+    const double c = ws.gripperClearance(gripper, b, cap);
+    *clearance = std::min(*clearance, c);
+    if (c < ws.options.grasp_clearance_m) blockers.push_back(b);
   }
   return blockers;
 }
 
+/// The object's width across the unit table axis `across` (its hull projected on it).
+double widthAcross(const ObjectModel& model, const Eigen::Vector3d& across) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const auto& v : model.hull.vertices) {
+    lo = std::min(lo, v.dot(across));
+    hi = std::max(hi, v.dot(across));
+  }
+  return hi > lo ? hi - lo : 0.0;
+}
+
+/// The grasps A may be taken with, `grasp` (already placed) first: the quarter turn with
+/// turned_grasps, and the yaws every grasp_yaw_step_deg with it too; only those that fit.
+std::vector<GraspInfo> graspCandidates(const ObjectModel& model, const GraspInfo& grasp,
+                                       const StateOptions& o) {
+  std::vector<GraspInfo> out{grasp};
+  if (!o.turned_grasps) return out;
+  const double step = o.grasp_yaw_step_deg > 0.0 ? o.grasp_yaw_step_deg : 90.0;
+  const Eigen::Vector3d z = grasp.pose.linear().col(2);
+  for (double yaw = step; yaw < 180.0 - 1e-9; yaw += step) {
+    GraspInfo c = grasp;
+    c.yaw_deg = yaw > 90.0 + 1e-9 ? yaw - 180.0 : yaw;
+    if (std::abs(c.yaw_deg - grasp.yaw_deg) < 1e-9) continue;  // `grasp` itself
+    const double rad = c.yaw_deg * M_PI / 180.0;
+    const Eigen::Vector3d across = std::cos(rad) * model.axis2 + std::sin(rad) * model.axis1;
+    c.turned = std::abs(c.yaw_deg - 90.0) < 1e-9;
+    const bool principal = c.turned || std::abs(c.yaw_deg) < 1e-9;
+    // Across a principal axis the box's extent, as docs/design.md's grasp; between them the hull's.
+    c.width_m = c.turned    ? model.box.size.x()
+                : principal ? model.box.size.y()
+                            : widthAcross(model, across);
+    const double widest = o.gripper.opening_m - (principal ? 0.0 : o.grasp_yaw_width_margin_m);
+    c.fits = c.width_m >= o.gripper.closing_m - o.width_tolerance_m && c.width_m <= widest;
+    if (!c.fits) continue;
+    c.pose.linear() << across.cross(z), across, z;
+    out.push_back(c);
+  }
+  return out;
+}
+
+/// Whether candidate `a` is a better grasp than `b`: fewer blockers, then across a principal
+/// axis, then farther from its neighbours (to the mm), then less turned.
+struct Candidate {
+  GraspInfo grasp;
+  std::vector<int> blockers;
+};
+bool better(const Candidate& a, const Candidate& b) {
+  if (a.blockers.size() != b.blockers.size()) return a.blockers.size() < b.blockers.size();
+  const auto principal = [](const GraspInfo& g) { return g.turned || std::abs(g.yaw_deg) < 1e-9; };
+  if (principal(a.grasp) != principal(b.grasp)) return principal(a.grasp);
+  const long ca = std::lround(a.grasp.clearance_m * 1000.0);
+  const long cb = std::lround(b.grasp.clearance_m * 1000.0);
+  if (ca != cb) return ca > cb;
+  return std::abs(a.grasp.yaw_deg) < std::abs(b.grasp.yaw_deg);
+}
+
+/// How far object a must rise for its lowest point to clear the highest point of every other
+/// object near it (GraspInfo::rise_to_clear_m).
+double riseToClear(const Workspace& ws, int a) {
+  const auto near = [&](int b) {
+    const ObjectModel& ma = ws.models[static_cast<size_t>(a)];
+    const ObjectModel& mb = ws.models[static_cast<size_t>(b)];
+    const Eigen::Vector3d d = ws.table.project(ma.centroid) - ws.table.project(mb.centroid);
+    return d.norm() - 0.5 * ma.box.size.head<2>().norm() - 0.5 * mb.box.size.head<2>().norm() <
+           ws.options.lift_neighbour_m;
+  };
+  const auto height = [&](int i, bool top) {
+    double h =
+        top ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    for (const auto& v : ws.models[static_cast<size_t>(i)].hull.vertices) {
+      const double d = ws.table.signedDistance(v);
+      h = top ? std::max(h, d) : std::min(h, d);
+    }
+    return h;
+  };
+  const double bottom = height(a, false);
+  double rise = 0.0;
+  for (int b = 0; b < ws.size(); ++b) {
+    if (b != a && near(b)) rise = std::max(rise, height(b, true) - bottom);
+  }
+  return std::isfinite(rise) ? rise : 0.0;
+}
+
 }  // namespace
 
-/// block_grasp(B, A) for every A; with turned_grasps, A's grasp turns a quarter where that
-/// leaves fewer blockers.
+/// block_grasp(B, A) for every A, for A's best grasp candidate (graspCandidates, better): the
+/// grasp graspFor placed when nothing blocks it, else the least blocked candidate.
 void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* result) {
-  const StateOptions& options = ws->options;
   for (int a = 0; a < ws->size(); ++a) {
     GraspInfo& grasp = ws->grasps[static_cast<size_t>(a)];
-    std::vector<int> blockers = graspBlockers(*ws, supports, a, grasp.pose);
-    const ObjectModel& model = ws->models[static_cast<size_t>(a)];
-    if (options.turned_grasps && grasp.fits && !grasp.turned && !blockers.empty() &&
-        model.box.size.x() <= options.gripper.opening_m) {
-      GraspInfo turned = grasp;
-      const Eigen::Vector3d z = grasp.pose.linear().col(2);
-      const Eigen::Vector3d y = model.axis1;
-      turned.pose.linear() << y.cross(z), y, z;
-      turned.width_m = model.box.size.x();
-      turned.turned = true;
-      std::vector<int> turned_blockers = graspBlockers(*ws, supports, a, turned.pose);
-      if (turned_blockers.size() < blockers.size()) {
-        grasp = turned;
-        blockers = std::move(turned_blockers);
-        result->objects[static_cast<size_t>(a)].grasp = grasp;
+    Candidate best{grasp, {}};
+    best.blockers = graspBlockers(*ws, supports, a, grasp.pose, &best.grasp.clearance_m);
+    if (grasp.fits && !best.blockers.empty()) {
+      const std::vector<GraspInfo> candidates =
+          graspCandidates(ws->models[static_cast<size_t>(a)], grasp, ws->options);
+      best.grasp.candidates = static_cast<int>(candidates.size());
+      for (std::size_t k = 1; k < candidates.size(); ++k) {
+        Candidate c{candidates[k], {}};
+        c.blockers = graspBlockers(*ws, supports, a, c.grasp.pose, &c.grasp.clearance_m);
+        c.grasp.candidates = best.grasp.candidates;
+        if (better(c, best)) best = std::move(c);
       }
     }
-    for (int b : blockers) result->state.block_grasp.push_back({b, a});
+    grasp = best.grasp;
+    grasp.rise_to_clear_m = riseToClear(*ws, a);
+    result->objects[static_cast<size_t>(a)].grasp = grasp;
+    for (int b : best.blockers) result->state.block_grasp.push_back({b, a});
   }
 }
 

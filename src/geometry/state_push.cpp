@@ -99,16 +99,50 @@ struct PushContext {
     const Eigen::Vector3d z = -table.normal;
     const Eigen::Vector3d y = table.normal.cross(dir);
     const double top_height = table.signedDistance(model.top_centroid);
-    const double closing_height =
-        std::max(top_height - options.grasp_depth_m,
-                 0.5 * gp.finger_height_m + options.push_table_clearance_m);
+    const double lowest = 0.5 * gp.finger_height_m + options.push_table_clearance_m;
+    double closing_height = std::max(top_height - options.grasp_depth_m, lowest);
     push->pushing_pose = Pose::Identity();
     push->pushing_pose.linear() << y.cross(z), y, z;
+    // Where the fingers' front face meets A's back at the table: pushing_offset_m behind it.
+    const Eigen::Vector3d face =
+        table.project(model.centroid) - (behind + options.pushing_offset_m) * dir;
+    if (options.low_pushes) {
+      // Issue 32: no higher than half A's height, so that a tall object slides instead of
+      // toppling or slipping under the fingers — while the palm's top stays above A's top
+      // (the wrist above the palm is wider than the fingers and would hit A).
+      closing_height = std::max(lowest, std::min(closing_height, 0.5 * top_height));
+      const double palm_top = closing_height - 0.5 * gp.finger_height_m + gp.height_m;
+      if (palm_top < top_height + options.push_palm_clearance_m) {
+        placeTilted(face, push);
+        return placeFinal(push);
+      }
+    }
     push->pushing_pose.translation() =
-        table.project(model.centroid) -
-        (behind + options.pushing_offset_m + 0.5 * gp.depth_m) * dir +
-        closing_height * table.normal;
-    // The gripper starts pushing_offset_m short of A, so it travels that much further than A.
+        face - 0.5 * gp.depth_m * dir + closing_height * table.normal;
+    placeFinal(push);
+  }
+
+  /// A tall object's pushing pose: the gripper leans back by push_tilt_deg about its closing
+  /// axis, its fingers' lower front edge against A's back just above the table and the wrist
+  /// behind, clear of A's top.
+  void placeTilted(const Eigen::Vector3d& face, PushInfo* push) const {
+    const GripperParams& gp = options.gripper;
+    const double t = options.push_tilt_deg * M_PI / 180.0;
+    const Eigen::Matrix3d upright = push->pushing_pose.linear();
+    const Eigen::Vector3d x0 = upright.col(0);                      // −dir
+    const Eigen::Vector3d z0 = upright.col(2);                      // down
+    const Eigen::Vector3d x = std::cos(t) * x0 + std::sin(t) * z0;  // back and down
+    const Eigen::Vector3d z = std::cos(t) * z0 - std::sin(t) * x0;  // down and forward
+    push->pushing_pose.linear() << x, upright.col(1), z;
+    // The fingers' back lower edge is their lowest point, depth·sin(tilt) below the front one.
+    const Eigen::Vector3d front_edge =
+        face + (options.push_table_clearance_m + gp.depth_m * std::sin(t)) * table.normal;
+    push->pushing_pose.translation() =
+        front_edge + 0.5 * gp.depth_m * x - 0.5 * gp.finger_height_m * z;
+  }
+
+  /// The gripper starts pushing_offset_m short of A, so it travels that much further than A.
+  void placeFinal(PushInfo* push) const {
     push->final_pose = push->pushing_pose;
     push->final_pose.translation() += (push->length_m + options.pushing_offset_m) * dir;
   }
@@ -202,6 +236,8 @@ const char* pushStatusName(PushStatus status) {
       return "too_many_singulations";
     case PushStatus::kNoDisplacement:
       return "no_displacement";
+    case PushStatus::kMissedBefore:
+      return "missed_before";
   }
   return "?";
 }

@@ -17,7 +17,7 @@ std::vector<Waypoint> graspWaypoints(const GraspInfo& grasp, const TablePlane& t
                                      const WaypointOptions& o) {
   return {{"approach", raised(grasp.pose, table, o.approach_height_m)},
           {"grasp", grasp.pose},
-          {"post-grasp", raised(grasp.pose, table, o.lift_height_m)}};
+          {"post-grasp", raised(grasp.pose, table, o.graspLift(grasp))}};
 }
 
 std::vector<Waypoint> pushWaypoints(const PushInfo& push, const TablePlane& table,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "tableclear/core/error.hpp"
@@ -55,6 +56,9 @@ Eigen::Vector2d tableExtents(const ObjectModel& o) {
 struct BarredPush {
   std::size_t object;
   Eigen::Vector3d direction;
+  geometry::PushStatus status = geometry::PushStatus::kRepeatsACycle;
+  /// Lifted, with the others so marked, when nothing is actionable with them barred.
+  bool releasable = true;
 };
 
 /// The cycle rule (LoopOptions::revisit_tolerance_m): for every earlier push whose view `now`
@@ -75,8 +79,96 @@ std::vector<BarredPush> cyclePushes(const std::vector<Eigen::Vector3d>& now,
   return barred;
 }
 
+/// Whether a neighbour of the pushed object (centroids within 15 cm before the push) moved with
+/// it: it is now within 1.5 cm of where the object's displacement `delta` took it, and no
+/// longer where it was. `now_target` is the pushed object in `view`.
+bool shovedAlong(const PerceivedView& view, const LoopMemory::PushedView& last,
+                 std::size_t now_target, const Eigen::Vector3d& delta) {
+  constexpr double kNeighbourM = 0.15, kAlongM = 0.015, kStillM = 0.01;
+  const Eigen::Vector3d& from = last.centroids[last.object];
+  for (std::size_t k = 0; k < last.centroids.size(); ++k) {
+    if (k == last.object || (last.centroids[k] - from).norm() > kNeighbourM) continue;
+    double to_moved = std::numeric_limits<double>::infinity(), to_old = to_moved;
+    for (std::size_t i = 0; i < view.objects.size(); ++i) {
+      if (i == now_target) continue;
+      to_moved =
+          std::min(to_moved, (view.objects[i].centroid - (last.centroids[k] + delta)).norm());
+      to_old = std::min(to_old, (view.objects[i].centroid - last.centroids[k]).norm());
+    }
+    if (to_moved < kAlongM && to_old > kStillM) return true;
+  }
+  return false;
+}
+
+/// The missed-push rule (LoopOptions::missed_push_fraction): when the last action was a push,
+/// where its object is in `view` — the one nearest the planned path, within 5 cm of it — and
+/// whether it moved less than the fraction of the planned length along the push, or moved with
+/// a neighbour (shovedAlong). A missed push's object and direction go to `bar`; one shoved
+/// along may be released with the cycle rule's bars (it did move something).
+std::optional<MissedPush> missedPush(const PerceivedView& view, const LoopMemory& memory,
+                                     const LoopOptions& options, std::vector<BarredPush>* bar) {
+  if (memory.pushed_views.empty() || options.missed_push_fraction <= 0.0) return std::nullopt;
+  const LoopMemory::PushedView& last = memory.pushed_views.back();
+  if (last.iteration != memory.iteration - 1 || !(last.length_m > 0.0) ||
+      last.object >= last.centroids.size()) {
+    return std::nullopt;
+  }
+  const Eigen::Vector3d from = last.centroids[last.object];
+  const Eigen::Vector3d& dir = last.direction;
+  constexpr double kMatchM = 0.05;   // farther from the planned path: not that object
+  constexpr double kStillM = 0.01;   // moved less than this: did not move
+  constexpr double kToppleM = 0.03;  // centroid lower by more: toppled
+  std::optional<std::size_t> best;
+  double best_distance = kMatchM;
+  for (std::size_t i = 0; i < view.objects.size(); ++i) {
+    const Eigen::Vector3d delta = view.objects[i].centroid - from;
+    const double along = std::clamp(delta.dot(dir), 0.0, last.length_m);
+    const double distance = (delta - along * dir).norm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = i;
+    }
+  }
+  if (!best) return std::nullopt;  // gone from where it could be: off the table, or far
+  const Eigen::Vector3d delta = view.objects[*best].centroid - from;
+  MissedPush m;
+  m.iteration = last.iteration;
+  m.action = last.action;
+  m.planned_m = last.length_m;
+  m.moved_m = delta.dot(dir);
+  m.sideways_m =
+      (delta - m.moved_m * dir - delta.dot(view.table.normal) * view.table.normal).norm();
+  if (m.moved_m >= options.missed_push_fraction * last.length_m) {
+    if (!shovedAlong(view, last, *best, delta)) return std::nullopt;
+    // It moved, but so did a neighbour, with it: it did not move away from that one.
+    m.why = "shoved_along";
+    bar->push_back({*best, dir, geometry::PushStatus::kMissedBefore, /*releasable=*/true});
+    return m;
+  }
+  bool others_moved = false;
+  for (std::size_t k = 0; k < last.centroids.size(); ++k) {
+    if (k == last.object) continue;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& o : view.objects)
+      nearest = std::min(nearest, (o.centroid - last.centroids[k]).norm());
+    others_moved = others_moved || nearest > kStillM;
+  }
+  if (-delta.dot(view.table.normal) > kToppleM) {
+    m.why = "toppled";
+  } else if (m.sideways_m > std::max(m.moved_m, kStillM)) {
+    m.why = "slipped";
+  } else if (others_moved || m.moved_m > kStillM) {
+    m.why = "blocked";
+  } else {
+    m.why = "no_contact";
+  }
+  bar->push_back({*best, dir, geometry::PushStatus::kMissedBefore, /*releasable=*/false});
+  return m;
+}
+
 /// Makes the barred pushes (directions within 25° of a barred one) infeasible in `s`, with
-/// status kRepeatsACycle. Returns them as action texts, sorted, e.g. "(push o1 dir2)".
+/// the bar's status (kRepeatsACycle or kMissedBefore). Returns them as action texts, sorted, e.g.
+/// "(push o1 dir2)".
 std::vector<std::string> barPushesIn(const std::vector<BarredPush>& barred,
                                      geometry::StateResult& s) {
   const double cos_max = std::cos(25.0 * EIGEN_PI / 180.0);
@@ -84,7 +176,7 @@ std::vector<std::string> barPushesIn(const std::vector<BarredPush>& barred,
   for (const BarredPush& b : barred) {
     for (std::size_t d = 0; d < symbolic::kNumDirections; ++d) {
       if (s.objects[b.object].pushes[d].direction.dot(b.direction) < cos_max) continue;
-      geometry::markPushInfeasible(s, b.object, d, geometry::PushStatus::kRepeatsACycle);
+      geometry::markPushInfeasible(s, b.object, d, b.status);
       texts.push_back(
           symbolic::toString(symbolic::Action::push(static_cast<symbolic::ObjectId>(b.object),
                                                     static_cast<symbolic::DirectionId>(d)),
@@ -370,6 +462,8 @@ geometry::StateOptions viewStateOptions(const PerceivedView& view,
   s.width_tolerance_m = std::max(s.width_tolerance_m, options.grasp_width_tolerance_m);
   s.singulation = s.singulation || options.max_singulations > 0;
   s.turned_grasps = s.turned_grasps || options.turned_grasps;
+  if (s.grasp_yaw_step_deg <= 0.0) s.grasp_yaw_step_deg = options.grasp_yaw_step_deg;
+  s.low_pushes = s.low_pushes || options.low_pushes;
   if (options.push_workspace_radius_m > 0 || options.push_workspace_min_radius_m > 0) {
     s.workspace_center = robot.shoulder();
     if (options.push_workspace_radius_m > 0) s.workspace_radius_m = options.push_workspace_radius_m;
@@ -389,6 +483,13 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
                                        ? cyclePushes(centroidsOf(view.objects), memory.pushed_views,
                                                      options.revisit_tolerance_m, &d.revisits)
                                        : std::vector<BarredPush>{};
+  // A missed push stays barred in both passes: it is never repeated unchanged.
+  std::vector<BarredPush> missed;
+  d.missed_push = missedPush(view, memory, options, &missed);
+  barred.insert(barred.end(), missed.begin(), missed.end());
+  std::vector<BarredPush> kept;
+  for (const BarredPush& b : barred)
+    if (!b.releasable) kept.push_back(b);
   // Down the ladder (from the stall rule's rung) with the cycle rule's pushes barred; when
   // nothing at all is actionable without them, once more with them allowed: a repeated push
   // beats stopping with objects on the table (the next view may differ, and its own repeated
@@ -398,8 +499,8 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
   int tries = 0;
   for (int pass = 0; pass < 2 && !has_action && !timed_out; ++pass) {
     if (pass == 1) {
-      if (barred.empty()) break;
-      barred.clear();
+      if (barred.size() == kept.size()) break;
+      barred = kept;
       d.barred_pushes_released = true;
     }
     for (std::size_t rung = memory.first_rung; rung < options.ladder.size(); ++rung) {
@@ -480,8 +581,11 @@ void remember(LoopMemory& memory, const IterationRecord& record, const LoopOptio
     view.iteration = record.iteration;
     view.centroids = centroidsOf(record.objects);
     view.object = static_cast<std::size_t>(action.object);
-    view.direction =
-        record.geometry[view.object].pushes[static_cast<std::size_t>(action.dir)].direction;
+    const geometry::PushInfo& push =
+        record.geometry[view.object].pushes[static_cast<std::size_t>(action.dir)];
+    view.direction = push.direction;
+    view.length_m = push.length_m;
+    view.action = record.action_text;
     memory.pushed_views.push_back(std::move(view));
   }
 }

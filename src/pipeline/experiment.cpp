@@ -145,6 +145,18 @@ StandardLoopOptions loopOptionsFor(const RunSettings& settings, const Scene& sce
   options.seed = settings.seed;
   options.max_iterations = settings.max_iterations;
   options.no_progress_limit = settings.no_progress_limit;
+  if (settings.grasp_clearance_m > 0.0) {
+    // One clearance: the rungs that then differ only in it collapse into one.
+    std::vector<LoopOptions::Rung> ladder;
+    for (LoopOptions::Rung rung : options.ladder) {
+      rung.grasp_clearance_m = settings.grasp_clearance_m;
+      if (ladder.empty() || rung.path_blocks_push != ladder.back().path_blocks_push ||
+          rung.gripper_path_blocks_push != ladder.back().gripper_path_blocks_push) {
+        ladder.push_back(rung);
+      }
+    }
+    options.ladder = std::move(ladder);
+  }
   options.reach.ik.seed = settings.seed;
   options.lookahead.enabled = settings.prediction;
   options.prediction.rollouts = settings.rollouts;

@@ -199,6 +199,7 @@ IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d,
   rec.revisits = std::move(d.revisits);
   rec.barred_pushes = std::move(d.barred_pushes);
   rec.barred_pushes_released = d.barred_pushes_released;
+  rec.missed_push = std::move(d.missed_push);
   rec.backtracks = std::move(d.backtracks);
   rec.state = std::move(d.planned.state);
   rec.geometry = std::move(d.state.objects);
@@ -305,6 +306,8 @@ void LoopOptions::validate() const {
   if (no_progress_limit < 1) throw InvalidArgument("LoopOptions::no_progress_limit must be >= 1");
   if (slipped_grasp_limit < 1)
     throw InvalidArgument("LoopOptions::slipped_grasp_limit must be >= 1");
+  if (!(missed_push_fraction >= 0.0 && missed_push_fraction <= 1.0))
+    throw InvalidArgument("LoopOptions::missed_push_fraction must be in [0, 1]");
   if (stall_pushes < 0) throw InvalidArgument("LoopOptions::stall_pushes must be >= 0");
   if (!(revisit_tolerance_m >= 0))
     throw InvalidArgument("LoopOptions::revisit_tolerance_m must be >= 0");
@@ -417,6 +420,7 @@ void Loop::tallyAction(const symbolic::Action& action, const ExecutionReport& ou
 
 void Loop::tallyDecision(const IterationRecord& rec) {
   run_.looks_again += rec.look_again.taken ? 1 : 0;
+  run_.missed_pushes += rec.missed_push ? 1 : 0;
   run_.pushes_predicted += static_cast<int>(rec.lookahead.predictions.size());
   run_.rollouts += rec.lookahead.rollouts;
   run_.first_actions_changed += rec.lookahead.changed ? 1 : 0;

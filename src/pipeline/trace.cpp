@@ -179,7 +179,11 @@ Json objectsJson(const IterationRecord& r) {
                 {"points", o.top_points.size()}};
     if (i < r.geometry.size()) {
       const geometry::ObjectState& g = r.geometry[i];
-      object["grasp"] = {{"width_m", g.grasp.width_m}, {"fits", g.grasp.fits}};
+      object["grasp"] = {{"width_m", g.grasp.width_m},
+                         {"fits", g.grasp.fits},
+                         {"yaw_deg", g.grasp.yaw_deg},
+                         {"clearance_m", g.grasp.clearance_m},
+                         {"candidates", g.grasp.candidates}};
       Json pushes = Json::array();
       for (const auto& p : g.pushes) {
         pushes.push_back({{"status", geometry::pushStatusName(p.status)},
@@ -286,6 +290,12 @@ std::string traceLine(const IterationRecord& r) {
                   {"barred_pushes", names(r.barred_pushes)},
                   {"released", r.barred_pushes_released}};
   }
+  if (r.missed_push) {
+    const MissedPush& m = *r.missed_push;
+    j["missed_push"] = {{"iteration", m.iteration},   {"action", m.action},
+                        {"planned_m", m.planned_m},   {"moved_m", m.moved_m},
+                        {"sideways_m", m.sideways_m}, {"why", m.why}};
+  }
   if (r.action) {
     j["action"] = actionJson(r);
     j["outcome"] = outcomeJson(r);
@@ -331,6 +341,7 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   j["objects_removed"] = run.removed.size();
   j["actions"] = run.actions;
   j["pushes"] = run.pushes;
+  j["missed_pushes"] = run.missed_pushes;
   // Action efficiency (issue 32): the objects put in the bin per action; null without actions.
   j["objects_per_action"] =
       run.actions > 0 ? Json(static_cast<double>(run.removed.size()) / run.actions) : Json();

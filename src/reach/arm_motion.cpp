@@ -261,9 +261,9 @@ void freeThen(MotionTry& t, const std::string& from, const std::string& to, cons
 /// Gripper poses to open over the bin, best first: the post-grasp orientation at drop_xyz,
 /// then with the approach axis tilted away from the robot by 20° and 40° (which brings the
 /// wrist back towards the shoulder: a bin at the edge of the workspace is reached tilted), each
-/// also turned by 90° about the vertical; all of these at drop_xyz's height, then 0.1 m and
-/// 0.2 m higher (a long object hanging from the fingers must clear the rim: the carried
-/// object's collision check decides).
+/// also turned by 90° about the vertical; all of these at drop_xyz's height, then 0.1, 0.2 and
+/// 0.3 m higher (a long object hanging from the fingers must clear the rim: the carried
+/// object's collision check decides; a 30 cm one needs the highest).
 std::vector<Pose> dropPoses(const Pose& post, const Eigen::Vector3d& drop_xyz,
                             const kinematics::RobotModel& robot) {
   Eigen::Vector3d out = drop_xyz - robot.shoulder();
@@ -272,7 +272,7 @@ std::vector<Pose> dropPoses(const Pose& post, const Eigen::Vector3d& drop_xyz,
                                         ? Eigen::Vector3d::UnitZ().cross(out.normalized())
                                         : Eigen::Vector3d::UnitY();
   std::vector<Pose> poses;
-  for (double raise : {0.0, 0.1, 0.2}) {
+  for (double raise : {0.0, 0.1, 0.2, 0.3}) {
     for (double yaw : {0.0, 0.5 * M_PI}) {
       for (double tilt_deg : {0.0, 20.0, 40.0}) {
         Pose p = post;
@@ -397,7 +397,10 @@ MotionOptions motionOptionsFor(const Scene& scene, double bin_wall_m) {
   m.fixed.addBox("camera", translated(scene.camera.xyz), {k, k, k});
   m.fixed.addBox("camera", translated(scene.camera.xyz + Eigen::Vector3d(0, 0, 0.5 * k + 0.15)),
                  {0.05, 0.05, 0.3});
-  m.drop_xyz = Eigen::Vector3d(c.x(), c.y(), c.z() + s.z() + 0.15);
+  // 8 cm above the rim (dropPoses tries higher ones when the carried object would hit it): from
+  // 15 cm, the default scene's last box bounced off the six objects already in the bin and out
+  // to the floor (issue 32).
+  m.drop_xyz = Eigen::Vector3d(c.x(), c.y(), c.z() + s.z() + 0.08);
   return m;
 }
 

@@ -469,8 +469,10 @@ void RunReport::addIteration(const pipeline::IterationRecord& r) {
     so.grasp_clearance_m = r.grasp_clearance_m;
     so.path_blocks_push = r.path_blocks_push;
     so.gripper_path_blocks_push = r.gripper_path_blocks_push;
-    StateView view =
-        stateView(r.objects, table, geometry::generateState(r.objects, table, so), so.gripper);
+    geometry::StateResult drawn = geometry::generateState(r.objects, table, so);
+    // The loop's own grasps and pushes (its candidate grasp, its low pushes): what it executed.
+    if (r.geometry.size() == drawn.objects.size()) drawn.objects = r.geometry;
+    StateView view = stateView(r.objects, table, drawn, so.gripper);
     view.state = s;  // the loop's facts, ik flags and goal
     // The loop's singulations (its state options and LoopOptions::max_singulations).
     for (std::size_t i = 0; i < r.geometry.size() && i < view.objects.size(); ++i)

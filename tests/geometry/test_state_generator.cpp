@@ -163,6 +163,115 @@ TEST(StateGenerator, ANarrowBlockIsGraspedAcrossItsWideSide) {
   EXPECT_FALSE(thin.object("pin").grasp.turned);
 }
 
+// Issue 32, grasp candidates: a 4 × 4 cm block with a 2 cm post 5 mm beyond each open finger,
+// either way it can be grasped across a principal axis. Both principal grasps are blocked at
+// the loop's 1 cm clearance; the grasp turned 45° passes between the posts (its fingers'
+// corners stay 1.5 cm from them), so no block_grasp fact holds.
+TEST(StateGenerator, AGraspTurnedBetweenTheNeighboursIsChosen) {
+  const double c = 0.085;  // post centres: finger outer face (6.5 cm) + 5 mm + 1.5 cm
+  const Scene scene =
+      sceneOf({box("block", 0.6, 0.0, {0.04, 0.04, 0.06}), box("n", 0.6, c, {0.02, 0.03, 0.04}),
+               box("s", 0.6, -c, {0.02, 0.03, 0.04}), box("e", 0.6 + c, 0.0, {0.03, 0.02, 0.04}),
+               box("w", 0.6 - c, 0.0, {0.03, 0.02, 0.04})});
+  StateOptions options;
+  options.grasp_clearance_m = 0.01;
+  options.turned_grasps = true;
+  const auto principal = generate(scene, options);
+  EXPECT_EQ(principal.blockGrasp().size(), 2u) << "the quarter turn is blocked too";
+  EXPECT_EQ(principal.object("block").grasp.candidates, 2);
+  options.grasp_yaw_step_deg = 15.0;
+  const auto turned = generate(scene, options);
+  for (const auto& [blocker, blocked] : turned.blockGrasp()) EXPECT_NE(blocked, "block");
+  const GraspInfo& g = turned.object("block").grasp;
+  EXPECT_NEAR(std::abs(g.yaw_deg), 45.0, 1e-9);
+  EXPECT_TRUE(g.fits);
+  EXPECT_GE(g.clearance_m, 0.01);
+  EXPECT_EQ(g.candidates, 12) << "every 15°: all fit a 4 cm square (5.7 cm across at 45°)";
+  // Its width is the square's across the closing axis, which lies on the table.
+  const Eigen::Vector3d closing = g.pose.linear().col(1);
+  EXPECT_NEAR(closing.z(), 0.0, 1e-9);
+  EXPECT_GT(g.width_m, 0.05) << "between the box's axes, not along one";
+  EXPECT_LE(g.width_m, options.gripper.opening_m - options.grasp_yaw_width_margin_m);
+}
+
+// Issue 32, pushes low: a 6 cm box is pushed with the fingers' closing point at half its
+// height or lower (as low as the table allows), upright; a 25 cm box, whose wrist would hit it
+// that low, with the gripper leaning back, its fingers' lower front edge just above the table
+// and pushing_offset_m behind the box, the whole gripper behind the box's back face.
+TEST(StateGenerator, PushesAreLowAndTallObjectsArePushedLeaningBack) {
+  StateOptions options;
+  options.low_pushes = true;
+  const auto low = generate(
+      sceneOf({box("low", 0.6, 0.0, {0.05, 0.12, 0.06}), box("n", 0.65, 0.0, {0.04, 0.12, 0.06})}),
+      options);
+  bool any_low = false;
+  for (const auto& p : low.object("low").pushes) {
+    if (!p.feasible()) continue;
+    any_low = true;
+    EXPECT_LE(p.pushing_pose.translation().z(), 0.03 + 1e-9);
+    EXPECT_NEAR(p.pushing_pose.linear().col(2).z(), -1.0, 1e-9) << "upright";
+  }
+  EXPECT_TRUE(any_low);
+  const auto tall = generate(sceneOf({box("tall", 0.6, 0.0, {0.05, 0.06, 0.25}),
+                                      box("n", 0.6, 0.075, {0.12, 0.08, 0.25})}),
+                             options);
+  const TriangleMesh closed = gripperMesh(options.gripper, false);
+  const ObjectModel& model = tall.seen.models[static_cast<size_t>(tall.index("tall"))];
+  bool any_tall = false;
+  for (const auto& p : tall.object("tall").pushes) {
+    if (!p.feasible()) continue;
+    any_tall = true;
+    const Eigen::Vector3d approach = p.pushing_pose.linear().col(2);
+    EXPECT_NEAR(std::acos(-approach.z()) * 180.0 / M_PI, options.push_tilt_deg, 1e-6);
+    EXPECT_GT(approach.dot(p.direction), 0.0) << "fingertips forward, wrist back";
+    double lowest = 1.0, front = -1.0, back = 1.0;
+    for (const auto& v : closed.vertices) {
+      const Eigen::Vector3d w = p.pushing_pose * v;
+      lowest = std::min(lowest, w.z());
+      front = std::max(front, w.dot(p.direction));
+    }
+    for (const auto& v : model.hull.vertices) back = std::min(back, v.dot(p.direction));
+    EXPECT_NEAR(lowest, options.push_table_clearance_m, 1e-6);
+    EXPECT_NEAR(front, back - options.pushing_offset_m, 1e-6) << "the gripper is behind the box";
+  }
+  EXPECT_TRUE(any_tall);
+  options.low_pushes = false;  // docs/design.md: 2.25 cm below the top, upright
+  const auto high = generate(sceneOf({box("tall", 0.6, 0.0, {0.05, 0.06, 0.25}),
+                                      box("n", 0.6, 0.075, {0.12, 0.08, 0.25})}),
+                             options);
+  for (const auto& p : high.object("tall").pushes) {
+    if (p.feasible()) {
+      EXPECT_NEAR(p.pushing_pose.translation().z(), 0.25 - 0.0225, 1e-6);
+    }
+  }
+}
+
+// Issue 32, the lift: a box beside a taller one is lifted until its bottom clears the taller
+// one's top by lift_clearance_m, and so is the taller one beside the lower; an object farther
+// than lift_neighbour_m is not a neighbour (min_lift_m), and no lift exceeds lift_height_m.
+TEST(StateGenerator, TheLiftClearsTheTallestNeighbour) {
+  const auto g = generate(
+      sceneOf({box("a", 0.5, 0.0, {0.05, 0.05, 0.06}), box("b", 0.5, 0.1, {0.05, 0.05, 0.2}),
+               box("far", 0.9, -0.3, {0.05, 0.05, 0.28})}));
+  const GraspInfo& a = g.object("a").grasp;
+  EXPECT_NEAR(a.rise_to_clear_m, 0.2, 1e-6) << "b's top; 'far' is the carry's to avoid";
+  EXPECT_NEAR(g.object("b").grasp.rise_to_clear_m, 0.06, 1e-6) << "a is 6 cm tall";
+  EXPECT_NEAR(g.object("far").grasp.rise_to_clear_m, 0.0, 1e-9) << "no neighbour";
+  const WaypointOptions w;
+  const TablePlane& table = g.seen.table;
+  const auto lift = [&](const GraspInfo& grasp) {
+    const auto waypoints = graspWaypoints(grasp, table, w);
+    return table.signedDistance(waypoints[2].pose.translation()) -
+           table.signedDistance(grasp.pose.translation());
+  };
+  EXPECT_NEAR(lift(a), 0.2 + w.lift_clearance_m, 1e-6);
+  EXPECT_NEAR(lift(g.object("b").grasp), 0.06 + w.lift_clearance_m, 1e-6);
+  EXPECT_NEAR(lift(g.object("far").grasp), w.min_lift_m, 1e-6);
+  GraspInfo beside_a_tower = a;
+  beside_a_tower.rise_to_clear_m = 1.0;
+  EXPECT_NEAR(lift(beside_a_tower), w.lift_height_m, 1e-6);
+}
+
 TEST(StateGenerator, BoxesFarApartDoNotBlock) {
   // 20 cm gap: beyond the pushing pose (5 cm offset + 6 cm gripper depth) and the grasp margin.
   const auto g = generate(

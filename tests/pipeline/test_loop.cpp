@@ -3,6 +3,7 @@
 // ladder and determinism. Physics is tested with the MuJoCo environment in tests/sim.
 
 #include <algorithm>
+#include <functional>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,9 +33,11 @@ struct LoopRun {
   std::string trace;                 // trace.jsonl, for failure messages
 };
 
-LoopRun runOn(const Scene& scene, PerceptionSource source, bool allow_pushes = true) {
+LoopRun runOn(const Scene& scene, PerceptionSource source, bool allow_pushes = true,
+              const std::function<void(StandardLoopOptions&)>& adjust = {}) {
   KinematicEnvironment env(scene);
   StandardLoopOptions options;
+  if (adjust) adjust(options);
   options.perception_source = source;
   options.allow_pushes = allow_pushes;
   options.max_iterations = 20;
@@ -156,14 +159,31 @@ TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
   EXPECT_EQ(on.records.front().objects.size(), 1u);
 }
 
+/// The grasp rules before issue 32: 2 cm of clearance at the ladder's strictest rungs, and only
+/// the two principal grasps.
+void graspRulesBeforeIssue32(StandardLoopOptions& o) {
+  o.ladder = {{0.02, true, true},
+              {0.02, true, false},
+              {0.01, true, false},
+              {0.005, true, false},
+              {0.005, false, false}};
+  o.grasp_yaw_step_deg = 0.0;
+}
+
 TEST(LoopLadder, DeadlockedThesisSceneIsClearedByRelaxingTheClearance) {
-  // simple5_1: at 2 cm every object blocks another and no plan exists at all.
+  // simple5_1 under the grasp rules of before issue 32: every object blocks another and no plan
+  // exists at all; the ladder relaxes the clearance until one does.
   const Scene scene = readScene(kData + "/scenes/thesis/simple5_1.json");
-  const LoopRun run = runOn(scene, PerceptionSource::kGroundTruth);
+  const LoopRun run = runOn(scene, PerceptionSource::kGroundTruth, true, graspRulesBeforeIssue32);
   EXPECT_TRUE(run.result.cleared) << run.trace;
   ASSERT_FALSE(run.result.records.empty());
   EXPECT_GT(run.result.records.front().rung, 0);
   EXPECT_LT(run.result.records.front().grasp_clearance_m, 0.02);
+  // With the measured clearance (7.5 mm) and the grasp candidates it is no deadlock at all.
+  const LoopRun measured = runOn(scene, PerceptionSource::kGroundTruth);
+  EXPECT_TRUE(measured.result.cleared) << measured.trace;
+  ASSERT_FALSE(measured.result.records.empty());
+  EXPECT_EQ(measured.result.records.front().rung, 0) << measured.trace;
 }
 
 TEST(LoopTrace, SameSeedSameTrace) {
@@ -243,6 +263,7 @@ TEST(LoopCycle, APushThatLedBackToTheSameViewIsNotRepeated) {
     options.turned_grasps = false;
     options.max_iterations = iterations;
     options.stall_pushes = 0;
+    options.missed_push_fraction = 0.0;  // the cycle rule alone (missed pushes: test_loop_core)
     options.revisit_tolerance_m = tolerance_m;
     return runLoop(env, kinematics::RobotModel::barrettWam(), options);
   };

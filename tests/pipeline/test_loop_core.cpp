@@ -23,10 +23,13 @@ namespace {
 using test::box;
 using test::sceneOf;
 
-/// A table that takes a grasped object away and leaves everything else where it is.
+/// A table that takes a grasped object away and leaves everything else where it is; with
+/// `shove`, a push moves every object on it by the push's planned displacement (the pushed one
+/// takes them all along).
 class GraspingTable : public Environment {
  public:
-  explicit GraspingTable(Scene scene) : scene_(std::move(scene)) {}
+  explicit GraspingTable(Scene scene, bool shove = false)
+      : shove_(shove), scene_(std::move(scene)) {}
   DepthFrame observe() override { return {}; }  // ground-truth perception needs no pixels
   std::optional<Scene> groundTruth() const override { return scene_; }
   ExecutionReport execute(const symbolic::Action& action, const ObjectModel& target,
@@ -36,6 +39,18 @@ class GraspingTable : public Environment {
     executed.push_back(target.name);
     waypoints_seen = waypoints.size();
     planned_segments = plan.segments.size();
+    if (action.kind == symbolic::Action::Kind::kPush && shove_ && waypoints.size() >= 4) {
+      // pushing → final is the object's travel plus the gripper's 5 cm start-off.
+      const Eigen::Vector3d travel =
+          waypoints[3].pose.translation() - waypoints[1].pose.translation();
+      const Eigen::Vector3d moved =
+          travel * (1.0 - geometry::StateOptions{}.pushing_offset_m / travel.norm());
+      for (SceneObject& o : scene_.objects) {
+        o.pose.translation() += moved;
+        r.moved.push_back(o.name);
+      }
+      return r;
+    }
     if (action.kind != symbolic::Action::Kind::kGrasp) return r;  // pushes move nothing here
     const auto it = std::find_if(scene_.objects.begin(), scene_.objects.end(),
                                  [&](const SceneObject& o) { return o.name == target.name; });
@@ -51,6 +66,7 @@ class GraspingTable : public Environment {
   std::size_t planned_segments = 0;
 
  private:
+  bool shove_;
   Scene scene_;
 };
 
@@ -229,6 +245,63 @@ TEST(LoopCore, TheCallersPredictorDecidesThePushes) {
   // Every push is risky: the plan's own first action is kept, and the record says why.
   EXPECT_FALSE(look.changed);
   EXPECT_FALSE(look.message.empty());
+}
+
+// Issue 32, missed pushes: the table's pushes move nothing. The next view shows the pushed
+// object where it was — a missed push, "no_contact" — and that push is not made again from the
+// unchanged view; the cycle rule is off, so only the missed-push rule can bar it. Without the
+// rule the same push is repeated.
+std::vector<IterationRecord> pushesThatMoveNothing(double missed_push_fraction,
+                                                   bool shove = false) {
+  GraspingTable table(touchingPair(), shove);
+  NamedChecker checker;
+  const auto robot = kinematics::RobotModel::barrettWam();
+  LoopOptions options = groundTruth();
+  options.revisit_tolerance_m = 0.0;
+  options.missed_push_fraction = missed_push_fraction;
+  options.max_iterations = 2;
+  return runLoop(table, robot, Backends{nullptr, &checker, nullptr}, options).records;
+}
+
+TEST(LoopCore, AMissedPushIsRecordedAndNotRepeatedUnchanged) {
+  const std::vector<IterationRecord> without = pushesThatMoveNothing(0.0);
+  ASSERT_EQ(without.size(), 2u);
+  ASSERT_EQ(without[0].action_text.rfind("(push", 0), 0u) << without[0].action_text;
+  EXPECT_EQ(without[1].action_text, without[0].action_text) << "the rule off: repeated";
+  EXPECT_FALSE(without[1].missed_push);
+
+  const std::vector<IterationRecord> with = pushesThatMoveNothing(0.5);
+  ASSERT_EQ(with.size(), 2u);
+  EXPECT_FALSE(with[0].missed_push);
+  ASSERT_TRUE(with[1].missed_push);
+  const MissedPush& m = *with[1].missed_push;
+  EXPECT_EQ(m.iteration, 1);
+  EXPECT_EQ(m.action, with[0].action_text);
+  EXPECT_GT(m.planned_m, 0.0);
+  EXPECT_NEAR(m.moved_m, 0.0, 1e-9);
+  EXPECT_EQ(m.why, "no_contact");
+  EXPECT_NE(with[1].action_text, with[0].action_text);
+  // The barred push is infeasible with its reason, in the geometric and the symbolic state.
+  const symbolic::Action& first = *with[0].action;
+  const auto o = static_cast<std::size_t>(first.object);
+  const auto d = static_cast<std::size_t>(first.dir);
+  EXPECT_EQ(with[1].geometry[o].pushes[d].status, geometry::PushStatus::kMissedBefore);
+  EXPECT_FALSE(with[1].state.objects[o].push_feasible[d]);
+}
+
+// A push that takes its neighbour along moved its length but did not move away from it:
+// "shoved_along", and that push is not made again from the view it left.
+TEST(LoopCore, APushThatShovesItsNeighbourAlongIsNotRepeated) {
+  const std::vector<IterationRecord> with = pushesThatMoveNothing(0.5, /*shove=*/true);
+  ASSERT_EQ(with.size(), 2u);
+  ASSERT_EQ(with[0].action_text.rfind("(push", 0), 0u) << with[0].action_text;
+  ASSERT_TRUE(with[1].missed_push);
+  EXPECT_EQ(with[1].missed_push->why, "shoved_along");
+  EXPECT_NEAR(with[1].missed_push->moved_m, with[1].missed_push->planned_m, 1e-6);
+  EXPECT_NE(with[1].action_text, with[0].action_text);
+  const std::vector<IterationRecord> without = pushesThatMoveNothing(0.0, /*shove=*/true);
+  ASSERT_EQ(without.size(), 2u);
+  EXPECT_EQ(without[1].action_text, without[0].action_text) << "the rule off: repeated";
 }
 
 }  // namespace

@@ -184,9 +184,11 @@ struct LoopRun {
   std::string trace;
 };
 
-LoopRun runWith(const Scene& scene, Strategy strategy, std::uint32_t seed = 1) {
+LoopRun runWith(const Scene& scene, Strategy strategy, std::uint32_t seed = 1,
+                const std::function<void(StandardLoopOptions&)>& adjust = {}) {
   KinematicEnvironment env(scene);
   StandardLoopOptions options;
+  if (adjust) adjust(options);
   options.strategy = strategy;
   options.seed = seed;
   options.max_iterations = 20;
@@ -242,11 +244,18 @@ TEST(ReactiveLoop, AStackIsClearedTopFirst) {
 }
 
 TEST(ReactiveLoop, UsesTheSameRelaxationLadder) {
-  // simple5_1 seen from straight above is deadlocked at the strictest rung: no action at all
-  // there.
+  // simple5_1 seen from straight above is deadlocked at the strictest rung under the grasp
+  // rules of before issue 32 (2 cm clearance, the principal grasps only): no action at all there.
   Scene scene = readScene(kData + "/scenes/thesis/simple5_1.json");
   scene.camera = test::overheadCamera();
-  const LoopRun run = runWith(scene, Strategy::kReactive);
+  const LoopRun run = runWith(scene, Strategy::kReactive, 1, [](StandardLoopOptions& o) {
+    o.ladder = {{0.02, true, true},
+                {0.02, true, false},
+                {0.01, true, false},
+                {0.005, true, false},
+                {0.005, false, false}};
+    o.grasp_yaw_step_deg = 0.0;
+  });
   EXPECT_TRUE(run.result.cleared) << run.trace;
   ASSERT_FALSE(run.result.records.empty());
   EXPECT_GT(run.result.records.front().rung, 0);

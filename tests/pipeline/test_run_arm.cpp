@@ -2,7 +2,9 @@
 // planned collision-free against the table, the bin, the camera mount and the perceived
 // objects, executed joint by joint by the simulated WAM.
 
+#include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 
 #include "scene_builder.hpp"
 #include "tableclear/core/scene_io.hpp"
+#include "tableclear/geometry/state_generator.hpp"
 #include "tableclear/pipeline/experiment.hpp"
 #include "tableclear/pipeline/kinematic_environment.hpp"
 #include "tableclear/pipeline/loop.hpp"
@@ -33,7 +36,8 @@ struct ArmRun {
 
 ArmRun runArm(const Scene& scene, PerceptionSource perception = PerceptionSource::kPointCloud,
               unsigned seed = 1, PhysicsKind physics = PhysicsKind::kMujoco,
-              RunSettings settings = {}) {
+              RunSettings settings = {},
+              const std::function<void(StandardLoopOptions&)>& adjust = {}) {
   const kinematics::RobotModel robot = sceneRobot(scene);
   DepthNoiseOptions noise;
   noise.seed = seed;
@@ -44,6 +48,7 @@ ArmRun runArm(const Scene& scene, PerceptionSource perception = PerceptionSource
   settings.seed = seed;
   settings.max_iterations = 25;
   StandardLoopOptions options = loopOptionsFor(settings, scene);
+  if (adjust) adjust(options);
   ArmRun run;
   options.on_iteration = [&](const IterationRecord& r) { run.trace += traceLine(r) + "\n"; };
   run.result = runLoop(*env, robot, options);
@@ -145,6 +150,96 @@ TEST(RunArm, SameSeedSameTrace) {
   const ArmRun b = runArm(scene, PerceptionSource::kPointCloud, 3);
   EXPECT_EQ(timingFreeJson(a.trace), timingFreeJson(b.trace));
   EXPECT_EQ(timingFreeJson(a.summary), timingFreeJson(b.summary));
+}
+
+/// Where `name` is on the table after iteration `record` (the simulator's truth), or null.
+const Eigen::Vector3d* afterwards(const IterationRecord& record, const std::string& name) {
+  for (const auto& o : record.outcome.on_table_after)
+    if (o.name == name) return &o.xyz;
+  return nullptr;
+}
+
+// Issue 32: a 30 cm box under a camera mount 0.7 m above the table. Lifted the fixed 0.30 m of
+// before, the arm's wrist is in the mount at the post-grasp pose, and the grasp is backtracked;
+// lifted the lowest that clears its neighbours (it has none: min_lift_m), it is binned.
+TEST(RunArm, ATallObjectUnderTheCameraMountIsLiftedAndBinned) {
+  Scene scene = sceneOf({box("tall", 0.6, 0.1, {0.05, 0.06, 0.30})});
+  scene.camera = test::overheadCamera();
+  const ArmRun run = runArm(scene);
+  printFigures("30 cm object", run);
+  EXPECT_TRUE(run.result.success) << run.trace;
+  EXPECT_EQ(run.result.grasps, 1) << run.trace;
+  EXPECT_EQ(run.result.backtracks, 0) << run.trace;
+  expectArmClean(run);
+  ASSERT_FALSE(run.result.records.empty());
+  const IterationRecord& first = run.result.records.front();
+  ASSERT_EQ(first.waypoints.size(), 3u);
+  const double lift =
+      first.waypoints[2].pose.translation().z() - first.waypoints[1].pose.translation().z();
+  EXPECT_NEAR(lift, geometry::WaypointOptions{}.min_lift_m, 1e-6);
+
+  const ArmRun fixed = runArm(scene, PerceptionSource::kPointCloud, 1, PhysicsKind::kMujoco, {},
+                              [](StandardLoopOptions& o) { o.waypoints.min_lift_m = 0.30; });
+  EXPECT_FALSE(fixed.result.cleared) << fixed.trace;
+  EXPECT_NE(fixed.trace.find("vs camera"), std::string::npos) << fixed.trace;
+}
+
+// Issue 32: a grasp with 1 cm between the open fingers and a neighbour, which the old 2 cm
+// rule blocked (a preparatory push first), is taken directly and leaves the neighbour where it
+// was (the clearance was measured: docs/experiments/grasp-clearance).
+TEST(RunArm, AGraspWithACentimetreToSpareIsTakenWithoutAPush) {
+  // The target is grasped across its 5 cm: the open fingers' outer faces are 6.5 cm from its
+  // centre line, the neighbour's face 7.5 cm.
+  // The neighbour, a 2 cm wall, is too thin to grasp (or push): it stays, and the target
+  // must be taken beside it.
+  const Scene scene = sceneOf({box("target", 0.55, 0.0, {0.08, 0.05, 0.06}),
+                               box("neighbour", 0.55, 0.085, {0.12, 0.02, 0.10})});
+  const ArmRun run = runArm(scene);
+  printFigures("1 cm to spare", run);
+  EXPECT_EQ(run.result.removed, std::vector<std::string>{"target"}) << run.trace;
+  EXPECT_EQ(run.result.pushes, 0) << run.trace;
+  EXPECT_EQ(run.result.grasps, 1) << run.trace;
+  expectArmClean(run);
+  ASSERT_FALSE(run.result.records.empty());
+  const IterationRecord& first = run.result.records.front();
+  ASSERT_EQ(first.outcome.removed, std::vector<std::string>{"target"}) << run.trace;
+  const Eigen::Vector3d* left = afterwards(first, "neighbour");
+  ASSERT_NE(left, nullptr);
+  EXPECT_LT((left->head<2>() - Eigen::Vector2d(0.55, 0.085)).norm(), 0.005) << "unmoved";
+  // The old rule: 2 cm around the open gripper, on the same perceived objects.
+  geometry::StateOptions old_rule;
+  old_rule.grasp_clearance_m = 0.02;
+  const geometry::StateResult old_state =
+      geometry::generateState(first.objects, TablePlane{}, old_rule);  // the table top: z = 0
+  EXPECT_FALSE(old_state.state.block_grasp.empty()) << "the 2 cm rule blocked a grasp here";
+}
+
+// Issue 32: a 25 cm box whose grasp a 30 cm wall 5 mm beside it blocks is pushed away from
+// the wall low, the gripper leaning back, and moves its planned length (±30 %), upright.
+TEST(RunArm, ATallBoxIsPushedItsPlannedLength) {
+  const Scene scene = sceneOf(
+      {box("tall", 0.5, 0.12, {0.05, 0.06, 0.25}), box("wall", 0.5, 0.165, {0.14, 0.02, 0.30})});
+  const ArmRun run = runArm(scene);
+  printFigures("tall box push", run);
+  int checked = 0;
+  Eigen::Vector3d before(0.5, 0.12, 0.125);
+  for (const IterationRecord& r : run.result.records) {
+    const Eigen::Vector3d* after = afterwards(r, "tall");
+    if (r.action && r.action->kind == symbolic::Action::Kind::kPush && after &&
+        r.outcome.moved.size() >= 1) {
+      const geometry::PushInfo& push = r.geometry[static_cast<std::size_t>(r.action->object)]
+                                           .pushes[static_cast<std::size_t>(r.action->dir)];
+      const double moved = (*after - before).dot(push.direction);
+      std::printf("[ figures ] push of %.3f m moved the 25 cm box %.3f m along it\n", push.length_m,
+                  moved);
+      EXPECT_NEAR(moved, push.length_m, 0.3 * push.length_m) << run.trace;
+      EXPECT_LT(std::abs(after->z() - 0.125), 0.01) << "upright";
+      ++checked;
+    }
+    if (after) before = *after;
+  }
+  EXPECT_GE(checked, 1) << "the box was pushed: " << run.trace;
+  EXPECT_EQ(run.result.unplanned_arm_contacts, 0) << run.trace;
 }
 
 class ThesisSceneWithArm : public ::testing::TestWithParam<const char*> {};

@@ -205,7 +205,7 @@ TEST(ArmMotion, TheSceneObstaclesAreTheTableTheBinAndTheCamera) {
   for (int i = 0; i < m.fixed.size(); ++i) names.push_back(m.fixed.name(i));
   EXPECT_EQ(names, (std::vector<std::string>{"table", "bin", "bin", "bin", "bin", "bin", "camera",
                                              "camera"}));
-  EXPECT_NEAR(m.drop_xyz.z(), Scene{}.bin.size.z() + 0.15, 1e-12);
+  EXPECT_NEAR(m.drop_xyz.z(), Scene{}.bin.size.z() + 0.08, 1e-12);
   MotionOptions bad = m;
   bad.goal_ik_attempts = 0;
   EXPECT_THROW(bad.validate(), tableclear::InvalidArgument);

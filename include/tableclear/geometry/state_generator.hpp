@@ -89,7 +89,15 @@ struct StateOptions {
   double push_step_m = 0.03;       ///< ρ: translation step when simulating a push
   double push_max_length_m = 0.6;  ///< longer pushes are infeasible
   double pushing_offset_m = 0.05;  ///< gap between the gripper and the object at the pushing pose
-  double push_table_clearance_m = 0.005;    ///< fingertips at least this far above the table
+  double push_table_clearance_m = 0.005;  ///< fingertips at least this far above the table
+  /// Pushes low (issue 32): the fingers' closing point no higher than half the object's height
+  /// (docs/design.md: grasp_depth_m below its top), and for an object so tall that the palm's
+  /// top would then be below the object's top + push_palm_clearance_m, the gripper leans back
+  /// by push_tilt_deg, its fingers' lower front edge against the object just above the table.
+  /// Off by default (docs/design.md); the loop turns it on.
+  bool low_pushes = false;
+  double push_tilt_deg = 30.0;
+  double push_palm_clearance_m = 0.01;
   double push_cost_gain = 100.0;            ///< k in ceil(exp(k·(n − d_min)))
   double push_cost_safe_distance_m = 0.05;  ///< n in ceil(exp(k·(n − d_min)))
   double on_min_fraction = 0.1;             ///< see the on rule above
@@ -139,6 +147,22 @@ struct StateOptions {
   /// Two touching objects, each blocking the other's grasp across, are often free the other way.
   /// Off by default (docs/design.md); the loop turns it on.
   bool turned_grasps = false;
+  /// Grasp candidates (issue 32): > 0 and with turned_grasps, an object's grasp is chosen among
+  /// top-down grasps every this many degrees of yaw over half a turn (0° across axis2, 90°
+  /// across axis1), each checked with the open gripper's finger and palm boxes against the
+  /// neighbours: the one blocked by the fewest neighbours is taken (then one across a principal
+  /// axis, then the one farthest from its neighbours, then the least turned). block_grasp(B, A)
+  /// names the blockers of that candidate only, so a grasp that one candidate leaves free is
+  /// free. 0 (the default, docs/design.md): the grasp across axis2 and, with turned_grasps, the
+  /// quarter turn. The loop sets 15.
+  double grasp_yaw_step_deg = 0.0;
+  /// A candidate between the principal axes fits only when the object is at least this much
+  /// narrower than the opening across it: its fingers meet corners, not faces, and perception
+  /// sees objects a few mm narrower than they are.
+  double grasp_yaw_width_margin_m = 0.01;
+  /// Objects whose bounding circles on the table come within this of the grasped object's are
+  /// its neighbours for the lift (GraspInfo::rise_to_clear_m).
+  double lift_neighbour_m = 0.10;
   /// Ambiguous segments and their singulation push (see above). Off by default: docs/design.md's
   /// state has neither; the loop turns it on (LoopOptions::max_singulations).
   bool singulation = false;
@@ -162,6 +186,7 @@ struct StateOptions {
 /// workspace), so the push "until graspable" would be 0 m long — a push that moves nothing is not
 /// an action (issue 32: zero-length pushes were planned for their symbolic effect alone, deleting
 /// the object's ik_unfeasible flags while the object stayed where the arm could not take it).
+/// kMissedBefore: set by the loop on the push that was just made and missed (MissedPush).
 enum class PushStatus {
   kFeasible,
   kGripperDoesNotFit,
@@ -173,7 +198,8 @@ enum class PushStatus {
   kNotAllowed,
   kBlocked,
   kTooManySingulations,
-  kNoDisplacement
+  kNoDisplacement,
+  kMissedBefore
 };
 const char* pushStatusName(PushStatus status);
 
@@ -182,6 +208,18 @@ struct GraspInfo {
   double width_m = 0.0;          ///< object width across the fingers (box extent along axis2)
   bool turned = false;  ///< fingers close along axis1 instead (StateOptions::turned_grasps)
   bool fits = false;    ///< width in [closing, opening]
+  /// The candidate's yaw about the approach, from the grasp across axis2, in (−90°, 90°]
+  /// (StateOptions::grasp_yaw_step_deg; 90 = turned).
+  double yaw_deg = 0.0;
+  int candidates = 1;  ///< how many fitting candidates were weighed (1: the first was free)
+  /// The open gripper's distance to the nearest object other than its supports, capped at
+  /// push_cost_safe_distance_m (0 when one is in the way).
+  double clearance_m = 0.0;
+  /// How far the object must rise for its lowest point to clear the highest point of every
+  /// other object within StateOptions::lift_neighbour_m of it (0 when none is higher): the
+  /// grasp's lift (WaypointOptions::graspLift) is planned from it. Farther objects are the
+  /// carry's to avoid, which is planned with the object attached.
+  double rise_to_clear_m = 0.0;
 };
 
 struct PushInfo {

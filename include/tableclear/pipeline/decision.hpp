@@ -61,6 +61,8 @@ struct LoopMemory {
     std::vector<Eigen::Vector3d> centroids;
     std::size_t object = 0;
     Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+    double length_m = 0.0;  ///< the push's planned length
+    std::string action;     ///< its text, e.g. "(push o1 dir2)"
   };
   std::vector<PushedView> pushed_views;  ///< in iteration order
   /// A segment singulated (LoopOptions::max_singulations): where it was, its box extents on
@@ -90,6 +92,7 @@ struct Decision {
   std::vector<int> revisits;                   ///< cycle rule: earlier iterations this view repeats
   std::vector<std::string> barred_pushes;      ///< and the pushes barred for it
   bool barred_pushes_released = false;         ///< nothing was actionable with them barred
+  std::optional<MissedPush> missed_push;       ///< the last iteration's push, when missed
   std::vector<std::string> dropped_from_goal;  ///< perceived names, sorted
   /// The action to execute (the plan's first), its waypoints and the IK solutions for them.
   /// For a push only the five push waypoints (the grasp at the new pose was checked, not done);

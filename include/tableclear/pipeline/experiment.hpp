@@ -81,6 +81,9 @@ struct RunSettings {
   std::uint32_t seed = 1;
   int max_iterations = kDefaultMaxIterations;
   int no_progress_limit = kDefaultNoProgressLimit;
+  /// > 0: every rung of the relaxation ladder takes this grasp clearance (LoopOptions::ladder;
+  /// the relaxation then relaxes the push rules only). 0: the ladder's own (7.5 mm … 5 mm).
+  double grasp_clearance_m = 0.0;
   /// kWam: the reachability check plans the whole motion against the scene's table, bin and
   /// camera mount (reach::motionOptionsFor) and the perceived objects.
   ArmKind arm = ArmKind::kWam;

@@ -68,9 +68,16 @@ struct LoopOptions {
     bool gripper_path_blocks_push;  ///< StateOptions::gripper_path_blocks_push
   };
   /// Strictest first; each rung more relaxed than the one before. One rung = no relaxation.
-  std::vector<Rung> ladder = {{0.02, true, true},
-                              {0.02, true, false},
-                              {0.01, true, false},
+  /// The grasp clearances are measured (issue 32, scripts/grasp_clearance_sweep.py,
+  /// docs/experiments/grasp-clearance): the WAM's grasp beside a neighbour 2.5 mm from the
+  /// open finger left it within 3.2 mm of where it was in every run (5 mm and more: unmoved),
+  /// 1 mm moved it up to 10 mm; perception put the neighbour's face up to 2.2 mm farther than
+  /// it is. So 7.5 mm between the modelled fingers and the perceived neighbour keeps at least
+  /// 5 mm, and the loosest rung's 5 mm at least 2.5 mm. The 2 cm of before blocked grasps the
+  /// arm takes cleanly, and the plan pushed first.
+  std::vector<Rung> ladder = {{0.0075, true, true},
+                              {0.0075, true, false},
+                              {0.006, true, false},
                               {0.005, true, false},
                               {0.005, false, false}};
   symbolic::BacktrackingOptions planning;
@@ -112,6 +119,18 @@ struct LoopOptions {
   /// Objects that fit the gripper both ways may be grasped turned a quarter when that grasp is
   /// blocked by fewer neighbours (StateOptions::turned_grasps; either being true turns it on).
   bool turned_grasps = true;
+  /// ... and, with them, at every this many degrees of yaw (StateOptions::grasp_yaw_step_deg,
+  /// unless that is set): the least blocked candidate is taken. 0 = the two principal grasps.
+  /// 15°: in clutter a grasp a little turned often passes between neighbours that block both
+  /// principal ones (issue 32).
+  double grasp_yaw_step_deg = 15.0;
+  /// Pushes low, tall objects with the gripper leaning back (StateOptions::low_pushes; either
+  /// being true turns it on): a 25 cm box pushed 2.25 cm below its top toppled or was missed.
+  bool low_pushes = true;
+  /// A push after which the next view shows its object moved less than this fraction of the
+  /// planned length along the push is a missed push (MissedPush): recorded, and that push is
+  /// barred from the next plan. 0 = off.
+  double missed_push_fraction = 0.5;
   int max_iterations = kDefaultMaxIterations;
   int no_progress_limit = kDefaultNoProgressLimit;
   /// A grasp the environment reports as slipped (ExecutionReport::fault "grasp_slip": the

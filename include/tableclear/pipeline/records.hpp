@@ -66,6 +66,22 @@ struct LookAgain {
   double ms = 0.0;         ///< observing and perceiving again
 };
 
+/// A push that moved its object less than LoopOptions::missed_push_fraction of its planned
+/// length, as the next view shows (issue 32). Its push (that object, directions within 25°) is
+/// barred from that view's plan: a missed push is never repeated unchanged.
+struct MissedPush {
+  int iteration = 0;        ///< the push's iteration
+  std::string action;       ///< as planned then, e.g. "(push o1 dir2)"
+  double planned_m = 0.0;   ///< its planned length
+  double moved_m = 0.0;     ///< the object's centroid displacement along the push direction
+  double sideways_m = 0.0;  ///< ... and across it
+  /// "toppled" (its centroid dropped), "slipped" (it went more sideways than along), "blocked"
+  /// (it, or another object, moved but not along the push), "no_contact" (nothing moved); or
+  /// "shoved_along": it moved its length, but a neighbour moved with it, so it did not move
+  /// away from that one (barred like a cycle's push: released when nothing else is actionable).
+  std::string why;
+};
+
 struct IterationRecord {
   int iteration = 0;                ///< from 1
   std::size_t observed_points = 0;  ///< finite depth pixels
@@ -91,6 +107,7 @@ struct IterationRecord {
   std::vector<std::string> barred_pushes;
   /// Nothing was actionable with those pushes barred, so they were allowed again.
   bool barred_pushes_released = false;
+  std::optional<MissedPush> missed_push;      ///< the last iteration's push, when it was missed
   std::optional<symbolic::Action> action;     ///< what was executed
   std::string action_text;                    ///< e.g. "(push o1 dir2)"
   std::vector<geometry::Waypoint> waypoints;  ///< of the executed action
@@ -128,6 +145,7 @@ struct RunResult {
   int actions = 0;
   int pushes = 0;
   int singulations = 0;           ///< singulation pushes (issue 17), not counted in `pushes`
+  int missed_pushes = 0;          ///< pushes the next view found missed (MissedPush)
   int looks_again = 0;            ///< iterations that looked again (LoopOptions::look_again)
   int pushes_predicted = 0;       ///< pushes rolled out by the lookahead, all iterations
   int rollouts = 0;               ///< simulated pushes of those
