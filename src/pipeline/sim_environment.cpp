@@ -321,8 +321,9 @@ ExecutionReport SimEnvironment::execute(const symbolic::Action& action, const Ob
       // reach::MotionOptions::contact_links), and against any object in a push planned to
       // shove (ActionReach::gripper_may_shove). The sim reports no finger contacts.
       // (And the palm against the object it carries, on the way to the bin.)
-      const bool during_contact =
-          c.step.rfind("free home ", 0) != 0 && c.step.rfind("free drop ", 0) != 0;
+      const bool during_contact = c.step.rfind("free home ", 0) != 0 &&
+                                  c.step.rfind("free drop ", 0) != 0 &&
+                                  c.step.rfind("free above drop ", 0) != 0;
       const bool object = c.other != "table" && c.other != "bin" && c.other != "floor";
       if (c.link == "gripper_palm" && during_contact &&
           (c.other == target_name || (plan.gripper_may_shove && object)))

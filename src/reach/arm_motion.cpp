@@ -145,6 +145,8 @@ class MotionTry {
     why_ = worst_why;
   }
   const kinematics::RobotModel& robot() const { return *robot_; }
+  /// Where the TCP is now.
+  Pose tcp() const { return kinematics::forwardKinematics(*robot_, q_, *workspace_); }
 
   /// A contact segment through `poses` (named `names`) along straight Cartesian lines.
   void contactThrough(const std::string& from, const std::vector<Pose>& poses,
@@ -258,6 +260,9 @@ void freeThen(MotionTry& t, const std::string& from, const std::string& to, cons
   t = std::move(*furthest);
 }
 
+/// How far the open gripper rises from the drop before it goes home.
+constexpr double kDropRetreatM = 0.10;
+
 /// Gripper poses to open over the bin, best first: the post-grasp orientation at drop_xyz,
 /// then with the approach axis tilted away from the robot by 20° and 40° (which brings the
 /// wrist back towards the shoulder: a bin at the edge of the workspace is reached tilted), each
@@ -329,7 +334,14 @@ void planGrasp(MotionTry& t, const std::vector<Pose>& p,
   }
   t.freeToAny(post, "drop", dropPoses(p[2], drop_xyz, t.robot()), carried);
   t.fingers(false, "drop");
-  t.freeTo("drop", "home", Pose::Identity(), w.without_target, &home);
+  // Up before away: the object just dropped lies on those already in the bin, close under the
+  // open fingers, and a move sideways from the drop swept the palm through it.
+  if (!t.failed()) {
+    Pose above = t.tcp();
+    above.translation().z() += kDropRetreatM;
+    t.freeTo("drop", "above drop", above, w.without_target);
+  }
+  t.freeTo("above drop", "home", Pose::Identity(), w.without_target, &home);
   t.fingers(true, "home");
 }
 

@@ -87,15 +87,21 @@ TEST(ArmMotion, AvoidsATallObjectTheStraightInterpolationWouldSweep) {
   ASSERT_TRUE(r.reachable) << r.why;
   EXPECT_EQ(r.failure, MotionFailure::kNone);
   ASSERT_EQ(r.joints.size(), 3u);
-  // home → post-grasp, open, descend, close, lift, → drop, open, → home, close.
+  // home → post-grasp, open, descend, close, lift, → drop, open, up, → home, close.
   std::vector<std::string> kinds;
   for (const auto& s : r.segments) kinds.push_back(segmentKindName(s.kind));
   EXPECT_EQ(kinds,
             (std::vector<std::string>{"free", "open_fingers", "contact", "close_fingers", "contact",
-                                      "free", "open_fingers", "free", "close_fingers"}));
+                                      "free", "open_fingers", "free", "free", "close_fingers"}));
   expectCollisionFree(w, r);
   // It ends at home, and the lift retraces the descent.
-  EXPECT_TRUE(r.segments[7].path.back().isApprox(w.robot.home(), 1e-12));
+  EXPECT_TRUE(r.segments[8].path.back().isApprox(w.robot.home(), 1e-12));
+  // Up from the drop before going home: the open gripper rises 10 cm over the bin.
+  kinematics::IkWorkspace fk(w.robot);
+  const Pose drop = kinematics::forwardKinematics(w.robot, r.segments[7].path.front(), fk);
+  const Pose above = kinematics::forwardKinematics(w.robot, r.segments[7].path.back(), fk);
+  EXPECT_NEAR((above.translation() - drop.translation()).z(), 0.10, 1e-3);
+  EXPECT_NEAR((above.translation() - drop.translation()).head<2>().norm(), 0.0, 1e-3);
   EXPECT_TRUE(r.segments[4].path.front().isApprox(r.segments[2].path.back(), 1e-12));
   // The contact segments step at most 1 cm along the straight line.
   const auto& descent = r.segments[2].path;

@@ -37,7 +37,7 @@ using pipeline::ActionReach;
 
 /// An action's waypoints reached by the whole motion (arm_motion.hpp): for a grasp (3
 /// waypoints: approach, grasp, post-grasp) home → post-grasp, open, → approach → grasp, close,
-/// → post-grasp, → drop, open, → home; for a push (5: pre-push, pushing, midway, final,
+/// → post-grasp, → drop, open, → 10 cm up, → home; for a push (5: pre-push, pushing, midway, final,
 /// post-push) close, home → pre-push, → … → post-push, → home; `checked` (the grasp after a
 /// push) by IK only, seeded from the end of the push. `objects` holds every obstacle but the
 /// fixed ones (the perceived objects); `target` names the object acted on in it, and
