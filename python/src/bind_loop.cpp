@@ -307,6 +307,9 @@ void bindLoopOptions(py::module_& m) {
   TC_FIELD(act_on_clipped_objects);
   TC_FIELD(grasp_width_tolerance_m);
   TC_FIELD(turned_grasps);
+  TC_FIELD(grasp_yaw_step_deg);
+  TC_FIELD(low_pushes);
+  TC_FIELD(missed_push_fraction);
   TC_FIELD(max_iterations);
   TC_FIELD(no_progress_limit);
   TC_FIELD(slipped_grasp_limit);

@@ -104,6 +104,12 @@ void bindStateOptions(py::module_& m) {
   TC_FIELD(path_blocks_push);
   TC_FIELD(gripper_path_blocks_push);
   TC_FIELD(turned_grasps);
+  TC_FIELD(grasp_yaw_step_deg);
+  TC_FIELD(grasp_yaw_width_margin_m);
+  TC_FIELD(lift_neighbour_m);
+  TC_FIELD(low_pushes);
+  TC_FIELD(push_tilt_deg);
+  TC_FIELD(push_palm_clearance_m);
   TC_FIELD(singulation);
 #undef TC_FIELD
   o.def_property(

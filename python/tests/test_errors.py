@@ -85,3 +85,16 @@ def test_bad_loop_options():
         o.validate()
     with pytest.raises(tableclear.UsageError):
         tableclear.LoopOptions.for_scene(tableclear.load_scene(), strategy="greedy")
+
+
+def test_issue32_options_are_settable_and_checked():
+    s = tableclear.StateOptions()
+    assert s.grasp_yaw_step_deg == 0.0 and not s.low_pushes  # docs/design.md's grasp and push
+    s.grasp_yaw_step_deg = 120.0
+    with pytest.raises(tableclear.UsageError, match="grasp_yaw_step_deg"):
+        s.validate()
+    o = tableclear.LoopOptions()
+    assert o.grasp_yaw_step_deg == 15.0 and o.low_pushes and o.missed_push_fraction == 0.5
+    o.missed_push_fraction = 2.0
+    with pytest.raises(tableclear.UsageError, match="missed_push_fraction"):
+        o.validate()
