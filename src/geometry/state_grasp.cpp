@@ -12,6 +12,15 @@ namespace tableclear::geometry {
 
 namespace {
 
+/// Whether an object `width_m` across fits the gripper: not narrower than it closes (less the
+/// tolerance for perception), not wider than `widest`.
+bool widthFits(double width_m, double widest, const StateOptions& o) {
+  return width_m >= o.gripper.closing_m - o.width_tolerance_m && width_m <= widest;
+}
+
+/// Across a principal axis: the grasp across axis2, or turned a quarter.
+bool acrossPrincipalAxis(const GraspInfo& g) { return g.turned || std::abs(g.yaw_deg) < 1e-9; }
+
 /// The top-down grasp closing across `across` (a unit axis on the table), `width_m` between the
 /// fingers.
 GraspInfo graspAcross(const ObjectModel& model, const TablePlane& table, const StateOptions& o,
@@ -22,7 +31,7 @@ GraspInfo graspAcross(const ObjectModel& model, const TablePlane& table, const S
   g.pose.linear() << across.cross(z), across, z;
   g.pose.translation() = model.top_centroid + o.grasp_depth_m * z;
   g.width_m = width_m;
-  g.fits = width_m >= o.gripper.closing_m - o.width_tolerance_m && width_m <= o.gripper.opening_m;
+  g.fits = widthFits(width_m, o.gripper.opening_m, o);
   return g;
 }
 
@@ -121,13 +130,13 @@ std::vector<GraspInfo> graspCandidates(const ObjectModel& model, const GraspInfo
     const double rad = c.yaw_deg * M_PI / 180.0;
     const Eigen::Vector3d across = std::cos(rad) * model.axis2 + std::sin(rad) * model.axis1;
     c.turned = std::abs(c.yaw_deg - 90.0) < 1e-9;
-    const bool principal = c.turned || std::abs(c.yaw_deg) < 1e-9;
+    const bool principal = acrossPrincipalAxis(c);
     // Across a principal axis the box's extent, as docs/design.md's grasp; between them the hull's.
     c.width_m = c.turned    ? model.box.size.x()
                 : principal ? model.box.size.y()
                             : widthAcross(model, across);
     const double widest = o.gripper.opening_m - (principal ? 0.0 : o.grasp_yaw_width_margin_m);
-    c.fits = c.width_m >= o.gripper.closing_m - o.width_tolerance_m && c.width_m <= widest;
+    c.fits = widthFits(c.width_m, widest, o);
     if (!c.fits) continue;
     c.pose.linear() << across.cross(z), across, z;
     out.push_back(c);
@@ -143,37 +152,44 @@ struct Candidate {
 };
 bool better(const Candidate& a, const Candidate& b) {
   if (a.blockers.size() != b.blockers.size()) return a.blockers.size() < b.blockers.size();
-  const auto principal = [](const GraspInfo& g) { return g.turned || std::abs(g.yaw_deg) < 1e-9; };
-  if (principal(a.grasp) != principal(b.grasp)) return principal(a.grasp);
+  if (acrossPrincipalAxis(a.grasp) != acrossPrincipalAxis(b.grasp))
+    return acrossPrincipalAxis(a.grasp);
   const long ca = std::lround(a.grasp.clearance_m * 1000.0);
   const long cb = std::lround(b.grasp.clearance_m * 1000.0);
   if (ca != cb) return ca > cb;
   return std::abs(a.grasp.yaw_deg) < std::abs(b.grasp.yaw_deg);
 }
 
+/// Each object's lowest and highest hull point above the table.
+struct Heights {
+  std::vector<double> bottom, top;
+  explicit Heights(const Workspace& ws) {
+    for (const ObjectModel& m : ws.models) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& v : m.hull.vertices) {
+        lo = std::min(lo, ws.table.signedDistance(v));
+        hi = std::max(hi, ws.table.signedDistance(v));
+      }
+      bottom.push_back(lo);
+      top.push_back(hi);
+    }
+  }
+};
+
 /// How far object a must rise for its lowest point to clear the highest point of every other
 /// object near it (GraspInfo::rise_to_clear_m).
-double riseToClear(const Workspace& ws, int a) {
-  const auto near = [&](int b) {
-    const ObjectModel& ma = ws.models[static_cast<size_t>(a)];
-    const ObjectModel& mb = ws.models[static_cast<size_t>(b)];
-    const Eigen::Vector3d d = ws.table.project(ma.centroid) - ws.table.project(mb.centroid);
-    return d.norm() - 0.5 * ma.box.size.head<2>().norm() - 0.5 * mb.box.size.head<2>().norm() <
-           ws.options.lift_neighbour_m;
-  };
-  const auto height = [&](int i, bool top) {
-    double h =
-        top ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
-    for (const auto& v : ws.models[static_cast<size_t>(i)].hull.vertices) {
-      const double d = ws.table.signedDistance(v);
-      h = top ? std::max(h, d) : std::min(h, d);
-    }
-    return h;
-  };
-  const double bottom = height(a, false);
+double riseToClear(const Workspace& ws, const Heights& heights, int a) {
+  const ObjectModel& ma = ws.models[static_cast<size_t>(a)];
   double rise = 0.0;
   for (int b = 0; b < ws.size(); ++b) {
-    if (b != a && near(b)) rise = std::max(rise, height(b, true) - bottom);
+    if (b == a) continue;
+    const ObjectModel& mb = ws.models[static_cast<size_t>(b)];
+    const double apart = (ws.table.project(ma.centroid) - ws.table.project(mb.centroid)).norm() -
+                         0.5 * ma.box.size.head<2>().norm() - 0.5 * mb.box.size.head<2>().norm();
+    if (apart < ws.options.lift_neighbour_m) {
+      rise = std::max(rise,
+                      heights.top[static_cast<size_t>(b)] - heights.bottom[static_cast<size_t>(a)]);
+    }
   }
   return std::isfinite(rise) ? rise : 0.0;
 }
@@ -183,6 +199,7 @@ double riseToClear(const Workspace& ws, int a) {
 /// block_grasp(B, A) for every A, for A's best grasp candidate (graspCandidates, better): the
 /// grasp graspFor placed when nothing blocks it, else the least blocked candidate.
 void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* result) {
+  const Heights heights(*ws);
   for (int a = 0; a < ws->size(); ++a) {
     GraspInfo& grasp = ws->grasps[static_cast<size_t>(a)];
     Candidate best{grasp, {}};
@@ -199,7 +216,7 @@ void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* resul
       }
     }
     grasp = best.grasp;
-    grasp.rise_to_clear_m = riseToClear(*ws, a);
+    grasp.rise_to_clear_m = riseToClear(*ws, heights, a);
     result->objects[static_cast<size_t>(a)].grasp = grasp;
     for (int b : best.blockers) result->state.block_grasp.push_back({b, a});
   }

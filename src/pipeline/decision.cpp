@@ -79,6 +79,17 @@ std::vector<BarredPush> cyclePushes(const std::vector<Eigen::Vector3d>& now,
   return barred;
 }
 
+/// The distance from `point` to the nearest object of `view` other than `skip` (infinity when
+/// there is none).
+double nearestObject(const PerceivedView& view, const Eigen::Vector3d& point,
+                     std::optional<std::size_t> skip = std::nullopt) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < view.objects.size(); ++i) {
+    if (i != skip) nearest = std::min(nearest, (view.objects[i].centroid - point).norm());
+  }
+  return nearest;
+}
+
 /// Whether a neighbour of the pushed object (centroids within 15 cm before the push) moved with
 /// it: it is now within 1.5 cm of where the object's displacement `delta` took it, and no
 /// longer where it was. `now_target` is the pushed object in `view`.
@@ -88,14 +99,10 @@ bool shovedAlong(const PerceivedView& view, const LoopMemory::PushedView& last,
   const Eigen::Vector3d& from = last.centroids[last.object];
   for (std::size_t k = 0; k < last.centroids.size(); ++k) {
     if (k == last.object || (last.centroids[k] - from).norm() > kNeighbourM) continue;
-    double to_moved = std::numeric_limits<double>::infinity(), to_old = to_moved;
-    for (std::size_t i = 0; i < view.objects.size(); ++i) {
-      if (i == now_target) continue;
-      to_moved =
-          std::min(to_moved, (view.objects[i].centroid - (last.centroids[k] + delta)).norm());
-      to_old = std::min(to_old, (view.objects[i].centroid - last.centroids[k]).norm());
+    if (nearestObject(view, last.centroids[k] + delta, now_target) < kAlongM &&
+        nearestObject(view, last.centroids[k], now_target) > kStillM) {
+      return true;
     }
-    if (to_moved < kAlongM && to_old > kStillM) return true;
   }
   return false;
 }
@@ -147,11 +154,8 @@ std::optional<MissedPush> missedPush(const PerceivedView& view, const LoopMemory
   }
   bool others_moved = false;
   for (std::size_t k = 0; k < last.centroids.size(); ++k) {
-    if (k == last.object) continue;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const auto& o : view.objects)
-      nearest = std::min(nearest, (o.centroid - last.centroids[k]).norm());
-    others_moved = others_moved || nearest > kStillM;
+    if (k != last.object)
+      others_moved = others_moved || nearestObject(view, last.centroids[k]) > kStillM;
   }
   if (-delta.dot(view.table.normal) > kToppleM) {
     m.why = "toppled";

@@ -336,11 +336,9 @@ void planGrasp(MotionTry& t, const std::vector<Pose>& p,
   t.fingers(false, "drop");
   // Up before away: the object just dropped lies on those already in the bin, close under the
   // open fingers, and a move sideways from the drop swept the palm through it.
-  if (!t.failed()) {
-    Pose above = t.tcp();
-    above.translation().z() += kDropRetreatM;
-    t.freeTo("drop", "above drop", above, w.without_target);
-  }
+  Pose above = t.tcp();
+  above.translation().z() += kDropRetreatM;
+  t.freeTo("drop", "above drop", above, w.without_target);
   t.freeTo("above drop", "home", Pose::Identity(), w.without_target, &home);
   t.fingers(true, "home");
 }

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "grasp_rules.hpp"
 #include "scene_builder.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/scene_io.hpp"
@@ -159,22 +160,12 @@ TEST(LoopClipped, AnObjectCutByTheImageBorderIsActedOnWhenNothingElseIsLeft) {
   EXPECT_EQ(on.records.front().objects.size(), 1u);
 }
 
-/// The grasp rules before issue 32: 2 cm of clearance at the ladder's strictest rungs, and only
-/// the two principal grasps.
-void graspRulesBeforeIssue32(StandardLoopOptions& o) {
-  o.ladder = {{0.02, true, true},
-              {0.02, true, false},
-              {0.01, true, false},
-              {0.005, true, false},
-              {0.005, false, false}};
-  o.grasp_yaw_step_deg = 0.0;
-}
-
 TEST(LoopLadder, DeadlockedThesisSceneIsClearedByRelaxingTheClearance) {
   // simple5_1 under the grasp rules of before issue 32: every object blocks another and no plan
   // exists at all; the ladder relaxes the clearance until one does.
   const Scene scene = readScene(kData + "/scenes/thesis/simple5_1.json");
-  const LoopRun run = runOn(scene, PerceptionSource::kGroundTruth, true, graspRulesBeforeIssue32);
+  const LoopRun run =
+      runOn(scene, PerceptionSource::kGroundTruth, true, test::graspRulesBeforeIssue32);
   EXPECT_TRUE(run.result.cleared) << run.trace;
   ASSERT_FALSE(run.result.records.empty());
   EXPECT_GT(run.result.records.front().rung, 0);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "grasp_rules.hpp"
 #include "scene_builder.hpp"
 #include "tableclear/core/error.hpp"
 #include "tableclear/core/scene_io.hpp"
@@ -248,14 +249,7 @@ TEST(ReactiveLoop, UsesTheSameRelaxationLadder) {
   // rules of before issue 32 (2 cm clearance, the principal grasps only): no action at all there.
   Scene scene = readScene(kData + "/scenes/thesis/simple5_1.json");
   scene.camera = test::overheadCamera();
-  const LoopRun run = runWith(scene, Strategy::kReactive, 1, [](StandardLoopOptions& o) {
-    o.ladder = {{0.02, true, true},
-                {0.02, true, false},
-                {0.01, true, false},
-                {0.005, true, false},
-                {0.005, false, false}};
-    o.grasp_yaw_step_deg = 0.0;
-  });
+  const LoopRun run = runWith(scene, Strategy::kReactive, 1, test::graspRulesBeforeIssue32);
   EXPECT_TRUE(run.result.cleared) << run.trace;
   ASSERT_FALSE(run.result.records.empty());
   EXPECT_GT(run.result.records.front().rung, 0);
