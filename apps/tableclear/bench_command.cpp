@@ -56,6 +56,7 @@ struct BenchArgs {
   double min_across_m = ClutterSceneOptions{}.across_min_m;
   int max_iterations = pipeline::kDefaultMaxIterations;
   std::string prediction = "on";
+  std::string grasp_rollouts = "on";
   int rollouts = pipeline::PredictionOptions{}.rollouts;
   bool no_noise = false;
   bool quiet = false;
@@ -191,6 +192,7 @@ std::string commandLine(const BenchArgs& a, int jobs) {
       a.strategies, jobs, a.physics, a.arm, a.perception, a.seed, a.max_iterations);
   if (a.no_noise) c += " --no-noise";
   if (a.prediction != "on") c += " --prediction " + a.prediction;
+  if (a.grasp_rollouts != "on") c += " --grasp-rollouts " + a.grasp_rollouts;
   if (a.rollouts != pipeline::PredictionOptions{}.rollouts)
     c += fmt::format(" --rollouts {}", a.rollouts);
   if (a.faults != "none")
@@ -224,6 +226,7 @@ std::map<std::string, std::string> benchFingerprint(
       {"seed", std::to_string(a.seed)},
       {"max_iterations", std::to_string(a.max_iterations)},
       {"prediction", a.prediction},
+      {"grasp_rollouts", a.grasp_rollouts},
       {"rollouts", std::to_string(a.rollouts)},
       {"noise", a.no_noise ? "off" : "on"},
       {"scene_ids", ids},
@@ -261,6 +264,7 @@ int runBench(const BenchArgs& args) {
   options.seed = args.seed;
   options.max_iterations = args.max_iterations;
   options.prediction = args.prediction == "on";
+  options.grasp_rollouts = args.grasp_rollouts == "on";
   options.rollouts = args.rollouts;
   options.noise = !args.no_noise;
   options.faults = faultsFromArgs(args.faults, args.fault_seed);
@@ -429,6 +433,11 @@ Command addBenchCommand(CLI::App& app) {
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--prediction", args->prediction,
                   "the planner's lookahead on predicted push outcomes: on or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option(
+         "--grasp-rollouts", args->grasp_rollouts,
+         "the planner's tight grasps checked by rollouts (with --prediction on): on or off")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--rollouts", args->rollouts, "rollouts per predicted push")

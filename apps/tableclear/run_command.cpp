@@ -39,6 +39,7 @@ struct RunArgs {
   int max_iterations = kRunDefaults.max_iterations;
   std::string prediction = kRunDefaults.prediction ? "on" : "off";
   int rollouts = kRunDefaults.rollouts;
+  std::string grasp_rollouts = "on";
   int no_progress = kRunDefaults.no_progress_limit;
   double grasp_clearance_m = 0.0;  // 0 = the ladder's
   std::string strategy = "planner";
@@ -128,6 +129,7 @@ pipeline::StandardLoopOptions runLoopOptions(const RunArgs& args, const Scene& s
   // The kinematic world moves a pushed object alone, by decree: nothing for physics to predict.
   settings.prediction = args.prediction == "on" && args.physics == "mujoco";
   settings.rollouts = args.rollouts;
+  settings.grasp_rollouts = args.grasp_rollouts == "on";
   pipeline::StandardLoopOptions options = pipeline::loopOptionsFor(settings, scene);
   pipeline::applyLoopFaults(options, faults);
   options.step_deadline_s = args.step_deadline_s;
@@ -326,9 +328,15 @@ Command addRunCommand(CLI::App& app) {
                   "rollouts (docs/loop.md#predicted-push-outcomes); off: the plan's first action")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option("--rollouts", args->rollouts, "rollouts per predicted push")
+  cmd->add_option("--rollouts", args->rollouts, "rollouts per predicted push or checked grasp")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--grasp-rollouts", args->grasp_rollouts,
+                  "on (with --prediction on): a grasp the clearance blocks though the gripper "
+                  "touches no neighbour is rolled out and taken when every rollout lifts it and "
+                  "leaves the neighbours in place (docs/loop.md#tight-grasps-checked-by-physics)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--no-progress", args->no_progress,
                   "stop after this many consecutive actions that moved nothing")
       ->capture_default_str()

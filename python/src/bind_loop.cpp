@@ -293,6 +293,15 @@ void bindLoopOptions(py::module_& m) {
       "rollouts", [](const O& x) { return x.prediction.rollouts; },
       [](O& x, int k) { x.prediction.rollouts = k; });
   o.def_property(
+      "grasp_rollouts", [](const O& x) { return x.grasp_rollouts.enabled; },
+      [](O& x, bool on) { x.grasp_rollouts.enabled = on; },
+      "tight grasps checked by rollouts and taken when every rollout is clean (issue 32)");
+  o.def_property(
+      "grasp_rollout_min_clearance_m",
+      [](const O& x) { return x.grasp_rollouts.min_clearance_m; },
+      [](O& x, double m) { x.grasp_rollouts.min_clearance_m = m; },
+      "the open gripper's clearance below which a blocked grasp is not rolled out");
+  o.def_property(
       "plan_paths", [](const O& x) { return x.reach.motion.plan_paths; },
       [](O& x, bool on) { x.reach.motion.plan_paths = on; },
       "reachability plans the whole motion (needs the collision scene of for_scene())");

@@ -98,3 +98,8 @@ def test_issue32_options_are_settable_and_checked():
     o.missed_push_fraction = 2.0
     with pytest.raises(tableclear.UsageError, match="missed_push_fraction"):
         o.validate()
+    o = tableclear.LoopOptions()
+    assert o.grasp_rollouts and o.grasp_rollout_min_clearance_m == 0.001
+    o.grasp_rollout_min_clearance_m = -1.0
+    with pytest.raises(tableclear.UsageError, match="grasp_rollouts.min_clearance_m"):
+        o.validate()

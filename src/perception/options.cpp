@@ -56,6 +56,7 @@ const std::vector<NamedField>& fields() {
       {"color_split_width_m", &O::color_split_width_m},
       {"color_split_distance", &O::color_split_distance},
       {"color_split_brightness", &O::color_split_brightness},
+      {"seam_band_m", &O::seam_band_m},
       {"min_object_points", &O::min_object_points},
       {"top_cell_m", &O::top_cell_m},
       {"min_object_width_m", &O::min_object_width_m},
@@ -151,6 +152,7 @@ void PerceptionOptions::validate() const {
   require(color_split_width_m >= 0, "color_split_width_m must be >= 0", color_split_width_m);
   require(color_split_distance >= 0, "color_split_distance must be >= 0", color_split_distance);
   require(color_split_brightness > 0, "color_split_brightness must be > 0", color_split_brightness);
+  require(seam_band_m >= 0 && seam_band_m <= 0.1, "seam_band_m must be in [0, 0.1]", seam_band_m);
   require(min_segment_supervoxels >= 0, "min_segment_supervoxels must be >= 0",
           min_segment_supervoxels);
   require(min_object_points >= 3, "min_object_points must be >= 3", min_object_points);

@@ -352,6 +352,106 @@ void splitWideSegmentsByColour(const Clusters& clusters,
   for (const auto& [label, part] : parts) (*segment_of)[label] = part;
 }
 
+/// A point's chromaticity, (r, g) / (r + g + b) as SupervoxelColours's; none for a point too
+/// dark to have one.
+std::optional<Eigen::Vector2f> pointChroma(const PointT& p) {
+  const float sum = static_cast<float>(p.r) + static_cast<float>(p.g) + static_cast<float>(p.b);
+  if (sum < 30.0f) return std::nullopt;
+  return Eigen::Vector2f(static_cast<float>(p.r) / (sum + 1.0f),
+                         static_cast<float>(p.g) / (sum + 1.0f));
+}
+
+/// A segment's colour: the median of its points' chromaticities (per channel) and their median
+/// distance from it. Medians, because the segments this is for hold a strip of their
+/// neighbour: a mean and a standard deviation would take its colour in.
+struct SegmentColour {
+  Eigen::Vector2f median = Eigen::Vector2f::Zero();
+  float spread = 0.0f;
+  std::size_t count = 0;
+};
+
+float medianOf(std::vector<float> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+std::map<std::uint32_t, SegmentColour> segmentColours(
+    const std::vector<std::uint32_t>& label,
+    const std::vector<std::optional<Eigen::Vector2f>>& chroma) {
+  std::map<std::uint32_t, std::vector<Eigen::Vector2f>> of;
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (label[i] != 0 && chroma[i]) of[label[i]].push_back(*chroma[i]);
+  std::map<std::uint32_t, SegmentColour> out;
+  for (const auto& [l, cs] : of) {
+    std::vector<float> x, y;
+    for (const auto& c : cs) x.push_back(c.x()), y.push_back(c.y());
+    SegmentColour& sc = out[l];
+    sc.median = Eigen::Vector2f(medianOf(x), medianOf(y));
+    std::vector<float> d;
+    for (const auto& c : cs) d.push_back((c - sc.median).norm());
+    sc.spread = medianOf(d);
+    sc.count = cs.size();
+  }
+  return out;
+}
+
+/// PerceptionOptions::seam_band_m: the points of a seam, reassigned by colour. Decided on the
+/// labels as they were, then applied: the order of the points does not matter.
+void refineSeamsByColour(const CloudT& cloud, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                         const PerceptionOptions& o, std::vector<std::uint32_t>* label) {
+  if (!(o.seam_band_m > 0) || cloud.size() != label->size()) return;
+  std::vector<std::optional<Eigen::Vector2f>> chroma(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if ((*label)[i] != 0) chroma[i] = pointChroma(cloud[i]);
+  const std::map<std::uint32_t, SegmentColour> colour = segmentColours(*label, chroma);
+  const auto distance = static_cast<float>(o.color_split_distance);
+  auto uniform = [&](std::uint32_t l) {
+    const auto it = colour.find(l);
+    return it != colour.end() &&
+           it->second.count >= static_cast<std::size_t>(o.min_object_points) &&
+           it->second.spread <= distance;
+  };
+  // The labels in each cell of the table plane, a band wide.
+  const double cell = o.seam_band_m;
+  auto key = [](std::int64_t u, std::int64_t v) { return (u << 32) ^ (v & 0xffffffff); };
+  auto cellOf = [&](const PointT& p) {
+    const Eigen::Vector3d q = p.getVector3fMap().cast<double>();
+    return std::pair<std::int64_t, std::int64_t>(
+        static_cast<std::int64_t>(std::floor(q.dot(e1) / cell)),
+        static_cast<std::int64_t>(std::floor(q.dot(e2) / cell)));
+  };
+  std::map<std::int64_t, std::set<std::uint32_t>> labels_in;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if ((*label)[i] == 0) continue;
+    const auto [u, v] = cellOf(cloud[i]);
+    labels_in[key(u, v)].insert((*label)[i]);
+  }
+  std::vector<std::uint32_t> refined = *label;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::uint32_t own = (*label)[i];
+    if (own == 0 || !chroma[i] || !uniform(own)) continue;
+    const auto [u, v] = cellOf(cloud[i]);
+    std::set<std::uint32_t> near;
+    for (std::int64_t du = -1; du <= 1; ++du) {
+      for (std::int64_t dv = -1; dv <= 1; ++dv) {
+        const auto it = labels_in.find(key(u + du, v + dv));
+        if (it != labels_in.end()) near.insert(it->second.begin(), it->second.end());
+      }
+    }
+    const Eigen::Vector2f own_colour = colour.at(own).median;
+    float best = 0.5f * (*chroma[i] - own_colour).norm();
+    for (const std::uint32_t other : near) {
+      if (other == own || !uniform(other)) continue;
+      const Eigen::Vector2f other_colour = colour.at(other).median;
+      if ((other_colour - own_colour).norm() <= 2.0f * distance) continue;
+      const float d = (*chroma[i] - other_colour).norm();
+      if (d < best) best = d, refined[i] = other;
+    }
+  }
+  *label = std::move(refined);
+}
+
 /// Indices in `cloud` of the points in the polygonal prism above the table's hull, inside the
 /// crop box when `crop` (FrameSource::kTable: the box applies in the frame the table defined).
 pcl::PointIndices prismIndices(const CloudT::Ptr& cloud, const TableStage& table, bool crop,
@@ -446,6 +546,7 @@ SegmentStage segmentStage(const CloudT::Ptr& cloud, const TableStage& table, boo
   for (const auto i : out.prism.indices)
     out.candidates->push_back((*cloud)[static_cast<std::size_t>(i)]);
   out.label = supervoxelSegments(out.candidates, table.e1, table.e2, o);
+  refineSeamsByColour(*out.candidates, table.e1, table.e2, o, &out.label);
   return out;
 }
 

@@ -249,6 +249,8 @@ struct RungTry {
   double planning_ms = 0.0;
   double ik_ms = 0.0;
   int ik_timeouts = 0;  ///< injected (LoopOptions::ik_timeout_probability)
+  std::vector<GraspCheck> grasp_checks;
+  double grasp_check_ms = 0.0;
 };
 
 geometry::StateOptions rungStateOptions(const geometry::StateOptions& base_state,
@@ -276,19 +278,83 @@ ActionCheckRequest rungCheckRequest(const PerceivedView& view, const geometry::S
   return r;
 }
 
-RungTry tryRung(const PerceivedView& view, const LoopMemory& memory, ActionChecker& checker,
+/// The request a predictor is asked about `state` with: the view's objects, seeded by the
+/// loop's seed and the iteration.
+PredictionRequest predictionRequest(const PerceivedView& view, const LoopMemory& memory,
+                                    const LoopOptions& options,
+                                    const geometry::StateOptions& state_options,
+                                    const geometry::StateResult& state) {
+  PredictionRequest request;
+  request.objects = &view.objects;
+  request.table = &view.table;
+  request.state = &state;
+  request.state_options = state_options;
+  request.waypoints = options.waypoints;
+  request.seed = options.seed * 3266489917u + static_cast<std::uint32_t>(memory.iteration);
+  return request;
+}
+
+/// Tight grasps checked by physics (LoopOptions::grasp_rollouts): each grasp the rung's
+/// clearance blocks, though its open gripper touches no perceived neighbour, is rolled out;
+/// a clean one loses its block_grasp facts. The checks, in object order.
+std::vector<GraspCheck> checkTightGrasps(const PerceivedView& view, const LoopMemory& memory,
+                                         OutcomePredictor& predictor, const LoopOptions& options,
+                                         const geometry::StateOptions& state_options,
+                                         geometry::StateResult& state) {
+  const LoopOptions::GraspRollouts& o = options.grasp_rollouts;
+  std::vector<GraspCheck> checks;
+  std::unique_ptr<PushOutcomes> outcomes;  // its worlds are built only for a tight grasp
+  symbolic::State& s = state.state;
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const geometry::ObjectState& object = state.objects[i];
+    if (!object.grasp.fits || object.ambiguous || !s.objects[i].grasp_feasible ||
+        object.grasp.clearance_m < o.min_clearance_m) {
+      continue;
+    }
+    const auto id = static_cast<symbolic::ObjectId>(i);
+    GraspCheck c;
+    for (const symbolic::BlockGrasp& f : s.block_grasp)
+      if (f.blocked == id)
+        c.blockers.push_back(s.objects[static_cast<std::size_t>(f.blocker)].name);
+    if (c.blockers.empty()) continue;
+    if (!outcomes)
+      outcomes = predictor.forView(predictionRequest(view, memory, options, state_options, state));
+    c.object = s.objects[i].name;
+    c.clearance_m = object.grasp.clearance_m;
+    c.prediction = outcomes->predictGrasp(id);
+    c.unblocked = c.prediction.error.empty() && c.prediction.p_clean >= o.min_p_clean;
+    if (c.unblocked) {
+      s.block_grasp.erase(
+          std::remove_if(s.block_grasp.begin(), s.block_grasp.end(),
+                         [id](const symbolic::BlockGrasp& f) { return f.blocked == id; }),
+          s.block_grasp.end());
+    }
+    checks.push_back(std::move(c));
+  }
+  return checks;
+}
+
+RungTry tryRung(const PerceivedView& view, const LoopMemory& memory, const Backends& backends,
                 const LoopOptions& options, const geometry::StateOptions& base_state,
                 std::size_t rung, const std::vector<BarredPush>& barred, int try_index) {
   RungTry t;
+  ActionChecker& checker = *backends.checker;
   const geometry::StateOptions state_options = rungStateOptions(base_state, options, rung);
   auto t0 = Clock::now();
   t.state = geometry::generateState(view.objects, view.table, state_options);
   const bool pushes_allowed = options.allow_pushes && options.strategy != Strategy::kGraspOnly;
+  if (backends.predictor && options.grasp_rollouts.enabled &&
+      options.strategy == Strategy::kPlanner) {
+    const auto g0 = Clock::now();
+    t.grasp_checks =
+        checkTightGrasps(view, memory, *backends.predictor, options, state_options, t.state);
+    t.grasp_check_ms = msSince(g0);
+  }
   if (!pushes_allowed) disallowPushes(t.state);
   limitSingulations(view, memory, options, pushes_allowed, t.state);
   t.barred_texts = barPushesIn(barred, t.state);
   dropBlockersOfInfeasiblePushes(t.state.state);
-  t.state_ms = msSince(t0);
+  t.state_ms = msSince(t0) - t.grasp_check_ms;
 
   const std::unique_ptr<ActionOracle> checked =
       checker.oracleFor(rungCheckRequest(view, t.state, options, rung));
@@ -365,14 +431,8 @@ void lookAhead(const PerceivedView& view, const LoopMemory& memory, const Backen
     std::string why;
     return oracle->reachable(s, a, &why);
   };
-  PredictionRequest request;
-  request.objects = &view.objects;
-  request.table = &view.table;
-  request.state = &d.state;
-  request.state_options = state_options;
-  request.waypoints = options.waypoints;
+  PredictionRequest request = predictionRequest(view, memory, options, state_options, d.state);
   request.goal = &s;
-  request.seed = options.seed * 3266489917u + static_cast<std::uint32_t>(memory.iteration);
   d.lookahead = lookahead(request, d.planned.result.plan.front(), options.lookahead,
                           *backends.predictor, reachable);
   if (oracle) {
@@ -508,14 +568,15 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
       d.barred_pushes_released = true;
     }
     for (std::size_t rung = memory.first_rung; rung < options.ladder.size(); ++rung) {
-      RungTry t =
-          tryRung(view, memory, *backends.checker, options, base_state, rung, barred, tries++);
+      RungTry t = tryRung(view, memory, backends, options, base_state, rung, barred, tries++);
       d.ik_timeouts += t.ik_timeouts;
       if (d.barred_pushes.empty()) d.barred_pushes = std::move(t.barred_texts);
       d.state_ms += t.state_ms;
       d.planning_ms += t.planning_ms;
       d.reachability_ms += t.ik_ms;
       d.motion_stats += t.motion;
+      d.grasp_check_ms += t.grasp_check_ms;
+      d.grasp_checks = std::move(t.grasp_checks);
       d.rung = static_cast<int>(rung);
       for (const auto& b : t.planned.backtracks) d.backtracks.push_back(b);
       d.state = std::move(t.state);

@@ -159,6 +159,7 @@ StandardLoopOptions loopOptionsFor(const RunSettings& settings, const Scene& sce
   }
   options.reach.ik.seed = settings.seed;
   options.lookahead.enabled = settings.prediction;
+  options.grasp_rollouts.enabled = settings.prediction && settings.grasp_rollouts;
   options.prediction.rollouts = settings.rollouts;
   options.prediction.seed = settings.seed;
   // The scene's table top is z = 0 (scene_io.hpp): the plane perception should find.
@@ -316,6 +317,7 @@ ExperimentRow runExperimentScene(const ExperimentScene& es, Strategy strategy,
   // The kinematic world moves a pushed object alone, by decree: nothing for physics to predict.
   settings.prediction = options.prediction && options.physics == PhysicsKind::kMujoco;
   settings.rollouts = options.rollouts;
+  settings.grasp_rollouts = options.grasp_rollouts;
   StandardLoopOptions loop_options = loopOptionsFor(settings, scene);
   applyLoopFaults(loop_options, faults);
   std::string trace;

@@ -189,8 +189,9 @@ IterationRecord recordOf(int iteration, PerceivedView&& view, Decision&& d,
   rec.times.state_ms = d.state_ms;
   rec.times.planning_ms = d.planning_ms;
   rec.times.reachability_ms = d.reachability_ms;
-  rec.times.prediction_ms = d.lookahead.ms;
+  rec.times.prediction_ms = d.lookahead.ms + d.grasp_check_ms;
   rec.lookahead = std::move(d.lookahead);
+  rec.grasp_checks = std::move(d.grasp_checks);
   rec.rung = d.rung;
   const LoopOptions::Rung& rung = options.ladder[static_cast<std::size_t>(d.rung)];
   rec.grasp_clearance_m = rung.grasp_clearance_m;
@@ -314,6 +315,10 @@ void LoopOptions::validate() const {
   if (max_singulations < 0) throw InvalidArgument("LoopOptions::max_singulations must be >= 0");
   if (!(singulation_match_m >= 0))
     throw InvalidArgument("LoopOptions::singulation_match_m must be >= 0");
+  if (!(grasp_rollouts.min_clearance_m >= 0 && std::isfinite(grasp_rollouts.min_clearance_m)))
+    throw InvalidArgument("LoopOptions::grasp_rollouts.min_clearance_m must be finite and >= 0");
+  if (!(grasp_rollouts.min_p_clean > 0.0 && grasp_rollouts.min_p_clean <= 1.0))
+    throw InvalidArgument("LoopOptions::grasp_rollouts.min_p_clean must be in (0, 1]");
   ground_truth_perception.validate();
   lookahead.validate();
 }
@@ -423,6 +428,11 @@ void Loop::tallyDecision(const IterationRecord& rec) {
   run_.missed_pushes += rec.missed_push ? 1 : 0;
   run_.pushes_predicted += static_cast<int>(rec.lookahead.predictions.size());
   run_.rollouts += rec.lookahead.rollouts;
+  for (const GraspCheck& c : rec.grasp_checks) {
+    ++run_.grasps_checked;
+    run_.grasps_unblocked += c.unblocked ? 1 : 0;
+    run_.rollouts += c.prediction.rollouts;
+  }
   run_.first_actions_changed += rec.lookahead.changed ? 1 : 0;
   run_.dropped_from_goal = rec.dropped_from_goal;
   run_.backtracks += static_cast<int>(rec.backtracks.size());

@@ -115,6 +115,13 @@ void PredictionOptions::validate() const {
   require(position_sigma_m >= 0 && yaw_sigma_deg >= 0, "position_sigma_m, yaw_sigma_deg >= 0");
   require(footprint_inflation_m >= 0 && footprint_inflation_m < 0.02,
           "footprint_inflation_m must be in [0, 0.02)");
+  require(grasp_footprint_inflation_m >= 0 && grasp_footprint_inflation_m < 0.02,
+          "grasp_footprint_inflation_m must be in [0, 0.02)");
+  require(grasp_position_sigma_m >= 0 && grasp_yaw_sigma_deg >= 0,
+          "grasp_position_sigma_m, grasp_yaw_sigma_deg >= 0");
+  require(grasp_lifted_fraction > 0 && grasp_lifted_fraction <= 1,
+          "grasp_lifted_fraction must be in (0, 1]");
+  require(grasp_neighbour_tolerance_m > 0, "grasp_neighbour_tolerance_m must be > 0");
   require(involved_margin_m >= 0, "involved_margin_m must be >= 0");
   require(max_footprint_vertices >= 3, "max_footprint_vertices must be >= 3");
   require(moved_threshold_m > 0, "moved_threshold_m must be > 0");
@@ -131,6 +138,7 @@ void PredictionOptions::validate() const {
 
 struct PushPredictor::Worlds {
   std::vector<std::size_t> members;  ///< the view's objects simulated (indices, ascending)
+  bool grasp = false;                ///< perturbed for grasps (PredictionOptions::grasp_*)
   std::vector<std::unique_ptr<sim::World>> world;  ///< one per sample
   std::vector<sim::WorldState> start;
   std::vector<std::vector<sim::ObjectPose>> start_poses;
@@ -155,12 +163,20 @@ PushPredictor::PushPredictor(const std::vector<ObjectModel>& objects, const Tabl
 
 PushPredictor::~PushPredictor() = default;
 
-PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& members) {
+PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& members,
+                                                bool grasp) {
   for (const auto& w : worlds_)
-    if (w->members == members) return *w;
+    if (w->members == members && w->grasp == grasp) return *w;
   worlds_.push_back(std::make_unique<Worlds>());
   Worlds& w = *worlds_.back();
   w.members = members;
+  w.grasp = grasp;
+  PredictionOptions options = options_;
+  if (grasp) {
+    options.footprint_inflation_m = options_.grasp_footprint_inflation_m;
+    options.position_sigma_m = options_.grasp_position_sigma_m;
+    options.yaw_sigma_deg = options_.grasp_yaw_sigma_deg;
+  }
   const auto K = static_cast<std::size_t>(options_.rollouts);
   w.world.resize(K);
   w.start.resize(K);
@@ -181,7 +197,7 @@ PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& 
       const std::uint32_t s = sampleSeed(seed_, k);
       SplitMix64 rng(s ^ 0xA5A5A5A5u);
       std::vector<std::vector<Eigen::Vector3d>> prisms;
-      const Scene scene = rolloutScene(models, table_, on, options_, s, k, &prisms);
+      const Scene scene = rolloutScene(models, table_, on, options, s, k, &prisms);
       w.world[kk] = std::make_unique<sim::World>(scene, rolloutSimOptions(options_, &rng, k));
       w.start[kk] = w.world[kk]->saveState();
       w.start_poses[kk] = w.world[kk]->objects();
@@ -199,13 +215,13 @@ PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& 
 }
 
 std::vector<std::size_t> PushPredictor::involved(std::size_t object,
-                                                 const geometry::PushInfo& push) const {
-  // The objects the push may touch: near the target's swept path (its footprint's radius
+                                                 const Eigen::Vector2d& to) const {
+  // The objects the action may touch: near the target's swept path (its footprint's radius
   // plus theirs plus a margin), the target's stack, and what stands on or under those.
   auto radius = [](const ObjectModel& m) { return 0.5 * m.box.size.head<2>().norm(); };
   const ObjectModel& t = objects_[object];
   const Eigen::Vector2d a = t.centroid.head<2>();
-  const Eigen::Vector2d b = a + (push.length_m + 0.03) * push.direction.head<2>();
+  const Eigen::Vector2d& b = to;
   std::vector<char> in(objects_.size(), 0);
   in[object] = 1;
   for (std::size_t j = 0; j < objects_.size(); ++j) {
@@ -303,7 +319,9 @@ PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::Direc
   const int K = options_.rollouts;
   const auto target = static_cast<std::size_t>(object);
   const geometry::PushInfo& push = state_.objects[target].pushes[static_cast<std::size_t>(dir)];
-  Worlds& w = worldsFor(involved(target, push));
+  const Eigen::Vector2d to =
+      objects_[target].centroid.head<2>() + (push.length_m + 0.03) * push.direction.head<2>();
+  Worlds& w = worldsFor(involved(target, to), false);
   if (!w.error.empty()) {
     pred.error = w.error;
     return pred;
@@ -349,6 +367,77 @@ PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::Direc
     pred.mean_displacement[i] /= k;
   }
   pred.expected_cost_to_go = tally.cost / k;
+  return pred;
+}
+
+GraspPrediction PushPredictor::predictGrasp(symbolic::ObjectId object) {
+  GraspPrediction pred;
+  pred.object = object;
+  const auto target = static_cast<std::size_t>(object);
+  if (target >= objects_.size() || target >= state_.objects.size()) {
+    pred.error = "no object " + std::to_string(object);
+    return pred;
+  }
+  const geometry::GraspInfo& grasp = state_.objects[target].grasp;
+  if (!grasp.fits) {
+    pred.error = "the gripper does not fit " + objects_[target].name;
+    return pred;
+  }
+  Worlds& w = worldsFor(involved(target, objects_[target].centroid.head<2>()), true);
+  if (!w.error.empty()) {
+    pred.error = w.error;
+    return pred;
+  }
+  if (options_.stop()) {
+    pred.error = kStoppedByTheCaller;
+    return pred;
+  }
+  const std::vector<geometry::Waypoint> waypoints =
+      geometry::graspWaypoints(grasp, table_, waypoints_);
+  const double lift = table_.signedDistance(waypoints[2].pose.translation()) -
+                      table_.signedDistance(waypoints[1].pose.translation());
+  const auto K = static_cast<std::size_t>(options_.rollouts);
+  std::vector<sim::ActionOutcome> outcomes(K);
+  try {
+    parallelFor(K, options_.threads, [&](std::size_t kk) {
+      w.world[kk]->restoreState(w.start[kk]);
+      w.world[kk]->setStop(options_.stop);
+      outcomes[kk] = w.world[kk]->rolloutGrasp(waypoints);
+    });
+  } catch (const std::exception& e) {
+    pred.error = std::string("a rollout failed: ") + e.what();
+    return pred;
+  }
+  const auto member = static_cast<std::size_t>(
+      std::find(w.members.begin(), w.members.end(), target) - w.members.begin());
+  int lifted = 0, clean = 0;
+  for (std::size_t k = 0; k < K; ++k) {
+    const sim::ActionOutcome& out = outcomes[k];
+    if (out.status == sim::ActionStatus::kStopped) {
+      pred.error = kStoppedByTheCaller;
+      return pred;
+    }
+    bool up = false;
+    double neighbour = 0.0;
+    for (std::size_t m = 0; m < w.members.size(); ++m) {
+      const sim::ObjectPose& before = w.start_poses[k][m];
+      const Eigen::Vector3d com = out.objects[m].after * (before.pose.inverse() * before.com);
+      if (m == member) {
+        up = out.objects[m].placement_after == sim::Placement::kOnTable &&
+             table_.signedDistance(com) - table_.signedDistance(before.com) >=
+                 options_.grasp_lifted_fraction * lift;
+      } else {
+        neighbour = std::max(neighbour, (com - before.com).norm());
+      }
+    }
+    pred.max_neighbour_moved_m = std::max(pred.max_neighbour_moved_m, neighbour);
+    lifted += up ? 1 : 0;
+    clean += up && neighbour <= options_.grasp_neighbour_tolerance_m ? 1 : 0;
+  }
+  rollouts_ += options_.rollouts;
+  pred.rollouts = options_.rollouts;
+  pred.p_lifted = lifted / static_cast<double>(K);
+  pred.p_clean = clean / static_cast<double>(K);
   return pred;
 }
 

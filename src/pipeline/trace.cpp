@@ -285,6 +285,22 @@ std::string traceLine(const IterationRecord& r) {
   }
   if (!r.lookahead.predictions.empty() || r.lookahead.changed)
     j["lookahead"] = lookaheadJson(r.lookahead, r);
+  if (!r.grasp_checks.empty()) {
+    Json checks = Json::array();
+    for (const GraspCheck& c : r.grasp_checks) {
+      Json k = {{"object", c.object},
+                {"blockers", c.blockers},
+                {"clearance_m", c.clearance_m},
+                {"rollouts", c.prediction.rollouts},
+                {"p_lifted", c.prediction.p_lifted},
+                {"p_clean", c.prediction.p_clean},
+                {"max_neighbour_moved_m", c.prediction.max_neighbour_moved_m},
+                {"taken", c.unblocked}};
+      if (!c.prediction.error.empty()) k["error"] = c.prediction.error;
+      checks.push_back(std::move(k));
+    }
+    j["grasp_rollouts"] = std::move(checks);
+  }
   if (!r.revisits.empty()) {
     j["cycle"] = {{"repeats_iterations", r.revisits},
                   {"barred_pushes", names(r.barred_pushes)},
@@ -349,7 +365,9 @@ std::string summaryJson(const RunResult& run, const RunInfo& info) {
   if (run.looks_again > 0) j["looks_again"] = run.looks_again;
   j["prediction"] = {{"pushes_predicted", run.pushes_predicted},
                      {"rollouts", run.rollouts},
-                     {"first_actions_changed", run.first_actions_changed}};
+                     {"first_actions_changed", run.first_actions_changed},
+                     {"grasps_checked", run.grasps_checked},
+                     {"grasps_unblocked", run.grasps_unblocked}};
   j["grasps"] = run.grasps;
   j["failed_grasps"] = run.failed_grasps;
   j["backtracks"] = run.backtracks;

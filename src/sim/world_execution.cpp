@@ -353,6 +353,40 @@ ActionOutcome World::rolloutPush(const std::vector<geometry::Waypoint>& waypoint
   return impl_->execute(ops, -1);
 }
 
+namespace {
+
+/// The object a grasp aims at: centre of mass nearest the closing point, among those still in
+/// play (−1 when there is none).
+int graspTarget(const std::vector<ObjectPose>& now, const Pose& grasp_pose) {
+  int target = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < now.size(); ++i) {
+    if (now[i].placement != Placement::kOnTable) continue;
+    const double d = (now[i].com - grasp_pose.translation()).norm();
+    if (d < best) best = d, target = static_cast<int>(i);
+  }
+  return target;
+}
+
+}  // namespace
+
+ActionOutcome World::rolloutGrasp(const std::vector<geometry::Waypoint>& waypoints) {
+  if (impl_->arm) throw std::logic_error("World::rolloutGrasp: " + std::string(kUseExecuteArm));
+  checkWaypoints(waypoints, 3, "grasp");
+  const SimOptions& o = impl_->options;
+  const int target = graspTarget(impl_->objects(), waypoints[1].pose);
+  impl_->placeGripper(waypoints[0].pose);
+  std::vector<Op> ops;
+  ops.push_back(fingersOp(false, 0.0));  // open at the approach, where nothing is near
+  ops.push_back(holdOp(o.dwell_s));
+  ops.push_back(moveOp(waypoints[1].pose, o.speed_mps));
+  ops.push_back(holdOp(o.dwell_s));
+  ops.push_back(fingersOp(true, o.finger_time_s));
+  ops.push_back(moveOp(waypoints[2].pose, o.speed_mps));
+  ops.push_back(holdOp(o.settle_after_s));  // held up: a slipping object has time to fall
+  return impl_->execute(ops, target);
+}
+
 ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {
   if (impl_->arm) throw std::logic_error("World::grasp: " + std::string(kUseExecuteArm));
   checkWaypoints(waypoints, 3, "grasp");
@@ -361,15 +395,7 @@ ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {
   const Pose& grasp_pose = waypoints[1].pose;
   const Pose& post = waypoints[2].pose;
 
-  // The object aimed at: centre of mass nearest the closing point, among those still in play.
-  int target = -1;
-  double best = std::numeric_limits<double>::infinity();
-  const std::vector<ObjectPose> now = impl_->objects();
-  for (size_t i = 0; i < now.size(); ++i) {
-    if (now[i].placement != Placement::kOnTable) continue;
-    const double d = (now[i].com - grasp_pose.translation()).norm();
-    if (d < best) best = d, target = static_cast<int>(i);
-  }
+  const int target = graspTarget(impl_->objects(), grasp_pose);
 
   const Bin& bin = impl_->scene.bin;
   Pose drop = post;

@@ -692,6 +692,42 @@ TEST(Perception, TouchingBoxesOfOneColourAndHeightAreCutBetweenTheNotchesOfTheir
   EXPECT_EQ(perceiveFrom(aligned, nullptr, 1).objects.size(), 1u);
 }
 
+TEST(Perception, TheSeamOfTouchingBoxesOfTwoColoursIsWhereTheyMeet) {
+  // Issue 32's 10-object tables: two 6.5 × 14 × 6.4 cm boxes touching along their long sides,
+  // one cyan, one red. Supervoxels 2.5 cm across straddle the seam and go whole to one side:
+  // one box came out 7.0 cm wide, too wide for the 7 cm gripper, the other 6.4. Refined point by
+  // point (PerceptionOptions::seam_band_m), each is within 3 mm of its width. (The ray-cast
+  // camera here gave 7.8 and 6.8 cm without it; MuJoCo's in the loop 7.0 and 6.4.)
+  using test::box;
+  SceneObject a = box("a", 0.55, 0.0, {0.142, 0.065, 0.064});
+  SceneObject b = box("b", 0.56, 0.0652, {0.148, 0.065, 0.065});
+  a.rgba = {0.49, 0.93, 0.91, 1.0};
+  b.rgba = {0.85, 0.25, 0.2, 1.0};
+  const Scene scene = test::sceneOf({a, b});
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    const PerceptionResult seen = perceiveFrom(scene, nullptr, seed);
+    ASSERT_EQ(seen.objects.size(), 2u) << seen.message;
+    for (const ObjectModel& m : seen.objects) {
+      EXPECT_NEAR(m.box.size.y(), 0.065, 0.003) << m.name << " seed " << seed;
+    }
+  }
+  // Without the refinement one of them is wider than the gripper opens (7.7–7.8 cm measured).
+  DepthNoiseOptions noise;
+  noise.seed = 1;
+  const DepthFrame frame = renderDepth(scene, noise);
+  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
+  PerceptionInput input;
+  input.cloud = &cloud;
+  input.frame = FrameSource::kCameraPose;
+  input.camera_to_scene = frame.camera_to_scene;
+  perception::PerceptionOptions unrefined;
+  unrefined.seam_band_m = 0.0;
+  const PerceptionResult coarse = perception::perceive(input, unrefined);
+  double widest = 0.0;
+  for (const ObjectModel& m : coarse.objects) widest = std::max(widest, m.box.size.y());
+  EXPECT_GT(widest, 0.07) << coarse.message;
+}
+
 TEST(Perception, TheBaseOfAStackSeenOnBothSidesOfWhatStandsOnItIsOneObject) {
   // A 5 cm wide box across the middle of a 12 × 12 cm base: what is seen of the base's top is
   // two strips, unconnected.

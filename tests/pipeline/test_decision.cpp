@@ -63,6 +63,57 @@ const kinematics::RobotModel& wam() {
   return robot;
 }
 
+/// Two 8 x 5 x 5 cm boxes side by side across their 5 cm sides, each open gripper 6 mm from
+/// the other box: both grasps blocked at the first rung's 7.5 mm, neither gripper touching.
+Scene tightPair() {
+  return sceneOf(
+      {box("a", 0.55, 0.0, {0.08, 0.05, 0.05}), box("b", 0.55, 0.096, {0.08, 0.05, 0.05})});
+}
+
+TEST(Decide, ATightGraspThatRollsOutCleanIsTakenWithoutAPush) {
+  StandardLoopOptions options = groundTruthOptions();
+  options.grasp_rollouts.enabled = false;
+  const Decision blocked = decide(viewOf(tightPair()), firstIteration(), wam(), options);
+  ASSERT_TRUE(blocked.action);
+  EXPECT_EQ(blocked.action->kind, symbolic::Action::Kind::kPush) << blocked.action_text;
+  EXPECT_TRUE(blocked.grasp_checks.empty());
+
+  options.grasp_rollouts.enabled = true;
+  const Decision d = decide(viewOf(tightPair()), firstIteration(), wam(), options);
+  ASSERT_TRUE(d.action);
+  EXPECT_EQ(d.action->kind, symbolic::Action::Kind::kGrasp) << d.action_text;
+  EXPECT_EQ(d.rung, 0);
+  ASSERT_EQ(d.grasp_checks.size(), 2u);  // both rolled out
+  int taken = 0;
+  for (const GraspCheck& c : d.grasp_checks) {
+    EXPECT_TRUE(c.prediction.error.empty()) << c.object << ": " << c.prediction.error;
+    EXPECT_EQ(c.prediction.rollouts, options.prediction.rollouts) << c.object;
+    EXPECT_GT(c.clearance_m, 0.0025) << c.object;
+    EXPECT_LT(c.clearance_m, options.ladder.front().grasp_clearance_m) << c.object;
+    ASSERT_EQ(c.blockers.size(), 1u);
+    // Taken exactly when every rollout was clean (min_p_clean = 1), and then unblocked.
+    EXPECT_EQ(c.unblocked, c.prediction.p_clean >= 1.0) << c.object;
+    const auto id = static_cast<symbolic::ObjectId>(c.object == "a" ? 0 : 1);
+    const bool blocked_now =
+        std::any_of(d.planned.state.block_grasp.begin(), d.planned.state.block_grasp.end(),
+                    [id](const symbolic::BlockGrasp& f) { return f.blocked == id; });
+    EXPECT_EQ(blocked_now, !c.unblocked) << c.object;
+    if (c.unblocked) {
+      ++taken;
+      EXPECT_EQ(d.action_text, "(grasp " + c.object + ")");
+    }
+  }
+  EXPECT_GE(taken, 1);
+  EXPECT_GT(d.grasp_check_ms, 0.0);
+
+  // A gripper closer to its neighbour than min_clearance_m is not rolled out: it stays blocked.
+  options.grasp_rollouts.min_clearance_m = 0.0075;
+  const Decision untouched = decide(viewOf(tightPair()), firstIteration(), wam(), options);
+  EXPECT_TRUE(untouched.grasp_checks.empty());
+  ASSERT_TRUE(untouched.action);
+  EXPECT_EQ(untouched.action->kind, symbolic::Action::Kind::kPush);
+}
+
 TEST(Decide, ASingleFreeObjectIsGrasped) {
   const Decision d = decide(viewOf(sceneOf({box("a", 0.55, 0.1, {0.05, 0.05, 0.08})})),
                             firstIteration(), wam(), groundTruthOptions());

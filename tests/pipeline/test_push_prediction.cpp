@@ -263,6 +263,54 @@ TEST(PushPrediction, APushThatShovesANeighbourOffTheTableIsNotTaken) {
   EXPECT_GT(look.rollouts, 0);
 }
 
+/// A 8 x 5 x 5 cm box grasped across its 5 cm side, and a neighbour beside it across the
+/// fingers' closing axis: `gap_m` between the open finger's outer face (3.5 + 3 cm from the
+/// centre) and the neighbour's face; negative when the finger lands on the neighbour.
+Scene graspBeside(double gap_m) {
+  const double neighbour_y = 0.065 + gap_m + 0.025;
+  return sceneOf({box("target", 0.55, 0.0, {0.08, 0.05, 0.05}),
+                  box("neighbour", 0.55, neighbour_y, {0.08, 0.05, 0.05})},
+                 "grasp_beside");
+}
+
+TEST(GraspPrediction, AGraspWithMillimetresToSpareLiftsCleanAndOneOntoANeighbourDoesNot) {
+  PredictionOptions options;
+  {
+    // 6 mm: blocked at the first rung's 7.5 mm. (At 4 mm the floating gripper of the rollouts
+    // moves the neighbour 5–10 mm: they are more cautious than the clearance sweep's arm.)
+    View v = viewOf(graspBeside(0.006));
+    const std::size_t target = indexOf(v, "target");
+    // The state sees the gap: the gripper clears the neighbour by about 6 mm.
+    EXPECT_NEAR(v.state.objects[target].grasp.clearance_m, 0.006, 0.0015);
+    PushPredictor predictor(v.objects, v.table, v.state, v.state_options, {}, options, 5);
+    const GraspPrediction p = predictor.predictGrasp(static_cast<int>(target));
+    ASSERT_TRUE(p.error.empty()) << p.error;
+    EXPECT_EQ(p.rollouts, options.rollouts);
+    EXPECT_DOUBLE_EQ(p.p_lifted, 1.0);
+    EXPECT_DOUBLE_EQ(p.p_clean, 1.0);
+    EXPECT_LT(p.max_neighbour_moved_m, options.grasp_neighbour_tolerance_m);
+    EXPECT_EQ(predictor.rollouts(), options.rollouts);
+  }
+  {
+    View v = viewOf(graspBeside(-0.01));  // the finger comes down 1 cm onto the neighbour
+    const std::size_t target = indexOf(v, "target");
+    PushPredictor predictor(v.objects, v.table, v.state, v.state_options, {}, options, 5);
+    const GraspPrediction p = predictor.predictGrasp(static_cast<int>(target));
+    ASSERT_TRUE(p.error.empty()) << p.error;
+    EXPECT_DOUBLE_EQ(p.p_clean, 0.0);
+    EXPECT_GT(p.max_neighbour_moved_m, options.grasp_neighbour_tolerance_m);
+  }
+}
+
+TEST(GraspPrediction, AnObjectTheGripperDoesNotFitIsNotRolledOut) {
+  View v = viewOf(sceneOf({box("wide", 0.55, 0.0, {0.09, 0.09, 0.05})}));
+  PushPredictor predictor(v.objects, v.table, v.state, v.state_options, {}, PredictionOptions{}, 5);
+  const GraspPrediction p = predictor.predictGrasp(0);
+  EXPECT_NE(p.error.find("does not fit"), std::string::npos) << p.error;
+  EXPECT_EQ(p.rollouts, 0);
+  EXPECT_FALSE(predictor.predictGrasp(7).error.empty());  // no such object: an error, no throw
+}
+
 TEST(PushPrediction, OptionsAreValidated) {
   PredictionOptions o;
   EXPECT_NO_THROW(o.validate());
@@ -304,7 +352,8 @@ TEST(PushPredictionLoop, ThePlannerPredictsItsPushesAndTheTraceSaysSo) {
   EXPECT_TRUE(run.success) << trace;
   ASSERT_GE(run.pushes, 1);
   EXPECT_GE(run.pushes_predicted, 1);
-  EXPECT_EQ(run.rollouts, run.pushes_predicted * PredictionOptions{}.rollouts);
+  EXPECT_EQ(run.rollouts,
+            (run.pushes_predicted + run.grasps_checked) * PredictionOptions{}.rollouts);
   const auto first_push =
       std::find_if(run.records.begin(), run.records.end(), [](const IterationRecord& r) {
         return r.action && r.action->kind == symbolic::Action::Kind::kPush;

@@ -109,6 +109,14 @@ struct PerceptionOptions {
   /// supervoxels of a wide segment that cuts it (tops of one orientation are lit alike; side
   /// faces are not compared). >= 1 = never.
   double color_split_brightness = 0.15;
+  /// Seams refined point by point (issue 32): a supervoxel straddling the seam of two touching
+  /// objects goes whole to one of them, which put a strip of up to half a supervoxel of one
+  /// object into the other (two touching 6.5 cm boxes came out 7.0 and 6.4 cm wide: the first
+  /// too wide for the 7 cm gripper). Each point within this of another segment then joins that
+  /// segment when both are of one colour each (chromaticity spread within color_split_distance),
+  /// of different colours (means more than twice color_split_distance apart), and the point's
+  /// chromaticity is less than half as far from the other's mean as from its own. 0 = never.
+  double seam_band_m = 0.02;
   // --- objects
   int min_object_points = 40;  ///< smaller segments are noise, not objects
   /// Objects are modelled from their top-surface points: the highest point of each cell of this

@@ -114,6 +114,10 @@ struct Decision {
   /// have replaced the plan's first action (then `planned.result.plan` starts with its choice,
   /// followed by the symbolic plan from there).
   Lookahead lookahead;
+  /// The tight grasps rolled out at the rung used (LoopOptions::grasp_rollouts), and the time
+  /// all rungs' rollouts took (ms; not in state_ms).
+  std::vector<GraspCheck> grasp_checks;
+  double grasp_check_ms = 0.0;
   /// Reachability queries answered "IK timed out" by the injected fault
   /// (LoopOptions::ik_timeout_probability), all rungs tried.
   int ik_timeouts = 0;

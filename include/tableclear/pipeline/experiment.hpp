@@ -91,6 +91,8 @@ struct RunSettings {
   /// rollouts per push.
   bool prediction = true;
   int rollouts = PredictionOptions{}.rollouts;
+  /// Tight grasps checked by rollouts (LoopOptions::grasp_rollouts), with `prediction` only.
+  bool grasp_rollouts = true;
 };
 
 /// StandardLoopOptions' defaults with `settings` applied: the one place a run's options are
@@ -170,8 +172,9 @@ struct ExperimentOptions {
   PhysicsKind physics = PhysicsKind::kMujoco;
   ArmKind arm = ArmKind::kWam;
   PerceptionSource perception = PerceptionSource::kPointCloud;
-  std::uint32_t seed = 1;  ///< every run's seed (RunSettings::seed and the camera noise)
-  bool prediction = true;  ///< RunSettings::prediction
+  std::uint32_t seed = 1;      ///< every run's seed (RunSettings::seed and the camera noise)
+  bool prediction = true;      ///< RunSettings::prediction
+  bool grasp_rollouts = true;  ///< RunSettings::grasp_rollouts
   int rollouts = PredictionOptions{}.rollouts;  ///< RunSettings::rollouts
   int max_iterations = kDefaultMaxIterations;
   bool noise = true;  ///< Kinect-like depth noise

@@ -69,6 +69,20 @@ struct PushPrediction {
   bool risky(double threshold) const { return risk > threshold; }
 };
 
+/// What the rollouts of one grasp say (issue 32): the grasp the state chose for the object,
+/// rolled out with the floating gripper on the perceived world (sim::World::rolloutGrasp).
+/// A rollout is clean when the target rose at least PredictionOptions::grasp_lifted_fraction
+/// of the planned lift and no other object moved more than grasp_neighbour_tolerance_m.
+struct GraspPrediction {
+  symbolic::ObjectId object = 0;
+  int rollouts = 0;
+  double p_lifted = 0.0;  ///< the target held up
+  double p_clean = 0.0;   ///< lifted and every neighbour in place
+  /// The largest displacement of an object other than the target, over the rollouts (m).
+  double max_neighbour_moved_m = 0.0;
+  std::string error;  ///< non-empty when the rollout world could not be built or simulated
+};
+
 /// The first action chosen on predicted outcomes, and how.
 struct LookaheadCandidate {
   symbolic::Action action;
@@ -92,8 +106,8 @@ struct Lookahead {
   std::string message;   ///< why the symbolic first action was kept, when it was
 };
 
-/// What the loop asks a predictor about: the pushes of one view's state. The pointed-to objects
-/// outlive the PushOutcomes made for them.
+/// What the loop asks a predictor about: the pushes (and grasps) of one view's state. The
+/// pointed-to objects outlive the PushOutcomes made for them.
 struct PredictionRequest {
   const std::vector<ObjectModel>* objects = nullptr;  ///< the perceived objects
   const TablePlane* table = nullptr;
@@ -121,7 +135,15 @@ class PushOutcomes {
   /// What push `dir` of object `object` will do. Never throws for a push it cannot predict:
   /// PushPrediction::error says why (the lookahead then keeps the symbolic first action).
   virtual PushPrediction predict(symbolic::ObjectId object, symbolic::DirectionId dir) = 0;
-  /// Simulated pushes so far (0 for a predictor that does not simulate).
+  /// What the grasp the state chose for `object` will do (issue 32). The default predicts
+  /// nothing (GraspPrediction::error says so): a predictor that does not simulate grasps.
+  virtual GraspPrediction predictGrasp(symbolic::ObjectId object) {
+    GraspPrediction p;
+    p.object = object;
+    p.error = "this predictor does not predict grasps";
+    return p;
+  }
+  /// Simulated pushes and grasps so far (0 for a predictor that does not simulate).
   virtual int rollouts() const { return 0; }
 };
 

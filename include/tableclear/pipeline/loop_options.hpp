@@ -180,6 +180,22 @@ struct LoopOptions {
   /// 18; lookahead.hpp), when the loop has an OutcomePredictor. The planner strategy only; the
   /// predictor's seed is combined with `seed` and the iteration (PredictionRequest::seed).
   LookaheadOptions lookahead;
+  /// Tight grasps checked by physics (issue 32): at every rung, a grasp that the rung's
+  /// clearance blocks although its open gripper does not touch any perceived neighbour (its
+  /// GraspInfo::clearance_m at least `min_clearance_m`) is rolled out by the OutcomePredictor
+  /// (PushOutcomes::predictGrasp); when at least `min_p_clean` of the rollouts lift the object
+  /// and leave every neighbour in place (PredictionOptions::grasp_neighbour_tolerance_m), its
+  /// block_grasp facts are dropped and the plan may grasp it instead of pushing first. The
+  /// planner strategy only, as the lookahead; the trace lists every grasp checked.
+  struct GraspRollouts {
+    bool enabled = true;
+    /// Not below 1 mm: closer, the rollout's finger starts in the neighbour's inflated
+    /// footprint (PredictionOptions::grasp_footprint_inflation_m), and the clearance sweep's
+    /// 1 mm grasps moved the neighbour up to 10 mm.
+    double min_clearance_m = 0.001;
+    double min_p_clean = 1.0;  ///< every rollout clean: a grasp into a neighbour is not undone
+  };
+  GraspRollouts grasp_rollouts;
   /// Stop rule 4 (`perception_failed`) waits for this many more observations: when
   /// perception finds no table (a dropped or empty frame, a glitch), the loop observes again,
   /// up to this many times in the iteration, and stops only if every one fails. 0: stop at once.

@@ -90,6 +90,23 @@ struct PredictionOptions {
   double accel_mps2 = 1.0;
   double timestep_s = 0.004;
   double push_speed_mps = 0.15;
+  /// Grasp rollouts (PushPredictor::predictGrasp, issue 32). Their worlds are perturbed by
+  /// what was measured of the question they answer, the gap between a finger and a neighbour:
+  /// perception put that gap 0–2.2 mm wider than it was (docs/results.md, the clearance
+  /// sweep). The footprints are inflated by the error's middle, 1 mm (the push's 3 mm would
+  /// close gaps that are really there), and the positions perturbed by its spread, σ = 1 mm
+  /// (with the push's 3 mm, a third of the rollouts of a 4 mm gap put the finger into the
+  /// neighbour: tests/pipeline/test_push_prediction.cpp).
+  double grasp_footprint_inflation_m = 0.001;
+  double grasp_position_sigma_m = 0.001;
+  double grasp_yaw_sigma_deg = 1.0;
+  /// A grasp rollout lifted its target when the target's centre of mass rose at least this
+  /// share of the planned lift (post-grasp above grasp) and stayed up while held.
+  double grasp_lifted_fraction = 0.5;
+  /// ... and left its neighbours in place when none moved more than this. 5 mm: in the
+  /// clearance sweep, clean grasps moved the neighbour at most 3.2 mm, a finger landing on it
+  /// 10 mm.
+  double grasp_neighbour_tolerance_m = 0.005;
   /// Combined with the request's seed (PredictionRequest::seed: the loop's and the iteration).
   std::uint32_t seed = 1;
   /// The caller's termination condition (core/termination.hpp; the loop sets its step's): no
@@ -131,6 +148,10 @@ class PushPredictor : public PushOutcomes {
   /// K rollouts of push `dir` of object `object`. Never throws for a world MuJoCo rejects:
   /// the prediction's `error` says why (and it has no rollouts).
   PushPrediction predict(symbolic::ObjectId object, symbolic::DirectionId dir) override;
+  /// K rollouts of the grasp `state` chose for `object` (its three waypoints, the lift
+  /// WaypointOptions plans), in worlds with grasp_footprint_inflation_m. Never throws for a
+  /// world MuJoCo rejects: the prediction's `error` says why.
+  GraspPrediction predictGrasp(symbolic::ObjectId object) override;
   int rollouts() const override { return rollouts_; }
 
  private:
@@ -139,11 +160,13 @@ class PushPredictor : public PushOutcomes {
     int graspable = 0, fell = 0, left_workspace = 0, left_view = 0, lost_any = 0;
     double cost = 0.0;
   };
-  /// The K worlds simulating `members` (built on first use, then kept).
-  Worlds& worldsFor(const std::vector<std::size_t>& members);
-  /// The objects a push may move (PredictionOptions::involved_margin_m): only those are
+  /// The K worlds simulating `members` for a push or, with `grasp`, for a grasp (its
+  /// footprint inflation and perturbations; built on first use, then kept).
+  Worlds& worldsFor(const std::vector<std::size_t>& members, bool grasp);
+  /// The objects an action on `object` may move (PredictionOptions::involved_margin_m from
+  /// the target's path from its centroid to `to`, table coordinates): only those are
   /// simulated; the others stay where they are.
-  std::vector<std::size_t> involved(std::size_t object, const geometry::PushInfo& push) const;
+  std::vector<std::size_t> involved(std::size_t object, const Eigen::Vector2d& to) const;
   /// Rollout k's predicted models, its counts into `pred` and `tally`.
   std::vector<ObjectModel> predictedModels(const Worlds& w, std::size_t k,
                                            const sim::ActionOutcome& out, PushPrediction* pred,

@@ -39,7 +39,8 @@ struct StageTimes {
   double state_ms = 0.0;         ///< facts, push lengths and costs (all rungs tried)
   double planning_ms = 0.0;      ///< planner calls, without IK
   double reachability_ms = 0.0;  ///< IK (and motion planning) of the actions the planner proposed
-  /// The lookahead (LoopOptions::lookahead): push rollouts, predicted states and their plans.
+  /// The lookahead (LoopOptions::lookahead): push rollouts, predicted states and their plans;
+  /// and the tight grasps' rollouts (LoopOptions::grasp_rollouts).
   double prediction_ms = 0.0;
   /// Of reachability_ms: the free-segment path planner's calls (reach::MotionOptions::plan_paths).
   double motion_planning_ms = 0.0;
@@ -82,12 +83,25 @@ struct MissedPush {
   std::string why;
 };
 
+/// A tight grasp rolled out (LoopOptions::grasp_rollouts, issue 32): the object, its
+/// blockers at the rung's clearance, what the rollouts said and whether the grasp was taken.
+struct GraspCheck {
+  std::string object;                 ///< perceived name
+  std::vector<std::string> blockers;  ///< block_grasp(B, object) at the rung
+  double clearance_m = 0.0;           ///< the open gripper's, to the nearest neighbour
+  GraspPrediction prediction;
+  bool unblocked = false;  ///< clean enough: its block_grasp facts dropped
+};
+
 struct IterationRecord {
   int iteration = 0;                ///< from 1
   std::size_t observed_points = 0;  ///< finite depth pixels
   LookAgain look_again;
   /// How the first action was chosen on predicted push outcomes (LoopOptions::lookahead).
   Lookahead lookahead;
+  /// The tight grasps rolled out at the rung used (LoopOptions::grasp_rollouts), and whether
+  /// each was taken: its block_grasp facts dropped.
+  std::vector<GraspCheck> grasp_checks;
   PerceptionStatus perception_status = PerceptionStatus::kOk;
   std::vector<ObjectModel> objects;  ///< perceived, named o0, o1, … (or ground-truth names)
   symbolic::State
@@ -148,7 +162,9 @@ struct RunResult {
   int missed_pushes = 0;          ///< pushes the next view found missed (MissedPush)
   int looks_again = 0;            ///< iterations that looked again (LoopOptions::look_again)
   int pushes_predicted = 0;       ///< pushes rolled out by the lookahead, all iterations
-  int rollouts = 0;               ///< simulated pushes of those
+  int rollouts = 0;               ///< simulated pushes of those, and of the grasps checked
+  int grasps_checked = 0;         ///< tight grasps rolled out (LoopOptions::grasp_rollouts)
+  int grasps_unblocked = 0;       ///< of those, taken as clean: their blockers dropped
   int first_actions_changed = 0;  ///< iterations whose first action the lookahead changed
   int grasps = 0;
   int failed_grasps = 0;  ///< grasps after which the object was not in the bin

@@ -385,6 +385,15 @@ class World {
   /// \throws InvalidArgument as push().
   ActionOutcome grasp(const std::vector<geometry::Waypoint>& waypoints);
 
+  /// The grasp alone, for prediction (pipeline/push_prediction.hpp, issue 32): the floating
+  /// gripper is put at the approach pose (waypoints[0]) at once, opened, and follows approach →
+  /// grasp → close → post-grasp as grasp() does; then SimOptions::settle_after_s holding the
+  /// object up. No transfer, no bin: the outcome says where every object is with the gripper
+  /// still closed at the post-grasp pose (its `target` as grasp()'s; status kDone unless
+  /// stopped).
+  /// \throws as grasp().
+  ActionOutcome rolloutGrasp(const std::vector<geometry::Waypoint>& waypoints);
+
   /// Runs an arm script (SimOptions::arm.robot must be set): each step in order, then
   /// SimOptions::settle_after_s at rest; the outcome as push()/grasp() give it, plus `arm`.
   /// \param[in] grasp true when the script is a grasp: the status is then kNotInBin unless
