@@ -297,8 +297,7 @@ void bindLoopOptions(py::module_& m) {
       [](O& x, bool on) { x.grasp_rollouts.enabled = on; },
       "tight grasps checked by rollouts and taken when every rollout is clean (issue 32)");
   o.def_property(
-      "grasp_rollout_min_clearance_m",
-      [](const O& x) { return x.grasp_rollouts.min_clearance_m; },
+      "grasp_rollout_min_clearance_m", [](const O& x) { return x.grasp_rollouts.min_clearance_m; },
       [](O& x, double m) { x.grasp_rollouts.min_clearance_m = m; },
       "the open gripper's clearance below which a blocked grasp is not rolled out");
   o.def_property(
@@ -317,6 +316,7 @@ void bindLoopOptions(py::module_& m) {
   TC_FIELD(grasp_width_tolerance_m);
   TC_FIELD(turned_grasps);
   TC_FIELD(grasp_yaw_step_deg);
+  TC_FIELD(grasp_raise_step_m);
   TC_FIELD(low_pushes);
   TC_FIELD(missed_push_fraction);
   TC_FIELD(max_iterations);

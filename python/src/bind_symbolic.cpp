@@ -105,6 +105,7 @@ void bindStateOptions(py::module_& m) {
   TC_FIELD(gripper_path_blocks_push);
   TC_FIELD(turned_grasps);
   TC_FIELD(grasp_yaw_step_deg);
+  TC_FIELD(grasp_raise_step_m);
   TC_FIELD(grasp_yaw_width_margin_m);
   TC_FIELD(lift_neighbour_m);
   TC_FIELD(low_pushes);

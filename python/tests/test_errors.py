@@ -98,7 +98,13 @@ def test_issue32_options_are_settable_and_checked():
     o.missed_push_fraction = 2.0
     with pytest.raises(tableclear.UsageError, match="missed_push_fraction"):
         o.validate()
+    s = tableclear.StateOptions()
+    assert s.grasp_raise_step_m == 0.0
+    s.grasp_raise_step_m = 0.5  # more than the finger's 4.5 cm closing region
+    with pytest.raises(tableclear.UsageError, match="grasp_raise_step_m"):
+        s.validate()
     o = tableclear.LoopOptions()
+    assert o.grasp_raise_step_m == 0.0  # off: docs/loop.md#grasp-candidates says why
     assert o.grasp_rollouts and o.grasp_rollout_min_clearance_m == 0.001
     o.grasp_rollout_min_clearance_m = -1.0
     with pytest.raises(tableclear.UsageError, match="grasp_rollouts.min_clearance_m"):

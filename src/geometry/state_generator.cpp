@@ -74,6 +74,11 @@ void StateOptions::validate() const {
         grasp_yaw_step_deg, "in [0, 90]");
   check(grasp_yaw_width_margin_m >= 0 && grasp_yaw_width_margin_m < gripper.opening_m,
         "grasp_yaw_width_margin_m", grasp_yaw_width_margin_m, "in [0, gripper.opening_m)");
+  check(grasp_raise_step_m >= 0 && grasp_raise_step_m < gripper.finger_height_m,
+        "grasp_raise_step_m", grasp_raise_step_m, "in [0, gripper.finger_height_m)");
+  check(grasp_min_finger_overlap_m > 0 && grasp_min_finger_overlap_m <= gripper.finger_height_m,
+        "grasp_min_finger_overlap_m", grasp_min_finger_overlap_m,
+        "in (0, gripper.finger_height_m]");
   check(ambiguous_width_margin_m >= 0 && std::isfinite(ambiguous_width_margin_m),
         "ambiguous_width_margin_m", ambiguous_width_margin_m, ">= 0");
   check(singulation_margin_m >= 0 && std::isfinite(singulation_margin_m), "singulation_margin_m",

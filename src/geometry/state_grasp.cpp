@@ -115,6 +115,29 @@ double widthAcross(const ObjectModel& model, const Eigen::Vector3d& across) {
   return hi > lo ? hi - lo : 0.0;
 }
 
+/// Each of `candidates` again with its closing point raised by grasp_raise_step_m, twice that,
+/// ..., while its fingers still cover grasp_min_finger_overlap_m of the object (its lowest and
+/// highest points are `bottom` and `top` above the table: one standing on another starts above
+/// the table).
+void addRaisedCandidates(const TablePlane& table, double bottom, double top, const StateOptions& o,
+                         std::vector<GraspInfo>* candidates) {
+  if (!(o.grasp_raise_step_m > 0)) return;
+  const std::size_t n = candidates->size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const GraspInfo base = (*candidates)[k];
+    const double finger_bottom =
+        table.signedDistance(base.pose.translation()) - 0.5 * o.gripper.finger_height_m;
+    const double overlap = top - std::max(finger_bottom, bottom);
+    for (double raise = o.grasp_raise_step_m;
+         overlap - raise >= o.grasp_min_finger_overlap_m - 1e-9; raise += o.grasp_raise_step_m) {
+      GraspInfo c = base;
+      c.raise_m = raise;
+      c.pose.translation() += raise * table.normal;
+      candidates->push_back(c);
+    }
+  }
+}
+
 /// The grasps A may be taken with, `grasp` (already placed) first: the quarter turn with
 /// turned_grasps, and the yaws every grasp_yaw_step_deg with it too; only those that fit.
 std::vector<GraspInfo> graspCandidates(const ObjectModel& model, const GraspInfo& grasp,
@@ -145,7 +168,8 @@ std::vector<GraspInfo> graspCandidates(const ObjectModel& model, const GraspInfo
 }
 
 /// Whether candidate `a` is a better grasp than `b`: fewer blockers, then across a principal
-/// axis, then farther from its neighbours (to the mm), then less turned.
+/// axis, then deeper (the standard depth first), then farther from its neighbours (to the mm),
+/// then less turned.
 struct Candidate {
   GraspInfo grasp;
   std::vector<int> blockers;
@@ -154,6 +178,7 @@ bool better(const Candidate& a, const Candidate& b) {
   if (a.blockers.size() != b.blockers.size()) return a.blockers.size() < b.blockers.size();
   if (acrossPrincipalAxis(a.grasp) != acrossPrincipalAxis(b.grasp))
     return acrossPrincipalAxis(a.grasp);
+  if (std::abs(a.grasp.raise_m - b.grasp.raise_m) > 1e-9) return a.grasp.raise_m < b.grasp.raise_m;
   const long ca = std::lround(a.grasp.clearance_m * 1000.0);
   const long cb = std::lround(b.grasp.clearance_m * 1000.0);
   if (ca != cb) return ca > cb;
@@ -205,8 +230,11 @@ void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* resul
     Candidate best{grasp, {}};
     best.blockers = graspBlockers(*ws, supports, a, grasp.pose, &best.grasp.clearance_m);
     if (grasp.fits && !best.blockers.empty()) {
-      const std::vector<GraspInfo> candidates =
+      std::vector<GraspInfo> candidates =
           graspCandidates(ws->models[static_cast<size_t>(a)], grasp, ws->options);
+      if (ws->options.turned_grasps)
+        addRaisedCandidates(ws->table, heights.bottom[static_cast<size_t>(a)],
+                            heights.top[static_cast<size_t>(a)], ws->options, &candidates);
       best.grasp.candidates = static_cast<int>(candidates.size());
       for (std::size_t k = 1; k < candidates.size(); ++k) {
         Candidate c{candidates[k], {}};

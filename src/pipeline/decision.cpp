@@ -527,6 +527,7 @@ geometry::StateOptions viewStateOptions(const PerceivedView& view,
   s.singulation = s.singulation || options.max_singulations > 0;
   s.turned_grasps = s.turned_grasps || options.turned_grasps;
   if (s.grasp_yaw_step_deg <= 0.0) s.grasp_yaw_step_deg = options.grasp_yaw_step_deg;
+  if (s.grasp_raise_step_m <= 0.0) s.grasp_raise_step_m = options.grasp_raise_step_m;
   s.low_pushes = s.low_pushes || options.low_pushes;
   if (options.push_workspace_radius_m > 0 || options.push_workspace_min_radius_m > 0) {
     s.workspace_center = robot.shoulder();

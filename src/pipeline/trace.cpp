@@ -184,6 +184,7 @@ Json objectsJson(const IterationRecord& r) {
                          {"yaw_deg", g.grasp.yaw_deg},
                          {"clearance_m", g.grasp.clearance_m},
                          {"candidates", g.grasp.candidates}};
+      if (g.grasp.raise_m > 0) object["grasp"]["raise_m"] = g.grasp.raise_m;
       Json pushes = Json::array();
       for (const auto& p : g.pushes) {
         pushes.push_back({{"status", geometry::pushStatusName(p.status)},

@@ -194,6 +194,36 @@ TEST(StateGenerator, AGraspTurnedBetweenTheNeighboursIsChosen) {
   EXPECT_LE(g.width_m, options.gripper.opening_m - options.grasp_yaw_width_margin_m);
 }
 
+// Issue 32, depth candidates: an 8 cm tall block with a 3 cm tall neighbour beside it, under
+// one finger. At the standard depth the finger comes down to 3.5 cm above the table, beside the
+// neighbour's top; 1 cm higher it passes 7.5 mm above it.
+TEST(StateGenerator, AShallowerGraspPassesAboveALowNeighbour) {
+  const Scene scene = sceneOf(
+      {box("tall", 0.6, 0.0, {0.08, 0.05, 0.08}), box("low", 0.6, 0.05, {0.08, 0.03, 0.03})});
+  StateOptions options;
+  options.grasp_clearance_m = 0.0075;
+  options.turned_grasps = true;
+  options.grasp_yaw_step_deg = 15.0;
+  const auto standard = generate(scene, options);
+  ASSERT_EQ(standard.blockGrasp().count({"low", "tall"}), 1u) << "the finger meets the low box";
+  EXPECT_DOUBLE_EQ(standard.object("tall").grasp.raise_m, 0.0);
+  options.grasp_raise_step_m = 0.01;
+  const auto raised = generate(scene, options);
+  EXPECT_EQ(raised.blockGrasp().count({"low", "tall"}), 0u);
+  const GraspInfo& g = raised.object("tall").grasp;
+  EXPECT_NEAR(g.raise_m, 0.01, 1e-9) << "the least raise that is free";
+  EXPECT_NEAR(g.pose.translation().z(), standard.object("tall").grasp.pose.translation().z() + 0.01,
+              1e-9);
+  EXPECT_TRUE(g.fits);
+  EXPECT_GE(g.clearance_m, options.grasp_clearance_m);
+  // The fingers still cover 2.5 cm of the block or more: 8 cm − 3.5 cm − 1 cm.
+  EXPECT_GE(0.08 - (g.pose.translation().z() - 0.5 * options.gripper.finger_height_m),
+            options.grasp_min_finger_overlap_m);
+  // The 3 cm box has no shallower candidate: its fingers cover only its 2.5 cm above the
+  // support clearance already.
+  EXPECT_DOUBLE_EQ(raised.object("low").grasp.raise_m, 0.0);
+}
+
 // Issue 32, pushes low: a 6 cm box is pushed with the fingers' closing point at half its
 // height or lower (as low as the table allows), upright; a 25 cm box, whose wrist would hit it
 // that low, with the gripper leaning back, its fingers' lower front edge just above the table

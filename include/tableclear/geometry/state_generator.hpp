@@ -160,6 +160,17 @@ struct StateOptions {
   /// narrower than the opening across it: its fingers meet corners, not faces, and perception
   /// sees objects a few mm narrower than they are.
   double grasp_yaw_width_margin_m = 0.01;
+  /// Depth candidates (issue 32, "at depths the fingers allow"): > 0 and with turned_grasps,
+  /// each yaw candidate is also tried with its closing point this much higher, twice as much,
+  /// and so on, as long as the fingers still cover grasp_min_finger_overlap_m of the object's
+  /// height: over a neighbour lower than the object, the fingers of a shallower grasp pass above
+  /// it. A deeper candidate is preferred on a tie (after the number of blockers and the principal
+  /// axes). 0 (the default, docs/design.md): grasp_depth_m only (and the loop's:
+  /// LoopOptions::grasp_raise_step_m says why).
+  double grasp_raise_step_m = 0.0;
+  /// The least height of the object the fingers must cover for a raised candidate: 2.5 cm, more
+  /// than half the finger's 4.5 cm closing region.
+  double grasp_min_finger_overlap_m = 0.025;
   /// Objects whose bounding circles on the table come within this of the grasped object's are
   /// its neighbours for the lift (GraspInfo::rise_to_clear_m).
   double lift_neighbour_m = 0.10;
@@ -212,6 +223,9 @@ struct GraspInfo {
   /// (StateOptions::grasp_yaw_step_deg; 90 = turned).
   double yaw_deg = 0.0;
   int candidates = 1;  ///< how many fitting candidates were weighed (1: the first was free)
+  /// How much higher than grasp_depth_m the closing point is (a depth candidate,
+  /// StateOptions::grasp_raise_step_m; 0 for the standard depth).
+  double raise_m = 0.0;
   /// The open gripper's distance to the nearest object other than its supports, capped at
   /// push_cost_safe_distance_m (0 when one is in the way).
   double clearance_m = 0.0;

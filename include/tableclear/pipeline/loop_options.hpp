@@ -124,6 +124,13 @@ struct LoopOptions {
   /// 15°: in clutter a grasp a little turned often passes between neighbours that block both
   /// principal ones (issue 32).
   double grasp_yaw_step_deg = 15.0;
+  /// ... and at depths every this much shallower (StateOptions::grasp_raise_step_m, unless that
+  /// is set): over a lower neighbour the fingers of a shallower grasp pass above it. 0 (the
+  /// default) = the standard depth only. Off because the physics disagreed: at 1 cm, thesis
+  /// scene simple5_1's 5 cm wooden cylinder, blocked at the standard depth, was taken 2 cm
+  /// higher and slipped from the fingers four times (`no_progress`); a shallow grasp needs the
+  /// physics check that tight grasps have before it can be the default.
+  double grasp_raise_step_m = 0.0;
   /// Pushes low, tall objects with the gripper leaning back (StateOptions::low_pushes; either
   /// being true turns it on): a 25 cm box pushed 2.25 cm below its top toppled or was missed.
   bool low_pushes = true;
