@@ -163,6 +163,12 @@ PushPredictor::PushPredictor(const std::vector<ObjectModel>& objects, const Tabl
 
 PushPredictor::~PushPredictor() = default;
 
+std::string PushPredictor::notReady(const Worlds& w) const {
+  if (!w.error.empty()) return w.error;
+  if (options_.stop()) return kStoppedByTheCaller;
+  return {};
+}
+
 PushPredictor::Worlds& PushPredictor::worldsFor(const std::vector<std::size_t>& members,
                                                 bool grasp) {
   for (const auto& w : worlds_)
@@ -322,14 +328,8 @@ PushPrediction PushPredictor::predict(symbolic::ObjectId object, symbolic::Direc
   const Eigen::Vector2d to =
       objects_[target].centroid.head<2>() + (push.length_m + 0.03) * push.direction.head<2>();
   Worlds& w = worldsFor(involved(target, to), false);
-  if (!w.error.empty()) {
-    pred.error = w.error;
-    return pred;
-  }
-  if (options_.stop()) {
-    pred.error = kStoppedByTheCaller;
-    return pred;
-  }
+  pred.error = notReady(w);
+  if (!pred.error.empty()) return pred;
   const std::vector<geometry::Waypoint> waypoints = rolloutWaypoints(push, table_, waypoints_);
   std::vector<sim::ActionOutcome> outcomes(static_cast<std::size_t>(K));
   try {
@@ -384,14 +384,8 @@ GraspPrediction PushPredictor::predictGrasp(symbolic::ObjectId object) {
     return pred;
   }
   Worlds& w = worldsFor(involved(target, objects_[target].centroid.head<2>()), true);
-  if (!w.error.empty()) {
-    pred.error = w.error;
-    return pred;
-  }
-  if (options_.stop()) {
-    pred.error = kStoppedByTheCaller;
-    return pred;
-  }
+  pred.error = notReady(w);
+  if (!pred.error.empty()) return pred;
   const std::vector<geometry::Waypoint> waypoints =
       geometry::graspWaypoints(grasp, table_, waypoints_);
   const double lift = table_.signedDistance(waypoints[2].pose.translation()) -

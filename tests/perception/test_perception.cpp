@@ -615,7 +615,8 @@ TEST(Perception, OptionsFromJsonNameTheBadKey) {
 namespace {
 
 /// `scene` seen by `camera` (the scene's own when null) with the Kinect-like noise of `seed`.
-PerceptionResult perceiveFrom(Scene scene, const Camera* camera, std::uint32_t seed) {
+PerceptionResult perceiveFrom(Scene scene, const Camera* camera, std::uint32_t seed,
+                              const perception::PerceptionOptions& options = {}) {
   if (camera) scene.camera = *camera;
   DepthNoiseOptions noise;
   noise.seed = seed;
@@ -625,7 +626,7 @@ PerceptionResult perceiveFrom(Scene scene, const Camera* camera, std::uint32_t s
   input.cloud = &cloud;
   input.frame = FrameSource::kCameraPose;
   input.camera_to_scene = frame.camera_to_scene;
-  return perception::perceive(input);
+  return perception::perceive(input, options);
 }
 
 /// The perceived object whose footprint overlaps `truth`'s the most, and that overlap.
@@ -712,17 +713,9 @@ TEST(Perception, TheSeamOfTouchingBoxesOfTwoColoursIsWhereTheyMeet) {
     }
   }
   // Without the refinement one of them is wider than the gripper opens (7.7–7.8 cm measured).
-  DepthNoiseOptions noise;
-  noise.seed = 1;
-  const DepthFrame frame = renderDepth(scene, noise);
-  const perception::Cloud cloud = perception::cloudFromDepthFrame(frame);
-  PerceptionInput input;
-  input.cloud = &cloud;
-  input.frame = FrameSource::kCameraPose;
-  input.camera_to_scene = frame.camera_to_scene;
   perception::PerceptionOptions unrefined;
   unrefined.seam_band_m = 0.0;
-  const PerceptionResult coarse = perception::perceive(input, unrefined);
+  const PerceptionResult coarse = perceiveFrom(scene, nullptr, 1, unrefined);
   double widest = 0.0;
   for (const ObjectModel& m : coarse.objects) widest = std::max(widest, m.box.size.y());
   EXPECT_GT(widest, 0.07) << coarse.message;

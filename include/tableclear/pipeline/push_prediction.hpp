@@ -163,6 +163,9 @@ class PushPredictor : public PushOutcomes {
   /// The K worlds simulating `members` for a push or, with `grasp`, for a grasp (its
   /// footprint inflation and perturbations; built on first use, then kept).
   Worlds& worldsFor(const std::vector<std::size_t>& members, bool grasp);
+  /// Why no rollout can start in `w` (it could not be built, or the caller says stop); empty
+  /// when they can.
+  std::string notReady(const Worlds& w) const;
   /// The objects an action on `object` may move (PredictionOptions::involved_margin_m from
   /// the target's path from its centroid to `to`, table coordinates): only those are
   /// simulated; the others stay where they are.
