@@ -95,8 +95,8 @@ struct PredictionOptions {
   /// perception put that gap 0–2.2 mm wider than it was (docs/results.md, the clearance
   /// sweep). The footprints are inflated by the error's middle, 1 mm (the push's 3 mm would
   /// close gaps that are really there), and the positions perturbed by its spread, σ = 1 mm
-  /// (with the push's 3 mm, a third of the rollouts of a 4 mm gap put the finger into the
-  /// neighbour: tests/pipeline/test_push_prediction.cpp).
+  /// (the push's 3 mm is perception's error in where an object is, larger than its error in
+  /// a gap).
   double grasp_footprint_inflation_m = 0.001;
   double grasp_position_sigma_m = 0.001;
   double grasp_yaw_sigma_deg = 1.0;
