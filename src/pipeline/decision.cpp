@@ -294,13 +294,24 @@ PredictionRequest predictionRequest(const PerceivedView& view, const LoopMemory&
   return request;
 }
 
+/// A grasp rolled out in this decision: the rungs down the ladder choose the same candidate
+/// again (the clearance changes which neighbours block it, not where it is), and its rollouts,
+/// seeded by the iteration, would say the same again.
+struct RolledGrasp {
+  std::size_t object;
+  Pose pose;
+  GraspPrediction prediction;
+};
+
 /// Tight grasps checked by physics (LoopOptions::grasp_rollouts): each grasp the rung's
-/// clearance blocks, though its open gripper touches no perceived neighbour, is rolled out;
-/// a clean one loses its block_grasp facts. The checks, in object order.
+/// clearance blocks, though its open gripper touches no perceived neighbour, is rolled out
+/// (unless `rolled` has it from an earlier rung; new ones are added); a clean one loses its
+/// block_grasp facts. The checks, in object order.
 std::vector<GraspCheck> checkTightGrasps(const PerceivedView& view, const LoopMemory& memory,
                                          OutcomePredictor& predictor, const LoopOptions& options,
                                          const geometry::StateOptions& state_options,
-                                         geometry::StateResult& state) {
+                                         geometry::StateResult& state,
+                                         std::vector<RolledGrasp>* rolled) {
   const LoopOptions::GraspRollouts& o = options.grasp_rollouts;
   std::vector<GraspCheck> checks;
   std::unique_ptr<PushOutcomes> outcomes;  // its worlds are built only for a tight grasp
@@ -317,11 +328,20 @@ std::vector<GraspCheck> checkTightGrasps(const PerceivedView& view, const LoopMe
       if (f.blocked == id)
         c.blockers.push_back(s.objects[static_cast<std::size_t>(f.blocker)].name);
     if (c.blockers.empty()) continue;
-    if (!outcomes)
-      outcomes = predictor.forView(predictionRequest(view, memory, options, state_options, state));
     c.object = s.objects[i].name;
     c.clearance_m = object.grasp.clearance_m;
-    c.prediction = outcomes->predictGrasp(id);
+    const auto earlier = std::find_if(rolled->begin(), rolled->end(), [&](const RolledGrasp& r) {
+      return r.object == i && r.pose.matrix() == object.grasp.pose.matrix();
+    });
+    if (earlier != rolled->end()) {
+      c.prediction = earlier->prediction;
+    } else {
+      if (!outcomes)
+        outcomes =
+            predictor.forView(predictionRequest(view, memory, options, state_options, state));
+      c.prediction = outcomes->predictGrasp(id);
+      rolled->push_back({i, object.grasp.pose, c.prediction});
+    }
     c.unblocked = c.prediction.error.empty() && c.prediction.p_clean >= o.min_p_clean;
     if (c.unblocked) {
       s.block_grasp.erase(
@@ -336,7 +356,8 @@ std::vector<GraspCheck> checkTightGrasps(const PerceivedView& view, const LoopMe
 
 RungTry tryRung(const PerceivedView& view, const LoopMemory& memory, const Backends& backends,
                 const LoopOptions& options, const geometry::StateOptions& base_state,
-                std::size_t rung, const std::vector<BarredPush>& barred, int try_index) {
+                std::size_t rung, const std::vector<BarredPush>& barred, int try_index,
+                std::vector<RolledGrasp>* rolled) {
   RungTry t;
   ActionChecker& checker = *backends.checker;
   const geometry::StateOptions state_options = rungStateOptions(base_state, options, rung);
@@ -346,8 +367,8 @@ RungTry tryRung(const PerceivedView& view, const LoopMemory& memory, const Backe
   if (backends.predictor && options.grasp_rollouts.enabled &&
       options.strategy == Strategy::kPlanner) {
     const auto g0 = Clock::now();
-    t.grasp_checks =
-        checkTightGrasps(view, memory, *backends.predictor, options, state_options, t.state);
+    t.grasp_checks = checkTightGrasps(view, memory, *backends.predictor, options, state_options,
+                                      t.state, rolled);
     t.grasp_check_ms = msSince(g0);
   }
   if (!pushes_allowed) disallowPushes(t.state);
@@ -562,6 +583,7 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
   bool has_action = false;
   bool timed_out = false;
   int tries = 0;
+  std::vector<RolledGrasp> rolled;  // the tight grasps rolled out so far, over all rungs
   for (int pass = 0; pass < 2 && !has_action && !timed_out; ++pass) {
     if (pass == 1) {
       if (barred.size() == kept.size()) break;
@@ -569,7 +591,8 @@ Decision decide(const PerceivedView& view, const LoopMemory& memory,
       d.barred_pushes_released = true;
     }
     for (std::size_t rung = memory.first_rung; rung < options.ladder.size(); ++rung) {
-      RungTry t = tryRung(view, memory, backends, options, base_state, rung, barred, tries++);
+      RungTry t =
+          tryRung(view, memory, backends, options, base_state, rung, barred, tries++, &rolled);
       d.ik_timeouts += t.ik_timeouts;
       if (d.barred_pushes.empty()) d.barred_pushes = std::move(t.barred_texts);
       d.state_ms += t.state_ms;

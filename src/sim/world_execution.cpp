@@ -355,14 +355,14 @@ ActionOutcome World::rolloutPush(const std::vector<geometry::Waypoint>& waypoint
 
 namespace {
 
-/// The object a grasp aims at: centre of mass nearest the closing point, among those still in
-/// play (−1 when there is none).
-int graspTarget(const std::vector<ObjectPose>& now, const Pose& grasp_pose) {
+/// The object an action aims at: centre of mass nearest `point` (a grasp's closing point), among
+/// those still on the table (−1 when there is none).
+int nearestOnTable(const std::vector<ObjectPose>& now, const Eigen::Vector3d& point) {
   int target = -1;
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < now.size(); ++i) {
     if (now[i].placement != Placement::kOnTable) continue;
-    const double d = (now[i].com - grasp_pose.translation()).norm();
+    const double d = (now[i].com - point).norm();
     if (d < best) best = d, target = static_cast<int>(i);
   }
   return target;
@@ -374,7 +374,7 @@ ActionOutcome World::rolloutGrasp(const std::vector<geometry::Waypoint>& waypoin
   if (impl_->arm) throw std::logic_error("World::rolloutGrasp: " + std::string(kUseExecuteArm));
   checkWaypoints(waypoints, 3, "grasp");
   const SimOptions& o = impl_->options;
-  const int target = graspTarget(impl_->objects(), waypoints[1].pose);
+  const int target = nearestOnTable(impl_->objects(), waypoints[1].pose.translation());
   impl_->placeGripper(waypoints[0].pose);
   std::vector<Op> ops;
   ops.push_back(fingersOp(false, 0.0));  // open at the approach, where nothing is near
@@ -395,7 +395,7 @@ ActionOutcome World::grasp(const std::vector<geometry::Waypoint>& waypoints) {
   const Pose& grasp_pose = waypoints[1].pose;
   const Pose& post = waypoints[2].pose;
 
-  const int target = graspTarget(impl_->objects(), grasp_pose);
+  const int target = nearestOnTable(impl_->objects(), grasp_pose.translation());
 
   const Bin& bin = impl_->scene.bin;
   Pose drop = post;
@@ -438,12 +438,7 @@ ActionOutcome World::executeArm(const std::vector<ArmMotion>& script, bool grasp
   const double sim0 = w.data->time;
   ActionOutcome out;
   const std::vector<ObjectPose> before = w.objects();
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < before.size(); ++i) {
-    if (before[i].placement != Placement::kOnTable) continue;
-    const double d = (before[i].com - target_xyz).norm();
-    if (d < best) best = d, out.target = static_cast<int>(i);
-  }
+  out.target = nearestOnTable(before, target_xyz);
   const double planned = detail::armScriptDuration(script);
   if (planned > w.options.max_action_sim_s) {
     out.status = ActionStatus::kTimeLimit;
