@@ -68,10 +68,8 @@ void raiseGraspsAboveSupports(const Supports& supports, Workspace* ws, StateResu
   for (int a = 0; a < n; ++a) {
     double support_top = 0.0;  // the table
     for (int b = 0; b < n; ++b) {
-      if (!supports[static_cast<size_t>(a)][static_cast<size_t>(b)]) continue;
-      for (const auto& v : ws->models[static_cast<size_t>(b)].hull.vertices) {
-        support_top = std::max(support_top, table.signedDistance(v));
-      }
+      if (supports[static_cast<size_t>(a)][static_cast<size_t>(b)])
+        support_top = std::max(support_top, ws->top[static_cast<size_t>(b)]);
     }
     GraspInfo& grasp = ws->grasps[static_cast<size_t>(a)];
     const double top = table.signedDistance(ws->models[static_cast<size_t>(a)].top_centroid);
@@ -185,25 +183,9 @@ bool better(const Candidate& a, const Candidate& b) {
   return std::abs(a.grasp.yaw_deg) < std::abs(b.grasp.yaw_deg);
 }
 
-/// Each object's lowest and highest hull point above the table.
-struct Heights {
-  std::vector<double> bottom, top;
-  explicit Heights(const Workspace& ws) {
-    for (const ObjectModel& m : ws.models) {
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const auto& v : m.hull.vertices) {
-        lo = std::min(lo, ws.table.signedDistance(v));
-        hi = std::max(hi, ws.table.signedDistance(v));
-      }
-      bottom.push_back(lo);
-      top.push_back(hi);
-    }
-  }
-};
-
 /// How far object a must rise for its lowest point to clear the highest point of every other
 /// object near it (GraspInfo::rise_to_clear_m).
-double riseToClear(const Workspace& ws, const Heights& heights, int a) {
+double riseToClear(const Workspace& ws, int a) {
   const ObjectModel& ma = ws.models[static_cast<size_t>(a)];
   double rise = 0.0;
   for (int b = 0; b < ws.size(); ++b) {
@@ -212,8 +194,7 @@ double riseToClear(const Workspace& ws, const Heights& heights, int a) {
     const double apart = (ws.table.project(ma.centroid) - ws.table.project(mb.centroid)).norm() -
                          0.5 * ma.box.size.head<2>().norm() - 0.5 * mb.box.size.head<2>().norm();
     if (apart < ws.options.lift_neighbour_m) {
-      rise = std::max(rise,
-                      heights.top[static_cast<size_t>(b)] - heights.bottom[static_cast<size_t>(a)]);
+      rise = std::max(rise, ws.top[static_cast<size_t>(b)] - ws.bottom[static_cast<size_t>(a)]);
     }
   }
   return std::isfinite(rise) ? rise : 0.0;
@@ -224,7 +205,6 @@ double riseToClear(const Workspace& ws, const Heights& heights, int a) {
 /// block_grasp(B, A) for every A, for A's best grasp candidate (graspCandidates, better): the
 /// grasp graspFor placed when nothing blocks it, else the least blocked candidate.
 void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* result) {
-  const Heights heights(*ws);
   for (int a = 0; a < ws->size(); ++a) {
     GraspInfo& grasp = ws->grasps[static_cast<size_t>(a)];
     Candidate best{grasp, {}};
@@ -233,8 +213,8 @@ void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* resul
       std::vector<GraspInfo> candidates =
           graspCandidates(ws->models[static_cast<size_t>(a)], grasp, ws->options);
       if (ws->options.turned_grasps)
-        addRaisedCandidates(ws->table, heights.bottom[static_cast<size_t>(a)],
-                            heights.top[static_cast<size_t>(a)], ws->options, &candidates);
+        addRaisedCandidates(ws->table, ws->bottom[static_cast<size_t>(a)],
+                            ws->top[static_cast<size_t>(a)], ws->options, &candidates);
       best.grasp.candidates = static_cast<int>(candidates.size());
       for (std::size_t k = 1; k < candidates.size(); ++k) {
         Candidate c{candidates[k], {}};
@@ -244,7 +224,7 @@ void graspBlockFacts(const Supports& supports, Workspace* ws, StateResult* resul
       }
     }
     grasp = best.grasp;
-    grasp.rise_to_clear_m = riseToClear(*ws, heights, a);
+    grasp.rise_to_clear_m = riseToClear(*ws, a);
     result->objects[static_cast<size_t>(a)].grasp = grasp;
     for (int b : best.blockers) result->state.block_grasp.push_back({b, a});
   }

@@ -77,8 +77,7 @@ struct SingulationCandidate {
     const Eigen::Vector3d c = table.project(model.box.pose.translation());
     double behind = 0.0;  // extent of the part behind the segment's centre along −dir
     for (const auto& v : part.hull.vertices) behind = std::max(behind, (c - v).dot(dir));
-    double top = 0.0;
-    for (const auto& v : model.hull.vertices) top = std::max(top, table.signedDistance(v));
+    const double top = std::max(0.0, ws.top[static_cast<size_t>(a)]);
     const double closing = std::max(top + o.push_table_clearance_m - 0.5 * gp.finger_height_m,
                                     0.5 * gp.finger_height_m + o.push_table_clearance_m);
     const double along = end * (endBoundary(model, o) + 0.5 * gp.depth_m);

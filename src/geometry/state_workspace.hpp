@@ -4,6 +4,8 @@
 /// order): the objects' hulls and the gripper as FCL shapes, the collision and clearance tests on
 /// them, where a moved object may go, and the steps that compute each kind of fact.
 
+#include <algorithm>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -93,6 +95,7 @@ struct Workspace {
   const StateOptions& options;
   std::vector<Shape> hulls;
   std::vector<Eigen::AlignedBox3d> bounds;  // hull bounds, scene frame
+  std::vector<double> bottom, top;          // each hull's lowest and highest point above the table
   std::vector<GraspInfo> grasps;
   GripperShapes open_gripper, closed_gripper;
 
@@ -105,6 +108,13 @@ struct Workspace {
     for (const auto& model : models) {
       hulls.push_back(convexShape(model.hull));
       bounds.push_back(model.hull.bounds());
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& v : model.hull.vertices) {
+        lo = std::min(lo, table.signedDistance(v));
+        hi = std::max(hi, table.signedDistance(v));
+      }
+      bottom.push_back(lo);
+      top.push_back(hi);
       grasps.push_back(graspFor(model, table, options));
     }
   }

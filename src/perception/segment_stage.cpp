@@ -143,6 +143,13 @@ std::set<std::uint32_t> wideSegments(const pcl::PointCloud<pcl::PointXYZL>& labe
   return wide;
 }
 
+/// Chromaticity of a colour (0–255 per channel): (r, g) / (r + g + b), brightness left out
+/// (shading changes it, not the hue). The 1 keeps black finite.
+Eigen::Vector2f chromaOf(const Eigen::Vector3f& rgb) {
+  const float sum = rgb.sum() + 1.0f;
+  return Eigen::Vector2f(rgb.x() / sum, rgb.y() / sum);
+}
+
 /// A supervoxel's mean colour (0–255), chromaticity and brightness, and whether it faces up; a
 /// label without a supervoxel counts as black, with the chromaticity of grey.
 class SupervoxelColours {
@@ -160,8 +167,7 @@ class SupervoxelColours {
   Eigen::Vector2f chroma(std::uint32_t label) const {
     const auto c = rgb(label);
     if (!c) return Eigen::Vector2f(1.0f / 3, 1.0f / 3);
-    const float sum = c->sum() + 1.0f;
-    return Eigen::Vector2f(c->x() / sum, c->y() / sum);
+    return chromaOf(*c);
   }
   float brightness(std::uint32_t label) const {
     return rgb(label).value_or(Eigen::Vector3f::Zero()).sum();
@@ -352,13 +358,12 @@ void splitWideSegmentsByColour(const Clusters& clusters,
   for (const auto& [label, part] : parts) (*segment_of)[label] = part;
 }
 
-/// A point's chromaticity, (r, g) / (r + g + b) as SupervoxelColours's; none for a point too
-/// dark to have one.
+/// A point's chromaticity (chromaOf); none for a point too dark to have one.
 std::optional<Eigen::Vector2f> pointChroma(const PointT& p) {
-  const float sum = static_cast<float>(p.r) + static_cast<float>(p.g) + static_cast<float>(p.b);
-  if (sum < 30.0f) return std::nullopt;
-  return Eigen::Vector2f(static_cast<float>(p.r) / (sum + 1.0f),
-                         static_cast<float>(p.g) / (sum + 1.0f));
+  const Eigen::Vector3f rgb(static_cast<float>(p.r), static_cast<float>(p.g),
+                            static_cast<float>(p.b));
+  if (rgb.sum() < 30.0f) return std::nullopt;
+  return chromaOf(rgb);
 }
 
 /// A segment's colour: the median of its points' chromaticities (per channel) and their median

@@ -443,6 +443,28 @@ void RunReport::addActionImage(const sim::RgbImage& image) {
       dataUri(options_.camera_jpeg ? "image/jpeg" : "image/png", bytes);
 }
 
+namespace {
+
+/// What an iteration's state picture draws: the loop's own grasps, pushes and singulations (its
+/// candidate grasp, its low pushes: what it executed) with its facts; regenerated from the
+/// objects, at the record's rung, only for a record that does not carry them.
+geometry::StateResult drawnState(const pipeline::IterationRecord& r, const TablePlane& table,
+                                 const geometry::StateOptions& base) {
+  geometry::StateResult drawn;
+  if (r.geometry.size() == r.objects.size()) {
+    drawn.objects = r.geometry;
+    drawn.state = r.state;
+    return drawn;
+  }
+  geometry::StateOptions so = base;
+  so.grasp_clearance_m = r.grasp_clearance_m;
+  so.path_blocks_push = r.path_blocks_push;
+  so.gripper_path_blocks_push = r.gripper_path_blocks_push;
+  return geometry::generateState(r.objects, table, so);
+}
+
+}  // namespace
+
 void RunReport::addIteration(const pipeline::IterationRecord& r) {
   IterationSection sec;
   sec.iteration = r.iteration;
@@ -465,18 +487,9 @@ void RunReport::addIteration(const pipeline::IterationRecord& r) {
   const symbolic::State& s = r.state;
   std::string body;
   if (static_cast<int>(r.objects.size()) == s.numObjects()) {
-    geometry::StateOptions so = options_.state;
-    so.grasp_clearance_m = r.grasp_clearance_m;
-    so.path_blocks_push = r.path_blocks_push;
-    so.gripper_path_blocks_push = r.gripper_path_blocks_push;
-    geometry::StateResult drawn = geometry::generateState(r.objects, table, so);
-    // The loop's own grasps and pushes (its candidate grasp, its low pushes): what it executed.
-    if (r.geometry.size() == drawn.objects.size()) drawn.objects = r.geometry;
-    StateView view = stateView(r.objects, table, drawn, so.gripper);
+    StateView view =
+        stateView(r.objects, table, drawnState(r, table, options_.state), options_.state.gripper);
     view.state = s;  // the loop's facts, ik flags and goal
-    // The loop's singulations (its state options and LoopOptions::max_singulations).
-    for (std::size_t i = 0; i < r.geometry.size() && i < view.objects.size(); ++i)
-      view.objects[i].singulation = singulationView(r.geometry[i]);
     view.plan = r.plan.plan;
     if (r.plan.plan.empty())
       view.plan_note = r.plan.status == symbolic::PlanStatus::kSolved
